@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.22)
+project(riskplan VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RISKPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(RISKPLAN_BUILD_BENCHMARKS "Build the programs under tools/bench" ON)
+option(RISKPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RISKPLAN_WERROR "Treat compiler warnings as errors" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(RiskplanDependencies)
+include(RiskplanModule)
+
+# Order matters: a module may use only the modules added before it (DESIGN.md).
+add_subdirectory(core)
+add_subdirectory(primitives)
+add_subdirectory(missions)
+add_subdirectory(tools)
+
+if(RISKPLAN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

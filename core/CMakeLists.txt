@@ -1,0 +1,12 @@
+# core: units, frames and geodesy, rasters and their I/O, layers, vehicles, wind, errors, random
+# numbers. Depends on Eigen publicly; GeographicLib and GDAL stay private to its sources.
+riskplan_add_module(core
+  SOURCES
+    src/error.cpp
+    src/types.cpp
+    src/atmosphere.cpp
+    src/random.cpp
+    src/wind.cpp
+    src/geo_frame.cpp
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS riskplan_geographiclib GDAL::GDAL)

@@ -1,0 +1,13 @@
+#pragma once
+// International Standard Atmosphere (ISA), troposphere only.
+
+namespace riskplan {
+
+/// Air density of the ISA troposphere at a geometric altitude above mean sea level [kg/m^3]:
+/// rho = rho0 (1 - L h / T0)^(g / (R L) - 1), with T0 = 288.15 K, L = 0.0065 K/m.
+/// The altitude is used as geopotential altitude; below 3 km geometric and geopotential altitude
+/// differ by less than 0.05%, far below the uncertainty of the air mass itself.
+/// Valid from -500 m to 11000 m; throws InputError outside that range or for NaN.
+double isa_density_kgpm3(double altitude_msl_m);
+
+}  // namespace riskplan

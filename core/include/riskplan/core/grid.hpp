@@ -1,0 +1,116 @@
+#pragma once
+// A north-up georeferenced raster in the local horizontal frame (north_m, east_m). Row 0 is the
+// northernmost row, column 0 the westernmost; cells are square. Values are stored row-major.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "riskplan/core/error.hpp"
+#include "riskplan/core/types.hpp"
+
+namespace riskplan {
+
+/// Row/column index of a grid cell.
+struct CellIndex {
+  std::size_t row = 0;
+  std::size_t col = 0;
+  bool operator==(const CellIndex&) const = default;
+};
+
+/// Where a raster sits: its north-west outer corner, cell size and shape.
+struct GridGeometry {
+  double north_m = 0.0;  ///< northing of the top edge of row 0 [m], local frame
+  double west_m = 0.0;   ///< easting of the left edge of column 0 [m], local frame
+  double cell_m = 1.0;   ///< cell side [m], > 0
+  std::size_t rows = 0;
+  std::size_t cols = 0;
+
+  /// Throws InputError for non-finite corner, non-positive cell size or an empty grid.
+  void validate() const;
+
+  std::size_t size() const { return rows * cols; }
+  double south_m() const { return north_m - cell_m * static_cast<double>(rows); }
+  double east_m() const { return west_m + cell_m * static_cast<double>(cols); }
+  double cell_area_m2() const { return cell_m * cell_m; }
+  /// Centre of a cell (north_m, east_m).
+  Vec2 cell_center(CellIndex cell) const;
+  /// The cell containing a point; std::nullopt outside. Points on the south/east outer edges
+  /// belong to no cell, points on the north/west edges to the first row/column.
+  std::optional<CellIndex> cell_of(const Vec2& point_ne) const;
+  /// True when the point lies inside the grid's outer rectangle (edges included).
+  bool contains(const Vec2& point_ne) const;
+  /// Same shape and position to within 1e-6 of a cell.
+  bool same_as(const GridGeometry& other) const;
+  /// "300 x 400 cells of 10 m, north 1500 m, west -2000 m" for messages.
+  std::string describe() const;
+
+  bool operator==(const GridGeometry&) const = default;
+};
+
+/// A raster of values of type T over a GridGeometry.
+template <typename T>
+class Grid {
+ public:
+  Grid() = default;
+  /// A grid filled with `fill`. Throws InputError for an invalid geometry.
+  explicit Grid(const GridGeometry& geometry, T fill = T{})
+      : geometry_(geometry), data_((geometry.validate(), geometry.size()), fill) {}
+  /// A grid over existing values (row-major). Throws InputError when the size does not match.
+  Grid(const GridGeometry& geometry, std::vector<T> values) : geometry_(geometry), data_(std::move(values)) {
+    geometry_.validate();
+    if (data_.size() != geometry_.size()) {
+      throw InputError("grid of " + geometry_.describe() + " needs " +
+                       std::to_string(geometry_.size()) + " values, got " +
+                       std::to_string(data_.size()));
+    }
+  }
+
+  const GridGeometry& geometry() const { return geometry_; }
+  std::size_t rows() const { return geometry_.rows; }
+  std::size_t cols() const { return geometry_.cols; }
+  std::size_t size() const { return data_.size(); }
+  bool empty() const { return data_.empty(); }
+
+  T& operator()(std::size_t row, std::size_t col) { return data_[row * geometry_.cols + col]; }
+  const T& operator()(std::size_t row, std::size_t col) const {
+    return data_[row * geometry_.cols + col];
+  }
+  T& operator[](CellIndex c) { return (*this)(c.row, c.col); }
+  const T& operator[](CellIndex c) const { return (*this)(c.row, c.col); }
+
+  /// Value of the cell containing a point; std::nullopt outside the grid.
+  std::optional<T> value_at(const Vec2& point_ne) const {
+    auto cell = geometry_.cell_of(point_ne);
+    if (!cell) return std::nullopt;
+    return (*this)[*cell];
+  }
+
+  std::vector<T>& values() { return data_; }
+  const std::vector<T>& values() const { return data_; }
+
+  bool operator==(const Grid&) const = default;
+
+ private:
+  GridGeometry geometry_;
+  std::vector<T> data_;
+};
+
+/// Bilinear interpolation between cell centres [same unit as the grid]. Within half a cell of the
+/// border the nearest edge values are used (no extrapolation); std::nullopt outside the grid.
+std::optional<double> sample_bilinear(const Grid<double>& grid, const Vec2& point_ne);
+
+/// Sum over cells of value x cell area: for a density grid [people/m^2], the number of people.
+double integrate(const Grid<double>& density);
+
+/// Resamples a density grid (value per m^2) onto square cells of `cell_m`, keeping the north-west
+/// corner. Each new cell gets the area-weighted mean of the old cells it overlaps, so the
+/// integral (people) is conserved exactly; new cells beyond the old extent count as zero density.
+/// Throws InputError for a non-positive or non-finite cell size.
+Grid<double> resample_density(const Grid<double>& density, double cell_m);
+
+/// Resamples onto an existing target geometry, conserving the integral over the overlap.
+Grid<double> resample_density(const Grid<double>& density, const GridGeometry& target);
+
+}  // namespace riskplan

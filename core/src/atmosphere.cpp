@@ -1,0 +1,28 @@
+#include "riskplan/core/atmosphere.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "riskplan/core/error.hpp"
+#include "riskplan/core/types.hpp"
+
+namespace riskplan {
+namespace {
+constexpr double kT0_K = 288.15;          // ISA sea-level temperature
+constexpr double kLapse_Kpm = 0.0065;     // troposphere lapse rate
+constexpr double kGasConstant = 287.053;  // specific gas constant of dry air [J/(kg K)]
+constexpr double kMinAltitude_m = -500.0;
+constexpr double kMaxAltitude_m = 11000.0;  // tropopause: the lapse-rate model ends here
+}  // namespace
+
+double isa_density_kgpm3(double altitude_msl_m) {
+  require_finite(altitude_msl_m, "altitude for the ISA density");
+  if (altitude_msl_m < kMinAltitude_m || altitude_msl_m > kMaxAltitude_m) {
+    throw InputError("altitude " + std::to_string(altitude_msl_m) +
+                     " m is outside the ISA troposphere model (-500 m to 11000 m)");
+  }
+  const double exponent = kStandardGravity_mps2 / (kGasConstant * kLapse_Kpm) - 1.0;
+  return kSeaLevelDensity_kgpm3 * std::pow(1.0 - kLapse_Kpm * altitude_msl_m / kT0_K, exponent);
+}
+
+}  // namespace riskplan

@@ -1,0 +1,106 @@
+#pragma once
+// A mission: where, with what vehicle, over which map, in which wind, with which failure rates,
+// from where to where, and optionally named trajectories to compare. Loaded from the versioned
+// YAML format `riskplan-mission/1` (see missions/README.md for every key).
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "riskplan/core/geo_frame.hpp"
+#include "riskplan/core/layers.hpp"
+#include "riskplan/core/vehicle.hpp"
+#include "riskplan/core/wind.hpp"
+#include "riskplan/primitives/trajectory.hpp"
+
+namespace riskplan {
+
+/// Failure rates per descent event [events per flight hour] (004 Table 3, 001 Table 3).
+struct FailureRates {
+  double ballistic_per_h = 0.0;
+  double glide_per_h = 0.0;
+  double parachute_per_h = 0.0;
+  double flyaway_per_h = 0.0;
+  double total_per_h() const { return ballistic_per_h + glide_per_h + parachute_per_h + flyaway_per_h; }
+  bool operator==(const FailureRates&) const = default;
+};
+
+/// Where a layer came from, so a mission can be saved again as it was written.
+struct LayerSource {
+  std::string layer;                 ///< population | sheltering | obstacles | terrain | no_fly
+  std::filesystem::path file;        ///< absolute path
+  std::string units;                 ///< population: "people_per_m2" | "people_per_cell"
+  std::optional<std::string> value_field;  ///< vector obstacles: attribute with the height [m]
+  std::optional<double> nodata_fill;
+  bool operator==(const LayerSource&) const = default;
+};
+
+/// A pose with tolerances for a goal.
+struct GoalSpec {
+  Pose pose;
+  double position_tolerance_m = 25.0;
+  std::optional<double> heading_tolerance_rad;  ///< absent: any heading
+  double altitude_tolerance_m = 5.0;
+  bool operator==(const GoalSpec&) const = default;
+};
+
+/// A trajectory to evaluate or compare, as given in the file.
+struct NamedTrajectory {
+  std::string name;
+  Trajectory trajectory;
+  /// How it was written: "primitives" or "waypoints" (with their NED coordinates kept for saving).
+  std::string source = "primitives";
+  std::vector<Vec3> waypoints_ned_m;
+  WaypointOptions waypoint_options;
+};
+
+/// Altitude limits above ground level [m].
+struct AltitudeLimits {
+  double min_agl_m = 0.0;
+  double max_agl_m = 120.0;
+  bool operator==(const AltitudeLimits&) const = default;
+};
+
+/// A loaded, validated mission.
+struct Mission {
+  std::string name;
+  std::filesystem::path file;        ///< the file it was loaded from (absolute), empty if built in code
+  GeoPoint reference;
+  GeoFrame frame;
+  std::string vehicle_source;        ///< catalogue name when taken from the catalogue, else empty
+  Vehicle vehicle;
+  Layers layers;
+  std::vector<LayerSource> layer_sources;
+  Wind wind;
+  FailureRates failure_rates;
+  Pose start;
+  std::optional<GoalSpec> goal;
+  std::vector<NamedTrajectory> trajectories;
+  AltitudeLimits altitude_limits;
+  std::uint64_t seed = 1;
+
+  /// Trajectory by name; nullptr when absent (non-owning view into this mission).
+  const NamedTrajectory* find_trajectory(const std::string& name) const;
+};
+
+/// Loads and validates a mission file. Throws FileError / InputError whose message starts with
+/// "<file>:<line>:<column>: " and names the key for: unknown keys, missing keys, wrong types,
+/// NaN/inf, negative speeds or durations, unknown vehicle, missing or unreadable layer files,
+/// rasters with mismatched georeference, a trajectory that leaves the map.
+Mission load_mission(const std::filesystem::path& file);
+
+/// Parses a mission from YAML text; relative layer paths are resolved against `base_dir` and
+/// messages name `display_name` as the file.
+Mission parse_mission(const std::string& yaml_text, const std::filesystem::path& base_dir,
+                      const std::string& display_name = "<string>");
+
+/// Writes the mission in `riskplan-mission/1` format; layer paths are written relative to the
+/// output file's folder. load_mission(saved) gives an equal mission.
+void save_mission(const Mission& mission, const std::filesystem::path& file);
+
+/// YAML text of a mission (paths relative to `base_dir`).
+std::string mission_to_yaml(const Mission& mission, const std::filesystem::path& base_dir);
+
+}  // namespace riskplan

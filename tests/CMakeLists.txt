@@ -1,0 +1,6 @@
+include(GoogleTest)
+add_subdirectory(support)
+add_subdirectory(core)
+add_subdirectory(primitives)
+add_subdirectory(missions)
+add_subdirectory(tools)

@@ -1,0 +1,39 @@
+#pragma once
+// Helpers shared by every test executable.
+
+#include <filesystem>
+#include <string>
+
+#include "riskplan/core/grid.hpp"
+
+namespace riskplan::test {
+
+/// The repository's top folder (for example missions and data).
+std::filesystem::path source_dir();
+/// The build folder (for programs built by the project, e.g. mission-planner).
+std::filesystem::path binary_dir();
+
+/// A fresh empty folder under the system temp dir, removed with everything in it on destruction.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// Writes text to a file (creating folders), for tests that build input files.
+void write_text(const std::filesystem::path& file, const std::string& text);
+/// Reads a whole file.
+std::string read_text(const std::filesystem::path& file);
+
+/// A grid geometry with the north-west corner at (north_m, west_m).
+GridGeometry make_geometry(std::size_t rows, std::size_t cols, double cell_m, double north_m = 0.0,
+                           double west_m = 0.0);
+
+}  // namespace riskplan::test

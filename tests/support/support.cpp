@@ -1,0 +1,65 @@
+#include "riskplan_test/support.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+namespace riskplan::test {
+
+std::filesystem::path source_dir() {
+  if (const char* env = std::getenv("RISKPLAN_SOURCE_DIR")) return env;
+  return RISKPLAN_SOURCE_DIR_DEFAULT;
+}
+
+std::filesystem::path binary_dir() { return RISKPLAN_BINARY_DIR_DEFAULT; }
+
+TempDir::TempDir() {
+  static std::atomic<int> counter{0};
+  const auto base = std::filesystem::temp_directory_path();
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    auto candidate = base / ("riskplan-test-" + std::to_string(::getpid()) + "-" +
+                             std::to_string(counter++));
+    if (std::filesystem::create_directory(candidate)) {
+      path_ = candidate;
+      return;
+    }
+  }
+  throw std::runtime_error("could not create a temporary folder under " + base.string());
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;
+  std::filesystem::remove_all(path_, ignored);
+}
+
+void write_text(const std::filesystem::path& file, const std::string& text) {
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error("could not write " + file.string());
+}
+
+std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error("could not read " + file.string());
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+GridGeometry make_geometry(std::size_t rows, std::size_t cols, double cell_m, double north_m,
+                           double west_m) {
+  GridGeometry g;
+  g.rows = rows;
+  g.cols = cols;
+  g.cell_m = cell_m;
+  g.north_m = north_m;
+  g.west_m = west_m;
+  return g;
+}
+
+}  // namespace riskplan::test

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs every Debian package riskplan needs to build, test and benchmark.
+# Safe to run again: apt-get skips what is already installed. Needs root (or sudo).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libeigen3-dev            # core: Vec2/Vec3, linear algebra
+  libgeographiclib-dev     # core: WGS84 <-> local NED (LocalCartesian)
+  libgdal-dev              # core: GeoTIFF rasters, GeoJSON/KML/Shapefile vectors
+  libyaml-cpp-dev          # missions: YAML mission files
+  libboost-dev libboost-graph-dev   # optimizer: lattice A*, geometry
+  libnlopt-cxx-dev         # optimizer: SLSQP / COBYLA
+  coinor-libipopt-dev      # optimizer: interior-point NLP
+  libfftw3-dev             # risk: FFT convolutions for risk maps
+  libpng-dev               # tools: PNG pictures
+  libcli11-dev             # tools: mission-planner command line
+  nlohmann-json3-dev       # tools: JSON output
+  libgtest-dev libgmock-dev  # tests
+  libbenchmark-dev         # tools/bench
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
