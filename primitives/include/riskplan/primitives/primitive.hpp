@@ -18,9 +18,11 @@ struct Primitive {
   /// or |hdot| > V.
   void validate(const std::string& where = "primitive") const;
 
-  /// Flight path angle gamma = asin(hdot / V) [rad]; 0 for hover.
+  /// Flight path angle gamma = asin(hdot / V) [rad]; 0 for hover. Throws InputError when V is
+  /// not finite or |hdot| > V (the other fields are not checked; use validate()).
   double flight_path_angle_rad() const;
-  /// Horizontal speed V cos(gamma) [m/s].
+  /// Horizontal speed V cos(gamma) = sqrt(V^2 - hdot^2) [m/s]; 0 for hover and vertical flight.
+  /// Throws like flight_path_angle_rad().
   double ground_speed_mps() const;
   /// Distance flown through the air, V dt [m].
   double path_length_m() const { return airspeed_mps * duration_s; }
