@@ -8,5 +8,10 @@ riskplan_add_module(core
     src/random.cpp
     src/wind.cpp
     src/geo_frame.cpp
+    src/grid.cpp
+    src/raster_io.cpp
+    src/vector_io.cpp
+    src/layers.cpp
+    src/vehicle.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS riskplan_geographiclib GDAL::GDAL)

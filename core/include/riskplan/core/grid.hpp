@@ -36,8 +36,10 @@ struct GridGeometry {
   double cell_area_m2() const { return cell_m * cell_m; }
   /// Centre of a cell (north_m, east_m).
   Vec2 cell_center(CellIndex cell) const;
-  /// The cell containing a point; std::nullopt outside. Points on the south/east outer edges
-  /// belong to no cell, points on the north/west edges to the first row/column.
+  /// The cell containing a point; std::nullopt outside (and for a NaN point). Each cell holds
+  /// its north and west edges: points on the south/east outer edges belong to no cell, points
+  /// on the north/west edges to the first row/column, points on an inner line to the cell
+  /// south/east of it.
   std::optional<CellIndex> cell_of(const Vec2& point_ne) const;
   /// True when the point lies inside the grid's outer rectangle (edges included).
   bool contains(const Vec2& point_ne) const;
@@ -58,7 +60,8 @@ class Grid {
   explicit Grid(const GridGeometry& geometry, T fill = T{})
       : geometry_(geometry), data_((geometry.validate(), geometry.size()), fill) {}
   /// A grid over existing values (row-major). Throws InputError when the size does not match.
-  Grid(const GridGeometry& geometry, std::vector<T> values) : geometry_(geometry), data_(std::move(values)) {
+  Grid(const GridGeometry& geometry, std::vector<T> values)
+      : geometry_(geometry), data_(std::move(values)) {
     geometry_.validate();
     if (data_.size() != geometry_.size()) {
       throw InputError("grid of " + geometry_.describe() + " needs " +
@@ -83,7 +86,8 @@ class Grid {
   /// Value of the cell containing a point; std::nullopt outside the grid.
   std::optional<T> value_at(const Vec2& point_ne) const {
     auto cell = geometry_.cell_of(point_ne);
-    if (!cell) return std::nullopt;
+    if (!cell)
+      return std::nullopt;
     return (*this)[*cell];
   }
 
@@ -99,18 +103,24 @@ class Grid {
 
 /// Bilinear interpolation between cell centres [same unit as the grid]. Within half a cell of the
 /// border the nearest edge values are used (no extrapolation); std::nullopt outside the grid.
+/// Throws InputError when the cells used hold a non-finite value.
 std::optional<double> sample_bilinear(const Grid<double>& grid, const Vec2& point_ne);
 
 /// Sum over cells of value x cell area: for a density grid [people/m^2], the number of people.
+/// Compensated summation; throws InputError naming the cell for a non-finite value.
 double integrate(const Grid<double>& density);
 
 /// Resamples a density grid (value per m^2) onto square cells of `cell_m`, keeping the north-west
 /// corner. Each new cell gets the area-weighted mean of the old cells it overlaps, so the
-/// integral (people) is conserved exactly; new cells beyond the old extent count as zero density.
-/// Throws InputError for a non-positive or non-finite cell size.
+/// integral (people) is conserved exactly (up to rounding, ~1e-15 relative); new cells beyond the
+/// old extent count as zero density. The new grid has ceil(extent / cell_m) rows and columns,
+/// a ratio within 1e-9 of a whole number counting as that number. Throws InputError for a
+/// non-positive or non-finite cell size or a non-finite density.
 Grid<double> resample_density(const Grid<double>& density, double cell_m);
 
-/// Resamples onto an existing target geometry, conserving the integral over the overlap.
+/// Resamples onto an existing target geometry, conserving the integral over the overlap; target
+/// cells outside the source get zero. Throws InputError for an invalid geometry or non-finite
+/// density.
 Grid<double> resample_density(const Grid<double>& density, const GridGeometry& target);
 
 }  // namespace riskplan

@@ -21,22 +21,31 @@ struct LocalPolygon {
   double value = 0.0;
 };
 
-/// Reads every polygon and multipolygon of every layer of a vector file. When `value_field` is
-/// given, each feature's value is read from that numeric attribute (error when missing).
-/// Throws FileError naming the file (and feature) for unreadable files, non-polygon geometry or
-/// a missing attribute.
+/// Reads every polygon and multipolygon of every layer of a vector file; a multipolygon gives
+/// one LocalPolygon per part. Points are placed at the frame's reference altitude before the
+/// conversion to (north, east). When `value_field` is given, each feature's value is read from
+/// that attribute (numeric, or text holding a number). Throws FileError naming the file, layer
+/// and feature (counted from 0 in each layer) for unreadable files, non-polygon geometry, rings
+/// of fewer than 3 points, coordinates that are not longitude/latitude after the CRS
+/// transformation, or a missing or non-numeric attribute.
 std::vector<LocalPolygon> read_polygons(const std::filesystem::path& path, const GeoFrame& frame,
                                         const std::optional<std::string>& value_field = {});
 
-/// True when any part of the polygon (outer ring minus holes) overlaps the axis-aligned cell.
+/// True when the closed polygon (outer ring minus the inside of its holes) and the closed cell
+/// share any point: contact of zero area (an edge lying on a cell edge, a vertex on a cell
+/// corner) counts, which errs towards marking a cell. A cell wholly inside a hole is not
+/// touched. Throws InputError for a cell outside the grid or non-finite vertices.
 bool polygon_touches_cell(const LocalPolygon& polygon, const GridGeometry& geometry,
                           CellIndex cell);
 
-/// Mask with 1 where any part of a cell is inside any polygon, else 0 (no-fly rasterisation).
+/// Mask with 1 where polygon_touches_cell holds for any polygon, else 0 (no-fly rasterisation).
+/// Visits only the cells of each polygon's bounding box. Throws InputError naming the polygon
+/// for non-finite vertices or value.
 Grid<double> rasterize_mask(const std::vector<LocalPolygon>& polygons,
                             const GridGeometry& geometry);
 
 /// Per cell, the largest `value` of the polygons touching it, else 0 (obstacle heights [m]).
+/// Same touching rule and errors as rasterize_mask.
 Grid<double> rasterize_max_value(const std::vector<LocalPolygon>& polygons,
                                  const GridGeometry& geometry);
 
