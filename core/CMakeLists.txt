@@ -3,6 +3,7 @@
 riskplan_add_module(core
   SOURCES
     src/error.cpp
+    src/format.cpp
     src/types.cpp
     src/atmosphere.cpp
     src/random.cpp

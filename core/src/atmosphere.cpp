@@ -4,6 +4,7 @@
 #include <string>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/core/types.hpp"
 
 namespace riskplan {
@@ -18,7 +19,7 @@ constexpr double kMaxAltitude_m = 11000.0;  // tropopause: the lapse-rate model 
 double isa_density_kgpm3(double altitude_msl_m) {
   require_finite(altitude_msl_m, "altitude for the ISA density");
   if (altitude_msl_m < kMinAltitude_m || altitude_msl_m > kMaxAltitude_m) {
-    throw InputError("altitude " + std::to_string(altitude_msl_m) +
+    throw InputError("altitude " + format_exact(altitude_msl_m) +
                      " m is outside the ISA troposphere model (-500 m to 11000 m)");
   }
   const double exponent = kStandardGravity_mps2 / (kGasConstant * kLapse_Kpm) - 1.0;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 
 namespace riskplan {
 
@@ -17,11 +18,11 @@ GeoFrame::GeoFrame(const GeoPoint& reference) : reference_(reference) {
   require_finite(reference.alt_m, "reference.alt_m");
   if (reference.lat_deg < -90.0 || reference.lat_deg > 90.0) {
     throw InputError("reference.lat_deg must be in [-90, 90], got " +
-                     std::to_string(reference.lat_deg));
+                     format_exact(reference.lat_deg));
   }
   if (reference.lon_deg < -180.0 || reference.lon_deg >= 360.0) {
     throw InputError("reference.lon_deg must be in [-180, 360), got " +
-                     std::to_string(reference.lon_deg));
+                     format_exact(reference.lon_deg));
   }
   auto impl = std::make_shared<Impl>();
   impl->enu.Reset(reference.lat_deg, reference.lon_deg, reference.alt_m);

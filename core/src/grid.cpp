@@ -6,20 +6,11 @@
 #include <limits>
 #include <system_error>
 
+#include "riskplan/core/format.hpp"
+
 namespace riskplan {
 
 namespace {
-
-// Shortest text that reads back as the same double; whole numbers in plain digits
-// ("1000000", not "1e+06").
-std::string format_number(double value) {
-  char buffer[64];
-  const bool whole = std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e15;
-  const auto result =
-      whole ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed)
-            : std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 // Number of target cells needed to cover `length_m`; a ratio within 1e-9 of an integer is that
 // integer, so that 1000 m / 25 m gives 40 cells rather than 41 because of rounding.
@@ -71,11 +62,11 @@ std::vector<std::vector<Overlap>> axis_overlaps(std::size_t source_count, double
 
 void GridGeometry::validate() const {
   if (!std::isfinite(north_m) || !std::isfinite(west_m)) {
-    throw InputError("grid corner must be finite, got north " + format_number(north_m) +
-                     " m, west " + format_number(west_m) + " m");
+    throw InputError("grid corner must be finite, got north " + format_exact(north_m) +
+                     " m, west " + format_exact(west_m) + " m");
   }
   if (!std::isfinite(cell_m) || cell_m <= 0.0) {
-    throw InputError("grid cell size must be finite and > 0, got " + format_number(cell_m) + " m");
+    throw InputError("grid cell size must be finite and > 0, got " + format_exact(cell_m) + " m");
   }
   if (rows == 0 || cols == 0) {
     throw InputError("grid must have at least one row and one column, got " + std::to_string(rows) +
@@ -122,8 +113,8 @@ bool GridGeometry::same_as(const GridGeometry& other) const {
 
 std::string GridGeometry::describe() const {
   return std::to_string(rows) + " x " + std::to_string(cols) + " cells of " +
-         format_number(cell_m) + " m, north " + format_number(north_m) + " m, west " +
-         format_number(west_m) + " m";
+         format_exact(cell_m) + " m, north " + format_exact(north_m) + " m, west " +
+         format_exact(west_m) + " m";
 }
 
 std::optional<double> sample_bilinear(const Grid<double>& grid, const Vec2& point_ne) {
@@ -159,7 +150,7 @@ double integrate(const Grid<double>& density) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     const double v = values[i];
     if (!std::isfinite(v)) {
-      throw InputError("integrate: value " + format_number(v) + " at row " +
+      throw InputError("integrate: value " + format_exact(v) + " at row " +
                        std::to_string(i / density.cols()) + ", col " +
                        std::to_string(i % density.cols()) + " is not finite");
     }
@@ -173,7 +164,7 @@ double integrate(const Grid<double>& density) {
 Grid<double> resample_density(const Grid<double>& density, double cell_m) {
   if (!std::isfinite(cell_m) || cell_m <= 0.0) {
     throw InputError("resample_density: cell size must be finite and > 0, got " +
-                     format_number(cell_m) + " m");
+                     format_exact(cell_m) + " m");
   }
   const GridGeometry& source = density.geometry();
   source.validate();

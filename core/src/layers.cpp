@@ -5,20 +5,11 @@
 #include <functional>
 #include <string>
 
+#include "riskplan/core/format.hpp"
+
 namespace riskplan {
 
 namespace {
-
-// Shortest text that reads back as the same double; whole numbers in plain digits
-// ("1000000", not "1e+06").
-std::string format_number(double value) {
-  char buffer[64];
-  const bool whole = std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e15;
-  const auto result =
-      whole ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed)
-            : std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 // Throws InputError "<layer> layer: value <v> at row r, col c <problem>" for the first cell
 // whose value `problem` describes (empty string: the value is fine).
@@ -29,7 +20,7 @@ void check_values(const Grid<double>& grid, const std::string& layer,
       const double v = grid(r, c);
       const std::string what = std::isfinite(v) ? problem(v) : std::string("is not finite");
       if (!what.empty()) {
-        throw InputError(layer + " layer: value " + format_number(v) + " at row " +
+        throw InputError(layer + " layer: value " + format_exact(v) + " at row " +
                          std::to_string(r) + ", col " + std::to_string(c) + " " + what);
       }
     }

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/core/types.hpp"
 
 namespace riskplan {
@@ -74,8 +75,8 @@ void Distribution::validate(const std::string& what) const {
     case Kind::uniform:
       require_finite(b, what + " upper bound");
       if (b < a) {
-        throw InputError(what + ": uniform upper bound " + std::to_string(b) +
-                         " is below the lower bound " + std::to_string(a));
+        throw InputError(what + ": uniform upper bound " + format_exact(b) +
+                         " is below the lower bound " + format_exact(a));
       }
       return;
   }

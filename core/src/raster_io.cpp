@@ -18,22 +18,13 @@
 #include <utility>
 #include <vector>
 
+#include "riskplan/core/format.hpp"
+
 namespace riskplan {
 
 namespace {
 
 using Path = std::filesystem::path;
-
-// Shortest text that reads back as the same double; whole numbers in plain digits
-// ("1000000", not "1e+06").
-std::string format_number(double value) {
-  char buffer[64];
-  const bool whole = std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e15;
-  const auto result =
-      whole ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed)
-            : std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 [[noreturn]] void fail(const Path& path, const std::string& message) {
   throw FileError(path.string() + ": " + message);
@@ -123,11 +114,11 @@ double resolve_cell(const Path& path, double value, Nodata nodata, const RasterR
   if (missing) {
     if (options.nodata_fill)
       return *options.nodata_fill;
-    fail(path, "NODATA value " + format_number(value) + " at " + where +
+    fail(path, "NODATA value " + format_exact(value) + " at " + where +
                    " (give a nodata fill to replace NODATA cells)");
   }
   if (!std::isfinite(value))
-    fail(path, "value " + format_number(value) + " at " + where);
+    fail(path, "value " + format_exact(value) + " at " + where);
   return value;
 }
 
@@ -144,7 +135,7 @@ void require_finite_values(const Path& path, const Grid<double>& grid) {
   for (std::size_t r = 0; r < grid.rows(); ++r) {
     for (std::size_t c = 0; c < grid.cols(); ++c) {
       if (!std::isfinite(grid(r, c))) {
-        fail(path, "cannot write non-finite value " + format_number(grid(r, c)) + " at " +
+        fail(path, "cannot write non-finite value " + format_exact(grid(r, c)) + " at " +
                        cell_name(r, c));
       }
     }
@@ -172,16 +163,16 @@ using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
 GridGeometry geometry_from_transform(const Path& path, const std::array<double, 6>& gt, int x_size,
                                      int y_size) {
   if (gt[2] != 0.0 || gt[4] != 0.0) {
-    fail(path, "rotated geotransform (terms " + format_number(gt[2]) + ", " + format_number(gt[4]) +
+    fail(path, "rotated geotransform (terms " + format_exact(gt[2]) + ", " + format_exact(gt[4]) +
                    "); reproject to a north-up raster first");
   }
   if (!(gt[1] > 0.0) || !(gt[5] < 0.0)) {
-    fail(path, "not north-up (pixel size " + format_number(gt[1]) + " x " + format_number(gt[5]) +
+    fail(path, "not north-up (pixel size " + format_exact(gt[1]) + " x " + format_exact(gt[5]) +
                    "); expected a positive width and negative height");
   }
   // Rasters from other tools may carry square cells written with a rounding difference.
   if (std::abs(gt[1] + gt[5]) > 1e-9 * gt[1]) {
-    fail(path, "non-square cells " + format_number(gt[1]) + " x " + format_number(-gt[5]) +
+    fail(path, "non-square cells " + format_exact(gt[1]) + " x " + format_exact(-gt[5]) +
                    " m; resample to square cells first");
   }
   GridGeometry g;
@@ -282,7 +273,7 @@ std::size_t asc_count(const Path& path, const AscHeader& header, const std::stri
   const double value = it->second.first;
   if (!(value >= 1.0) || value != std::floor(value) || value > 1e12) {
     fail_at(path, it->second.second,
-            "'" + key + "' must be a positive integer, got " + format_number(value));
+            "'" + key + "' must be a positive integer, got " + format_exact(value));
   }
   return static_cast<std::size_t>(value);
 }
@@ -349,7 +340,7 @@ GridGeometry asc_geometry(const Path& path, const AscHeader& header) {
     fail(path, "header has no 'cellsize'");
   if (!(cell->second.first > 0.0)) {
     fail_at(path, cell->second.second,
-            "cellsize must be > 0, got " + format_number(cell->second.first));
+            "cellsize must be > 0, got " + format_exact(cell->second.first));
   }
   g.cell_m = cell->second.first;
   g.west_m = asc_corner(path, header, "x", g.cell_m);
@@ -430,14 +421,14 @@ void write_asc(const Path& path, const Grid<double>& grid) {
   std::string text;
   text += "ncols " + std::to_string(g.cols) + "\n";
   text += "nrows " + std::to_string(g.rows) + "\n";
-  text += "xllcorner " + format_number(g.west_m) + "\n";
-  text += "yllcorner " + format_number(asc_south_for_exact_north(g)) + "\n";
-  text += "cellsize " + format_number(g.cell_m) + "\n";
+  text += "xllcorner " + format_exact(g.west_m) + "\n";
+  text += "yllcorner " + format_exact(asc_south_for_exact_north(g)) + "\n";
+  text += "cellsize " + format_exact(g.cell_m) + "\n";
   for (std::size_t r = 0; r < g.rows; ++r) {
     for (std::size_t c = 0; c < g.cols; ++c) {
       if (c > 0)
         text += ' ';
-      text += format_number(grid(r, c));
+      text += format_exact(grid(r, c));
     }
     text += '\n';
   }
@@ -536,8 +527,8 @@ double regular_spacing(const Path& path, const std::vector<std::pair<double, std
     // Same tolerance as GridGeometry::same_as: a millionth of a cell.
     if (std::abs(axis[k].first - expected) > 1e-6 * spacing) {
       fail_at(path, axis[k].second,
-              name + " " + format_number(axis[k].first) + " is not on the regular spacing of " +
-                  format_number(spacing) + " m implied by the other cell centres");
+              name + " " + format_exact(axis[k].first) + " is not on the regular spacing of " +
+                  format_exact(spacing) + " m implied by the other cell centres");
     }
   }
   return spacing;
@@ -552,8 +543,8 @@ Grid<double> read_csv(const Path& path, const RasterReadOptions& options) {
   if (de == 0.0 && dn == 0.0)
     fail(path, "a single cell centre does not give a cell size");
   if (de > 0.0 && dn > 0.0 && std::abs(de - dn) > 1e-6 * std::max(de, dn)) {
-    fail(path, "cells are not square: east spacing " + format_number(de) + " m, north spacing " +
-                   format_number(dn) + " m");
+    fail(path, "cells are not square: east spacing " + format_exact(de) + " m, north spacing " +
+                   format_exact(dn) + " m");
   }
   GridGeometry g;
   g.cell_m = de > 0.0 ? de : dn;
@@ -571,7 +562,7 @@ Grid<double> read_csv(const Path& path, const RasterReadOptions& options) {
     const std::size_t i = r * g.cols + col;
     if (line_of[i] != 0) {
       fail_at(path, row.line,
-              "cell centre (" + format_number(row.east_m) + ", " + format_number(row.north_m) +
+              "cell centre (" + format_exact(row.east_m) + ", " + format_exact(row.north_m) +
                   ") repeats line " + std::to_string(line_of[i]));
     }
     line_of[i] = row.line;
@@ -580,8 +571,8 @@ Grid<double> read_csv(const Path& path, const RasterReadOptions& options) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (line_of[i] == 0) {
       const Vec2 center = g.cell_center({i / g.cols, i % g.cols});
-      fail(path, "no value for the cell centred at east_m " + format_number(center.y()) +
-                     ", north_m " + format_number(center.x()) + " (" +
+      fail(path, "no value for the cell centred at east_m " + format_exact(center.y()) +
+                     ", north_m " + format_exact(center.x()) + " (" +
                      cell_name(i / g.cols, i % g.cols) + "); the file must hold a full grid");
     }
   }
@@ -595,8 +586,8 @@ void write_csv(const Path& path, const Grid<double>& grid) {
   for (std::size_t r = 0; r < g.rows; ++r) {
     for (std::size_t c = 0; c < g.cols; ++c) {
       const Vec2 center = g.cell_center({r, c});
-      text += format_number(center.y()) + ',' + format_number(center.x()) + ',' +
-              format_number(grid(r, c)) + '\n';
+      text += format_exact(center.y()) + ',' + format_exact(center.x()) + ',' +
+              format_exact(grid(r, c)) + '\n';
     }
   }
   write_file(path, text);
@@ -620,7 +611,7 @@ Format format_of(const Path& path) {
 
 Grid<double> read_raster(const std::filesystem::path& path, const RasterReadOptions& options) {
   if (options.nodata_fill && !std::isfinite(*options.nodata_fill)) {
-    throw InputError("nodata fill must be finite, got " + format_number(*options.nodata_fill));
+    throw InputError("nodata fill must be finite, got " + format_exact(*options.nodata_fill));
   }
   switch (format_of(path)) {
     case Format::geotiff:

@@ -12,22 +12,13 @@
 #include <mutex>
 #include <utility>
 
+#include "riskplan/core/format.hpp"
+
 namespace riskplan {
 
 namespace {
 
 using Path = std::filesystem::path;
-
-// Shortest text that reads back as the same double; whole numbers in plain digits
-// ("1000000", not "1e+06").
-std::string format_number(double value) {
-  char buffer[64];
-  const bool whole = std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e15;
-  const auto result =
-      whole ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed)
-            : std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 // ---------------------------------------------------------------- reading (GDAL/OGR)
 
@@ -66,11 +57,11 @@ struct FeatureContext {
 
 Vec2 to_local(const FeatureContext& context, double x, double y) {
   if (context.to_wgs84 && !context.to_wgs84->Transform(1, &x, &y)) {
-    fail(context, "cannot transform (" + format_number(x) + ", " + format_number(y) + ") to WGS84" +
+    fail(context, "cannot transform (" + format_exact(x) + ", " + format_exact(y) + ") to WGS84" +
                       gdal_reason());
   }
   if (!std::isfinite(x) || !std::isfinite(y) || std::abs(y) > 90.0 || std::abs(x) > 540.0) {
-    fail(context, "coordinate (" + format_number(x) + ", " + format_number(y) +
+    fail(context, "coordinate (" + format_exact(x) + ", " + format_exact(y) +
                       ") is not a longitude/latitude; does the file declare its CRS?");
   }
   // Same height as the reference, so the horizontal position is that of the tangent plane.
@@ -123,7 +114,7 @@ double feature_value(const FeatureContext& context, const OGRFeature& feature, i
     fail(context, "field '" + name + "' is not numeric");
   }
   if (!std::isfinite(value)) {
-    fail(context, "field '" + name + "' = " + format_number(value) + " is not finite");
+    fail(context, "field '" + name + "' = " + format_exact(value) + " is not finite");
   }
   return value;
 }
@@ -250,14 +241,14 @@ void validate_polygon(const LocalPolygon& polygon, std::size_t index) {
     }
     for (const Vec2& p : ring) {
       if (!p.allFinite()) {
-        throw InputError("polygon " + std::to_string(index) + ": vertex (" + format_number(p.x()) +
-                         ", " + format_number(p.y()) + ") is not finite");
+        throw InputError("polygon " + std::to_string(index) + ": vertex (" + format_exact(p.x()) +
+                         ", " + format_exact(p.y()) + ") is not finite");
       }
     }
   }
   if (!std::isfinite(polygon.value)) {
     throw InputError("polygon " + std::to_string(index) + ": value " +
-                     format_number(polygon.value) + " is not finite");
+                     format_exact(polygon.value) + " is not finite");
   }
 }
 

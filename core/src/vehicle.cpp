@@ -4,43 +4,33 @@
 #include <cmath>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 
 namespace riskplan {
 
 namespace {
-
-// Shortest text that reads back as the same double; whole numbers in plain digits
-// ("1000000", not "1e+06").
-std::string format_number(double value) {
-  char buffer[64];
-  const bool whole = std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e15;
-  const auto result =
-      whole ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed)
-            : std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, result.ptr);
-}
 
 // Collects every problem of a vehicle so that one message lists all bad fields at once.
 class FieldChecker {
  public:
   void positive(double value, const std::string& field) {
     if (!(value > 0.0))
-      add(field + " must be > 0, got " + format_number(value));
+      add(field + " must be > 0, got " + format_exact(value));
   }
   void non_negative(double value, const std::string& field) {
     if (!(value >= 0.0) || !std::isfinite(value)) {
-      add(field + " must be finite and >= 0, got " + format_number(value));
+      add(field + " must be finite and >= 0, got " + format_exact(value));
     }
   }
   void at_least(double value, double minimum, const std::string& field) {
     if (!(value >= minimum) || !std::isfinite(value)) {
-      add(field + " must be finite and >= " + format_number(minimum) + ", got " +
-          format_number(value));
+      add(field + " must be finite and >= " + format_exact(minimum) + ", got " +
+          format_exact(value));
     }
   }
   void finite_positive(double value, const std::string& field) {
     if (!std::isfinite(value)) {
-      add(field + " must be finite, got " + format_number(value));
+      add(field + " must be finite, got " + format_exact(value));
     } else {
       positive(value, field);
     }
@@ -98,8 +88,8 @@ void check_rotorcraft(const RotorcraftParams& p, double cruise_speed_mps, FieldC
   check.non_negative(p.parasite_drag_area_m2, "rotorcraft.parasite_drag_area_m2");
   check.finite_positive(p.max_speed_mps, "rotorcraft.max_speed_mps");
   if (std::isfinite(p.max_speed_mps) && cruise_speed_mps > p.max_speed_mps) {
-    check.add("cruise_speed_mps " + format_number(cruise_speed_mps) +
-              " exceeds rotorcraft.max_speed_mps " + format_number(p.max_speed_mps));
+    check.add("cruise_speed_mps " + format_exact(cruise_speed_mps) +
+              " exceeds rotorcraft.max_speed_mps " + format_exact(p.max_speed_mps));
   }
 }
 

@@ -1,0 +1,13 @@
+#pragma once
+// Number formatting for messages and text files.
+
+#include <string>
+
+namespace riskplan {
+
+/// Shortest text that reads back as the same double; whole numbers in plain digits ("1000000",
+/// not "1e+06"); "nan" / "inf" / "-inf" for non-finite values. Used in every error message so
+/// that the value a user sees is exactly the value that was refused.
+std::string format_exact(double value);
+
+}  // namespace riskplan

@@ -1,0 +1,17 @@
+#include "riskplan/core/format.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace riskplan {
+
+std::string format_exact(double value) {
+  char buffer[64];
+  const bool whole = std::isfinite(value) && value == std::floor(value) && std::abs(value) < 1e15;
+  const auto result =
+      whole ? std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed)
+            : std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, result.ptr);
+}
+
+}  // namespace riskplan

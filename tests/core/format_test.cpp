@@ -1,0 +1,29 @@
+#include "riskplan/core/format.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace riskplan {
+namespace {
+
+TEST(FormatExact, WholeNumbersInPlainDigits) {
+  EXPECT_EQ(format_exact(1000000.0), "1000000");
+  EXPECT_EQ(format_exact(-25.0), "-25");
+}
+
+TEST(FormatExact, ReadsBackAsTheSameDouble) {
+  for (double v : {0.1, 1.0 / 3.0, 6.02214076e23, -1e-300, 55.554545030296}) {
+    EXPECT_EQ(std::stod(format_exact(v)), v) << format_exact(v);
+  }
+}
+
+TEST(FormatExact, NonFiniteValuesAreNamed) {
+  EXPECT_EQ(format_exact(std::numeric_limits<double>::infinity()), "inf");
+  EXPECT_EQ(format_exact(std::nan("")), "nan");
+}
+
+}  // namespace
+}  // namespace riskplan
