@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "riskplan/core/failure_rates.hpp"
 #include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/layers.hpp"
 #include "riskplan/core/vehicle.hpp"
@@ -17,21 +18,11 @@
 
 namespace riskplan {
 
-/// Failure rates per descent event [events per flight hour] (004 Table 3, 001 Table 3).
-struct FailureRates {
-  double ballistic_per_h = 0.0;
-  double glide_per_h = 0.0;
-  double parachute_per_h = 0.0;
-  double flyaway_per_h = 0.0;
-  double total_per_h() const { return ballistic_per_h + glide_per_h + parachute_per_h + flyaway_per_h; }
-  bool operator==(const FailureRates&) const = default;
-};
-
 /// Where a layer came from, so a mission can be saved again as it was written.
 struct LayerSource {
   std::string layer;                 ///< population | sheltering | obstacles | terrain | no_fly
   std::filesystem::path file;        ///< absolute path
-  std::string units;                 ///< population: "people_per_m2" | "people_per_cell"
+  std::string units;  ///< population: "people_per_m2" | "people_per_hectare" | "people_per_cell"
   std::optional<std::string> value_field;  ///< vector obstacles: attribute with the height [m]
   std::optional<double> nodata_fill;
   bool operator==(const LayerSource&) const = default;
@@ -85,16 +76,27 @@ struct Mission {
   const NamedTrajectory* find_trajectory(const std::string& name) const;
 };
 
+/// How strict loading is.
+struct MissionLoadOptions {
+  /// Also refuse, as bad input, trajectories that the vehicle cannot fly or that leave the
+  /// altitude limits. Off by default: `check_mission` (mission_check.hpp) reports those as a
+  /// verdict, which is what `mission-planner check` prints and turns into exit code 1.
+  bool require_feasible = false;
+};
+
 /// Loads and validates a mission file. Throws FileError / InputError whose message starts with
 /// "<file>:<line>:<column>: " and names the key for: unknown keys, missing keys, wrong types,
 /// NaN/inf, negative speeds or durations, unknown vehicle, missing or unreadable layer files,
-/// rasters with mismatched georeference, a trajectory that leaves the map.
-Mission load_mission(const std::filesystem::path& file);
+/// rasters with mismatched georeference, a start or goal off the map or outside the altitude
+/// limits, a trajectory that leaves the map (and, with require_feasible, one that cannot be
+/// flown or leaves the altitude limits).
+Mission load_mission(const std::filesystem::path& file, const MissionLoadOptions& options = {});
 
 /// Parses a mission from YAML text; relative layer paths are resolved against `base_dir` and
 /// messages name `display_name` as the file.
 Mission parse_mission(const std::string& yaml_text, const std::filesystem::path& base_dir,
-                      const std::string& display_name = "<string>");
+                      const std::string& display_name = "<string>",
+                      const MissionLoadOptions& options = {});
 
 /// Writes the mission in `riskplan-mission/1` format; layer paths are written relative to the
 /// output file's folder. load_mission(saved) gives an equal mission.

@@ -1,0 +1,38 @@
+#include "riskplan/missions/mission.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+#include "mission_format.hpp"
+
+namespace riskplan {
+
+const NamedTrajectory* Mission::find_trajectory(const std::string& name) const {
+  const auto it = std::find_if(trajectories.begin(), trajectories.end(),
+                               [&](const NamedTrajectory& t) { return t.name == name; });
+  return it == trajectories.end() ? nullptr : &*it;
+}
+
+namespace missions_detail {
+namespace {
+
+bool has_extension(const std::filesystem::path& file,
+                   std::initializer_list<std::string_view> extensions) {
+  std::string ext = file.extension().string();
+  for (char& c : ext)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return std::find(extensions.begin(), extensions.end(), ext) != extensions.end();
+}
+
+}  // namespace
+
+bool is_vector_file(const std::filesystem::path& file) {
+  return has_extension(file, {".geojson", ".json", ".kml", ".shp", ".gpkg"});
+}
+
+bool is_raster_file(const std::filesystem::path& file) {
+  return has_extension(file, {".asc", ".tif", ".tiff", ".csv"});
+}
+
+}  // namespace missions_detail
+}  // namespace riskplan

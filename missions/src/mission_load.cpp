@@ -1,0 +1,556 @@
+// Reading and validating `riskplan-mission/1` files (missions/README.md lists every key).
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "mission_format.hpp"
+#include "riskplan/core/error.hpp"
+#include "riskplan/core/raster_io.hpp"
+#include "riskplan/core/vector_io.hpp"
+#include "riskplan/missions/mission.hpp"
+#include "riskplan/missions/vehicle_catalogue.hpp"
+#include "riskplan/primitives/feasibility.hpp"
+#include "vehicle_yaml.hpp"
+#include "yaml_support.hpp"
+
+namespace riskplan {
+namespace {
+
+namespace fs = std::filesystem;
+using missions_detail::YamlValue;
+
+// Numbers in messages: enough digits to recognise the value, not a full round-trip dump.
+std::string num(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+std::string point_text(const Vec2& ne) {
+  return "north " + num(ne.x()) + " m, east " + num(ne.y()) + " m";
+}
+
+// Runs `action`; a riskplan::Error it throws is re-thrown as InputError at `where`.
+template <typename Action>
+auto wrapped(const YamlValue& where, const std::string& context, Action&& action) {
+  try {
+    return action();
+  } catch (const Error& e) {
+    where.fail(context + e.what());
+  }
+}
+
+// ---- format, reference, vehicle --------------------------------------------------------------
+
+void check_format(const YamlValue& doc) {
+  if (!doc.is_map())
+    doc.fail("a mission file must be a mapping of keys, starting with format");
+  const YamlValue format = doc.at("format");
+  const std::string text = format.text();
+  if (text != missions_detail::kMissionFormat) {
+    format.fail("unsupported format '" + text + "'; this version reads '" +
+                std::string(missions_detail::kMissionFormat) + "'");
+  }
+}
+
+GeoPoint read_reference(const YamlValue& v) {
+  v.expect_map({"lat_deg", "lon_deg", "alt_m"});
+  GeoPoint p;
+  p.lat_deg = v.at("lat_deg").number_in(-90.0, 90.0);
+  p.lon_deg = v.at("lon_deg").number_in(-180.0, 180.0);
+  if (auto alt = v.find("alt_m"))
+    p.alt_m = alt->number();
+  return p;
+}
+
+void read_vehicle_spec(const YamlValue& v, Mission& m) {
+  if (v.is_scalar()) {
+    const std::string name = v.text();
+    m.vehicle = wrapped(v, "", [&] { return catalogue_vehicle(name); });
+    m.vehicle_source = name;
+    return;
+  }
+  if (v.is_map() && v.has("catalogue")) {
+    v.expect_map({"catalogue", "override"});
+    const YamlValue name_value = v.at("catalogue");
+    const std::string name = name_value.text();
+    m.vehicle = wrapped(name_value, "", [&] { return catalogue_vehicle(name); });
+    m.vehicle_source = name;
+    if (auto changes = v.find("override")) {
+      missions_detail::read_vehicle_into(*changes, missions_detail::VehicleKeys::partial,
+                                         m.vehicle);
+      m.vehicle_source.clear();  // no longer the catalogue's vehicle
+    }
+    return;
+  }
+  m.vehicle = missions_detail::read_vehicle(v);
+}
+
+// ---- layers ----------------------------------------------------------------------------------
+
+fs::path resolve(const fs::path& base_dir, const std::string& file) {
+  return (base_dir / fs::path(file)).lexically_normal();
+}
+
+Grid<double> read_layer_raster(const YamlValue& file_value, const fs::path& path,
+                               std::optional<double> fill) {
+  if (!fs::is_regular_file(path)) {
+    file_value.fail_file("layer file '" + file_value.text() + "' not found (looked for " +
+                         path.string() + ")");
+  }
+  try {
+    return read_raster(path, RasterReadOptions{fill});
+  } catch (const Error& e) {
+    file_value.fail_file("cannot read layer file '" + file_value.text() + "': " + e.what());
+  }
+}
+
+std::vector<LocalPolygon> read_layer_vector(const YamlValue& file_value, const fs::path& path,
+                                            const GeoFrame& frame,
+                                            const std::optional<std::string>& value_field) {
+  if (!fs::is_regular_file(path)) {
+    file_value.fail_file("layer file '" + file_value.text() + "' not found (looked for " +
+                         path.string() + ")");
+  }
+  try {
+    return read_polygons(path, frame, value_field);
+  } catch (const Error& e) {
+    file_value.fail_file("cannot read layer file '" + file_value.text() + "': " + e.what());
+  }
+}
+
+Grid<double> to_density(const Grid<double>& grid, const std::string& units) {
+  if (units == "people_per_m2")
+    return grid;
+  if (units == "people_per_cell")
+    return people_per_cell_to_density(grid);
+  std::vector<double> values = grid.values();
+  for (double& v : values)
+    v /= 1e4;  // one hectare is 10^4 m^2
+  return Grid<double>(grid.geometry(), std::move(values));
+}
+
+struct LayerRead {
+  Grid<double> grid;
+  LayerSource source;
+};
+
+// One layer entry: {file, units?, value_field?, nodata_fill?}. Rasters are read as they are;
+// vectors (obstacles, no_fly only) are rasterised onto `target` (the population grid).
+LayerRead read_layer(const YamlValue& v, const std::string& layer, const fs::path& base_dir,
+                     const GeoFrame& frame, const GridGeometry* target) {
+  const bool population = layer == "population";
+  const bool obstacles = layer == "obstacles";
+  if (population) {
+    v.expect_map({"file", "units", "nodata_fill"});
+  } else if (obstacles) {
+    v.expect_map({"file", "value_field", "nodata_fill"});
+  } else {
+    v.expect_map({"file", "nodata_fill"});
+  }
+  const YamlValue file_value = v.at("file");
+  LayerRead out;
+  out.source.layer = layer;
+  out.source.file = resolve(base_dir, file_value.text());
+  if (auto fill = v.find("nodata_fill"))
+    out.source.nodata_fill = fill->number();
+  if (auto field = v.find("value_field"))
+    out.source.value_field = field->text();
+  if (population) {
+    const YamlValue units = v.at("units");
+    out.source.units = units.text();
+    const auto& known = missions_detail::kPopulationUnits;
+    if (std::find(known.begin(), known.end(), out.source.units) == known.end()) {
+      units.fail("unknown population units '" + out.source.units +
+                 "'; allowed: people_per_m2, people_per_hectare, people_per_cell");
+    }
+  }
+  const fs::path& path = out.source.file;
+  const bool vector_allowed = obstacles || layer == "no_fly";
+  if (vector_allowed && missions_detail::is_vector_file(path)) {
+    if (out.source.nodata_fill)
+      v.at("nodata_fill").fail("applies to raster files only");
+    if (obstacles && !out.source.value_field) {
+      v.fail("vector obstacles need value_field: the attribute holding the height in metres");
+    }
+    const auto polygons = read_layer_vector(file_value, path, frame, out.source.value_field);
+    out.grid =
+        obstacles ? rasterize_max_value(polygons, *target) : rasterize_mask(polygons, *target);
+    return out;
+  }
+  if (!missions_detail::is_raster_file(path)) {
+    file_value.fail_file("unsupported file type '" + path.extension().string() +
+                         "'; rasters: .asc, .tif, .tiff, .csv" +
+                         (vector_allowed ? "; vectors: .geojson, .json, .kml, .shp, .gpkg" : ""));
+  }
+  if (out.source.value_field)
+    v.at("value_field").fail("applies to vector obstacle files only");
+  out.grid = read_layer_raster(file_value, path, out.source.nodata_fill);
+  if (population)
+    out.grid = to_density(out.grid, out.source.units);
+  return out;
+}
+
+void check_same_grid(const YamlValue& v, const LayerRead& layer, const LayerRead& population) {
+  if (layer.grid.geometry().same_as(population.grid.geometry()))
+    return;
+  v.fail("the grid of layers." + layer.source.layer + " (" + layer.source.file.string() + ": " +
+         layer.grid.geometry().describe() + ") does not match the grid of layers.population (" +
+         population.source.file.string() + ": " + population.grid.geometry().describe() +
+         "); every raster layer must be on the population grid");
+}
+
+void read_layers(const YamlValue& v, const fs::path& base_dir, Mission& m) {
+  v.expect_map({"crs", "population", "sheltering", "obstacles", "terrain", "no_fly"});
+  if (auto crs = v.find("crs"); crs && crs->text() != "local") {
+    crs->fail("unsupported crs '" + crs->text() +
+              "'; only 'local' (metres east/north of the reference point) is read; reproject "
+              "rasters to the local frame first");
+  }
+  const LayerRead population =
+      read_layer(v.at("population"), "population", base_dir, m.frame, nullptr);
+  m.layers.population_ppm2 = population.grid;
+  m.layer_sources = {population.source};
+  const GridGeometry& geometry = population.grid.geometry();
+  for (const std::string_view name : missions_detail::kLayerNames) {
+    const auto entry = v.find(name);
+    if (name == "population" || !entry)
+      continue;
+    LayerRead layer = read_layer(*entry, std::string(name), base_dir, m.frame, &geometry);
+    check_same_grid(*entry, layer, population);
+    if (name == "sheltering")
+      m.layers.sheltering = std::move(layer.grid);
+    if (name == "obstacles")
+      m.layers.obstacle_height_m = std::move(layer.grid);
+    if (name == "terrain")
+      m.layers.terrain_height_m = std::move(layer.grid);
+    if (name == "no_fly")
+      m.layers.no_fly = std::move(layer.grid);
+    m.layer_sources.push_back(std::move(layer.source));
+  }
+  wrapped(v, "", [&] { m.layers.validate(); });
+}
+
+// ---- wind, rates, poses, limits --------------------------------------------------------------
+
+Wind read_wind(const YamlValue& v) {
+  v.expect_map({"from_deg", "from_std_deg", "speed_mps", "speed_std_mps"});
+  Wind w;
+  w.from_rad = deg_to_rad(v.at("from_deg").number_in(0.0, 360.0));
+  if (auto s = v.find("from_std_deg"))
+    w.from_std_rad = deg_to_rad(s->number_in(0.0, 180.0));
+  w.speed_mps = v.non_negative("speed_mps");
+  w.speed_std_mps = v.non_negative_or("speed_std_mps", 0.0);
+  wrapped(v, "", [&] { w.validate(); });
+  return w;
+}
+
+FailureRates read_failure_rates(const YamlValue& v) {
+  v.expect_map({"ballistic", "glide", "parachute", "flyaway"});
+  FailureRates r;
+  r.ballistic_per_h = v.non_negative("ballistic");
+  r.glide_per_h = v.non_negative("glide");
+  r.parachute_per_h = v.non_negative("parachute");
+  r.flyaway_per_h = v.non_negative("flyaway");
+  return r;
+}
+
+// A position given as north_m/east_m or lat_deg/lon_deg, plus altitude_m (height above the
+// reference point, h = -z). Latitude/longitude give the horizontal position only.
+Vec3 read_position(const YamlValue& v, const GeoFrame& frame) {
+  const bool local = v.has("north_m") || v.has("east_m");
+  const bool geo = v.has("lat_deg") || v.has("lon_deg");
+  if (local && geo)
+    v.fail("give north_m/east_m or lat_deg/lon_deg, not both");
+  if (!local && !geo)
+    v.fail("missing the position: give north_m and east_m, or lat_deg and lon_deg");
+  const double altitude_m = v.number("altitude_m");
+  if (local)
+    return Vec3(v.number("north_m"), v.number("east_m"), -altitude_m);
+  const double lat = v.at("lat_deg").number_in(-90.0, 90.0);
+  const double lon = v.at("lon_deg").number_in(-180.0, 180.0);
+  const Vec3 ned = frame.to_ned({lat, lon, frame.reference().alt_m + altitude_m});
+  return Vec3(ned.x(), ned.y(), -altitude_m);
+}
+
+Pose read_pose(const YamlValue& v, const GeoFrame& frame) {
+  v.expect_map({"north_m", "east_m", "lat_deg", "lon_deg", "altitude_m", "heading_deg"});
+  Pose pose;
+  pose.position_ned_m = read_position(v, frame);
+  pose.heading_rad = deg_to_rad(v.at("heading_deg").number_in(-360.0, 360.0));
+  return pose;
+}
+
+GoalSpec read_goal(const YamlValue& v, const GeoFrame& frame) {
+  v.expect_map({"north_m", "east_m", "lat_deg", "lon_deg", "altitude_m", "heading_deg",
+                "position_tolerance_m", "heading_tolerance_deg", "altitude_tolerance_m"});
+  GoalSpec goal;
+  goal.pose.position_ned_m = read_position(v, frame);
+  if (v.has("heading_deg") != v.has("heading_tolerance_deg")) {
+    v.fail("give heading_deg and heading_tolerance_deg together, or neither for any heading");
+  }
+  if (v.has("heading_deg")) {
+    goal.pose.heading_rad = deg_to_rad(v.at("heading_deg").number_in(-360.0, 360.0));
+    const double tolerance = v.at("heading_tolerance_deg").number_in(0.0, 180.0);
+    if (tolerance == 0.0)
+      v.at("heading_tolerance_deg").fail("must be > 0, got 0");
+    goal.heading_tolerance_rad = deg_to_rad(tolerance);
+  }
+  goal.position_tolerance_m = v.positive_or("position_tolerance_m", goal.position_tolerance_m);
+  goal.altitude_tolerance_m = v.positive_or("altitude_tolerance_m", goal.altitude_tolerance_m);
+  return goal;
+}
+
+AltitudeLimits read_altitude_limits(const YamlValue& v) {
+  v.expect_map({"min_agl_m", "max_agl_m"});
+  AltitudeLimits limits;
+  limits.min_agl_m = v.non_negative_or("min_agl_m", limits.min_agl_m);
+  limits.max_agl_m = v.positive_or("max_agl_m", limits.max_agl_m);
+  if (limits.max_agl_m <= limits.min_agl_m) {
+    v.fail("max_agl_m (" + num(limits.max_agl_m) + ") must be above min_agl_m (" +
+           num(limits.min_agl_m) + ")");
+  }
+  return limits;
+}
+
+// ---- checks of positions and trajectories against the map ------------------------------------
+
+std::string map_text(const Layers& layers) {
+  const GridGeometry& g = layers.geometry();
+  return "the map covers north " + num(g.south_m()) + ".." + num(g.north_m) + " m, east " +
+         num(g.west_m) + ".." + num(g.east_m()) + " m";
+}
+
+// Refuses a point outside the map or outside the altitude limits above its terrain.
+void check_point(const YamlValue& v, const Mission& m, const Vec3& ned, const std::string& what) {
+  const Vec2 ne = ned.head<2>();
+  if (!m.layers.geometry().contains(ne)) {
+    v.fail(what + " (" + point_text(ne) + ") is outside the map; " + map_text(m.layers));
+  }
+  const double agl = -ned.z() - m.layers.terrain_at(ne).value_or(0.0);
+  if (agl < m.altitude_limits.min_agl_m || agl > m.altitude_limits.max_agl_m) {
+    v.fail(what + " is " + num(agl) + " m above ground (" + point_text(ne) +
+           "), outside altitude_limits [" + num(m.altitude_limits.min_agl_m) + ", " +
+           num(m.altitude_limits.max_agl_m) + "] m");
+  }
+}
+
+// The first time in (ok_s, bad_s] at which `ok` turns false, to a microsecond, given that it
+// holds at ok_s and not at bad_s.
+template <typename Predicate>
+double crossing_time(const Trajectory& t, double ok_s, double bad_s, Predicate&& ok) {
+  for (int i = 0; i < 60 && bad_s - ok_s > 1e-6; ++i) {
+    const double mid = 0.5 * (ok_s + bad_s);
+    (ok(t.state_at(mid)) ? ok_s : bad_s) = mid;
+  }
+  return bad_s;
+}
+
+// The states checked: every primitive start and end, and points a quarter cell apart on the
+// ground track, so no excursion longer than a quarter cell can be missed.
+std::vector<State> check_states(const Trajectory& t, double cell_m) {
+  std::vector<State> states = t.sample_by_distance(cell_m / 4.0);
+  for (std::size_t k = 0; k <= t.size(); ++k)
+    states.push_back(t.primitive_start(k));
+  std::sort(states.begin(), states.end(),
+            [](const State& a, const State& b) { return a.time_s < b.time_s; });
+  return states;
+}
+
+const YamlValue& primitive_node(const YamlValue& trajectory_node,
+                                const std::vector<YamlValue>& primitive_nodes, std::size_t k) {
+  return k < primitive_nodes.size() ? primitive_nodes[k] : trajectory_node;
+}
+
+void check_trajectory(const YamlValue& v, const std::vector<YamlValue>& primitive_nodes,
+                      const Mission& m, const NamedTrajectory& named, bool require_feasible) {
+  const Trajectory& t = named.trajectory;
+  const GridGeometry& g = m.layers.geometry();
+  const AltitudeLimits& limits = m.altitude_limits;
+  const std::string label = "trajectory '" + named.name + "'";
+  const auto on_map = [&](const State& s) { return g.contains(s.position_ne()); };
+  const auto agl = [&](const State& s) {
+    return s.altitude_m() - m.layers.terrain_at(s.position_ne()).value_or(0.0);
+  };
+  const auto in_limits = [&](const State& s) {
+    return on_map(s) && agl(s) >= limits.min_agl_m && agl(s) <= limits.max_agl_m;
+  };
+  const auto where = [&](const State& s) {
+    return " at t = " + num(s.time_s) + " s (" + point_text(s.position_ne()) + ", primitive " +
+           std::to_string(s.primitive_index) + ")";
+  };
+  double last_ok_s = 0.0;
+  for (const State& s : check_states(t, g.cell_m)) {
+    if (!on_map(s) && s.time_s == 0.0) {
+      v.fail(label + " starts outside the map (" + point_text(s.position_ne()) + "); " +
+             map_text(m.layers));
+    }
+    if (!on_map(s)) {
+      const State at = t.state_at(crossing_time(t, last_ok_s, s.time_s, on_map));
+      primitive_node(v, primitive_nodes, at.primitive_index)
+          .fail(label + " leaves the map" + where(at) + "; " + map_text(m.layers));
+    }
+    if (require_feasible && !in_limits(s)) {
+      const State at =
+          s.time_s == 0.0 ? s : t.state_at(crossing_time(t, last_ok_s, s.time_s, in_limits));
+      primitive_node(v, primitive_nodes, at.primitive_index)
+          .fail(label + " leaves altitude_limits [" + num(limits.min_agl_m) + ", " +
+                num(limits.max_agl_m) + "] m above ground" + where(at) + ", where it is " +
+                num(agl(at)) + " m above ground");
+    }
+    last_ok_s = s.time_s;
+  }
+  if (!require_feasible)
+    return;
+  const auto feasibility = check_feasibility(t, m.vehicle, m.reference.alt_m);
+  for (std::size_t k = 0; k < feasibility.size(); ++k) {
+    if (feasibility[k].feasible)
+      continue;
+    const Primitive& p = t.primitives()[k];
+    primitive_node(v, primitive_nodes, k)
+        .fail(label + " primitive " + std::to_string(k) + " (airspeed " + num(p.airspeed_mps) +
+              " m/s, climb " + num(p.climb_rate_mps) + " m/s, turn " +
+              num(rad_to_deg(p.turn_rate_radps)) + " deg/s, " + num(p.duration_s) +
+              " s) cannot be flown by '" + m.vehicle.name + "': " + feasibility[k].reason);
+  }
+}
+
+// ---- trajectories ----------------------------------------------------------------------------
+
+Primitive read_primitive(const YamlValue& v) {
+  v.expect_map({"airspeed_mps", "climb_rate_mps", "turn_rate_deg_s", "duration_s"});
+  Primitive p;
+  p.airspeed_mps = v.non_negative("airspeed_mps");
+  if (auto climb = v.find("climb_rate_mps"))
+    p.climb_rate_mps = climb->number();
+  if (auto turn = v.find("turn_rate_deg_s"))
+    p.turn_rate_radps = deg_to_rad(turn->number());
+  p.duration_s = v.positive("duration_s");
+  wrapped(v, "", [&] { p.validate("primitive"); });
+  return p;
+}
+
+void read_primitive_route(const YamlValue& v, const Mission& m, NamedTrajectory& t,
+                          std::vector<YamlValue>& nodes) {
+  for (const char* key : {"airspeed_mps", "turn_rate_deg_s"}) {
+    if (auto extra = v.find(key)) {
+      extra->fail("applies to waypoint routes only; each primitive has its own");
+    }
+  }
+  const Pose start = v.has("start") ? read_pose(v.at("start"), m.frame) : m.start;
+  nodes = v.at("primitives").items(true);
+  std::vector<Primitive> primitives;
+  for (const YamlValue& node : nodes)
+    primitives.push_back(read_primitive(node));
+  t.trajectory = wrapped(v, "", [&] { return Trajectory(start, std::move(primitives)); });
+  t.source = "primitives";
+}
+
+void read_waypoint_route(const YamlValue& v, const Mission& m, NamedTrajectory& t) {
+  if (auto start = v.find("start")) {
+    start->fail("a waypoint route starts at its first waypoint; remove 'start'");
+  }
+  const YamlValue list = v.at("waypoints");
+  for (const YamlValue& node : list.items(true)) {
+    node.expect_map({"north_m", "east_m", "lat_deg", "lon_deg", "altitude_m"});
+    t.waypoints_ned_m.push_back(read_position(node, m.frame));
+  }
+  t.waypoint_options.airspeed_mps = v.positive("airspeed_mps");
+  if (auto turn = v.find("turn_rate_deg_s")) {
+    t.waypoint_options.turn_rate_radps = deg_to_rad(turn->positive());
+  }
+  t.trajectory = wrapped(
+      list, "", [&] { return trajectory_from_waypoints(t.waypoints_ned_m, t.waypoint_options); });
+  t.source = "waypoints";
+}
+
+NamedTrajectory read_trajectory(const YamlValue& v, const Mission& m,
+                                const MissionLoadOptions& options) {
+  v.expect_map({"name", "start", "primitives", "waypoints", "airspeed_mps", "turn_rate_deg_s"});
+  NamedTrajectory t;
+  t.name = v.text("name");
+  if (t.name.empty())
+    v.at("name").fail("the trajectory name must not be empty");
+  if (v.has("primitives") == v.has("waypoints")) {
+    v.fail("trajectory '" + t.name + "' needs exactly one of 'primitives' or 'waypoints'");
+  }
+  std::vector<YamlValue> primitive_nodes;
+  if (v.has("primitives")) {
+    read_primitive_route(v, m, t, primitive_nodes);
+  } else {
+    read_waypoint_route(v, m, t);
+  }
+  check_trajectory(v, primitive_nodes, m, t, options.require_feasible);
+  return t;
+}
+
+void read_trajectories(const YamlValue& v, Mission& m, const MissionLoadOptions& options) {
+  for (const YamlValue& node : v.items(false)) {
+    NamedTrajectory t = read_trajectory(node, m, options);
+    if (m.find_trajectory(t.name) != nullptr) {
+      node.at("name").fail("duplicate trajectory name '" + t.name + "'");
+    }
+    m.trajectories.push_back(std::move(t));
+  }
+}
+
+// ---- the document ----------------------------------------------------------------------------
+
+void read_document(const YamlValue& doc, const fs::path& base_dir,
+                   const MissionLoadOptions& options, Mission& m) {
+  check_format(doc);
+  doc.expect_map({"format", "name", "reference", "vehicle", "layers", "wind", "failure_rates_per_h",
+                  "start", "goal", "altitude_limits", "seed", "trajectories"});
+  m.name = doc.text("name");
+  m.reference = read_reference(doc.at("reference"));
+  m.frame = GeoFrame(m.reference);
+  read_vehicle_spec(doc.at("vehicle"), m);
+  read_layers(doc.at("layers"), base_dir, m);
+  m.wind = read_wind(doc.at("wind"));
+  m.failure_rates = read_failure_rates(doc.at("failure_rates_per_h"));
+  if (auto limits = doc.find("altitude_limits"))
+    m.altitude_limits = read_altitude_limits(*limits);
+  if (auto seed = doc.find("seed"))
+    m.seed = seed->unsigned_integer();
+  const YamlValue start = doc.at("start");
+  m.start = read_pose(start, m.frame);
+  check_point(start, m, m.start.position_ned_m, "start");
+  if (auto goal = doc.find("goal")) {
+    m.goal = read_goal(*goal, m.frame);
+    check_point(*goal, m, m.goal->pose.position_ned_m, "goal");
+  }
+  if (auto trajectories = doc.find("trajectories"))
+    read_trajectories(*trajectories, m, options);
+}
+
+}  // namespace
+
+Mission parse_mission(const std::string& yaml_text, const fs::path& base_dir,
+                      const std::string& display_name, const MissionLoadOptions& options) {
+  const YamlValue doc(missions_detail::parse_yaml_text(yaml_text, display_name), display_name);
+  Mission mission;
+  read_document(doc, fs::absolute(base_dir).lexically_normal(), options, mission);
+  return mission;
+}
+
+Mission load_mission(const fs::path& file, const MissionLoadOptions& options) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    throw FileError(file.string() + ": cannot open the mission file (" + std::strerror(errno) +
+                    ")");
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad())
+    throw FileError(file.string() + ": cannot read the mission file");
+  const fs::path absolute = fs::absolute(file).lexically_normal();
+  Mission mission = parse_mission(text.str(), absolute.parent_path(), file.string(), options);
+  mission.file = absolute;
+  return mission;
+}
+
+}  // namespace riskplan

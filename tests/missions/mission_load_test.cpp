@@ -1,0 +1,469 @@
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "mission_fixture.hpp"
+#include "riskplan/core/error.hpp"
+#include "riskplan/core/geo_frame.hpp"
+#include "riskplan/missions/mission.hpp"
+#include "riskplan/missions/vehicle_catalogue.hpp"
+#include "yaml_support.hpp"
+
+namespace riskplan {
+namespace {
+
+using test::base_mission_yaml;
+using test::MissionFolder;
+using test::replaced;
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+// The fixture's mission file as messages name it.
+std::string at_line(const MissionFolder& folder, int line) {
+  return (folder / "mission.yaml").string() + ":" + std::to_string(line) + ":";
+}
+
+TEST(MissionLoad, FixtureLoadsWithEveryValue) {
+  const MissionFolder folder;
+  const Mission m = folder.load(base_mission_yaml());
+  EXPECT_EQ(m.name, "Fixture");
+  EXPECT_EQ(m.file, folder / "mission.yaml");
+  EXPECT_EQ(m.reference.lat_deg, 44.4);
+  EXPECT_EQ(m.vehicle_source, "Talon");
+  EXPECT_EQ(m.vehicle, catalogue_vehicle("Talon"));
+  EXPECT_EQ(m.wind.from_rad, deg_to_rad(270.0));
+  EXPECT_EQ(m.wind.from_std_rad, deg_to_rad(10.0));
+  EXPECT_EQ(m.wind.speed_mps, 5.0);
+  EXPECT_EQ(m.wind.speed_std_mps, 0.0);  // default
+  EXPECT_EQ(m.failure_rates.flyaway_per_h, 1e-5);
+  EXPECT_EQ(m.start.position_ned_m, Vec3(100, 100, -50));
+  EXPECT_EQ(m.start.heading_rad, deg_to_rad(90.0));
+  EXPECT_FALSE(m.goal.has_value());
+  EXPECT_EQ(m.altitude_limits, (AltitudeLimits{30.0, 120.0}));
+  EXPECT_EQ(m.seed, 7u);
+  ASSERT_EQ(m.trajectories.size(), 1u);
+  EXPECT_EQ(m.trajectories[0].trajectory.start(), m.start);  // trajectory start defaults
+  EXPECT_EQ(m.trajectories[0].trajectory.primitives()[0].climb_rate_mps, 0.0);
+  ASSERT_EQ(m.layer_sources.size(), 1u);
+  EXPECT_EQ(m.layer_sources[0].file, folder / "pop.asc");
+  EXPECT_EQ(m.layer_sources[0].units, "people_per_hectare");
+}
+
+TEST(MissionLoad, PopulationUnitsConvertToPeoplePerSquareMetre) {
+  const MissionFolder folder;
+  // pop.asc holds 10 in every 100 m cell: 10 per hectare = 10 per cell = 1e-3 per m^2.
+  const double expected_ppm2 = 1e-3;
+  for (const char* units : {"people_per_hectare", "people_per_cell"}) {
+    const Mission m = folder.load(replaced(base_mission_yaml(), "people_per_hectare", units));
+    for (double v : m.layers.population_ppm2.values())
+      EXPECT_DOUBLE_EQ(v, expected_ppm2) << units;
+  }
+  const Mission per_m2 =
+      folder.load(replaced(base_mission_yaml(), "people_per_hectare", "people_per_m2"));
+  for (double v : per_m2.layers.population_ppm2.values())
+    EXPECT_EQ(v, 10.0);
+}
+
+TEST(MissionLoad, PeoplePerCellDependsOnTheCellSize) {
+  const MissionFolder folder;
+  test::write_text(folder / "fine.asc", test::uniform_asc(40, 40, 25.0, 5.0));
+  const Mission m =
+      folder.load(replaced(replaced(base_mission_yaml(), "people_per_hectare", "people_per_cell"),
+                           "pop.asc", "fine.asc"));
+  // 5 people in each 25 m x 25 m cell; DOUBLE_EQ allows the 4 ulps of one division.
+  for (double v : m.layers.population_ppm2.values())
+    EXPECT_DOUBLE_EQ(v, 5.0 / 625.0);
+  EXPECT_EQ(m.layers.geometry().cell_m, 25.0);
+}
+
+// ---- refused input: each names the file, line, key and value ------------------------------------
+
+struct BadInput {
+  const char* label;
+  const char* from;    // text of the fixture to replace
+  const char* to;      // what to put there
+  int line;            // line the message must name
+  const char* key;     // key path the message must name
+  const char* detail;  // the value or what is allowed
+};
+
+// gtest prints the label instead of the bytes of the struct.
+void PrintTo(const BadInput& bad, std::ostream* os) {
+  *os << bad.label;
+}
+
+class MissionLoadRefuses : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(MissionLoadRefuses, NamingLineKeyAndValue) {
+  const BadInput& bad = GetParam();
+  const MissionFolder folder;
+  const std::string message = folder.error_of(replaced(base_mission_yaml(), bad.from, bad.to));
+  EXPECT_THAT(message, StartsWith(at_line(folder, bad.line))) << message;
+  EXPECT_THAT(message, HasSubstr(bad.key)) << message;
+  EXPECT_THAT(message, HasSubstr(bad.detail)) << message;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadInputs, MissionLoadRefuses,
+    ::testing::Values(
+        BadInput{"unknown_top_key", "seed: 7", "sed: 7", 11, "unknown key 'sed'",
+                 "did you mean 'seed'"},
+        BadInput{"unknown_nested_key", "from_std_deg: 10", "from_sdt_deg: 10", 7,
+                 "wind.from_sdt_deg", "did you mean 'from_std_deg'"},
+        BadInput{"missing_key", ", flyaway: 1e-5", "", 8, "failure_rates_per_h.flyaway",
+                 "missing required key"},
+        BadInput{"missing_section", "wind: {from_deg: 270, from_std_deg: 10, speed_mps: 5}\n", "",
+                 1, "'wind'", "missing required key"},
+        BadInput{"wrong_type_text", "speed_mps: 5}", "speed_mps: fast}", 7, "wind.speed_mps",
+                 "'fast'"},
+        BadInput{"wrong_type_mapping", "reference: {lat_deg: 44.4, lon_deg: 8.93, alt_m: 0}",
+                 "reference: [44.4, 8.93]", 3, "reference", "expected a mapping"},
+        BadInput{"nan", "speed_mps: 5}", "speed_mps: .nan}", 7, "wind.speed_mps", "finite"},
+        BadInput{"inf_duration", "duration_s: 10}", "duration_s: .inf}", 15,
+                 "trajectories[0].primitives[0].duration_s", "finite"},
+        BadInput{"negative_wind_speed", "speed_mps: 5}", "speed_mps: -5}", 7, "wind.speed_mps",
+                 "must be >= 0, got '-5'"},
+        BadInput{"negative_airspeed", "airspeed_mps: 20", "airspeed_mps: -20", 15,
+                 "trajectories[0].primitives[0].airspeed_mps", "must be >= 0, got '-20'"},
+        BadInput{"negative_duration", "duration_s: 10}", "duration_s: -10}", 15,
+                 "trajectories[0].primitives[0].duration_s", "must be > 0, got '-10'"},
+        BadInput{"negative_failure_rate", "ballistic: 1e-4", "ballistic: -1e-4", 8,
+                 "failure_rates_per_h.ballistic", "'-1e-4'"},
+        BadInput{"unknown_vehicle", "vehicle: Talon", "vehicle: Talonn", 4,
+                 "unknown vehicle 'Talonn'", "Phantom 4, Inspire 2"},
+        BadInput{"wrong_format", "riskplan-mission/1", "riskplan-mission/2", 1, "format",
+                 "'riskplan-mission/2'"},
+        BadInput{"unknown_units", "people_per_hectare", "people_per_km2", 6,
+                 "layers.population.units", "people_per_m2, people_per_hectare, people_per_cell"},
+        BadInput{"missing_layer_file", "file: pop.asc", "file: nowhere.asc", 6,
+                 "layers.population.file", "'nowhere.asc' not found"},
+        BadInput{"unsupported_layer_type", "file: pop.asc", "file: pop.txt", 6,
+                 "layers.population.file", "unsupported file type '.txt'"},
+        BadInput{"crs", "layers:\n", "layers:\n  crs: EPSG:32633\n", 6, "layers.crs",
+                 "unsupported crs 'EPSG:32633'"},
+        BadInput{"latitude", "lat_deg: 44.4", "lat_deg: 94.4", 3, "reference.lat_deg",
+                 "must be in [-90, 90], got '94.4'"},
+        BadInput{"wind_direction", "from_deg: 270", "from_deg: 400", 7, "wind.from_deg",
+                 "must be in [0, 360]"},
+        BadInput{"seed", "seed: 7", "seed: -7", 11, "seed", "expected a whole number"},
+        BadInput{"altitude_limits", "max_agl_m: 120", "max_agl_m: 20", 10, "altitude_limits",
+                 "must be above min_agl_m"},
+        BadInput{"start_off_map", "north_m: 100, east_m: 100", "north_m: 100, east_m: 1100", 9,
+                 "start", "north 100 m, east 1100 m) is outside the map"},
+        BadInput{"start_too_low", "altitude_m: 50, heading_deg: 90}",
+                 "altitude_m: 10, heading_deg: 90}", 9, "start", "10 m above ground"},
+        BadInput{"trajectory_off_map", "duration_s: 10}", "duration_s: 100}", 15,
+                 "trajectory 'T' leaves the map at t = 45 s", "north 100 m, east 1000 m"},
+        BadInput{
+            "trajectory_starts_off_map", "  - name: T\n",
+            "  - name: T\n    start: {north_m: -5, east_m: 100, altitude_m: 50, heading_deg: 90}\n",
+            13, "trajectory 'T' starts outside the map", "north -5 m, east 100 m"},
+        BadInput{"hdot_above_airspeed", "turn_rate_deg_s: 0,", "climb_rate_mps: 30,", 15,
+                 "trajectories[0].primitives[0]", "climb"},
+        BadInput{"duplicate_trajectory", "  - name: T\n",
+                 "  - name: T\n    primitives: [{airspeed_mps: 20, duration_s: 1}]\n  - name: T\n",
+                 15, "trajectories[1].name", "duplicate trajectory name 'T'"},
+        BadInput{"both_route_kinds", "    primitives:\n",
+                 "    waypoints: [{north_m: 0, east_m: 0, altitude_m: 50}]\n    primitives:\n", 13,
+                 "trajectories[0]", "exactly one of 'primitives' or 'waypoints'"},
+        BadInput{"position_twice", "north_m: 100, east_m: 100,",
+                 "north_m: 100, east_m: 100, lat_deg: 44.4, lon_deg: 8.9,", 9, "start", "not both"},
+        BadInput{"duplicate_key", "seed: 7\n", "seed: 7\nseed: 8\n", 12, "duplicate key 'seed'",
+                 "seed"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.label); });
+
+TEST(MissionLoad, YamlSyntaxErrorNamesFileLineAndColumn) {
+  const MissionFolder folder;
+  try {
+    folder.load(replaced(base_mission_yaml(), "speed_mps: 5}", "speed_mps: 5"));
+    FAIL() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_THAT(std::string(e.what()), StartsWith((folder / "mission.yaml").string() + ":"));
+    EXPECT_THAT(std::string(e.what()), HasSubstr("YAML syntax error"));
+  }
+}
+
+TEST(MissionLoad, MissingMissionFileIsFileError) {
+  const MissionFolder folder;
+  EXPECT_THROW(load_mission(folder / "absent.yaml"), FileError);
+}
+
+TEST(MissionLoad, MissingLayerFileIsFileErrorNamingTheFile) {
+  const MissionFolder folder;
+  try {
+    folder.load(replaced(base_mission_yaml(), "file: pop.asc", "file: data/none.asc"));
+    FAIL() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_THAT(std::string(e.what()), HasSubstr((folder / "data" / "none.asc").string()));
+  }
+}
+
+TEST(MissionLoad, UnreadableLayerFileIsFileErrorWithTheRasterReason) {
+  const MissionFolder folder;
+  test::write_text(folder / "broken.asc", "ncols 10\nnrows 10\ncellsize 100\n1 2 3\n");
+  try {
+    folder.load(replaced(base_mission_yaml(), "file: pop.asc", "file: broken.asc"));
+    FAIL() << "no error";
+  } catch (const FileError& e) {
+    const std::string message = e.what();
+    EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
+    EXPECT_THAT(message, HasSubstr("cannot read layer file 'broken.asc'"));
+    EXPECT_THAT(message, HasSubstr("broken.asc"));
+  }
+}
+
+TEST(MissionLoad, MismatchedRasterGridsNameBothLayersAndGrids) {
+  const MissionFolder folder;
+  test::write_text(folder / "shelter.asc", test::uniform_asc(10, 12, 100.0, 2.5));
+  const std::string message = folder.error_of(
+      replaced(base_mission_yaml(), "layers:\n", "layers:\n  sheltering: {file: shelter.asc}\n"));
+  EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
+  EXPECT_THAT(message, HasSubstr("layers.sheltering"));
+  EXPECT_THAT(message, HasSubstr("layers.population"));
+  EXPECT_THAT(message, HasSubstr("shelter.asc"));
+  EXPECT_THAT(message, HasSubstr("pop.asc"));
+  GridGeometry population = test::make_geometry(10, 10, 100.0, 1000.0, 0.0);
+  GridGeometry sheltering = test::make_geometry(10, 12, 100.0, 1000.0, 0.0);
+  EXPECT_THAT(message, HasSubstr(population.describe()));
+  EXPECT_THAT(message, HasSubstr(sheltering.describe()));
+}
+
+TEST(MissionLoad, LayerValuesOutOfRangeAreRefusedThroughLayersValidate) {
+  const MissionFolder folder;
+  test::write_text(folder / "shelter.asc", test::uniform_asc(10, 10, 100.0, 12.0));
+  const std::string message = folder.error_of(
+      replaced(base_mission_yaml(), "layers:\n", "layers:\n  sheltering: {file: shelter.asc}\n"));
+  EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
+  EXPECT_THAT(message, HasSubstr("layers: "));
+  EXPECT_THAT(message, HasSubstr("shelter"));
+}
+
+TEST(MissionLoad, VectorObstaclesNeedAValueField) {
+  const MissionFolder folder;
+  test::write_text(folder / "b.geojson", R"({"type": "FeatureCollection", "features": []})");
+  const std::string message = folder.error_of(
+      replaced(base_mission_yaml(), "layers:\n", "layers:\n  obstacles: {file: b.geojson}\n"));
+  EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
+  EXPECT_THAT(message, HasSubstr("layers.obstacles: vector obstacles need value_field"));
+}
+
+TEST(MissionLoad, TerrainCountsInTheAltitudeAboveGround) {
+  const MissionFolder folder;
+  // Terrain 25 m high: the 50 m flight is 25 m above ground, below min_agl_m = 30.
+  test::write_text(folder / "terrain.asc", test::uniform_asc(10, 10, 100.0, 25.0));
+  const std::string message = folder.error_of(
+      replaced(base_mission_yaml(), "layers:\n", "layers:\n  terrain: {file: terrain.asc}\n"));
+  EXPECT_THAT(message, StartsWith(at_line(folder, 10)));  // line 9 + the inserted terrain line
+  EXPECT_THAT(message, HasSubstr("start is 25 m above ground"));
+}
+
+TEST(MissionLoad, InfeasiblePrimitiveIsRefusedWhenFeasibilityIsRequired) {
+  const MissionFolder folder;
+  // 8 m/s is below the Talon's stall speed: the lift coefficient exceeds C_Lmax.
+  const std::string yaml = replaced(base_mission_yaml(), "airspeed_mps: 20", "airspeed_mps: 8");
+  const std::string message = folder.error_of(yaml, {.require_feasible = true});
+  EXPECT_THAT(message, StartsWith(at_line(folder, 15))) << message;
+  EXPECT_THAT(message, HasSubstr("trajectory 'T' primitive 0")) << message;
+  EXPECT_THAT(message, HasSubstr("lift coefficient")) << message;
+}
+
+TEST(MissionLoad, InfeasibleOrTooLowTrajectoriesLoadByDefault) {
+  const MissionFolder folder;
+  // The verdict on these belongs to check_mission (exit code 1 of `check`), not to input errors.
+  const std::string slow = replaced(base_mission_yaml(), "airspeed_mps: 20", "airspeed_mps: 8");
+  EXPECT_NO_THROW(folder.load(slow));
+  const std::string low = replaced(
+      base_mission_yaml(), "turn_rate_deg_s: 0, duration_s: 10}",
+      "turn_rate_deg_s: 0, duration_s: 10}\n      - {airspeed_mps: 20, climb_rate_mps: -2, "
+      "duration_s: 15}");
+  EXPECT_NO_THROW(folder.load(low));
+}
+
+TEST(MissionLoad, TrajectoryBelowTheLimitNamesTimeAndPoint) {
+  const MissionFolder folder;
+  const std::string yaml = replaced(
+      base_mission_yaml(), "turn_rate_deg_s: 0, duration_s: 10}",
+      "turn_rate_deg_s: 0, duration_s: 10}\n      - {airspeed_mps: 20, climb_rate_mps: -2, "
+      "duration_s: 15}");
+  const std::string message = folder.error_of(yaml, {.require_feasible = true});
+  // 50 m, descending at 2 m/s from t = 10 s: 30 m is crossed at t = 20 s, 200 m + 10 s of the
+  // ground speed sqrt(20^2 - 2^2) = 19.8997 m/s east of the start.
+  EXPECT_THAT(message, StartsWith(at_line(folder, 16)));
+  EXPECT_THAT(message, HasSubstr("trajectory 'T' leaves altitude_limits [30, 120] m above ground"
+                                 " at t = 20 s (north 100 m, east 498.997 m, primitive 1)"));
+}
+
+TEST(MissionLoad, WaypointRoutesLoadFromLocalAndGeographicPoints) {
+  const MissionFolder folder;
+  const GeoFrame frame(GeoPoint{44.4, 8.93, 0.0});
+  const Vec3 second(300.0, 400.0, -60.0);
+  const GeoPoint geo = frame.to_geo(second);
+  const std::string route =
+      "  - name: W\n"
+      "    waypoints:\n"
+      "      - {north_m: 100, east_m: 100, altitude_m: 50}\n"
+      "      - {lat_deg: " +
+      missions_detail::format_double(geo.lat_deg) +
+      ", lon_deg: " + missions_detail::format_double(geo.lon_deg) +
+      ", altitude_m: 60}\n"
+      "      - {north_m: 700, east_m: 300, altitude_m: 60}\n"
+      "    airspeed_mps: 20\n"
+      "    turn_rate_deg_s: 11.5\n";
+  const Mission m = folder.load(base_mission_yaml() + route);
+  const NamedTrajectory* w = m.find_trajectory("W");
+  ASSERT_NE(w, nullptr);
+  EXPECT_EQ(w->source, "waypoints");
+  ASSERT_EQ(w->waypoints_ned_m.size(), 3u);
+  // lat/lon give the horizontal position through GeographicLib at the height reference + 60 m,
+  // while to_geo put the point 500^2 / (2 R) = 0.02 m higher (the tangent plane rises above the
+  // ellipsoid). The ellipsoid normal there is tilted by 500 m / R = 7.8e-5 rad, so the 0.02 m
+  // height difference moves the point 1.6e-6 m sideways; 1e-5 m bounds that.
+  EXPECT_NEAR(w->waypoints_ned_m[1].x(), second.x(), 1e-5);
+  EXPECT_NEAR(w->waypoints_ned_m[1].y(), second.y(), 1e-5);
+  EXPECT_EQ(w->waypoints_ned_m[1].z(), -60.0);  // altitude is taken as written
+  EXPECT_EQ(w->waypoint_options.airspeed_mps, 20.0);
+  EXPECT_EQ(w->waypoint_options.turn_rate_radps, deg_to_rad(11.5));
+  // The route starts at the first waypoint heading for the second.
+  EXPECT_EQ(w->trajectory.start().position_ned_m, Vec3(100, 100, -50));
+  EXPECT_NEAR(w->trajectory.start().heading_rad, std::atan2(300.0, 200.0), 1e-9);
+  EXPECT_GT(w->trajectory.size(), 2u);
+}
+
+TEST(MissionLoad, WaypointRouteErrorsNameTheRoute) {
+  const MissionFolder folder;
+  const std::string one_point =
+      "  - name: W\n    waypoints: [{north_m: 100, east_m: 100, altitude_m: 50}]\n"
+      "    airspeed_mps: 20\n";
+  const std::string message = folder.error_of(base_mission_yaml() + one_point);
+  EXPECT_THAT(message, StartsWith(at_line(folder, 17)));
+  EXPECT_THAT(message, HasSubstr("trajectories[1].waypoints"));
+  const std::string with_start =
+      "  - name: W\n    start: {north_m: 1, east_m: 1, altitude_m: 50, heading_deg: 0}\n"
+      "    waypoints: [{north_m: 100, east_m: 100, altitude_m: 50}]\n    airspeed_mps: 20\n";
+  EXPECT_THAT(folder.error_of(base_mission_yaml() + with_start),
+              HasSubstr("a waypoint route starts at its first waypoint"));
+}
+
+TEST(MissionLoad, StartMayBeGivenInLatitudeAndLongitude) {
+  const MissionFolder folder;
+  const GeoFrame frame(GeoPoint{44.4, 8.93, 0.0});
+  const GeoPoint geo = frame.to_geo(Vec3(100.0, 100.0, -50.0));
+  const std::string start = "lat_deg: " + missions_detail::format_double(geo.lat_deg) +
+                            ", lon_deg: " + missions_detail::format_double(geo.lon_deg) + ",";
+  const Mission m = folder.load(replaced(base_mission_yaml(), "north_m: 100, east_m: 100,", start));
+  // As for waypoints above: at 141 m from the reference the offset is 2e-7 m (1e-6 m bound).
+  EXPECT_NEAR(m.start.position_ned_m.x(), 100.0, 1e-6);
+  EXPECT_NEAR(m.start.position_ned_m.y(), 100.0, 1e-6);
+  EXPECT_EQ(m.start.position_ned_m.z(), -50.0);
+}
+
+TEST(MissionLoad, GoalHeadingComesWithItsTolerance) {
+  const MissionFolder folder;
+  const std::string goal = "goal: {north_m: 800, east_m: 800, altitude_m: 50}\n";
+  const Mission any_heading = folder.load(base_mission_yaml() + goal);
+  ASSERT_TRUE(any_heading.goal.has_value());
+  EXPECT_FALSE(any_heading.goal->heading_tolerance_rad.has_value());
+  EXPECT_EQ(any_heading.goal->position_tolerance_m, GoalSpec{}.position_tolerance_m);
+  const Mission headed = folder.load(base_mission_yaml() +
+                                     "goal: {north_m: 800, east_m: 800, altitude_m: 50, "
+                                     "heading_deg: 180, heading_tolerance_deg: 20}\n");
+  EXPECT_EQ(headed.goal->pose.heading_rad, deg_to_rad(180.0));
+  EXPECT_EQ(headed.goal->heading_tolerance_rad, deg_to_rad(20.0));
+  const std::string message = folder.error_of(
+      base_mission_yaml() + "goal: {north_m: 800, east_m: 800, altitude_m: 50, heading_deg: 1}\n");
+  EXPECT_THAT(message, StartsWith(at_line(folder, 16)));
+  EXPECT_THAT(message, HasSubstr("heading_tolerance_deg"));
+}
+
+TEST(MissionLoad, CatalogueVehicleWithOverride) {
+  const MissionFolder folder;
+  const Mission m = folder.load(replaced(
+      base_mission_yaml(), "vehicle: Talon",
+      "vehicle: {catalogue: Talon, override: {mass_kg: 4.5, descent: {glide_speed_mps: 15}}}"));
+  Vehicle expected = catalogue_vehicle("Talon");
+  expected.mass_kg = 4.5;
+  expected.descent.glide_speed_mps = 15.0;
+  EXPECT_EQ(m.vehicle, expected);
+  EXPECT_EQ(m.vehicle_source, "");  // no longer the catalogue's Talon
+  const std::string message =
+      folder.error_of(replaced(base_mission_yaml(), "vehicle: Talon",
+                               "vehicle: {catalogue: Talon, override: {mass_kg: -4.5}}"));
+  EXPECT_THAT(message, StartsWith(at_line(folder, 4)));
+  EXPECT_THAT(message, HasSubstr("vehicle.override.mass_kg: must be > 0"));
+}
+
+TEST(MissionLoad, InlineVehicleIsReadInFull) {
+  const MissionFolder folder;
+  const std::string inline_vehicle =
+      "vehicle:\n"
+      "  name: Wing\n"
+      "  type: fixed_wing\n"
+      "  mass_kg: 2\n"
+      "  max_power_w: 200\n"
+      "  cruise_speed_mps: 18\n"
+      "  fixed_wing: {wing_area_m2: 0.4, wing_span_m: 1.6, cd0: 0.03, induced_drag_k: 0.06,"
+      " cl_max: 1.2, load_factor_max: 3}\n"
+      "  descent:\n"
+      "    frontal_area_m2: 0.08\n"
+      "    ballistic_drag_coef: {mean: 0.9, std: 0.2}\n"
+      "    initial_speed_mps: {mean: 18, std: 2}\n"
+      "    initial_vertical_speed_mps: {mean: 0, std: 1}\n"
+      "    glide_speed_mps: 15\n"
+      "    glide_ratio: {mean: 10, std: 2}\n"
+      "    impact_area_ballistic_m2: 0.016\n"
+      "    impact_area_glide_m2: 0.004\n"
+      "    characteristic_radius_m: 0.8\n";
+  const Mission m = folder.load(replaced(base_mission_yaml(), "vehicle: Talon\n", inline_vehicle));
+  EXPECT_EQ(m.vehicle.name, "Wing");
+  EXPECT_EQ(m.vehicle.fixed_wing.wing_area_m2, 0.4);
+  EXPECT_EQ(m.vehicle_source, "");
+  const std::string message =
+      folder.error_of(replaced(base_mission_yaml(), "vehicle: Talon\n",
+                               replaced(inline_vehicle, "    glide_speed_mps: 15\n", "")));
+  EXPECT_THAT(message, StartsWith(at_line(folder, 12)));
+  EXPECT_THAT(message, HasSubstr("missing required key 'vehicle.descent.glide_speed_mps'"));
+}
+
+TEST(MissionLoad, VectorNoFlyIsRasterisedOntoThePopulationGrid) {
+  const MissionFolder folder;
+  const GeoFrame frame(GeoPoint{44.4, 8.93, 0.0});
+  // A square 10 m inside the cell north 500-600 m, east 200-300 m (row 4, column 2).
+  std::string ring;
+  for (const Vec2& ne :
+       {Vec2(510, 210), Vec2(510, 290), Vec2(590, 290), Vec2(590, 210), Vec2(510, 210)}) {
+    const GeoPoint p = frame.to_geo(Vec3(ne.x(), ne.y(), 0.0));
+    ring += std::string(ring.empty() ? "" : ",") + "[" + missions_detail::format_double(p.lon_deg) +
+            "," + missions_detail::format_double(p.lat_deg) + "]";
+  }
+  test::write_text(folder / "nofly.geojson",
+                   R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{},)"
+                   R"("geometry":{"type":"Polygon","coordinates":[[)" +
+                       ring + "]]}}]}");
+  const Mission m = folder.load(
+      replaced(base_mission_yaml(), "layers:\n", "layers:\n  no_fly: {file: nofly.geojson}\n"));
+  ASSERT_TRUE(m.layers.no_fly.has_value());
+  double marked = 0.0;
+  for (double v : m.layers.no_fly->values())
+    marked += v;
+  EXPECT_EQ(marked, 1.0);
+  EXPECT_EQ((*m.layers.no_fly)(4, 2), 1.0);
+  ASSERT_EQ(m.layer_sources.size(), 2u);
+  EXPECT_EQ(m.layer_sources[1].layer, "no_fly");
+}
+
+TEST(MissionLoad, ParseMissionResolvesAgainstTheBaseFolder) {
+  const MissionFolder folder;
+  const Mission m = parse_mission(base_mission_yaml(), folder.path(), "inline text");
+  EXPECT_EQ(m.layer_sources[0].file, folder / "pop.asc");
+  EXPECT_TRUE(m.file.empty());
+  try {
+    parse_mission(replaced(base_mission_yaml(), "seed: 7", "seed: x"), folder.path(), "inline");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(std::string(e.what()), StartsWith("inline:11:7: seed: "));
+  }
+}
+
+}  // namespace
+}  // namespace riskplan

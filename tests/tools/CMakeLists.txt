@@ -1,0 +1,9 @@
+# End-to-end tests of the command-line tools: they run the built programs as a user would.
+riskplan_add_test(mission_planner_tests
+  SOURCES
+    mission-planner/main_test.cpp
+    mission-planner/check_command_test.cpp
+  DEPS nlohmann_json::nlohmann_json)
+target_compile_definitions(mission_planner_tests PRIVATE
+  MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")
+add_dependencies(mission_planner_tests mission-planner)

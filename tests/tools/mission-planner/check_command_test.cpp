@@ -1,0 +1,85 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_test_support.hpp"
+
+namespace riskplan::test {
+namespace {
+
+TEST(CheckCommand, CoastalExampleIsValidAndFeasibleWithTrajectoriesABC) {
+  const auto r = run_planner("check missions/examples/coastal_town.yaml --json");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto json = nlohmann::json::parse(r.stdout_text);  // stdout holds only the JSON object
+  EXPECT_TRUE(json.at("valid").get<bool>());
+  EXPECT_TRUE(json.at("feasible").get<bool>());
+  const auto& trajectories = json.at("trajectories");
+  ASSERT_EQ(trajectories.size(), 3u);
+  const char* names[] = {"A", "B", "C"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& t = trajectories[i];
+    EXPECT_EQ(t.at("name"), names[i]);
+    EXPECT_TRUE(t.at("feasible").get<bool>());
+    EXPECT_GT(t.at("duration_s").get<double>(), 0.0);
+    EXPECT_GT(t.at("length_m").get<double>(), 0.0);
+    ASSERT_FALSE(t.at("primitives").empty());
+    for (const auto& p : t.at("primitives")) {
+      for (const char* key : {"index", "feasible", "reason", "load_factor", "lift_coefficient",
+                              "power_required_w"}) {
+        EXPECT_TRUE(p.contains(key)) << key;
+      }
+      EXPECT_TRUE(p.at("feasible").get<bool>());
+      EXPECT_GE(p.at("load_factor").get<double>(), 0.99);  // straight or turning flight: n >= ~1
+    }
+  }
+}
+
+TEST(CheckCommand, HumanOutputNamesEveryTrajectory) {
+  const auto r = run_planner("check missions/examples/coastal_town.yaml");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  for (const char* name : {"Trajectory A", "Trajectory B", "Trajectory C"}) {
+    EXPECT_NE(r.stdout_text.find(name), std::string::npos) << name;
+  }
+}
+
+TEST(CheckCommand, MissingFileIsBadInputWithTheFileNamedOnStderr) {
+  const auto r = run_planner("check no/such/mission.yaml --json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.stderr_text.find("no/such/mission.yaml"), std::string::npos) << r.stderr_text;
+  const auto json = nlohmann::json::parse(r.stdout_text);
+  EXPECT_FALSE(json.at("valid").get<bool>());
+}
+
+TEST(CheckCommand, InfeasibleTrajectoryExitsWithOneAndNamesTheLimit) {
+  TempDir dir;
+  // The coastal mission with trajectory A's first primitive flown at 8 m/s, below the Talon's
+  // stall speed; the layer files are referred to where the example keeps them.
+  std::string text = read_text(source_dir() / "missions/examples/coastal_town.yaml");
+  const std::string data_dir = (source_dir() / "missions/examples/data").string();
+  for (auto pos = text.find("file: data/"); pos != std::string::npos;
+       pos = text.find("file: data/", pos)) {
+    text.replace(pos, 11, "file: " + data_dir + "/");
+    pos += data_dir.size();
+  }
+  const auto slow = text.find("airspeed_mps: 20");
+  ASSERT_NE(slow, std::string::npos);
+  text.replace(slow, 16, "airspeed_mps: 8");
+  const auto mission = dir / "slow.yaml";
+  write_text(mission, text);
+
+  const auto r = run_planner("check " + shell_quote(mission.string()) + " --json");
+  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+  const auto json = nlohmann::json::parse(r.stdout_text);
+  EXPECT_TRUE(json.at("valid").get<bool>());
+  EXPECT_FALSE(json.at("feasible").get<bool>());
+  const auto& a = json.at("trajectories").at(0);
+  EXPECT_EQ(a.at("name"), "A");
+  EXPECT_FALSE(a.at("feasible").get<bool>());
+  const auto& p0 = a.at("primitives").at(0);
+  EXPECT_FALSE(p0.at("feasible").get<bool>());
+  EXPECT_NE(p0.at("reason").get<std::string>().find("lift coefficient"), std::string::npos);
+  EXPECT_TRUE(json.at("trajectories").at(2).at("feasible").get<bool>());  // C is untouched
+}
+
+}  // namespace
+}  // namespace riskplan::test

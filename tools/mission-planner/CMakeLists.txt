@@ -1,0 +1,9 @@
+# mission-planner: the command-line tool. Each subcommand lives in its own <name>_command.cpp and
+# registers itself in main.cpp; shared output conventions are in cli_common.{hpp,cpp}.
+add_executable(mission-planner
+  main.cpp
+  cli_common.cpp
+  check_command.cpp)
+target_compile_definitions(mission-planner PRIVATE RISKPLAN_VERSION="${PROJECT_VERSION}")
+target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::missions
+  riskplan::primitives riskplan::core CLI11::CLI11 nlohmann_json::nlohmann_json)

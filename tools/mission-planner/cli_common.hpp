@@ -1,0 +1,42 @@
+#pragma once
+// Conventions shared by every mission-planner subcommand: exit codes, JSON and error output.
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+namespace riskplan::cli {
+
+/// Process exit codes (the same for every subcommand).
+enum ExitCode : int {
+  kOk = 0,             ///< done, result within limits
+  kOutsideLimits = 1,  ///< done, but e.g. infeasible or above --max-risk
+  kBadInput = 2,       ///< the input was refused (message on stderr)
+  kNoSolution = 3,     ///< a search found no solution
+};
+
+/// Options every subcommand takes.
+struct CommonOptions {
+  bool json = false;
+  bool quiet = false;
+};
+
+/// Adds --json and --quiet to a subcommand.
+void add_common_options(CLI::App& command, CommonOptions& options);
+
+/// Runs a subcommand body, turning riskplan::Error into exit code 2 with the message on stderr
+/// (and {"valid": false, "error": ...} on stdout with --json).
+int run_guarded(const CommonOptions& options, const std::function<int()>& body);
+
+/// Prints one JSON object on stdout, nothing else.
+void print_json(const nlohmann::json& object);
+
+/// A finite double as JSON, or null for NaN/inf (JSON has no infinities).
+nlohmann::json number_or_null(double value);
+
+/// Formats a number with `digits` significant digits for human output.
+std::string format_number(double value, int digits = 4);
+
+}  // namespace riskplan::cli

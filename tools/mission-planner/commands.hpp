@@ -1,0 +1,12 @@
+#pragma once
+// Registration of the mission-planner subcommands; each is defined in <name>_command.cpp.
+
+#include <CLI/CLI.hpp>
+
+namespace riskplan::cli {
+
+/// `check MISSION [--json]`: validates a mission and the feasibility of its trajectories.
+/// Sets `exit_code` when the subcommand runs.
+void register_check_command(CLI::App& app, int& exit_code);
+
+}  // namespace riskplan::cli
