@@ -1,11 +1,13 @@
 #include "riskplan_test/support.hpp"
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace riskplan::test {
@@ -49,6 +51,35 @@ std::string read_text(const std::filesystem::path& file) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::string shell_quote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) {
+    if (c == '\'') {
+      quoted += "'\\''";
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "'";
+}
+
+CommandResult run_command(const std::string& command_line) {
+  TempDir scratch;
+  const auto err_file = scratch / "stderr.txt";
+  const std::string full =
+      command_line + " < /dev/null 2> " + shell_quote(err_file.string());
+  CommandResult result;
+  FILE* pipe = ::popen(full.c_str(), "r");
+  if (pipe == nullptr) throw std::runtime_error("could not run: " + command_line);
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.stdout_text.append(buffer, n);
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.stderr_text = read_text(err_file);
+  return result;
 }
 
 GridGeometry make_geometry(std::size_t rows, std::size_t cols, double cell_m, double north_m,

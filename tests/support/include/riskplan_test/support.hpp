@@ -32,6 +32,19 @@ void write_text(const std::filesystem::path& file, const std::string& text);
 /// Reads a whole file.
 std::string read_text(const std::filesystem::path& file);
 
+/// What a finished child process left behind.
+struct CommandResult {
+  int exit_code = -1;
+  std::string stdout_text;
+  std::string stderr_text;
+};
+
+/// Runs a shell command line, capturing stdout and stderr separately (stdin is /dev/null).
+CommandResult run_command(const std::string& command_line);
+
+/// Quotes a path or argument for the shell.
+std::string shell_quote(const std::string& text);
+
 /// A grid geometry with the north-west corner at (north_m, west_m).
 GridGeometry make_geometry(std::size_t rows, std::size_t cols, double cell_m, double north_m = 0.0,
                            double west_m = 0.0);
