@@ -8,55 +8,12 @@
 
 #include "riskplan/core/error.hpp"
 
+#include "riskplan_test/vehicles.hpp"
 namespace riskplan {
 namespace {
 
-// Descent data of the Talon from 001 Table 2; the performance figures are plausible
-// assumptions for a 3.75 kg fixed wing, only needed to be in range here.
-Vehicle talon() {
-  Vehicle v;
-  v.name = "Talon";
-  v.type = VehicleType::fixed_wing;
-  v.mass_kg = 3.75;
-  v.max_power_w = 400.0;
-  v.cruise_speed_mps = 18.0;
-  v.endurance_s = 1.25 * 3600.0;
-  v.fixed_wing = {0.8, 1.76, 0.03, 0.045, 1.2, 3.0};
-  v.descent.frontal_area_m2 = 0.1;
-  v.descent.ballistic_drag_coef = Distribution::normal(0.9, 0.2);
-  v.descent.initial_speed_mps = Distribution::normal(18.0, 2.5);
-  v.descent.initial_vertical_speed_mps = Distribution::normal(0.0, 1.0);
-  v.descent.glide_speed_mps = 16.0;
-  v.descent.glide_ratio = Distribution::normal(12.0, 2.0);
-  v.descent.parachute_area_m2 = 1.0;
-  v.descent.parachute_drag_coef = Distribution::normal(1.3, 0.2);
-  v.descent.parachute_deploy_delay_s = 2.0;
-  v.descent.characteristic_radius_m = 0.88;
-  return v;
-}
-
-// The DJI Phantom 4 of 001 Table 2, with assumed rotor data.
-Vehicle phantom() {
-  Vehicle v;
-  v.name = "Phantom 4";
-  v.type = VehicleType::rotorcraft;
-  v.mass_kg = 1.4;
-  v.max_power_w = 300.0;
-  v.cruise_speed_mps = 10.0;
-  v.endurance_s = 20.0 * 60.0;
-  v.rotorcraft = {0.12, 4, 1.15, 0.02, 15.0};
-  v.descent.frontal_area_m2 = 0.02;
-  v.descent.ballistic_drag_coef = Distribution::normal(0.7, 0.2);
-  v.descent.initial_speed_mps = Distribution::uniform(0.0, 15.0);
-  v.descent.initial_vertical_speed_mps = Distribution::normal(0.0, 1.0);
-  v.descent.glide_speed_mps = 7.5;
-  v.descent.glide_ratio = Distribution::normal(2.7, 0.8);
-  v.descent.parachute_area_m2 = 0.5;
-  v.descent.parachute_drag_coef = Distribution::normal(0.9, 0.2);
-  v.descent.parachute_deploy_delay_s = 2.0;
-  v.descent.characteristic_radius_m = 0.2;
-  return v;
-}
+using test::phantom;
+using test::talon;
 
 std::string validation_message(const Vehicle& v) {
   try {
@@ -153,12 +110,12 @@ TEST(Vehicle, RotorcraftRefusesBadRotorDataAndCruiseAboveTopSpeed) {
   Vehicle v = phantom();
   v.rotorcraft.induced_power_factor = 0.9;
   v.rotorcraft.parasite_drag_area_m2 = -0.01;
-  v.cruise_speed_mps = 16.0;
+  v.cruise_speed_mps = 21.0;  // the shared Phantom's top speed is 20 m/s
   const std::string message = validation_message(v);
   EXPECT_TRUE(mentions(message, "rotorcraft.induced_power_factor must be finite and >= 1, got 0.9"))
       << message;
   EXPECT_TRUE(mentions(message, "rotorcraft.parasite_drag_area_m2")) << message;
-  EXPECT_TRUE(mentions(message, "cruise_speed_mps 16 exceeds rotorcraft.max_speed_mps 15"))
+  EXPECT_TRUE(mentions(message, "cruise_speed_mps 21 exceeds rotorcraft.max_speed_mps 20"))
       << message;
 }
 

@@ -10,47 +10,12 @@
 #include "riskplan/core/random.hpp"
 #include "riskplan/core/types.hpp"
 
+#include "riskplan_test/vehicles.hpp"
 namespace riskplan {
 namespace {
 
-// Descent data are not used by the feasibility limits but must be valid for Vehicle::validate.
-DescentParams some_descent() {
-  DescentParams d;
-  d.frontal_area_m2 = 0.1;
-  d.ballistic_drag_coef = Distribution::fixed(0.8);
-  d.initial_speed_mps = Distribution::fixed(15.0);
-  d.glide_speed_mps = 15.0;
-  d.glide_ratio = Distribution::fixed(10.0);
-  return d;
-}
-
-// Talon-like fixed wing: 3.75 kg, S = 0.8 m^2, b = 1.718 m, C_D0 = 0.03, K = 0.045,
-// C_Lmax = 1.3, n_z,max = 3, 500 W.
-Vehicle talon() {
-  Vehicle v;
-  v.name = "talon-like";
-  v.type = VehicleType::fixed_wing;
-  v.mass_kg = 3.75;
-  v.max_power_w = 500.0;
-  v.cruise_speed_mps = 18.0;
-  v.fixed_wing = {0.8, 1.718, 0.03, 0.045, 1.3, 3.0};
-  v.descent = some_descent();
-  return v;
-}
-
-// Phantom-4-like quadrotor: 1.4 kg, 4 rotors of r = 0.12 m, f = 0.02 m^2, kappa = 1.15, 200 W,
-// top speed 20 m/s.
-Vehicle phantom() {
-  Vehicle v;
-  v.name = "phantom-like";
-  v.type = VehicleType::rotorcraft;
-  v.mass_kg = 1.4;
-  v.max_power_w = 200.0;
-  v.cruise_speed_mps = 10.0;
-  v.rotorcraft = {0.12, 4, 1.15, 0.02, 20.0};
-  v.descent = some_descent();
-  return v;
-}
+using test::phantom;
+using test::talon;
 
 constexpr double kRho = 1.225;  // ISA at 0 m MSL
 constexpr double kG = 9.80665;
