@@ -14,12 +14,14 @@ void require_finite(double value, const std::string& what) {
 
 void require_non_negative(double value, const std::string& what) {
   require_finite(value, what);
-  if (value < 0.0) throw InputError(what + " must be >= 0, got " + format_exact(value));
+  if (value < 0.0)
+    throw InputError(what + " must be >= 0, got " + format_exact(value));
 }
 
 void require_positive(double value, const std::string& what) {
   require_finite(value, what);
-  if (value <= 0.0) throw InputError(what + " must be > 0, got " + format_exact(value));
+  if (value <= 0.0)
+    throw InputError(what + " must be > 0, got " + format_exact(value));
 }
 
 }  // namespace riskplan

@@ -21,7 +21,8 @@ double Rng::normal() {
     return spare_;
   }
   double u1 = uniform();
-  while (u1 <= 0.0) u1 = uniform();  // log(0) is undefined; the retry keeps the stream seeded
+  while (u1 <= 0.0)
+    u1 = uniform();  // log(0) is undefined; the retry keeps the stream seeded
   const double u2 = uniform();
   const double radius = std::sqrt(-2.0 * std::log(u1));
   spare_ = radius * std::sin(2.0 * kPi * u2);

@@ -21,11 +21,13 @@ std::vector<GeoPoint> table5_points() {
   std::vector<GeoPoint> points;
   std::string line;
   while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#' || line[0] == 'w') continue;
+    if (line.empty() || line[0] == '#' || line[0] == 'w')
+      continue;
     std::stringstream row(line);
     std::string cell;
     std::vector<double> v;
-    while (std::getline(row, cell, ',')) v.push_back(std::stod(cell));
+    while (std::getline(row, cell, ','))
+      v.push_back(std::stod(cell));
     points.push_back({v[1], v[2], v[3]});
     points.push_back({v[4], v[5], v[6]});
   }

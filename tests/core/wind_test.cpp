@@ -35,8 +35,8 @@ TEST(PsiConvention, MatchesTheVelocityDirection) {
 }
 
 TEST(PsiConvention, NamedDirections) {
-  EXPECT_NEAR(psi_from_meteorological(deg_to_rad(270.0)), 0.0, 1e-12);      // to the east
-  EXPECT_NEAR(psi_from_meteorological(0.0), -kPi / 2.0, 1e-12);             // to the south
+  EXPECT_NEAR(psi_from_meteorological(deg_to_rad(270.0)), 0.0, 1e-12);        // to the east
+  EXPECT_NEAR(psi_from_meteorological(0.0), -kPi / 2.0, 1e-12);               // to the south
   EXPECT_NEAR(psi_from_meteorological(deg_to_rad(180.0)), kPi / 2.0, 1e-12);  // to the north
 }
 

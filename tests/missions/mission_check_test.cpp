@@ -8,10 +8,10 @@
 namespace riskplan {
 namespace {
 
-using ::testing::HasSubstr;
 using test::base_mission_yaml;
 using test::MissionFolder;
 using test::replaced;
+using ::testing::HasSubstr;
 
 TEST(CheckMission, FixtureTrajectoryIsFeasibleWithItsHeightRange) {
   const MissionFolder folder;

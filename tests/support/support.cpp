@@ -13,18 +13,21 @@
 namespace riskplan::test {
 
 std::filesystem::path source_dir() {
-  if (const char* env = std::getenv("RISKPLAN_SOURCE_DIR")) return env;
+  if (const char* env = std::getenv("RISKPLAN_SOURCE_DIR"))
+    return env;
   return RISKPLAN_SOURCE_DIR_DEFAULT;
 }
 
-std::filesystem::path binary_dir() { return RISKPLAN_BINARY_DIR_DEFAULT; }
+std::filesystem::path binary_dir() {
+  return RISKPLAN_BINARY_DIR_DEFAULT;
+}
 
 TempDir::TempDir() {
   static std::atomic<int> counter{0};
   const auto base = std::filesystem::temp_directory_path();
   for (int attempt = 0; attempt < 1000; ++attempt) {
-    auto candidate = base / ("riskplan-test-" + std::to_string(::getpid()) + "-" +
-                             std::to_string(counter++));
+    auto candidate =
+        base / ("riskplan-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
     if (std::filesystem::create_directory(candidate)) {
       path_ = candidate;
       return;
@@ -39,15 +42,18 @@ TempDir::~TempDir() {
 }
 
 void write_text(const std::filesystem::path& file, const std::string& text) {
-  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  if (file.has_parent_path())
+    std::filesystem::create_directories(file.parent_path());
   std::ofstream out(file, std::ios::binary);
   out << text;
-  if (!out) throw std::runtime_error("could not write " + file.string());
+  if (!out)
+    throw std::runtime_error("could not write " + file.string());
 }
 
 std::string read_text(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error("could not read " + file.string());
+  if (!in)
+    throw std::runtime_error("could not read " + file.string());
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
@@ -68,14 +74,15 @@ std::string shell_quote(const std::string& text) {
 CommandResult run_command(const std::string& command_line) {
   TempDir scratch;
   const auto err_file = scratch / "stderr.txt";
-  const std::string full =
-      command_line + " < /dev/null 2> " + shell_quote(err_file.string());
+  const std::string full = command_line + " < /dev/null 2> " + shell_quote(err_file.string());
   CommandResult result;
   FILE* pipe = ::popen(full.c_str(), "r");
-  if (pipe == nullptr) throw std::runtime_error("could not run: " + command_line);
+  if (pipe == nullptr)
+    throw std::runtime_error("could not run: " + command_line);
   char buffer[4096];
   std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.stdout_text.append(buffer, n);
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0)
+    result.stdout_text.append(buffer, n);
   const int status = ::pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.stderr_text = read_text(err_file);

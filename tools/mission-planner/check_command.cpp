@@ -1,5 +1,6 @@
 // `mission-planner check MISSION [--json]`: validates the mission and reports per-primitive
-// feasibility. Exit 0 when valid and feasible, 1 when any trajectory is infeasible, 2 for bad input.
+// feasibility. Exit 0 when valid and feasible, 1 when any trajectory is infeasible, 2 for bad
+// input.
 
 #include <iomanip>
 #include <iostream>
@@ -45,22 +46,34 @@ nlohmann::json trajectory_json(const NamedTrajectory& named, const TrajectoryChe
   for (std::size_t k = 0; k < check.primitives.size(); ++k) {
     primitives.push_back(primitive_json(k, named.trajectory.primitives()[k], check.primitives[k]));
   }
-  return {{"name", check.name},         {"feasible", check.feasible},
-          {"duration_s", check.duration_s}, {"length_m", check.length_m},
-          {"min_agl_m", check.min_agl_m}, {"max_agl_m", check.max_agl_m},
-          {"reasons", check.reasons},   {"primitives", primitives}};
+  return {{"name", check.name},
+          {"feasible", check.feasible},
+          {"duration_s", check.duration_s},
+          {"length_m", check.length_m},
+          {"min_agl_m", check.min_agl_m},
+          {"max_agl_m", check.max_agl_m},
+          {"reasons", check.reasons},
+          {"primitives", primitives}};
 }
 
 nlohmann::json mission_json(const Mission& m) {
   const auto& g = m.layers.geometry();
   return {{"name", m.name},
           {"file", m.file.string()},
-          {"reference", {{"lat_deg", m.reference.lat_deg}, {"lon_deg", m.reference.lon_deg},
-                         {"alt_m", m.reference.alt_m}}},
-          {"vehicle", {{"name", m.vehicle.name}, {"type", to_string(m.vehicle.type)},
-                       {"mass_kg", m.vehicle.mass_kg}}},
-          {"grid", {{"rows", g.rows}, {"cols", g.cols}, {"cell_m", g.cell_m},
-                    {"north_m", g.north_m}, {"west_m", g.west_m}}},
+          {"reference",
+           {{"lat_deg", m.reference.lat_deg},
+            {"lon_deg", m.reference.lon_deg},
+            {"alt_m", m.reference.alt_m}}},
+          {"vehicle",
+           {{"name", m.vehicle.name},
+            {"type", to_string(m.vehicle.type)},
+            {"mass_kg", m.vehicle.mass_kg}}},
+          {"grid",
+           {{"rows", g.rows},
+            {"cols", g.cols},
+            {"cell_m", g.cell_m},
+            {"north_m", g.north_m},
+            {"west_m", g.west_m}}},
           {"people", integrate(m.layers.population_ppm2)},
           {"seed", m.seed}};
 }
@@ -72,16 +85,18 @@ void print_human(const Mission& m, const std::vector<TrajectoryCheck>& checks) {
             << m.reference.alt_m << " m\n"
             << "  vehicle    " << m.vehicle.name << " (" << to_string(m.vehicle.type) << ", "
             << m.vehicle.mass_kg << " kg)\n"
-            << "  map        " << g.describe() << ", " << format_number(integrate(m.layers.population_ppm2), 6)
-            << " people\n"
+            << "  map        " << g.describe() << ", "
+            << format_number(integrate(m.layers.population_ppm2), 6) << " people\n"
             << "  wind       from " << format_number(rad_to_deg(m.wind.from_rad)) << " deg at "
             << format_number(m.wind.speed_mps) << " m/s\n";
   for (std::size_t t = 0; t < checks.size(); ++t) {
     const auto& c = checks[t];
-    std::cout << "\nTrajectory " << c.name << ": " << (c.feasible ? "feasible" : "INFEASIBLE") << ", "
-              << format_number(c.duration_s) << " s, " << format_number(c.length_m) << " m, "
-              << format_number(c.min_agl_m) << "-" << format_number(c.max_agl_m) << " m AGL\n";
-    std::cout << "   #     V m/s  hdot m/s  chidot deg/s    dt s      n_z     C_L     P W  verdict\n";
+    std::cout << "\nTrajectory " << c.name << ": " << (c.feasible ? "feasible" : "INFEASIBLE")
+              << ", " << format_number(c.duration_s) << " s, " << format_number(c.length_m)
+              << " m, " << format_number(c.min_agl_m) << "-" << format_number(c.max_agl_m)
+              << " m AGL\n";
+    std::cout
+        << "   #     V m/s  hdot m/s  chidot deg/s    dt s      n_z     C_L     P W  verdict\n";
     const auto& prims = m.trajectories[t].trajectory.primitives();
     for (std::size_t k = 0; k < c.primitives.size(); ++k) {
       const auto& p = prims[k];
@@ -95,7 +110,8 @@ void print_human(const Mission& m, const std::vector<TrajectoryCheck>& checks) {
                 << std::setw(8) << format_number(f.power_required_w, 4) << "  "
                 << (f.feasible ? "ok" : f.reason) << "\n";
     }
-    for (const auto& r : c.reasons) std::cout << "  ! " << r << "\n";
+    for (const auto& r : c.reasons)
+      std::cout << "  ! " << r << "\n";
   }
 }
 
@@ -103,13 +119,16 @@ int run_check(const CheckArgs& args) {
   const Mission mission = load_mission(args.mission_file);
   const auto checks = check_mission(mission);
   bool feasible = true;
-  for (const auto& c : checks) feasible = feasible && c.feasible;
+  for (const auto& c : checks)
+    feasible = feasible && c.feasible;
   if (args.common.json) {
     nlohmann::json trajectories = nlohmann::json::array();
     for (std::size_t t = 0; t < checks.size(); ++t) {
       trajectories.push_back(trajectory_json(mission.trajectories[t], checks[t]));
     }
-    print_json({{"valid", true}, {"feasible", feasible}, {"mission", mission_json(mission)},
+    print_json({{"valid", true},
+                {"feasible", feasible},
+                {"mission", mission_json(mission)},
                 {"trajectories", trajectories}});
   } else if (!args.common.quiet) {
     print_human(mission, checks);
@@ -122,8 +141,9 @@ int run_check(const CheckArgs& args) {
 
 void register_check_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<CheckArgs>();
-  CLI::App* cmd = app.add_subcommand("check", "Validate a mission and check that its trajectories "
-                                              "can be flown (exit 0 ok, 1 infeasible, 2 bad input)");
+  CLI::App* cmd = app.add_subcommand("check",
+                                     "Validate a mission and check that its trajectories "
+                                     "can be flown (exit 0 ok, 1 infeasible, 2 bad input)");
   cmd->add_option("mission", args->mission_file, "Mission file (riskplan-mission/1 YAML)")
       ->required();
   add_common_options(*cmd, args->common);

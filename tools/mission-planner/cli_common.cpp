@@ -18,15 +18,19 @@ int run_guarded(const CommonOptions& options, const std::function<int()>& body) 
     return body();
   } catch (const riskplan::Error& e) {
     std::cerr << "mission-planner: " << e.what() << "\n";
-    if (options.json) print_json({{"valid", false}, {"error", e.what()}});
+    if (options.json)
+      print_json({{"valid", false}, {"error", e.what()}});
     return kBadInput;
   }
 }
 
-void print_json(const nlohmann::json& object) { std::cout << object.dump(2) << "\n"; }
+void print_json(const nlohmann::json& object) {
+  std::cout << object.dump(2) << "\n";
+}
 
 nlohmann::json number_or_null(double value) {
-  if (!std::isfinite(value)) return nullptr;
+  if (!std::isfinite(value))
+    return nullptr;
   return value;
 }
 

@@ -7,8 +7,7 @@
 
 namespace {
 
-constexpr const char* kExampleCommand =
-    "mission-planner check missions/examples/coastal_town.yaml";
+constexpr const char* kExampleCommand = "mission-planner check missions/examples/coastal_town.yaml";
 
 void print_short_usage() {
   std::cout << "mission-planner " << RISKPLAN_VERSION

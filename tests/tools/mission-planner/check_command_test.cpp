@@ -24,8 +24,8 @@ TEST(CheckCommand, CoastalExampleIsValidAndFeasibleWithTrajectoriesABC) {
     EXPECT_GT(t.at("length_m").get<double>(), 0.0);
     ASSERT_FALSE(t.at("primitives").empty());
     for (const auto& p : t.at("primitives")) {
-      for (const char* key : {"index", "feasible", "reason", "load_factor", "lift_coefficient",
-                              "power_required_w"}) {
+      for (const char* key :
+           {"index", "feasible", "reason", "load_factor", "lift_coefficient", "power_required_w"}) {
         EXPECT_TRUE(p.contains(key)) << key;
       }
       EXPECT_TRUE(p.at("feasible").get<bool>());

@@ -16,9 +16,13 @@ inline constexpr double kSeaLevelDensity_kgpm3 = 1.225;
 inline constexpr double kPi = 3.14159265358979323846;
 
 /// Degrees to radians.
-constexpr double deg_to_rad(double deg) { return deg * kPi / 180.0; }
+constexpr double deg_to_rad(double deg) {
+  return deg * kPi / 180.0;
+}
 /// Radians to degrees.
-constexpr double rad_to_deg(double rad) { return rad * 180.0 / kPi; }
+constexpr double rad_to_deg(double rad) {
+  return rad * 180.0 / kPi;
+}
 
 /// Wraps an angle to (-pi, pi] [rad].
 double wrap_pi(double angle_rad);

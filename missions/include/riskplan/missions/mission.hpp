@@ -20,8 +20,8 @@ namespace riskplan {
 
 /// Where a layer came from, so a mission can be saved again as it was written.
 struct LayerSource {
-  std::string layer;                 ///< population | sheltering | obstacles | terrain | no_fly
-  std::filesystem::path file;        ///< absolute path
+  std::string layer;           ///< population | sheltering | obstacles | terrain | no_fly
+  std::filesystem::path file;  ///< absolute path
   std::string units;  ///< population: "people_per_m2" | "people_per_hectare" | "people_per_cell"
   std::optional<std::string> value_field;  ///< vector obstacles: attribute with the height [m]
   std::optional<double> nodata_fill;
@@ -57,10 +57,10 @@ struct AltitudeLimits {
 /// A loaded, validated mission.
 struct Mission {
   std::string name;
-  std::filesystem::path file;        ///< the file it was loaded from (absolute), empty if built in code
+  std::filesystem::path file;  ///< the file it was loaded from (absolute), empty if built in code
   GeoPoint reference;
   GeoFrame frame;
-  std::string vehicle_source;        ///< catalogue name when taken from the catalogue, else empty
+  std::string vehicle_source;  ///< catalogue name when taken from the catalogue, else empty
   Vehicle vehicle;
   Layers layers;
   std::vector<LayerSource> layer_sources;

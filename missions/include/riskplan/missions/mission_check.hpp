@@ -15,7 +15,7 @@ struct TrajectoryCheck {
   std::string name;
   bool feasible = false;  ///< every primitive feasible and the track within the altitude limits
   double duration_s = 0.0;
-  double length_m = 0.0;  ///< ground track length [m]
+  double length_m = 0.0;   ///< ground track length [m]
   double min_agl_m = 0.0;  ///< lowest height above terrain along the sampled track [m]
   double max_agl_m = 0.0;  ///< highest height above terrain along the sampled track [m]
   std::vector<PrimitiveFeasibility> primitives;
