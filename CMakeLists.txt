@@ -21,6 +21,7 @@ include(RiskplanModule)
 # Order matters: a module may use only the modules added before it (DESIGN.md).
 add_subdirectory(core)
 add_subdirectory(primitives)
+add_subdirectory(risk)
 add_subdirectory(missions)
 add_subdirectory(tools)
 

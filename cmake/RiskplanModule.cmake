@@ -18,11 +18,6 @@ endif()
 # <NAME>/include/riskplan/<NAME>/.
 function(riskplan_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
-  if(NOT ARG_SOURCES)
-    # Transitional: lets the tree configure while a module is being written.
-    message(STATUS "riskplan: module '${name}' has no sources yet; target skipped")
-    return()
-  endif()
   add_library(riskplan_${name} ${ARG_SOURCES})
   add_library(riskplan::${name} ALIAS riskplan_${name})
   target_include_directories(riskplan_${name} PUBLIC

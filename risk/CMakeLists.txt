@@ -1,0 +1,25 @@
+# risk: descent models (parabolic, ballistic with drag, glide, parachute, flyaway), impact
+# kernels with wind, exposed-area and fatality models. Uses core only.
+riskplan_add_module(risk
+  SOURCES
+    src/ode.cpp
+    src/descent.cpp
+    src/ballistic.cpp
+    src/quadrature.cpp
+    src/wind_model.cpp
+    src/uncertainty.cpp
+    src/flyaway.cpp
+    src/impact_kernel.cpp
+    src/lethal_area.cpp
+    src/fatality.cpp
+    src/impact_probability.cpp
+    src/descent_api.cpp
+  PUBLIC_DEPS riskplan::core)
+
+# DLA and SIF corridor evaluators of 000 (issue 4). The evaluator interface uses primitives.
+target_sources(riskplan_risk PRIVATE
+  src/corridor_geometry.cpp
+  src/dla_corridor.cpp
+  src/sif_corridor.cpp
+  src/sif_table.cpp)
+target_link_libraries(riskplan_risk PUBLIC riskplan::primitives)

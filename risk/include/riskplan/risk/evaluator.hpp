@@ -1,0 +1,73 @@
+#pragma once
+// The one interface every risk evaluator implements (DLA and SIF corridors, path POF, risk map)
+// and the only one the optimisers see, so any evaluator can drive any optimiser (DESIGN.md).
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "riskplan/core/failure_rates.hpp"
+#include "riskplan/core/grid.hpp"
+#include "riskplan/core/layers.hpp"
+#include "riskplan/core/vehicle.hpp"
+#include "riskplan/core/wind.hpp"
+#include "riskplan/primitives/trajectory.hpp"
+
+namespace riskplan {
+
+/// Everything an evaluation needs besides the trajectory. Holds references: the layers and the
+/// vehicle must outlive the scene.
+struct RiskScene {
+  const Layers& layers;
+  const Vehicle& vehicle;
+  Wind wind;
+  FailureRates failure_rates;
+  double reference_alt_msl_m = 0.0;  ///< altitude of the local frame's origin above sea level [m]
+  std::uint64_t seed = 1;            ///< for evaluators that sample
+};
+
+/// Expected fatalities that one grid cell contributes [fatalities per mission].
+struct CellContribution {
+  CellIndex cell;
+  double fatalities_per_mission = 0.0;
+};
+
+/// Risk of one primitive (000: Gamma_j).
+struct PrimitiveRisk {
+  std::size_t index = 0;
+  double duration_s = 0.0;
+  double fatalities_per_mission = 0.0;      ///< expected fatalities while flying this primitive
+  double fatalities_per_flight_hour = 0.0;  ///< the same, per hour of flying this primitive
+  std::vector<CellContribution> cells;      ///< where it comes from (for plots); may be empty
+};
+
+/// Result of evaluating a trajectory. Per hour = per mission / mission hours.
+struct RiskResult {
+  std::string method;  ///< "dla", "sif", "pof", "map"
+  double duration_s = 0.0;
+  double fatalities_per_mission = 0.0;
+  double fatalities_per_flight_hour = 0.0;
+  std::vector<PrimitiveRisk> primitives;
+  /// Per descent event ("ballistic", "glide", "parachute", "flyaway") [fatalities per flight
+  /// hour]; empty for evaluators that do not split by event.
+  std::map<std::string, double> events_per_flight_hour;
+  double lost_mass = 0.0;  ///< impact probability that fell outside the map (reported, not risk)
+  double seconds = 0.0;    ///< wall time of the evaluation
+  std::string report;      ///< a short human summary
+};
+
+/// Scores a trajectory. Implementations are immutable after construction; evaluate() is const
+/// and safe to call from several threads at once.
+class RiskEvaluator {
+ public:
+  virtual ~RiskEvaluator() = default;
+  /// Short method name as used on the command line ("dla", "sif", ...).
+  virtual std::string name() const = 0;
+  /// Risk of `trajectory` over `scene`. Throws InputError when the trajectory leaves the map or
+  /// the scene is invalid for this method (the message says which).
+  virtual RiskResult evaluate(const Trajectory& trajectory, const RiskScene& scene) const = 0;
+};
+
+}  // namespace riskplan
