@@ -1,4 +1,5 @@
 # tools: the mission-planner command line and the benchmark programs.
+add_subdirectory(plot)
 add_subdirectory(mission-planner)
 if(RISKPLAN_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -24,25 +24,26 @@ goal: {north_m: 900, east_m: 600, altitude_m: 50, heading_deg: 90, heading_toler
 altitude_limits: {min_agl_m: 30, max_agl_m: 120}
 seed: 42
 trajectories:
-  # A: north along the western suburbs (3-4 people/ha), then a right turn to the east.
+  # The three routes last about 40 s each (800 m at 20 m/s), so that they rank the same per
+  # mission as per flight hour.
+  # A: south along the western suburbs (3 people/ha), then a left turn to the east (3-4 people/ha).
   - name: A
-    start: {north_m: 100, east_m: 120, altitude_m: 50, heading_deg: 0}
+    start: {north_m: 850, east_m: 50, altitude_m: 50, heading_deg: 180}
     primitives:
-      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 0, duration_s: 30}
-      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 6, duration_s: 15}
-      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 0, duration_s: 3}
-  # B: from the sparse south-west (3 people/ha) towards the town (about 20 people/ha).
+      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 0, duration_s: 25}
+      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: -6, duration_s: 15}
+  # B: from the sparse south-west (3 people/ha) across the gradient to the edge of the town
+  # (about 34 people/ha).
   - name: B
     waypoints:
-      - {north_m: 200, east_m: 50, altitude_m: 50}
-      - {north_m: 260, east_m: 280, altitude_m: 50}
-      - {north_m: 330, east_m: 470, altitude_m: 50}
+      - {north_m: 100, east_m: 10, altitude_m: 50}
+      - {north_m: 230, east_m: 430, altitude_m: 50}
+      - {north_m: 310, east_m: 760, altitude_m: 50}
     airspeed_mps: 20
     turn_rate_deg_s: 11.5
-  # C: north through the town centre (34-60 people/ha), then a right turn towards the harbour.
+  # C: north through the town centre (8-60 people/ha), with a gentle right turn at the end.
   - name: C
-    start: {north_m: 380, east_m: 560, altitude_m: 50, heading_deg: 0}
+    start: {north_m: 100, east_m: 620, altitude_m: 50, heading_deg: 0}
     primitives:
-      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 0, duration_s: 8}
-      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 9, duration_s: 10}
-      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 0, duration_s: 2}
+      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 0, duration_s: 32}
+      - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 3, duration_s: 8}

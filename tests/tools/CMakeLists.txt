@@ -3,6 +3,8 @@ riskplan_add_test(mission_planner_tests
   SOURCES
     mission-planner/main_test.cpp
     mission-planner/check_command_test.cpp
+    mission-planner/descent_command_test.cpp
+    mission-planner/evaluate_command_test.cpp
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(mission_planner_tests PRIVATE
   MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")

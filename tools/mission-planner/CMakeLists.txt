@@ -3,7 +3,9 @@
 add_executable(mission-planner
   main.cpp
   cli_common.cpp
-  check_command.cpp)
+  check_command.cpp
+  descent_command.cpp
+  evaluate_command.cpp)
 target_compile_definitions(mission-planner PRIVATE RISKPLAN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::missions
+target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::missions riskplan::risk riskplan::plot
   riskplan::primitives riskplan::core CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -34,6 +34,42 @@ nlohmann::json number_or_null(double value) {
   return value;
 }
 
+namespace {
+
+double parse_number(const std::string& text, const std::string& option, const std::string& whole) {
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value)) {
+    throw riskplan::InputError(option + ": '" + whole +
+                               "' is not a number, 'mean,std' (normal) or 'lo:hi' (uniform)");
+  }
+  return value;
+}
+
+}  // namespace
+
+riskplan::Distribution parse_distribution(const std::string& text, const std::string& option) {
+  const auto comma = text.find(',');
+  const auto colon = text.find(':');
+  riskplan::Distribution d;
+  if (comma != std::string::npos) {
+    d = riskplan::Distribution::normal(parse_number(text.substr(0, comma), option, text),
+                                       parse_number(text.substr(comma + 1), option, text));
+  } else if (colon != std::string::npos) {
+    d = riskplan::Distribution::uniform(parse_number(text.substr(0, colon), option, text),
+                                        parse_number(text.substr(colon + 1), option, text));
+  } else {
+    d = riskplan::Distribution::fixed(parse_number(text, option, text));
+  }
+  d.validate(option);
+  return d;
+}
+
 std::string format_number(double value, int digits) {
   std::ostringstream out;
   out.precision(digits);

@@ -7,6 +7,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "riskplan/core/random.hpp"
+
 namespace riskplan::cli {
 
 /// Process exit codes (the same for every subcommand).
@@ -35,6 +37,11 @@ void print_json(const nlohmann::json& object);
 
 /// A finite double as JSON, or null for NaN/inf (JSON has no infinities).
 nlohmann::json number_or_null(double value);
+
+/// Parses a distribution written on the command line: "0.9" (fixed), "0.9,0.2" (normal with mean
+/// and standard deviation) or "0:15" (uniform between the bounds). Throws InputError naming
+/// `option` and the text when it is neither.
+riskplan::Distribution parse_distribution(const std::string& text, const std::string& option);
 
 /// Formats a number with `digits` significant digits for human output.
 std::string format_number(double value, int digits = 4);

@@ -9,4 +9,10 @@ namespace riskplan::cli {
 /// Sets `exit_code` when the subcommand runs.
 void register_check_command(CLI::App& app, int& exit_code);
 
+/// `descent MODEL [options]`: one descent, or a Monte Carlo summary with --samples.
+void register_descent_command(CLI::App& app, int& exit_code);
+
+/// `evaluate MISSION [--method dla|sif] ...`: per-primitive and total risk of the trajectories.
+void register_evaluate_command(CLI::App& app, int& exit_code);
+
 }  // namespace riskplan::cli

@@ -13,7 +13,9 @@ void print_short_usage() {
   std::cout << "mission-planner " << RISKPLAN_VERSION
             << ": plan and score drone missions by the risk they pose to people on the ground.\n\n"
                "Usage: mission-planner SUBCOMMAND MISSION [options]   (--help for details)\n"
-               "  check     validate a mission and the feasibility of its trajectories\n\n"
+               "  check     validate a mission and the feasibility of its trajectories\n"
+               "  descent   where and how hard a vehicle hits the ground after a failure\n"
+               "  evaluate  risk per primitive and per mission (DLA/SIF corridors of 000)\n\n"
                "Example:\n  "
             << kExampleCommand << "\n";
 }
@@ -31,6 +33,8 @@ int main(int argc, char** argv) {
   app.footer(std::string("Example:\n  ") + kExampleCommand);
   int exit_code = riskplan::cli::kOk;
   riskplan::cli::register_check_command(app, exit_code);
+  riskplan::cli::register_descent_command(app, exit_code);
+  riskplan::cli::register_evaluate_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
