@@ -5,6 +5,7 @@
 #include <string>
 
 #include "fast_math.hpp"
+#include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
 
 namespace riskplan {
@@ -16,31 +17,20 @@ void BallisticParams::validate() const {
   require_positive(gravity_mps2, "ballistic gravity_mps2");
 }
 
+constexpr EnumName<BallisticMethod> kBallisticMethodNames[] = {
+    {BallisticMethod::accurate, "accurate"},
+    {BallisticMethod::printed_003, "003"},
+    {BallisticMethod::semi_decoupled, "semi_decoupled"},
+    {BallisticMethod::ode, "ode"},
+    {BallisticMethod::accurate, "table"},
+};
+
 std::string_view to_string(BallisticMethod method) {
-  switch (method) {
-    case BallisticMethod::accurate:
-      return "accurate";
-    case BallisticMethod::printed_003:
-      return "003";
-    case BallisticMethod::semi_decoupled:
-      return "semi_decoupled";
-    case BallisticMethod::ode:
-      return "ode";
-  }
-  return "unknown";
+  return enum_name(method, kBallisticMethodNames);
 }
 
 BallisticMethod parse_ballistic_method(std::string_view text) {
-  if (text == "accurate" || text == "table")
-    return BallisticMethod::accurate;
-  if (text == "003")
-    return BallisticMethod::printed_003;
-  if (text == "semi_decoupled")
-    return BallisticMethod::semi_decoupled;
-  if (text == "ode")
-    return BallisticMethod::ode;
-  throw InputError("unknown ballistic method '" + std::string(text) +
-                   "' (expected accurate, 003, semi_decoupled or ode)");
+  return parse_enum(text, kBallisticMethodNames, "ballistic method");
 }
 
 void BallisticTableOptions::validate() const {

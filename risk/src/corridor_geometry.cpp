@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/fatality.hpp"
 
@@ -334,27 +335,18 @@ AnnulusRadii eq8_radii(double turn_radius_m, double fall_distance_m, double fina
           std::hypot(turn_radius_m + ls, fall_distance_m + lb)};
 }
 
+constexpr EnumName<ShelteringModel> kShelteringModelNames[] = {
+    {ShelteringModel::none, "none"},
+    {ShelteringModel::linear, "linear"},
+    {ShelteringModel::fatality_001, "fatality_001"},
+};
+
 std::string_view to_string(ShelteringModel model) {
-  switch (model) {
-    case ShelteringModel::none:
-      return "none";
-    case ShelteringModel::linear:
-      return "linear";
-    case ShelteringModel::fatality_001:
-      return "fatality_001";
-  }
-  return "unknown";
+  return enum_name(model, kShelteringModelNames);
 }
 
 ShelteringModel parse_sheltering_model(std::string_view text) {
-  if (text == "none")
-    return ShelteringModel::none;
-  if (text == "linear")
-    return ShelteringModel::linear;
-  if (text == "fatality_001")
-    return ShelteringModel::fatality_001;
-  throw InputError("unknown sheltering model '" + std::string(text) +
-                   "' (expected 'none', 'linear' or 'fatality_001')");
+  return parse_enum(text, kShelteringModelNames, "sheltering model");
 }
 
 CorridorAccumulator::CorridorAccumulator(const Layers& layers, ShelteringModel sheltering,

@@ -4,36 +4,24 @@
 #include <cmath>
 #include <string>
 
+#include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/flyaway.hpp"
 
 namespace riskplan {
 
+constexpr EnumName<DescentModelKind> kDescentModelKindNames[] = {
+    {DescentModelKind::parabolic, "parabolic"}, {DescentModelKind::ballistic, "ballistic"},
+    {DescentModelKind::glide, "glide"},         {DescentModelKind::parachute, "parachute"},
+    {DescentModelKind::flyaway, "flyaway"},
+};
+
 std::string_view to_string(DescentModelKind kind) {
-  switch (kind) {
-    case DescentModelKind::parabolic:
-      return "parabolic";
-    case DescentModelKind::ballistic:
-      return "ballistic";
-    case DescentModelKind::glide:
-      return "glide";
-    case DescentModelKind::parachute:
-      return "parachute";
-    case DescentModelKind::flyaway:
-      return "flyaway";
-  }
-  return "unknown";
+  return enum_name(kind, kDescentModelKindNames);
 }
 
 DescentModelKind parse_descent_model(std::string_view text) {
-  for (auto kind :
-       {DescentModelKind::parabolic, DescentModelKind::ballistic, DescentModelKind::glide,
-        DescentModelKind::parachute, DescentModelKind::flyaway}) {
-    if (text == to_string(kind))
-      return kind;
-  }
-  throw InputError("unknown descent model '" + std::string(text) +
-                   "' (expected parabolic, ballistic, glide, parachute or flyaway)");
+  return parse_enum(text, kDescentModelKindNames, "descent model");
 }
 
 void DescentRequest::validate() const {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "riskplan/core/atmosphere.hpp"
+#include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
 
 namespace riskplan {
@@ -74,42 +75,30 @@ CorridorSample make_sample(const Trajectory& trajectory, std::size_t k, double t
 
 }  // namespace
 
+constexpr EnumName<FallModel> kFallModelNames[] = {
+    {FallModel::parabolic, "parabolic"},
+    {FallModel::ballistic, "ballistic"},
+};
+
 std::string_view to_string(FallModel model) {
-  switch (model) {
-    case FallModel::parabolic:
-      return "parabolic";
-    case FallModel::ballistic:
-      return "ballistic";
-  }
-  return "unknown";
+  return enum_name(model, kFallModelNames);
 }
 
 FallModel parse_fall_model(std::string_view text) {
-  if (text == "parabolic")
-    return FallModel::parabolic;
-  if (text == "ballistic")
-    return FallModel::ballistic;
-  throw InputError("unknown fall model '" + std::string(text) +
-                   "' (expected 'parabolic' or 'ballistic')");
+  return parse_enum(text, kFallModelNames, "fall model");
 }
 
+constexpr EnumName<FailureRateSource> kFailureRateSourceNames[] = {
+    {FailureRateSource::ballistic, "ballistic"},
+    {FailureRateSource::total, "total"},
+};
+
 std::string_view to_string(FailureRateSource source) {
-  switch (source) {
-    case FailureRateSource::ballistic:
-      return "ballistic";
-    case FailureRateSource::total:
-      return "total";
-  }
-  return "unknown";
+  return enum_name(source, kFailureRateSourceNames);
 }
 
 FailureRateSource parse_failure_rate_source(std::string_view text) {
-  if (text == "ballistic")
-    return FailureRateSource::ballistic;
-  if (text == "total")
-    return FailureRateSource::total;
-  throw InputError("unknown failure rate source '" + std::string(text) +
-                   "' (expected 'ballistic' or 'total')");
+  return parse_enum(text, kFailureRateSourceNames, "failure rate source");
 }
 
 double corridor_failure_rate_per_h(const FailureRates& rates, FailureRateSource source) {

@@ -7,36 +7,24 @@
 #include <string>
 #include <vector>
 
+#include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/quadrature.hpp"
 
 namespace riskplan {
 
+constexpr EnumName<DescentEvent> kDescentEventNames[] = {
+    {DescentEvent::ballistic, "ballistic"},      {DescentEvent::glide, "glide"},
+    {DescentEvent::parachute, "parachute"},      {DescentEvent::flyaway, "flyaway"},
+    {DescentEvent::glide, "uncontrolled_glide"},
+};
+
 std::string_view to_string(DescentEvent event) {
-  switch (event) {
-    case DescentEvent::ballistic:
-      return "ballistic";
-    case DescentEvent::glide:
-      return "glide";
-    case DescentEvent::parachute:
-      return "parachute";
-    case DescentEvent::flyaway:
-      return "flyaway";
-  }
-  return "unknown";
+  return enum_name(event, kDescentEventNames);
 }
 
 DescentEvent parse_descent_event(std::string_view text) {
-  if (text == "ballistic")
-    return DescentEvent::ballistic;
-  if (text == "glide" || text == "uncontrolled_glide")
-    return DescentEvent::glide;
-  if (text == "parachute")
-    return DescentEvent::parachute;
-  if (text == "flyaway")
-    return DescentEvent::flyaway;
-  throw InputError("unknown descent event '" + std::string(text) +
-                   "' (expected ballistic, glide, parachute or flyaway)");
+  return parse_enum(text, kDescentEventNames, "descent event");
 }
 
 double table4_kernel_cell_m(DescentEvent event) {

@@ -6,6 +6,7 @@
 #include <map>
 #include <sstream>
 
+#include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/random.hpp"
 #include "riskplan/risk/sif_table.hpp"
@@ -270,42 +271,30 @@ SifState state_of(const PrimitivePlan& plan, const CorridorSample& s) {
 
 }  // namespace
 
+constexpr EnumName<SifTailMass> kSifTailMassNames[] = {
+    {SifTailMass::spread, "spread"},
+    {SifTailMass::drop, "drop"},
+};
+
 std::string_view to_string(SifTailMass tail) {
-  switch (tail) {
-    case SifTailMass::spread:
-      return "spread";
-    case SifTailMass::drop:
-      return "drop";
-  }
-  return "unknown";
+  return enum_name(tail, kSifTailMassNames);
 }
 
 SifTailMass parse_sif_tail_mass(std::string_view text) {
-  if (text == "spread")
-    return SifTailMass::spread;
-  if (text == "drop")
-    return SifTailMass::drop;
-  throw InputError("unknown SIF tail mass handling '" + std::string(text) +
-                   "' (expected 'spread' or 'drop')");
+  return parse_enum(text, kSifTailMassNames, "SIF tail mass handling");
 }
 
+constexpr EnumName<SifWeighting> kSifWeightingNames[] = {
+    {SifWeighting::conserving, "conserving"},
+    {SifWeighting::printed_000, "printed_000"},
+};
+
 std::string_view to_string(SifWeighting weighting) {
-  switch (weighting) {
-    case SifWeighting::conserving:
-      return "conserving";
-    case SifWeighting::printed_000:
-      return "printed_000";
-  }
-  return "unknown";
+  return enum_name(weighting, kSifWeightingNames);
 }
 
 SifWeighting parse_sif_weighting(std::string_view text) {
-  if (text == "conserving")
-    return SifWeighting::conserving;
-  if (text == "printed_000")
-    return SifWeighting::printed_000;
-  throw InputError("unknown SIF weighting '" + std::string(text) +
-                   "' (expected 'conserving' or 'printed_000')");
+  return parse_enum(text, kSifWeightingNames, "SIF weighting");
 }
 
 void SifOptions::validate() const {

@@ -1,6 +1,7 @@
 riskplan_add_test(core_tests
   SOURCES
     error_test.cpp
+    enum_names_test.cpp
     format_test.cpp
     types_test.cpp
     atmosphere_test.cpp
