@@ -48,6 +48,7 @@ struct EvaluateArgs {
   std::string cache_dir;
   bool no_cache = false;
   int png_pixels = 1000;
+  std::optional<double> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   CommonOptions common;
 };
 
@@ -291,16 +292,40 @@ int run_evaluate(EvaluateArgs& args) {
     write_csv(args.csv_file, args.method, all);
   if (!args.png_file.empty())
     write_png_figure(args.png_file, mission, all, args.png_pixels);
+  // With --max-risk, a trajectory above the limit is a result outside limits (exit code 1).
+  const auto above_limit = [&](const Evaluated& e) {
+    return args.max_risk_per_h &&
+           e.evaluation.result.fatalities_per_flight_hour > *args.max_risk_per_h;
+  };
+  bool within = true;
+  for (const Evaluated& e : all)
+    within = within && !above_limit(e);
   if (args.common.json) {
     nlohmann::json trajectories = nlohmann::json::array();
-    for (const Evaluated& e : all)
+    for (const Evaluated& e : all) {
       trajectories.push_back(result_json(e));
-    print_json(
-        {{"method", args.method}, {"mission", mission.name}, {"trajectories", trajectories}});
+      if (args.max_risk_per_h)
+        trajectories.back()["within_max_risk"] = !above_limit(e);
+    }
+    nlohmann::json out = {
+        {"method", args.method}, {"mission", mission.name}, {"trajectories", trajectories}};
+    if (args.max_risk_per_h) {
+      out["max_risk_per_flight_hour"] = *args.max_risk_per_h;
+      out["within_max_risk"] = within;
+    }
+    print_json(out);
   } else if (!args.common.quiet) {
     print_human(mission, args.method, all);
+    for (const Evaluated& e : all) {
+      if (above_limit(e)) {
+        std::cout << "\n! trajectory " << e.trajectory->name << ": "
+                  << format_number(e.evaluation.result.fatalities_per_flight_hour)
+                  << " fatalities per flight hour is above --max-risk "
+                  << format_number(*args.max_risk_per_h) << "\n";
+      }
+    }
   }
-  return kOk;
+  return within ? kOk : kOutsideLimits;
 }
 
 }  // namespace
@@ -367,6 +392,10 @@ void register_evaluate_command(CLI::App& app, int& exit_code) {
                   "SIF: folder for the cached tables (default $XDG_CACHE_HOME/riskplan or "
                   "~/.cache/riskplan)");
   cmd->add_flag("--no-cache", args->no_cache, "SIF: neither read nor write the table cache");
+  cmd->add_option_function<double>(
+         "--max-risk", [args](double v) { args->max_risk_per_h = v; },
+         "Limit on fatalities per flight hour (e.g. 1e-6): exit code 1 when a trajectory is above")
+      ->check(CLI::PositiveNumber);
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Example:\n  mission-planner evaluate missions/examples/coastal_town.yaml "

@@ -83,3 +83,43 @@ TEST(EvaluateCommand, UnknownTrajectoryIsBadInputNamingTheChoices) {
 
 }  // namespace
 }  // namespace riskplan::test
+
+namespace riskplan::test {
+namespace {
+
+// The coastal DLA risks are 6.7e-5 (A), 1.5e-4 (B) and 2.8e-4 (C) fatalities per flight hour
+// (README); a limit of 1e-4 lies between A and B.
+TEST(EvaluateCommand, MaxRiskExitsWithOneAndMarksTheTrajectoriesAboveIt) {
+  const auto r = run_planner(
+      "evaluate missions/examples/coastal_town.yaml --method dla --json "
+      "--max-risk 1e-4");
+  EXPECT_EQ(r.exit_code, 1) << r.stderr_text;
+  const auto json = nlohmann::json::parse(r.stdout_text);
+  EXPECT_FALSE(json.at("within_max_risk").get<bool>());
+  EXPECT_DOUBLE_EQ(json.at("max_risk_per_flight_hour").get<double>(), 1e-4);
+  const auto& t = json.at("trajectories");
+  ASSERT_EQ(t.size(), 3u);
+  for (const auto& traj : t) {
+    const bool below = traj.at("fatalities_per_flight_hour").get<double>() <= 1e-4;
+    EXPECT_EQ(traj.at("within_max_risk").get<bool>(), below) << traj.at("name");
+  }
+  EXPECT_TRUE(t[0].at("within_max_risk").get<bool>());   // A
+  EXPECT_FALSE(t[2].at("within_max_risk").get<bool>());  // C
+}
+
+TEST(EvaluateCommand, MaxRiskAboveEveryTrajectoryExitsWithZero) {
+  const auto r = run_planner(
+      "evaluate missions/examples/coastal_town.yaml --method dla "
+      "--trajectory A --max-risk 1e-4");
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_EQ(r.stdout_text.find("above --max-risk"), std::string::npos) << r.stdout_text;
+}
+
+TEST(EvaluateCommand, NonPositiveMaxRiskIsBadInput) {
+  const auto r =
+      run_planner("evaluate missions/examples/coastal_town.yaml --method dla --max-risk -1");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace riskplan::test
