@@ -17,6 +17,8 @@
 namespace riskplan {
 namespace {
 
+using test::expect_file_error;
+
 using test::make_geometry;
 using test::TempDir;
 using test::write_text;
@@ -39,21 +41,6 @@ void expect_bitwise_equal(const Grid<double>& actual, const Grid<double>& expect
   ASSERT_EQ(actual.size(), expected.size());
   for (std::size_t i = 0; i < actual.size(); ++i) {
     ASSERT_EQ(actual.values()[i], expected.values()[i]) << "cell " << i;
-  }
-}
-
-// Runs `read` and checks that it throws FileError whose message holds every fragment.
-void expect_file_error(const std::function<void()>& read,
-                       const std::vector<std::string>& fragments) {
-  try {
-    read();
-    ADD_FAILURE() << "no FileError thrown";
-  } catch (const FileError& e) {
-    const std::string message = e.what();
-    for (const auto& fragment : fragments) {
-      EXPECT_NE(message.find(fragment), std::string::npos)
-          << "'" << fragment << "' missing from: " << message;
-    }
   }
 }
 

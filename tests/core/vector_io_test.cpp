@@ -17,6 +17,8 @@
 namespace riskplan {
 namespace {
 
+using test::expect_file_error;
+
 using test::make_geometry;
 using test::TempDir;
 using test::write_text;
@@ -67,21 +69,6 @@ std::string geojson_collection(const std::vector<std::string>& features) {
 
 std::string polygon_geometry(const std::vector<Ring>& rings) {
   return "{\"type\":\"Polygon\",\"coordinates\":" + geojson_polygon(rings) + "}";
-}
-
-// Runs `read` and checks that it throws FileError whose message holds every fragment.
-void expect_file_error(const std::function<void()>& read,
-                       const std::vector<std::string>& fragments) {
-  try {
-    read();
-    ADD_FAILURE() << "no FileError thrown";
-  } catch (const FileError& e) {
-    const std::string message = e.what();
-    for (const auto& fragment : fragments) {
-      EXPECT_NE(message.find(fragment), std::string::npos)
-          << "'" << fragment << "' missing from: " << message;
-    }
-  }
 }
 
 // Points in the file go through lon/lat and back; a point d metres away from the reference

@@ -10,6 +10,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <gtest/gtest.h>
+
+#include "riskplan/core/error.hpp"
+
 namespace riskplan::test {
 
 std::filesystem::path source_dir() {
@@ -57,6 +61,20 @@ std::string read_text(const std::filesystem::path& file) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+void expect_file_error(const std::function<void()>& read,
+                       const std::vector<std::string>& fragments) {
+  try {
+    read();
+    ADD_FAILURE() << "no FileError thrown";
+  } catch (const FileError& e) {
+    const std::string message = e.what();
+    for (const auto& fragment : fragments) {
+      EXPECT_NE(message.find(fragment), std::string::npos)
+          << "'" << fragment << "' missing from: " << message;
+    }
+  }
 }
 
 std::string shell_quote(const std::string& text) {

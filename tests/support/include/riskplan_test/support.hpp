@@ -2,7 +2,9 @@
 // Helpers shared by every test executable.
 
 #include <filesystem>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "riskplan/core/grid.hpp"
 
@@ -31,6 +33,11 @@ class TempDir {
 void write_text(const std::filesystem::path& file, const std::string& text);
 /// Reads a whole file.
 std::string read_text(const std::filesystem::path& file);
+
+/// Runs `read` and checks that it throws riskplan::FileError whose message holds every fragment
+/// (adds a test failure otherwise).
+void expect_file_error(const std::function<void()>& read,
+                       const std::vector<std::string>& fragments);
 
 /// What a finished child process left behind.
 struct CommandResult {
