@@ -22,6 +22,7 @@ include(RiskplanModule)
 add_subdirectory(core)
 add_subdirectory(primitives)
 add_subdirectory(risk)
+add_subdirectory(optimizer)
 add_subdirectory(missions)
 add_subdirectory(tools)
 

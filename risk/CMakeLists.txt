@@ -23,3 +23,15 @@ target_sources(riskplan_risk PRIVATE
   src/sif_corridor.cpp
   src/sif_table.cpp)
 target_link_libraries(riskplan_risk PUBLIC riskplan::primitives)
+
+# Path POF of 004 (issue 5).
+target_sources(riskplan_risk PRIVATE
+  src/path_pof.cpp)
+
+# Risk maps of 001 by FFT convolution, and the evaluator that integrates a map along a track
+# (issue 5).
+target_sources(riskplan_risk PRIVATE
+  src/fft_convolution.cpp
+  src/risk_map.cpp
+  src/map_evaluator.cpp)
+target_link_libraries(riskplan_risk PRIVATE PkgConfig::FFTW3)

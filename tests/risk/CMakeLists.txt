@@ -22,3 +22,17 @@ riskplan_add_test(risk_corridor_tests
     sif_corridor_test.cpp
     sif_table_test.cpp
   DEPS riskplan::risk riskplan::missions)
+
+# Path POF of 004 (issue 5); the Kolding-Aalborg example needs the missions module.
+riskplan_add_test(risk_pof_tests
+  SOURCES
+    path_pof_test.cpp
+  DEPS riskplan::risk riskplan::missions)
+
+# Risk maps of 001 (issue 5); the city example needs the missions module.
+riskplan_add_test(risk_map_tests
+  SOURCES
+    fft_convolution_test.cpp
+    risk_map_test.cpp
+    map_evaluator_test.cpp
+  DEPS riskplan::risk riskplan::missions)

@@ -5,6 +5,10 @@ riskplan_add_test(mission_planner_tests
     mission-planner/check_command_test.cpp
     mission-planner/descent_command_test.cpp
     mission-planner/evaluate_command_test.cpp
+    mission-planner/map_command_test.cpp
+    mission-planner/plan_command_test.cpp
+    mission-planner/study_command_test.cpp
+    mission-planner/export_command_test.cpp
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(mission_planner_tests PRIVATE
   MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")

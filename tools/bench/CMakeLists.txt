@@ -9,3 +9,19 @@ add_executable(descent_bench descent_bench.cpp)
 target_link_libraries(descent_bench PRIVATE riskplan_build_flags riskplan::risk)
 add_executable(kernel_bench kernel_bench.cpp)
 target_link_libraries(kernel_bench PRIVATE riskplan_build_flags riskplan::risk)
+
+# Path POF of 004 and its time/quality study (issue 5).
+add_executable(pof_bench pof_bench.cpp)
+target_link_libraries(pof_bench PRIVATE riskplan_build_flags riskplan::risk riskplan::missions)
+add_executable(time_quality_study time_quality_study.cpp)
+target_link_libraries(time_quality_study PRIVATE riskplan_build_flags riskplan::risk riskplan::missions)
+
+# Risk map of 001, FFT against the direct per-cell sum (issue 5).
+add_executable(map_bench map_bench.cpp)
+target_link_libraries(map_bench PRIVATE riskplan_build_flags riskplan::risk riskplan::missions)
+
+# Lattice planner and NLP refinement (issue 6).
+add_executable(lattice_bench lattice_bench.cpp)
+target_link_libraries(lattice_bench PRIVATE riskplan_build_flags riskplan::optimizer riskplan::missions)
+add_executable(nlp_bench nlp_bench.cpp)
+target_link_libraries(nlp_bench PRIVATE riskplan_build_flags riskplan::optimizer riskplan::missions)

@@ -5,7 +5,12 @@ add_executable(mission-planner
   cli_common.cpp
   check_command.cpp
   descent_command.cpp
-  evaluate_command.cpp)
+  progress.cpp
+  evaluate_command.cpp
+  map_command.cpp
+  plan_command.cpp
+  study_command.cpp
+  export_command.cpp)
 target_compile_definitions(mission-planner PRIVATE RISKPLAN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::missions riskplan::risk riskplan::plot
+target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::missions riskplan::optimizer riskplan::risk riskplan::plot
   riskplan::primitives riskplan::core CLI11::CLI11 nlohmann_json::nlohmann_json)

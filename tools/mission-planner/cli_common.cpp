@@ -1,8 +1,10 @@
 #include "cli_common.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "riskplan/core/error.hpp"
 
@@ -11,6 +13,16 @@ namespace riskplan::cli {
 void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_flag("--json", options.json, "Print one JSON object on stdout and nothing else");
   command.add_flag("--quiet", options.quiet, "Print nothing but errors (exit code tells)");
+  command.add_option("--seed", options.seed,
+                     "Seed of every random draw (default: the mission's seed, else 1)");
+  command.add_option("--threads", options.threads, "Worker threads (default 0: one per core)")
+      ->check(CLI::Range(0u, 1024u));
+}
+
+unsigned CommonOptions::thread_count() const {
+  if (threads > 0)
+    return threads;
+  return std::max(1u, std::thread::hardware_concurrency());
 }
 
 int run_guarded(const CommonOptions& options, const std::function<int()>& body) {

@@ -1,7 +1,9 @@
 #pragma once
 // Conventions shared by every mission-planner subcommand: exit codes, JSON and error output.
 
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -23,9 +25,18 @@ enum ExitCode : int {
 struct CommonOptions {
   bool json = false;
   bool quiet = false;
+  /// --seed: overrides the mission's seed for every random draw; absent: the mission's (or 1).
+  std::optional<std::uint64_t> seed;
+  /// --threads: worker threads for parallel work; 0 means one per core.
+  unsigned threads = 0;
+
+  /// The seed to use: --seed when given, else `mission_seed`.
+  std::uint64_t seed_or(std::uint64_t mission_seed) const { return seed.value_or(mission_seed); }
+  /// Worker threads to use: --threads, or the machine's core count when 0 (at least 1).
+  unsigned thread_count() const;
 };
 
-/// Adds --json and --quiet to a subcommand.
+/// Adds --json, --quiet, --seed and --threads to a subcommand.
 void add_common_options(CLI::App& command, CommonOptions& options);
 
 /// Runs a subcommand body, turning riskplan::Error into exit code 2 with the message on stderr

@@ -15,4 +15,19 @@ void register_descent_command(CLI::App& app, int& exit_code);
 /// `evaluate MISSION [--method dla|sif] ...`: per-primitive and total risk of the trajectories.
 void register_evaluate_command(CLI::App& app, int& exit_code);
 
+/// `map MISSION --out DIR [--cell-m X]`: the risk map of 001 (per event and final) as GeoTIFF
+/// and PNG, with a summary.
+void register_map_command(CLI::App& app, int& exit_code);
+
+/// `plan MISSION [--method ...] [--solver ...] [--lambda X | --risk-budget X]`: a minimum-risk
+/// trajectory from the lattice search, refined by the NLP.
+void register_plan_command(CLI::App& app, int& exit_code);
+
+/// `study MISSION --vary NAME=LO:HI:STEP ... [--vehicle NAME ...]`: risk over a parameter grid.
+void register_study_command(CLI::App& app, int& exit_code);
+
+/// `export MISSION --trajectory NAME --to FORMAT FILE`: GeoJSON, KML, CSV, QGroundControl .plan
+/// or MAVLink waypoints.
+void register_export_command(CLI::App& app, int& exit_code);
+
 }  // namespace riskplan::cli

@@ -25,7 +25,6 @@ struct DescentArgs {
   double air_density_kgpm3 = kSeaLevelDensity_kgpm3;
   double gravity_mps2 = kStandardGravity_mps2;
   std::size_t samples = 0;
-  std::uint64_t seed = 1;
   CommonOptions common;
 };
 
@@ -158,9 +157,9 @@ void print_summary(const DescentRequest& r, const DescentSummary& s) {
 int run_descent(const DescentArgs& a) {
   const DescentRequest request = build_request(a);
   if (a.samples > 0) {
-    const DescentSummary summary = summarize_descent(request, a.samples, a.seed);
+    const DescentSummary summary = summarize_descent(request, a.samples, a.common.seed_or(1));
     if (a.common.json) {
-      print_json(summary_json(request, summary, a.seed));
+      print_json(summary_json(request, summary, a.common.seed_or(1)));
     } else if (!a.common.quiet) {
       print_summary(request, summary);
     }
@@ -206,7 +205,6 @@ void register_descent_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--impact-frame", args->impact_frame,
                   "Impact velocity relative to the air (default) or the ground");
   cmd->add_option("--samples", args->samples, "Monte Carlo draws (0: one descent at the means)");
-  cmd->add_option("--seed", args->seed, "Seed of the Monte Carlo draws (default 1)");
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Vertical speed is positive downwards, as in 003.\n"

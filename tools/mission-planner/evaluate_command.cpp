@@ -265,7 +265,8 @@ void write_png_figure(const fs::path& file, const Mission& m, const std::vector<
 int run_evaluate(EvaluateArgs& args) {
   const Mission mission = load_mission(args.mission_file);
   const RiskScene scene{mission.layers,        mission.vehicle,         mission.wind,
-                        mission.failure_rates, mission.reference.alt_m, mission.seed};
+                        mission.failure_rates, mission.reference.alt_m,
+                        args.common.seed_or(mission.seed)};
   const auto chosen = selected(mission, args);
   const CorridorOptions corridor = corridor_options(args);
   std::unique_ptr<DlaCorridorEvaluator> dla;

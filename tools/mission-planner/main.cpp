@@ -35,6 +35,10 @@ int main(int argc, char** argv) {
   riskplan::cli::register_check_command(app, exit_code);
   riskplan::cli::register_descent_command(app, exit_code);
   riskplan::cli::register_evaluate_command(app, exit_code);
+  riskplan::cli::register_map_command(app, exit_code);
+  riskplan::cli::register_plan_command(app, exit_code);
+  riskplan::cli::register_study_command(app, exit_code);
+  riskplan::cli::register_export_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,5 +5,6 @@ riskplan_add_module(plot
   SOURCES
     src/png_writer.cpp
     src/map_plot.cpp
+    src/figure.cpp
   PUBLIC_DEPS riskplan::core
   PRIVATE_DEPS PNG::PNG)

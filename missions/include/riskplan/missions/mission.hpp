@@ -12,6 +12,7 @@
 #include "riskplan/core/failure_rates.hpp"
 #include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/layers.hpp"
+#include "riskplan/core/random.hpp"
 #include "riskplan/core/vehicle.hpp"
 #include "riskplan/core/wind.hpp"
 #include "riskplan/primitives/trajectory.hpp"
@@ -54,6 +55,40 @@ struct AltitudeLimits {
   bool operator==(const AltitudeLimits&) const = default;
 };
 
+/// Settings of the risk map of 001 (`risk_map:` key): the flight conditions every cell is
+/// scored for (001 section 4: heading uniform, speed and altitude distributed).
+struct RiskMapSpec {
+  /// Flight altitude above the reference point [m]; absent: the start altitude, fixed.
+  std::optional<Distribution> altitude_m;
+  /// Airspeed at the failure [m/s]; absent: N(cruise, 0.1 cruise) for fixed wings and
+  /// U(0, max_speed) for rotorcraft (001 4).
+  std::optional<Distribution> airspeed_mps;
+  /// Map cell side [m]; 0: the population layer's cell.
+  double cell_m = 0.0;
+  /// Risk level the summary counts cells under [fatalities per flight hour] (001: 1e-6).
+  double threshold_per_h = 1e-6;
+  bool operator==(const RiskMapSpec&) const = default;
+};
+
+/// Settings of the planner (`planning:` key): the lattice and the weight of flight time.
+struct PlanningSpec {
+  /// Airspeeds of the primitive library [m/s]; empty: the vehicle's cruise speed.
+  std::vector<double> airspeeds_mps;
+  /// Altitude layers above the reference point [m]; empty: the start altitude only.
+  std::vector<double> altitude_layers_m;
+  unsigned headings = 16;          ///< lattice headings, >= 4 and a multiple of 4
+  double lattice_spacing_m = 0.0;  ///< lattice position step [m]; 0: chosen by the planner
+  /// Weight of flight time in the cost risk + lambda * time [fatalities per second of flight];
+  /// 0 = minimum risk.
+  double lambda_per_s = 0.0;
+  /// Risk budget: fastest route whose risk stays under it; at most one of the two is set.
+  std::optional<double> risk_budget_per_mission;
+  std::optional<double> risk_budget_per_h;
+  /// Smallest clearance above terrain and obstacles along the track [m].
+  double terrain_clearance_m = 0.0;
+  bool operator==(const PlanningSpec&) const = default;
+};
+
 /// A loaded, validated mission.
 struct Mission {
   std::string name;
@@ -70,6 +105,8 @@ struct Mission {
   std::optional<GoalSpec> goal;
   std::vector<NamedTrajectory> trajectories;
   AltitudeLimits altitude_limits;
+  RiskMapSpec risk_map;
+  PlanningSpec planning;
   std::uint64_t seed = 1;
 
   /// Trajectory by name; nullptr when absent (non-owning view into this mission).

@@ -1,0 +1,8 @@
+// placeholder: the map subcommand is being written.
+#include "commands.hpp"
+
+namespace riskplan::cli {
+
+void register_map_command(CLI::App& /*app*/, int& /*exit_code*/) {}
+
+}  // namespace riskplan::cli
