@@ -20,6 +20,7 @@ riskplan_add_module(missions
     src/vehicle_yaml.cpp
     src/vehicle_catalogue.cpp
     src/mission.cpp
+    src/mission_settings.cpp
     src/mission_load.cpp
     src/mission_save.cpp
     src/mission_check.cpp

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "mission_format.hpp"
+#include "mission_settings.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/raster_io.hpp"
 #include "riskplan/core/vector_io.hpp"
@@ -504,7 +505,8 @@ void read_document(const YamlValue& doc, const fs::path& base_dir,
                    const MissionLoadOptions& options, Mission& m) {
   check_format(doc);
   doc.expect_map({"format", "name", "reference", "vehicle", "layers", "wind", "failure_rates_per_h",
-                  "start", "goal", "altitude_limits", "seed", "trajectories"});
+                  "start", "goal", "altitude_limits", "seed", "trajectories", "risk_map",
+                  "planning"});
   m.name = doc.text("name");
   m.reference = read_reference(doc.at("reference"));
   m.frame = GeoFrame(m.reference);
@@ -516,6 +518,10 @@ void read_document(const YamlValue& doc, const fs::path& base_dir,
     m.altitude_limits = read_altitude_limits(*limits);
   if (auto seed = doc.find("seed"))
     m.seed = seed->unsigned_integer();
+  if (auto risk_map = doc.find("risk_map"))
+    m.risk_map = missions_detail::read_risk_map(*risk_map);
+  if (auto planning = doc.find("planning"))
+    m.planning = missions_detail::read_planning(*planning);
   const YamlValue start = doc.at("start");
   m.start = read_pose(start, m.frame);
   check_point(start, m, m.start.position_ned_m, "start");

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "mission_format.hpp"
+#include "mission_settings.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/missions/vehicle_catalogue.hpp"
@@ -228,6 +229,8 @@ std::string mission_to_yaml(const Mission& m, const fs::path& base_dir) {
   emit_number(out, "max_agl_m", m.altitude_limits.max_agl_m);
   out << YAML::EndMap;
   out << YAML::Key << "seed" << YAML::Value << m.seed;
+  missions_detail::write_risk_map(out, m.risk_map);
+  missions_detail::write_planning(out, m.planning);
   write_trajectories(out, m);
   out << YAML::EndMap;
   if (!out.good())

@@ -91,6 +91,8 @@ void expect_same_mission(const Mission& a, const Mission& b) {
   EXPECT_EQ(a.start, b.start);
   EXPECT_EQ(a.goal, b.goal);
   EXPECT_EQ(a.altitude_limits, b.altitude_limits);
+  EXPECT_EQ(a.risk_map, b.risk_map);
+  EXPECT_EQ(a.planning, b.planning);
   EXPECT_EQ(a.seed, b.seed);
   ASSERT_EQ(a.trajectories.size(), b.trajectories.size());
   for (std::size_t i = 0; i < a.trajectories.size(); ++i) {

@@ -1,0 +1,189 @@
+#include "evaluator_setup.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <system_error>
+#include <utility>
+
+#include <unistd.h>
+
+#include "riskplan/core/error.hpp"
+#include "riskplan/risk/sif_table.hpp"
+
+namespace riskplan::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void note(const CommonOptions& common, const std::string& text) {
+  if (!common.quiet)
+    std::cerr << "mission-planner: " << text << "\n";
+}
+
+// Where SIF tables are cached, or nothing when no folder can be named.
+std::optional<fs::path> cache_folder(const EvaluatorArgs& args) {
+  if (!args.cache_dir.empty())
+    return fs::path(args.cache_dir);
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return fs::path(xdg) / "riskplan";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return fs::path(home) / ".cache" / "riskplan";
+  return std::nullopt;
+}
+
+std::optional<SifTable> read_cached(const fs::path& file, const SifTableSpec& spec,
+                                    const CommonOptions& common) {
+  std::ifstream in(file);
+  if (!in)
+    return std::nullopt;
+  try {
+    SifTable table = SifTable::deserialize(in);
+    if (table.spec().key() == spec.key())
+      return table;
+    note(common, "cached SIF table " + file.string() + " is for other inputs; rebuilding it");
+  } catch (const InputError& e) {
+    note(common, "ignoring unreadable cached SIF table " + file.string() + ": " + e.what());
+  }
+  return std::nullopt;
+}
+
+// Written to a temporary file first and renamed, so concurrent runs never read half a table.
+void write_cached(const fs::path& file, const SifTable& table, const CommonOptions& common) {
+  std::error_code ec;
+  fs::create_directories(file.parent_path(), ec);
+  const fs::path tmp = file.string() + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp);
+    if (out)
+      table.serialize(out);
+    if (!out) {
+      note(common,
+           "cannot write the SIF table cache " + tmp.string() + "; it will be rebuilt next time");
+      fs::remove(tmp, ec);
+      return;
+    }
+  }
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    note(common, "cannot move the SIF table to " + file.string() + ": " + ec.message());
+    fs::remove(tmp, ec);
+  }
+}
+
+std::shared_ptr<const SifTable> sif_table_for(const SifOptions& options, const RiskScene& scene,
+                                              const EvaluatorArgs& args,
+                                              const CommonOptions& common) {
+  const SifTableSpec spec = sif_table_spec(options, scene);
+  const auto folder = args.no_cache ? std::nullopt : cache_folder(args);
+  const fs::path file = folder ? *folder / ("sif-table-" + spec.key_hash() + ".txt") : fs::path();
+  if (folder) {
+    if (auto cached = read_cached(file, spec, common))
+      return std::make_shared<const SifTable>(std::move(*cached));
+  }
+  const SifTableAxes& a = spec.axes;
+  note(common, "computing the SIF table once (" +
+                   std::to_string(a.sqrt_pi_nodes * a.h_hat_nodes * a.climb_nodes) +
+                   " states x " + std::to_string(spec.samples) + " draws)" +
+                   (folder ? "; it is cached in " + file.string() : std::string()));
+  auto table = std::make_shared<const SifTable>(SifTable::build(spec));
+  if (folder)
+    write_cached(file, *table, common);
+  return table;
+}
+
+std::unique_ptr<RiskEvaluator> make_sif(const EvaluatorArgs& args, const RiskScene& scene,
+                                        const CommonOptions& common) {
+  SifOptions o = args.sif;
+  o.corridor = corridor_options(args);
+  o.tail_mass = parse_sif_tail_mass(args.tail);
+  o.weighting = parse_sif_weighting(args.weighting);
+  o.validate();
+  return std::make_unique<SifCorridorEvaluator>(o, sif_table_for(o, scene, args, common));
+}
+
+}  // namespace
+
+std::vector<std::string> evaluator_methods() {
+  return {"dla", "sif"};
+}
+
+void add_evaluator_options(CLI::App& cmd, EvaluatorArgs& args) {
+  cmd.add_option("--method", args.method,
+                 "dla (deterministic lethal area, 000), sif (statistical impact footprint, "
+                 "000)")
+      ->check(CLI::IsMember(evaluator_methods()))
+      ->capture_default_str();
+  cmd.add_option("--fall", args.fall,
+                 "Corridors: fall after the failure, parabolic (000) or ballistic "
+                 "(quadratic drag, 003)")
+      ->check(CLI::IsMember({"parabolic", "ballistic"}))
+      ->capture_default_str();
+  cmd.add_option("--failure-rate", args.failure_rate,
+                 "Corridors: p_F is the ballistic event's rate, or the total of all four events")
+      ->check(CLI::IsMember({"ballistic", "total"}))
+      ->capture_default_str();
+  cmd.add_option("--sheltering", args.sheltering,
+                 "Sheltering layer: none, linear (p_S = S/10) or fatality_001 (001 eq 8)")
+      ->check(CLI::IsMember({"none", "linear", "fatality_001"}))
+      ->capture_default_str();
+  cmd.add_option("--sigma-h", args.sif.sigma_altitude_m, "SIF: height error sigma_h [m]")
+      ->capture_default_str();
+  cmd.add_option("--sigma-v", args.sif.sigma_airspeed_mps, "SIF: speed error sigma_V [m/s]")
+      ->capture_default_str();
+  cmd.add_option("--sigma-hdot", args.sif.sigma_climb_rate_mps,
+                 "SIF: climb-rate error sigma_hdot [m/s]")
+      ->capture_default_str();
+  cmd.add_option("--sigma-s", args.sif.sigma_cross_track_m,
+                 "SIF: cross-track position error sigma_s [m]")
+      ->capture_default_str();
+  cmd.add_option("--sigma-vs", args.sif.sigma_cross_speed_mps,
+                 "SIF: cross-track speed error sigma_v [m/s]")
+      ->capture_default_str();
+  cmd.add_option("--samples", args.sif.samples, "SIF: Monte Carlo draws per state")
+      ->capture_default_str();
+  cmd.add_option("--tail", args.tail,
+                 "SIF: the 1.1% outside 3 sigma: spread over the rings or drop")
+      ->check(CLI::IsMember({"spread", "drop"}))
+      ->capture_default_str();
+  cmd.add_option("--weighting", args.weighting,
+                 "SIF: conserving (ring densities) or printed_000 (000's Gamma_j as printed)")
+      ->check(CLI::IsMember({"conserving", "printed_000"}))
+      ->capture_default_str();
+  cmd.add_option("--cache-dir", args.cache_dir,
+                 "SIF: folder for the cached tables (default $XDG_CACHE_HOME/riskplan or "
+                 "~/.cache/riskplan)");
+  cmd.add_flag("--no-cache", args.no_cache, "SIF: neither read nor write the table cache");
+}
+
+RiskScene scene_for(const Mission& mission, const CommonOptions& common) {
+  return RiskScene{mission.layers,        mission.vehicle,         mission.wind,
+                   mission.failure_rates, mission.reference.alt_m, common.seed_or(mission.seed)};
+}
+
+CorridorOptions corridor_options(const EvaluatorArgs& args) {
+  CorridorOptions o;
+  o.fall_model = parse_fall_model(args.fall);
+  o.failure_rate = parse_failure_rate_source(args.failure_rate);
+  o.sheltering = parse_sheltering_model(args.sheltering);
+  return o;
+}
+
+std::unique_ptr<RiskEvaluator> make_evaluator(const EvaluatorArgs& args, const Mission& mission,
+                                              const RiskScene& scene, const CommonOptions& common) {
+  (void)mission;
+  if (args.method == "dla")
+    return std::make_unique<DlaCorridorEvaluator>(corridor_options(args));
+  if (args.method == "sif")
+    return make_sif(args, scene, common);
+  // "pof" (PathPofEvaluator, 004) and "map" (RiskMapEvaluator, 001) are added here.
+  std::string names;
+  for (const std::string& n : evaluator_methods())
+    names += (names.empty() ? "" : ", ") + n;
+  throw InputError("--method: unknown evaluator '" + args.method + "' (known: " + names + ")");
+}
+
+}  // namespace riskplan::cli
