@@ -24,9 +24,15 @@ add_subdirectory(primitives)
 add_subdirectory(risk)
 add_subdirectory(optimizer)
 add_subdirectory(missions)
+add_subdirectory(api)
 add_subdirectory(tools)
 
 if(RISKPLAN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Install: headers, the module libraries, mission-planner and the CMake package riskplan
+# (cmake --install; see tools/examples for a consumer).
+riskplan_install_package()
+install(TARGETS mission-planner RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -51,8 +51,10 @@ PlanningSpec read_planning(const YamlValue& v) {
     spec.altitude_layers_m = read_number_list(*layers);
   if (auto headings = v.find("headings")) {
     const std::uint64_t n = headings->unsigned_integer();
-    if (n < 4 || n % 4 != 0 || n > 256)
-      headings->fail("must be a multiple of 4 between 4 and 256, got " + std::to_string(n));
+    // The lattice's headings point along small integer offsets that only exist for 4, 8 and 16
+    // directions (optimizer/primitive_library.hpp).
+    if (n != 4 && n != 8 && n != 16)
+      headings->fail("must be 4, 8 or 16, got " + std::to_string(n));
     spec.headings = static_cast<unsigned>(n);
   }
   if (auto spacing = v.find("lattice_spacing_m"))

@@ -10,7 +10,7 @@ namespace riskplan::missions_detail {
 
 /// Reads `risk_map:`; refuses unknown keys and out-of-range values naming the key.
 RiskMapSpec read_risk_map(const YamlValue& value);
-/// Reads `planning:`; refuses unknown keys, a heading count that is not a multiple of 4 (>= 4),
+/// Reads `planning:`; refuses unknown keys, a heading count other than 4, 8 or 16,
 /// non-positive airspeeds and both risk budgets at once.
 PlanningSpec read_planning(const YamlValue& value);
 

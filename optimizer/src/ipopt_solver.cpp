@@ -1,0 +1,221 @@
+#include "riskplan/optimizer/ipopt_solver.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <algorithm>
+#include <chrono>
+
+#include "nlp_cache.hpp"
+#include "nlp_support.hpp"
+#include "riskplan/core/error.hpp"
+
+namespace riskplan {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+// The problem as an Ipopt TNLP: dense Jacobian, no Hessian (limited-memory approximation).
+class TrajectoryTnlp final : public Ipopt::TNLP {
+ public:
+  TrajectoryTnlp(const TrajectoryProblem& problem, const std::vector<double>& start,
+                 double constraint_tolerance)
+      : problem_(problem), start_(start), cache_(problem, constraint_tolerance) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = static_cast<Index>(problem_.variable_count());
+    m = static_cast<Index>(problem_.constraint_count());
+    nnz_jac_g = n * m;
+    nnz_h_lag = 0;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    std::copy_n(problem_.lower_bounds().begin(), n, x_l);
+    std::copy_n(problem_.upper_bounds().begin(), n, x_u);
+    std::fill_n(g_l, m, 0.0);
+    std::fill_n(g_u, m, 2e19);  // above nlp_upper_bound_inf (1e19): no upper bound
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool /*init_z*/, Number* /*z_L*/,
+                          Number* /*z_U*/, Index /*m*/, bool /*init_lambda*/,
+                          Number* /*lambda*/) override {
+    if (init_x)
+      std::copy_n(start_.begin(), n, x);
+    return true;
+  }
+
+  bool eval_f(Index /*n*/, const Number* x, bool /*new_x*/, Number& obj_value) override {
+    return guard([&] { obj_value = cache_.values(x).objective; });
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool /*new_x*/, Number* grad_f) override {
+    return guard([&] {
+      const ProblemDerivatives& d = cache_.derivatives(x);
+      std::copy_n(d.objective_gradient.begin(), n, grad_f);
+    });
+  }
+
+  bool eval_g(Index /*n*/, const Number* x, bool /*new_x*/, Index m, Number* g) override {
+    return guard([&] { std::copy_n(cache_.values(x).constraints.begin(), m, g); });
+  }
+
+  bool eval_jac_g(Index n, const Number* x, bool /*new_x*/, Index m, Index /*nele_jac*/,
+                  Index* iRow, Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      for (Index i = 0; i < m; ++i) {
+        for (Index j = 0; j < n; ++j) {
+          iRow[i * n + j] = i;
+          jCol[i * n + j] = j;
+        }
+      }
+      return true;
+    }
+    return guard([&] {
+      const ProblemDerivatives& d = cache_.derivatives(x);
+      std::copy_n(d.constraint_jacobian.begin(), static_cast<std::size_t>(n) * m, values);
+    });
+  }
+
+  void finalize_solution(Ipopt::SolverReturn /*status*/, Index n, const Number* x,
+                         const Number* /*z_L*/, const Number* /*z_U*/, Index /*m*/,
+                         const Number* /*g*/, const Number* /*lambda*/, Number /*obj_value*/,
+                         const Ipopt::IpoptData* /*ip_data*/,
+                         Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    final_x_.assign(x, x + n);
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode /*mode*/, Index iter, Number /*obj_value*/,
+                             Number /*inf_pr*/, Number /*inf_du*/, Number /*mu*/, Number /*d_norm*/,
+                             Number /*regularization_size*/, Number /*alpha_du*/,
+                             Number /*alpha_pr*/, Index /*ls_trials*/,
+                             const Ipopt::IpoptData* /*ip_data*/,
+                             Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    iterations_ = static_cast<std::size_t>(std::max<Index>(iter, 0));
+    return true;
+  }
+
+  detail::NlpCache& cache() { return cache_; }
+  const std::vector<double>& final_x() const { return final_x_; }
+  std::size_t iterations() const { return iterations_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  // Ipopt must not see an exception: a failed evaluation returns false and is remembered.
+  template <typename F>
+  bool guard(F&& f) {
+    try {
+      f();
+      return true;
+    } catch (const std::exception& e) {
+      if (error_.empty())
+        error_ = e.what();
+      return false;
+    }
+  }
+
+  const TrajectoryProblem& problem_;
+  std::vector<double> start_;
+  detail::NlpCache cache_;
+  std::vector<double> final_x_;
+  std::size_t iterations_ = 0;
+  std::string error_;
+};
+
+std::string status_name(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
+  }
+  return "Unknown_Status";
+}
+
+}  // namespace
+
+NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<double>& x,
+                              const NlpOptions& options) const {
+  options.validate();
+  detail::require_size(problem, x);
+  const auto t0 = std::chrono::steady_clock::now();
+  Ipopt::SmartPtr<TrajectoryTnlp> tnlp =
+      new TrajectoryTnlp(problem, x, options.constraint_tolerance);
+  NlpSummary summary;
+  summary.solver = name();
+  summary.start_objective = tnlp->cache().values(x.data()).objective;
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  app->Options()->SetIntegerValue("print_level", 0);
+  app->Options()->SetStringValue("sb", "yes");  // no banner
+  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app->Options()->SetIntegerValue("max_iter", static_cast<Index>(options.max_iterations));
+  app->Options()->SetNumericValue("max_cpu_time", options.max_seconds);
+  app->Options()->SetNumericValue("tol", options.relative_tolerance);
+  // Finite-difference gradients of a C1 surrogate cannot drive the dual infeasibility to 1e-6:
+  // accept a point once the objective stops moving by more than the tolerance for 5 iterations.
+  app->Options()->SetNumericValue("acceptable_tol", 1e3 * options.relative_tolerance);
+  app->Options()->SetNumericValue("acceptable_obj_change_tol", options.relative_tolerance * 10);
+  app->Options()->SetIntegerValue("acceptable_iter", 5);
+  app->Options()->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+  // The start is a feasible lattice path: keep Ipopt's first iterate close to it.
+  app->Options()->SetNumericValue("bound_push", 1e-6);
+  app->Options()->SetNumericValue("bound_frac", 1e-6);
+  app->Options()->SetStringValue("mu_strategy", "adaptive");
+  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  if (status == Ipopt::Solve_Succeeded) {
+    status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+  }
+  summary.status = status_name(status);
+  summary.converged =
+      status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
+  // Ipopt backtracks from a point whose evaluation failed, so an error need not end the solve.
+  if (!tnlp->error().empty())
+    summary.message = "an evaluation failed: " + tnlp->error();
+  const std::vector<double> final_x = tnlp->final_x().size() == x.size() ? tnlp->final_x() : x;
+  x = detail::pick_result(tnlp->cache(), final_x, options.constraint_tolerance);
+  summary.final_objective = tnlp->cache().values(x.data()).objective;
+  summary.evaluations = tnlp->cache().evaluations();
+  summary.iterations = tnlp->iterations();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summary;
+}
+
+}  // namespace riskplan

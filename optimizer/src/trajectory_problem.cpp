@@ -1,0 +1,476 @@
+#include "riskplan/optimizer/trajectory_problem.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
+
+namespace riskplan {
+namespace {
+
+constexpr double kSecondsPerHour = 3600.0;
+// Share of each goal tolerance and altitude band the NLP may use, and the smallest share of each
+// flight limit a margin must keep: with these, a point whose scaled constraints are within
+// kNearlyFeasible of zero still passes the exact checks of violations().
+constexpr double kGoalShare = 0.99;
+constexpr double kLimitInset = 1e-3;
+
+double heading_error_rad(double a, double b) {
+  return std::abs(wrap_pi(a - b));
+}
+
+}  // namespace
+
+void gauss_legendre(std::size_t n, std::vector<double>& nodes, std::vector<double>& weights) {
+  if (n == 0)
+    throw InputError("gauss_legendre: need at least one node, got 0");
+  nodes.assign(n, 0.0);
+  weights.assign(n, 0.0);
+  const auto nd = static_cast<double>(n);
+  for (std::size_t i = 0; i < (n + 1) / 2; ++i) {
+    // Tricomi's estimate of the i-th root, then Newton on P_n (converges in a few steps).
+    double x = std::cos(kPi * (static_cast<double>(i) + 0.75) / (nd + 0.5));
+    double dp = 1.0;
+    for (int iteration = 0; iteration < 100; ++iteration) {
+      double p0 = 1.0;
+      double p1 = x;
+      for (std::size_t k = 2; k <= n; ++k) {
+        const auto kd = static_cast<double>(k);
+        const double p2 = ((2.0 * kd - 1.0) * x * p1 - (kd - 1.0) * p0) / kd;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = nd * (x * p1 - p0) / (x * x - 1.0);  // P_n' from P_n = p1, P_(n-1) = p0
+      const double step = p1 / dp;
+      x -= step;
+      if (std::abs(step) < 1e-15)
+        break;
+    }
+    nodes[i] = -x;
+    nodes[n - 1 - i] = x;
+    const double w = 2.0 / ((1.0 - x * x) * dp * dp);
+    weights[i] = w;
+    weights[n - 1 - i] = w;
+  }
+}
+
+void TrajectoryGoal::validate() const {
+  if (!position_ned_m.allFinite())
+    throw InputError("trajectory goal: position_ned_m must be finite");
+  require_positive(position_tolerance_m, "trajectory goal position_tolerance_m");
+  require_positive(altitude_tolerance_m, "trajectory goal altitude_tolerance_m");
+  require_finite(heading_rad, "trajectory goal heading_rad");
+  if (heading_tolerance_rad && !(*heading_tolerance_rad > 0.0 && *heading_tolerance_rad < kPi)) {
+    throw InputError("trajectory goal heading_tolerance_rad must be in (0, pi), got " +
+                     format_exact(*heading_tolerance_rad));
+  }
+}
+
+void TrajectoryProblemOptions::validate() const {
+  require_non_negative(lambda_per_s, "trajectory problem lambda_per_s");
+  require_finite(min_altitude_m, "trajectory problem min_altitude_m");
+  require_finite(max_altitude_m, "trajectory problem max_altitude_m");
+  if (!(max_altitude_m > min_altitude_m)) {
+    throw InputError("trajectory problem max_altitude_m (" + format_exact(max_altitude_m) +
+                     ") must exceed min_altitude_m (" + format_exact(min_altitude_m) + ")");
+  }
+  require_non_negative(clearance_m, "trajectory problem clearance_m");
+  require_non_negative(terrain_clearance_m, "trajectory problem terrain_clearance_m");
+  require_non_negative(airspeed_min_mps, "trajectory problem airspeed_min_mps");
+  require_non_negative(airspeed_max_mps, "trajectory problem airspeed_max_mps");
+  if (airspeed_max_mps > 0.0 && airspeed_max_mps <= airspeed_min_mps) {
+    throw InputError("trajectory problem airspeed_max_mps (" + format_exact(airspeed_max_mps) +
+                     ") must exceed airspeed_min_mps (" + format_exact(airspeed_min_mps) + ")");
+  }
+  require_positive(max_turn_rate_radps, "trajectory problem max_turn_rate_radps");
+  require_non_negative(max_climb_rate_mps, "trajectory problem max_climb_rate_mps");
+  require_positive(min_duration_s, "trajectory problem min_duration_s");
+  require_finite(max_duration_factor, "trajectory problem max_duration_factor");
+  if (!(max_duration_factor > 1.0)) {
+    throw InputError("trajectory problem max_duration_factor must be > 1, got " +
+                     format_exact(max_duration_factor));
+  }
+  require_positive(gravity_mps2, "trajectory problem gravity_mps2");
+  if (quadrature_points > 64) {
+    throw InputError("trajectory problem quadrature_points must be at most 64, got " +
+                     std::to_string(quadrature_points));
+  }
+}
+
+TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& scene,
+                                     Trajectory start, const TrajectoryGoal& goal,
+                                     const TrajectoryProblemOptions& options)
+    : field_(field), scene_(scene), start_(std::move(start)), goal_(goal), options_(options) {
+  goal_.validate();
+  options_.validate();
+  scene_.vehicle.validate();
+  if (start_.empty())
+    throw InputError("trajectory problem: the start trajectory has no primitives");
+  const Vehicle& v = scene_.vehicle;
+  const bool fixed = v.type == VehicleType::fixed_wing;
+  const double vmin = options_.airspeed_min_mps > 0.0 ? options_.airspeed_min_mps
+                                                      : (fixed ? 0.25 * v.cruise_speed_mps : 0.0);
+  const double vmax = options_.airspeed_max_mps > 0.0
+                          ? options_.airspeed_max_mps
+                          : (fixed ? 2.0 * v.cruise_speed_mps : v.rotorcraft.max_speed_mps);
+  if (options_.clearance_m == 0.0)
+    options_.clearance_m = field_.geometry().cell_m;
+  // Scales: one unit of each variable moves the primitive's end by a similar few tens of
+  // metres (10% of the speed or duration, 0.1 rad of heading change, 2 m of height), so the
+  // solvers' quasi-Newton models start well conditioned.
+  const double sv = 0.1 * v.cruise_speed_mps;
+  std::vector<double> nodes;
+  std::vector<double> weights;
+  for (std::size_t k = 0; k < start_.size(); ++k) {
+    const Primitive& p = start_.primitives()[k];
+    const double dt = p.duration_s;
+    const std::string where = "trajectory problem: start primitive " + std::to_string(k) + " ";
+    if (p.airspeed_mps < vmin || p.airspeed_mps > vmax) {
+      throw InputError(where + "airspeed " + format_exact(p.airspeed_mps) +
+                       " m/s is outside the bounds [" + format_exact(vmin) + ", " +
+                       format_exact(vmax) + "] m/s");
+    }
+    if (std::abs(p.turn_rate_radps) > options_.max_turn_rate_radps) {
+      throw InputError(where + "turn rate " + format_exact(p.turn_rate_radps) +
+                       " rad/s exceeds max_turn_rate_radps " +
+                       format_exact(options_.max_turn_rate_radps));
+    }
+    const double climb =
+        options_.max_climb_rate_mps > 0.0 ? options_.max_climb_rate_mps : 0.25 * v.cruise_speed_mps;
+    if (std::abs(p.climb_rate_mps) > climb) {
+      throw InputError(where + "climb rate " + format_exact(p.climb_rate_mps) +
+                       " m/s exceeds the bound " + format_exact(climb) + " m/s");
+    }
+    const double lo[4] = {vmin, -climb, -options_.max_turn_rate_radps,
+                          std::min(options_.min_duration_s, dt)};
+    const double hi[4] = {vmax, climb, options_.max_turn_rate_radps,
+                          options_.max_duration_factor * dt};
+    const double sc4[4] = {sv, 2.0 / dt, 0.1 / dt, 0.1 * dt};
+    for (int i = 0; i < 4; ++i) {
+      scale_.push_back(sc4[i]);
+      lower_.push_back(lo[i] / sc4[i]);
+      upper_.push_back(hi[i] / sc4[i]);
+    }
+    std::size_t n = options_.quadrature_points;
+    if (n == 0) {
+      const auto cells = std::ceil(p.ground_length_m() / field_.geometry().cell_m);
+      n = static_cast<std::size_t>(std::clamp(cells, 4.0, 24.0));
+    }
+    nodes_per_primitive_.push_back(n);
+    // Clearance samples: spaced at most 2 x clearance along a primitive up to twice its start
+    // length, so the 1-Lipschitz distance cannot dip below zero between two samples that keep
+    // the clearance (longer primitives rely on the exact check of violations()).
+    const double spacing = 2.0 * options_.clearance_m;
+    clearance_samples_.push_back(static_cast<std::size_t>(
+        std::clamp(std::ceil(2.0 * p.ground_length_m() / spacing), 2.0, 64.0)));
+    gauss_legendre(n, nodes, weights);
+    nodes_.push_back(nodes);
+    weights_.push_back(weights);
+  }
+  add_constraint_names();
+  const double start_value =
+      surrogate_risk_per_mission(start_) + options_.lambda_per_s * start_.duration_s();
+  objective_scale_ = start_value > 0.0 ? start_value : 1.0;
+}
+
+void TrajectoryProblem::add_constraint_names() {
+  const bool fixed = scene_.vehicle.type == VehicleType::fixed_wing;
+  for (std::size_t k = 0; k < start_.size(); ++k) {
+    const std::string p = "primitive " + std::to_string(k) + " ";
+    if (fixed) {
+      constraint_names_.push_back(p + "load factor margin");
+      constraint_names_.push_back(p + "lift coefficient margin");
+    }
+    constraint_names_.push_back(p + "power margin");
+    if (!fixed)
+      constraint_names_.push_back(p + "airspeed margin");
+    constraint_names_.push_back(p + "airspeed above climb rate");
+    constraint_names_.push_back(p + "airspeed above sink rate");
+    constraint_names_.push_back(p + "end above min altitude");
+    constraint_names_.push_back(p + "end below max altitude");
+  }
+  for (const char* name :
+       {"goal north (short)", "goal north (beyond)", "goal east (short)", "goal east (beyond)"})
+    constraint_names_.push_back(name);
+  if (goal_.heading_tolerance_rad) {
+    constraint_names_.push_back("goal heading (left)");
+    constraint_names_.push_back("goal heading (right)");
+  }
+  constraint_names_.push_back("goal altitude (below)");
+  constraint_names_.push_back("goal altitude (above)");
+  for (std::size_t k = 0; k < start_.size(); ++k) {
+    for (std::size_t i = 1; i <= clearance_samples_[k]; ++i) {
+      constraint_names_.push_back("primitive " + std::to_string(k) + " clearance at " +
+                                  std::to_string(i) + "/" + std::to_string(clearance_samples_[k]));
+    }
+  }
+}
+
+std::vector<double> TrajectoryProblem::to_variables(const Trajectory& trajectory) const {
+  if (trajectory.size() != start_.size()) {
+    throw InputError("trajectory problem: trajectory has " + std::to_string(trajectory.size()) +
+                     " primitives, the problem " + std::to_string(start_.size()));
+  }
+  std::vector<double> x(variable_count());
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    const Primitive& p = trajectory.primitives()[k];
+    const double phys[4] = {p.airspeed_mps, p.climb_rate_mps, p.turn_rate_radps, p.duration_s};
+    for (std::size_t i = 0; i < 4; ++i)
+      x[4 * k + i] = phys[i] / scale_[4 * k + i];
+  }
+  return x;
+}
+
+Primitive TrajectoryProblem::primitive_of(const std::vector<double>& x, std::size_t k) const {
+  Primitive p;
+  p.airspeed_mps = x[4 * k] * scale_[4 * k];
+  p.climb_rate_mps = x[4 * k + 1] * scale_[4 * k + 1];
+  p.turn_rate_radps = x[4 * k + 2] * scale_[4 * k + 2];
+  p.duration_s = x[4 * k + 3] * scale_[4 * k + 3];
+  return p;
+}
+
+Trajectory TrajectoryProblem::to_trajectory(const std::vector<double>& x) const {
+  if (x.size() != variable_count()) {
+    throw InputError("trajectory problem: " + std::to_string(x.size()) + " variables given, " +
+                     std::to_string(variable_count()) + " expected");
+  }
+  std::vector<Primitive> primitives;
+  for (std::size_t k = 0; k < start_.size(); ++k) {
+    for (std::size_t i = 0; i < 4; ++i)
+      require_finite(x[4 * k + i], "trajectory problem variable " + std::to_string(4 * k + i));
+    Primitive p = primitive_of(x, k);
+    // A solver may end within its constraint tolerance of |hdot| = V; that sliver is clipped.
+    const double excess = std::abs(p.climb_rate_mps) - p.airspeed_mps;
+    if (excess > 0.0 && excess <= 1e-5 * scene_.vehicle.cruise_speed_mps)
+      p.climb_rate_mps = std::copysign(p.airspeed_mps, p.climb_rate_mps);
+    primitives.push_back(p);
+  }
+  return Trajectory(start_.start(), std::move(primitives));
+}
+
+double TrajectoryProblem::surrogate_risk_per_mission(const Trajectory& trajectory) const {
+  if (trajectory.size() != start_.size()) {
+    throw InputError("trajectory problem: trajectory has " + std::to_string(trajectory.size()) +
+                     " primitives, the problem " + std::to_string(start_.size()));
+  }
+  double risk = 0.0;
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    const std::vector<double>& nodes = nodes_[k];
+    const std::vector<double>& weights = weights_[k];
+    const std::size_t n = nodes.size();
+    const double dt = trajectory.primitives()[k].duration_s;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double tau = 0.5 * dt * (1.0 + nodes[i]);
+      sum += weights[i] * field_.rate_per_h(trajectory.state_in_primitive(k, tau).position_ne());
+    }
+    risk += 0.5 * dt * sum / kSecondsPerHour;
+  }
+  return risk;
+}
+
+ProblemValues TrajectoryProblem::evaluate(const std::vector<double>& x) const {
+  if (x.size() != variable_count()) {
+    throw InputError("trajectory problem: " + std::to_string(x.size()) + " variables given, " +
+                     std::to_string(variable_count()) + " expected");
+  }
+  const Vehicle& v = scene_.vehicle;
+  const bool fixed = v.type == VehicleType::fixed_wing;
+  ProblemValues out;
+  out.constraints.reserve(constraint_count());
+  std::vector<Primitive> primitives;
+  std::vector<double> raw_climb;
+  for (std::size_t k = 0; k < start_.size(); ++k) {
+    for (std::size_t i = 0; i < 4; ++i)
+      require_finite(x[4 * k + i], "trajectory problem variable " + std::to_string(4 * k + i));
+    Primitive p = primitive_of(x, k);
+    raw_climb.push_back(p.climb_rate_mps);
+    p.airspeed_mps = std::max(p.airspeed_mps, 0.0);
+    p.climb_rate_mps = std::clamp(p.climb_rate_mps, -p.airspeed_mps, p.airspeed_mps);
+    p.duration_s = std::max(p.duration_s, 1e-9);
+    primitives.push_back(p);
+  }
+  const Trajectory trajectory(start_.start(), primitives);
+  const double hscale = options_.max_altitude_m - options_.min_altitude_m;
+  for (std::size_t k = 0; k < primitives.size(); ++k) {
+    // Density at the primitive's highest point, as check_feasibility(trajectory) takes it, but
+    // with the altitude held inside the ISA model's range: a trial point far off in altitude
+    // still evaluates, and the altitude constraints report it.
+    const double top =
+        scene_.reference_alt_msl_m + std::max(trajectory.primitive_start(k).altitude_m(),
+                                              trajectory.primitive_start(k + 1).altitude_m());
+    const PrimitiveFeasibility f = check_feasibility(
+        primitives[k], v,
+        FlightConditions{std::clamp(top, -400.0, 10900.0), options_.gravity_mps2});
+    auto push = [&](double margin, double limit, const char* what) {
+      if (!std::isfinite(margin)) {
+        throw InputError("trajectory problem: primitive " + std::to_string(k) + " " + what +
+                         " margin is " + format_exact(margin));
+      }
+      out.constraints.push_back(margin / limit - kLimitInset);
+    };
+    if (fixed) {
+      push(f.load_factor_margin.value_or(-1.0), v.fixed_wing.load_factor_max, "load factor");
+      push(f.lift_coefficient_margin.value_or(-v.fixed_wing.cl_max), v.fixed_wing.cl_max,
+           "lift coefficient");
+    }
+    push(f.power_margin_w, v.max_power_w, "power");
+    if (!fixed)
+      push(f.airspeed_margin_mps.value_or(0.0), v.rotorcraft.max_speed_mps, "airspeed");
+    const double speed = x[4 * k] * scale_[4 * k];
+    out.constraints.push_back((speed - raw_climb[k]) / v.cruise_speed_mps);
+    out.constraints.push_back((speed + raw_climb[k]) / v.cruise_speed_mps);
+    const double h = trajectory.primitive_start(k + 1).altitude_m();
+    out.constraints.push_back((h - options_.min_altitude_m) / hscale - kLimitInset);
+    out.constraints.push_back((options_.max_altitude_m - h) / hscale - kLimitInset);
+  }
+  // Goal: the inscribed square of the position disc and linear heading/altitude bands, all at
+  // kGoalShare of the tolerance, so that gradients are informative at the goal itself (a
+  // squared-distance form is flat there) and a point within the solver's constraint tolerance
+  // still meets the exact tolerance.
+  const State end = trajectory.end();
+  const double tol = kGoalShare * goal_.position_tolerance_m;
+  const double half_side = tol / std::sqrt(2.0);
+  for (int axis = 0; axis < 2; ++axis) {
+    const double miss = end.position_ned_m[axis] - goal_.position_ned_m[axis];
+    out.constraints.push_back((half_side - miss) / tol);
+    out.constraints.push_back((half_side + miss) / tol);
+  }
+  if (goal_.heading_tolerance_rad) {
+    const double htol = kGoalShare * *goal_.heading_tolerance_rad;
+    const double miss = wrap_pi(end.heading_rad - goal_.heading_rad);
+    out.constraints.push_back((htol - miss) / htol);
+    out.constraints.push_back((htol + miss) / htol);
+  }
+  const double atol = kGoalShare * goal_.altitude_tolerance_m;
+  const double dh = end.altitude_m() - (-goal_.position_ned_m.z());
+  out.constraints.push_back((atol - dh) / atol);
+  out.constraints.push_back((atol + dh) / atol);
+  const double cell = field_.geometry().cell_m;
+  double risk = 0.0;
+  for (std::size_t k = 0; k < primitives.size(); ++k) {
+    const std::vector<double>& nodes = nodes_[k];
+    const std::vector<double>& weights = weights_[k];
+    const double dt = primitives[k].duration_s;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const Vec2 p = trajectory.state_in_primitive(k, 0.5 * dt * (1.0 + nodes[i])).position_ne();
+      sum += weights[i] * field_.rate_per_h(p);
+    }
+    risk += 0.5 * dt * sum / kSecondsPerHour;
+    const std::size_t samples = clearance_samples_[k];
+    for (std::size_t i = 1; i <= samples; ++i) {
+      const double tau = dt * static_cast<double>(i) / static_cast<double>(samples);
+      const Vec2 p = trajectory.state_in_primitive(k, std::min(tau, dt)).position_ne();
+      out.constraints.push_back((field_.clearance_m(p) - options_.clearance_m) / cell);
+    }
+  }
+  out.objective = (risk + options_.lambda_per_s * trajectory.duration_s()) / objective_scale_;
+  return out;
+}
+
+ProblemDerivatives TrajectoryProblem::derivatives(const std::vector<double>& x) const {
+  ProblemDerivatives d;
+  d.values = evaluate(x);
+  d.evaluations = 1;
+  const std::size_t n = variable_count();
+  const std::size_t m = constraint_count();
+  d.objective_gradient.assign(n, 0.0);
+  d.constraint_jacobian.assign(m * n, 0.0);
+  const double base_step = std::cbrt(std::numeric_limits<double>::epsilon());
+  std::vector<double> probe = x;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double h = base_step * std::max(1.0, std::abs(x[j]));
+    double hi = x[j] + h;
+    double lo = x[j] - h;
+    if (hi > upper_[j])
+      hi = x[j];
+    if (lo < lower_[j])
+      lo = x[j];
+    if (hi == lo)
+      continue;  // a bound interval narrower than the step: the derivative is not used
+    auto at = [&](double value) {
+      if (value == x[j])
+        return d.values;
+      probe[j] = value;
+      ++d.evaluations;
+      return evaluate(probe);
+    };
+    const ProblemValues up = at(hi);
+    const ProblemValues down = at(lo);
+    probe[j] = x[j];
+    const double span = hi - lo;
+    d.objective_gradient[j] = (up.objective - down.objective) / span;
+    for (std::size_t i = 0; i < m; ++i)
+      d.constraint_jacobian[i * n + j] = (up.constraints[i] - down.constraints[i]) / span;
+  }
+  return d;
+}
+
+std::vector<std::string> TrajectoryProblem::violations(const Trajectory& trajectory) const {
+  std::vector<std::string> out;
+  const auto feas = check_feasibility(trajectory, scene_.vehicle, scene_.reference_alt_msl_m,
+                                      options_.gravity_mps2);
+  for (std::size_t k = 0; k < feas.size(); ++k) {
+    if (!feas[k].feasible)
+      out.push_back("primitive " + std::to_string(k) + " infeasible: " + feas[k].reason);
+  }
+  // Altitude is linear in time within a primitive, so its ends bound it.
+  constexpr double kSlack_m = 1e-6;  // rounding of the closed-form end states
+  for (std::size_t k = 0; k <= trajectory.size(); ++k) {
+    const double h = trajectory.primitive_start(k).altitude_m();
+    if (h < options_.min_altitude_m - kSlack_m || h > options_.max_altitude_m + kSlack_m) {
+      out.push_back("altitude " + format_exact(h) + " m at the start of primitive " +
+                    std::to_string(k) + " is outside [" + format_exact(options_.min_altitude_m) +
+                    ", " + format_exact(options_.max_altitude_m) + "] m");
+    }
+  }
+  const State end = trajectory.end();
+  const double miss = (end.position_ne() - goal_.position_ned_m.head<2>()).norm();
+  if (miss > goal_.position_tolerance_m + kSlack_m) {
+    out.push_back("end is " + format_exact(miss) + " m from the goal (tolerance " +
+                  format_exact(goal_.position_tolerance_m) + " m)");
+  }
+  if (goal_.heading_tolerance_rad) {
+    const double err = heading_error_rad(end.heading_rad, goal_.heading_rad);
+    if (err > *goal_.heading_tolerance_rad + 1e-9) {
+      out.push_back("end heading is " + format_exact(err) + " rad off the goal's (tolerance " +
+                    format_exact(*goal_.heading_tolerance_rad) + " rad)");
+    }
+  }
+  const double dh = std::abs(end.altitude_m() + goal_.position_ned_m.z());
+  if (dh > goal_.altitude_tolerance_m + kSlack_m) {
+    out.push_back("end altitude is " + format_exact(dh) + " m off the goal's (tolerance " +
+                  format_exact(goal_.altitude_tolerance_m) + " m)");
+  }
+  const Layers& layers = scene_.layers;
+  for (const State& s : trajectory.sample_by_distance(0.25 * layers.geometry().cell_m)) {
+    const Vec2 p = s.position_ne();
+    const std::string at = "track sample at (" + format_exact(p.x()) + ", " + format_exact(p.y()) +
+                           ") m, t = " + format_exact(s.time_s) + " s";
+    const auto cell = layers.geometry().cell_of(p);
+    if (!cell) {
+      out.push_back(at + " is outside the map");
+      break;
+    }
+    if (layers.is_no_fly(p)) {
+      out.push_back(at + " is in a no-fly cell");
+      break;
+    }
+    double ground = layers.terrain_at(p).value_or(0.0);
+    if (layers.obstacle_height_m)
+      ground += (*layers.obstacle_height_m)[*cell];
+    if (s.altitude_m() - ground < options_.terrain_clearance_m - kSlack_m) {
+      out.push_back(at + " is " + format_exact(s.altitude_m() - ground) +
+                    " m above terrain and obstacles (clearance " +
+                    format_exact(options_.terrain_clearance_m) + " m)");
+      break;
+    }
+  }
+  return out;
+}
+
+}  // namespace riskplan

@@ -1,0 +1,105 @@
+#include "riskplan/risk/map_evaluator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "riskplan/core/error.hpp"
+
+namespace riskplan {
+
+void MapEvaluatorOptions::validate() const {
+  require_positive(max_step_s, "map evaluator max_step_s");
+}
+
+RiskMapEvaluator::RiskMapEvaluator(const RiskMap& map, const MapEvaluatorOptions& options)
+    : RiskMapEvaluator(map.total_per_h, map.blocked, options) {
+  for (const EventMap& e : map.events)
+    events_.push_back(e.risk_per_h);
+}
+
+RiskMapEvaluator::RiskMapEvaluator(Grid<double> total_per_h, std::optional<Grid<double>> blocked,
+                                   const MapEvaluatorOptions& options)
+    : total_(std::move(total_per_h)), options_(options) {
+  options_.validate();
+  total_.geometry().validate();
+  for (std::size_t i = 0; i < total_.size(); ++i) {
+    const double v = total_.values()[i];
+    if (!std::isfinite(v) || v < 0.0) {
+      throw InputError("risk map for the map evaluator: cell (" +
+                       std::to_string(i / total_.cols()) + ", " +
+                       std::to_string(i % total_.cols()) + ") holds " + std::to_string(v) +
+                       "; it needs the unmasked map (finite, >= 0), not the -1 marks of eq 12");
+    }
+  }
+  if (blocked) {
+    if (!blocked->geometry().same_as(total_.geometry())) {
+      throw InputError("blocked mask " + blocked->geometry().describe() +
+                       " does not match the risk map " + total_.geometry().describe());
+    }
+    blocked_ = std::move(*blocked);
+  } else {
+    blocked_ = Grid<double>(total_.geometry(), 0.0);
+  }
+}
+
+RiskResult RiskMapEvaluator::evaluate(const Trajectory& trajectory, const RiskScene&) const {
+  return evaluate(trajectory);
+}
+
+RiskResult RiskMapEvaluator::evaluate(const Trajectory& trajectory) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  RiskResult out;
+  out.method = name();
+  out.duration_s = trajectory.duration_s();
+  const GridGeometry& g = total_.geometry();
+  std::vector<double> event_sums(events_.size(), 0.0);
+  std::size_t samples = 0, blocked = 0;
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    const Primitive& p = trajectory.primitives()[k];
+    PrimitiveRisk pr;
+    pr.index = k;
+    pr.duration_s = p.duration_s;
+    // Midpoint rule on n equal steps: exact for a map that is constant along the primitive.
+    const double ground_speed = std::sqrt(
+        std::max(0.0, p.airspeed_mps * p.airspeed_mps - p.climb_rate_mps * p.climb_rate_mps));
+    double step = options_.max_step_s;
+    if (ground_speed > 0.0)
+      step = std::min(step, 0.25 * g.cell_m / ground_speed);
+    const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(p.duration_s / step)));
+    const double dt = p.duration_s / static_cast<double>(n);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const State s = trajectory.state_in_primitive(k, (static_cast<double>(i) + 0.5) * dt);
+      const auto cell = g.cell_of(s.position_ne());
+      if (!cell) {
+        throw InputError("trajectory leaves the risk map at t = " + std::to_string(s.time_s) +
+                         " s (north " + std::to_string(s.position_ne().x()) + " m, east " +
+                         std::to_string(s.position_ne().y()) + " m); map " + g.describe());
+      }
+      sum += total_[*cell] * dt / 3600.0;
+      for (std::size_t e = 0; e < events_.size(); ++e)
+        event_sums[e] += events_[e][*cell] * dt / 3600.0;
+      ++samples;
+      if (blocked_[*cell] > 0.5)
+        ++blocked;
+    }
+    pr.fatalities_per_mission = sum;
+    pr.fatalities_per_flight_hour = p.duration_s > 0.0 ? sum * 3600.0 / p.duration_s : 0.0;
+    out.fatalities_per_mission += sum;
+    out.primitives.push_back(std::move(pr));
+  }
+  const double hours = out.duration_s / 3600.0;
+  out.fatalities_per_flight_hour = hours > 0.0 ? out.fatalities_per_mission / hours : 0.0;
+  for (std::size_t e = 0; e < events_.size(); ++e) {
+    out.events_per_flight_hour[std::string(to_string(kMapEvents[e]))] =
+        hours > 0.0 ? event_sums[e] / hours : 0.0;
+  }
+  out.report = std::to_string(samples) + " map samples, " + std::to_string(blocked) +
+               " of them in cells where 001 eq 12 forbids flight (no-fly or obstacle)";
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace riskplan

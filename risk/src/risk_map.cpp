@@ -1,0 +1,660 @@
+#include "riskplan/risk/risk_map.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "riskplan/core/error.hpp"
+#include "riskplan/risk/ballistic.hpp"
+#include "riskplan/risk/descent.hpp"
+#include "riskplan/risk/fft_convolution.hpp"
+#include "riskplan/risk/flyaway.hpp"
+#include "riskplan/risk/impact_probability.hpp"
+#include "riskplan/risk/uncertainty.hpp"
+#include "riskplan/risk/wind_model.hpp"
+
+namespace riskplan {
+
+Distribution default_map_airspeed(const Vehicle& vehicle) {
+  if (vehicle.type == VehicleType::rotorcraft)
+    return Distribution::uniform(0.0, vehicle.rotorcraft.max_speed_mps);
+  return Distribution::normal(vehicle.cruise_speed_mps, 0.1 * vehicle.cruise_speed_mps);
+}
+
+void RiskMapOptions::validate() const {
+  altitude_m.validate("risk map altitude_m");
+  if (!(altitude_m.mean() > 0.0))
+    throw InputError("risk map altitude_m must have a mean > 0, got " + altitude_m.to_string());
+  if (airspeed_mps) {
+    airspeed_mps->validate("risk map airspeed_mps");
+    if (airspeed_mps->mean() < 0.0) {
+      throw InputError("risk map airspeed_mps must have a mean >= 0, got " +
+                       airspeed_mps->to_string());
+    }
+  }
+  require_non_negative(cell_m, "risk map cell_m");
+  require_positive(threshold_per_h, "risk map threshold_per_h");
+  person.validate();
+  fatality.validate();
+  if (!(sheltering_without_layer >= 0.0 && sheltering_without_layer <= 10.0)) {
+    throw InputError("risk map sheltering_without_layer must be in [0, 10], got " +
+                     std::to_string(sheltering_without_layer));
+  }
+  if (flyaway_max_range_m)
+    require_positive(*flyaway_max_range_m, "risk map flyaway_max_range_m");
+  if (flyaway_sigma_va_m)
+    require_positive(*flyaway_sigma_va_m, "risk map flyaway_sigma_va_m");
+  if (!(flyaway_beta >= 0.0 && flyaway_beta <= 1.0))
+    throw InputError("risk map flyaway_beta must be in [0, 1], got " +
+                     std::to_string(flyaway_beta));
+  require_positive(air_density_kgpm3, "risk map air_density_kgpm3");
+  require_positive(gravity_mps2, "risk map gravity_mps2");
+  if (nodes_per_dimension < 1)
+    throw InputError("risk map nodes_per_dimension must be >= 1");
+  if (max_descent_evaluations < 1)
+    throw InputError("risk map max_descent_evaluations must be >= 1");
+  if (flyaway_subsamples < 1)
+    throw InputError("risk map flyaway_subsamples must be >= 1");
+  if (max_kernel_cells < 1)
+    throw InputError("risk map max_kernel_cells must be >= 1");
+  require_positive(node_spacing_cells, "risk map node_spacing_cells");
+}
+
+const EventMap& RiskMap::event(DescentEvent e) const {
+  for (const EventMap& m : events) {
+    if (m.event == e)
+      return m;
+  }
+  throw InputError("risk map has no event " + std::string(to_string(e)));
+}
+
+namespace {
+
+double rate_of(DescentEvent e, const FailureRates& r) {
+  switch (e) {
+    case DescentEvent::ballistic:
+      return r.ballistic_per_h;
+    case DescentEvent::glide:
+      return r.glide_per_h;
+    case DescentEvent::parachute:
+      return r.parachute_per_h;
+    case DescentEvent::flyaway:
+      return r.flyaway_per_h;
+  }
+  return 0.0;
+}
+
+void validate_rates(const FailureRates& r) {
+  require_non_negative(r.ballistic_per_h, "failure rate ballistic_per_h");
+  require_non_negative(r.glide_per_h, "failure rate glide_per_h");
+  require_non_negative(r.parachute_per_h, "failure rate parachute_per_h");
+  require_non_negative(r.flyaway_per_h, "failure rate flyaway_per_h");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Layers on the map cell.
+
+/// Largest value of the source cells each target cell overlaps with a positive area (0 where it
+/// overlaps none): a tall building or a no-fly cell anywhere in a map cell marks the map cell.
+Grid<double> resample_max(const Grid<double>& src, const GridGeometry& target) {
+  Grid<double> out(target, 0.0);
+  const GridGeometry& s = src.geometry();
+  const double eps = 1e-9 * std::min(s.cell_m, target.cell_m);
+  const auto range = [&](double lo, double hi, double origin, std::size_t n, bool down) {
+    // Target indices whose cells overlap (lo, hi) along one axis.
+    const double a = (down ? origin - hi : lo - origin) / target.cell_m;
+    const double b = (down ? origin - lo : hi - origin) / target.cell_m;
+    const long first = std::max(0L, static_cast<long>(std::floor(a + eps / target.cell_m)));
+    const long last = std::min(static_cast<long>(n) - 1,
+                               static_cast<long>(std::ceil(b - eps / target.cell_m)) - 1);
+    return std::pair<long, long>(first, last);
+  };
+  for (std::size_t r = 0; r < s.rows; ++r) {
+    const double top = s.north_m - static_cast<double>(r) * s.cell_m;
+    const auto [r0, r1] = range(top - s.cell_m, top, target.north_m, target.rows, true);
+    for (std::size_t c = 0; c < s.cols; ++c) {
+      const double v = src(r, c);
+      if (v == 0.0)
+        continue;
+      const double left = s.west_m + static_cast<double>(c) * s.cell_m;
+      const auto [c0, c1] = range(left, left + s.cell_m, target.west_m, target.cols, false);
+      for (long i = r0; i <= r1; ++i) {
+        for (long j = c0; j <= c1; ++j) {
+          double& o = out(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
+          o = std::max(o, v);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+/// Area-weighted mean over the covered part of each target cell (for factors such as S, where
+/// the uncovered part is unknown rather than zero).
+Grid<double> resample_mean(const Grid<double>& src, const GridGeometry& target) {
+  Grid<double> sum = resample_density(src, target);
+  const Grid<double> cover = resample_density(Grid<double>(src.geometry(), 1.0), target);
+  for (std::size_t i = 0; i < sum.size(); ++i) {
+    const double c = cover.values()[i];
+    sum.values()[i] = c > 0.0 ? sum.values()[i] / c : 0.0;
+  }
+  return sum;
+}
+
+struct MapLayers {
+  Layers layers;
+  Grid<double> no_fly, obstacle;  // 0/1 masks of eq 12's two conditions
+};
+
+MapLayers map_layers(const Layers& in, double cell_m, double flight_altitude_m) {
+  in.validate();
+  const GridGeometry& src = in.geometry();
+  const double cell = cell_m > 0.0 ? cell_m : src.cell_m;
+  const bool same = std::abs(cell - src.cell_m) <= 1e-9 * src.cell_m;
+  MapLayers out;
+  out.layers.population_ppm2 =
+      same ? in.population_ppm2 : resample_density(in.population_ppm2, cell);
+  const GridGeometry g = out.layers.population_ppm2.geometry();
+  if (in.sheltering)
+    out.layers.sheltering = same ? *in.sheltering : resample_mean(*in.sheltering, g);
+  if (in.terrain_height_m)
+    out.layers.terrain_height_m =
+        same ? *in.terrain_height_m : resample_mean(*in.terrain_height_m, g);
+  if (in.obstacle_height_m)
+    out.layers.obstacle_height_m =
+        same ? *in.obstacle_height_m : resample_max(*in.obstacle_height_m, g);
+  if (in.no_fly)
+    out.layers.no_fly = same ? *in.no_fly : resample_max(*in.no_fly, g);
+  // Eq 12 on the source cells, then carried to the map cells by "any overlapped cell".
+  Grid<double> no_fly(src, 0.0), obstacle(src, 0.0);
+  for (std::size_t i = 0; i < src.size(); ++i) {
+    if (in.no_fly && in.no_fly->values()[i] > 0.5)
+      no_fly.values()[i] = 1.0;
+    const double top = (in.obstacle_height_m ? in.obstacle_height_m->values()[i] : 0.0) +
+                       (in.terrain_height_m ? in.terrain_height_m->values()[i] : 0.0);
+    if (in.obstacle_height_m && top >= flight_altitude_m)
+      obstacle.values()[i] = 1.0;
+  }
+  out.no_fly = same ? no_fly : resample_max(no_fly, g);
+  out.obstacle = same ? obstacle : resample_max(obstacle, g);
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Kernels.
+
+DescentUncertainty map_uncertainty(const Vehicle& v, const RiskMapOptions& o) {
+  DescentUncertainty u;
+  u.altitude_m = o.altitude_m;
+  u.airspeed_mps = o.airspeed_mps.value_or(default_map_airspeed(v));
+  u.vertical_speed_mps = v.descent.initial_vertical_speed_mps;
+  u.heading_rad = Distribution::uniform(0.0, 2.0 * kPi);  // 001 3: any direction
+  u.drag_coef = v.descent.ballistic_drag_coef;
+  u.glide_ratio = v.descent.glide_ratio;
+  u.parachute_drag_coef = v.descent.parachute_drag_coef;
+  return u;
+}
+
+KernelOptions kernel_options(const RiskMapOptions& o, double cell_m) {
+  KernelOptions k;
+  k.cell_m = cell_m;
+  k.nodes_per_dimension = o.nodes_per_dimension;
+  k.max_descent_evaluations = o.max_descent_evaluations;
+  k.max_cells = o.max_kernel_cells;
+  k.node_spacing_cells = o.node_spacing_cells;
+  k.frame = ImpactFrame::ground;  // 001 3.5-3.7: the wind adds to the impact velocity
+  return k;
+}
+
+/// The flyaway density integrated over map cells (s x s midpoints) in the box of offsets that can
+/// reach the map from any of its cells, clipped to the density's support. The density is
+/// normalised analytically (flyaway.hpp), so the mass outside the box is 1 minus the sum.
+ImpactKernel flyaway_kernel(const Vehicle& v, const Wind& wind, const RiskMapOptions& o,
+                            double cell, const GridGeometry& map) {
+  FlyawayParams p;
+  p.max_range_m = o.flyaway_max_range_m.value_or(0.5 * v.endurance_s * v.cruise_speed_mps);
+  if (!(p.max_range_m > 0.0)) {
+    throw InputError("vehicle '" + v.name +
+                     "' has no endurance_s: give the risk map flyaway_max_range_m");
+  }
+  p.sigma_va_m = o.flyaway_sigma_va_m.value_or(0.1 * p.max_range_m);
+  p.cruise_speed_mps = v.cruise_speed_mps;
+  p.beta = o.flyaway_beta;
+  p.wind_ne = WindModel::from_wind(wind).mean_velocity_ne();
+  p.mass_kg = v.mass_kg;
+  // 001 3.4: the flyaway ends in an uncontrolled glide at the mean glide ratio.
+  const double ratio = v.descent.glide_ratio.mean();
+  p.impact_speed_mps = v.descent.glide_speed_mps * std::hypot(1.0, 1.0 / ratio);
+  p.impact_angle_rad = std::atan2(1.0, ratio);
+  const FlyawayDensity density(p);
+  const long reach = static_cast<long>(
+      std::ceil(std::max(density.max_linear_radius_m(), 10.0 * p.sigma_va_m) / cell));
+  const long rows = std::min(static_cast<long>(map.rows) - 1, reach);
+  const long cols = std::min(static_cast<long>(map.cols) - 1, reach);
+  GridGeometry g;
+  g.cell_m = cell;
+  g.rows = static_cast<std::size_t>(2 * rows + 1);
+  g.cols = static_cast<std::size_t>(2 * cols + 1);
+  g.north_m = (static_cast<double>(rows) + 0.5) * cell;
+  g.west_m = -(static_cast<double>(cols) + 0.5) * cell;
+  if (static_cast<double>(g.rows) * static_cast<double>(g.cols) >
+      static_cast<double>(o.max_kernel_cells)) {
+    throw InputError("flyaway kernel of " + g.describe() + " exceeds max_kernel_cells " +
+                     std::to_string(o.max_kernel_cells) + "; use a larger map cell");
+  }
+  Grid<double> prob(g, 0.0), energy(g, 0.0), angle(g, 0.0), horizontal(g, 0.0), vertical(g, 0.0);
+  const std::size_t s = o.flyaway_subsamples;
+  const double sub = cell / static_cast<double>(s);
+  const double e = 0.5 * p.mass_kg * p.impact_speed_mps * p.impact_speed_mps;
+  double total = 0.0;
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      const Vec2 centre = g.cell_center({r, c});
+      double sum = 0.0;
+      for (std::size_t i = 0; i < s; ++i) {
+        for (std::size_t j = 0; j < s; ++j) {
+          const Vec2 q(centre.x() + 0.5 * cell - (static_cast<double>(i) + 0.5) * sub,
+                       centre.y() - 0.5 * cell + (static_cast<double>(j) + 0.5) * sub);
+          sum += density.density(q);
+        }
+      }
+      const double m = sum * sub * sub;
+      if (!(m > 0.0))
+        continue;
+      prob(r, c) = m;
+      energy(r, c) = e;
+      angle(r, c) = p.impact_angle_rad;
+      horizontal(r, c) = p.impact_speed_mps * std::cos(p.impact_angle_rad);
+      vertical(r, c) = p.impact_speed_mps * std::sin(p.impact_angle_rad);
+      total += m;
+    }
+  }
+  // The midpoint rule can overshoot the exact unit mass by its quadrature error when the box
+  // holds the whole support; the lost mass is then zero, not negative.
+  const double lost = std::clamp(1.0 - total, 0.0, 1.0);
+  return ImpactKernel(std::move(prob), std::move(energy), std::move(angle), std::move(horizontal),
+                      std::move(vertical), lost, 0.0);
+}
+
+std::optional<ImpactKernel> map_kernel_on(DescentEvent event, const Vehicle& v, const Wind& wind,
+                                          const RiskMapOptions& o, const GridGeometry& map) {
+  o.validate();
+  v.validate();
+  wind.validate();
+  const double cell = map.cell_m;
+  const DescentUncertainty u = map_uncertainty(v, o);
+  const WindModel w = WindModel::from_wind(wind);
+  const KernelOptions k = kernel_options(o, cell);
+  const double m = v.mass_kg;
+  switch (event) {
+    case DescentEvent::ballistic: {
+      const BallisticDescent model(
+          {m, v.descent.frontal_area_m2, o.air_density_kgpm3, o.gravity_mps2});
+      return build_kernel(model, u, w, k);
+    }
+    case DescentEvent::glide: {
+      const GlideDescent model({m, v.descent.glide_speed_mps});
+      return build_kernel(model, u, w, k);
+    }
+    case DescentEvent::parachute: {
+      if (!(v.descent.parachute_area_m2 > 0.0))
+        return std::nullopt;
+      const ParachuteDescent model({m, v.descent.frontal_area_m2, v.descent.parachute_area_m2,
+                                    v.descent.parachute_deploy_delay_s, o.air_density_kgpm3,
+                                    o.gravity_mps2});
+      return build_kernel(model, u, w, k);
+    }
+    case DescentEvent::flyaway:
+      return flyaway_kernel(v, wind, o, cell, map);
+  }
+  return std::nullopt;
+}
+
+EventMap empty_event(DescentEvent e, double rate, const GridGeometry& g) {
+  EventMap m;
+  m.event = e;
+  m.rate_per_h = rate;
+  m.risk_per_h = m.p_impact = m.expected_energy_j = m.expected_sheltering = m.p_fatality =
+      m.lost_mass = Grid<double>(g, 0.0);
+  return m;
+}
+
+/// Per-cell eq 8 and eq 2 from the expectation sums of one cell.
+struct CellSums {
+  double p_impact = 0.0;    // sum PDF D A_exp
+  double on_map = 0.0;      // sum PDF over cells on the map
+  double energy = 0.0;      // sum PDF E over cells on the map
+  double sheltering = 0.0;  // sum PDF S over cells on the map
+};
+
+void finish_cell(EventMap& m, std::size_t i, const CellSums& s, double kernel_mass,
+                 double kernel_lost, const FatalityModel& fatality) {
+  // Sums come from an FFT whose absolute round-off is ~1e-15 of the kernel mass: a cell whose
+  // on-map mass is below 1e-12 of it has no kernel on the map, and the non-negative sums are
+  // not allowed to turn negative by that round-off.
+  const double p_impact = std::max(0.0, s.p_impact);
+  double energy = 0.0, sheltering = 0.0, pf = 0.0;
+  if (s.on_map > 1e-12 * kernel_mass) {
+    energy = std::max(0.0, s.energy / s.on_map);
+    sheltering = std::clamp(s.sheltering / s.on_map, 0.0, 10.0);
+    pf = fatality.probability(energy, sheltering);
+  }
+  m.p_impact.values()[i] = p_impact;
+  m.expected_energy_j.values()[i] = energy;
+  m.expected_sheltering.values()[i] = sheltering;
+  m.p_fatality.values()[i] = pf;
+  m.risk_per_h.values()[i] = m.rate_per_h * p_impact * pf;
+  m.lost_mass.values()[i] =
+      std::clamp(kernel_lost + std::max(0.0, kernel_mass - std::max(0.0, s.on_map)), 0.0, 1.0);
+}
+
+/// True when a kernel field is the same on every cell with probability (flyaway's energy and
+/// angle): its weighted correlation is then the constant times the plain one.
+std::optional<double> constant_field(const ImpactKernel& k, const Grid<double>& field) {
+  std::optional<double> value;
+  for (std::size_t i = 0; i < field.size(); ++i) {
+    if (!(k.probability().values()[i] > 0.0))
+      continue;
+    if (!value)
+      value = field.values()[i];
+    else if (field.values()[i] != *value)
+      return std::nullopt;
+  }
+  return value;
+}
+
+/// Summed-area table of a kernel field: the sum over any rectangle of kernel cells in O(1).
+/// The indicator layer of "on the map" correlated with a kernel is such a rectangle sum (the
+/// kernel cells that land on the map), so it needs no transform and carries no FFT round-off.
+class KernelRectangleSums {
+ public:
+  KernelRectangleSums(const Grid<double>& k, const std::function<double(std::size_t)>& value)
+      : cols_(k.cols() + 1), sums_((k.rows() + 1) * (k.cols() + 1), 0.0) {
+    for (std::size_t a = 0; a < k.rows(); ++a) {
+      for (std::size_t b = 0; b < k.cols(); ++b) {
+        sums_[(a + 1) * cols_ + b + 1] = value(a * k.cols() + b) + sums_[a * cols_ + b + 1] +
+                                         sums_[(a + 1) * cols_ + b] - sums_[a * cols_ + b];
+      }
+    }
+  }
+  /// Sum over kernel rows [a0, a1) and columns [b0, b1).
+  double sum(std::size_t a0, std::size_t a1, std::size_t b0, std::size_t b1) const {
+    if (a0 >= a1 || b0 >= b1)
+      return 0.0;
+    return sums_[a1 * cols_ + b1] - sums_[a0 * cols_ + b1] - sums_[a1 * cols_ + b0] +
+           sums_[a0 * cols_ + b0];
+  }
+
+ private:
+  std::size_t cols_;
+  std::vector<double> sums_;
+};
+
+/// Kernel index range [first, last) that lands on [0, n) from map index i with offset o.
+std::pair<std::size_t, std::size_t> on_map_range(long i, long o, long kernel_n, long n) {
+  const long first = std::clamp(-i - o, 0L, kernel_n);
+  const long last = std::clamp(n - i - o, 0L, kernel_n);
+  return {static_cast<std::size_t>(first), static_cast<std::size_t>(std::max(first, last))};
+}
+
+void fft_event(EventMap& m, const ImpactKernel& k, const Layers& layers,
+               const ExposedAreaModel& area, const FatalityModel& fatality,
+               const RiskMapOptions& o) {
+  const GridGeometry& g = layers.geometry();
+  const FftCorrelator corr(g, k.geometry());
+  const Grid<double>& p = k.probability();
+  const auto& pv = p.values();
+  const auto angle_const = constant_field(k, k.mean_angle_rad());
+  const auto spectrum_p = corr.kernel_spectrum(p);
+  const auto density = corr.layer_spectrum(layers.population_ppm2);
+  // eq 7: sum PDF D A_exp(theta); a constant angle factors out.
+  Grid<double> p_impact(g, 0.0);
+  double area_factor = 1.0;
+  if (angle_const) {
+    p_impact = corr.correlate(density, spectrum_p);
+    area_factor = area.area_m2(*angle_const);
+  } else {
+    Grid<double> pa(p.geometry(), 0.0);
+    for (std::size_t i = 0; i < pa.size(); ++i) {
+      if (pv[i] > 0.0)
+        pa.values()[i] = pv[i] * area.area_m2(k.mean_angle_rad().values()[i]);
+    }
+    p_impact = corr.correlate(density, corr.kernel_spectrum(pa));
+  }
+  // eq 10 numerator: sum PDF S over the map.
+  std::optional<Grid<double>> shelter;
+  if (layers.sheltering)
+    shelter = corr.correlate(corr.layer_spectrum(*layers.sheltering), spectrum_p);
+  // On-map mass and eq 9's numerator as rectangle sums of the kernel.
+  const KernelRectangleSums mass_sums(p, [&](std::size_t i) { return pv[i]; });
+  const KernelRectangleSums energy_sums(
+      p, [&](std::size_t i) { return pv[i] > 0.0 ? pv[i] * k.mean_energy_j().values()[i] : 0.0; });
+  const KernelOffsets off = kernel_offsets(k.geometry(), g.cell_m);
+  const long kr = static_cast<long>(p.rows()), kc = static_cast<long>(p.cols());
+  const double mass = k.mass();
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    const auto [a0, a1] =
+        on_map_range(static_cast<long>(r), off.first_row, kr, static_cast<long>(g.rows));
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      const auto [b0, b1] =
+          on_map_range(static_cast<long>(c), off.first_col, kc, static_cast<long>(g.cols));
+      const std::size_t i = r * g.cols + c;
+      CellSums s;
+      s.p_impact = area_factor * p_impact.values()[i];
+      s.on_map = mass_sums.sum(a0, a1, b0, b1);
+      s.energy = energy_sums.sum(a0, a1, b0, b1);
+      s.sheltering = shelter ? shelter->values()[i] : o.sheltering_without_layer * s.on_map;
+      finish_cell(m, i, s, mass, k.lost_mass(), fatality);
+    }
+  }
+}
+
+void direct_event(EventMap& m, const ImpactKernel& k, const Layers& layers,
+                  const ExposedAreaModel& area, const FatalityModel& fatality,
+                  const RiskMapOptions& o, const std::vector<CellIndex>& cells,
+                  const std::function<void()>& tick) {
+  const GridGeometry& g = layers.geometry();
+  for (const CellIndex& c : cells) {
+    const CasualtyExpectation001 e = casualty_expectation_001(k, g.cell_center(c), layers, area,
+                                                              fatality, o.sheltering_without_layer);
+    const std::size_t i = c.row * g.cols + c.col;
+    m.p_impact.values()[i] = e.p_impact;
+    m.expected_energy_j.values()[i] = e.expected_energy_j;
+    m.expected_sheltering.values()[i] = e.expected_sheltering;
+    m.p_fatality.values()[i] = e.p_fatality;
+    m.risk_per_h.values()[i] = m.rate_per_h * e.p_casualty;
+    m.lost_mass.values()[i] = std::clamp(k.lost_mass() + e.mass_off_map, 0.0, 1.0);
+    if (tick)
+      tick();
+  }
+}
+
+void update_stats(MapStats& s, double v, std::size_t n) {
+  if (n == 0) {
+    s.min = s.max = v;
+  } else {
+    s.min = std::min(s.min, v);
+    s.max = std::max(s.max, v);
+  }
+  s.mean += v;
+}
+
+/// Runs job(0..n-1) on up to `threads` threads (0: one per core), the largest jobs first
+/// (flyaway, glide, parachute, ballistic: the order of their kernel sizes). Rethrows the first
+/// exception after all threads have stopped.
+void run_parallel(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& job) {
+  const std::size_t order[] = {3, 1, 2, 0};
+  unsigned t = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
+  t = static_cast<unsigned>(std::min<std::size_t>(t, n));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  const auto worker = [&] {
+    for (std::size_t i; (i = next++) < n;) {
+      try {
+        job(n == 4 ? order[i] : i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(error_mutex);
+        if (!error)
+          error = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned i = 1; i < t; ++i)
+    pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool)
+    th.join();
+  if (error)
+    std::rethrow_exception(error);
+}
+
+enum class Method { fft, direct };
+
+RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const FailureRates& rates,
+                const RiskMapOptions& o, Method method,
+                const std::optional<std::vector<CellIndex>>& only,
+                const RiskMapProgress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  o.validate();
+  v.validate();
+  wind.validate();
+  validate_rates(rates);
+  RiskMap map;
+  map.flight_altitude_m = o.altitude_m.mean();
+  MapLayers ml = map_layers(in, o.cell_m, map.flight_altitude_m);
+  map.layers = std::move(ml.layers);
+  map.geometry = map.layers.geometry();
+  const GridGeometry& g = map.geometry;
+  std::vector<CellIndex> cells;
+  if (method == Method::direct) {
+    if (only) {
+      for (const CellIndex& c : *only) {
+        if (c.row >= g.rows || c.col >= g.cols) {
+          throw InputError("risk map cell (" + std::to_string(c.row) + ", " +
+                           std::to_string(c.col) + ") is outside " + g.describe());
+        }
+      }
+      cells = *only;
+    } else {
+      for (std::size_t r = 0; r < g.rows; ++r)
+        for (std::size_t c = 0; c < g.cols; ++c)
+          cells.push_back({r, c});
+    }
+  }
+  const ExposedArea001 area(v.descent.characteristic_radius_m, o.person);
+  const Fatality001 fatality(o.fatality);
+  const std::size_t total = method == Method::fft ? kMapEvents.size() : 4 * cells.size();
+  std::size_t done = 0;
+  std::mutex progress_mutex;
+  const auto advance = [&](std::size_t items) {
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    done += items;
+    if (progress)
+      progress(done, total);
+  };
+  const auto run_event = [&](std::size_t e) {
+    const DescentEvent event = kMapEvents[e];
+    EventMap& m = map.events[e];
+    m = empty_event(event, rate_of(event, rates), g);
+    const auto kernel = map_kernel_on(event, v, wind, o, g);
+    if (!kernel) {
+      m.modelled = false;
+      advance(method == Method::fft ? 1 : cells.size());
+      return;
+    }
+    m.kernel_mass = kernel->mass();
+    m.kernel_rows = kernel->geometry().rows;
+    m.kernel_cols = kernel->geometry().cols;
+    if (method == Method::fft) {
+      fft_event(m, *kernel, map.layers, area, fatality, o);
+      advance(1);
+    } else {
+      direct_event(m, *kernel, map.layers, area, fatality, o, cells, [&] { advance(1); });
+    }
+  };
+  run_parallel(kMapEvents.size(), o.threads, run_event);
+  map.total_per_h = Grid<double>(g, 0.0);
+  map.blocked = Grid<double>(g, 0.0);
+  map.final_per_h = Grid<double>(g, 0.0);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    double sum = 0.0;
+    for (const EventMap& m : map.events)
+      sum += m.risk_per_h.values()[i];  // eq 13
+    map.total_per_h.values()[i] = sum;
+    const bool blocked = ml.no_fly.values()[i] > 0.5 || ml.obstacle.values()[i] > 0.5;
+    map.blocked.values()[i] = blocked ? 1.0 : 0.0;
+    map.final_per_h.values()[i] = blocked ? -1.0 : sum;  // eq 12
+  }
+  map.summary = summarize_risk_map(map, o.threshold_per_h);
+  map.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return map;
+}
+
+}  // namespace
+
+std::optional<ImpactKernel> risk_map_kernel(DescentEvent event, const Vehicle& vehicle,
+                                            const Wind& wind, const RiskMapOptions& options,
+                                            const GridGeometry& map) {
+  map.validate();
+  return map_kernel_on(event, vehicle, wind, options, map);
+}
+
+RiskMapSummary summarize_risk_map(const RiskMap& map, double threshold_per_h) {
+  require_positive(threshold_per_h, "risk map threshold_per_h");
+  RiskMapSummary s;
+  s.cells = map.geometry.size();
+  s.threshold_per_h = threshold_per_h;
+  std::size_t below = 0;
+  for (std::size_t i = 0; i < s.cells; ++i) {
+    if (map.blocked.values()[i] > 0.5) {
+      if (map.layers.no_fly && map.layers.no_fly->values()[i] > 0.5)
+        ++s.no_fly_cells;
+      else
+        ++s.obstacle_cells;
+      continue;
+    }
+    for (std::size_t e = 0; e < 4; ++e) {
+      update_stats(s.events[e], map.events[e].risk_per_h.values()[i], s.flyable_cells);
+      s.mean_lost_mass[e] += map.events[e].lost_mass.values()[i];
+    }
+    const double v = map.total_per_h.values()[i];
+    update_stats(s.final, v, s.flyable_cells);
+    if (v < threshold_per_h)
+      ++below;
+    ++s.flyable_cells;
+  }
+  if (s.flyable_cells > 0) {
+    const double n = static_cast<double>(s.flyable_cells);
+    for (std::size_t e = 0; e < 4; ++e) {
+      s.events[e].mean /= n;
+      s.mean_lost_mass[e] /= n;
+    }
+    s.final.mean /= n;
+    s.share_below_threshold = static_cast<double>(below) / n;
+  }
+  return s;
+}
+
+RiskMap compute_risk_map(const Layers& layers, const Vehicle& vehicle, const Wind& wind,
+                         const FailureRates& rates, const RiskMapOptions& options,
+                         const RiskMapProgress& progress) {
+  return compute(layers, vehicle, wind, rates, options, Method::fft, std::nullopt, progress);
+}
+
+RiskMap compute_risk_map_direct(const Layers& layers, const Vehicle& vehicle, const Wind& wind,
+                                const FailureRates& rates, const RiskMapOptions& options,
+                                const std::optional<std::vector<CellIndex>>& cells,
+                                const RiskMapProgress& progress) {
+  return compute(layers, vehicle, wind, rates, options, Method::direct, cells, progress);
+}
+
+}  // namespace riskplan

@@ -62,7 +62,7 @@ INSTANTIATE_TEST_SUITE_P(
     Sections, MissionSettingsRefuses,
     ::testing::Values(
         BadSection{"planning: {headings: 6}\n", "planning.headings"},
-        BadSection{"planning: {headings: 6}\n", "multiple of 4"},
+        BadSection{"planning: {headings: 12}\n", "4, 8 or 16"},
         BadSection{"planning: {airspeeds_mps: [20, -3]}\n", "planning.airspeeds_mps[1]"},
         BadSection{"planning: {airspeeds_mps: []}\n", "planning.airspeeds_mps"},
         BadSection{"planning: {lambda_per_s: -1}\n", "planning.lambda_per_s"},

@@ -1,0 +1,126 @@
+#include "riskplan/optimizer/plan_pipeline.hpp"
+
+#include <gtest/gtest.h>
+
+#include "nlp_test_scene.hpp"
+#include "riskplan/core/error.hpp"
+#include "riskplan/risk/dla_corridor.hpp"
+
+namespace riskplan {
+namespace {
+
+PlanningProblem blob_problem() {
+  PlanningProblem p;
+  p.start =
+      Pose{Vec3(test::BlobScene::kBlobNorth_m, 200.0, -test::BlobScene::kAltitude_m), kPi / 2};
+  p.goal = test::BlobScene::goal();
+  p.goal.position_tolerance_m = 40.0;  // one lattice step
+  p.library.airspeeds_mps = {12.0, 18.0, 24.0};
+  p.library.altitude_layers_m = {test::BlobScene::kAltitude_m};
+  p.library.headings = 16;
+  p.library.lattice_spacing_m = 40.0;  // two cells
+  p.min_altitude_m = 60.0;
+  p.max_altitude_m = 120.0;
+  return p;
+}
+
+class PlanPipelineTest : public ::testing::Test {
+ protected:
+  test::BlobScene blob;
+  DlaCorridorEvaluator dla;
+  PlanPipeline pipeline{dla, blob.scene(), blob_problem()};
+};
+
+TEST_F(PlanPipelineTest, PlansAroundTheBlobAndTheRefinementNeverWorsensTheRoute) {
+  PlanOptions o;
+  o.lambda_per_s = 1e-9;
+  const PlanResult lattice_only = pipeline.plan(o);
+  ASSERT_EQ(lattice_only.status, PlanStatus::planned) << lattice_only.message;
+  EXPECT_FALSE(lattice_only.refinement.has_value());
+  EXPECT_TRUE(lattice_only.feasible);
+  const double straight =
+      dla.evaluate(test::BlobScene::straight(), blob.scene()).fatalities_per_mission;
+  EXPECT_LT(lattice_only.risk.fatalities_per_mission, straight / 5.0);
+  o.solver = "nlopt";
+  o.nlp.max_iterations = 40;  // keeps the test short; the bound holds at any iteration count
+  const PlanResult refined = pipeline.plan(o);
+  ASSERT_EQ(refined.status, PlanStatus::planned);
+  ASSERT_TRUE(refined.refinement.has_value());
+  const RefinementResult& r = *refined.refinement;
+  EXPECT_LE(r.final_objective, r.start_objective) << r.reason;
+  // The start of the NLP is the lattice route (merged): same exact risk.
+  EXPECT_NEAR(r.start_fatalities_per_mission, lattice_only.risk.fatalities_per_mission,
+              1e-9 * lattice_only.risk.fatalities_per_mission);
+  EXPECT_TRUE(refined.feasible);
+  for (const State& s : refined.trajectory.sample_by_distance(2.0))
+    ASSERT_FALSE(blob.layers().is_no_fly(s.position_ne()));
+  const State end = refined.trajectory.end();
+  EXPECT_LE((end.position_ne() - blob_problem().goal.position_ned_m.head<2>()).norm(), 40.0);
+}
+
+TEST_F(PlanPipelineTest, ParetoSweepTradesRiskForTimeMonotonically) {
+  const std::vector<double> lambdas = {0.0, 1e-10, 1e-9, 3e-9, 1e-8, 1e-7, 1e-6};
+  const auto points = pipeline.pareto(lambdas, PlanOptions{});
+  ASSERT_EQ(points.size(), lambdas.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    ASSERT_EQ(points[i].status, PlanStatus::planned);
+    if (i == 0)
+      continue;
+    // A* is optimal for each lambda, so time falls and risk rises weakly; the slack covers
+    // the rounding of sums of edge costs (~1e-15 relative).
+    EXPECT_LE(points[i].duration_s, points[i - 1].duration_s * (1 + 1e-12)) << i;
+    EXPECT_GE(points[i].fatalities_per_mission, points[i - 1].fatalities_per_mission * (1 - 1e-12))
+        << i;
+  }
+  EXPECT_LT(points.back().duration_s, points.front().duration_s);  // the sweep does trade
+  EXPECT_GT(points.back().fatalities_per_mission, points.front().fatalities_per_mission);
+}
+
+TEST_F(PlanPipelineTest, ARiskBudgetIsMetAndATighterBudgetGivesASlowerRoute) {
+  const auto ends = pipeline.pareto({0.0, 1e-6}, PlanOptions{});
+  const double r0 = ends[0].fatalities_per_mission;
+  const double r1 = ends[1].fatalities_per_mission;
+  ASSERT_LT(r0, r1);
+  RiskBudget loose;
+  loose.per_mission = r0 + 0.6 * (r1 - r0);
+  RiskBudget tight;
+  tight.per_mission = r0 + 0.05 * (r1 - r0);
+  const BudgetResult a = pipeline.plan_within_budget(loose, PlanOptions{});
+  const BudgetResult b = pipeline.plan_within_budget(tight, PlanOptions{});
+  for (const BudgetResult* r : {&a, &b}) {
+    ASSERT_EQ(r->plan.status, PlanStatus::planned) << r->plan.message;
+    EXPECT_GT(r->lattice_runs, 2u);
+  }
+  EXPECT_LE(a.plan.lattice.risk_per_mission, *loose.per_mission);
+  EXPECT_LE(b.plan.lattice.risk_per_mission, *tight.per_mission);
+  EXPECT_GT(b.plan.lattice.duration_s, a.plan.lattice.duration_s);
+}
+
+TEST_F(PlanPipelineTest, ABudgetBelowTheMinimumRiskIsReportedOverBudget) {
+  const auto min_risk = pipeline.pareto({0.0}, PlanOptions{});
+  RiskBudget budget;
+  budget.per_mission = 0.5 * min_risk[0].fatalities_per_mission;
+  const BudgetResult r = pipeline.plan_within_budget(budget, PlanOptions{});
+  EXPECT_EQ(r.plan.status, PlanStatus::over_budget);
+  EXPECT_NE(r.plan.message.find("exceeds the risk budget"), std::string::npos);
+  EXPECT_EQ(r.lattice_runs, 1u);
+  RiskBudget both;
+  both.per_mission = 1e-6;
+  both.per_h = 1e-6;
+  EXPECT_THROW(pipeline.plan_within_budget(both, PlanOptions{}), InputError);
+}
+
+TEST(PlanPipeline, AGoalInsideANoFlyZoneIsGoalBlocked) {
+  test::BlobScene blob;
+  const DlaCorridorEvaluator dla;
+  PlanningProblem p = blob_problem();
+  p.goal.position_ned_m = Vec3(test::BlobScene::kBlobNorth_m + 550.0, 1000.0, -100.0);
+  p.goal.position_tolerance_m = 20.0;
+  const PlanPipeline pipeline(dla, blob.scene(), p);
+  const PlanResult r = pipeline.plan(PlanOptions{});
+  EXPECT_EQ(r.status, PlanStatus::goal_blocked);
+  EXPECT_FALSE(r.message.empty());
+}
+
+}  // namespace
+}  // namespace riskplan

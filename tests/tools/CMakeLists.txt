@@ -13,3 +13,19 @@ riskplan_add_test(mission_planner_tests
 target_compile_definitions(mission_planner_tests PRIVATE
   MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")
 add_dependencies(mission_planner_tests mission-planner)
+
+# The plotting module: figures, font, drawing and PNG output (read back with libpng).
+riskplan_add_test(plot_tests
+  SOURCES
+    plot/png_writer_test.cpp
+    plot/map_plot_test.cpp
+    plot/font_test.cpp
+    plot/draw_test.cpp
+    plot/figure_test.cpp
+  DEPS riskplan::plot PNG::PNG)
+
+# The exchange library (exports and route importers).
+add_subdirectory(exchange)
+
+# `mission-planner import` (issue 7), next to the other subcommand tests.
+target_sources(mission_planner_tests PRIVATE mission-planner/import_command_test.cpp)

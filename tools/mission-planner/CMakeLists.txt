@@ -15,3 +15,7 @@ add_executable(mission-planner
 target_compile_definitions(mission-planner PRIVATE RISKPLAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::missions riskplan::optimizer riskplan::risk riskplan::plot
   riskplan::primitives riskplan::core CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# export and import (issue 7): the file formats live in the exchange library.
+target_sources(mission-planner PRIVATE import_command.cpp)
+target_link_libraries(mission-planner PRIVATE riskplan::exchange)

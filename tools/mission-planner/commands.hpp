@@ -30,4 +30,8 @@ void register_study_command(CLI::App& app, int& exit_code);
 /// or MAVLink waypoints.
 void register_export_command(CLI::App& app, int& exit_code);
 
+/// `import MISSION FILE --name NAME --out NEW.yaml`: a .plan, QGC WPL or GeoJSON route added as
+/// a waypoints trajectory.
+void register_import_command(CLI::App& app, int& exit_code);
+
 }  // namespace riskplan::cli

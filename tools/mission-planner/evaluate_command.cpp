@@ -1,7 +1,7 @@
-// `mission-planner evaluate MISSION [--method dla|sif|pof] [--trajectory NAME] [--json]
+// `mission-planner evaluate MISSION [--method dla|sif|pof|map] [--trajectory NAME] [--json]
 // [--csv FILE] [--png FILE]`: per-primitive and total risk of the mission's named trajectories by
-// the DLA or SIF corridor of 000 or the path POF of 004 (evaluator flags and construction are in
-// evaluator_setup.{hpp,cpp}, shared with plan and study).
+// the DLA or SIF corridor of 000, the path POF of 004 or the risk map of 001. The evaluator
+// flags and construction are in evaluator_setup.{hpp,cpp}, shared with plan and study.
 
 #include <filesystem>
 #include <fstream>
@@ -16,10 +16,12 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
+#include "progress.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/plot/map_plot.hpp"
 #include "riskplan/risk/dla_corridor.hpp"
+#include "riskplan/risk/path_pof.hpp"
 #include "riskplan/risk/sif_corridor.hpp"
 
 namespace riskplan::cli {
@@ -76,18 +78,39 @@ nlohmann::json result_json(const Evaluated& e) {
          {"fatalities_per_flight_hour", number_or_null(p.fatalities_per_flight_hour)},
          {"duration_s", p.duration_s}});
   }
-  return {{"name", e.trajectory->name},
-          {"fatalities_per_mission", number_or_null(r.fatalities_per_mission)},
-          {"fatalities_per_flight_hour", number_or_null(r.fatalities_per_flight_hour)},
-          {"duration_s", r.duration_s},
-          {"lost_mass", number_or_null(r.lost_mass)},
-          {"report", r.report},
-          {"primitives", primitives}};
+  nlohmann::json out = {
+      {"name", e.trajectory->name},
+      {"fatalities_per_mission", number_or_null(r.fatalities_per_mission)},
+      {"fatalities_per_flight_hour", number_or_null(r.fatalities_per_flight_hour)},
+      {"duration_s", r.duration_s},
+      {"lost_mass", number_or_null(r.lost_mass)},
+      {"report", r.report},
+      {"primitives", primitives}};
+  // Evaluators that split by descent event (pof, map): fatalities per flight hour per event.
+  if (!r.events_per_flight_hour.empty()) {
+    nlohmann::json events = nlohmann::json::object();
+    for (const auto& [name, value] : r.events_per_flight_hour)
+      events[name] = number_or_null(value);
+    out["events"] = events;
+  }
+  return out;
+}
+
+std::string method_title(const std::string& method) {
+  if (method == "dla")
+    return "DLA corridor risk (000)";
+  if (method == "sif")
+    return "SIF corridor risk (000)";
+  if (method == "pof")
+    return "probability of fatality along the path (004)";
+  if (method == "map")
+    return "risk map of 001 integrated along the track";
+  return method + " risk";
 }
 
 void print_human(const Mission& m, const std::string& method, const std::vector<Evaluated>& all) {
-  std::cout << "Mission " << m.name << " (" << m.file.string()
-            << "): " << (method == "dla" ? "DLA" : "SIF") << " corridor risk (000)\n";
+  std::cout << "Mission " << m.name << " (" << m.file.string() << "): " << method_title(method)
+            << "\n";
   for (const Evaluated& e : all) {
     const RiskResult& r = e.evaluation.result;
     std::cout << "\nTrajectory " << e.trajectory->name << ": " << format_number(r.duration_s)
@@ -167,8 +190,25 @@ void write_png_figure(const fs::path& file, const Mission& m, const std::vector<
 }
 
 // The corridors are kept for the PNG; other evaluators give the result alone.
-CorridorEvaluation evaluate_one(const RiskEvaluator& evaluator, const Trajectory& trajectory,
-                                const RiskScene& scene) {
+// The path POF with a progress bar (drawn only on a terminal, after the first second).
+RiskResult evaluate_pof(const PathPofEvaluator& pof, const NamedTrajectory& t,
+                        const RiskScene& scene, const CommonOptions& common) {
+  std::optional<Progress> bar;
+  std::size_t shown = 0;
+  const PofProgress progress = [&](std::size_t done, std::size_t total) {
+    if (!bar)
+      bar.emplace("pof " + t.name, total, common);
+    bar->advance(done - shown);
+    shown = done;
+  };
+  return pof.evaluate_detailed(t.trajectory, scene, progress).result;
+}
+
+CorridorEvaluation evaluate_one(const RiskEvaluator& evaluator, const NamedTrajectory& named,
+                                const RiskScene& scene, const CommonOptions& common) {
+  const Trajectory& trajectory = named.trajectory;
+  if (const auto* pof = dynamic_cast<const PathPofEvaluator*>(&evaluator))
+    return CorridorEvaluation{evaluate_pof(*pof, named, scene, common), {}};
   if (const auto* dla = dynamic_cast<const DlaCorridorEvaluator*>(&evaluator))
     return dla->evaluate_with_corridors(trajectory, scene);
   if (const auto* sif = dynamic_cast<const SifCorridorEvaluator*>(&evaluator))
@@ -183,7 +223,7 @@ int run_evaluate(EvaluateArgs& args) {
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
   std::vector<Evaluated> all;
   for (const NamedTrajectory* t : chosen)
-    all.push_back(Evaluated{t, evaluate_one(*evaluator, t->trajectory, scene)});
+    all.push_back(Evaluated{t, evaluate_one(*evaluator, *t, scene, args.common)});
   if (!args.csv_file.empty())
     write_csv(args.csv_file, args.evaluator.method, all);
   if (!args.png_file.empty())
@@ -203,8 +243,9 @@ int run_evaluate(EvaluateArgs& args) {
       if (args.max_risk_per_h)
         trajectories.back()["within_max_risk"] = !above_limit(e);
     }
-    nlohmann::json out = {
-        {"method", args.evaluator.method}, {"mission", mission.name}, {"trajectories", trajectories}};
+    nlohmann::json out = {{"method", args.evaluator.method},
+                          {"mission", mission.name},
+                          {"trajectories", trajectories}};
     if (args.max_risk_per_h) {
       out["max_risk_per_flight_hour"] = *args.max_risk_per_h;
       out["within_max_risk"] = within;
@@ -231,7 +272,8 @@ void register_evaluate_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "evaluate",
       "Risk of the mission's trajectories, per primitive and in total, by the DLA or "
-      "SIF corridor of Avanzini & Martinez (exit 0 ok, 2 bad input)");
+      "SIF corridor of Avanzini & Martinez or the path POF of la Cour-Harbo (exit 0 ok, 1 above "
+      "--max-risk, 2 bad input)");
   cmd->add_option("mission", args->mission_file, "Mission file (riskplan-mission/1 YAML)")
       ->required();
   cmd->add_option("--trajectory", args->trajectories,
@@ -250,7 +292,8 @@ void register_evaluate_command(CLI::App& app, int& exit_code) {
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Example:\n  mission-planner evaluate missions/examples/coastal_town.yaml "
-      "--method sif --trajectory C --png c.png");
+      "--method sif --trajectory C --png c.png\n  mission-planner evaluate "
+      "missions/examples/kolding_aalborg.yaml --method pof --json");
   cmd->callback([args, &exit_code] {
     exit_code = run_guarded(args->common, [&] { return run_evaluate(*args); });
   });

@@ -1,5 +1,6 @@
 #include "evaluator_setup.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,9 @@
 #include <unistd.h>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/risk/map_evaluator.hpp"
+#include "riskplan/risk/path_pof.hpp"
+#include "riskplan/risk/risk_map.hpp"
 #include "riskplan/risk/sif_table.hpp"
 
 namespace riskplan::cli {
@@ -86,8 +90,8 @@ std::shared_ptr<const SifTable> sif_table_for(const SifOptions& options, const R
   }
   const SifTableAxes& a = spec.axes;
   note(common, "computing the SIF table once (" +
-                   std::to_string(a.sqrt_pi_nodes * a.h_hat_nodes * a.climb_nodes) +
-                   " states x " + std::to_string(spec.samples) + " draws)" +
+                   std::to_string(a.sqrt_pi_nodes * a.h_hat_nodes * a.climb_nodes) + " states x " +
+                   std::to_string(spec.samples) + " draws)" +
                    (folder ? "; it is cached in " + file.string() : std::string()));
   auto table = std::make_shared<const SifTable>(SifTable::build(spec));
   if (folder)
@@ -105,16 +109,75 @@ std::unique_ptr<RiskEvaluator> make_sif(const EvaluatorArgs& args, const RiskSce
   return std::make_unique<SifCorridorEvaluator>(o, sif_table_for(o, scene, args, common));
 }
 
+// "EVENT=VALUE" flags of the path POF, applied to the options' field for that event.
+void apply_event_values(const std::vector<std::string>& items, const std::string& flag,
+                        PathPofOptions& o, double PofEventOptions::*field) {
+  for (const std::string& item : items) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) {
+      throw InputError(flag + ": '" + item +
+                       "' is not EVENT=VALUE (EVENT: ballistic, glide, parachute, flyaway)");
+    }
+    const DescentEvent event = parse_descent_event(item.substr(0, eq));
+    const std::string text = item.substr(eq + 1);
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size() || !std::isfinite(value) || value <= 0.0)
+      throw InputError(flag + ": '" + item + "': the value must be a number > 0");
+    o.event(event).*field = value;
+  }
+}
+
+PofSheltering pof_sheltering(const std::string& text) {
+  if (text == "none")
+    return PofSheltering::event_factor;
+  if (text == "linear")
+    return PofSheltering::layer;
+  throw InputError("--sheltering " + text +
+                   ": the path POF takes none (004 Table 4's exposure factors) or linear (1 - S/10 "
+                   "from the sheltering layer)");
+}
+
 }  // namespace
 
+PathPofOptions pof_options(const EvaluatorArgs& args, const CommonOptions& common) {
+  PathPofOptions o;
+  apply_event_values(args.pof_spacing, "--pof-spacing", o, &PofEventOptions::sample_spacing_m);
+  apply_event_values(args.pof_kernel_cell, "--pof-cell", o, &PofEventOptions::kernel_cell_m);
+  apply_event_values(args.pof_population_cell, "--pof-population-cell", o,
+                     &PofEventOptions::population_cell_m);
+  o.sheltering = pof_sheltering(args.sheltering);
+  o.threads = common.thread_count();
+  o.validate();
+  return o;
+}
+
+RiskMapOptions risk_map_options(const Mission& m, const CommonOptions& common,
+                                std::optional<double> cell_m) {
+  RiskMapOptions o;
+  // missions/README.md: without risk_map.altitude_m the start altitude, fixed.
+  o.altitude_m = m.risk_map.altitude_m.value_or(Distribution::fixed(-m.start.position_ned_m.z()));
+  o.airspeed_mps = m.risk_map.airspeed_mps;
+  o.cell_m = cell_m.value_or(m.risk_map.cell_m);
+  o.threshold_per_h = m.risk_map.threshold_per_h;
+  o.threads = common.thread_count();
+  return o;
+}
+
 std::vector<std::string> evaluator_methods() {
-  return {"dla", "sif"};
+  return {"dla", "sif", "pof", "map"};
 }
 
 void add_evaluator_options(CLI::App& cmd, EvaluatorArgs& args) {
   cmd.add_option("--method", args.method,
                  "dla (deterministic lethal area, 000), sif (statistical impact footprint, "
-                 "000)")
+                 "000), pof (probability of fatality along the path, 004) or map (the track "
+                 "integrated over the risk map of 001)")
       ->check(CLI::IsMember(evaluator_methods()))
       ->capture_default_str();
   cmd.add_option("--fall", args.fall,
@@ -157,6 +220,15 @@ void add_evaluator_options(CLI::App& cmd, EvaluatorArgs& args) {
                  "SIF: folder for the cached tables (default $XDG_CACHE_HOME/riskplan or "
                  "~/.cache/riskplan)");
   cmd.add_flag("--no-cache", args.no_cache, "SIF: neither read nor write the table cache");
+  cmd.add_option("--pof-spacing", args.pof_spacing,
+                 "POF: path sample spacing of an event, EVENT=M (repeatable; 004 Table 4: "
+                 "ballistic=25 glide=100 parachute=50 flyaway=1000)");
+  cmd.add_option("--pof-cell", args.pof_kernel_cell,
+                 "POF: impact kernel cell of an event, EVENT=M (repeatable; 004 Table 4: 5, 50, "
+                 "20, 1000)");
+  cmd.add_option("--pof-population-cell", args.pof_population_cell,
+                 "POF: population resolution of an event, EVENT=M (repeatable; 004 Table 4: 25, "
+                 "250, 100, 1000)");
 }
 
 RiskScene scene_for(const Mission& mission, const CommonOptions& common) {
@@ -174,12 +246,18 @@ CorridorOptions corridor_options(const EvaluatorArgs& args) {
 
 std::unique_ptr<RiskEvaluator> make_evaluator(const EvaluatorArgs& args, const Mission& mission,
                                               const RiskScene& scene, const CommonOptions& common) {
-  (void)mission;
   if (args.method == "dla")
     return std::make_unique<DlaCorridorEvaluator>(corridor_options(args));
   if (args.method == "sif")
     return make_sif(args, scene, common);
-  // "pof" (PathPofEvaluator, 004) and "map" (RiskMapEvaluator, 001) are added here.
+  if (args.method == "pof")
+    return std::make_unique<PathPofEvaluator>(pof_options(args, common));
+  if (args.method == "map") {
+    note(common, "computing the risk map of 001 for the mission");
+    const RiskMap map = compute_risk_map(scene.layers, scene.vehicle, scene.wind,
+                                         scene.failure_rates, risk_map_options(mission, common));
+    return std::make_unique<RiskMapEvaluator>(map);
+  }
   std::string names;
   for (const std::string& n : evaluator_methods())
     names += (names.empty() ? "" : ", ") + n;

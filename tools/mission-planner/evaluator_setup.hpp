@@ -6,6 +6,7 @@
 // $XDG_CACHE_HOME/riskplan, else ~/.cache/riskplan); the library itself reads and writes no files.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,21 +16,23 @@
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/risk/dla_corridor.hpp"
 #include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/path_pof.hpp"
+#include "riskplan/risk/risk_map.hpp"
 #include "riskplan/risk/sif_corridor.hpp"
 
 namespace riskplan::cli {
 
 /// The evaluator flags of a subcommand, as parsed.
 struct EvaluatorArgs {
-  std::string method = "dla";            ///< --method: dla | sif | pof | map
-  std::string fall = "parabolic";        ///< --fall (corridors): parabolic | ballistic
+  std::string method = "dla";              ///< --method: dla | sif | pof | map
+  std::string fall = "parabolic";          ///< --fall (corridors): parabolic | ballistic
   std::string failure_rate = "ballistic";  ///< --failure-rate (corridors): ballistic | total
-  std::string sheltering = "linear";     ///< --sheltering: none | linear | fatality_001
-  SifOptions sif;                        ///< navigation errors and draws of the SIF
-  std::string tail = "spread";           ///< --tail (SIF): spread | drop
-  std::string weighting = "conserving";  ///< --weighting (SIF): conserving | printed_000
-  std::string cache_dir;                 ///< --cache-dir; empty: the default folder
-  bool no_cache = false;                 ///< --no-cache
+  std::string sheltering = "linear";       ///< --sheltering: none | linear | fatality_001
+  SifOptions sif;                          ///< navigation errors and draws of the SIF
+  std::string tail = "spread";             ///< --tail (SIF): spread | drop
+  std::string weighting = "conserving";    ///< --weighting (SIF): conserving | printed_000
+  std::string cache_dir;                   ///< --cache-dir; empty: the default folder
+  bool no_cache = false;                   ///< --no-cache
   /// --pof-spacing EVENT=M (repeatable): path sample spacing per event [m] (004 Table 4).
   std::vector<std::string> pof_spacing;
   /// --pof-cell EVENT=M (repeatable): kernel cell per event [m] (004 Table 4).
@@ -54,8 +57,18 @@ RiskScene scene_for(const Mission& mission, const CommonOptions& common);
 /// The corridor options of the flags. Throws InputError for an unknown name.
 CorridorOptions corridor_options(const EvaluatorArgs& args);
 
+/// The path POF options of the flags (--pof-*, --sheltering none|linear, --threads). Throws
+/// InputError naming the flag and value.
+PathPofOptions pof_options(const EvaluatorArgs& args, const CommonOptions& common);
+
+/// The risk map options of a mission's `risk_map:` settings (altitude: the start altitude when
+/// absent; cell: `cell_m` when given, e.g. from map --cell-m), with --threads.
+RiskMapOptions risk_map_options(const Mission& mission, const CommonOptions& common,
+                                std::optional<double> cell_m = std::nullopt);
+
 /// The evaluator named by args.method for a mission and its scene (the SIF builds or reads its
-/// cached table here, with a note on stderr unless --quiet). Throws InputError for an
+/// cached table here, with a note on stderr unless --quiet; "map" computes the mission's risk map
+/// of 001 here, once, and integrates it along each track). Throws InputError for an
 /// unknown method or invalid flags, naming the flag and value.
 std::unique_ptr<RiskEvaluator> make_evaluator(const EvaluatorArgs& args, const Mission& mission,
                                               const RiskScene& scene, const CommonOptions& common);

@@ -15,7 +15,12 @@ void print_short_usage() {
                "Usage: mission-planner SUBCOMMAND MISSION [options]   (--help for details)\n"
                "  check     validate a mission and the feasibility of its trajectories\n"
                "  descent   where and how hard a vehicle hits the ground after a failure\n"
-               "  evaluate  risk per primitive and per mission (DLA/SIF corridors of 000)\n\n"
+               "  evaluate  risk per primitive and per mission (dla, sif, pof or map method)\n"
+               "  map       risk map of an area, per descent event and in total (001)\n"
+               "  plan      minimum-risk trajectory: lattice search, then NLP refinement\n"
+               "  study     risk over a grid of altitudes, speeds, winds and vehicles\n"
+               "  export    a trajectory as GeoJSON, KML, CSV, QGroundControl .plan or waypoints\n"
+               "  import    a .plan, waypoint or GeoJSON route as a mission trajectory\n\n"
                "Example:\n  "
             << kExampleCommand << "\n";
 }
@@ -39,6 +44,7 @@ int main(int argc, char** argv) {
   riskplan::cli::register_plan_command(app, exit_code);
   riskplan::cli::register_study_command(app, exit_code);
   riskplan::cli::register_export_command(app, exit_code);
+  riskplan::cli::register_import_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,8 +1,210 @@
-// placeholder: the map subcommand is being written.
+// `mission-planner map MISSION --out DIR [--cell-m X] [--json]`: the ground risk map of 001 for the
+// mission's vehicle, wind, failure rates and layers. Writes one GeoTIFF per event and the final
+// map (-1 where 001 eq 12 forbids flight) in DIR, a PNG heat map of each, and prints the summary
+// of 001 Table 4 (min, max, mean over the flyable cells; -1 cells excluded and counted) with the
+// share of flyable cells under the mission's threshold.
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "cli_common.hpp"
 #include "commands.hpp"
+#include "evaluator_setup.hpp"
+#include "progress.hpp"
+#include "riskplan/core/error.hpp"
+#include "riskplan/core/raster_io.hpp"
+#include "riskplan/missions/mission.hpp"
+#include "riskplan/plot/figure.hpp"
+#include "riskplan/risk/risk_map.hpp"
 
 namespace riskplan::cli {
+namespace {
 
-void register_map_command(CLI::App& /*app*/, int& /*exit_code*/) {}
+namespace fs = std::filesystem;
+
+struct MapArgs {
+  std::string mission_file;
+  std::string out_dir;
+  std::optional<double> cell_m;
+  bool no_png = false;
+  int png_pixels = 1000;
+  CommonOptions common;
+};
+
+std::vector<fs::path> write_rasters(const RiskMap& map, const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const EventMap& e : map.events) {
+    files.push_back(dir / (std::string(to_string(e.event)) + ".tif"));
+    write_raster(files.back(), e.risk_per_h);
+  }
+  files.push_back(dir / "final.tif");
+  write_raster(files.back(), map.final_per_h);
+  return files;
+}
+
+/// Heat maps on one log colour scale, so the event maps and the final map compare by colour.
+std::vector<fs::path> write_pngs(const RiskMap& map, const Mission& m, const fs::path& dir,
+                                 int pixels) {
+  plot::ColourScale scale;
+  scale.log10 = true;
+  scale.label = "fatalities per flight hour";
+  scale.max = map.summary.final.max;
+  double smallest = map.summary.final.max;
+  for (const MapStats& s : map.summary.events) {
+    if (s.min > 0.0)
+      smallest = std::min(smallest, s.min);
+  }
+  scale.min = smallest;
+  std::vector<fs::path> files;
+  const auto draw = [&](const Grid<double>& grid, const std::string& title,
+                        const std::string& name) {
+    plot::MapFigure figure(map.geometry, pixels);
+    figure.set_title(title);
+    figure.add_raster(grid, scale, "no-fly or obstacle at flight altitude (-1)");
+    figure.add_marker(m.start.position_ned_m.head<2>(), {0, 160, 0}, "start");
+    if (m.goal)
+      figure.add_marker(m.goal->pose.position_ned_m.head<2>(), {0, 0, 200}, "goal");
+    files.push_back(dir / name);
+    plot::write_png(figure.render(), files.back());
+  };
+  for (const EventMap& e : map.events) {
+    const std::string event(to_string(e.event));
+    draw(e.risk_per_h, m.vehicle.name + ": " + event + " (001)", event + ".png");
+  }
+  draw(map.final_per_h, m.vehicle.name + ": risk map (001 eqs 12-13)", "final.png");
+  return files;
+}
+
+nlohmann::json stats_json(const MapStats& s) {
+  return {{"min", number_or_null(s.min)},
+          {"max", number_or_null(s.max)},
+          {"mean", number_or_null(s.mean)}};
+}
+
+nlohmann::json summary_json(const RiskMap& map, const Mission& m,
+                            const std::vector<fs::path>& files) {
+  const RiskMapSummary& s = map.summary;
+  nlohmann::json events = nlohmann::json::object(), lost = nlohmann::json::object();
+  for (std::size_t e = 0; e < 4; ++e) {
+    const std::string name(to_string(kMapEvents[e]));
+    events[name] = stats_json(s.events[e]);
+    lost[name] = number_or_null(s.mean_lost_mass[e]);
+  }
+  nlohmann::json final = stats_json(s.final);
+  final["share_below_threshold"] = number_or_null(s.share_below_threshold);
+  nlohmann::json names = nlohmann::json::array();
+  for (const fs::path& f : files)
+    names.push_back(f.string());
+  return {{"cells", s.cells},
+          {"seconds", number_or_null(map.seconds)},
+          {"events", events},
+          {"final", final},
+          {"vehicle", m.vehicle.name},
+          {"cell_m", map.geometry.cell_m},
+          {"rows", map.geometry.rows},
+          {"cols", map.geometry.cols},
+          {"flight_altitude_m", map.flight_altitude_m},
+          {"threshold_per_h", s.threshold_per_h},
+          {"flyable_cells", s.flyable_cells},
+          {"no_fly_cells", s.no_fly_cells},
+          {"obstacle_cells", s.obstacle_cells},
+          {"lost_mass", lost},
+          {"files", names}};
+}
+
+/// 001 Table 4's layout: one column per event and the final risk, rows min / max / mean.
+void print_table(const RiskMap& map, const Mission& m, const std::vector<fs::path>& files) {
+  const RiskMapSummary& s = map.summary;
+  std::cout << "Risk map of " << m.name << " for " << m.vehicle.name << ": " << map.geometry.cols
+            << " x " << map.geometry.rows << " cells of " << format_number(map.geometry.cell_m)
+            << " m at " << format_number(map.flight_altitude_m) << " m, "
+            << format_number(map.seconds, 3) << " s\n";
+  std::cout << "fatalities per flight hour over " << s.flyable_cells << " flyable cells ("
+            << s.no_fly_cells << " no-fly and " << s.obstacle_cells
+            << " obstacle cells excluded, -1 in final.tif)\n";
+  std::cout << std::left << std::setw(6) << "" << std::right;
+  for (DescentEvent e : kMapEvents)
+    std::cout << std::setw(12) << to_string(e);
+  std::cout << std::setw(12) << "final"
+            << "\n";
+  const auto row = [&](const char* label, auto get) {
+    std::cout << std::left << std::setw(6) << label << std::right;
+    for (const MapStats& e : s.events)
+      std::cout << std::setw(12) << format_number(get(e));
+    std::cout << std::setw(12) << format_number(get(s.final)) << "\n";
+  };
+  row("min", [](const MapStats& x) { return x.min; });
+  row("max", [](const MapStats& x) { return x.max; });
+  row("mean", [](const MapStats& x) { return x.mean; });
+  std::cout << std::left << std::setw(6) << "lost" << std::right;
+  for (double l : s.mean_lost_mass)
+    std::cout << std::setw(12) << format_number(l, 3);
+  std::cout << "   (mean impact probability off the map)\n";
+  std::cout << "share of flyable cells below " << format_number(s.threshold_per_h)
+            << " per flight hour: " << format_number(100.0 * s.share_below_threshold, 3) << "%\n";
+  for (const fs::path& f : files)
+    std::cout << "wrote " << f.string() << "\n";
+}
+
+int run_map(const MapArgs& args) {
+  const Mission m = load_mission(args.mission_file);
+  const RiskMapOptions options = risk_map_options(m, args.common, args.cell_m);
+  const fs::path dir(args.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw FileError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+  RiskMap map;
+  {
+    Progress bar("risk map", kMapEvents.size(), args.common);
+    map = compute_risk_map(m.layers, m.vehicle, m.wind, m.failure_rates, options,
+                           [&bar](std::size_t, std::size_t) { bar.advance(); });
+  }
+  std::vector<fs::path> files = write_rasters(map, dir);
+  if (!args.no_png) {
+    for (fs::path& f : write_pngs(map, m, dir, args.png_pixels))
+      files.push_back(std::move(f));
+  }
+  if (args.common.json)
+    print_json(summary_json(map, m, files));
+  else if (!args.common.quiet)
+    print_table(map, m, files);
+  return kOk;
+}
+
+}  // namespace
+
+void register_map_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<MapArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "map",
+      "Ground risk map of Primatesta et al. (001): per-event maps and the final map as GeoTIFF "
+      "and PNG, with the min / max / mean summary of its Table 4 (exit 0 ok, 2 bad input)");
+  cmd->add_option("mission", args->mission_file, "Mission file (riskplan-mission/1 YAML)")
+      ->required();
+  cmd->add_option("--out", args->out_dir, "Folder for the maps (created if missing)")->required();
+  cmd->add_option_function<double>(
+         "--cell-m", [args](double v) { args->cell_m = v; },
+         "Map cell side [m] (default: risk_map.cell_m of the mission, else the population cell)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--no-png", args->no_png, "Write the GeoTIFFs only");
+  cmd->add_option("--png-size", args->png_pixels, "Longer side of the PNG maps [pixels]")
+      ->check(CLI::Range(64, 8000))
+      ->capture_default_str();
+  add_common_options(*cmd, args->common);
+  cmd->footer(
+      "Example:\n  mission-planner map missions/examples/city_center.yaml --out city-map\n"
+      "  mission-planner map missions/examples/city_center.yaml --out coarse --cell-m 40 --json");
+  cmd->callback([args, &exit_code] {
+    exit_code = run_guarded(args->common, [&] { return run_map(*args); });
+  });
+}
 
 }  // namespace riskplan::cli

@@ -1,8 +1,402 @@
-// placeholder: the plan subcommand is being written.
+// `mission-planner plan MISSION [--method dla|sif|pof|map] [--solver nlopt|ipopt|none]
+// [--lambda X | --risk-budget X | --risk-budget-per-mission X] [--pareto LIST] [--json]
+// [--out DIR]`: plans the mission's route on the primitive lattice (A*), refines it with the NLP,
+// and reports it next to the mission's own trajectories and the straight line (issue 6 item 6).
+// Exit codes: 0 planned, 1 planned but infeasible, 2 bad input or blocked start/goal, 3 no route
+// (or none within the risk budget).
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_common.hpp"
 #include "commands.hpp"
+#include "evaluator_setup.hpp"
+#include "riskplan/core/error.hpp"
+#include "riskplan/missions/mission.hpp"
+#include "riskplan/optimizer/plan_pipeline.hpp"
+#include "riskplan/plot/figure.hpp"
+#include "riskplan/plot/png_writer.hpp"
+#include "riskplan/risk/map_evaluator.hpp"
 
 namespace riskplan::cli {
+namespace {
 
-void register_plan_command(CLI::App& /*app*/, int& /*exit_code*/) {}
+namespace fs = std::filesystem;
+
+struct PlanArgs {
+  std::string mission_file;
+  EvaluatorArgs evaluator;
+  std::string solver = "nlopt";
+  std::optional<double> lambda_per_s;
+  std::optional<double> budget_per_h;
+  std::optional<double> budget_per_mission;
+  std::string pareto;  // comma-separated lambdas
+  std::string out_dir;
+  std::size_t nlp_iterations = 300;
+  double nlp_seconds = 20.0;
+  CommonOptions common;
+};
+
+struct Baseline {
+  std::string name;
+  Trajectory trajectory;
+  std::optional<double> fatalities_per_mission;  // absent when it could not be scored
+  std::string note;
+};
+
+double terrain_extreme(const Layers& layers, bool highest) {
+  if (!layers.terrain_height_m)
+    return 0.0;
+  const auto& v = layers.terrain_height_m->values();
+  return highest ? *std::max_element(v.begin(), v.end()) : *std::min_element(v.begin(), v.end());
+}
+
+// The lattice step: the mission's, else the whole number of cells closest to 25 m.
+double lattice_spacing_m(const Mission& m) {
+  if (m.planning.lattice_spacing_m > 0.0)
+    return m.planning.lattice_spacing_m;
+  const double cell = m.layers.geometry().cell_m;
+  return cell * std::max(1.0, std::round(25.0 / cell));
+}
+
+PlanningProblem planning_problem(const Mission& m) {
+  if (!m.goal)
+    throw InputError(m.file.string() + ": the mission has no goal: add a `goal:` to plan a route");
+  PlanningProblem p;
+  p.start = m.start;
+  p.goal.position_ned_m = m.goal->pose.position_ned_m;
+  p.goal.heading_rad = m.goal->pose.heading_rad;
+  p.goal.heading_tolerance_rad = m.goal->heading_tolerance_rad;
+  p.goal.position_tolerance_m = m.goal->position_tolerance_m;
+  p.goal.altitude_tolerance_m = m.goal->altitude_tolerance_m;
+  p.library.airspeeds_mps = m.planning.airspeeds_mps;
+  p.library.altitude_layers_m = m.planning.altitude_layers_m;
+  if (p.library.altitude_layers_m.empty())
+    p.library.altitude_layers_m = {-m.start.position_ned_m.z()};
+  p.library.headings = m.planning.headings;
+  p.library.lattice_spacing_m = lattice_spacing_m(m);
+  p.library.reference_alt_msl_m = m.reference.alt_m;
+  p.terrain_clearance_m = m.planning.terrain_clearance_m;
+  // AGL limits as altitudes above the reference point, safe over the whole map's terrain.
+  p.min_altitude_m = m.altitude_limits.min_agl_m + terrain_extreme(m.layers, true);
+  p.max_altitude_m = m.altitude_limits.max_agl_m + terrain_extreme(m.layers, false);
+  return p;
+}
+
+// The risk map of the map method, blocked cells marked -1 (001 eq 12) for the planner.
+std::optional<Grid<double>> planner_risk_map(const RiskEvaluator& evaluator) {
+  const auto* map = dynamic_cast<const RiskMapEvaluator*>(&evaluator);
+  if (!map)
+    return std::nullopt;
+  Grid<double> out = map->risk_per_h();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (map->blocked().values()[i] > 0.5)
+      out.values()[i] = -1.0;
+  }
+  return out;
+}
+
+// The straight line from the start to the goal at cruise speed, climbing evenly.
+Trajectory straight_line(const Mission& m) {
+  const Vec3 a = m.start.position_ned_m;
+  const Vec3 b = m.goal->pose.position_ned_m;
+  const Vec2 d = b.head<2>() - a.head<2>();
+  const double climb_m = a.z() - b.z();
+  const double v = m.vehicle.cruise_speed_mps;
+  const double t = std::hypot(d.norm(), climb_m) / v;
+  return Trajectory(Pose{a, std::atan2(d.y(), d.x())}, {Primitive{v, climb_m / t, 0.0, t}});
+}
+
+std::vector<Baseline> baselines(const Mission& m, const RiskEvaluator& evaluator,
+                                const RiskScene& scene) {
+  std::vector<Baseline> out;
+  for (const NamedTrajectory& t : m.trajectories)
+    out.push_back({t.name, t.trajectory, std::nullopt, ""});
+  out.push_back({"straight line", straight_line(m), std::nullopt, ""});
+  for (Baseline& b : out) {
+    try {
+      b.fatalities_per_mission = evaluator.evaluate(b.trajectory, scene).fatalities_per_mission;
+    } catch (const InputError& e) {
+      b.note = e.what();
+    }
+  }
+  return out;
+}
+
+std::vector<double> parse_lambdas(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || !std::isfinite(v) || v < 0.0)
+      throw InputError("--pareto: '" + item + "' is not a lambda >= 0 [fatalities per second]");
+    out.push_back(v);
+  }
+  if (out.empty())
+    throw InputError("--pareto: give a comma-separated list of lambda values");
+  return out;
+}
+
+nlohmann::json primitives_json(const Trajectory& t) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Primitive& p : t.primitives()) {
+    out.push_back({{"airspeed_mps", p.airspeed_mps},
+                   {"climb_rate_mps", p.climb_rate_mps},
+                   {"turn_rate_radps", p.turn_rate_radps},
+                   {"duration_s", p.duration_s}});
+  }
+  return out;
+}
+
+double nlp_improvement(const PlanResult& r) {
+  return r.refinement ? r.refinement->improvement() : 0.0;
+}
+
+nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r,
+                         const std::vector<Baseline>& base) {
+  nlohmann::json baselines = nlohmann::json::array();
+  for (const Baseline& b : base) {
+    baselines.push_back({{"name", b.name},
+                         {"fatalities_per_mission", b.fatalities_per_mission
+                                                        ? number_or_null(*b.fatalities_per_mission)
+                                                        : nlohmann::json(nullptr)}});
+  }
+  nlohmann::json nlp = {
+      {"status", "not_run"}, {"iterations", 0}, {"seconds", 0.0}, {"improvement", 0.0}};
+  if (r.refinement) {
+    nlp = {{"status", r.refinement->summary.status},
+           {"iterations", r.refinement->summary.iterations},
+           {"seconds", r.refinement->summary.seconds},
+           {"improvement", nlp_improvement(r)}};
+  }
+  return {{"method", args.evaluator.method},
+          {"solver", args.solver},
+          {"planned",
+           {{"fatalities_per_mission", number_or_null(r.risk.fatalities_per_mission)},
+            {"fatalities_per_flight_hour", number_or_null(r.risk.fatalities_per_flight_hour)},
+            {"duration_s", r.trajectory.duration_s()},
+            {"length_m", r.trajectory.length_m()},
+            {"feasible", r.feasible},
+            {"primitives", primitives_json(r.trajectory)}}},
+          {"baselines", baselines},
+          {"lattice", {{"expanded", r.lattice.expanded}, {"seconds", r.lattice.seconds}}},
+          {"nlp", nlp}};
+}
+
+std::string margins_text(const PrimitiveFeasibility& f) {
+  std::string out = "power " + format_number(f.power_margin_w) + " W";
+  if (f.load_factor_margin)
+    out += ", load factor " + format_number(*f.load_factor_margin);
+  if (f.lift_coefficient_margin)
+    out += ", C_L " + format_number(*f.lift_coefficient_margin);
+  if (f.airspeed_margin_mps)
+    out += ", airspeed " + format_number(*f.airspeed_margin_mps) + " m/s";
+  return out;
+}
+
+void print_text(const PlanArgs& args, const PlanResult& r, const std::vector<Baseline>& base) {
+  std::cout << "planned route (" << args.evaluator.method << ", solver " << args.solver
+            << ", lambda " << format_number(r.lambda_per_s) << " per s): " << r.trajectory.size()
+            << " primitives, " << format_number(r.trajectory.duration_s()) << " s, "
+            << format_number(r.trajectory.length_m()) << " m, "
+            << (r.feasible ? "feasible" : "NOT feasible") << "\n";
+  std::cout << "  risk " << format_number(r.risk.fatalities_per_mission)
+            << " fatalities per mission, " << format_number(r.risk.fatalities_per_flight_hour)
+            << " per flight hour\n";
+  std::cout << "  #  airspeed_mps  climb_rate_mps  turn_rate_radps  duration_s  margins\n";
+  for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+    const Primitive& p = r.trajectory.primitives()[k];
+    std::cout << "  " << k << "  " << format_number(p.airspeed_mps) << "  "
+              << format_number(p.climb_rate_mps) << "  " << format_number(p.turn_rate_radps) << "  "
+              << format_number(p.duration_s) << "  " << margins_text(r.feasibility[k]) << "\n";
+  }
+  std::cout << "baselines:\n";
+  for (const Baseline& b : base) {
+    std::cout << "  " << b.name << ": "
+              << (b.fatalities_per_mission
+                      ? format_number(*b.fatalities_per_mission) + " fatalities per mission"
+                      : "not scored (" + b.note + ")")
+              << "\n";
+  }
+  std::cout << "lattice: " << r.lattice.expanded << " states expanded in "
+            << format_number(r.lattice.seconds) << " s, risk "
+            << format_number(r.lattice.risk_per_mission) << " per mission\n";
+  if (r.refinement) {
+    const RefinementResult& n = *r.refinement;
+    std::cout << "nlp: " << n.summary.solver << " " << n.summary.status << ", "
+              << n.summary.iterations << " iterations, " << n.summary.evaluations
+              << " evaluations, " << format_number(n.summary.seconds) << " s, improvement "
+              << format_number(100.0 * n.improvement()) << "%"
+              << (n.improved ? "" : " (lattice route kept: " + n.reason + ")") << "\n";
+  }
+}
+
+void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResult& r,
+                   const std::vector<Baseline>& base, const std::vector<ParetoPoint>& pareto) {
+  const fs::path dir(args.out_dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream csv(dir / "plan_primitives.csv");
+    csv << "index,airspeed_mps,climb_rate_mps,turn_rate_radps,duration_s,feasible\n";
+    csv.precision(17);
+    for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+      const Primitive& p = r.trajectory.primitives()[k];
+      csv << k << ',' << p.airspeed_mps << ',' << p.climb_rate_mps << ',' << p.turn_rate_radps
+          << ',' << p.duration_s << ',' << (r.feasibility[k].feasible ? 1 : 0) << '\n';
+    }
+    if (!csv)
+      throw FileError((dir / "plan_primitives.csv").string() + ": cannot write");
+  }
+  Mission planned = mission;
+  planned.trajectories.insert(planned.trajectories.begin(),
+                              NamedTrajectory{"planned", r.trajectory, "primitives", {}, {}});
+  save_mission(planned, dir / "plan_mission.yaml");
+  plot::MapFigure fig(mission.layers.geometry());
+  fig.set_title(mission.name + ": planned route (" + args.evaluator.method + ")");
+  plot::ColourScale scale;
+  scale.log10 = true;
+  scale.label = "people per m^2";
+  fig.add_raster(mission.layers.population_ppm2, scale);
+  if (mission.layers.no_fly)
+    fig.add_mask(*mission.layers.no_fly, {0, 0, 255}, "no-fly");
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    fig.add_track(base[i].trajectory.ground_track(mission.layers.geometry().cell_m),
+                  plot::series_colour(i + 1), 2, base[i].name);
+  }
+  fig.add_track(r.trajectory.ground_track(mission.layers.geometry().cell_m), {0, 160, 0}, 3,
+                "planned");
+  fig.add_marker(mission.start.position_ned_m.head<2>(), {0, 0, 0}, "start");
+  fig.add_marker(mission.goal->pose.position_ned_m.head<2>(), {0, 0, 0}, "goal");
+  plot::write_png(fig.render(), dir / "plan_map.png");
+  if (pareto.empty())
+    return;
+  std::ofstream csv(dir / "pareto.csv");
+  csv.precision(17);
+  csv << "lambda_per_s,status,fatalities_per_mission,exact_fatalities_per_mission,duration_s,"
+         "length_m\n";
+  plot::LineChart chart;
+  chart.title = "risk against flight time";
+  chart.x_label = "flight time [s]";
+  chart.y_label = "fatalities per mission";
+  chart.log_y = true;
+  plot::Series front{"Pareto front", {}, {}, std::nullopt};
+  for (const ParetoPoint& p : pareto) {
+    csv << p.lambda_per_s << ',' << to_string(p.status) << ',' << p.fatalities_per_mission << ','
+        << p.exact_fatalities_per_mission << ',' << p.duration_s << ',' << p.length_m << '\n';
+    if (p.status == PlanStatus::planned) {
+      front.x.push_back(p.duration_s);
+      front.y.push_back(p.exact_fatalities_per_mission);
+    }
+  }
+  if (!csv)
+    throw FileError((dir / "pareto.csv").string() + ": cannot write");
+  if (!front.x.empty()) {
+    chart.series.push_back(front);
+    plot::write_png(chart.render(), dir / "pareto.png");
+  }
+}
+
+int exit_for(PlanStatus s) {
+  switch (s) {
+    case PlanStatus::planned:
+      return kOk;
+    case PlanStatus::start_blocked:
+    case PlanStatus::goal_blocked:
+      return kBadInput;
+    case PlanStatus::no_path:
+    case PlanStatus::over_budget:
+      return kNoSolution;
+  }
+  return kNoSolution;
+}
+
+int run_plan(PlanArgs& args) {
+  const Mission mission = load_mission(args.mission_file);
+  const RiskScene scene = scene_for(mission, args.common);
+  const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
+  const PlanningProblem problem = planning_problem(mission);
+  const PlanPipeline pipeline(*evaluator, scene, problem, planner_risk_map(*evaluator));
+  PlanOptions options;
+  options.solver = args.solver;
+  options.lambda_per_s = args.lambda_per_s.value_or(mission.planning.lambda_per_s);
+  options.nlp.max_iterations = args.nlp_iterations;
+  options.nlp.max_seconds = args.nlp_seconds;
+  RiskBudget budget;
+  budget.per_h = args.budget_per_h;
+  budget.per_mission = args.budget_per_mission;
+  if (!args.lambda_per_s && !budget.per_h && !budget.per_mission) {
+    budget.per_h = mission.planning.risk_budget_per_h;
+    budget.per_mission = mission.planning.risk_budget_per_mission;
+  }
+  const bool with_budget = budget.per_h || budget.per_mission;
+  const PlanResult result =
+      with_budget ? pipeline.plan_within_budget(budget, options).plan : pipeline.plan(options);
+  if (result.status != PlanStatus::planned) {
+    const std::string message = mission.file.string() + ": no route planned (" +
+                                std::string(to_string(result.status)) + "): " + result.message;
+    std::cerr << message << "\n";
+    if (args.common.json)
+      print_json({{"valid", false}, {"status", to_string(result.status)}, {"error", message}});
+    return exit_for(result.status);
+  }
+  const auto base = baselines(mission, *evaluator, scene);
+  std::vector<ParetoPoint> pareto;
+  if (!args.pareto.empty())
+    pareto = pipeline.pareto(parse_lambdas(args.pareto), options);
+  if (!args.out_dir.empty())
+    write_outputs(args, mission, result, base, pareto);
+  if (args.common.json)
+    print_json(plan_json(args, result, base));
+  else if (!args.common.quiet)
+    print_text(args, result, base);
+  return result.feasible ? kOk : kOutsideLimits;
+}
+
+}  // namespace
+
+void register_plan_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<PlanArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan", "Plan a minimum-risk route on the primitive lattice and refine it with an NLP");
+  cmd->add_option("mission", args->mission_file, "Mission file (riskplan-mission/1 YAML)")
+      ->required();
+  add_evaluator_options(*cmd, args->evaluator);
+  cmd->add_option("--solver", args->solver, "NLP refinement: nlopt | nlopt-cobyla | ipopt | none")
+      ->check(CLI::IsMember({"nlopt", "nlopt-cobyla", "ipopt", "none"}));
+  auto* lambda = cmd->add_option("--lambda", args->lambda_per_s,
+                                 "Weight of flight time [fatalities per second]; 0: minimum risk");
+  auto* per_h = cmd->add_option("--risk-budget", args->budget_per_h,
+                                "Fastest route under this risk [fatalities per flight hour]");
+  auto* per_mission = cmd->add_option("--risk-budget-per-mission", args->budget_per_mission,
+                                      "Fastest route under this risk [fatalities per mission]");
+  lambda->excludes(per_h)->excludes(per_mission);
+  per_h->excludes(per_mission);
+  cmd->add_option("--pareto", args->pareto,
+                  "Comma-separated lambda values for a risk-time Pareto sweep (CSV/PNG in --out)");
+  cmd->add_option("--out", args->out_dir,
+                  "Folder for plan_primitives.csv, plan_mission.yaml, plan_map.png (and pareto.*)");
+  cmd->add_option("--nlp-iterations", args->nlp_iterations, "Iteration limit of the NLP")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--nlp-seconds", args->nlp_seconds, "Wall-time limit of the NLP [s]")
+      ->check(CLI::PositiveNumber);
+  add_common_options(*cmd, args->common);
+  cmd->callback([args, &exit_code] {
+    exit_code = run_guarded(args->common, [&] { return run_plan(*args); });
+  });
+}
 
 }  // namespace riskplan::cli

@@ -6,5 +6,7 @@ riskplan_add_module(plot
     src/png_writer.cpp
     src/map_plot.cpp
     src/figure.cpp
+    src/font.cpp
+    src/draw.cpp
   PUBLIC_DEPS riskplan::core
   PRIVATE_DEPS PNG::PNG)

@@ -1,4 +1,4 @@
-// End-to-end tests of `mission-planner evaluate` (DLA and SIF corridors of 000).
+// End-to-end tests of `mission-planner evaluate` (DLA and SIF corridors of 000, path POF of 004).
 
 #include <gtest/gtest.h>
 
@@ -119,6 +119,103 @@ TEST(EvaluateCommand, NonPositiveMaxRiskIsBadInput) {
   const auto r =
       run_planner("evaluate missions/examples/coastal_town.yaml --method dla --max-risk -1");
   EXPECT_EQ(r.exit_code, 2);
+}
+
+TEST(EvaluateCommand, PofJsonHasTheFourEventsSummingToTheJointPerTrajectory) {
+  const auto r = run_planner(
+      "evaluate missions/examples/kolding_aalborg.yaml --method pof --json --threads 1");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto json = nlohmann::json::parse(r.stdout_text);  // stdout holds only the JSON
+  EXPECT_EQ(json.at("method"), "pof");
+  const auto& t = json.at("trajectories");
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0].at("name"), "original");
+  EXPECT_EQ(t[1].at("name"), "modified");
+  for (const auto& traj : t) {
+    const auto& events = traj.at("events");
+    double sum = 0.0;
+    for (const char* e : {"ballistic", "glide", "parachute", "flyaway"}) {
+      ASSERT_TRUE(events.contains(e)) << e;
+      EXPECT_GT(events.at(e).get<double>(), 0.0) << e;
+      sum += events.at(e).get<double>();
+    }
+    EXPECT_EQ(events.size(), 4u);
+    // 004 3.4: the joint POF is the sum of the events (rounding only).
+    const double joint = traj.at("fatalities_per_flight_hour").get<double>();
+    EXPECT_NEAR(joint, sum, 1e-12 * joint);
+    // Per mission is per hour times the flight's hours, and the sum of the primitives.
+    const double hours = traj.at("duration_s").get<double>() / 3600.0;
+    EXPECT_NEAR(traj.at("fatalities_per_mission").get<double>(), joint * hours, 1e-9 * joint);
+    double primitives = 0.0;
+    for (const auto& p : traj.at("primitives"))
+      primitives += p.at("fatalities_per_mission").get<double>();
+    EXPECT_NEAR(primitives, joint * hours, 1e-9 * joint);
+    // The synthetic map is a corridor along the route: most flyaway impacts land off it.
+    const double lost = traj.at("lost_mass").get<double>();
+    EXPECT_GT(lost, 0.0);
+    EXPECT_LT(lost, 1.0);
+  }
+  // 004 Table 6: the modified path lowers the joint POF.
+  EXPECT_LT(t[1].at("fatalities_per_flight_hour").get<double>(),
+            t[0].at("fatalities_per_flight_hour").get<double>());
+}
+
+TEST(EvaluateCommand, PofFlagsChangeTheSettingsAndThreadsDoNotChangeTheNumbers) {
+  const std::string base =
+      "evaluate missions/examples/kolding_aalborg.yaml --method pof --json --trajectory modified";
+  const auto one = run_planner(base + " --threads 1");
+  const auto two = run_planner(base + " --threads 2");
+  ASSERT_EQ(one.exit_code, 0) << one.stderr_text;
+  ASSERT_EQ(two.exit_code, 0) << two.stderr_text;
+  const auto a = nlohmann::json::parse(one.stdout_text).at("trajectories")[0].at("events");
+  const auto b = nlohmann::json::parse(two.stdout_text).at("trajectories")[0].at("events");
+  EXPECT_EQ(a, b);  // per-sample slots: bit for bit
+  const auto coarse = run_planner(base + " --pof-spacing flyaway=4000 --pof-cell glide=100");
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.stderr_text;
+  const auto c = nlohmann::json::parse(coarse.stdout_text).at("trajectories")[0].at("events");
+  EXPECT_NE(c.at("flyaway"), a.at("flyaway"));
+  EXPECT_NE(c.at("glide"), a.at("glide"));
+  EXPECT_EQ(c.at("ballistic"), a.at("ballistic"));  // untouched events are computed the same
+}
+
+TEST(EvaluateCommand, PofRefusesBadFlagsNamingThem) {
+  const std::string base = "evaluate missions/examples/kolding_aalborg.yaml --method pof ";
+  const auto bad_event = run_planner(base + "--pof-spacing gliding=50");
+  EXPECT_EQ(bad_event.exit_code, 2);
+  EXPECT_NE(bad_event.stderr_text.find("gliding"), std::string::npos) << bad_event.stderr_text;
+  const auto bad_value = run_planner(base + "--pof-cell ballistic=-5");
+  EXPECT_EQ(bad_value.exit_code, 2);
+  EXPECT_NE(bad_value.stderr_text.find("--pof-cell"), std::string::npos) << bad_value.stderr_text;
+  const auto no_equals = run_planner(base + "--pof-population-cell 250");
+  EXPECT_EQ(no_equals.exit_code, 2);
+  EXPECT_NE(no_equals.stderr_text.find("EVENT=VALUE"), std::string::npos);
+  const auto sheltering = run_planner(base + "--sheltering fatality_001 --json");
+  EXPECT_EQ(sheltering.exit_code, 2);
+  EXPECT_FALSE(nlohmann::json::parse(sheltering.stdout_text).at("valid").get<bool>());
+}
+
+TEST(EvaluateCommand, PofHumanOutputNamesTheMethodAndEvents) {
+  const auto r = run_planner(
+      "evaluate missions/examples/kolding_aalborg.yaml --method pof --trajectory original");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stdout_text.find("probability of fatality along the path (004)"), std::string::npos);
+  for (const char* e : {"ballistic", "glide", "parachute", "flyaway"})
+    EXPECT_NE(r.stdout_text.find(e), std::string::npos) << e;
+}
+
+TEST(EvaluateCommand, MapMethodIntegratesTheRiskMapWithItsEvents) {
+  const auto r = run_planner(
+      "evaluate missions/examples/city_center.yaml --method map --json --trajectory straight");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto json = nlohmann::json::parse(r.stdout_text);
+  EXPECT_EQ(json.at("method"), "map");
+  const auto& t = json.at("trajectories").at(0);
+  double sum = 0.0;
+  for (const auto& [name, value] : t.at("events").items())
+    sum += value.get<double>();
+  const double joint = t.at("fatalities_per_flight_hour").get<double>();
+  EXPECT_GT(joint, 0.0);
+  EXPECT_NEAR(joint, sum, 1e-9 * joint);  // the map is the sum of the event maps (001 eq 13)
 }
 
 }  // namespace

@@ -1,0 +1,97 @@
+// End-to-end tests of `mission-planner map` (the risk map of 001) on the city example.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "cli_test_support.hpp"
+#include "riskplan/core/raster_io.hpp"
+
+namespace riskplan::test {
+namespace {
+
+const char* const kCity = "missions/examples/city_center.yaml";
+const char* const kEvents[] = {"ballistic", "glide", "parachute", "flyaway"};
+
+nlohmann::json map_json(const TempDir& out, const std::string& extra) {
+  const auto r = run_planner(std::string("map ") + kCity + " --out " +
+                             shell_quote(out.path().string()) + " --json " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  return nlohmann::json::parse(r.stdout_text);  // stdout holds only the JSON
+}
+
+TEST(MapCommand, JsonHasTheIssueKeysAndTheMapsAreWritten) {
+  TempDir out;
+  const auto json = map_json(out, "--cell-m 50");
+  for (const char* key : {"cells", "seconds", "events", "final", "no_fly_cells", "lost_mass"})
+    EXPECT_TRUE(json.contains(key)) << key;
+  // 4.05 km x 3.52 km in 50 m cells: 81 x 71 (70.4 rounded up).
+  EXPECT_EQ(json.at("cells").get<std::size_t>(), 81u * 71u);
+  EXPECT_GT(json.at("no_fly_cells").get<std::size_t>(), 0u);
+  double sum_of_means = 0.0;
+  for (const char* e : kEvents) {
+    const auto& s = json.at("events").at(e);
+    EXPECT_LE(s.at("min").get<double>(), s.at("mean").get<double>()) << e;
+    EXPECT_LE(s.at("mean").get<double>(), s.at("max").get<double>()) << e;
+    EXPECT_GT(s.at("max").get<double>(), 0.0) << e;
+    sum_of_means += s.at("mean").get<double>();
+  }
+  const auto& f = json.at("final");
+  // The final map is the sum of the event maps on the flyable cells, so are their means
+  // (rounding only).
+  EXPECT_NEAR(f.at("mean").get<double>(), sum_of_means, 1e-12 * sum_of_means);
+  const double share = f.at("share_below_threshold").get<double>();
+  EXPECT_GE(share, 0.0);
+  EXPECT_LE(share, 1.0);
+  for (const char* name : {"ballistic", "glide", "parachute", "flyaway", "final"}) {
+    EXPECT_TRUE(std::filesystem::exists(out / (std::string(name) + ".tif"))) << name;
+    EXPECT_GT(std::filesystem::file_size(out / (std::string(name) + ".png")), 1000u) << name;
+  }
+  // The GeoTIFF holds the map: -1 exactly on the blocked cells, finite risk elsewhere.
+  const Grid<double> final = read_raster(out / "final.tif");
+  EXPECT_EQ(final.size(), json.at("cells").get<std::size_t>());
+  std::size_t blocked = 0;
+  for (double v : final.values()) {
+    ASSERT_TRUE(v == -1.0 || (std::isfinite(v) && v >= 0.0)) << v;
+    blocked += v == -1.0 ? 1 : 0;
+  }
+  EXPECT_EQ(blocked, json.at("no_fly_cells").get<std::size_t>() +
+                         json.at("obstacle_cells").get<std::size_t>());
+}
+
+TEST(MapCommand, HalvingTheCellSizeChangesTheMeanByLessThanTenPercent) {
+  TempDir coarse, fine;
+  const auto a = map_json(coarse, "--cell-m 50 --no-png");
+  const auto b = map_json(fine, "--cell-m 25 --no-png");
+  EXPECT_EQ(b.at("cells").get<std::size_t>(), 162u * 141u);
+  const double ma = a.at("final").at("mean").get<double>();
+  const double mb = b.at("final").at("mean").get<double>();
+  // The peers' error (dividing by the cell area) would make this 4x; 10% is the issue's bound.
+  EXPECT_LT(std::abs(mb / ma - 1.0), 0.1) << ma << " at 50 m, " << mb << " at 25 m";
+}
+
+TEST(MapCommand, HumanOutputIsATableLikeTable4) {
+  TempDir out;
+  const auto r = run_planner(std::string("map ") + kCity + " --out " +
+                             shell_quote(out.path().string()) + " --cell-m 80 --no-png");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  for (const char* word : {"ballistic", "glide", "parachute", "flyaway", "final", "min", "max",
+                           "mean", "flyable cells", "final.tif"}) {
+    EXPECT_NE(r.stdout_text.find(word), std::string::npos) << word << "\n" << r.stdout_text;
+  }
+}
+
+TEST(MapCommand, BadInputExitsWithTwoAndSaysWhy) {
+  TempDir out;
+  const auto r = run_planner("map missions/examples/no_such_city.yaml --out " +
+                             shell_quote(out.path().string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.stderr_text.find("no_such_city.yaml"), std::string::npos) << r.stderr_text;
+}
+
+}  // namespace
+}  // namespace riskplan::test

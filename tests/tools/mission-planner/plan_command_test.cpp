@@ -1,0 +1,147 @@
+// End-to-end tests of `mission-planner plan` on a small mission written by the test: a 1 km
+// square of 20 m cells with a dense population blob between start and goal and a no-fly square.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli_test_support.hpp"
+
+namespace riskplan::test {
+namespace {
+
+std::string asc(const std::function<double(double, double)>& value) {
+  std::ostringstream out;
+  out << "ncols 50\nnrows 50\nxllcorner 0\nyllcorner -1000\ncellsize 20\n";
+  out.precision(10);
+  for (int r = 0; r < 50; ++r) {
+    for (int c = 0; c < 50; ++c)
+      out << (c ? " " : "") << value(-10.0 - 20.0 * r, 10.0 + 20.0 * c);
+    out << "\n";
+  }
+  return out.str();
+}
+
+// Writes the mission (goal as given) and its layers into `dir`; returns the mission file.
+std::string write_mission(const TempDir& dir, const std::string& goal,
+                          const std::string& extra = "") {
+  write_text(dir / "population.asc", asc([](double n, double e) {
+               const double d2 = (n + 500.0) * (n + 500.0) + (e - 500.0) * (e - 500.0);
+               return 1e-5 + 3e-3 * std::exp(-0.5 * d2 / (150.0 * 150.0));
+             }));
+  // No-fly square of 120 m around (north -150, east 500), north of the blob.
+  write_text(dir / "no_fly.asc", asc([](double n, double e) {
+               return std::abs(n + 150.0) < 60.0 && std::abs(e - 500.0) < 60.0 ? 1.0 : 0.0;
+             }));
+  const std::string text = R"(format: riskplan-mission/1
+name: Blob crossing
+reference: {lat_deg: 45, lon_deg: 7, alt_m: 0}
+vehicle: Talon
+layers:
+  crs: local
+  population: {file: population.asc, units: people_per_m2}
+  no_fly: {file: no_fly.asc}
+wind: {from_deg: 0, speed_mps: 0}
+failure_rates_per_h: {ballistic: 0.001, glide: 0, parachute: 0, flyaway: 0}
+start: {north_m: -500, east_m: 100, altitude_m: 100, heading_deg: 90}
+)" + goal + R"(
+altitude_limits: {min_agl_m: 60, max_agl_m: 120}
+planning: {airspeeds_mps: [18], lattice_spacing_m: 40, lambda_per_s: 1.0e-9}
+trajectories:
+  - name: straight
+    waypoints:
+      - {north_m: -500, east_m: 100, altitude_m: 100}
+      - {north_m: -500, east_m: 900, altitude_m: 100}
+    airspeed_mps: 18
+)" + extra;
+  write_text(dir / "mission.yaml", text);
+  return (dir / "mission.yaml").string();
+}
+
+const char* kGoal =
+    "goal: {north_m: -500, east_m: 900, altitude_m: 100, position_tolerance_m: 40, "
+    "altitude_tolerance_m: 5}";
+
+TEST(PlanCommand, JsonHasTheIssueKeysAndTheRouteBeatsTheStraightLine) {
+  TempDir dir;
+  const auto r = run_planner("plan " + shell_quote(write_mission(dir, kGoal)) +
+                             " --json --solver nlopt --nlp-iterations 20");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text << r.stdout_text;
+  const auto j = nlohmann::json::parse(r.stdout_text);
+  EXPECT_EQ(j.at("method"), "dla");
+  EXPECT_EQ(j.at("solver"), "nlopt");
+  const auto& planned = j.at("planned");
+  for (const char* key : {"fatalities_per_mission", "fatalities_per_flight_hour", "duration_s",
+                          "length_m", "feasible", "primitives"})
+    EXPECT_TRUE(planned.contains(key)) << key;
+  EXPECT_TRUE(planned.at("feasible").get<bool>());
+  ASSERT_FALSE(planned.at("primitives").empty());
+  for (const char* key : {"airspeed_mps", "climb_rate_mps", "turn_rate_radps", "duration_s"})
+    EXPECT_TRUE(planned.at("primitives")[0].contains(key)) << key;
+  EXPECT_GT(j.at("lattice").at("expanded").get<int>(), 0);
+  for (const char* key : {"status", "iterations", "seconds", "improvement"})
+    EXPECT_TRUE(j.at("nlp").contains(key)) << key;
+  EXPECT_GE(j.at("nlp").at("improvement").get<double>(), 0.0);  // never worse than the lattice
+  // Baselines: the mission's trajectory and the straight line, both through the blob.
+  const auto& baselines = j.at("baselines");
+  ASSERT_EQ(baselines.size(), 2u);
+  EXPECT_EQ(baselines[0].at("name"), "straight");
+  EXPECT_EQ(baselines[1].at("name"), "straight line");
+  const double straight = baselines[1].at("fatalities_per_mission").get<double>();
+  EXPECT_LT(planned.at("fatalities_per_mission").get<double>(), straight / 5.0);
+}
+
+TEST(PlanCommand, WritesThePrimitivesTheMissionTheMapAndThePareto) {
+  TempDir dir;
+  const auto out = dir / "out";
+  const auto r =
+      run_planner("plan " + shell_quote(write_mission(dir, kGoal)) +
+                  " --solver none --pareto 0,1e-8,1e-6 --out " + shell_quote(out.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stdout_text.find("planned route"), std::string::npos) << r.stdout_text;
+  EXPECT_NE(r.stdout_text.find("states expanded"), std::string::npos);
+  for (const char* f :
+       {"plan_primitives.csv", "plan_mission.yaml", "plan_map.png", "pareto.csv", "pareto.png"})
+    EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
+  const std::string mission = read_text(out / "plan_mission.yaml");
+  EXPECT_NE(mission.find("name: planned"), std::string::npos);
+  // The saved mission is a valid mission: `check` reads it back.
+  const auto check = run_planner("check " + shell_quote((out / "plan_mission.yaml").string()));
+  EXPECT_NE(check.exit_code, 2) << check.stderr_text;
+  const std::string csv = read_text(out / "pareto.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 lambdas
+}
+
+TEST(PlanCommand, AGoalInANoFlyZoneExitsWithCodeTwoNamingTheBlock) {
+  TempDir dir;
+  const auto r =
+      run_planner("plan " +
+                  shell_quote(write_mission(dir,
+                                            "goal: {north_m: -150, east_m: 500, altitude_m: 100, "
+                                            "position_tolerance_m: 20}")) +
+                  " --solver none");
+  EXPECT_EQ(r.exit_code, 2) << r.stdout_text;
+  EXPECT_NE(r.stderr_text.find("goal_blocked"), std::string::npos) << r.stderr_text;
+}
+
+TEST(PlanCommand, ABudgetBelowTheMinimumRiskExitsWithCodeThree) {
+  TempDir dir;
+  const auto r = run_planner("plan " + shell_quote(write_mission(dir, kGoal)) +
+                             " --solver none --risk-budget-per-mission 1e-15");
+  EXPECT_EQ(r.exit_code, 3) << r.stdout_text;
+  EXPECT_NE(r.stderr_text.find("exceeds the risk budget"), std::string::npos) << r.stderr_text;
+}
+
+TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {
+  TempDir dir;
+  const auto r = run_planner("plan " + shell_quote(write_mission(dir, "")) + " --solver none");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.stderr_text.find("no goal"), std::string::npos) << r.stderr_text;
+}
+
+}  // namespace
+}  // namespace riskplan::test

@@ -76,7 +76,7 @@ struct PlanningSpec {
   std::vector<double> airspeeds_mps;
   /// Altitude layers above the reference point [m]; empty: the start altitude only.
   std::vector<double> altitude_layers_m;
-  unsigned headings = 16;          ///< lattice headings, >= 4 and a multiple of 4
+  unsigned headings = 16;          ///< lattice headings: 4, 8 or 16
   double lattice_spacing_m = 0.0;  ///< lattice position step [m]; 0: chosen by the planner
   /// Weight of flight time in the cost risk + lambda * time [fatalities per second of flight];
   /// 0 = minimum risk.

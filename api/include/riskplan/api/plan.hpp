@@ -1,0 +1,41 @@
+#pragma once
+// Planning through the high-level API: a minimum-risk route from the mission's start to its goal
+// on the primitive lattice, optionally refined by an NLP (optimizer/plan_pipeline.hpp), driven by
+// any evaluation method of api.hpp. Safe to call from several threads on different missions.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "riskplan/api/api.hpp"
+#include "riskplan/optimizer/plan_pipeline.hpp"
+
+namespace riskplan::api {
+
+/// How to plan.
+struct PlanRequest {
+  EvaluationOptions evaluation;  ///< the evaluator the planner minimises (and scores with)
+  std::string solver = "none";   ///< NLP refinement: "nlopt", "nlopt-cobyla", "ipopt" or "none"
+  /// Weight of flight time [fatalities per second of flight]; absent: the mission's
+  /// planning.lambda_per_s (or, when the mission sets a risk budget, the budget search).
+  std::optional<double> lambda_per_s;
+  /// Fastest route under this budget; absent: the mission's planning budget, if any, unless
+  /// lambda_per_s is given.
+  std::optional<RiskBudget> budget;
+  std::size_t nlp_iterations = 300;  ///< iteration limit of the refinement
+};
+
+/// The planning problem of a mission: start, goal with its tolerances, the lattice of its
+/// `planning:` settings (altitude layers default to the start altitude; the lattice step to the
+/// whole number of map cells closest to 25 m), and its altitude limits turned into altitudes
+/// above the reference point that hold over the whole map's terrain. Throws InputError when the
+/// mission has no goal.
+PlanningProblem planning_problem(const Mission& mission);
+
+/// Plans a route. The result's status says whether a route was found (PlanStatus); for a
+/// planned route, `risk` is the evaluator's exact risk of `trajectory` and `feasible` whether
+/// every primitive can be flown. Throws InputError for a mission without a goal or invalid
+/// options (naming them).
+PlanResult plan(const Mission& mission, const PlanRequest& request = {});
+
+}  // namespace riskplan::api

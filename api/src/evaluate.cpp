@@ -1,0 +1,107 @@
+#include <algorithm>
+
+#include "riskplan/api/api.hpp"
+#include "riskplan/core/error.hpp"
+
+namespace riskplan::api {
+namespace {
+
+std::string method_list() {
+  std::string out;
+  for (const std::string& m : methods())
+    out += (out.empty() ? "" : ", ") + m;
+  return out;
+}
+
+// Risk map options from the mission's `risk_map:` settings (missions/README.md): without an
+// altitude distribution, the start altitude, fixed.
+RiskMapOptions mission_map_options(const Mission& m) {
+  RiskMapOptions o;
+  o.altitude_m = m.risk_map.altitude_m.value_or(Distribution::fixed(-m.start.position_ned_m.z()));
+  o.airspeed_mps = m.risk_map.airspeed_mps;
+  o.cell_m = m.risk_map.cell_m;
+  o.threshold_per_h = m.risk_map.threshold_per_h;
+  o.threads = 1;  // the caller's threads are the parallelism of this API
+  return o;
+}
+
+}  // namespace
+
+std::vector<std::string> methods() {
+  return {"dla", "sif", "pof", "map"};
+}
+
+void EvaluationOptions::validate() const {
+  const auto known = methods();
+  if (std::find(known.begin(), known.end(), method) == known.end())
+    throw InputError("evaluation method '" + method + "' is unknown (known: " + method_list() +
+                     ")");
+  if (method == "dla" || method == "sif")
+    corridor.validate();
+  if (method == "sif") {
+    SifOptions s = sif;
+    s.corridor = corridor;
+    s.validate();
+  }
+  if (method == "pof")
+    pof.validate();
+  if (method == "map") {
+    map.validate();
+    if (risk_map)
+      risk_map->validate();
+  }
+}
+
+RiskScene scene_of(const Mission& mission, std::optional<std::uint64_t> seed) {
+  return RiskScene{mission.layers,        mission.vehicle,         mission.wind,
+                   mission.failure_rates, mission.reference.alt_m, seed.value_or(mission.seed)};
+}
+
+std::unique_ptr<RiskEvaluator> make_evaluator(const Mission& mission,
+                                              const EvaluationOptions& options) {
+  options.validate();
+  if (options.method == "dla")
+    return std::make_unique<DlaCorridorEvaluator>(options.corridor);
+  if (options.method == "sif") {
+    SifOptions s = options.sif;
+    s.corridor = options.corridor;
+    return std::make_unique<SifCorridorEvaluator>(s, options.sif_table);
+  }
+  if (options.method == "pof")
+    return std::make_unique<PathPofEvaluator>(options.pof);
+  const RiskMapOptions map_options = options.risk_map.value_or(mission_map_options(mission));
+  const RiskMap map = compute_risk_map(mission.layers, mission.vehicle, mission.wind,
+                                       mission.failure_rates, map_options);
+  return std::make_unique<RiskMapEvaluator>(map, options.map);
+}
+
+RiskResult evaluate(const Mission& mission, const Trajectory& trajectory,
+                    const EvaluationOptions& options) {
+  return make_evaluator(mission, options)->evaluate(trajectory, scene_of(mission, options.seed));
+}
+
+RiskResult evaluate(const Mission& mission, const std::string& name,
+                    const EvaluationOptions& options) {
+  const NamedTrajectory* t = mission.find_trajectory(name);
+  if (!t) {
+    std::string names;
+    for (const NamedTrajectory& n : mission.trajectories)
+      names += (names.empty() ? "" : ", ") + n.name;
+    throw InputError("mission '" + mission.name + "': no trajectory named '" + name +
+                     "' (it has: " + (names.empty() ? std::string("none") : names) + ")");
+  }
+  return evaluate(mission, t->trajectory, options);
+}
+
+std::vector<TrajectoryRisk> evaluate_all(const Mission& mission, const EvaluationOptions& options) {
+  if (mission.trajectories.empty())
+    throw InputError("mission '" + mission.name + "': no named trajectories to evaluate");
+  const auto evaluator = make_evaluator(mission, options);
+  const RiskScene scene = scene_of(mission, options.seed);
+  std::vector<TrajectoryRisk> out;
+  for (const NamedTrajectory& t : mission.trajectories)
+    out.push_back({t.name, evaluator->evaluate(t.trajectory, scene)});
+  return out;
+}
+
+}  // namespace riskplan::api

@@ -1,0 +1,82 @@
+#include "riskplan/api/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "riskplan/core/error.hpp"
+
+namespace riskplan::api {
+namespace {
+
+double terrain_extreme(const Layers& layers, bool highest) {
+  if (!layers.terrain_height_m)
+    return 0.0;
+  const auto& v = layers.terrain_height_m->values();
+  return highest ? *std::max_element(v.begin(), v.end()) : *std::min_element(v.begin(), v.end());
+}
+
+double lattice_spacing_m(const Mission& m) {
+  if (m.planning.lattice_spacing_m > 0.0)
+    return m.planning.lattice_spacing_m;
+  const double cell = m.layers.geometry().cell_m;
+  return cell * std::max(1.0, std::round(25.0 / cell));
+}
+
+// The map method plans on its risk map, with the cells 001 eq 12 forbids marked -1.
+std::optional<Grid<double>> planner_map(const RiskEvaluator& evaluator) {
+  const auto* map = dynamic_cast<const RiskMapEvaluator*>(&evaluator);
+  if (!map)
+    return std::nullopt;
+  Grid<double> out = map->risk_per_h();
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    if (map->blocked().values()[i] > 0.5)
+      out.values()[i] = -1.0;
+  }
+  return out;
+}
+
+}  // namespace
+
+PlanningProblem planning_problem(const Mission& m) {
+  if (!m.goal)
+    throw InputError("mission '" + m.name + "': no goal to plan to (add a `goal:`)");
+  PlanningProblem p;
+  p.start = m.start;
+  p.goal.position_ned_m = m.goal->pose.position_ned_m;
+  p.goal.heading_rad = m.goal->pose.heading_rad;
+  p.goal.heading_tolerance_rad = m.goal->heading_tolerance_rad;
+  p.goal.position_tolerance_m = m.goal->position_tolerance_m;
+  p.goal.altitude_tolerance_m = m.goal->altitude_tolerance_m;
+  p.library.airspeeds_mps = m.planning.airspeeds_mps;
+  p.library.altitude_layers_m = m.planning.altitude_layers_m;
+  if (p.library.altitude_layers_m.empty())
+    p.library.altitude_layers_m = {-m.start.position_ned_m.z()};
+  p.library.headings = m.planning.headings;
+  p.library.lattice_spacing_m = lattice_spacing_m(m);
+  p.library.reference_alt_msl_m = m.reference.alt_m;
+  p.terrain_clearance_m = m.planning.terrain_clearance_m;
+  p.min_altitude_m = m.altitude_limits.min_agl_m + terrain_extreme(m.layers, true);
+  p.max_altitude_m = m.altitude_limits.max_agl_m + terrain_extreme(m.layers, false);
+  return p;
+}
+
+PlanResult plan(const Mission& mission, const PlanRequest& request) {
+  const auto evaluator = make_evaluator(mission, request.evaluation);
+  const RiskScene scene = scene_of(mission, request.evaluation.seed);
+  const PlanPipeline pipeline(*evaluator, scene, planning_problem(mission),
+                              planner_map(*evaluator));
+  PlanOptions options;
+  options.solver = request.solver;
+  options.lambda_per_s = request.lambda_per_s.value_or(mission.planning.lambda_per_s);
+  options.nlp.max_iterations = request.nlp_iterations;
+  std::optional<RiskBudget> budget = request.budget;
+  if (!budget && !request.lambda_per_s &&
+      (mission.planning.risk_budget_per_h || mission.planning.risk_budget_per_mission))
+    budget =
+        RiskBudget{mission.planning.risk_budget_per_mission, mission.planning.risk_budget_per_h};
+  if (budget)
+    return pipeline.plan_within_budget(*budget, options).plan;
+  return pipeline.plan(options);
+}
+
+}  // namespace riskplan::api

@@ -1,0 +1,182 @@
+#pragma once
+// What an edge of the lattice costs and whether it may be flown at all.
+//
+// Hard constraints (TrackConstraints): the ground track of a move must stay inside the map, out
+// of no-fly cells, and at least the terrain clearance above terrain + obstacles in every cell it
+// passes over. They are checked on the cells the track crosses (precomputed per move relative to
+// its start cell, from samples every cell/20 plus the side cells of diagonal steps, so a track
+// that clips a cell corner still counts that cell).
+//
+// Risk models (EdgeCostModel), both "stencils": per move a list of cells relative to the start
+// cell and weights, so that an edge costs one dot product:
+//  - StencilCostModel, for evaluators that are linear in population density (DLA, SIF, POF
+//    corridors): each move is evaluated once through the RiskEvaluator interface on a probe
+//    scene (density 1 person/m^2, no sheltering, flat terrain, same cell size and sub-cell
+//    offset as the lattice), and the per-cell contributions PrimitiveRisk::cells become the
+//    weights [fatalities per mission per person/m^2]. An edge then costs
+//    sum_i w_i rho_i (1 - p_S,i) over the real map (000: Gamma_j = p_F sum A_c t_e rho, linear
+//    in rho; p_S = S/10 for ShelteringModel::linear), which equals the evaluator's own risk of
+//    that move when the map has no terrain layer (the footprint depends on the height above
+//    ground, taken here as the layer altitude). An edge whose footprint reaches beyond the map
+//    is forbidden: the evaluators would count that exposure as lost mass, so such edges would
+//    look cheaper than they are and a planner would hug the border (the map border is a hard
+//    constraint for the footprint as well as for the track).
+//  - MapCostModel, for a risk map (001 section 5: the minimum-risk path on the map): the map's
+//    value [fatalities per flight hour if an event starts in the cell] integrated over the time
+//    the move spends over each cell (midpoint rule at cell/20 steps; hover time goes to its
+//    cell). Cells marked < 0 (001 eqs 12-13: no-fly or obstacle) make the edge invalid.
+
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "riskplan/core/grid.hpp"
+#include "riskplan/core/layers.hpp"
+#include "riskplan/optimizer/lattice.hpp"
+#include "riskplan/risk/corridor_geometry.hpp"
+#include "riskplan/risk/evaluator.hpp"
+
+namespace riskplan {
+
+/// A cell relative to a move's start cell (rows grow southward) and its weight.
+struct StencilCell {
+  int d_row = 0;
+  int d_col = 0;
+  double weight = 0.0;
+};
+
+/// A cell the ground track of a move passes over and the lowest altitude above the reference
+/// point [m] the move has there.
+struct TrackCell {
+  int d_row = 0;
+  int d_col = 0;
+  double min_altitude_m = 0.0;
+};
+
+/// The hard constraints of a lattice over map layers. Holds references to the lattice and the
+/// layers, which must outlive it. Immutable; const methods are thread-safe.
+class TrackConstraints {
+ public:
+  /// Precomputes each move's track cells and the lowest allowed altitude per map cell (terrain
+  /// + obstacle + clearance; +infinity in no-fly cells). Throws InputError for invalid layers,
+  /// a geometry different from the lattice's map, or a negative/non-finite clearance.
+  TrackConstraints(const Lattice& lattice, const Layers& layers, double terrain_clearance_m = 0.0);
+
+  /// True when the move from `state` keeps its whole track inside the map, out of no-fly cells
+  /// and at least the clearance above terrain + obstacles. The state must be in the lattice.
+  bool allowed(const LatticeState& state, std::size_t move) const;
+  /// Why the move is not allowed (the first blocking cell and constraint), std::nullopt when it
+  /// is allowed.
+  std::optional<std::string> blocked_reason(const LatticeState& state, std::size_t move) const;
+  /// Why a state's own point cannot be flown through (off map, no-fly, below the clearance),
+  /// std::nullopt when it can.
+  std::optional<std::string> point_blocked(const LatticeState& state) const;
+  /// The track cells of a move (relative to its start cell).
+  const std::vector<TrackCell>& track_cells(std::size_t move) const;
+  double terrain_clearance_m() const { return clearance_m_; }
+
+ private:
+  std::optional<std::string> cell_blocked(long row, long col, double altitude_m) const;
+  const Lattice* lattice_;
+  const Layers* layers_;
+  double clearance_m_ = 0.0;
+  std::vector<double> floor_m_;  // lowest allowed altitude per map cell, row-major
+  std::vector<std::vector<TrackCell>> tracks_;
+};
+
+/// Risk of lattice edges. Implementations are immutable; const methods are thread-safe.
+class EdgeCostModel {
+ public:
+  virtual ~EdgeCostModel() = default;
+  /// Short name ("stencil:dla", "map").
+  virtual std::string name() const = 0;
+  /// Expected fatalities per mission while flying `move` from `state` (a lattice state whose
+  /// move is allowed by TrackConstraints); std::nullopt when the model itself forbids the edge
+  /// (a risk-map cell marked < 0, a footprint reaching beyond the map).
+  virtual std::optional<double> risk(const LatticeState& state, std::size_t move) const = 0;
+  /// A lower bound, over every allowed edge, of risk / ground length [fatalities per mission
+  /// per metre], >= 0: the heuristic's risk rate. Either the smallest map value times the
+  /// smallest stencil weight per metre of any move, or (scan_min_risk) the smallest risk per
+  /// metre of any move from any lattice point, found by costing every move at every point once
+  /// (tighter, as a footprint averages over several cells, but that pass costs about as much as
+  /// a long search: on the 5 km benchmark it left the expansions unchanged).
+  virtual double min_risk_per_m() const = 0;
+  /// The cells and weights of a move (relative to its start cell).
+  virtual const std::vector<StencilCell>& stencil(std::size_t move) const = 0;
+};
+
+/// Options of the stencil model.
+struct StencilCostOptions {
+  /// How the evaluator treats the sheltering layer; must match it (the corridor evaluators'
+  /// CorridorOptions::sheltering). Only none and linear are per-cell factors independent of the
+  /// move; fatality_001 is refused.
+  ShelteringModel sheltering = ShelteringModel::linear;
+  /// Smallest margin of the probe map around a move's track [m], > 0; doubled (up to 6 times)
+  /// while the evaluator reports lost mass.
+  double probe_margin_m = 300.0;
+  /// Find min_risk_per_m() by costing every move at every lattice point (see EdgeCostModel).
+  bool scan_min_risk = false;
+  void validate() const;  ///< Throws InputError naming the field.
+};
+
+/// Stencil costs from an evaluator linear in density (see the file comment). Holds a reference
+/// to the lattice; copies what it needs from the scene.
+class StencilCostModel final : public EdgeCostModel {
+ public:
+  /// Probes every move of the library with `evaluator` (the scene gives the vehicle, failure
+  /// rates, wind, reference altitude and seed; its layers give the density and sheltering the
+  /// edges are costed on). Throws InputError for invalid options, a scene map different from
+  /// the lattice's, sheltering fatality_001, an evaluator that reports no per-cell
+  /// contributions, or an evaluation error (naming the move).
+  StencilCostModel(const Lattice& lattice, const RiskEvaluator& evaluator, const RiskScene& scene,
+                   const StencilCostOptions& options = {});
+  std::string name() const override { return name_; }
+  std::optional<double> risk(const LatticeState& state, std::size_t move) const override;
+  double min_risk_per_m() const override { return min_risk_per_m_; }
+  const std::vector<StencilCell>& stencil(std::size_t move) const override;
+  /// rho (1 - p_S) per cell [people/m^2]: the density the stencils are dotted with.
+  const Grid<double>& effective_density() const { return density_; }
+  /// The evaluator's risk of each move on the probe scene at density 1 [fatalities per mission
+  /// per person/m^2] (the sum of its stencil weights).
+  double unit_risk(std::size_t move) const;
+
+ private:
+  const Lattice* lattice_;
+  std::string name_;
+  Grid<double> density_;
+  std::vector<std::vector<StencilCell>> stencils_;
+  std::vector<double> unit_risk_;
+  std::vector<std::array<int, 4>> reach_;  // stencil rows lo/hi, cols lo/hi per move
+  double min_risk_per_m_ = 0.0;
+};
+
+/// Risk-map costs (see the file comment). Holds a reference to the lattice; copies the map.
+class MapCostModel final : public EdgeCostModel {
+ public:
+  /// `risk_map_per_h` [fatalities per flight hour per cell, < 0 = forbidden] must have the
+  /// lattice's map geometry. `scan_min_risk` as in StencilCostOptions. Throws InputError for
+  /// another geometry or a non-finite value.
+  MapCostModel(const Lattice& lattice, const Grid<double>& risk_map_per_h,
+               bool scan_min_risk = false);
+  std::string name() const override { return "map"; }
+  std::optional<double> risk(const LatticeState& state, std::size_t move) const override;
+  double min_risk_per_m() const override { return min_risk_per_m_; }
+  /// Weights are hours over each cell [h].
+  const std::vector<StencilCell>& stencil(std::size_t move) const override;
+
+ private:
+  const Lattice* lattice_;
+  Grid<double> map_;
+  std::vector<std::vector<StencilCell>> stencils_;
+  double min_risk_per_m_ = 0.0;
+};
+
+/// The dot product sum_i w_i grid(start + d_i) over the cells inside the grid; std::nullopt when
+/// a cell inside the grid holds a negative value and `negative_forbids` is set. Shared by the
+/// models; exposed for tests.
+std::optional<double> stencil_dot(const std::vector<StencilCell>& stencil, const Grid<double>& grid,
+                                  long start_row, long start_col, bool negative_forbids);
+
+}  // namespace riskplan

@@ -1,0 +1,112 @@
+#pragma once
+// A* over the implicit lattice graph (Boost.Graph astar_search_no_init with hash-map property
+// maps: states are generated when first reached, never listed up front).
+//
+// Edge cost = risk of the move (EdgeCostModel) [fatalities per mission] + lambda * flight time
+// [s]; lambda = 0 gives the minimum-risk path. Heuristic (admissible):
+//   h(s) = d(s) * (r_min + lambda / V_top),
+// d(s) = horizontal distance from the state's point to the goal point minus the position
+// tolerance (>= 0), r_min = EdgeCostModel::min_risk_per_m() (no move has less risk per metre of
+// ground track), V_top = the library's top ground speed (no move covers ground faster). Every
+// path to the goal region covers at least d(s) of ground, so h never overestimates.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "riskplan/optimizer/edge_cost.hpp"
+#include "riskplan/optimizer/lattice.hpp"
+#include "riskplan/primitives/trajectory.hpp"
+
+namespace riskplan {
+
+/// Where the search ends: within the position tolerance horizontally, the altitude tolerance
+/// vertically and, if given, the heading tolerance of the goal pose.
+struct LatticeGoal {
+  Pose pose;
+  double position_tolerance_m = 25.0;           ///< horizontal [m], >= 0
+  double altitude_tolerance_m = 5.0;            ///< [m], >= 0
+  std::optional<double> heading_tolerance_rad;  ///< absent: any heading; else in [0, pi]
+  void validate() const;                        ///< Throws InputError naming the field.
+};
+
+/// Search settings.
+struct LatticePlannerOptions {
+  double lambda_per_s = 0.0;  ///< weight of flight time [fatalities per mission per s], >= 0
+  std::size_t max_expansions = 20'000'000;  ///< states expanded before giving up, >= 1
+  void validate() const;                    ///< Throws InputError naming the field.
+};
+
+enum class LatticeStatus {
+  found,          ///< a path reaches the goal
+  no_path,        ///< the goal region is unreachable (or max_expansions was hit; see message)
+  start_blocked,  ///< the start is not a lattice state, or violates a hard constraint
+  goal_blocked,   ///< every lattice state in the goal region violates a hard constraint
+};
+
+/// "found", "no_path", "start_blocked", "goal_blocked".
+std::string_view to_string(LatticeStatus status);
+
+/// One edge out of a state.
+struct LatticeSuccessor {
+  std::size_t move = 0;  ///< index into the library's moves
+  LatticeState target;
+  double risk_per_mission = 0.0;
+  double cost = 0.0;  ///< risk + lambda * duration
+};
+
+/// The planner's answer.
+struct LatticePlan {
+  LatticeStatus status = LatticeStatus::no_path;
+  std::string message;    ///< for anything but found: what blocks (constraint, cell, position)
+  Trajectory trajectory;  ///< the path's primitives from the start pose (empty if none)
+  std::vector<std::size_t> moves;    ///< the moves flown, in order
+  std::vector<LatticeState> states;  ///< start, then the state after each move
+  double cost = 0.0;                 ///< sum of edge costs
+  double risk_per_mission = 0.0;     ///< sum of the edges' risks [fatalities per mission]
+  double duration_s = 0.0;
+  double length_m = 0.0;      ///< ground track [m]
+  std::size_t expanded = 0;   ///< states taken off the open list
+  std::size_t generated = 0;  ///< edges costed
+  double seconds = 0.0;       ///< wall time of plan()
+  std::string report;         ///< one human line
+};
+
+/// A* planner. Holds references to the lattice, constraints and cost model, which must outlive
+/// it. Immutable; plan() is const and thread-safe (all search state is local).
+class LatticePlanner {
+ public:
+  /// Throws InputError for invalid options. The constraints and cost model must be built on
+  /// the same lattice.
+  LatticePlanner(const Lattice& lattice, const TrackConstraints& constraints,
+                 const EdgeCostModel& cost, const LatticePlannerOptions& options = {});
+
+  /// Plans from `start` (must be a lattice pose: within 1e-6 m of a point, 1e-6 rad of a
+  /// heading and 1e-6 m of a layer; otherwise start_blocked saying so) to the goal region.
+  /// Throws InputError for an invalid goal. Never throws for a blocked or unreachable goal:
+  /// the status and message say why.
+  LatticePlan plan(const Pose& start, const LatticeGoal& goal) const;
+
+  /// The allowed edges out of a state, with their costs (what A* expands; exposed for tests).
+  std::vector<LatticeSuccessor> successors(const LatticeState& state) const;
+  /// The same into `out` (cleared first), reusing its storage.
+  void successors(const LatticeState& state, std::vector<LatticeSuccessor>& out) const;
+  /// The heuristic h(s) of the file comment.
+  double heuristic(const LatticeState& state, const LatticeGoal& goal) const;
+  /// True when the state lies in the goal region.
+  bool is_goal(const LatticeState& state, const LatticeGoal& goal) const;
+
+  const Lattice& lattice() const { return *lattice_; }
+  const LatticePlannerOptions& options() const { return options_; }
+
+ private:
+  const Lattice* lattice_;
+  const TrackConstraints* constraints_;
+  const EdgeCostModel* cost_;
+  LatticePlannerOptions options_;
+};
+
+}  // namespace riskplan

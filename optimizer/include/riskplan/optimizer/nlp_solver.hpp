@@ -1,0 +1,89 @@
+#pragma once
+// One interface for the NLP backends (NLopt, Ipopt) and the safe refinement built on it: the
+// solver's answer replaces the start only when the exact checks pass and the exact evaluator's
+// risk + lambda * time is no worse; otherwise the start stands and the summary says why
+// (issue 6 part 3).
+
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "riskplan/optimizer/trajectory_problem.hpp"
+#include "riskplan/risk/evaluator.hpp"
+
+namespace riskplan {
+
+/// Stopping rules shared by the backends.
+struct NlpOptions {
+  /// >= 1. Ipopt: its iterations; SLSQP: gradient evaluations (SQP steps and line-search
+  /// trials); COBYLA: max_iterations x (n + 1) evaluations, a simplex's worth per iteration.
+  std::size_t max_iterations = 300;
+  double max_seconds = 30.0;         ///< wall-time limit [s], > 0
+  double relative_tolerance = 1e-6;  ///< on the objective (and x for NLopt), > 0
+  /// On the scaled constraints, > 0 and <= 1e-4 (the problem keeps 1e-3 of every limit and 1% of
+  /// every goal tolerance in reserve, so a point this close to feasible passes the exact checks).
+  double constraint_tolerance = 1e-6;
+
+  /// Throws InputError naming the field.
+  void validate() const;
+};
+
+/// What a solve did.
+struct NlpSummary {
+  std::string solver;      ///< "nlopt-slsqp", "nlopt-cobyla", "ipopt"
+  std::string status;      ///< the backend's status name, e.g. "FTOL_REACHED", "Solve_Succeeded"
+  bool converged = false;  ///< the backend reports success
+  std::size_t iterations = 0;   ///< solver iterations
+  std::size_t evaluations = 0;  ///< evaluations of (f, g), finite differences included
+  double seconds = 0.0;
+  double start_objective = 0.0;  ///< scaled surrogate objective at the start
+  double final_objective = 0.0;  ///< scaled surrogate objective at the returned point
+  std::string message;           ///< the backend's message, if any
+};
+
+/// A backend. Implementations are immutable; solve() is const and thread-safe.
+class NlpSolver {
+ public:
+  virtual ~NlpSolver() = default;
+  /// "nlopt-slsqp", "nlopt-cobyla", "ipopt".
+  virtual std::string name() const = 0;
+  /// Minimises the problem from `x` (scaled variables) in place and reports. Backends do not
+  /// throw for a failed solve (the status says so); an exception from the problem's evaluation
+  /// ends the solve with status "EVALUATION_ERROR" and the message, x unchanged. Throws InputError
+  /// for invalid options or an x of the wrong size.
+  virtual NlpSummary solve(const TrajectoryProblem& problem, std::vector<double>& x,
+                           const NlpOptions& options) const = 0;
+};
+
+/// Result of a safe refinement.
+struct RefinementResult {
+  Trajectory trajectory;  ///< the refined trajectory, or the start when it was kept
+  bool improved = false;  ///< true when the solver's trajectory replaced the start
+  NlpSummary summary;
+  /// Exact evaluator risk [fatalities per mission] and objective (risk + lambda * time) of the
+  /// start and of the returned trajectory.
+  double start_fatalities_per_mission = 0.0;
+  double final_fatalities_per_mission = 0.0;
+  double start_objective = 0.0;
+  double final_objective = 0.0;
+  std::vector<std::string> start_violations;  ///< exact checks broken by the start
+  /// Why the start was kept (empty when improved): e.g. "the solver's trajectory breaks
+  /// constraints: ..." or "the solver's trajectory is worse: ...".
+  std::string reason;
+  /// Relative improvement of the exact objective, (start - final) / start (0 when kept).
+  double improvement() const;
+};
+
+/// Solves the problem from its start and keeps the answer only when it passes
+/// problem.violations() and its exact objective (evaluator risk per mission + lambda * duration)
+/// is no larger than the start's (or the start itself breaks a rule). Throws InputError when the
+/// evaluator cannot score the start (e.g. it leaves the map) or for invalid options.
+RefinementResult refine_trajectory(const TrajectoryProblem& problem, const NlpSolver& solver,
+                                   const RiskEvaluator& evaluator, const NlpOptions& options = {});
+
+/// Backend by name: "nlopt", "nlopt-slsqp" or "slsqp" (SLSQP), "nlopt-cobyla" or "cobyla", "ipopt".
+/// Throws InputError naming the value otherwise.
+std::unique_ptr<NlpSolver> make_nlp_solver(const std::string& name);
+
+}  // namespace riskplan

@@ -1,0 +1,158 @@
+#pragma once
+// Planning end to end (issue 6 parts 3-4): lattice search (A*, lattice_planner.hpp) for the
+// route, optional NLP refinement of its primitives (nlp_solver.hpp), the constrained form
+// "fastest route whose risk stays under a budget" by bisection on log lambda over lattice runs,
+// and the risk-against-time Pareto sweep over a list of lambda values.
+
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "riskplan/optimizer/edge_cost.hpp"
+#include "riskplan/optimizer/lattice.hpp"
+#include "riskplan/optimizer/lattice_planner.hpp"
+#include "riskplan/optimizer/nlp_solver.hpp"
+#include "riskplan/optimizer/primitive_library.hpp"
+#include "riskplan/optimizer/risk_field.hpp"
+#include "riskplan/optimizer/trajectory_problem.hpp"
+#include "riskplan/primitives/feasibility.hpp"
+#include "riskplan/risk/evaluator.hpp"
+
+namespace riskplan {
+
+/// What to plan: start, goal and the lattice and flight limits.
+struct PlanningProblem {
+  Pose start;  ///< must be a lattice pose: its altitude one of the library's layers
+  TrajectoryGoal goal;
+  PrimitiveLibraryOptions library;   ///< lattice_spacing_m must be a whole number of map cells
+  double terrain_clearance_m = 0.0;  ///< above terrain + obstacles [m], >= 0
+  double min_altitude_m = 0.0;       ///< above the reference point [m], for the NLP
+  double max_altitude_m = 120.0;     ///< above the reference point [m], for the NLP
+};
+
+/// How to plan one route.
+struct PlanOptions {
+  double lambda_per_s = 0.0;  ///< weight of flight time [fatalities per second], >= 0
+  /// NLP backend for the refinement ("nlopt", "nlopt-cobyla", "ipopt"), or "none".
+  std::string solver = "none";
+  NlpOptions nlp;
+  std::size_t max_expansions = 20'000'000;  ///< lattice states expanded before giving up
+  /// Throws InputError naming the field.
+  void validate() const;
+};
+
+enum class PlanStatus {
+  planned,        ///< a route reaches the goal
+  start_blocked,  ///< the start is not a lattice pose or violates a hard constraint
+  goal_blocked,   ///< every lattice state in the goal region violates a hard constraint
+  no_path,        ///< no route within the limits
+  over_budget,    ///< even the minimum-risk route exceeds the risk budget
+};
+
+/// "planned", "start_blocked", "goal_blocked", "no_path", "over_budget".
+std::string_view to_string(PlanStatus status);
+
+/// One planned route.
+struct PlanResult {
+  PlanStatus status = PlanStatus::no_path;
+  std::string message;  ///< for anything but planned: which constraint blocks
+  double lambda_per_s = 0.0;
+  LatticePlan lattice;                         ///< the lattice search
+  std::optional<RefinementResult> refinement;  ///< present when a solver was asked for
+  Trajectory trajectory;                       ///< the route flown: refined, or the lattice path
+  RiskResult risk;  ///< the exact evaluator's risk of `trajectory` (when planned)
+  std::vector<PrimitiveFeasibility> feasibility;  ///< per primitive of `trajectory`
+  bool feasible = false;                          ///< every primitive feasible (when planned)
+};
+
+/// Risk budget: exactly one of the two is set.
+struct RiskBudget {
+  std::optional<double> per_mission;  ///< fatalities per mission, > 0
+  std::optional<double> per_h;        ///< fatalities per flight hour, > 0
+  /// Throws InputError unless exactly one is set and positive.
+  void validate() const;
+  /// True when a route of this risk and duration meets the budget.
+  bool met_by(double fatalities_per_mission, double duration_s) const;
+};
+
+/// Settings of the budget search.
+struct BudgetSearchOptions {
+  std::size_t bisections = 10;  ///< halvings of the log-lambda bracket, >= 1
+  /// First lambda tried above 0 [fatalities per second], > 0; 0: the minimum-risk route's
+  /// risk / duration (the lambda at which its time costs as much as its risk).
+  double first_lambda_per_s = 0.0;
+  std::size_t max_bracket_steps = 12;  ///< x10 steps to find a lambda that breaks the budget
+  void validate() const;               ///< Throws InputError naming the field.
+};
+
+/// The budget search's answer.
+struct BudgetResult {
+  PlanResult plan;                        ///< the fastest route found that meets the budget
+  std::size_t lattice_runs = 0;           ///< lattice searches made
+  double lambda_lo_per_s = 0.0;           ///< largest lambda known to meet the budget
+  std::optional<double> lambda_hi_per_s;  ///< smallest lambda known to break it (if any)
+};
+
+/// One point of the Pareto sweep.
+struct ParetoPoint {
+  double lambda_per_s = 0.0;
+  PlanStatus status = PlanStatus::no_path;
+  double fatalities_per_mission = 0.0;        ///< lattice (edge-model) risk of the route
+  double exact_fatalities_per_mission = 0.0;  ///< the evaluator's risk of the same route
+  double duration_s = 0.0;
+  double length_m = 0.0;
+};
+
+/// Library, lattice, constraints, edge costs and smooth field built once for a scene; plans
+/// routes on demand. Holds references to the evaluator and scene (and through it the layers and
+/// vehicle), which must outlive it. Not copyable; const methods are thread-safe.
+class PlanPipeline {
+ public:
+  /// Edge costs: a StencilCostModel of `evaluator` (linear in density), or, when `risk_map_per_h`
+  /// is given (fatalities per flight hour per cell, < 0 blocked, the layers' geometry), a
+  /// MapCostModel of it; the NLP's field is built from the same source. Throws InputError for an
+  /// invalid problem, library, lattice spacing or map (the message names it).
+  PlanPipeline(const RiskEvaluator& evaluator, const RiskScene& scene,
+               const PlanningProblem& problem,
+               const std::optional<Grid<double>>& risk_map_per_h = std::nullopt);
+  ~PlanPipeline();
+  PlanPipeline(const PlanPipeline&) = delete;
+  PlanPipeline& operator=(const PlanPipeline&) = delete;
+
+  /// One route for the options' lambda, refined when a solver is named. Never throws for a
+  /// blocked or unreachable goal (the status says so); throws InputError for invalid options.
+  PlanResult plan(const PlanOptions& options) const;
+  /// The fastest route whose risk meets the budget: lambda = 0 first (if even that breaks the
+  /// budget: over_budget, with the minimum-risk route), then x10 steps to bracket and
+  /// bisection on log lambda, keeping the best route that meets it. The refinement (if any) is
+  /// applied to the final route and kept only when it still meets the budget.
+  BudgetResult plan_within_budget(const RiskBudget& budget, const PlanOptions& options,
+                                  const BudgetSearchOptions& search = {}) const;
+  /// Lattice routes (no refinement) for each lambda, in the order given.
+  std::vector<ParetoPoint> pareto(const std::vector<double>& lambdas_per_s,
+                                  const PlanOptions& options) const;
+
+  const PrimitiveLibrary& library() const { return *library_; }
+  const Lattice& lattice() const { return *lattice_; }
+  const RiskField& field() const { return *field_; }
+  const PlanningProblem& problem() const { return problem_; }
+
+ private:
+  PlanResult lattice_route(double lambda_per_s, const PlanOptions& options) const;
+  void refine(PlanResult& result, const PlanOptions& options) const;
+  void finish(PlanResult& result) const;
+
+  const RiskEvaluator& evaluator_;
+  const RiskScene& scene_;
+  PlanningProblem problem_;
+  std::unique_ptr<PrimitiveLibrary> library_;
+  std::unique_ptr<Lattice> lattice_;
+  std::unique_ptr<TrackConstraints> constraints_;
+  std::unique_ptr<EdgeCostModel> cost_;
+  std::unique_ptr<RiskField> field_;
+};
+
+}  // namespace riskplan

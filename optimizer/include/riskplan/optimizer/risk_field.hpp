@@ -1,0 +1,91 @@
+#pragma once
+// A smooth risk field for the trajectory NLP (issue 6 part 3). Cell-wise risk is piecewise
+// constant along a track, so a gradient-based solver sees a staircase; the field smooths the
+// per-cell risk rate with a Gaussian and interpolates it with C1 bicubic (Catmull-Rom) patches, so
+// that the risk integrated along a primitive with fixed quadrature is differentiable in the
+// primitive's parameters. It is a surrogate: the NLP reports the exact evaluator's risk of its
+// result. The field also carries a smooth clearance: signed distance to the nearest blocked cell
+// (no-fly, or -1 in a risk map, 001 eqs 12-13) or to the map border, whichever is closer.
+
+#include <optional>
+
+#include "riskplan/core/grid.hpp"
+#include "riskplan/risk/evaluator.hpp"
+
+namespace riskplan {
+
+/// Settings of the smoothing.
+struct RiskFieldOptions {
+  /// Standard deviation of the Gaussian smoothing [m], >= 0; 0 takes two cells. The kernel is cut
+  /// at 3 sigma and renormalised over the cells inside the map, so the border is not darkened.
+  double smoothing_sigma_m = 0.0;
+  /// Uniform density of the calibration scene of for_linear_evaluator [people/m^2], > 0.
+  double calibration_density_ppm2 = 1e-3;
+
+  /// Throws InputError naming the field.
+  void validate() const;
+};
+
+/// The flight the linear-evaluator calibration flies: straight and level at this altitude and
+/// airspeed.
+struct CalibrationFlight {
+  double altitude_m = 100.0;   ///< above the reference point [m], > 0
+  double airspeed_mps = 20.0;  ///< [m/s], > 0
+};
+
+/// Smoothed risk rate and clearance over a grid. Immutable; const methods are thread-safe.
+class RiskField {
+ public:
+  /// From a per-cell risk rate [fatalities per flight hour] (a risk map): cells < 0 are blocked
+  /// (001 marks no-fly and obstacle cells -1) and take the largest rate of the map before
+  /// smoothing, so that the smoothed risk rises towards them; `no_fly` (1 = blocked, optional)
+  /// adds blocked cells. Throws InputError for a non-finite rate, a no-fly grid of another
+  /// geometry or values other than 0/1, or invalid options.
+  RiskField(const Grid<double>& rate_per_h, const std::optional<Grid<double>>& no_fly,
+            const RiskFieldOptions& options = {});
+
+  /// For an evaluator that is linear in population density (DLA, SIF, path POF): the evaluator
+  /// scores a straight level flight over a uniform-density copy of the scene's map (no sheltering,
+  /// terrain, obstacles or no-fly) to get c = risk rate per unit density [fatalities per flight
+  /// hour per person/m^2] (000: p_F A_l for the DLA), and the field is c x density. The
+  /// surrogate ignores sheltering and the footprint's offset ahead of the vehicle (the smoothing
+  /// spreads it); the exact evaluator still scores every result. Blocked cells: the scene's
+  /// no-fly layer. Throws InputError when the map is too small for the calibration flight (the
+  /// message says so), for an invalid scene, flight or options.
+  static RiskField for_linear_evaluator(const RiskEvaluator& evaluator, const RiskScene& scene,
+                                        const CalibrationFlight& flight,
+                                        const RiskFieldOptions& options = {});
+
+  const GridGeometry& geometry() const { return rate_.geometry(); }
+  /// The smoothed rate on the cell centres [fatalities per flight hour].
+  const Grid<double>& smoothed_rate_per_h() const { return rate_; }
+  /// Signed distance from each cell centre to the nearest blocked cell's edge [m]: positive in
+  /// free cells, negative in blocked ones; a map without blocked cells holds the map diagonal.
+  const Grid<double>& blocked_distance_m() const { return distance_; }
+  /// The smoothing sigma actually used [m].
+  double sigma_m() const { return sigma_m_; }
+
+  /// Smoothed rate at a point [fatalities per flight hour], bicubic between cell centres. A
+  /// point outside the map takes the value at the nearest point of the map (the clearance keeps
+  /// tracks inside). Throws InputError for a non-finite point.
+  double rate_per_h(const Vec2& point_ne) const;
+  /// Clearance at a point [m]: min(bicubic blocked_distance_m, signed distance to the map border
+  /// (negative outside)). Throws InputError for a non-finite point.
+  double clearance_m(const Vec2& point_ne) const;
+
+ private:
+  Grid<double> rate_;
+  Grid<double> distance_;
+  double sigma_m_ = 0.0;
+};
+
+/// Separable Gaussian smoothing of a grid with standard deviation sigma [m] (cut at 3 sigma,
+/// weights renormalised over the cells inside the map). sigma = 0 returns the grid unchanged.
+/// Throws InputError for a negative or non-finite sigma or a non-finite value.
+Grid<double> gaussian_smooth(const Grid<double>& grid, double sigma_m);
+
+/// C1 bicubic (Catmull-Rom) interpolation between cell centres, the point clamped into the
+/// rectangle of the outermost centres. Throws InputError for a non-finite point or an empty grid.
+double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne);
+
+}  // namespace riskplan

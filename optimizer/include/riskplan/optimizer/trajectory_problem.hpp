@@ -1,0 +1,163 @@
+#pragma once
+// The trajectory NLP (issue 6 part 3): refine the parameters (V, hdot, chidot, dt) of every
+// primitive of a path, from a fixed start pose, to lower total risk + lambda * time while every
+// primitive stays flyable (000 eqs 5-7 margins, feasibility.hpp), the altitude stays within
+// limits, the path ends at the goal within its tolerances and keeps clear of no-fly cells and the
+// map border.
+//
+// Form seen by the solvers: minimise f(x) subject to lower <= x <= upper and g(x) >= 0, where x
+// are the primitives' parameters divided by fixed scales (so each is of order one) and every
+// g_i is a margin divided by its limit or tolerance (also of order one). The objective is the
+// surrogate risk (RiskField, Gauss-Legendre quadrature along each primitive with a fixed number
+// of nodes) plus lambda * time, divided by its value at the start. The goal is constrained as the
+// square inscribed in the position tolerance disc plus linear heading and altitude bands, all at
+// 99% of the tolerances, and every flight margin must keep 0.1% of its limit: a point within a
+// solver's constraint tolerance (<= 1e-4 scaled) then still passes the exact checks. Derivatives
+// are central finite differences (one-sided at a bound) with step h = cbrt(eps) max(1, |x|) ~ 6e-6
+// in scaled units: the truncation error h^2 f''' / 6 and the rounding error eps |f| / h balance
+// there for an order-one function, so the derivative is good to ~1e-10 relative where the surrogate
+// is smooth (the C1 bicubic field has second-derivative jumps on cell lines, where the error is
+// O(h) instead).
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "riskplan/optimizer/risk_field.hpp"
+#include "riskplan/primitives/feasibility.hpp"
+#include "riskplan/primitives/trajectory.hpp"
+#include "riskplan/risk/evaluator.hpp"
+
+namespace riskplan {
+
+/// Where the path must end.
+struct TrajectoryGoal {
+  Vec3 position_ned_m = Vec3::Zero();
+  double position_tolerance_m = 25.0;           ///< horizontal distance [m], > 0
+  std::optional<double> heading_tolerance_rad;  ///< absent: any heading; else in (0, pi)
+  double heading_rad = 0.0;                     ///< used with heading_tolerance_rad
+  double altitude_tolerance_m = 5.0;            ///< [m], > 0
+
+  /// Throws InputError naming the field.
+  void validate() const;
+};
+
+/// Settings of the NLP.
+struct TrajectoryProblemOptions {
+  /// Weight of flight time [fatalities per second of flight], >= 0 (0: minimum risk).
+  double lambda_per_s = 0.0;
+  double min_altitude_m = 0.0;    ///< lowest altitude above the reference point [m]
+  double max_altitude_m = 120.0;  ///< highest altitude above the reference point [m]
+  /// Smallest distance from every clearance sample to a blocked cell and to the map border [m],
+  /// >= 0; 0 takes one cell. Samples are spaced at most 2 x clearance along a primitive of up to
+  /// twice its start length, so the track between them cannot enter a blocked cell.
+  double clearance_m = 0.0;
+  /// Smallest height above terrain plus obstacles of every track sample [m], >= 0; checked on the
+  /// result (violations() ), not an NLP constraint (the layers are piecewise constant).
+  double terrain_clearance_m = 0.0;
+  /// Gauss-Legendre nodes per primitive; 0: one per cell of the start primitive's ground length,
+  /// within [4, 24]. Fixed for the whole solve so the objective stays smooth.
+  std::size_t quadrature_points = 0;
+  double airspeed_min_mps = 0.0;     ///< 0: 0.25 x cruise (fixed wing) or 0 (rotorcraft)
+  double airspeed_max_mps = 0.0;     ///< 0: 2 x cruise (fixed wing) or the rotorcraft's top speed
+  double max_turn_rate_radps = 1.0;  ///< bound on |chidot| [rad/s], > 0
+  double max_climb_rate_mps = 0.0;   ///< bound on |hdot| [m/s], >= 0; 0: a quarter of cruise
+  double min_duration_s = 0.5;       ///< shortest primitive [s], > 0
+  /// Longest primitive as a multiple of its start duration, > 1.
+  double max_duration_factor = 4.0;
+  double gravity_mps2 = 9.80665;
+
+  /// Throws InputError naming the field.
+  void validate() const;
+};
+
+/// Objective and constraints at one point.
+struct ProblemValues {
+  double objective = 0.0;           ///< scaled f
+  std::vector<double> constraints;  ///< scaled g, feasible when all >= 0
+};
+
+/// Values with finite-difference derivatives.
+struct ProblemDerivatives {
+  ProblemValues values;
+  std::vector<double> objective_gradient;   ///< df/dx, n entries
+  std::vector<double> constraint_jacobian;  ///< dg_i/dx_j at [i * n + j], row-major
+  std::size_t evaluations = 0;              ///< evaluations of (f, g) it took
+};
+
+/// The NLP over a start trajectory. Holds references to the field and scene, which must outlive
+/// it. Immutable; const methods are thread-safe.
+class TrajectoryProblem {
+ public:
+  /// Throws InputError for an empty start trajectory, invalid goal or options, a vehicle that
+  /// fails validation, or a start primitive outside the variable bounds (the message names it).
+  TrajectoryProblem(const RiskField& field, const RiskScene& scene, Trajectory start,
+                    const TrajectoryGoal& goal, const TrajectoryProblemOptions& options = {});
+
+  std::size_t variable_count() const { return 4 * start_.size(); }
+  std::size_t constraint_count() const { return constraint_names_.size(); }
+  /// What constraint i measures, e.g. "primitive 3 power margin", "goal position".
+  const std::string& constraint_name(std::size_t i) const { return constraint_names_.at(i); }
+
+  const Trajectory& start() const { return start_; }
+  const TrajectoryGoal& goal() const { return goal_; }
+  const TrajectoryProblemOptions& options() const { return options_; }
+  const RiskScene& scene() const { return scene_; }
+
+  /// Scaled variables of the start trajectory.
+  std::vector<double> start_point() const { return to_variables(start_); }
+  /// Scaled bounds (same order as the variables).
+  const std::vector<double>& lower_bounds() const { return lower_; }
+  const std::vector<double>& upper_bounds() const { return upper_; }
+
+  /// Scaled variables of a trajectory with as many primitives as the start. Throws InputError
+  /// for another count.
+  std::vector<double> to_variables(const Trajectory& trajectory) const;
+  /// The trajectory of scaled variables x (from the start pose). |hdot| above V by at most 1e-5
+  /// of the cruise speed (a solver's constraint tolerance) is clipped to V. Throws InputError for
+  /// a wrong size, a non-finite value, or primitives that are otherwise invalid.
+  Trajectory to_trajectory(const std::vector<double>& x) const;
+
+  /// f and g at x. Where x breaks |hdot| <= V (allowed between the solver's iterates), hdot is
+  /// clipped to +-V for the kinematics and the V +- hdot >= 0 constraints report the breach.
+  /// Throws InputError for a wrong size or non-finite x.
+  ProblemValues evaluate(const std::vector<double>& x) const;
+  /// f, g and their central-difference derivatives (see the file comment for the step).
+  ProblemDerivatives derivatives(const std::vector<double>& x) const;
+  /// Surrogate total risk of a trajectory [fatalities per mission] (the field integrated along
+  /// it with this problem's quadrature). Throws InputError when its primitive count differs from
+  /// the start's.
+  double surrogate_risk_per_mission(const Trajectory& trajectory) const;
+
+  /// Exact checks of a trajectory, each broken rule as one message: every primitive feasible
+  /// (check_feasibility), altitude within limits, the end within the goal's tolerances, and every
+  /// track sample (every quarter cell) inside the map, outside no-fly cells and at least
+  /// terrain_clearance_m above terrain plus obstacles. Empty when all hold.
+  std::vector<std::string> violations(const Trajectory& trajectory) const;
+
+ private:
+  Primitive primitive_of(const std::vector<double>& x, std::size_t k) const;
+  void add_constraint_names();
+
+  const RiskField& field_;
+  const RiskScene& scene_;
+  Trajectory start_;
+  TrajectoryGoal goal_;
+  TrajectoryProblemOptions options_;
+  std::vector<double> scale_;  // physical = scaled x scale, per variable
+  std::vector<double> lower_;
+  std::vector<double> upper_;
+  std::vector<std::size_t> nodes_per_primitive_;
+  std::vector<std::size_t> clearance_samples_;  // clearance constraints per primitive
+  std::vector<std::vector<double>> nodes_;      // Gauss-Legendre nodes on [-1, 1] per primitive
+  std::vector<std::vector<double>> weights_;
+  double objective_scale_ = 1.0;
+  std::vector<std::string> constraint_names_;
+};
+
+/// Gauss-Legendre nodes on [-1, 1] and their weights (n >= 1), by Newton iteration on P_n to
+/// machine precision. Throws InputError for n = 0.
+void gauss_legendre(std::size_t n, std::vector<double>& nodes, std::vector<double>& weights);
+
+}  // namespace riskplan

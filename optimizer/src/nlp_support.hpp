@@ -1,0 +1,42 @@
+#pragma once
+// Internal to the NLP backends: argument checks and the choice of the point a solve returns.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "nlp_cache.hpp"
+#include "riskplan/core/error.hpp"
+#include "riskplan/optimizer/trajectory_problem.hpp"
+
+namespace riskplan::detail {
+
+inline void require_size(const TrajectoryProblem& problem, const std::vector<double>& x) {
+  if (x.size() != problem.variable_count()) {
+    throw InputError("NLP solve: " + std::to_string(x.size()) +
+                     " variables given, the problem has " +
+                     std::to_string(problem.variable_count()));
+  }
+}
+
+/// The solver's final point, unless it is not nearly feasible or a better nearly feasible point
+/// was seen on the way (then that one): a solver stopped by an iteration limit may end on a
+/// trial point.
+inline std::vector<double> pick_result(NlpCache& cache, const std::vector<double>& final_x,
+                                       double tolerance) {
+  bool final_ok = false;
+  double final_f = 0.0;
+  try {
+    const ProblemValues& v = cache.values(final_x.data());
+    final_ok = std::all_of(v.constraints.begin(), v.constraints.end(),
+                           [&](double g) { return g >= -tolerance; });
+    final_f = v.objective;
+  } catch (const Error&) {
+    final_ok = false;
+  }
+  if (cache.best() && (!final_ok || cache.best_objective() < final_f))
+    return *cache.best();
+  return final_x;
+}
+
+}  // namespace riskplan::detail

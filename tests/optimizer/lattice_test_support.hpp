@@ -1,0 +1,69 @@
+#pragma once
+// Scenes and lattices shared by the lattice-search tests (primitive library, lattice, edge
+// costs, planner).
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "riskplan/core/layers.hpp"
+#include "riskplan/core/random.hpp"
+#include "riskplan/optimizer/edge_cost.hpp"
+#include "riskplan/optimizer/lattice.hpp"
+#include "riskplan/optimizer/primitive_library.hpp"
+#include "riskplan/risk/evaluator.hpp"
+#include "riskplan_test/support.hpp"
+#include "riskplan_test/vehicles.hpp"
+
+namespace riskplan::test {
+
+/// Library options for the small test lattices: 16 headings, layers at 40 and 60 m, 20 m
+/// spacing, one airspeed (the vehicle's cruise speed).
+inline PrimitiveLibraryOptions small_library_options() {
+  PrimitiveLibraryOptions o;
+  o.altitude_layers_m = {40.0, 60.0};
+  o.lattice_spacing_m = 20.0;
+  return o;
+}
+
+/// Layers of rows x cols cells of cell_m, north edge at `north_m`, west edge at `west_m`, with
+/// uniform density [people/m^2].
+inline Layers flat_layers(std::size_t rows, std::size_t cols, double cell_m, double density,
+                          double north_m, double west_m) {
+  Layers layers;
+  layers.population_ppm2 =
+      Grid<double>(make_geometry(rows, cols, cell_m, north_m, west_m), density);
+  return layers;
+}
+
+/// Adds a seeded random density in [lo, hi) and sheltering in [0, max_sheltering) to every cell.
+inline void randomise(Layers& layers, double lo, double hi, std::uint64_t seed,
+                      double max_sheltering = 10.0) {
+  Rng rng(seed);
+  for (double& v : layers.population_ppm2.values())
+    v = rng.uniform(lo, hi);
+  Grid<double> s(layers.geometry(), 0.0);
+  for (double& v : s.values())
+    v = rng.uniform(0.0, max_sheltering);
+  layers.sheltering = s;
+}
+
+/// A scene with the ballistic failure rate 0.01 per hour (the corridor evaluators' p_F).
+inline RiskScene lattice_scene(const Layers& layers, const Vehicle& vehicle) {
+  RiskScene scene{layers, vehicle, {}, {}, 0.0, 7};
+  scene.failure_rates.ballistic_per_h = 0.01;
+  return scene;
+}
+
+/// Sets the density of every cell whose centre lies within `radius_m` of `centre_ne`.
+inline void add_blob(Layers& layers, const Vec2& centre_ne, double radius_m, double density) {
+  const GridGeometry& g = layers.geometry();
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      if ((g.cell_center({r, c}) - centre_ne).norm() <= radius_m)
+        layers.population_ppm2(r, c) = density;
+    }
+  }
+}
+
+}  // namespace riskplan::test
