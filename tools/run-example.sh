@@ -7,4 +7,4 @@ bash tools/setup.sh
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRISKPLAN_BUILD_TESTS=OFF \
   -DRISKPLAN_BUILD_BENCHMARKS=OFF > /dev/null
 cmake --build build --target mission-planner -j "$(nproc)"
-./build/tools/mission-planner/mission-planner check missions/examples/coastal_town.yaml "$@"
+./build/tools/mission-planner/mission-planner plan missions/examples/coastal_town.yaml "$@"

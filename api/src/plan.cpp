@@ -22,7 +22,8 @@ double lattice_spacing_m(const Mission& m) {
   return cell * std::max(1.0, std::round(25.0 / cell));
 }
 
-// The map method plans on its risk map, with the cells 001 eq 12 forbids marked -1.
+}  // namespace
+
 std::optional<Grid<double>> planner_map(const RiskEvaluator& evaluator) {
   const auto* map = dynamic_cast<const RiskMapEvaluator*>(&evaluator);
   if (!map)
@@ -35,11 +36,10 @@ std::optional<Grid<double>> planner_map(const RiskEvaluator& evaluator) {
   return out;
 }
 
-}  // namespace
-
 PlanningProblem planning_problem(const Mission& m) {
   if (!m.goal)
-    throw InputError("mission '" + m.name + "': no goal to plan to (add a `goal:`)");
+    throw InputError((m.file.empty() ? "mission '" + m.name + "'" : m.file.string()) +
+                     ": the mission has no goal to plan to (add a `goal:`)");
   PlanningProblem p;
   p.start = m.start;
   p.goal.position_ned_m = m.goal->pose.position_ned_m;

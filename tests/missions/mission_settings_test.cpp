@@ -13,7 +13,9 @@ using test::base_mission_yaml;
 using test::MissionFolder;
 using ::testing::HasSubstr;
 
-std::string with_sections(const std::string& sections) { return base_mission_yaml() + sections; }
+std::string with_sections(const std::string& sections) {
+  return base_mission_yaml() + sections;
+}
 
 TEST(MissionSettings, AbsentSectionsGiveTheDefaults) {
   const MissionFolder folder;
@@ -77,10 +79,10 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(MissionSettings, SectionsSurviveSaveAndLoad) {
   const MissionFolder folder;
-  const Mission m = folder.load(with_sections(
-      "risk_map: {altitude_m: 55, airspeed_mps: {mean: 18, std: 2}, cell_m: 25}\n"
-      "planning: {airspeeds_mps: [18], altitude_layers_m: [50, 70], headings: 16,\n"
-      "           lambda_per_s: 2.5e-10, risk_budget_per_mission: 3.0e-8}\n"));
+  const Mission m = folder.load(
+      with_sections("risk_map: {altitude_m: 55, airspeed_mps: {mean: 18, std: 2}, cell_m: 25}\n"
+                    "planning: {airspeeds_mps: [18], altitude_layers_m: [50, 70], headings: 16,\n"
+                    "           lambda_per_s: 2.5e-10, risk_budget_per_mission: 3.0e-8}\n"));
   save_mission(m, folder / "saved.yaml");
   const Mission reloaded = load_mission(folder / "saved.yaml");
   EXPECT_EQ(reloaded.risk_map, m.risk_map);

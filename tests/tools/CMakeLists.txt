@@ -9,6 +9,7 @@ riskplan_add_test(mission_planner_tests
     mission-planner/plan_command_test.cpp
     mission-planner/study_command_test.cpp
     mission-planner/export_command_test.cpp
+    mission-planner/examples_test.cpp
   DEPS nlohmann_json::nlohmann_json)
 target_compile_definitions(mission_planner_tests PRIVATE
   MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")

@@ -18,4 +18,4 @@ target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::mis
 
 # export and import (issue 7): the file formats live in the exchange library.
 target_sources(mission-planner PRIVATE import_command.cpp)
-target_link_libraries(mission-planner PRIVATE riskplan::exchange)
+target_link_libraries(mission-planner PRIVATE riskplan::exchange riskplan::api)

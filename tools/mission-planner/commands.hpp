@@ -12,7 +12,8 @@ void register_check_command(CLI::App& app, int& exit_code);
 /// `descent MODEL [options]`: one descent, or a Monte Carlo summary with --samples.
 void register_descent_command(CLI::App& app, int& exit_code);
 
-/// `evaluate MISSION [--method dla|sif] ...`: per-primitive and total risk of the trajectories.
+/// `evaluate MISSION [--method dla|sif|pof|map] ...`: per-primitive and total risk of the
+/// trajectories.
 void register_evaluate_command(CLI::App& app, int& exit_code);
 
 /// `map MISSION --out DIR [--cell-m X]`: the risk map of 001 (per event and final) as GeoTIFF

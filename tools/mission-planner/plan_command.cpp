@@ -18,6 +18,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
+#include "riskplan/api/plan.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/optimizer/plan_pipeline.hpp"
@@ -50,58 +51,6 @@ struct Baseline {
   std::optional<double> fatalities_per_mission;  // absent when it could not be scored
   std::string note;
 };
-
-double terrain_extreme(const Layers& layers, bool highest) {
-  if (!layers.terrain_height_m)
-    return 0.0;
-  const auto& v = layers.terrain_height_m->values();
-  return highest ? *std::max_element(v.begin(), v.end()) : *std::min_element(v.begin(), v.end());
-}
-
-// The lattice step: the mission's, else the whole number of cells closest to 25 m.
-double lattice_spacing_m(const Mission& m) {
-  if (m.planning.lattice_spacing_m > 0.0)
-    return m.planning.lattice_spacing_m;
-  const double cell = m.layers.geometry().cell_m;
-  return cell * std::max(1.0, std::round(25.0 / cell));
-}
-
-PlanningProblem planning_problem(const Mission& m) {
-  if (!m.goal)
-    throw InputError(m.file.string() + ": the mission has no goal: add a `goal:` to plan a route");
-  PlanningProblem p;
-  p.start = m.start;
-  p.goal.position_ned_m = m.goal->pose.position_ned_m;
-  p.goal.heading_rad = m.goal->pose.heading_rad;
-  p.goal.heading_tolerance_rad = m.goal->heading_tolerance_rad;
-  p.goal.position_tolerance_m = m.goal->position_tolerance_m;
-  p.goal.altitude_tolerance_m = m.goal->altitude_tolerance_m;
-  p.library.airspeeds_mps = m.planning.airspeeds_mps;
-  p.library.altitude_layers_m = m.planning.altitude_layers_m;
-  if (p.library.altitude_layers_m.empty())
-    p.library.altitude_layers_m = {-m.start.position_ned_m.z()};
-  p.library.headings = m.planning.headings;
-  p.library.lattice_spacing_m = lattice_spacing_m(m);
-  p.library.reference_alt_msl_m = m.reference.alt_m;
-  p.terrain_clearance_m = m.planning.terrain_clearance_m;
-  // AGL limits as altitudes above the reference point, safe over the whole map's terrain.
-  p.min_altitude_m = m.altitude_limits.min_agl_m + terrain_extreme(m.layers, true);
-  p.max_altitude_m = m.altitude_limits.max_agl_m + terrain_extreme(m.layers, false);
-  return p;
-}
-
-// The risk map of the map method, blocked cells marked -1 (001 eq 12) for the planner.
-std::optional<Grid<double>> planner_risk_map(const RiskEvaluator& evaluator) {
-  const auto* map = dynamic_cast<const RiskMapEvaluator*>(&evaluator);
-  if (!map)
-    return std::nullopt;
-  Grid<double> out = map->risk_per_h();
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    if (map->blocked().values()[i] > 0.5)
-      out.values()[i] = -1.0;
-  }
-  return out;
-}
 
 // The straight line from the start to the goal at cruise speed, climbing evenly.
 Trajectory straight_line(const Mission& m) {
@@ -328,8 +277,8 @@ int run_plan(PlanArgs& args) {
   const Mission mission = load_mission(args.mission_file);
   const RiskScene scene = scene_for(mission, args.common);
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
-  const PlanningProblem problem = planning_problem(mission);
-  const PlanPipeline pipeline(*evaluator, scene, problem, planner_risk_map(*evaluator));
+  const PlanningProblem problem = api::planning_problem(mission);
+  const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
   PlanOptions options;
   options.solver = args.solver;
   options.lambda_per_s = args.lambda_per_s.value_or(mission.planning.lambda_per_s);

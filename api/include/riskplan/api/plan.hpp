@@ -32,6 +32,11 @@ struct PlanRequest {
 /// mission has no goal.
 PlanningProblem planning_problem(const Mission& mission);
 
+/// The risk map the lattice plans on for the "map" method: the evaluator's unmasked map with the
+/// cells 001 eq 12 forbids (no-fly, obstacles above the flight altitude) set to -1; nothing for
+/// the other methods, which the planner costs with stencils.
+std::optional<Grid<double>> planner_map(const RiskEvaluator& evaluator);
+
 /// Plans a route. The result's status says whether a route was found (PlanStatus); for a
 /// planned route, `risk` is the evaluator's exact risk of `trajectory` and `feasible` whether
 /// every primitive can be flown. Throws InputError for a mission without a goal or invalid
