@@ -42,6 +42,7 @@ struct PlanArgs {
   std::string out_dir;
   std::size_t nlp_iterations = 300;
   double nlp_seconds = 20.0;
+  std::optional<double> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   CommonOptions common;
 };
 
@@ -312,7 +313,15 @@ int run_plan(PlanArgs& args) {
     print_json(plan_json(args, result, base));
   else if (!args.common.quiet)
     print_text(args, result, base);
-  return result.feasible ? kOk : kOutsideLimits;
+  const bool within_max_risk =
+      !args.max_risk_per_h || result.risk.fatalities_per_flight_hour <= *args.max_risk_per_h;
+  if (!within_max_risk && !args.common.quiet) {
+    std::cerr << "mission-planner: the planned route's risk "
+              << format_number(result.risk.fatalities_per_flight_hour)
+              << " fatalities per flight hour is above --max-risk "
+              << format_number(*args.max_risk_per_h) << "\n";
+  }
+  return result.feasible && within_max_risk ? kOk : kOutsideLimits;
 }
 
 }  // namespace
@@ -342,7 +351,17 @@ void register_plan_command(CLI::App& app, int& exit_code) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--nlp-seconds", args->nlp_seconds, "Wall-time limit of the NLP [s]")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-risk", args->max_risk_per_h,
+                  "Exit code 1 when the planned route is above this [fatalities per flight hour]")
+      ->check(CLI::PositiveNumber);
   add_common_options(*cmd, args->common);
+  cmd->footer(
+      "Examples:\n"
+      "  mission-planner plan missions/examples/coastal_town.yaml\n"
+      "  mission-planner plan missions/examples/city_crossing.yaml --method map --solver none "
+      "--out plan --json\n"
+      "  mission-planner plan missions/examples/city_crossing.yaml --risk-budget 1e-3 "
+      "--pareto 0,1e-8,1e-7,1e-6 --out pareto");
   cmd->callback([args, &exit_code] {
     exit_code = run_guarded(args->common, [&] { return run_plan(*args); });
   });

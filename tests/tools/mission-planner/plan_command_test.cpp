@@ -144,4 +144,13 @@ TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {
 }
 
 }  // namespace
+// --max-risk turns a route above the limit into exit code 1 (result outside limits), as for
+// evaluate; the coastal town's planned route is about 9e-5 fatalities per flight hour (DLA).
+TEST(PlanCommand, MaxRiskGivesExitCodeOneAboveTheLimitOnly) {
+  const std::string mission = "missions/examples/coastal_town.yaml --solver none --quiet";
+  EXPECT_EQ(run_planner("plan " + mission + " --max-risk 1e-9").exit_code, 1);
+  EXPECT_EQ(run_planner("plan " + mission + " --max-risk 1").exit_code, 0);
+  EXPECT_EQ(run_planner("plan " + mission + " --max-risk -1").exit_code, 2);
+}
+
 }  // namespace riskplan::test
