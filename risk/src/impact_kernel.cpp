@@ -27,6 +27,40 @@ DescentEvent parse_descent_event(std::string_view text) {
   return parse_enum(text, kDescentEventNames, "descent event");
 }
 
+double failure_rate_per_h(const FailureRates& rates, DescentEvent event) {
+  switch (event) {
+    case DescentEvent::ballistic:
+      return rates.ballistic_per_h;
+    case DescentEvent::glide:
+      return rates.glide_per_h;
+    case DescentEvent::parachute:
+      return rates.parachute_per_h;
+    case DescentEvent::flyaway:
+      return rates.flyaway_per_h;
+  }
+  return 0.0;
+}
+
+FailureRates only_event(const FailureRates& rates, DescentEvent event) {
+  FailureRates one;
+  const double rate = failure_rate_per_h(rates, event);
+  switch (event) {
+    case DescentEvent::ballistic:
+      one.ballistic_per_h = rate;
+      break;
+    case DescentEvent::glide:
+      one.glide_per_h = rate;
+      break;
+    case DescentEvent::parachute:
+      one.parachute_per_h = rate;
+      break;
+    case DescentEvent::flyaway:
+      one.flyaway_per_h = rate;
+      break;
+  }
+  return one;
+}
+
 double table4_kernel_cell_m(DescentEvent event) {
   switch (event) {
     case DescentEvent::ballistic:

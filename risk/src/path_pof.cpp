@@ -48,21 +48,7 @@ void pof_require_positive(double value, const std::string& field) {
 }
 
 double rate_per_h(const FailureRates& rates, DescentEvent e) {
-  double r = 0.0;
-  switch (e) {
-    case DescentEvent::ballistic:
-      r = rates.ballistic_per_h;
-      break;
-    case DescentEvent::glide:
-      r = rates.glide_per_h;
-      break;
-    case DescentEvent::parachute:
-      r = rates.parachute_per_h;
-      break;
-    case DescentEvent::flyaway:
-      r = rates.flyaway_per_h;
-      break;
-  }
+  const double r = failure_rate_per_h(rates, e);
   if (!(std::isfinite(r) && r >= 0.0)) {
     throw InputError("path POF: failure rate of the " + event_name(e) +
                      " event must be >= 0 per flight hour, got " + format_exact(r));

@@ -77,20 +77,6 @@ const EventMap& RiskMap::event(DescentEvent e) const {
 
 namespace {
 
-double rate_of(DescentEvent e, const FailureRates& r) {
-  switch (e) {
-    case DescentEvent::ballistic:
-      return r.ballistic_per_h;
-    case DescentEvent::glide:
-      return r.glide_per_h;
-    case DescentEvent::parachute:
-      return r.parachute_per_h;
-    case DescentEvent::flyaway:
-      return r.flyaway_per_h;
-  }
-  return 0.0;
-}
-
 void validate_rates(const FailureRates& r) {
   require_non_negative(r.ballistic_per_h, "failure rate ballistic_per_h");
   require_non_negative(r.glide_per_h, "failure rate glide_per_h");
@@ -564,7 +550,7 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
   const auto run_event = [&](std::size_t e) {
     const DescentEvent event = kMapEvents[e];
     EventMap& m = map.events[e];
-    m = empty_event(event, rate_of(event, rates), g);
+    m = empty_event(event, failure_rate_per_h(rates, event), g);
     const auto kernel = map_kernel_on(event, v, wind, o, g);
     if (!kernel) {
       m.modelled = false;

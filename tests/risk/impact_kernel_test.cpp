@@ -269,3 +269,21 @@ TEST(ImpactKernelTest, BadInputIsRefused) {
 
 }  // namespace
 }  // namespace riskplan
+
+namespace riskplan {
+namespace {
+
+TEST(DescentEventRates, EachEventReadsItsOwnRateAndOnlyEventKeepsJustThatOne) {
+  const FailureRates all{1.0, 2.0, 3.0, 4.0};
+  const DescentEvent events[] = {DescentEvent::ballistic, DescentEvent::glide,
+                                 DescentEvent::parachute, DescentEvent::flyaway};
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(failure_rate_per_h(all, events[i]), static_cast<double>(i + 1));
+    const FailureRates one = only_event(all, events[i]);
+    EXPECT_EQ(one.total_per_h(), failure_rate_per_h(all, events[i]));  // the others are 0
+    EXPECT_EQ(failure_rate_per_h(one, events[i]), failure_rate_per_h(all, events[i]));
+  }
+}
+
+}  // namespace
+}  // namespace riskplan

@@ -48,19 +48,6 @@ double median_ms(int repeats, const std::function<void()>& run, bool cpu = true)
   return ms[ms.size() / 2];
 }
 
-FailureRates only(const FailureRates& all, std::size_t event) {
-  FailureRates r;
-  if (event == 0)
-    r.ballistic_per_h = all.ballistic_per_h;
-  if (event == 1)
-    r.glide_per_h = all.glide_per_h;
-  if (event == 2)
-    r.parachute_per_h = all.parachute_per_h;
-  if (event == 3)
-    r.flyaway_per_h = all.flyaway_per_h;
-  return r;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,8 +69,12 @@ int main(int argc, char** argv) {
   std::array<std::size_t, 4> samples{}, kernels{};
   double sink = 0.0;
   for (std::size_t e = 0; e < 4; ++e) {
-    const RiskScene scene{m.layers,          m.vehicle, m.wind, only(m.failure_rates, e),
-                          m.reference.alt_m, m.seed};
+    const RiskScene scene{m.layers,
+                          m.vehicle,
+                          m.wind,
+                          only_event(m.failure_rates, static_cast<DescentEvent>(e)),
+                          m.reference.alt_m,
+                          m.seed};
     event_ms[e] = median_ms(repeats, [&] {
       const PathPofResult r = pof.evaluate_detailed(path->trajectory, scene);
       samples[e] = r.events[e].samples;

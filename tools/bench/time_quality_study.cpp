@@ -51,19 +51,6 @@ Trajectory stretch(const Trajectory& t, double from, double to) {
   return Trajectory(Pose{s0.position_ned_m, s0.heading_rad}, p);
 }
 
-FailureRates only(const FailureRates& all, std::size_t event) {
-  FailureRates r;
-  if (event == 0)
-    r.ballistic_per_h = all.ballistic_per_h;
-  if (event == 1)
-    r.glide_per_h = all.glide_per_h;
-  if (event == 2)
-    r.parachute_per_h = all.parachute_per_h;
-  if (event == 3)
-    r.flyaway_per_h = all.flyaway_per_h;
-  return r;
-}
-
 struct Run {
   double ms = 0.0;
   double pof = 0.0;
@@ -134,8 +121,12 @@ int main(int argc, char** argv) {
   std::printf("%-10s %-24s %10s %10s %8s %12s %9s\n", "event", "setting", "value", "CPU ms",
               "kernels", "POF per h", "error %");
   for (std::size_t e = 0; e < 4; ++e) {
-    const RiskScene scene{m.layers,          m.vehicle, m.wind, only(m.failure_rates, e),
-                          m.reference.alt_m, m.seed};
+    const RiskScene scene{m.layers,
+                          m.vehicle,
+                          m.wind,
+                          only_event(m.failure_rates, static_cast<DescentEvent>(e)),
+                          m.reference.alt_m,
+                          m.seed};
     PathPofOptions reference;
     PofEventOptions& re = reference.events[e];
     re.sample_spacing_m /= 4, re.kernel_cell_m /= 2, re.population_cell_m /= 2;

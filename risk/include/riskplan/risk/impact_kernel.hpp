@@ -18,6 +18,7 @@
 #include <cstddef>
 #include <string_view>
 
+#include "riskplan/core/failure_rates.hpp"
 #include "riskplan/core/grid.hpp"
 #include "riskplan/core/types.hpp"
 #include "riskplan/risk/descent.hpp"
@@ -34,6 +35,11 @@ enum class DescentEvent { ballistic, glide, parachute, flyaway };
 std::string_view to_string(DescentEvent event);
 /// Inverse of to_string (also "uncontrolled_glide"). Throws InputError naming the value.
 DescentEvent parse_descent_event(std::string_view text);
+
+/// The failure rate of one event [events per flight hour], as stored (not validated).
+double failure_rate_per_h(const FailureRates& rates, DescentEvent event);
+/// `rates` with every event but `event` set to 0, to score one event alone.
+FailureRates only_event(const FailureRates& rates, DescentEvent event);
 
 /// Impact PDF cell size of 004 Table 4 [m]: ballistic 5, glide 50, parachute 20, flyaway 1000.
 double table4_kernel_cell_m(DescentEvent event);
