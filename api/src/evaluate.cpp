@@ -13,9 +13,9 @@ std::string method_list() {
   return out;
 }
 
-// Risk map options from the mission's `risk_map:` settings (missions/README.md): without an
-// altitude distribution, the start altitude, fixed.
-RiskMapOptions mission_map_options(const Mission& m) {
+}  // namespace
+
+RiskMapOptions risk_map_options(const Mission& m) {
   RiskMapOptions o;
   o.altitude_m = m.risk_map.altitude_m.value_or(Distribution::fixed(-m.start.position_ned_m.z()));
   o.airspeed_mps = m.risk_map.airspeed_mps;
@@ -24,8 +24,6 @@ RiskMapOptions mission_map_options(const Mission& m) {
   o.threads = 1;  // the caller's threads are the parallelism of this API
   return o;
 }
-
-}  // namespace
 
 std::vector<std::string> methods() {
   return {"dla", "sif", "pof", "map"};
@@ -69,7 +67,7 @@ std::unique_ptr<RiskEvaluator> make_evaluator(const Mission& mission,
   }
   if (options.method == "pof")
     return std::make_unique<PathPofEvaluator>(options.pof);
-  const RiskMapOptions map_options = options.risk_map.value_or(mission_map_options(mission));
+  const RiskMapOptions map_options = options.risk_map.value_or(risk_map_options(mission));
   const RiskMap map = compute_risk_map(mission.layers, mission.vehicle, mission.wind,
                                        mission.failure_rates, map_options);
   return std::make_unique<RiskMapEvaluator>(map, options.map);

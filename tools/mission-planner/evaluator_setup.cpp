@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/map_evaluator.hpp"
 #include "riskplan/risk/path_pof.hpp"
@@ -159,18 +160,14 @@ PathPofOptions pof_options(const EvaluatorArgs& args, const CommonOptions& commo
 
 RiskMapOptions risk_map_options(const Mission& m, const CommonOptions& common,
                                 std::optional<double> cell_m) {
-  RiskMapOptions o;
-  // missions/README.md: without risk_map.altitude_m the start altitude, fixed.
-  o.altitude_m = m.risk_map.altitude_m.value_or(Distribution::fixed(-m.start.position_ned_m.z()));
-  o.airspeed_mps = m.risk_map.airspeed_mps;
-  o.cell_m = cell_m.value_or(m.risk_map.cell_m);
-  o.threshold_per_h = m.risk_map.threshold_per_h;
+  RiskMapOptions o = api::risk_map_options(m);
+  o.cell_m = cell_m.value_or(o.cell_m);
   o.threads = common.thread_count();
   return o;
 }
 
 std::vector<std::string> evaluator_methods() {
-  return {"dla", "sif", "pof", "map"};
+  return api::methods();
 }
 
 void add_evaluator_options(CLI::App& cmd, EvaluatorArgs& args) {
@@ -232,8 +229,7 @@ void add_evaluator_options(CLI::App& cmd, EvaluatorArgs& args) {
 }
 
 RiskScene scene_for(const Mission& mission, const CommonOptions& common) {
-  return RiskScene{mission.layers,        mission.vehicle,         mission.wind,
-                   mission.failure_rates, mission.reference.alt_m, common.seed_or(mission.seed)};
+  return api::scene_of(mission, common.seed);
 }
 
 CorridorOptions corridor_options(const EvaluatorArgs& args) {

@@ -94,6 +94,11 @@ struct EvaluationOptions {
   void validate() const;
 };
 
+/// Risk map options from the mission's `risk_map:` section (missions/README.md): without an
+/// altitude distribution the start altitude, fixed; one thread (callers parallelise across
+/// missions).
+RiskMapOptions risk_map_options(const Mission& mission);
+
 /// The scene of a mission (references into it: the mission must outlive the scene).
 RiskScene scene_of(const Mission& mission, std::optional<std::uint64_t> seed = std::nullopt);
 
