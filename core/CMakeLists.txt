@@ -9,6 +9,8 @@ riskplan_add_module(core
     src/random.cpp
     src/wind.cpp
     src/geo_frame.cpp
+    src/memory_budget.cpp
+    src/file_io.cpp
     src/grid.cpp
     src/raster_io.cpp
     src/vector_io.cpp

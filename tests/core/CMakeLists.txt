@@ -8,6 +8,8 @@ riskplan_add_test(core_tests
     random_test.cpp
     wind_test.cpp
     geo_frame_test.cpp
+    memory_budget_test.cpp
+    file_io_test.cpp
     grid_test.cpp
     raster_io_test.cpp
     vector_io_test.cpp

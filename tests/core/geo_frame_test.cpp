@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include <ogr_spatialref.h>
+
 #include "riskplan/core/error.hpp"
 #include "riskplan_test/support.hpp"
 
@@ -72,6 +74,44 @@ TEST(GeoFrame, RoundTripWithinOneMillimetreOverThe004Path) {
   }
   EXPECT_GT(max_distance_m, 160000.0);  // the path really spans the 180 km flight
   EXPECT_LT(max_error_m, 1e-3);
+}
+
+// Heights are above the reference's ellipsoidal height at every range: a point at the
+// reference's height 170 km away has z = 0, not the 2.3 km a tangent plane would give (d^2/2R).
+TEST(GeoFrame, HeightsDoNotBendWithRange) {
+  const GeoFrame frame({55.49, 9.47, 30.0});
+  const Vec3 far = frame.to_ned({57.0, 9.9, 30.0});
+  EXPECT_GT(far.head<2>().norm(), 160000.0);
+  EXPECT_EQ(far.z(), 0.0);
+  EXPECT_EQ(frame.to_ned({57.0, 9.9, 130.0}).z(), -100.0);
+  EXPECT_EQ(frame.to_geo(Vec3(120000.0, -80000.0, -55.0)).alt_m, 85.0);
+}
+
+// The CRS the frame declares must place points where the frame does: PROJ (through GDAL) is an
+// independent implementation of the same projection. 1 mm at 100 and 170 km from the reference.
+TEST(GeoFrame, ProjDefinitionAgreesWithProjAt100And170Km) {
+  const GeoFrame frame({55.49, 9.47, 30.0});
+  OGRSpatialReference geographic, local;
+  geographic.importFromEPSG(4326);
+  geographic.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  ASSERT_EQ(local.importFromProj4(frame.proj_definition().c_str()), OGRERR_NONE);
+  local.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  auto* transform = OGRCreateCoordinateTransformation(&geographic, &local);
+  ASSERT_NE(transform, nullptr);
+  for (const GeoPoint p :
+       {GeoPoint{56.39, 9.47, 0.0}, GeoPoint{56.0, 11.6, 0.0}, GeoPoint{57.01, 9.91, 0.0}}) {
+    double x = p.lon_deg, y = p.lat_deg;
+    ASSERT_TRUE(transform->Transform(1, &x, &y));
+    const Vec3 ned = frame.to_ned(p);
+    EXPECT_GT(ned.head<2>().norm(), 99000.0);
+    EXPECT_NEAR(ned.y(), x, 1e-3);
+    EXPECT_NEAR(ned.x(), y, 1e-3);
+    const GeoPoint back = frame.to_geo(ned);
+    EXPECT_NEAR(back.lat_deg, p.lat_deg, 1e-3 / 111320.0);
+    EXPECT_NEAR(back.lon_deg, p.lon_deg, 1e-3 / 60000.0);
+  }
+  OGRCoordinateTransformation::DestroyCT(transform);
+  EXPECT_NE(frame.crs_wkt().find("Azimuthal"), std::string::npos) << frame.crs_wkt();
 }
 
 TEST(GeoFrame, RefusesInvalidReference) {

@@ -315,10 +315,9 @@ TEST(MissionLoad, WaypointRoutesLoadFromLocalAndGeographicPoints) {
   ASSERT_NE(w, nullptr);
   EXPECT_EQ(w->source, "waypoints");
   ASSERT_EQ(w->waypoints_ned_m.size(), 3u);
-  // lat/lon give the horizontal position through GeographicLib at the height reference + 60 m,
-  // while to_geo put the point 500^2 / (2 R) = 0.02 m higher (the tangent plane rises above the
-  // ellipsoid). The ellipsoid normal there is tilted by 500 m / R = 7.8e-5 rad, so the 0.02 m
-  // height difference moves the point 1.6e-6 m sideways; 1e-5 m bounds that.
+  // lat/lon give the horizontal position through the mission frame's projection, independent of
+  // the height; the bound covers the 17-digit decimal form of the degrees (about 1e-9 m) with
+  // room for the projection's round trip (nanometres).
   EXPECT_NEAR(w->waypoints_ned_m[1].x(), second.x(), 1e-5);
   EXPECT_NEAR(w->waypoints_ned_m[1].y(), second.y(), 1e-5);
   EXPECT_EQ(w->waypoints_ned_m[1].z(), -60.0);  // altitude is taken as written

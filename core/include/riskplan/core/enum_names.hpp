@@ -39,11 +39,13 @@ E parse_enum(std::string_view text, const EnumName<E> (&names)[N], std::string_v
   }
   std::vector<std::string_view> listed;
   for (const auto& row : names) {
-    if (enum_name(row.value, names) == row.name) listed.push_back(row.name);  // skip aliases
+    if (enum_name(row.value, names) == row.name)
+      listed.push_back(row.name);  // skip aliases
   }
   std::string expected;
   for (std::size_t i = 0; i < listed.size(); ++i) {
-    if (i > 0) expected += i + 1 == listed.size() ? " or " : ", ";
+    if (i > 0)
+      expected += i + 1 == listed.size() ? " or " : ", ";
     expected += listed[i];
   }
   throw InputError("unknown " + std::string(what) + " '" + std::string(text) + "' (expected " +

@@ -1,8 +1,20 @@
 #pragma once
-// WGS84 <-> local North-East-Down conversion around a reference point, with GeographicLib's
-// LocalCartesian (exact, no flat-earth shortcut).
+// The mission frame: WGS84 <-> local North-East-Down around the mission's reference point.
+//
+// Horizontal positions come from GeographicLib's ellipsoidal azimuthal equidistant projection
+// centred on the reference (PROJ "+proj=aeqd", which computes the same geodesics, so GDAL places
+// rasters in this frame where riskplan does). Azimuthal equidistant is chosen over transverse
+// Mercator because distance and bearing from the reference are exact at any range, and the scale
+// error across a mission is small (1 + (d/R)^2/6 along the circle: 1.2e-4 at 170 km), and it has
+// no preferred north-south axis (a 180 km east-west corridor is as good as a north-south one).
+//
+// Heights are kept apart from the projection: z = -(height above the ellipsoid - reference
+// height), i.e. down is minus the height above the reference's ellipsoidal height, at every
+// range. An ECEF tangent plane's z is never used: it bends away from the ground by d^2/2R
+// (785 m at 100 km).
 
 #include <memory>
+#include <string>
 
 #include "riskplan/core/types.hpp"
 
@@ -15,8 +27,8 @@ struct GeoPoint {
   double alt_m = 0.0;    ///< height above the ellipsoid [m]
 };
 
-/// Local NED frame tangent to WGS84 at a reference point. Cheap to copy; const methods are
-/// thread-safe.
+/// The mission frame: azimuthal equidistant north/east around a reference point, heights above
+/// the reference's ellipsoidal height. Cheap to copy; const methods are thread-safe.
 class GeoFrame {
  public:
   /// Frame at the reference point. Throws InputError for latitude outside [-90, 90], longitude
@@ -25,10 +37,20 @@ class GeoFrame {
 
   const GeoPoint& reference() const { return reference_; }
 
-  /// WGS84 point to local NED [m].
+  /// WGS84 point to local NED [m]: north/east projected, down = reference.alt_m - point.alt_m.
+  /// Throws InputError for non-finite input or latitude outside [-90, 90].
   Vec3 to_ned(const GeoPoint& point) const;
-  /// Local NED [m] to WGS84.
+  /// Local NED [m] to WGS84: alt_m = reference.alt_m - ned.z. Throws InputError for non-finite
+  /// input.
   GeoPoint to_geo(const Vec3& ned_m) const;
+
+  /// The frame's horizontal CRS as a PROJ string GDAL and PROJ understand (easting = NED y,
+  /// northing = NED x): "+proj=aeqd +lat_0=... +lon_0=... +x_0=0 +y_0=0 +datum=WGS84 +units=m
+  /// +no_defs". Coordinates printed with 12 significant digits after the point (sub-micrometre).
+  std::string proj_definition() const;
+  /// The same CRS as OGC WKT (via GDAL's OGRSpatialReference), for GeoTIFF and GeoPackage
+  /// headers.
+  std::string crs_wkt() const;
 
  private:
   struct Impl;
