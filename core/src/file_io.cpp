@@ -15,8 +15,12 @@ namespace riskplan {
 namespace fs = std::filesystem;
 namespace {
 
+// Appends piece by piece: GCC 12 reports a false -Wrestrict for "'" + std::string at -O3.
 std::string quoted(const fs::path& path) {
-  return "'" + path.string() + "'";
+  std::string text(1, '\'');
+  text += path.string();
+  text += '\'';
+  return text;
 }
 
 // A unique name beside `final_path`: same folder, so the rename stays on one file system.
