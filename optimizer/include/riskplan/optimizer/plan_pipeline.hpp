@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "riskplan/optimizer/edge_cost.hpp"
+#include "riskplan/optimizer/flight_limits.hpp"
 #include "riskplan/optimizer/lattice.hpp"
 #include "riskplan/optimizer/lattice_planner.hpp"
 #include "riskplan/optimizer/nlp_solver.hpp"
@@ -31,6 +32,7 @@ struct PlanningProblem {
   double terrain_clearance_m = 0.0;  ///< above terrain + obstacles [m], >= 0
   double min_altitude_m = 0.0;       ///< above the reference point [m], for the NLP
   double max_altitude_m = 120.0;     ///< above the reference point [m], for the NLP
+  FlightLimits limits;               ///< flyability and off-map limits (issue 11 part 5)
 };
 
 /// How to plan one route.
