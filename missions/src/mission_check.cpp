@@ -33,11 +33,15 @@ void check_altitudes(const Mission& mission, const NamedTrajectory& named, Traje
     out.max_agl_m = std::max(out.max_agl_m, agl);
   }
   const auto& limits = mission.altitude_limits;
-  if (out.min_agl_m < limits.min_agl_m) {
+  // Heights come from summing closed-form primitive climbs; on a 180 km route a waypoint written
+  // at 0 m comes out at -7e-15 m. A micrometre is far below rounding's 1e-11 m and far below
+  // anything a limit means, so it is the tolerance, in both directions.
+  constexpr double kRoundingTolerance_m = 1e-6;
+  if (out.min_agl_m < limits.min_agl_m - kRoundingTolerance_m) {
     out.reasons.push_back("height above ground " + fixed(out.min_agl_m, 1) +
                           " m is below altitude_limits.min_agl_m " + fixed(limits.min_agl_m, 1));
   }
-  if (out.max_agl_m > limits.max_agl_m) {
+  if (out.max_agl_m > limits.max_agl_m + kRoundingTolerance_m) {
     out.reasons.push_back("height above ground " + fixed(out.max_agl_m, 1) +
                           " m is above altitude_limits.max_agl_m " + fixed(limits.max_agl_m, 1));
   }
