@@ -16,7 +16,11 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string quoted(const fs::path& path) {
-  return "'" + path.string() + "'";
+  // Appending (not "'" + string) avoids GCC 12's false -Wrestrict in Release builds.
+  std::string text(1, '\'');
+  text += path.string();
+  text += '\'';
+  return text;
 }
 
 // A unique name beside `final_path`: same folder, so the rename stays on one file system.

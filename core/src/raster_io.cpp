@@ -1,6 +1,13 @@
 #include "riskplan/core/raster_io.hpp"
 
+#include <gdal_alg.h>
 #include <gdal_priv.h>
+#include <gdalwarper.h>
+#include <ogr_spatialref.h>
+
+#include <GeographicLib/Ellipsoid.hpp>
+#include <GeographicLib/Geodesic.hpp>
+#include <GeographicLib/PolygonArea.hpp>
 
 #include <algorithm>
 #include <array>
@@ -18,6 +25,7 @@
 #include <utility>
 #include <vector>
 
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/core/format.hpp"
 
 namespace riskplan {
@@ -189,7 +197,16 @@ GridGeometry geometry_from_transform(const Path& path, const std::array<double, 
   return g;
 }
 
-Grid<double> read_geotiff(const Path& path, const RasterReadOptions& options) {
+// Refuses, before allocating, a raster whose header asks for more memory than the budget allows
+// (`copies` doubles per cell are held at once).
+void require_cells(const MemoryBudget& budget, const Path& path, double cols, double rows,
+                   double copies = 1.0) {
+  budget.require(bytes_for(cols * rows, copies * sizeof(double)), "raster " + path.string(),
+                 format_exact(cols) + " x " + format_exact(rows) + " cells");
+}
+
+Grid<double> read_geotiff(const Path& path, const RasterReadOptions& options,
+                          const MemoryBudget& budget) {
   require_readable_file(path);
   register_gdal_drivers();
   CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
@@ -209,6 +226,7 @@ Grid<double> read_geotiff(const Path& path, const RasterReadOptions& options) {
   const int x_size = dataset->GetRasterXSize();
   const int y_size = dataset->GetRasterYSize();
   const GridGeometry geometry = geometry_from_transform(path, gt, x_size, y_size);
+  require_cells(budget, path, x_size, y_size);
 
   GDALRasterBand* band = dataset->GetRasterBand(1);
   int has_nodata = 0;
@@ -385,11 +403,13 @@ std::vector<double> read_asc_values(const Path& path, const std::vector<std::str
   return values;
 }
 
-Grid<double> read_asc(const Path& path, const RasterReadOptions& options) {
+Grid<double> read_asc(const Path& path, const RasterReadOptions& options,
+                      const MemoryBudget& budget) {
   const std::vector<std::string> lines = read_lines(path);
   std::size_t index = 0;
   const AscHeader header = parse_asc_header(path, lines, index);
   const GridGeometry g = asc_geometry(path, header);
+  require_cells(budget, path, static_cast<double>(g.cols), static_cast<double>(g.rows));
   Nodata nodata;
   if (const auto it = header.entries.find("nodata_value"); it != header.entries.end()) {
     nodata = {true, it->second.first};
@@ -609,15 +629,493 @@ Format format_of(const Path& path) {
 
 }  // namespace
 
-Grid<double> read_raster(const std::filesystem::path& path, const RasterReadOptions& options) {
+// ---------------------------------------------------------------- CRS, warping, COG
+
+namespace {
+
+using SrsPtr = std::unique_ptr<OGRSpatialReference>;
+
+struct TransformDeleter {
+  void operator()(OGRCoordinateTransformation* t) const {
+    OGRCoordinateTransformation::DestroyCT(t);
+  }
+};
+using TransformPtr = std::unique_ptr<OGRCoordinateTransformation, TransformDeleter>;
+
+struct GenImgDeleter {
+  void operator()(void* transformer) const { GDALDestroyGenImgProjTransformer(transformer); }
+};
+using GenImgPtr = std::unique_ptr<void, GenImgDeleter>;
+
+// A CRS from WKT or a PROJ string, x = easting/longitude whatever the CRS's axis order.
+SrsPtr srs_from(const std::string& definition) {
+  auto srs = std::make_unique<OGRSpatialReference>();
+  if (srs->SetFromUserInput(definition.c_str()) != OGRERR_NONE)
+    throw InputError("GDAL cannot read the CRS '" + definition + "'");
+  srs->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  return srs;
+}
+
+std::string wkt_of(const OGRSpatialReference& srs) {
+  char* text = nullptr;
+  srs.exportToWkt(&text);
+  std::string wkt = text ? text : "";
+  CPLFree(text);
+  return wkt;
+}
+
+DatasetPtr open_raster(const Path& path) {
+  require_readable_file(path);
+  register_gdal_drivers();
+  CPLErrorReset();
+  constexpr unsigned kOpenFlags = GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR;
+  DatasetPtr dataset(
+      GDALDataset::FromHandle(GDALOpenEx(path.c_str(), kOpenFlags, nullptr, nullptr, nullptr)));
+  if (!dataset)
+    fail(path, "cannot open as a raster" + gdal_reason());
+  if (dataset->GetRasterCount() < 1)
+    fail(path, "has no raster band");
+  return dataset;
+}
+
+// A source raster with the CRS it declares, read whole into memory.
+struct SourceRaster {
+  DatasetPtr dataset;
+  const OGRSpatialReference* srs = nullptr;  // owned by dataset
+  std::array<double, 6> gt{};
+  int cols = 0;
+  int rows = 0;
+};
+
+SourceRaster open_source(const Path& path) {
+  SourceRaster source;
+  source.dataset = open_raster(path);
+  source.srs = source.dataset->GetSpatialRef();
+  if (!source.srs || source.srs->IsEmpty()) {
+    fail(path,
+         "declares no CRS; give the file its CRS (GeoTIFF keys, or a .prj beside an "
+         ".asc), or set layers.crs: local when its coordinates are metres east/north of "
+         "the mission reference");
+  }
+  if (source.dataset->GetGeoTransform(source.gt.data()) != CE_None)
+    fail(path, "has no geotransform (georeference)");
+  if (source.gt[2] != 0.0 || source.gt[4] != 0.0)
+    fail(path, "rotated geotransform; reproject to a north-up raster first");
+  source.cols = source.dataset->GetRasterXSize();
+  source.rows = source.dataset->GetRasterYSize();
+  return source;
+}
+
+// Point (x, y) of the source's pixel/line coordinates (px, py) in its CRS.
+std::array<double, 2> pixel_to_crs(const std::array<double, 6>& gt, double px, double py) {
+  return {gt[0] + px * gt[1] + py * gt[2], gt[3] + px * gt[4] + py * gt[5]};
+}
+
+// True area [m^2] of every source cell on the CRS's ellipsoid: for a geographic CRS the exact
+// area of the latitude band piece (authalic latitudes); otherwise the geodesic quadrilateral of
+// the cell's corners transformed to the CRS's geographic CRS.
+std::vector<double> source_cell_areas(const Path& path, const SourceRaster& s) {
+  OGRErr err = OGRERR_NONE;
+  const double a = s.srs->GetSemiMajor(&err);
+  const double inv_f = s.srs->GetInvFlattening(&err);
+  const GeographicLib::Geodesic geodesic(a, inv_f > 0.0 ? 1.0 / inv_f : 0.0);
+  std::vector<double> areas(static_cast<std::size_t>(s.cols) * static_cast<std::size_t>(s.rows));
+  if (s.srs->IsGeographic()) {
+    const GeographicLib::Ellipsoid ellipsoid(a, inv_f > 0.0 ? 1.0 / inv_f : 0.0);
+    const double per_radian = ellipsoid.Area() / (4.0 * GeographicLib::Math::pi());
+    const double dlon_rad = std::abs(s.gt[1]) * GeographicLib::Math::pi() / 180.0;
+    for (int r = 0; r < s.rows; ++r) {
+      const double lat0 = s.gt[3] + r * s.gt[5];
+      const double lat1 = lat0 + s.gt[5];
+      if (std::abs(lat0) > 90.0 + 1e-9 || std::abs(lat1) > 90.0 + 1e-9) {
+        fail(path, "row " + std::to_string(r) + " lies beyond latitude +-90 (" +
+                       format_exact(lat0) + ", " + format_exact(lat1) + ")");
+      }
+      const auto sin_authalic = [&](double lat) {
+        return std::sin(ellipsoid.AuthalicLatitude(std::clamp(lat, -90.0, 90.0)) *
+                        GeographicLib::Math::pi() / 180.0);
+      };
+      const double area = per_radian * dlon_rad * std::abs(sin_authalic(lat0) - sin_authalic(lat1));
+      std::fill_n(areas.begin() + static_cast<std::ptrdiff_t>(r) * s.cols, s.cols, area);
+    }
+    return areas;
+  }
+  SrsPtr geographic(s.srs->CloneGeogCS());
+  geographic->SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  OGRSpatialReference source_srs(*s.srs);
+  source_srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  TransformPtr to_geo(OGRCreateCoordinateTransformation(&source_srs, geographic.get()));
+  if (!to_geo)
+    fail(path, "cannot transform its CRS to geographic coordinates" + gdal_reason());
+  // Corners of one row of cells at a time: (cols + 1) x 2 points.
+  const auto n = static_cast<std::size_t>(s.cols) + 1;
+  std::vector<double> x(2 * n), y(2 * n);
+  for (int r = 0; r < s.rows; ++r) {
+    for (std::size_t k = 0; k < 2 * n; ++k) {
+      const auto p = pixel_to_crs(s.gt, static_cast<double>(k % n), r + static_cast<double>(k / n));
+      x[k] = p[0];
+      y[k] = p[1];
+    }
+    if (!to_geo->Transform(static_cast<int>(2 * n), x.data(), y.data())) {
+      fail(path, "cannot transform the corners of row " + std::to_string(r) +
+                     " to geographic coordinates" + gdal_reason());
+    }
+    for (int c = 0; c < s.cols; ++c) {
+      GeographicLib::PolygonArea polygon(geodesic);
+      const std::array<std::size_t, 4> corners = {
+          static_cast<std::size_t>(c), static_cast<std::size_t>(c) + 1, n + c + 1, n + c};
+      for (const std::size_t k : corners)
+        polygon.AddPoint(y[k], x[k]);
+      double perimeter = 0.0, area = 0.0;
+      polygon.Compute(false, true, perimeter, area);
+      areas[static_cast<std::size_t>(r) * s.cols + c] = std::abs(area);
+    }
+  }
+  return areas;
+}
+
+// The source band as people per source cell (people quantities) or as read (others), with
+// NODATA cells resolved.
+std::vector<double> source_values(const Path& path, const SourceRaster& s,
+                                  const ReprojectOptions& options) {
+  GDALRasterBand* band = s.dataset->GetRasterBand(1);
+  int has_nodata = 0;
+  const double nodata_value = band->GetNoDataValue(&has_nodata);
+  std::vector<double> values(static_cast<std::size_t>(s.cols) * static_cast<std::size_t>(s.rows));
+  if (band->RasterIO(GF_Read, 0, 0, s.cols, s.rows, values.data(), s.cols, s.rows, GDT_Float64, 0,
+                     0, nullptr) != CE_None) {
+    fail(path, "cannot read band 1" + gdal_reason());
+  }
+  const RasterReadOptions fill{options.nodata_fill};
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    values[i] = resolve_cell(path, values[i], Nodata{has_nodata != 0, nodata_value}, fill,
+                             cell_name(i / s.cols, i % s.cols));
+  }
+  if (options.quantity == RasterQuantity::people_density) {
+    const std::vector<double> areas = source_cell_areas(path, s);
+    for (std::size_t i = 0; i < values.size(); ++i)
+      values[i] *= options.density_scale * areas[i];
+  }
+  return values;
+}
+
+GDALDriver* driver_named(const Path& path, const char* name) {
+  GDALDriver* driver = GetGDALDriverManager()->GetDriverByName(name);
+  if (!driver)
+    fail(path, std::string("GDAL has no ") + name + " driver");
+  return driver;
+}
+
+// An in-memory Float64 dataset holding `values` with the given georeference.
+// (`type` Float32 rounds each value to the nearest float.)
+DatasetPtr mem_dataset(const Path& path, int cols, int rows, const std::array<double, 6>& gt,
+                       const OGRSpatialReference& srs, double* values,
+                       GDALDataType type = GDT_Float64) {
+  DatasetPtr dataset(driver_named(path, "MEM")->Create("", cols, rows, 1, type, nullptr));
+  if (!dataset)
+    fail(path, "cannot create an in-memory raster" + gdal_reason());
+  std::array<double, 6> transform = gt;
+  dataset->SetGeoTransform(transform.data());
+  dataset->SetSpatialRef(&srs);
+  if (values && dataset->GetRasterBand(1)->RasterIO(GF_Write, 0, 0, cols, rows, values, cols, rows,
+                                                    GDT_Float64, 0, 0, nullptr) != CE_None) {
+    fail(path, "cannot fill an in-memory raster" + gdal_reason());
+  }
+  return dataset;
+}
+
+std::array<double, 6> transform_of(const GridGeometry& g) {
+  return {g.west_m, g.cell_m, 0.0, g.north_m, 0.0, -g.cell_m};
+}
+
+GDALResampleAlg resampling_of(RasterQuantity quantity) {
+  switch (quantity) {
+    case RasterQuantity::people_per_cell:
+    case RasterQuantity::people_density:
+      return GRA_Sum;
+    case RasterQuantity::average:
+      return GRA_Average;
+    case RasterQuantity::maximum:
+      return GRA_Max;
+  }
+  return GRA_Average;
+}
+
+void warp(const Path& path, GDALDataset& source, GDALDataset& target, GDALResampleAlg algorithm,
+          void* transformer) {
+  std::unique_ptr<GDALWarpOptions, decltype(&GDALDestroyWarpOptions)> options(
+      GDALCreateWarpOptions(), GDALDestroyWarpOptions);
+  options->hSrcDS = GDALDataset::ToHandle(&source);
+  options->hDstDS = GDALDataset::ToHandle(&target);
+  options->nBandCount = 1;
+  options->panSrcBands = static_cast<int*>(CPLMalloc(sizeof(int)));
+  options->panSrcBands[0] = 1;
+  options->panDstBands = static_cast<int*>(CPLMalloc(sizeof(int)));
+  options->panDstBands[0] = 1;
+  options->eResampleAlg = algorithm;
+  options->eWorkingDataType = GDT_Float64;
+  options->pfnTransformer = GDALGenImgProjTransform;
+  options->pTransformerArg = transformer;
+  options->papszWarpOptions = CSLSetNameValue(options->papszWarpOptions, "INIT_DEST", "0");
+  GDALWarpOperation operation;
+  if (operation.Initialize(options.get()) != CE_None ||
+      operation.ChunkAndWarpImage(0, 0, target.GetRasterXSize(), target.GetRasterYSize()) !=
+          CE_None) {
+    fail(path, "cannot reproject onto the mission grid" + gdal_reason());
+  }
+}
+
+// For each point (col + offset, row + offset) of the target, whether it maps inside the source
+// raster; `extra` points per axis beyond the cells (1 for cell corners, 0 for centres).
+std::vector<char> points_inside(const Path& path, std::size_t cols, std::size_t rows, double offset,
+                                const SourceRaster& s, void* transformer) {
+  std::vector<char> inside(cols * rows, 0);
+  std::vector<double> x(cols), y(cols), z(cols);
+  std::vector<int> ok(cols);
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < cols; ++c) {
+      x[c] = static_cast<double>(c) + offset;  // target pixel/line coordinates
+      y[c] = static_cast<double>(r) + offset;
+      z[c] = 0.0;
+    }
+    // TRUE: destination pixel -> source pixel.
+    if (!GDALGenImgProjTransform(transformer, TRUE, static_cast<int>(cols), x.data(), y.data(),
+                                 z.data(), ok.data())) {
+      fail(path, "cannot map the mission grid into the raster" + gdal_reason());
+    }
+    for (std::size_t c = 0; c < cols; ++c) {
+      inside[r * cols + c] =
+          ok[c] && x[c] >= 0.0 && x[c] <= s.cols && y[c] >= 0.0 && y[c] <= s.rows;
+    }
+  }
+  return inside;
+}
+
+// 1 for every target cell whose centre or a corner maps inside the source raster, else 0: a
+// cell partly inside keeps what the warp put into it (the people of its covered part).
+std::vector<char> covered_cells(const Path& path, const GridGeometry& g, const SourceRaster& s,
+                                void* transformer) {
+  std::vector<char> covered = points_inside(path, g.cols, g.rows, 0.5, s, transformer);
+  const std::vector<char> corners =
+      points_inside(path, g.cols + 1, g.rows + 1, 0.0, s, transformer);
+  const auto corner = [&](std::size_t r, std::size_t c) { return corners[r * (g.cols + 1) + c]; };
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      char& cell = covered[r * g.cols + c];
+      cell = cell || corner(r, c) || corner(r, c + 1) || corner(r + 1, c) || corner(r + 1, c + 1);
+    }
+  }
+  return covered;
+}
+
+GenImgPtr image_transformer(const Path& path, GDALDataset& source, GDALDataset& target) {
+  GenImgPtr transformer(GDALCreateGenImgProjTransformer2(GDALDataset::ToHandle(&source),
+                                                         GDALDataset::ToHandle(&target), nullptr));
+  if (!transformer)
+    fail(path, "cannot transform its CRS to the mission frame" + gdal_reason());
+  return transformer;
+}
+
+}  // namespace
+
+std::optional<std::string> raster_crs_wkt(const std::filesystem::path& path) {
+  if (format_of(path) == Format::csv)
+    return std::nullopt;
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  const DatasetPtr dataset = open_raster(path);
+  const OGRSpatialReference* srs = dataset->GetSpatialRef();
+  if (!srs || srs->IsEmpty())
+    return std::nullopt;
+  return wkt_of(*srs);
+}
+
+bool same_crs(const std::string& a, const std::string& b) {
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  const SrsPtr first = srs_from(a);
+  const SrsPtr second = srs_from(b);
+  return first->IsSame(second.get()) != 0;
+}
+
+ReprojectedRaster read_raster_onto(const std::filesystem::path& path, const GeoFrame& frame,
+                                   const GridGeometry& target, const ReprojectOptions& options,
+                                   const MemoryBudget& budget) {
+  target.validate();
+  if (options.nodata_fill && !std::isfinite(*options.nodata_fill))
+    throw InputError("nodata fill must be finite, got " + format_exact(*options.nodata_fill));
+  if (format_of(path) == Format::csv)
+    fail(path, "a .csv raster declares no CRS; set layers.crs: local or use a GeoTIFF");
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  SourceRaster source = open_source(path);
+  // The source values, their MEM copy (and cell areas), and the target with its coverage.
+  require_cells(budget, path, source.cols, source.rows, 3.0);
+  require_cells(budget, path, static_cast<double>(target.cols), static_cast<double>(target.rows),
+                2.5);
+  std::vector<double> values = source_values(path, source, options);
+  const bool people = options.quantity == RasterQuantity::people_per_cell ||
+                      options.quantity == RasterQuantity::people_density;
+  ReprojectedRaster out;
+  out.source_crs_wkt = wkt_of(*source.srs);
+  for (const double v : values)
+    out.source_people += people ? v : 0.0;
+  const DatasetPtr source_mem =
+      mem_dataset(path, source.cols, source.rows, source.gt, *source.srs, values.data());
+  values = {};
+  const SrsPtr frame_srs = srs_from(frame.crs_wkt());
+  const DatasetPtr target_mem =
+      mem_dataset(path, static_cast<int>(target.cols), static_cast<int>(target.rows),
+                  transform_of(target), *frame_srs, nullptr);
+  const GenImgPtr transformer = image_transformer(path, *source_mem, *target_mem);
+  warp(path, *source_mem, *target_mem, resampling_of(options.quantity), transformer.get());
+  std::vector<double> result(target.size());
+  if (target_mem->GetRasterBand(1)->RasterIO(
+          GF_Read, 0, 0, static_cast<int>(target.cols), static_cast<int>(target.rows),
+          result.data(), static_cast<int>(target.cols), static_cast<int>(target.rows), GDT_Float64,
+          0, 0, nullptr) != CE_None) {
+    fail(path, "cannot read the reprojected raster" + gdal_reason());
+  }
+  const std::vector<char> covered = covered_cells(path, target, source, transformer.get());
+  double in_map = 0.0;
+  for (std::size_t i = 0; i < result.size(); ++i) {
+    if (!covered[i]) {
+      if (!options.nodata_fill) {
+        const Vec2 centre = target.cell_center({i / target.cols, i % target.cols});
+        fail(path, "the mission grid cell at north " + format_exact(centre.x()) + " m, east " +
+                       format_exact(centre.y()) + " m (" +
+                       cell_name(i / target.cols, i % target.cols) +
+                       ") lies outside the raster (give a nodata fill, or a smaller grid)");
+      }
+      result[i] = *options.nodata_fill;
+      continue;
+    }
+    if (!std::isfinite(result[i]))
+      fail(path, "reprojection gave a non-finite value at " +
+                     cell_name(i / target.cols, i % target.cols));
+    in_map += result[i];
+  }
+  if (people)
+    out.people_outside_map = out.source_people - in_map;
+  out.grid = Grid<double>(target, std::move(result));
+  return out;
+}
+
+GridGeometry footprint_grid(const std::filesystem::path& path, const GeoFrame& frame,
+                            double cell_m) {
+  if (format_of(path) == Format::csv)
+    fail(path, "a .csv raster declares no CRS; set layers.crs: local or use a GeoTIFF");
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  const SourceRaster s = open_source(path);
+  OGRSpatialReference source_srs(*s.srs);
+  source_srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  const SrsPtr frame_srs = srs_from(frame.crs_wkt());
+  TransformPtr to_frame(OGRCreateCoordinateTransformation(&source_srs, frame_srs.get()));
+  if (!to_frame)
+    fail(path, "cannot transform its CRS to the mission frame" + gdal_reason());
+  const auto to_local = [&](double px, double py) {
+    auto p = pixel_to_crs(s.gt, px, py);
+    if (!to_frame->Transform(1, &p[0], &p[1]))
+      fail(path, "cannot transform its extent to the mission frame" + gdal_reason());
+    return p;  // (east, north)
+  };
+  // Inside every edge of the footprint, sampled finely enough for its curvature.
+  constexpr int kSamples = 64;
+  double west = -std::numeric_limits<double>::infinity(), east = -west;
+  double south = west, north = east;
+  for (int k = 0; k <= kSamples; ++k) {
+    const double t = static_cast<double>(k) / kSamples;
+    west = std::max(west, to_local(0.0, t * s.rows)[0]);
+    east = std::min(east, to_local(s.cols, t * s.rows)[0]);
+    north = std::min(north, to_local(t * s.cols, 0.0)[1]);
+    south = std::max(south, to_local(t * s.cols, s.rows)[1]);
+  }
+  if (!(cell_m > 0.0)) {
+    const auto centre = to_local(0.5 * s.cols, 0.5 * s.rows);
+    const auto right = to_local(0.5 * s.cols + 1.0, 0.5 * s.rows);
+    const auto down = to_local(0.5 * s.cols, 0.5 * s.rows + 1.0);
+    const double area = std::abs((right[0] - centre[0]) * (down[1] - centre[1]) -
+                                 (right[1] - centre[1]) * (down[0] - centre[0]));
+    const double side = std::sqrt(area);
+    const double magnitude = std::pow(10.0, std::floor(std::log10(side)) - 2.0);
+    cell_m = std::round(side / magnitude) * magnitude;
+  }
+  GridGeometry g;
+  g.cell_m = cell_m;
+  g.west_m = std::ceil(west / cell_m) * cell_m;
+  g.north_m = std::floor(north / cell_m) * cell_m;
+  const double cols = std::floor((east - g.west_m) / cell_m);
+  const double rows = std::floor((g.north_m - south) / cell_m);
+  if (!(cols >= 1.0) || !(rows >= 1.0)) {
+    fail(path, "its footprint in the mission frame holds no whole cell of " + format_exact(cell_m) +
+                   " m");
+  }
+  g.cols = static_cast<std::size_t>(cols);
+  g.rows = static_cast<std::size_t>(rows);
+  return g;
+}
+
+void write_map_geotiff(const std::filesystem::path& path, const Grid<double>& grid,
+                       const MapGeoTiffOptions& options) {
+  require_finite_values(path, grid);
+  const GridGeometry& g = grid.geometry();
+  constexpr auto kMaxSide = static_cast<std::size_t>(std::numeric_limits<int>::max());
+  if (g.rows > kMaxSide || g.cols > kMaxSide)
+    fail(path, "grid too large for GeoTIFF");
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    if (std::abs(grid.values()[i]) > std::numeric_limits<float>::max()) {
+      fail(path, "value " + format_exact(grid.values()[i]) + " at " +
+                     cell_name(i / g.cols, i % g.cols) + " is beyond Float32");
+    }
+  }
+  register_gdal_drivers();
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  CPLErrorReset();
+  SrsPtr srs;
+  try {
+    srs = srs_from(options.crs_wkt);
+  } catch (const InputError& e) {
+    fail(path, e.what());
+  }
+  std::vector<double> values = grid.values();
+  const DatasetPtr mem = mem_dataset(path, static_cast<int>(g.cols), static_cast<int>(g.rows),
+                                     transform_of(g), *srs, values.data(), GDT_Float32);
+  if (options.nodata)
+    mem->GetRasterBand(1)->SetNoDataValue(*options.nodata);
+  // Tiles of 512 pixels, or smaller (down to 16) so that a small map still gets overviews: the
+  // COG driver adds them while the map is larger than one tile.
+  const std::size_t side = std::max(g.rows, g.cols);
+  std::size_t block = 512;
+  while (block > 16 && block * 2 > side)
+    block /= 2;
+  CPLStringList creation;
+  creation.SetNameValue("COMPRESS", "DEFLATE");
+  creation.SetNameValue("OVERVIEWS", "AUTO");
+  creation.SetNameValue("OVERVIEW_RESAMPLING", "AVERAGE");
+  creation.SetNameValue("BLOCKSIZE", std::to_string(block).c_str());
+  OutputSet outputs;
+  const Path temp = outputs.stage(path);
+  DatasetPtr written(
+      driver_named(path, "COG")
+          ->CreateCopy(temp.c_str(), mem.get(), FALSE, creation.List(), nullptr, nullptr));
+  if (!written) {
+    std::filesystem::remove(temp);
+    fail(path, "cannot write the GeoTIFF" + gdal_reason());
+  }
+  CPLErrorReset();
+  written.reset();
+  if (CPLGetLastErrorType() >= CE_Failure)
+    fail(path, "cannot finish writing" + gdal_reason());
+  outputs.commit();
+}
+
+Grid<double> read_raster(const std::filesystem::path& path, const RasterReadOptions& options,
+                         const MemoryBudget& budget) {
   if (options.nodata_fill && !std::isfinite(*options.nodata_fill)) {
     throw InputError("nodata fill must be finite, got " + format_exact(*options.nodata_fill));
   }
   switch (format_of(path)) {
     case Format::geotiff:
-      return read_geotiff(path, options);
+      return read_geotiff(path, options, budget);
     case Format::asc:
-      return read_asc(path, options);
+      return read_asc(path, options, budget);
     case Format::csv:
       return read_csv(path, options);
   }

@@ -1,13 +1,18 @@
 #include "riskplan/core/raster_io.hpp"
 
+#include <gdal_alg.h>
 #include <gdal_priv.h>
+#include <gdal_utils.h>
 #include <gtest/gtest.h>
+#include <ogr_spatialref.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <limits>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -47,7 +52,8 @@ void expect_bitwise_equal(const Grid<double>& actual, const Grid<double>& expect
 // A GeoTIFF written directly with GDAL, for files riskplan itself would never write.
 void write_tiff_with_gdal(const std::filesystem::path& path, const std::array<double, 6>& gt,
                           std::vector<double> values, int cols, int rows,
-                          std::optional<double> nodata = std::nullopt) {
+                          std::optional<double> nodata = std::nullopt,
+                          const std::string& crs = "") {
   GDALAllRegister();
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
   ASSERT_NE(driver, nullptr);
@@ -55,6 +61,11 @@ void write_tiff_with_gdal(const std::filesystem::path& path, const std::array<do
   ASSERT_NE(dataset, nullptr);
   std::array<double, 6> transform = gt;
   dataset->SetGeoTransform(transform.data());
+  if (!crs.empty()) {
+    OGRSpatialReference srs;
+    ASSERT_EQ(srs.SetFromUserInput(crs.c_str()), OGRERR_NONE);
+    dataset->SetSpatialRef(&srs);
+  }
   GDALRasterBand* band = dataset->GetRasterBand(1);
   if (nodata)
     band->SetNoDataValue(*nodata);
@@ -309,6 +320,311 @@ TEST(RasterIo, NodataFillMustBeFinite) {
   TempDir dir;
   write_raster(dir / "grid.asc", Grid<double>(make_geometry(1, 1, 1.0), 0.0));
   EXPECT_THROW(read_raster(dir / "grid.asc", {.nodata_fill = std::nan("")}), InputError);
+}
+
+TEST(RasterIo, HeaderSizesAreCheckedAgainstTheMemoryBudgetBeforeAllocating) {
+  TempDir dir;
+  const auto path = dir / "huge.asc";
+  // 1e5 x 1e5 cells of 8 bytes = 80 GB, far above a 1 GB budget; no values follow the header, so
+  // only the budget check can refuse it before the truncation check would.
+  write_text(path, "ncols 100000\nnrows 100000\nxllcorner 0\nyllcorner 0\ncellsize 1\n");
+  try {
+    read_raster(path, {}, MemoryBudget::from_gb(1.0));
+    ADD_FAILURE() << "no ResourceError";
+  } catch (const ResourceError& e) {
+    EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
+  }
+  write_tiff_with_gdal(dir / "small.tif", {0.0, 10.0, 0.0, 100.0, 0.0, -10.0}, {1, 2, 3, 4}, 2, 2);
+  // 4 cells of 8 bytes = 32 bytes, above a 16-byte budget.
+  EXPECT_THROW(read_raster(dir / "small.tif", {}, MemoryBudget{16}), ResourceError);
+  EXPECT_EQ(read_raster(dir / "small.tif", {}, MemoryBudget{32}).size(), 4u);
+}
+
+// ---- risk-map GeoTIFFs
+
+struct DatasetCloser {
+  void operator()(GDALDataset* d) const { GDALClose(GDALDataset::ToHandle(d)); }
+};
+using Dataset = std::unique_ptr<GDALDataset, DatasetCloser>;
+
+Dataset open_tiff(const std::filesystem::path& path) {
+  GDALAllRegister();
+  return Dataset(GDALDataset::Open(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+}
+
+const GeoFrame kFarFrame(GeoPoint{55.5, 9.5, 30.0});
+
+// A 100 x 80 map of 10 m cells, 100 km north and 30 km east of the reference, with -1 cells.
+Grid<double> map_grid() {
+  Grid<double> grid(make_geometry(80, 100, 10.0, 100000.0, 30000.0), 0.0);
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    grid.values()[i] = 1e-7 * static_cast<double>(i % 97 + 1) / 3.0;
+  grid(3, 4) = -1.0;
+  grid(79, 99) = -1.0;
+  return grid;
+}
+
+TEST(RasterIo, MapGeoTiffIsACloudOptimizedFloat32GeoTiffWithTheFrameCrsAndNodata) {
+  TempDir dir;
+  const auto path = dir / "final.tif";
+  const Grid<double> grid = map_grid();
+  write_map_geotiff(path, grid, {kFarFrame.crs_wkt(), -1.0});
+  // Only the map is left: the temporary file was renamed onto it.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
+  const Dataset d = open_tiff(path);
+  ASSERT_TRUE(d);
+  OGRSpatialReference frame_srs;
+  frame_srs.importFromWkt(kFarFrame.crs_wkt().c_str());
+  ASSERT_NE(d->GetSpatialRef(), nullptr);
+  EXPECT_TRUE(d->GetSpatialRef()->IsSame(&frame_srs));
+  GDALRasterBand* band = d->GetRasterBand(1);
+  int has_nodata = 0;
+  EXPECT_EQ(band->GetNoDataValue(&has_nodata), -1.0);
+  EXPECT_TRUE(has_nodata);
+  EXPECT_EQ(band->GetRasterDataType(), GDT_Float32);
+  EXPECT_STREQ(d->GetMetadataItem("COMPRESSION", "IMAGE_STRUCTURE"), "DEFLATE");
+  EXPECT_STREQ(d->GetMetadataItem("LAYOUT", "IMAGE_STRUCTURE"), "COG");
+  int block_x = 0, block_y = 0;
+  band->GetBlockSize(&block_x, &block_y);
+  EXPECT_LT(block_x, 100);  // tiled, not strips of the full width
+  EXPECT_EQ(block_x, block_y);
+  EXPECT_GE(band->GetOverviewCount(), 1);
+  std::array<double, 6> gt{};
+  ASSERT_EQ(d->GetGeoTransform(gt.data()), CE_None);
+  EXPECT_EQ(gt, (std::array<double, 6>{30000.0, 10.0, 0.0, 100000.0, 0.0, -10.0}));
+  std::vector<float> values(grid.size());
+  ASSERT_EQ(
+      band->RasterIO(GF_Read, 0, 0, 100, 80, values.data(), 100, 80, GDT_Float32, 0, 0, nullptr),
+      CE_None);
+  for (std::size_t i = 0; i < values.size(); ++i)
+    ASSERT_EQ(values[i], static_cast<float>(grid.values()[i])) << "cell " << i;
+}
+
+TEST(RasterIo, MapGeoTiffRefusesValuesBeyondFloat32AndABadCrs) {
+  TempDir dir;
+  Grid<double> grid(make_geometry(2, 2, 1.0), 0.0);
+  expect_file_error(
+      [&] {
+        write_map_geotiff(dir / "m.tif", grid, {"not a crs", -1.0});
+      },
+      {"m.tif", "not a crs"});
+  grid(1, 1) = 1e300;
+  expect_file_error(
+      [&] {
+        write_map_geotiff(dir / "m.tif", grid, {kFarFrame.crs_wkt(), -1.0});
+      },
+      {"m.tif", "row 1, col 1", "Float32"});
+  EXPECT_FALSE(std::filesystem::exists(dir / "m.tif"));
+}
+
+// East/north distance [m] between a WGS84 position and a point of the frame.
+double offset_m(const GeoFrame& frame, double lon, double lat, const Vec2& ne) {
+  const Vec3 ned = frame.to_ned({lat, lon, frame.reference().alt_m});
+  return std::hypot(ned.x() - ne.x(), ned.y() - ne.y());
+}
+
+TEST(RasterIo, MapGeoTiffWarpedToWgs84LinesUpWithTheFrameToOneMetre) {
+  TempDir dir;
+  const auto path = dir / "final.tif";
+  Grid<double> grid(map_grid().geometry(), 0.0);
+  const CellIndex hot{20, 70};
+  grid(hot.row, hot.col) = 1.0;
+  write_map_geotiff(path, grid, {kFarFrame.crs_wkt(), -1.0});
+  const Dataset source = open_tiff(path);
+  ASSERT_TRUE(source);
+  // GDAL's own pixel -> WGS84 transformation of the file (what gdalwarp uses) against the
+  // frame's GeographicLib projection of the cell centres.
+  CPLStringList options;
+  options.SetNameValue("DST_SRS", "EPSG:4326");
+  void* transformer = GDALCreateGenImgProjTransformer2(GDALDataset::ToHandle(source.get()), nullptr,
+                                                       options.List());
+  ASSERT_NE(transformer, nullptr);
+  double worst_m = 0.0;
+  for (std::size_t r = 0; r < grid.rows(); r += 13) {
+    for (std::size_t c = 0; c < grid.cols(); c += 11) {
+      double x = static_cast<double>(c) + 0.5, y = static_cast<double>(r) + 0.5, z = 0.0;
+      int ok = 0;
+      ASSERT_TRUE(GDALGenImgProjTransform(transformer, FALSE, 1, &x, &y, &z, &ok) && ok);
+      const double lon = x, lat = y;
+      worst_m =
+          std::max(worst_m, offset_m(kFarFrame, lon, lat, grid.geometry().cell_center({r, c})));
+    }
+  }
+  GDALDestroyGenImgProjTransformer(transformer);
+  std::cout << "GDAL vs frame, cell centres 100 km out: worst " << worst_m << " m\n";
+  EXPECT_LT(worst_m, 1.0);  // the 1 m
+  // An actual warp to EPSG:4326 at ~0.5 m pixels: the hot cell's pixels centre on its centre.
+  const std::vector<std::string> args = {"-t_srs", "EPSG:4326", "-r",  "near", "-tr",
+                                         "8e-6",   "8e-6",      "-of", "MEM",  "-te",
+                                         "",       "",          "",    ""};
+  const Vec2 centre = grid.geometry().cell_center(hot);
+  const GeoPoint geo = kFarFrame.to_geo({centre.x(), centre.y(), 0.0});
+  std::vector<std::string> a = args;
+  a[10] = std::to_string(geo.lon_deg - 2e-3);
+  a[11] = std::to_string(geo.lat_deg - 2e-3);
+  a[12] = std::to_string(geo.lon_deg + 2e-3);
+  a[13] = std::to_string(geo.lat_deg + 2e-3);
+  std::vector<char*> argv;
+  for (std::string& s : a)
+    argv.push_back(s.data());
+  argv.push_back(nullptr);
+  GDALWarpAppOptions* warp_options = GDALWarpAppOptionsNew(argv.data(), nullptr);
+  ASSERT_NE(warp_options, nullptr);
+  GDALDatasetH handles[1] = {GDALDataset::ToHandle(source.get())};
+  int usage_error = 0;
+  const Dataset warped(
+      GDALDataset::FromHandle(GDALWarp("", nullptr, 1, handles, warp_options, &usage_error)));
+  GDALWarpAppOptionsFree(warp_options);
+  ASSERT_TRUE(warped);
+  std::array<double, 6> gt{};
+  warped->GetGeoTransform(gt.data());
+  const int nx = warped->GetRasterXSize(), ny = warped->GetRasterYSize();
+  std::vector<double> v(static_cast<std::size_t>(nx) * ny);
+  ASSERT_EQ(warped->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, nx, ny, v.data(), nx, ny, GDT_Float64,
+                                               0, 0, nullptr),
+            CE_None);
+  double sum_lon = 0.0, sum_lat = 0.0, count = 0.0;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      if (v[static_cast<std::size_t>(j) * nx + i] == 1.0) {
+        sum_lon += gt[0] + (i + 0.5) * gt[1];
+        sum_lat += gt[3] + (j + 0.5) * gt[5];
+        count += 1.0;
+      }
+    }
+  }
+  ASSERT_GT(count, 100.0);  // a 10 m cell holds ~ 20 x 12 pixels of 8e-6 deg
+  const double hot_offset_m = offset_m(kFarFrame, sum_lon / count, sum_lat / count, centre);
+  std::cout << "gdalwarp to EPSG:4326: hot cell centred " << hot_offset_m << " m off\n";
+  EXPECT_LT(hot_offset_m, 1.0);  // the 1 m
+}
+
+// ---- rasters in other CRSs
+
+// People per cell on a 40 x 30 EPSG:4326 grid of 0.002 deg around lat 55.5, lon 9.5 (the
+// kFarFrame reference), rising from west to east and north to south.
+struct Wgs84Source {
+  std::array<double, 6> gt{9.46, 0.002, 0.0, 55.53, 0.0, -0.002};
+  int cols = 40, rows = 30;
+  std::vector<double> people;
+  Wgs84Source() {
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c)
+        people.push_back(1.0 + c + 2.0 * r);
+  }
+  double total() const { return std::accumulate(people.begin(), people.end(), 0.0); }
+};
+
+ReprojectOptions options_for(RasterQuantity quantity, double scale = 1.0,
+                             std::optional<double> fill = std::nullopt) {
+  ReprojectOptions options;
+  options.quantity = quantity;
+  options.density_scale = scale;
+  options.nodata_fill = fill;
+  return options;
+}
+
+// Independent of GDAL: each source cell split into 25 x 25 equal parts placed with the frame's
+// GeographicLib projection; the people of the parts whose centres fall on the grid.
+double people_on_grid_by_subsampling(const Wgs84Source& s, const GridGeometry& g) {
+  constexpr int kSplit = 25;
+  double on_grid = 0.0;
+  for (int r = 0; r < s.rows; ++r) {
+    for (int c = 0; c < s.cols; ++c) {
+      for (int i = 0; i < kSplit; ++i) {
+        for (int j = 0; j < kSplit; ++j) {
+          const double lon = s.gt[0] + (c + (i + 0.5) / kSplit) * s.gt[1];
+          const double lat = s.gt[3] + (r + (j + 0.5) / kSplit) * s.gt[5];
+          const Vec3 ned = kFarFrame.to_ned({lat, lon, 30.0});
+          if (g.contains(ned.head<2>()))
+            on_grid += s.people[static_cast<std::size_t>(r * s.cols + c)] / (kSplit * kSplit);
+        }
+      }
+    }
+  }
+  return on_grid;
+}
+
+TEST(RasterIo, Wgs84PeoplePerCellAreConservedOntoTheMissionGrid) {
+  TempDir dir;
+  const auto path = dir / "people.tif";
+  const Wgs84Source s;
+  write_tiff_with_gdal(path, s.gt, s.people, s.cols, s.rows, std::nullopt, "EPSG:4326");
+  ASSERT_TRUE(raster_crs_wkt(path).has_value());
+  // A grid inside the footprint: part of the people fall outside it.
+  const GridGeometry inside = footprint_grid(path, kFarFrame, 100.0);
+  const ReprojectedRaster r =
+      read_raster_onto(path, kFarFrame, inside, options_for(RasterQuantity::people_per_cell));
+  const double expected = people_on_grid_by_subsampling(s, inside);
+  const double in_map = std::accumulate(r.grid.values().begin(), r.grid.values().end(), 0.0);
+  std::cout << "people: source " << s.total() << ", on the inner grid " << in_map
+            << " (sub-sampled " << expected << "), outside " << r.people_outside_map << "\n";
+  EXPECT_DOUBLE_EQ(r.source_people, s.total());
+  EXPECT_NEAR(in_map, expected, 0.005 * expected);  // the 0.5 % for the overlap
+  EXPECT_NEAR(r.people_outside_map, s.total() - expected, 0.005 * expected);
+  EXPECT_GT(r.people_outside_map, 0.0);
+  // A grid that holds the whole source (cells beyond it filled with 0): every person lands.
+  GridGeometry outer = inside;
+  outer.west_m -= 1000.0;
+  outer.north_m += 1000.0;
+  outer.cols += 20;
+  outer.rows += 20;
+  EXPECT_THROW(
+      read_raster_onto(path, kFarFrame, outer, options_for(RasterQuantity::people_per_cell)),
+      FileError);
+  const ReprojectedRaster whole = read_raster_onto(
+      path, kFarFrame, outer, options_for(RasterQuantity::people_per_cell, 1.0, 0.0));
+  const double all = std::accumulate(whole.grid.values().begin(), whole.grid.values().end(), 0.0);
+  std::cout << "people on a grid holding the source: " << all << " of " << s.total() << "\n";
+  EXPECT_NEAR(all, s.total(), 0.005 * s.total());  // the 0.5 %
+}
+
+TEST(RasterIo, Wgs84DensityIsConvertedWithTheTrueCellAreas) {
+  TempDir dir;
+  const auto path = dir / "density.tif";
+  const Wgs84Source s;
+  // A uniform 25 people per hectare: every mission cell must hold 25e-4 people/m^2 * its area,
+  // although a source cell of 0.002 x 0.002 deg is 126 x 222 m, not square metres of anything.
+  write_tiff_with_gdal(path, s.gt, std::vector<double>(s.people.size(), 25.0), s.cols, s.rows,
+                       std::nullopt, "EPSG:4326");
+  const GridGeometry g = footprint_grid(path, kFarFrame, 100.0);
+  const ReprojectedRaster r =
+      read_raster_onto(path, kFarFrame, g, options_for(RasterQuantity::people_density, 1e-4));
+  const double total = std::accumulate(r.grid.values().begin(), r.grid.values().end(), 0.0);
+  const double expected = 25e-4 * g.cell_area_m2() * static_cast<double>(g.size());
+  EXPECT_NEAR(total, expected, 0.005 * expected);  // the 0.5 %
+  // Per cell too: each 100 m cell holds 25 people.
+  double worst = 0.0;
+  for (const double v : r.grid.values())
+    worst = std::max(worst, std::abs(v / (25e-4 * g.cell_area_m2()) - 1.0));
+  std::cout << "density: total " << total << " of " << expected << ", worst cell off by " << worst
+            << "\n";
+  // GDAL's sum weighs source cells by their overlap with each mission cell's box in source
+  // pixels; over 5 km the grids turn by 0.04 deg (meridian convergence), so boxes and cells agree
+  // to ~1e-7 (measured 6.7e-8).
+  EXPECT_LT(worst, 1e-5);
+  // The source's people: 25 per hectare times the true area of the lat/lon rectangle on the
+  // WGS84 ellipsoid, from the closed form b^2 dlon / 2 [q(lat)] (authalic q function).
+  const double a_m = 6378137.0, f = 1.0 / 298.257223563, e2 = f * (2.0 - f), e = std::sqrt(e2);
+  const double b2 = a_m * a_m * (1.0 - e2);
+  const auto q = [&](double lat_deg) {
+    const double x = std::sin(lat_deg * M_PI / 180.0);
+    return x / (1.0 - e2 * x * x) + std::log((1.0 + e * x) / (1.0 - e * x)) / (2.0 * e);
+  };
+  const double area = b2 * (0.08 * M_PI / 180.0) / 2.0 * (q(55.53) - q(55.47));
+  EXPECT_NEAR(r.source_people, 25e-4 * area, 1e-9 * r.source_people);  // rounding only
+}
+
+TEST(RasterIo, ARasterWithoutCrsIsRefusedForReprojectionNamingTheFile) {
+  TempDir dir;
+  const auto path = dir / "nocrs.tif";
+  write_tiff_with_gdal(path, {0.0, 10.0, 0.0, 100.0, 0.0, -10.0}, {1, 2, 3, 4}, 2, 2);
+  EXPECT_FALSE(raster_crs_wkt(path).has_value());
+  expect_file_error(
+      [&] { read_raster_onto(path, kFarFrame, make_geometry(1, 1, 10.0, 100.0), {}); },
+      {path.string(), "declares no CRS"});
+  write_text(dir / "grid.csv", "east_m,north_m,value\n0,0,1\n1,0,1\n");
+  EXPECT_FALSE(raster_crs_wkt(dir / "grid.csv").has_value());
 }
 
 }  // namespace

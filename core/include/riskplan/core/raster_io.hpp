@@ -5,8 +5,10 @@
 //                 cellsize, optional NODATA_value)
 //   .csv          one row per cell centre: header "east_m,north_m,value", any row order, a full
 //                 regular grid
-// Raster coordinates are metres in the mission's local horizontal frame: x (easting) = east_m and
-// y (northing) = north_m of the local NED frame. Rasters in other CRSs must be reprojected first.
+// read_raster/write_raster take coordinates as metres in the mission's local horizontal frame: x
+// (easting) = east_m and y (northing) = north_m of the local NED frame. read_raster_onto reads a
+// raster in the CRS it declares and reprojects it onto a mission grid with GDAL's warper;
+// write_map_geotiff writes a georeferenced Cloud Optimized GeoTIFF for GIS users.
 //
 // Round trips: GeoTIFF (Float64, geotransform (west, cell, 0, north, 0, -cell)) is bitwise.
 // The text formats are written with the shortest digits that read back to the same double, so
@@ -16,8 +18,11 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 
+#include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/grid.hpp"
+#include "riskplan/core/memory_budget.hpp"
 
 namespace riskplan {
 
@@ -30,12 +35,88 @@ struct RasterReadOptions {
 /// Reads a raster (GeoTIFF: band 1). NaN cells, cells equal to the file's NODATA value and, in
 /// CSV, empty value fields are NODATA. Throws FileError naming the path (and line, for text
 /// formats) when the file is missing, unreadable, malformed, rotated, south-up, has non-square
-/// cells, holds an infinite value, or NODATA without a fill; InputError for a non-finite fill.
-Grid<double> read_raster(const std::filesystem::path& path, const RasterReadOptions& options = {});
+/// cells, holds an infinite value, or NODATA without a fill; InputError for a non-finite fill;
+/// ResourceError (before allocating) when the header's size exceeds `budget`.
+Grid<double> read_raster(const std::filesystem::path& path, const RasterReadOptions& options = {},
+                         const MemoryBudget& budget = MemoryBudget::machine_default());
+
+/// The CRS a raster file declares (GeoTIFF keys, or the .prj beside an .asc), as WKT;
+/// std::nullopt when it declares none (always for .csv). Throws FileError naming the file when it
+/// cannot be opened or its CRS cannot be interpreted.
+std::optional<std::string> raster_crs_wkt(const std::filesystem::path& path);
+
+/// True when the two CRS definitions (WKT or PROJ strings) describe the same CRS (GDAL's
+/// OGRSpatialReference::IsSame). Throws InputError naming a definition GDAL cannot read.
+bool same_crs(const std::string& a, const std::string& b);
+
+/// What the cells of a raster read by read_raster_onto hold, which decides the resampling.
+enum class RasterQuantity {
+  /// People per source cell: warped with GDAL's `sum` (people-conserving); the result is people
+  /// per mission cell.
+  people_per_cell,
+  /// People per square metre times `density_scale` (1 for people/m^2, 1e-4 for people/hectare):
+  /// converted to people per source cell with each source cell's true area on the ellipsoid,
+  /// warped with `sum`; the result is people per mission cell.
+  people_density,
+  /// A value per area such as sheltering or terrain height: area-weighted average.
+  average,
+  /// A value where any part of a cell counts, such as obstacle height or a no-fly flag: maximum.
+  maximum,
+};
+
+/// Options of read_raster_onto.
+struct ReprojectOptions {
+  RasterQuantity quantity = RasterQuantity::average;
+  double density_scale = 1.0;         ///< people_density: people/m^2 per unit of the file's values
+  std::optional<double> nodata_fill;  ///< value of NODATA source cells; empty: NODATA is an error
+};
+
+/// A raster reprojected onto a mission grid.
+struct ReprojectedRaster {
+  Grid<double> grid;                ///< on the target geometry, in the mission frame
+  std::string source_crs_wkt;       ///< the CRS the file declares
+  double source_people = 0.0;       ///< people quantities: people in the whole source raster
+  double people_outside_map = 0.0;  ///< people quantities: source people the map does not hold
+};
+
+/// Reads a raster in the CRS it declares and reprojects it onto `target` (a grid in the mission
+/// frame `frame`) with GDAL's warper. Every target cell must lie inside the source raster's
+/// footprint (its centre transformed to the source CRS is inside the source extent); a cell
+/// outside is an error naming it, unless `nodata_fill` is set, which it then gets. NODATA source
+/// cells are an error naming the cell unless `nodata_fill` is set. Throws FileError naming the
+/// file for a file without a CRS or the errors of read_raster; ResourceError before allocating
+/// anything sized by the file beyond `budget`.
+ReprojectedRaster read_raster_onto(const std::filesystem::path& path, const GeoFrame& frame,
+                                   const GridGeometry& target, const ReprojectOptions& options,
+                                   const MemoryBudget& budget = MemoryBudget::machine_default());
+
+/// The largest grid of `cell_m` cells (cell edges on whole multiples of `cell_m` from the
+/// reference) that lies inside the footprint of the raster in the mission frame, for a raster in
+/// another CRS; cell_m <= 0 takes the source's cell size at its centre, rounded to 3 significant
+/// digits. Throws FileError naming the file when it declares no CRS or the footprint holds no
+/// cell.
+GridGeometry footprint_grid(const std::filesystem::path& path, const GeoFrame& frame,
+                            double cell_m);
 
 /// Writes a raster in the format given by the extension (no CRS, no NODATA marker). Throws
 /// FileError naming the path on failure, an unknown extension, an empty grid or a non-finite
 /// value (naming its cell).
 void write_raster(const std::filesystem::path& path, const Grid<double>& grid);
+
+/// How write_map_geotiff georeferences and marks a map.
+struct MapGeoTiffOptions {
+  std::string crs_wkt;  ///< the grid's horizontal CRS (GeoFrame::crs_wkt()); required
+  /// Value written as the band's NoData marker (the risk map's -1 no-fly/obstacle cells).
+  std::optional<double> nodata;
+};
+
+/// Writes a map as a Cloud Optimized GeoTIFF (GDAL's COG driver): Float32 (values rounded to the
+/// nearest float), DEFLATE, tiled, with averaged overviews while the map is larger than one tile
+/// (tiles of 512 pixels, smaller for small maps so that they get overviews too), the CRS and the
+/// NoData value of `options`. Written to a temporary file beside `path` and renamed. Throws
+/// FileError naming the path for an empty grid, a non-finite value or one beyond Float32 (naming
+/// its cell), a CRS GDAL cannot read, or a failed write (`path` keeps its previous content).
+void write_map_geotiff(const std::filesystem::path& path, const Grid<double>& grid,
+                       const MapGeoTiffOptions& options);
 
 }  // namespace riskplan
