@@ -1034,13 +1034,16 @@ GridGeometry footprint_grid(const std::filesystem::path& path, const GeoFrame& f
     const double area = std::abs((right[0] - centre[0]) * (down[1] - centre[1]) -
                                  (right[1] - centre[1]) * (down[0] - centre[0]));
     const double side = std::sqrt(area);
-    const double magnitude = std::pow(10.0, std::floor(std::log10(side)) - 2.0);
-    cell_m = std::round(side / magnitude) * magnitude;
+    // Three significant digits: scaling up by a power of ten and back down gives the double
+    // nearest to the decimal (94.1, not 94.10000000000001).
+    const double digits = 2.0 - std::floor(std::log10(side));
+    const double power = std::pow(10.0, std::abs(digits));  // a whole number, exact
+    cell_m = digits >= 0.0 ? std::round(side * power) / power : std::round(side / power) * power;
   }
   GridGeometry g;
   g.cell_m = cell_m;
-  g.west_m = std::ceil(west / cell_m) * cell_m;
-  g.north_m = std::floor(north / cell_m) * cell_m;
+  g.west_m = west;
+  g.north_m = north;
   const double cols = std::floor((east - g.west_m) / cell_m);
   const double rows = std::floor((g.north_m - south) / cell_m);
   if (!(cols >= 1.0) || !(rows >= 1.0)) {

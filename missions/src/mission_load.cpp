@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -140,10 +141,113 @@ struct LayerRead {
   LayerSource source;
 };
 
-// One layer entry: {file, units?, value_field?, nodata_fill?}. Rasters are read as they are;
-// vectors (obstacles, no_fly only) are rasterised onto `target` (the population grid).
-LayerRead read_layer(const YamlValue& v, const std::string& layer, const fs::path& base_dir,
-                     const GeoFrame& frame, const GridGeometry* target) {
+// What every layer entry needs to know about the others.
+struct LayerContext {
+  const fs::path& base_dir;
+  const GeoFrame& frame;
+  bool crs_local = true;                 // layers.crs: local
+  std::optional<YamlValue> grid;         // layers.grid, for a reprojected population
+  const GridGeometry* target = nullptr;  // the population grid; null while reading it
+};
+
+// Runs `action`; a riskplan::Error it throws is re-thrown as a FileError at the file entry.
+template <typename Action>
+auto on_file(const YamlValue& file_value, Action&& action) {
+  try {
+    return action();
+  } catch (const Error& e) {
+    file_value.fail_file("cannot read layer file '" + file_value.text() + "': " + e.what());
+  }
+}
+
+// True when the raster is read in the mission frame as it is, false when it must be
+// reprojected; refuses a file without a CRS unless layers.crs is local, and a file in another
+// CRS when it is.
+bool raster_is_local(const YamlValue& file_value, const fs::path& path, const LayerContext& ctx) {
+  const auto declared = on_file(file_value, [&] { return raster_crs_wkt(path); });
+  if (declared && same_crs(*declared, ctx.frame.proj_definition()))
+    return true;
+  if (declared && ctx.crs_local) {
+    file_value.fail_file("layer file '" + file_value.text() +
+                         "' declares a CRS other than the mission frame, but layers.crs is "
+                         "local; remove 'crs: local' to reproject it onto the mission grid");
+  }
+  if (!declared && !ctx.crs_local) {
+    file_value.fail_file("layer file '" + file_value.text() +
+                         "' declares no CRS; give the file its CRS (GeoTIFF, or a .prj beside "
+                         "an .asc), or set layers.crs: local if its coordinates are metres "
+                         "east/north of the reference point");
+  }
+  return !declared;
+}
+
+// The mission grid of a reprojected population: layers.grid's bounds, or the largest grid
+// inside the raster's footprint; cells of grid.cell_m, else the raster's own cell size.
+GridGeometry population_grid(const YamlValue& file_value, const fs::path& path,
+                             const LayerContext& ctx) {
+  double cell_m = 0.0;
+  if (ctx.grid) {
+    const YamlValue& g = *ctx.grid;
+    g.expect_map({"cell_m", "west_m", "south_m", "east_m", "north_m"});
+    cell_m = g.positive_or("cell_m", 0.0);
+    const bool bounds = g.has("west_m") || g.has("south_m") || g.has("east_m") || g.has("north_m");
+    if (bounds) {
+      GridGeometry geometry;
+      geometry.cell_m = g.positive("cell_m");
+      geometry.west_m = g.number("west_m");
+      geometry.north_m = g.number("north_m");
+      const auto count = [&](double lo, double hi, const char* key) {
+        const double n = (hi - lo) / geometry.cell_m;
+        // Bounds a millionth of a cell off a whole number of cells are rounding in the file.
+        if (!(n >= 1.0) || std::abs(n - std::round(n)) > 1e-6) {
+          g.at(key).fail("the grid must span a whole number (>= 1) of cells of " +
+                         num(geometry.cell_m) + " m, got " + num(n));
+        }
+        return static_cast<std::size_t>(std::round(n));
+      };
+      geometry.cols = count(geometry.west_m, g.number("east_m"), "east_m");
+      geometry.rows = count(g.number("south_m"), geometry.north_m, "north_m");
+      return geometry;
+    }
+  }
+  return on_file(file_value, [&] { return footprint_grid(path, ctx.frame, cell_m); });
+}
+
+ReprojectOptions reproject_options(const std::string& layer, const LayerSource& source) {
+  ReprojectOptions options;
+  options.nodata_fill = source.nodata_fill;
+  if (layer == "population") {
+    options.quantity = source.units == "people_per_cell" ? RasterQuantity::people_per_cell
+                                                         : RasterQuantity::people_density;
+    options.density_scale = source.units == "people_per_hectare" ? 1e-4 : 1.0;
+  } else if (layer == "obstacles" || layer == "no_fly") {
+    options.quantity = RasterQuantity::maximum;  // any part of a mission cell counts
+  } else {
+    options.quantity = RasterQuantity::average;
+  }
+  return options;
+}
+
+// A raster in another CRS warped onto the mission grid; the population comes back as density.
+void read_reprojected(const YamlValue& file_value, const std::string& layer,
+                      const LayerContext& ctx, LayerRead& out) {
+  const fs::path& path = out.source.file;
+  const GridGeometry target = ctx.target ? *ctx.target : population_grid(file_value, path, ctx);
+  const ReprojectedRaster r = on_file(file_value, [&] {
+    return read_raster_onto(path, ctx.frame, target, reproject_options(layer, out.source));
+  });
+  out.source.reprojected = true;
+  out.grid = r.grid;
+  if (layer == "population") {
+    out.grid = wrapped(file_value, "", [&] { return people_per_cell_to_density(r.grid); });
+    out.source.source_people = r.source_people;
+    out.source.people_outside_map = r.people_outside_map;
+  }
+}
+
+// One layer entry: {file, units?, value_field?, nodata_fill?}. Rasters are read as they are or
+// reprojected; vectors (obstacles, no_fly only) are rasterised onto the population grid.
+LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerContext& ctx) {
   const bool population = layer == "population";
   const bool obstacles = layer == "obstacles";
   if (population) {
@@ -156,7 +260,7 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const fs::pat
   const YamlValue file_value = v.at("file");
   LayerRead out;
   out.source.layer = layer;
-  out.source.file = resolve(base_dir, file_value.text());
+  out.source.file = resolve(ctx.base_dir, file_value.text());
   if (auto fill = v.find("nodata_fill"))
     out.source.nodata_fill = fill->number();
   if (auto field = v.find("value_field"))
@@ -178,9 +282,9 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const fs::pat
     if (obstacles && !out.source.value_field) {
       v.fail("vector obstacles need value_field: the attribute holding the height in metres");
     }
-    const auto polygons = read_layer_vector(file_value, path, frame, out.source.value_field);
-    out.grid =
-        obstacles ? rasterize_max_value(polygons, *target) : rasterize_mask(polygons, *target);
+    const auto polygons = read_layer_vector(file_value, path, ctx.frame, out.source.value_field);
+    out.grid = obstacles ? rasterize_max_value(polygons, *ctx.target)
+                         : rasterize_mask(polygons, *ctx.target);
     return out;
   }
   if (!missions_detail::is_raster_file(path)) {
@@ -190,6 +294,14 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const fs::pat
   }
   if (out.source.value_field)
     v.at("value_field").fail("applies to vector obstacle files only");
+  if (!fs::is_regular_file(path)) {
+    file_value.fail_file("layer file '" + file_value.text() + "' not found (looked for " +
+                         path.string() + ")");
+  }
+  if (!raster_is_local(file_value, path, ctx)) {
+    read_reprojected(file_value, layer, ctx, out);
+    return out;
+  }
   out.grid = read_layer_raster(file_value, path, out.source.nodata_fill);
   if (population)
     out.grid = to_density(out.grid, out.source.units);
@@ -206,22 +318,34 @@ void check_same_grid(const YamlValue& v, const LayerRead& layer, const LayerRead
 }
 
 void read_layers(const YamlValue& v, const fs::path& base_dir, Mission& m) {
-  v.expect_map({"crs", "population", "sheltering", "obstacles", "terrain", "no_fly"});
-  if (auto crs = v.find("crs"); crs && crs->text() != "local") {
-    crs->fail("unsupported crs '" + crs->text() +
-              "'; only 'local' (metres east/north of the reference point) is read; reproject "
-              "rasters to the local frame first");
+  v.expect_map({"crs", "grid", "population", "sheltering", "obstacles", "terrain", "no_fly"});
+  LayerContext ctx{base_dir, m.frame, false, std::nullopt, nullptr};
+  ctx.crs_local = false;
+  if (auto crs = v.find("crs")) {
+    if (crs->text() != "local") {
+      crs->fail("unsupported crs '" + crs->text() +
+                "'; 'local' reads rasters without a CRS as metres east/north of the reference "
+                "point; leave crs out to read every raster in the CRS its file declares");
+    }
+    ctx.crs_local = true;
   }
-  const LayerRead population =
-      read_layer(v.at("population"), "population", base_dir, m.frame, nullptr);
+  m.layers_crs_local = ctx.crs_local;
+  ctx.grid = v.find("grid");
+  const LayerRead population = read_layer(v.at("population"), "population", ctx);
+  if (ctx.grid && !population.source.reprojected) {
+    ctx.grid->fail(
+        "applies only when the population raster is reprojected (it declares a CRS "
+        "other than the mission frame); a local population raster is the grid");
+  }
   m.layers.population_ppm2 = population.grid;
   m.layer_sources = {population.source};
   const GridGeometry& geometry = population.grid.geometry();
+  ctx.target = &geometry;
   for (const std::string_view name : missions_detail::kLayerNames) {
     const auto entry = v.find(name);
     if (name == "population" || !entry)
       continue;
-    LayerRead layer = read_layer(*entry, std::string(name), base_dir, m.frame, &geometry);
+    LayerRead layer = read_layer(*entry, std::string(name), ctx);
     check_same_grid(*entry, layer, population);
     if (name == "sheltering")
       m.layers.sheltering = std::move(layer.grid);

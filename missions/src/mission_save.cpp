@@ -97,7 +97,20 @@ void check_sources(const Mission& m) {
 void write_layers(YAML::Emitter& out, const Mission& m, const fs::path& base) {
   check_sources(m);
   out << YAML::Key << "layers" << YAML::Value << YAML::BeginMap;
-  out << YAML::Key << "crs" << YAML::Value << "local";
+  if (m.layers_crs_local)
+    out << YAML::Key << "crs" << YAML::Value << "local";
+  if (const LayerSource* population = source_of(m, "population");
+      population && population->reprojected) {
+    // The grid the population was reprojected onto, so that loading again gives the same map.
+    const GridGeometry& g = m.layers.geometry();
+    out << YAML::Key << "grid" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "cell_m" << YAML::Value << g.cell_m;
+    out << YAML::Key << "west_m" << YAML::Value << g.west_m;
+    out << YAML::Key << "south_m" << YAML::Value << g.south_m();
+    out << YAML::Key << "east_m" << YAML::Value << g.east_m();
+    out << YAML::Key << "north_m" << YAML::Value << g.north_m;
+    out << YAML::EndMap;
+  }
   for (const std::string_view name : missions_detail::kLayerNames) {
     const LayerSource* s = source_of(m, name);
     if (s == nullptr)

@@ -9,13 +9,15 @@
 namespace riskplan::test {
 
 std::string base_mission_yaml() {
-  return "format: riskplan-mission/1\n"                                // line 1
-         "name: Fixture\n"                                             // 2
-         "reference: {lat_deg: 44.4, lon_deg: 8.93, alt_m: 0}\n"       // 3
-         "vehicle: Talon\n"                                            // 4
-         "layers:\n"                                                   // 5
-         "  population: {file: pop.asc, units: people_per_hectare}\n"  // 6
-         "wind: {from_deg: 270, from_std_deg: 10, speed_mps: 5}\n"     // 7
+  return "format: riskplan-mission/1\n"                           // line 1
+         "name: Fixture\n"                                        // 2
+         "reference: {lat_deg: 44.4, lon_deg: 8.93, alt_m: 0}\n"  // 3
+         "vehicle: Talon\n"                                       // 4
+         // A flow mapping over two lines keeps every later line where it was before
+         // `crs: local` became necessary for rasters that declare no CRS.
+         "layers: {crs: local,\n"                                       // 5
+         "  population: {file: pop.asc, units: people_per_hectare}}\n"  // 6
+         "wind: {from_deg: 270, from_std_deg: 10, speed_mps: 5}\n"      // 7
          "failure_rates_per_h: {ballistic: 1e-4, glide: 1e-4, parachute: 1e-4, flyaway: 1e-5}\n"
          "start: {north_m: 100, east_m: 100, altitude_m: 50, heading_deg: 90}\n"  // 9
          "altitude_limits: {min_agl_m: 30, max_agl_m: 120}\n"                     // 10

@@ -140,7 +140,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "layers.population.file", "'nowhere.asc' not found"},
         BadInput{"unsupported_layer_type", "file: pop.asc", "file: pop.txt", 6,
                  "layers.population.file", "unsupported file type '.txt'"},
-        BadInput{"crs", "layers:\n", "layers:\n  crs: EPSG:32633\n", 6, "layers.crs",
+        BadInput{"crs", "{crs: local,", "{crs: EPSG:32633,", 5, "layers.crs",
                  "unsupported crs 'EPSG:32633'"},
         BadInput{"latitude", "lat_deg: 44.4", "lat_deg: 94.4", 3, "reference.lat_deg",
                  "must be in [-90, 90], got '94.4'"},
@@ -216,8 +216,9 @@ TEST(MissionLoad, UnreadableLayerFileIsFileErrorWithTheRasterReason) {
 TEST(MissionLoad, MismatchedRasterGridsNameBothLayersAndGrids) {
   const MissionFolder folder;
   test::write_text(folder / "shelter.asc", test::uniform_asc(10, 12, 100.0, 2.5));
-  const std::string message = folder.error_of(
-      replaced(base_mission_yaml(), "layers:\n", "layers:\n  sheltering: {file: shelter.asc}\n"));
+  const std::string message =
+      folder.error_of(replaced(base_mission_yaml(), "layers: {crs: local,\n",
+                               "layers: {crs: local,\n  sheltering: {file: shelter.asc},\n"));
   EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
   EXPECT_THAT(message, HasSubstr("layers.sheltering"));
   EXPECT_THAT(message, HasSubstr("layers.population"));
@@ -232,9 +233,11 @@ TEST(MissionLoad, MismatchedRasterGridsNameBothLayersAndGrids) {
 TEST(MissionLoad, LayerValuesOutOfRangeAreRefusedThroughLayersValidate) {
   const MissionFolder folder;
   test::write_text(folder / "shelter.asc", test::uniform_asc(10, 10, 100.0, 12.0));
-  const std::string message = folder.error_of(
-      replaced(base_mission_yaml(), "layers:\n", "layers:\n  sheltering: {file: shelter.asc}\n"));
-  EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
+  const std::string message =
+      folder.error_of(replaced(base_mission_yaml(), "layers: {crs: local,\n",
+                               "layers: {crs: local,\n  sheltering: {file: shelter.asc},\n"));
+  // At the layers mapping, which opens on line 5.
+  EXPECT_THAT(message, StartsWith(at_line(folder, 5)));
   EXPECT_THAT(message, HasSubstr("layers: "));
   EXPECT_THAT(message, HasSubstr("shelter"));
 }
@@ -242,8 +245,9 @@ TEST(MissionLoad, LayerValuesOutOfRangeAreRefusedThroughLayersValidate) {
 TEST(MissionLoad, VectorObstaclesNeedAValueField) {
   const MissionFolder folder;
   test::write_text(folder / "b.geojson", R"({"type": "FeatureCollection", "features": []})");
-  const std::string message = folder.error_of(
-      replaced(base_mission_yaml(), "layers:\n", "layers:\n  obstacles: {file: b.geojson}\n"));
+  const std::string message =
+      folder.error_of(replaced(base_mission_yaml(), "layers: {crs: local,\n",
+                               "layers: {crs: local,\n  obstacles: {file: b.geojson},\n"));
   EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
   EXPECT_THAT(message, HasSubstr("layers.obstacles: vector obstacles need value_field"));
 }
@@ -252,8 +256,9 @@ TEST(MissionLoad, TerrainCountsInTheAltitudeAboveGround) {
   const MissionFolder folder;
   // Terrain 25 m high: the 50 m flight is 25 m above ground, below min_agl_m = 30.
   test::write_text(folder / "terrain.asc", test::uniform_asc(10, 10, 100.0, 25.0));
-  const std::string message = folder.error_of(
-      replaced(base_mission_yaml(), "layers:\n", "layers:\n  terrain: {file: terrain.asc}\n"));
+  const std::string message =
+      folder.error_of(replaced(base_mission_yaml(), "layers: {crs: local,\n",
+                               "layers: {crs: local,\n  terrain: {file: terrain.asc},\n"));
   EXPECT_THAT(message, StartsWith(at_line(folder, 10)));  // line 9 + the inserted terrain line
   EXPECT_THAT(message, HasSubstr("start is 25 m above ground"));
 }
@@ -439,8 +444,9 @@ TEST(MissionLoad, VectorNoFlyIsRasterisedOntoThePopulationGrid) {
                    R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":{},)"
                    R"("geometry":{"type":"Polygon","coordinates":[[)" +
                        ring + "]]}}]}");
-  const Mission m = folder.load(
-      replaced(base_mission_yaml(), "layers:\n", "layers:\n  no_fly: {file: nofly.geojson}\n"));
+  const Mission m =
+      folder.load(replaced(base_mission_yaml(), "layers: {crs: local,\n",
+                           "layers: {crs: local,\n  no_fly: {file: nofly.geojson},\n"));
   ASSERT_TRUE(m.layers.no_fly.has_value());
   double marked = 0.0;
   for (double v : m.layers.no_fly->values())
@@ -462,6 +468,100 @@ TEST(MissionLoad, ParseMissionResolvesAgainstTheBaseFolder) {
   } catch (const InputError& e) {
     EXPECT_THAT(std::string(e.what()), StartsWith("inline:11:7: seed: "));
   }
+}
+
+// ---- layers in other CRSs
+
+const char* const kWgs84Prj =
+    R"(GEOGCS["WGS 84",DATUM["WGS_1984",SPHEROID["WGS 84",6378137,298.257223563]],)"
+    R"(PRIMEM["Greenwich",0],UNIT["degree",0.0174532925199433]])";
+
+// 20 x 10 cells of 0.001 deg around the fixture reference (44.4 N, 8.93 E), 5 people each.
+void write_wgs84_population(const MissionFolder& folder, const std::string& name) {
+  std::string text = "ncols 20\nnrows 10\nxllcorner 8.92\nyllcorner 44.395\ncellsize 0.001\n";
+  for (int r = 0; r < 10; ++r) {
+    for (int c = 0; c < 20; ++c)
+      text += c > 0 ? " 5" : "5";
+    text += "\n";
+  }
+  test::write_text(folder / (name + ".asc"), text);
+  test::write_text(folder / (name + ".prj"), kWgs84Prj);
+}
+
+std::string with_population(const std::string& file, const std::string& units,
+                            const std::string& crs_line = "{") {
+  std::string yaml = replaced(base_mission_yaml(), "{file: pop.asc, units: people_per_hectare}",
+                              "{file: " + file + ", units: " + units + "}");
+  return replaced(yaml, "layers: {crs: local,", "layers: " + crs_line);
+}
+
+TEST(MissionLoad, APopulationInWgs84IsReprojectedOntoTheFootprintGrid) {
+  const MissionFolder folder;
+  write_wgs84_population(folder, "pop4326");
+  const Mission m = folder.load(with_population("pop4326.asc", "people_per_cell"));
+  const LayerSource& s = m.layer_sources.front();
+  EXPECT_TRUE(s.reprojected);
+  EXPECT_FALSE(m.layers_crs_local);
+  ASSERT_TRUE(s.source_people && s.people_outside_map);
+  EXPECT_NEAR(*s.source_people, 1000.0, 1e-9);  // 200 cells of 5 people
+  const GridGeometry& g = m.layers.geometry();
+  // The source cell: 111.12 m of latitude by 79.67 m of longitude at 44.4 N, sqrt = 94.1 m.
+  EXPECT_EQ(g.cell_m, 94.1);
+  double in_map = 0.0;
+  for (const double d : m.layers.population_ppm2.values())
+    in_map += d * g.cell_area_m2();
+  // The grid inside the footprint loses under one cell along each edge: 1.59 km x 1.11 km less
+  // 94 m each way keeps more than (1 - 94/1590)(1 - 94/1110) = 86 % of the people.
+  EXPECT_GT(in_map, 0.86 * 1000.0);
+  EXPECT_NEAR(in_map + *s.people_outside_map, 1000.0, 1e-6);
+}
+
+TEST(MissionLoad, AGridKeyGivesTheMissionGridOfAReprojectedPopulation) {
+  const MissionFolder folder;
+  write_wgs84_population(folder, "pop4326");
+  const Mission m = folder.load(with_population(
+      "pop4326.asc", "people_per_cell",
+      "{grid: {cell_m: 50, west_m: -500, south_m: -300, east_m: 500, north_m: 300},"));
+  EXPECT_EQ(m.layers.geometry(), (GridGeometry{300.0, -500.0, 50.0, 12, 20}));
+  // 1000 m x 600 m of a 0.02 x 0.01 deg raster of (nearly) uniform people; a degree is 79665 m
+  // east and 111120 m north at 44.4 N on WGS84.
+  double in_map = 0.0;
+  for (const double d : m.layers.population_ppm2.values())
+    in_map += d * 2500.0;
+  const double share = 1000.0 * 600.0 / (0.02 * 79665.0 * 0.01 * 111120.0);
+  EXPECT_NEAR(in_map, 1000.0 * share, 0.005 * 1000.0 * share);  // the issue's 0.5 %
+  const std::string bad =
+      folder.error_of(with_population("pop4326.asc", "people_per_cell",
+                                      "{grid: {cell_m: 30, west_m: 0, south_m: 0, east_m: 100, "
+                                      "north_m: 90},"));
+  EXPECT_THAT(bad, HasSubstr("layers.grid.east_m"));
+  EXPECT_THAT(bad, HasSubstr("whole number"));
+}
+
+TEST(MissionLoad, ARasterWithoutCrsNeedsCrsLocal) {
+  const MissionFolder folder;
+  const std::string message = folder.error_of(with_population("pop.asc", "people_per_hectare"));
+  EXPECT_THAT(message, HasSubstr("layers.population.file"));
+  EXPECT_THAT(message, HasSubstr("'pop.asc' declares no CRS"));
+  EXPECT_THAT(message, HasSubstr("crs: local"));
+}
+
+TEST(MissionLoad, CrsLocalRefusesARasterInAnotherCrs) {
+  const MissionFolder folder;
+  write_wgs84_population(folder, "pop4326");
+  const std::string message =
+      folder.error_of(with_population("pop4326.asc", "people_per_cell", "{crs: local,"));
+  EXPECT_THAT(message, HasSubstr("'pop4326.asc' declares a CRS other than the mission frame"));
+}
+
+TEST(MissionLoad, ARasterInTheMissionFrameCrsIsReadAsItIs) {
+  const MissionFolder folder;
+  test::write_text(folder / "framed.asc", test::uniform_asc(10, 10, 100.0, 10.0));
+  test::write_text(folder / "framed.prj", GeoFrame({44.4, 8.93, 0.0}).crs_wkt());
+  const Mission m = folder.load(with_population("framed.asc", "people_per_hectare"));
+  EXPECT_FALSE(m.layer_sources.front().reprojected);
+  EXPECT_EQ(m.layers.geometry(), (GridGeometry{1000.0, 0.0, 100.0, 10, 10}));
+  EXPECT_EQ(m.layers.population_ppm2(3, 3), 10.0 / 1e4);
 }
 
 }  // namespace

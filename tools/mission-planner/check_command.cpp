@@ -56,6 +56,17 @@ nlohmann::json trajectory_json(const NamedTrajectory& named, const TrajectoryChe
           {"primitives", primitives}};
 }
 
+/// Where the population came from: reprojected or not, and the people of the source the map
+/// does not hold (null for a population read in the mission frame as it is).
+nlohmann::json population_source_json(const Mission& m) {
+  const LayerSource& s = m.layer_sources.front();
+  return {{"file", s.file.string()},
+          {"reprojected", s.reprojected},
+          {"source_people", s.source_people ? nlohmann::json(*s.source_people) : nullptr},
+          {"people_outside_map",
+           s.people_outside_map ? nlohmann::json(*s.people_outside_map) : nullptr}};
+}
+
 nlohmann::json mission_json(const Mission& m) {
   const auto& g = m.layers.geometry();
   return {{"name", m.name},
@@ -75,7 +86,17 @@ nlohmann::json mission_json(const Mission& m) {
             {"north_m", g.north_m},
             {"west_m", g.west_m}}},
           {"people", integrate(m.layers.population_ppm2)},
+          {"population_source", population_source_json(m)},
           {"seed", m.seed}};
+}
+
+std::string population_line(const Mission& m) {
+  const LayerSource& s = m.layer_sources.front();
+  if (!s.reprojected || !s.source_people || !s.people_outside_map)
+    return "";
+  return "  population reprojected from " + s.file.filename().string() + ": " +
+         format_number(*s.source_people, 6) + " people in the file, " +
+         format_number(*s.people_outside_map, 6) + " of them outside the map\n";
 }
 
 void print_human(const Mission& m, const std::vector<TrajectoryCheck>& checks) {
@@ -87,7 +108,8 @@ void print_human(const Mission& m, const std::vector<TrajectoryCheck>& checks) {
             << m.vehicle.mass_kg << " kg)\n"
             << "  map        " << g.describe() << ", "
             << format_number(integrate(m.layers.population_ppm2), 6) << " people\n"
-            << "  wind       from " << format_number(rad_to_deg(m.wind.from_rad)) << " deg at "
+            << population_line(m) << "  wind       from "
+            << format_number(rad_to_deg(m.wind.from_rad)) << " deg at "
             << format_number(m.wind.speed_mps) << " m/s\n";
   for (std::size_t t = 0; t < checks.size(); ++t) {
     const auto& c = checks[t];
@@ -121,6 +143,8 @@ int run_check(const CheckArgs& args) {
   bool feasible = true;
   for (const auto& c : checks)
     feasible = feasible && c.feasible;
+  for (const std::string& w : mission.warnings)
+    std::cerr << "warning: " << w << "\n";
   if (args.common.json) {
     nlohmann::json trajectories = nlohmann::json::array();
     for (std::size_t t = 0; t < checks.size(); ++t) {
@@ -129,6 +153,7 @@ int run_check(const CheckArgs& args) {
     print_json({{"valid", true},
                 {"feasible", feasible},
                 {"mission", mission_json(mission)},
+                {"warnings", mission.warnings},
                 {"trajectories", trajectories}});
   } else if (!args.common.quiet) {
     print_human(mission, checks);

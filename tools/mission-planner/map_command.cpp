@@ -38,14 +38,16 @@ struct MapArgs {
   CommonOptions common;
 };
 
-std::vector<fs::path> write_rasters(const RiskMap& map, const fs::path& dir) {
+/// Cloud Optimized GeoTIFFs in the mission CRS with -1 (no-fly / obstacle cells) as NoData.
+std::vector<fs::path> write_rasters(const RiskMap& map, const Mission& m, const fs::path& dir) {
+  const MapGeoTiffOptions tiff{m.frame.crs_wkt(), -1.0};
   std::vector<fs::path> files;
   for (const EventMap& e : map.events) {
     files.push_back(dir / (std::string(to_string(e.event)) + ".tif"));
-    write_raster(files.back(), e.risk_per_h);
+    write_map_geotiff(files.back(), e.risk_per_h, tiff);
   }
   files.push_back(dir / "final.tif");
-  write_raster(files.back(), map.final_per_h);
+  write_map_geotiff(files.back(), map.final_per_h, tiff);
   return files;
 }
 
@@ -167,7 +169,7 @@ int run_map(const MapArgs& args) {
     map = compute_risk_map(m.layers, m.vehicle, m.wind, m.failure_rates, options,
                            [&bar](std::size_t, std::size_t) { bar.advance(); });
   }
-  std::vector<fs::path> files = write_rasters(map, dir);
+  std::vector<fs::path> files = write_rasters(map, m, dir);
   if (!args.no_png) {
     for (fs::path& f : write_pngs(map, m, dir, args.png_pixels))
       files.push_back(std::move(f));

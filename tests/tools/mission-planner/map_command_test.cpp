@@ -51,8 +51,11 @@ TEST(MapCommand, JsonHasTheIssueKeysAndTheMapsAreWritten) {
     EXPECT_TRUE(std::filesystem::exists(out / (std::string(name) + ".tif"))) << name;
     EXPECT_GT(std::filesystem::file_size(out / (std::string(name) + ".png")), 1000u) << name;
   }
-  // The GeoTIFF holds the map: -1 exactly on the blocked cells, finite risk elsewhere.
-  const Grid<double> final = read_raster(out / "final.tif");
+  // The GeoTIFF holds the map: -1 (its NoData value) exactly on the blocked cells, finite risk
+  // elsewhere.
+  RasterReadOptions keep_nodata;
+  keep_nodata.nodata_fill = -1.0;
+  const Grid<double> final = read_raster(out / "final.tif", keep_nodata);
   EXPECT_EQ(final.size(), json.at("cells").get<std::size_t>());
   std::size_t blocked = 0;
   for (double v : final.values()) {

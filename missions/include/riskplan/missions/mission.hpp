@@ -26,6 +26,13 @@ struct LayerSource {
   std::string units;  ///< population: "people_per_m2" | "people_per_hectare" | "people_per_cell"
   std::optional<std::string> value_field;  ///< vector obstacles: attribute with the height [m]
   std::optional<double> nodata_fill;
+  /// True when the file declared a CRS other than the mission frame's and was reprojected onto
+  /// the mission grid with GDAL.
+  bool reprojected = false;
+  /// Reprojected population: people in the whole source raster, and those of them that lie
+  /// outside the map (source minus the people the map holds).
+  std::optional<double> source_people;
+  std::optional<double> people_outside_map;
   bool operator==(const LayerSource&) const = default;
 };
 
@@ -99,6 +106,11 @@ struct Mission {
   Vehicle vehicle;
   Layers layers;
   std::vector<LayerSource> layer_sources;
+  /// `layers.crs: local` was given: rasters without a CRS are metres east/north of the reference.
+  bool layers_crs_local = true;
+  /// What loading found suspicious but not wrong (e.g. a no-fly polygon covering no cell); the
+  /// CLI prints them on stderr and in JSON `warnings`.
+  std::vector<std::string> warnings;
   Wind wind;
   FailureRates failure_rates;
   Pose start;
