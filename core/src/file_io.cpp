@@ -15,8 +15,12 @@ namespace riskplan {
 namespace fs = std::filesystem;
 namespace {
 
+// Appended piece by piece: GCC 12 reports a false -Wrestrict for "'" + std::string&&.
 std::string quoted(const fs::path& path) {
-  return "'" + path.string() + "'";
+  std::string out(1, '\'');
+  out += path.string();
+  out += '\'';
+  return out;
 }
 
 // A unique name beside `final_path`: same folder, so the rename stays on one file system.
