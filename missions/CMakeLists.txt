@@ -24,6 +24,7 @@ riskplan_add_module(missions
     src/mission_load.cpp
     src/mission_save.cpp
     src/mission_check.cpp
+    src/route_check.cpp
     "${CMAKE_CURRENT_BINARY_DIR}/generated/vehicle_catalogue_data.cpp"
   PUBLIC_DEPS riskplan::core riskplan::primitives
   PRIVATE_DEPS yaml-cpp)

@@ -10,6 +10,7 @@ riskplan_add_test(missions_tests
     mission_load_test.cpp
     mission_save_test.cpp
     mission_check_test.cpp
+    route_check_test.cpp
     mission_settings_test.cpp
   DEPS riskplan::missions yaml-cpp GTest::gmock)
 target_include_directories(missions_tests PRIVATE "${PROJECT_SOURCE_DIR}/missions/src")
