@@ -158,6 +158,7 @@ void read_layer(const Path& path, const GeoFrame& frame, OGRLayer& layer,
       throw FileError(path.string() + ": " + layer_name + " has no field '" + *value_field + "'");
     }
   }
+  const int name_field = layer.GetLayerDefn()->GetFieldIndex("name");
   layer.ResetReading();
   std::size_t index = 0;
   for (OGRFeatureUniquePtr feature(layer.GetNextFeature()); feature;
@@ -165,7 +166,12 @@ void read_layer(const Path& path, const GeoFrame& frame, OGRLayer& layer,
     const FeatureContext context{path, frame, transform.get(),
                                  layer_name + ", feature " + std::to_string(index)};
     const double value = field >= 0 ? feature_value(context, *feature, field, *value_field) : 0.0;
+    const std::size_t first = out.size();
     read_feature(context, *feature, value, out);
+    if (name_field >= 0 && feature->IsFieldSetAndNotNull(name_field)) {
+      for (std::size_t i = first; i < out.size(); ++i)
+        out[i].name = feature->GetFieldAsString(name_field);
+    }
   }
 }
 
@@ -247,8 +253,8 @@ void validate_polygon(const LocalPolygon& polygon, std::size_t index) {
     }
   }
   if (!std::isfinite(polygon.value)) {
-    throw InputError("polygon " + std::to_string(index) + ": value " +
-                     format_exact(polygon.value) + " is not finite");
+    throw InputError("polygon " + std::to_string(index) + ": value " + format_exact(polygon.value) +
+                     " is not finite");
   }
 }
 

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "mission_format.hpp"
 #include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/core/vector_io.hpp"
 #include "riskplan/primitives/feasibility.hpp"
 
 namespace riskplan {
@@ -24,7 +26,8 @@ constexpr std::array<RouteViolationKind, 4> kTrackKinds = {
     RouteViolationKind::off_map, RouteViolationKind::no_fly, RouteViolationKind::obstacle,
     RouteViolationKind::terrain};
 
-// Goal and start comparisons allow for the rounding of closed-form end points.
+// Goal, start and height comparisons allow a micrometre for the rounding of closed-form points
+// (a route landing at 0 m integrates to -7e-15 m over 180 km).
 constexpr double kSlack = 1e-6;
 
 std::string fixed(double value, int decimals = 1) {
@@ -59,9 +62,51 @@ std::vector<CellIndex> touching_cells(const GridGeometry& g, const Vec2& p) {
   return out;
 }
 
+// Feature names of the mission's vector no-fly and obstacle layers. The mission keeps only
+// their rasterised grids, so the files are read again, once, when a violation needs a name; a
+// file that cannot be read any more leaves the zone named by its cell.
+class ZoneNames {
+ public:
+  explicit ZoneNames(const Mission& m) : mission_(m) {}
+
+  // The first named feature touching the cell in the layer of `kind`; "" when there is none.
+  std::string name(RouteViolationKind kind, CellIndex cell) {
+    const bool no_fly = kind == RouteViolationKind::no_fly;
+    if (!no_fly && kind != RouteViolationKind::obstacle)
+      return "";
+    auto& polygons = no_fly ? no_fly_ : obstacles_;
+    if (!polygons)
+      polygons = read(no_fly ? "no_fly" : "obstacles");
+    for (const LocalPolygon& p : *polygons) {
+      if (!p.name.empty() && polygon_touches_cell(p, mission_.layers.geometry(), cell))
+        return p.name;
+    }
+    return "";
+  }
+
+ private:
+  std::vector<LocalPolygon> read(const std::string& layer) const {
+    for (const LayerSource& source : mission_.layer_sources) {
+      if (source.layer != layer || !missions_detail::is_vector_file(source.file))
+        continue;
+      try {
+        return read_polygons(source.file, mission_.frame);
+      } catch (const Error&) {
+        return {};
+      }
+    }
+    return {};
+  }
+
+  const Mission& mission_;
+  std::optional<std::vector<LocalPolygon>> no_fly_;
+  std::optional<std::vector<LocalPolygon>> obstacles_;
+};
+
 struct Scene {
   const Mission& mission;
   double clearance_m = 0.0;
+  ZoneNames* names = nullptr;
 };
 
 double layer_value(const std::optional<Grid<double>>& layer, CellIndex cell) {
@@ -81,8 +126,9 @@ std::optional<CellIndex> breaking_cell(const Scene& scene, RouteViolationKind ki
     const bool bad =
         (kind == RouteViolationKind::no_fly && layer_value(layers.no_fly, cell) != 0.0) ||
         (kind == RouteViolationKind::obstacle && obstacle > 0.0 &&
-         s.altitude_m() < terrain + obstacle + scene.clearance_m) ||
-        (kind == RouteViolationKind::terrain && s.altitude_m() < terrain + scene.clearance_m);
+         s.altitude_m() < terrain + obstacle + scene.clearance_m - kSlack) ||
+        (kind == RouteViolationKind::terrain &&
+         s.altitude_m() < terrain + scene.clearance_m - kSlack);
     if (bad)
       return cell;
   }
@@ -144,7 +190,9 @@ std::string zone_of(const Scene& scene, RouteViolationKind kind, const State& s)
   const auto cell = breaking_cell(scene, kind, s);
   if (!cell)
     return "";
-  return "row " + std::to_string(cell->row) + ", col " + std::to_string(cell->col);
+  const std::string name = scene.names ? scene.names->name(kind, *cell) : "";
+  return name.empty() ? "row " + std::to_string(cell->row) + ", col " + std::to_string(cell->col)
+                      : name;
 }
 
 std::string where_text(const State& s) {
@@ -314,7 +362,9 @@ std::vector<RouteViolation> find_route_violations(const Mission& mission,
                                                   const RouteCheckOptions& options) {
   const double cell_m = mission.layers.geometry().cell_m;
   options.validate(cell_m);
-  const Scene scene{mission, options.clearance_m.value_or(mission.planning.terrain_clearance_m)};
+  ZoneNames names(mission);
+  const Scene scene{mission, options.clearance_m.value_or(mission.planning.terrain_clearance_m),
+                    &names};
   std::vector<RouteViolation> out;
   add_track_violations(scene, named, options.step_m > 0.0 ? options.step_m : 0.25 * cell_m, out);
   if (options.check_feasibility)

@@ -396,6 +396,11 @@ void CorridorAccumulator::add(std::size_t primitive, int level, const Quad& poly
 void CorridorAccumulator::finish_primitive(PrimitiveRisk& out) {
   out.fatalities_per_mission = primitive_total_;
   primitive_total_ = 0.0;
+  const double exposure = exposure_total_ - primitive_total_start_;
+  const double inside = exposure_inside_ - primitive_inside_start_;
+  out.lost_mass = exposure > 0.0 ? std::clamp(1.0 - inside / exposure, 0.0, 1.0) : 0.0;
+  primitive_total_start_ = exposure_total_;
+  primitive_inside_start_ = exposure_inside_;
   out.cells.clear();
   if (!keep_cells_)
     return;

@@ -390,6 +390,9 @@ CorridorEvaluation DlaCorridorEvaluator::run(const Trajectory& trajectory, const
   }
   finish_corridor_result(result, trajectory);
   result.lost_mass = acc.lost_fraction();
+  result.lost_mass_by_event[options_.failure_rate == FailureRateSource::ballistic ? "ballistic"
+                                                                                  : "all"] =
+      result.lost_mass;
   if (options_.failure_rate == FailureRateSource::ballistic)
     result.events_per_flight_hour["ballistic"] = result.fatalities_per_flight_hour;
   std::ostringstream report;

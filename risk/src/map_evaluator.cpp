@@ -15,8 +15,11 @@ void MapEvaluatorOptions::validate() const {
 
 RiskMapEvaluator::RiskMapEvaluator(const RiskMap& map, const MapEvaluatorOptions& options)
     : RiskMapEvaluator(map.total_per_h, map.blocked, options) {
-  for (const EventMap& e : map.events)
+  for (const EventMap& e : map.events) {
     events_.push_back(e.risk_per_h);
+    lost_.push_back(e.lost_mass);
+    rates_per_h_.push_back(e.rate_per_h);
+  }
 }
 
 RiskMapEvaluator::RiskMapEvaluator(Grid<double> total_per_h, std::optional<Grid<double>> blocked,
@@ -55,6 +58,10 @@ RiskResult RiskMapEvaluator::evaluate(const Trajectory& trajectory) const {
   out.duration_s = trajectory.duration_s();
   const GridGeometry& g = total_.geometry();
   std::vector<double> event_sums(events_.size(), 0.0);
+  std::vector<double> lost_sums(events_.size(), 0.0);  // lost mass x time [s]
+  double rate_total = 0.0;
+  for (double r : rates_per_h_)
+    rate_total += r;
   std::size_t samples = 0, blocked = 0;
   for (std::size_t k = 0; k < trajectory.size(); ++k) {
     const Primitive& p = trajectory.primitives()[k];
@@ -69,7 +76,7 @@ RiskResult RiskMapEvaluator::evaluate(const Trajectory& trajectory) const {
       step = std::min(step, 0.25 * g.cell_m / ground_speed);
     const auto n = static_cast<std::size_t>(std::max(1.0, std::ceil(p.duration_s / step)));
     const double dt = p.duration_s / static_cast<double>(n);
-    double sum = 0.0;
+    double sum = 0.0, lost = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
       const State s = trajectory.state_in_primitive(k, (static_cast<double>(i) + 0.5) * dt);
       const auto cell = g.cell_of(s.position_ne());
@@ -79,23 +86,31 @@ RiskResult RiskMapEvaluator::evaluate(const Trajectory& trajectory) const {
                          std::to_string(s.position_ne().y()) + " m); map " + g.describe());
       }
       sum += total_[*cell] * dt / 3600.0;
-      for (std::size_t e = 0; e < events_.size(); ++e)
+      for (std::size_t e = 0; e < events_.size(); ++e) {
         event_sums[e] += events_[e][*cell] * dt / 3600.0;
+        lost_sums[e] += lost_[e][*cell] * dt;
+        if (rate_total > 0.0)
+          lost += rates_per_h_[e] / rate_total * lost_[e][*cell] * dt;
+      }
       ++samples;
       if (blocked_[*cell] > 0.5)
         ++blocked;
     }
     pr.fatalities_per_mission = sum;
     pr.fatalities_per_flight_hour = p.duration_s > 0.0 ? sum * 3600.0 / p.duration_s : 0.0;
+    pr.lost_mass = p.duration_s > 0.0 ? lost / p.duration_s : 0.0;
+    out.lost_mass += lost;
     out.fatalities_per_mission += sum;
     out.primitives.push_back(std::move(pr));
   }
   const double hours = out.duration_s / 3600.0;
   out.fatalities_per_flight_hour = hours > 0.0 ? out.fatalities_per_mission / hours : 0.0;
   for (std::size_t e = 0; e < events_.size(); ++e) {
-    out.events_per_flight_hour[std::string(to_string(kMapEvents[e]))] =
-        hours > 0.0 ? event_sums[e] / hours : 0.0;
+    const std::string name(to_string(kMapEvents[e]));
+    out.events_per_flight_hour[name] = hours > 0.0 ? event_sums[e] / hours : 0.0;
+    out.lost_mass_by_event[name] = out.duration_s > 0.0 ? lost_sums[e] / out.duration_s : 0.0;
   }
+  out.lost_mass = out.duration_s > 0.0 ? out.lost_mass / out.duration_s : 0.0;
   out.report = std::to_string(samples) + " map samples, " + std::to_string(blocked) +
                " of them in cells where 001 eq 12 forbids flight (no-fly or obstacle)";
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

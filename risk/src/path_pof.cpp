@@ -459,7 +459,8 @@ EventPlan plan_event(DescentEvent e, const PathPofOptions& o, const Trajectory& 
 struct EventRun {
   PofEventTotal total;
   PofSeries series;
-  std::vector<double> per_primitive;  // fatalities per mission
+  std::vector<double> per_primitive;       // fatalities per mission
+  std::vector<double> lost_per_primitive;  // time-weighted impact probability off the map
 };
 
 EventRun run_event(const EventPlan& plan, const PathPofOptions& o, const RiskScene& scene,
@@ -469,6 +470,7 @@ EventRun run_event(const EventPlan& plan, const PathPofOptions& o, const RiskSce
   run.total.event = e;
   run.series.event = e;
   run.per_primitive.assign(primitives, 0.0);
+  std::vector<double> lost_time_k(primitives, 0.0), time_k(primitives, 0.0);
   run.total.samples = plan.samples.size();
   std::vector<Correlation> results(plan.samples.size());
   if (plan.model) {
@@ -512,6 +514,8 @@ EventRun run_event(const EventPlan& plan, const PathPofOptions& o, const RiskSce
     fatal_time += per_h * s.duration_s;
     lost_time += c.off_map * s.duration_s;
     time += s.duration_s;
+    lost_time_k[s.state.primitive_index] += c.off_map * s.duration_s;
+    time_k[s.state.primitive_index] += s.duration_s;
     if (o.keep_series) {
       run.series.time_s.push_back(s.state.time_s);
       run.series.duration_s.push_back(s.duration_s);
@@ -522,6 +526,9 @@ EventRun run_event(const EventPlan& plan, const PathPofOptions& o, const RiskSce
   run.total.fatalities_per_mission = fatal_time / kSecondsPerHour;
   run.total.fatalities_per_flight_hour = time > 0.0 ? fatal_time / time : 0.0;
   run.total.lost_mass = time > 0.0 ? lost_time / time : 0.0;
+  run.lost_per_primitive.assign(primitives, 0.0);
+  for (std::size_t k = 0; k < primitives; ++k)
+    run.lost_per_primitive[k] = time_k[k] > 0.0 ? lost_time_k[k] / time_k[k] : 0.0;
   return run;
 }
 
@@ -656,11 +663,14 @@ PathPofResult PathPofEvaluator::evaluate_detailed(const Trajectory& trajectory,
   double rate_total = 0.0, lost_weighted = 0.0;
   for (std::size_t i = 0; i < kEvents.size(); ++i) {
     EventRun run = run_event(plans[i], options_, scene, trajectory.size(), sink);
-    for (std::size_t k = 0; k < trajectory.size(); ++k)
+    const double rate = rate_per_h(scene.failure_rates, kEvents[i]);
+    for (std::size_t k = 0; k < trajectory.size(); ++k) {
       out.result.primitives[k].fatalities_per_mission += run.per_primitive[k];
+      out.result.primitives[k].lost_mass += rate * run.lost_per_primitive[k];  // / rate_total
+    }
     out.result.events_per_flight_hour[event_name(kEvents[i])] =
         run.total.fatalities_per_flight_hour;
-    const double rate = rate_per_h(scene.failure_rates, kEvents[i]);
+    out.result.lost_mass_by_event[event_name(kEvents[i])] = run.total.lost_mass;
     rate_total += rate;
     lost_weighted += rate * run.total.lost_mass;
     out.events[i] = run.total;
@@ -671,6 +681,7 @@ PathPofResult PathPofEvaluator::evaluate_detailed(const Trajectory& trajectory,
   double per_mission = 0.0;
   for (PrimitiveRisk& p : out.result.primitives) {
     per_mission += p.fatalities_per_mission;
+    p.lost_mass = rate_total > 0.0 ? p.lost_mass / rate_total : 0.0;
     p.fatalities_per_flight_hour =
         p.duration_s > 0.0 ? p.fatalities_per_mission / (p.duration_s / kSecondsPerHour) : 0.0;
   }

@@ -534,6 +534,8 @@ CorridorEvaluation SifCorridorEvaluator::run(const Trajectory& trajectory, const
   }
   finish_corridor_result(result, trajectory);
   result.lost_mass = acc.lost_fraction();
+  result.lost_mass_by_event[co.failure_rate == FailureRateSource::ballistic ? "ballistic" : "all"] =
+      result.lost_mass;
   if (co.failure_rate == FailureRateSource::ballistic)
     result.events_per_flight_hour["ballistic"] = result.fatalities_per_flight_hour;
   std::ostringstream report;

@@ -5,9 +5,12 @@
 
 #include <cmath>
 
+#include "mission_fixture.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/geo_frame.hpp"
 #include "riskplan_test/support.hpp"
 #include "riskplan_test/vehicles.hpp"
+#include "yaml_support.hpp"
 
 namespace riskplan {
 namespace {
@@ -254,6 +257,43 @@ TEST(RouteCheck, KindNamesAreTheJsonNames) {
   EXPECT_EQ(to_string(RouteViolationKind::no_fly), "no_fly");
   EXPECT_EQ(to_string(RouteViolationKind::off_map), "off_map");
   EXPECT_EQ(to_string(RouteViolationKind::feasibility), "feasibility");
+}
+
+// A GeoJSON no-fly square north 110-190 m, east 210-290 m: inside cell row 8, col 2 of the
+// mission fixture's 100 m grid; `properties` is the feature's JSON properties object.
+std::string no_fly_square_geojson(const std::string& properties) {
+  const GeoFrame frame(GeoPoint{44.4, 8.93, 0.0});  // the fixture's reference
+  std::string ring;
+  for (const Vec2& ne :
+       {Vec2(110, 210), Vec2(110, 290), Vec2(190, 290), Vec2(190, 210), Vec2(110, 210)}) {
+    const GeoPoint p = frame.to_geo(Vec3(ne.x(), ne.y(), 0.0));
+    ring += std::string(ring.empty() ? "" : ",") + "[" + missions_detail::format_double(p.lon_deg) +
+            "," + missions_detail::format_double(p.lat_deg) + "]";
+  }
+  return R"({"type":"FeatureCollection","features":[{"type":"Feature","properties":)" + properties +
+         R"(,"geometry":{"type":"Polygon","coordinates":[[)" + ring + "]]}}]}";
+}
+
+TEST(RouteCheck, ZoneFromAVectorFileIsNamedByItsFeature) {
+  const test::MissionFolder folder;
+  const std::string yaml = test::replaced(test::base_mission_yaml(), "layers:\n",
+                                          "layers:\n  no_fly: {file: nofly.geojson}\n");
+  // The fixture's T flies east along north 100 m (the line between rows 8 and 9) from east
+  // 100 m at 20 m/s for 10 s: in the square's cell from east 200 m (5 s) to its end.
+  test::write_text(folder / "nofly.geojson", no_fly_square_geojson(R"({"name":"school"})"));
+  const Mission named = folder.load(yaml);
+  const auto a = find_route_violations(named, named.trajectories[0]);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_EQ(a[0].zone, "school");
+  EXPECT_NEAR(a[0].time_s, 5.0, kTimeTol);
+  EXPECT_NEAR(a[0].end_time_s, 10.0, 1e-12);
+  EXPECT_THAT(a[0].message, HasSubstr("no-fly zone (school)"));
+
+  test::write_text(folder / "nofly.geojson", no_fly_square_geojson("{}"));
+  const Mission unnamed = folder.load(yaml);
+  const auto b = find_route_violations(unnamed, unnamed.trajectories[0]);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0].zone, "row 8, col 2");
 }
 
 }  // namespace

@@ -30,3 +30,6 @@ add_subdirectory(exchange)
 
 # `mission-planner import` (issue 7), next to the other subcommand tests.
 target_sources(mission_planner_tests PRIVATE mission-planner/import_command_test.cpp)
+
+# Route rules end to end (issue 11): check's violations, plan's baselines, evaluate's lost mass.
+target_sources(mission_planner_tests PRIVATE mission-planner/route_rules_test.cpp)

@@ -11,7 +11,9 @@ add_executable(mission-planner
   map_command.cpp
   plan_command.cpp
   study_command.cpp
-  export_command.cpp)
+  export_command.cpp
+  route_json.cpp
+  plan_baselines.cpp)
 target_compile_definitions(mission-planner PRIVATE RISKPLAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::missions riskplan::optimizer riskplan::risk riskplan::plot
   riskplan::primitives riskplan::core CLI11::CLI11 nlohmann_json::nlohmann_json)

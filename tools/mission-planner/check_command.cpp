@@ -1,6 +1,7 @@
 // `mission-planner check MISSION [--json]`: validates the mission and reports per-primitive
-// feasibility. Exit 0 when valid and feasible, 1 when any trajectory is infeasible, 2 for bad
-// input.
+// feasibility and the route violations of missions/route_check.hpp (no-fly zones, obstacles,
+// terrain clearance, the map border, the goal). Exit 0 when valid, feasible and clear, 1 when any
+// trajectory is infeasible or violates a rule, 2 for bad input.
 
 #include <iomanip>
 #include <iostream>
@@ -10,6 +11,8 @@
 #include "commands.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/missions/mission_check.hpp"
+#include "riskplan/missions/route_check.hpp"
+#include "route_json.hpp"
 
 namespace riskplan::cli {
 namespace {
@@ -41,7 +44,15 @@ nlohmann::json primitive_json(std::size_t index, const Primitive& p,
           {"air_density_kgpm3", number_or_null(f.air_density_kgpm3)}};
 }
 
-nlohmann::json trajectory_json(const NamedTrajectory& named, const TrajectoryCheck& check) {
+// One trajectory's verdicts: the vehicle's limits and the route's rules.
+struct Verdict {
+  TrajectoryCheck check;
+  std::vector<RouteViolation> violations;
+  bool ok() const { return check.feasible && violations.empty(); }
+};
+
+nlohmann::json trajectory_json(const NamedTrajectory& named, const Verdict& verdict) {
+  const TrajectoryCheck& check = verdict.check;
   nlohmann::json primitives = nlohmann::json::array();
   for (std::size_t k = 0; k < check.primitives.size(); ++k) {
     primitives.push_back(primitive_json(k, named.trajectory.primitives()[k], check.primitives[k]));
@@ -53,6 +64,7 @@ nlohmann::json trajectory_json(const NamedTrajectory& named, const TrajectoryChe
           {"min_agl_m", check.min_agl_m},
           {"max_agl_m", check.max_agl_m},
           {"reasons", check.reasons},
+          {"violations", violations_json(verdict.violations)},
           {"primitives", primitives}};
 }
 
@@ -78,7 +90,7 @@ nlohmann::json mission_json(const Mission& m) {
           {"seed", m.seed}};
 }
 
-void print_human(const Mission& m, const std::vector<TrajectoryCheck>& checks) {
+void print_human(const Mission& m, const std::vector<Verdict>& verdicts) {
   const auto& g = m.layers.geometry();
   std::cout << "Mission " << m.name << " (" << m.file.string() << ")\n"
             << "  reference  " << m.reference.lat_deg << ", " << m.reference.lon_deg << ", "
@@ -89,8 +101,8 @@ void print_human(const Mission& m, const std::vector<TrajectoryCheck>& checks) {
             << format_number(integrate(m.layers.population_ppm2), 6) << " people\n"
             << "  wind       from " << format_number(rad_to_deg(m.wind.from_rad)) << " deg at "
             << format_number(m.wind.speed_mps) << " m/s\n";
-  for (std::size_t t = 0; t < checks.size(); ++t) {
-    const auto& c = checks[t];
+  for (std::size_t t = 0; t < verdicts.size(); ++t) {
+    const auto& c = verdicts[t].check;
     std::cout << "\nTrajectory " << c.name << ": " << (c.feasible ? "feasible" : "INFEASIBLE")
               << ", " << format_number(c.duration_s) << " s, " << format_number(c.length_m)
               << " m, " << format_number(c.min_agl_m) << "-" << format_number(c.max_agl_m)
@@ -112,29 +124,62 @@ void print_human(const Mission& m, const std::vector<TrajectoryCheck>& checks) {
     }
     for (const auto& r : c.reasons)
       std::cout << "  ! " << r << "\n";
+    // Unflyable primitives are in the table and the reasons above already.
+    for (const RouteViolation& v : verdicts[t].violations) {
+      if (v.kind != RouteViolationKind::feasibility)
+        std::cout << "  ! " << v.message << "\n";
+    }
   }
+}
+
+std::string verdict_text(const std::vector<Verdict>& verdicts) {
+  bool feasible = true;
+  std::size_t violations = 0;
+  std::string names;
+  for (const Verdict& v : verdicts) {
+    feasible = feasible && v.check.feasible;
+    std::size_t route = 0;
+    for (const RouteViolation& r : v.violations)
+      route += r.kind == RouteViolationKind::feasibility ? 0 : 1;
+    violations += route;
+    if (route > 0)
+      names += (names.empty() ? "" : ", ") + v.check.name;
+  }
+  if (feasible && violations == 0)
+    return "valid and feasible";
+  std::string out = feasible ? "valid and feasible, but" : "valid, but not feasible";
+  if (violations > 0) {
+    out += std::string(feasible ? "" : ", and") + " the route breaks " +
+           std::to_string(violations) + " rule" + (violations == 1 ? "" : "s") + " (" + names + ")";
+  }
+  return out;
 }
 
 int run_check(const CheckArgs& args) {
   const Mission mission = load_mission(args.mission_file);
-  const auto checks = check_mission(mission);
+  std::vector<Verdict> verdicts;
+  for (const NamedTrajectory& t : mission.trajectories)
+    verdicts.push_back({check_trajectory(mission, t), find_route_violations(mission, t)});
   bool feasible = true;
-  for (const auto& c : checks)
-    feasible = feasible && c.feasible;
+  bool ok = true;
+  for (const auto& v : verdicts) {
+    feasible = feasible && v.check.feasible;
+    ok = ok && v.ok();
+  }
   if (args.common.json) {
     nlohmann::json trajectories = nlohmann::json::array();
-    for (std::size_t t = 0; t < checks.size(); ++t) {
-      trajectories.push_back(trajectory_json(mission.trajectories[t], checks[t]));
-    }
+    for (std::size_t t = 0; t < verdicts.size(); ++t)
+      trajectories.push_back(trajectory_json(mission.trajectories[t], verdicts[t]));
     print_json({{"valid", true},
                 {"feasible", feasible},
+                {"route_clear", ok},
                 {"mission", mission_json(mission)},
                 {"trajectories", trajectories}});
   } else if (!args.common.quiet) {
-    print_human(mission, checks);
-    std::cout << "\n" << (feasible ? "valid and feasible" : "valid, but not feasible") << "\n";
+    print_human(mission, verdicts);
+    std::cout << "\n" << verdict_text(verdicts) << "\n";
   }
-  return feasible ? kOk : kOutsideLimits;
+  return ok ? kOk : kOutsideLimits;
 }
 
 }  // namespace
@@ -143,7 +188,9 @@ void register_check_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<CheckArgs>();
   CLI::App* cmd = app.add_subcommand("check",
                                      "Validate a mission and check that its trajectories "
-                                     "can be flown (exit 0 ok, 1 infeasible, 2 bad input)");
+                                     "can be flown and keep out of no-fly zones, obstacles, "
+                                     "terrain and off the map border, and reach the goal (exit 0 "
+                                     "ok, 1 infeasible or a route violation, 2 bad input)");
   cmd->add_option("mission", args->mission_file, "Mission file (riskplan-mission/1 YAML)")
       ->required();
   add_common_options(*cmd, args->common);

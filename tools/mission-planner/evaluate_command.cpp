@@ -3,6 +3,7 @@
 // the DLA or SIF corridor of 000, the path POF of 004 or the risk map of 001. The evaluator
 // flags and construction are in evaluator_setup.{hpp,cpp}, shared with plan and study.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -37,6 +38,8 @@ struct EvaluateArgs {
   std::string png_file;
   int png_pixels = 1000;
   std::optional<double> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
+  double lost_mass_tolerance = 1e-3;     // --lost-mass-tolerance: warn above (0.1%)
+  std::optional<double> max_lost_mass;   // --max-lost-mass: exit code 1 above
   CommonOptions common;
 };
 
@@ -68,6 +71,46 @@ std::vector<const NamedTrajectory*> selected(const Mission& m, const EvaluateArg
   return out;
 }
 
+// The largest share of impact probability off the map: over the primitives (events weighted by
+// their rates) and over the events (time-weighted along the trajectory). What
+// --lost-mass-tolerance warns about and --max-lost-mass limits.
+double worst_lost_mass(const RiskResult& r) {
+  double worst = r.lost_mass;
+  for (const PrimitiveRisk& p : r.primitives)
+    worst = std::max(worst, p.lost_mass);
+  for (const auto& [name, value] : r.lost_mass_by_event)
+    worst = std::max(worst, value);
+  return worst;
+}
+
+// One stderr line per trajectory whose lost mass is above the tolerance, naming the worst
+// primitive and every event above it.
+void warn_lost_mass(const Evaluated& e, double tolerance) {
+  const RiskResult& r = e.evaluation.result;
+  if (!(worst_lost_mass(r) > tolerance))
+    return;
+  const PrimitiveRisk* worst = nullptr;
+  for (const PrimitiveRisk& p : r.primitives) {
+    if (!worst || p.lost_mass > worst->lost_mass)
+      worst = &p;
+  }
+  std::string events;
+  for (const auto& [name, value] : r.lost_mass_by_event) {
+    if (value > tolerance)
+      events += (events.empty() ? "" : ", ") + name + " " + format_number(100.0 * value) + "%";
+  }
+  std::cerr << "mission-planner: warning: trajectory " << e.trajectory->name << ": "
+            << format_number(100.0 * r.lost_mass)
+            << "% of the impact probability falls off the map";
+  if (worst)
+    std::cerr << " (primitive " << worst->index << ": " << format_number(100.0 * worst->lost_mass)
+              << "%)";
+  if (!events.empty())
+    std::cerr << "; by event: " << events;
+  std::cerr << "; above --lost-mass-tolerance " << format_number(100.0 * tolerance)
+            << "%: risk there is not counted\n";
+}
+
 nlohmann::json result_json(const Evaluated& e) {
   const RiskResult& r = e.evaluation.result;
   nlohmann::json primitives = nlohmann::json::array();
@@ -76,14 +119,20 @@ nlohmann::json result_json(const Evaluated& e) {
         {{"index", p.index},
          {"fatalities_per_mission", number_or_null(p.fatalities_per_mission)},
          {"fatalities_per_flight_hour", number_or_null(p.fatalities_per_flight_hour)},
-         {"duration_s", p.duration_s}});
+         {"duration_s", p.duration_s},
+         {"lost_mass", number_or_null(p.lost_mass)}});
   }
+  nlohmann::json lost_by_event = nlohmann::json::object();
+  for (const auto& [name, value] : r.lost_mass_by_event)
+    lost_by_event[name] = number_or_null(value);
   nlohmann::json out = {
       {"name", e.trajectory->name},
       {"fatalities_per_mission", number_or_null(r.fatalities_per_mission)},
       {"fatalities_per_flight_hour", number_or_null(r.fatalities_per_flight_hour)},
       {"duration_s", r.duration_s},
       {"lost_mass", number_or_null(r.lost_mass)},
+      {"lost_mass_by_event", lost_by_event},
+      {"lost_mass_worst", number_or_null(worst_lost_mass(r))},
       {"report", r.report},
       {"primitives", primitives}};
   // Evaluators that split by descent event (pof, map): fatalities per flight hour per event.
@@ -233,15 +282,25 @@ int run_evaluate(EvaluateArgs& args) {
     return args.max_risk_per_h &&
            e.evaluation.result.fatalities_per_flight_hour > *args.max_risk_per_h;
   };
+  const auto above_lost = [&](const Evaluated& e) {
+    return args.max_lost_mass && worst_lost_mass(e.evaluation.result) > *args.max_lost_mass;
+  };
   bool within = true;
-  for (const Evaluated& e : all)
+  bool within_lost = true;
+  for (const Evaluated& e : all) {
     within = within && !above_limit(e);
+    within_lost = within_lost && !above_lost(e);
+    if (!args.common.quiet)
+      warn_lost_mass(e, args.lost_mass_tolerance);
+  }
   if (args.common.json) {
     nlohmann::json trajectories = nlohmann::json::array();
     for (const Evaluated& e : all) {
       trajectories.push_back(result_json(e));
       if (args.max_risk_per_h)
         trajectories.back()["within_max_risk"] = !above_limit(e);
+      if (args.max_lost_mass)
+        trajectories.back()["within_max_lost_mass"] = !above_lost(e);
     }
     nlohmann::json out = {{"method", args.evaluator.method},
                           {"mission", mission.name},
@@ -249,6 +308,11 @@ int run_evaluate(EvaluateArgs& args) {
     if (args.max_risk_per_h) {
       out["max_risk_per_flight_hour"] = *args.max_risk_per_h;
       out["within_max_risk"] = within;
+    }
+    out["lost_mass_tolerance"] = args.lost_mass_tolerance;
+    if (args.max_lost_mass) {
+      out["max_lost_mass"] = *args.max_lost_mass;
+      out["within_max_lost_mass"] = within_lost;
     }
     print_json(out);
   } else if (!args.common.quiet) {
@@ -260,9 +324,15 @@ int run_evaluate(EvaluateArgs& args) {
                   << " fatalities per flight hour is above --max-risk "
                   << format_number(*args.max_risk_per_h) << "\n";
       }
+      if (above_lost(e)) {
+        std::cout << "\n! trajectory " << e.trajectory->name << ": "
+                  << format_number(100.0 * worst_lost_mass(e.evaluation.result))
+                  << "% of the impact probability off the map is above --max-lost-mass "
+                  << format_number(100.0 * *args.max_lost_mass) << "%\n";
+      }
     }
   }
-  return within ? kOk : kOutsideLimits;
+  return within && within_lost ? kOk : kOutsideLimits;
 }
 
 }  // namespace
@@ -273,7 +343,7 @@ void register_evaluate_command(CLI::App& app, int& exit_code) {
       "evaluate",
       "Risk of the mission's trajectories, per primitive and in total, by the DLA or "
       "SIF corridor of Avanzini & Martinez or the path POF of la Cour-Harbo (exit 0 ok, 1 above "
-      "--max-risk, 2 bad input)");
+      "--max-risk or --max-lost-mass, 2 bad input)");
   cmd->add_option("mission", args->mission_file, "Mission file (riskplan-mission/1 YAML)")
       ->required();
   cmd->add_option("--trajectory", args->trajectories,
@@ -289,6 +359,16 @@ void register_evaluate_command(CLI::App& app, int& exit_code) {
          "--max-risk", [args](double v) { args->max_risk_per_h = v; },
          "Limit on fatalities per flight hour (e.g. 1e-6): exit code 1 when a trajectory is above")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--lost-mass-tolerance", args->lost_mass_tolerance,
+                  "Warn on stderr when more than this share of a primitive's or an event's "
+                  "impact probability falls off the map (risk there is not counted)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd->add_option_function<double>(
+         "--max-lost-mass", [args](double v) { args->max_lost_mass = v; },
+         "Exit code 1 when more than this share of a primitive's or an event's impact "
+         "probability falls off the map (e.g. 0.001)")
+      ->check(CLI::Range(0.0, 1.0));
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Example:\n  mission-planner evaluate missions/examples/coastal_town.yaml "

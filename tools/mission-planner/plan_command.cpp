@@ -1,7 +1,8 @@
 // `mission-planner plan MISSION [--method dla|sif|pof|map] [--solver nlopt|ipopt|none]
 // [--lambda X | --risk-budget X | --risk-budget-per-mission X] [--pareto LIST] [--json]
 // [--out DIR]`: plans the mission's route on the primitive lattice (A*), refines it with the NLP,
-// and reports it next to the mission's own trajectories and the straight line (issue 6 item 6).
+// and reports it next to its baselines (plan_baselines.hpp: the mission's start-to-goal
+// trajectories and the straight line, each checked for route violations).
 // Exit codes: 0 planned, 1 planned but infeasible, 2 bad input or blocked start/goal, 3 no route
 // (or none within the risk budget).
 
@@ -18,6 +19,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
+#include "plan_baselines.hpp"
 #include "riskplan/api/plan.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/missions/mission.hpp"
@@ -45,40 +47,6 @@ struct PlanArgs {
   std::optional<double> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   CommonOptions common;
 };
-
-struct Baseline {
-  std::string name;
-  Trajectory trajectory;
-  std::optional<double> fatalities_per_mission;  // absent when it could not be scored
-  std::string note;
-};
-
-// The straight line from the start to the goal at cruise speed, climbing evenly.
-Trajectory straight_line(const Mission& m) {
-  const Vec3 a = m.start.position_ned_m;
-  const Vec3 b = m.goal->pose.position_ned_m;
-  const Vec2 d = b.head<2>() - a.head<2>();
-  const double climb_m = a.z() - b.z();
-  const double v = m.vehicle.cruise_speed_mps;
-  const double t = std::hypot(d.norm(), climb_m) / v;
-  return Trajectory(Pose{a, std::atan2(d.y(), d.x())}, {Primitive{v, climb_m / t, 0.0, t}});
-}
-
-std::vector<Baseline> baselines(const Mission& m, const RiskEvaluator& evaluator,
-                                const RiskScene& scene) {
-  std::vector<Baseline> out;
-  for (const NamedTrajectory& t : m.trajectories)
-    out.push_back({t.name, t.trajectory, std::nullopt, ""});
-  out.push_back({"straight line", straight_line(m), std::nullopt, ""});
-  for (Baseline& b : out) {
-    try {
-      b.fatalities_per_mission = evaluator.evaluate(b.trajectory, scene).fatalities_per_mission;
-    } catch (const InputError& e) {
-      b.note = e.what();
-    }
-  }
-  return out;
-}
 
 std::vector<double> parse_lambdas(const std::string& text) {
   std::vector<double> out;
@@ -116,15 +84,13 @@ double nlp_improvement(const PlanResult& r) {
   return r.refinement ? r.refinement->improvement() : 0.0;
 }
 
-nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r,
-                         const std::vector<Baseline>& base) {
+nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const BaselineSet& base) {
   nlohmann::json baselines = nlohmann::json::array();
-  for (const Baseline& b : base) {
-    baselines.push_back({{"name", b.name},
-                         {"fatalities_per_mission", b.fatalities_per_mission
-                                                        ? number_or_null(*b.fatalities_per_mission)
-                                                        : nlohmann::json(nullptr)}});
-  }
+  for (const Baseline& b : base.baselines)
+    baselines.push_back(baseline_json(b));
+  nlohmann::json other_routes = nlohmann::json::array();
+  for (const Baseline& b : base.other_routes)
+    other_routes.push_back(baseline_json(b));
   nlohmann::json nlp = {
       {"status", "not_run"}, {"iterations", 0}, {"seconds", 0.0}, {"improvement", 0.0}};
   if (r.refinement) {
@@ -143,6 +109,7 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r,
             {"feasible", r.feasible},
             {"primitives", primitives_json(r.trajectory)}}},
           {"baselines", baselines},
+          {"other_routes", other_routes},
           {"lattice", {{"expanded", r.lattice.expanded}, {"seconds", r.lattice.seconds}}},
           {"nlp", nlp}};
 }
@@ -158,7 +125,7 @@ std::string margins_text(const PrimitiveFeasibility& f) {
   return out;
 }
 
-void print_text(const PlanArgs& args, const PlanResult& r, const std::vector<Baseline>& base) {
+void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& base) {
   std::cout << "planned route (" << args.evaluator.method << ", solver " << args.solver
             << ", lambda " << format_number(r.lambda_per_s) << " per s): " << r.trajectory.size()
             << " primitives, " << format_number(r.trajectory.duration_s()) << " s, "
@@ -174,14 +141,7 @@ void print_text(const PlanArgs& args, const PlanResult& r, const std::vector<Bas
               << format_number(p.climb_rate_mps) << "  " << format_number(p.turn_rate_radps) << "  "
               << format_number(p.duration_s) << "  " << margins_text(r.feasibility[k]) << "\n";
   }
-  std::cout << "baselines:\n";
-  for (const Baseline& b : base) {
-    std::cout << "  " << b.name << ": "
-              << (b.fatalities_per_mission
-                      ? format_number(*b.fatalities_per_mission) + " fatalities per mission"
-                      : "not scored (" + b.note + ")")
-              << "\n";
-  }
+  print_baselines(base, r.risk.fatalities_per_mission);
   std::cout << "lattice: " << r.lattice.expanded << " states expanded in "
             << format_number(r.lattice.seconds) << " s, risk "
             << format_number(r.lattice.risk_per_mission) << " per mission\n";
@@ -196,7 +156,7 @@ void print_text(const PlanArgs& args, const PlanResult& r, const std::vector<Bas
 }
 
 void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResult& r,
-                   const std::vector<Baseline>& base, const std::vector<ParetoPoint>& pareto) {
+                   const BaselineSet& base, const std::vector<ParetoPoint>& pareto) {
   const fs::path dir(args.out_dir);
   fs::create_directories(dir);
   {
@@ -223,9 +183,12 @@ void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResul
   fig.add_raster(mission.layers.population_ppm2, scale);
   if (mission.layers.no_fly)
     fig.add_mask(*mission.layers.no_fly, {0, 0, 255}, "no-fly");
-  for (std::size_t i = 0; i < base.size(); ++i) {
-    fig.add_track(base[i].trajectory.ground_track(mission.layers.geometry().cell_m),
-                  plot::series_colour(i + 1), 2, base[i].name);
+  std::size_t colour = 0;
+  for (const auto* list : {&base.baselines, &base.other_routes}) {
+    for (const Baseline& b : *list) {
+      fig.add_track(b.trajectory.ground_track(mission.layers.geometry().cell_m),
+                    plot::series_colour(++colour), 2, b.name);
+    }
   }
   fig.add_track(r.trajectory.ground_track(mission.layers.geometry().cell_m), {0, 160, 0}, 3,
                 "planned");
@@ -303,7 +266,7 @@ int run_plan(PlanArgs& args) {
       print_json({{"valid", false}, {"status", to_string(result.status)}, {"error", message}});
     return exit_for(result.status);
   }
-  const auto base = baselines(mission, *evaluator, scene);
+  const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene);
   std::vector<ParetoPoint> pareto;
   if (!args.pareto.empty())
     pareto = pipeline.pareto(parse_lambdas(args.pareto), options);

@@ -49,7 +49,9 @@ void expect_keys(const nlohmann::json& json, const std::vector<std::string>& key
 }
 
 TEST_P(ExampleMission, CheckSaysValidAndFeasible) {
-  const auto json = run_json("check " + file());
+  // The city examples' `straight` trajectories cross the no-fly squares: exit code 1.
+  const bool city = GetParam().name.rfind("city_", 0) == 0;
+  const auto json = run_json("check " + file(), city ? 1 : 0);
   expect_keys(json, {"valid", "feasible", "mission", "trajectories"}, "check");
   EXPECT_EQ(json.value("valid", false), true);
 }

@@ -19,6 +19,7 @@ namespace riskplan {
 struct LocalPolygon {
   std::vector<std::vector<Vec2>> rings;
   double value = 0.0;
+  std::string name;  ///< the feature's `name` attribute when it has one, else "" (for messages)
 };
 
 /// Reads every polygon and multipolygon of every layer of a vector file; a multipolygon gives

@@ -19,7 +19,7 @@ namespace riskplan {
 enum class RouteViolationKind {
   no_fly,       ///< inside a no-fly cell (layers.no_fly == 1)
   obstacle,     ///< below obstacle top + clearance in a cell with an obstacle
-  terrain,      ///< below terrain + clearance
+  terrain,      ///< below terrain + clearance (heights: 1e-6 m of slack for rounding)
   off_map,      ///< outside the map's outer rectangle (unknown ground is not safe)
   goal,         ///< starts at the planning start but does not end at the goal
   feasibility,  ///< a primitive the vehicle cannot fly (primitives/feasibility.hpp)

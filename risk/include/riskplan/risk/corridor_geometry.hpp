@@ -143,8 +143,9 @@ class CorridorAccumulator {
   void add(std::size_t primitive, int level, const Quad& polygon, double weight,
            double exposure_weight, double impact_energy_j = 0.0);
 
-  /// Ends the current primitive: writes its fatalities_per_mission (and the merged, row-major
-  /// sorted cells when kept) into `out` and starts a new one.
+  /// Ends the current primitive: writes its fatalities_per_mission, its lost_mass (the share of
+  /// its exposure outside the map) and the merged, row-major sorted cells when kept into `out`,
+  /// and starts a new one.
   void finish_primitive(PrimitiveRisk& out);
 
   /// Fraction of the exposure (sum of exposure_weight x area) that lay outside the map.
@@ -167,6 +168,9 @@ class CorridorAccumulator {
   double primitive_total_ = 0.0;
   double exposure_inside_ = 0.0;
   double exposure_total_ = 0.0;
+  // The exposure sums when the current primitive began (for its own lost share).
+  double primitive_inside_start_ = 0.0;
+  double primitive_total_start_ = 0.0;
 };
 
 }  // namespace riskplan

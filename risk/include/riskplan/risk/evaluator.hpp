@@ -40,7 +40,10 @@ struct PrimitiveRisk {
   double duration_s = 0.0;
   double fatalities_per_mission = 0.0;      ///< expected fatalities while flying this primitive
   double fatalities_per_flight_hour = 0.0;  ///< the same, per hour of flying this primitive
-  std::vector<CellContribution> cells;      ///< where it comes from (for plots); may be empty
+  /// Share of this primitive's impact probability (corridors: of its exposure) that fell
+  /// outside the map, in [0, 1]; over several events, weighted by their failure rates.
+  double lost_mass = 0.0;
+  std::vector<CellContribution> cells;  ///< where it comes from (for plots); may be empty
 };
 
 /// Result of evaluating a trajectory. Per hour = per mission / mission hours.
@@ -53,9 +56,14 @@ struct RiskResult {
   /// Per descent event ("ballistic", "glide", "parachute", "flyaway") [fatalities per flight
   /// hour]; empty for evaluators that do not split by event.
   std::map<std::string, double> events_per_flight_hour;
-  double lost_mass = 0.0;  ///< impact probability that fell outside the map (reported, not risk)
-  double seconds = 0.0;    ///< wall time of the evaluation
-  std::string report;      ///< a short human summary
+  /// Impact probability that fell outside the map, in [0, 1] (reported, not risk): time-weighted
+  /// along the trajectory and, over several events, weighted by their failure rates.
+  double lost_mass = 0.0;
+  /// lost_mass per descent event (the keys of events_per_flight_hour; the corridors' one event
+  /// is "ballistic", or "all" when they treat every event as a ballistic fall).
+  std::map<std::string, double> lost_mass_by_event;
+  double seconds = 0.0;  ///< wall time of the evaluation
+  std::string report;    ///< a short human summary
 };
 
 /// Scores a trajectory. Implementations are immutable after construction; evaluate() is const

@@ -38,8 +38,11 @@ class RiskMapEvaluator final : public RiskEvaluator {
                    const MapEvaluatorOptions& options = {});
 
   std::string name() const override { return "map"; }
-  /// Per primitive and total risk; events_per_flight_hour when built from a RiskMap. The scene
-  /// is not used (the map was computed for one). Throws InputError when a sample leaves the map.
+  /// Per primitive and total risk; events_per_flight_hour and the lost mass (the map's
+  /// per-cell impact probability off the map, time-weighted along the track and weighted by the
+  /// events' failure rates) when built from a RiskMap; built from a total only, the lost mass is
+  /// not known and reported as 0. The scene is not used (the map was computed for one). Throws
+  /// InputError when a sample leaves the map.
   RiskResult evaluate(const Trajectory& trajectory, const RiskScene& scene) const override;
   /// The same without a scene.
   RiskResult evaluate(const Trajectory& trajectory) const;
@@ -55,6 +58,8 @@ class RiskMapEvaluator final : public RiskEvaluator {
   Grid<double> total_;
   Grid<double> blocked_;
   std::vector<Grid<double>> events_;  // kMapEvents order; empty when built from a total only
+  std::vector<Grid<double>> lost_;    // per event, as events_
+  std::vector<double> rates_per_h_;   // per event, as events_
   MapEvaluatorOptions options_;
 };
 
