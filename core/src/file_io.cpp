@@ -15,12 +15,12 @@ namespace riskplan {
 namespace fs = std::filesystem;
 namespace {
 
-// Appended piece by piece: GCC 12 reports a false -Wrestrict for "'" + std::string&&.
+// Appends piece by piece: GCC 12 reports a false -Wrestrict for "'" + std::string at -O3.
 std::string quoted(const fs::path& path) {
-  std::string out(1, '\'');
-  out += path.string();
-  out += '\'';
-  return out;
+  std::string text(1, '\'');
+  text += path.string();
+  text += '\'';
+  return text;
 }
 
 // A unique name beside `final_path`: same folder, so the rename stays on one file system.
