@@ -27,6 +27,8 @@ void PrintTo(const Example& e, std::ostream* out) {
 class ExampleMission : public ::testing::TestWithParam<Example> {
  protected:
   std::string file() const { return "missions/examples/" + GetParam().name + ".yaml"; }
+  // `check`'s exit code: the city examples' `straight` trajectories cross the no-fly squares.
+  int check_exit() const { return GetParam().name.rfind("city_", 0) == 0 ? 1 : 0; }
 
   // Runs a subcommand with --json; checks the exit code and returns the parsed object.
   nlohmann::json run_json(const std::string& args, int expected_exit = 0) const {
@@ -49,9 +51,7 @@ void expect_keys(const nlohmann::json& json, const std::vector<std::string>& key
 }
 
 TEST_P(ExampleMission, CheckSaysValidAndFeasible) {
-  // The city examples' `straight` trajectories cross the no-fly squares: exit code 1.
-  const bool city = GetParam().name.rfind("city_", 0) == 0;
-  const auto json = run_json("check " + file(), city ? 1 : 0);
+  const auto json = run_json("check " + file(), check_exit());
   expect_keys(json, {"valid", "feasible", "mission", "trajectories"}, "check");
   EXPECT_EQ(json.value("valid", false), true);
 }
@@ -100,7 +100,7 @@ TEST_P(ExampleMission, StudyHasRowsForEveryValue) {
 }
 
 TEST_P(ExampleMission, ExportWritesGeoJsonThatParses) {
-  const auto check = run_json("check " + file());
+  const auto check = run_json("check " + file(), check_exit());
   ASSERT_FALSE(check["trajectories"].empty());
   const std::string name = check["trajectories"][0].value("name", std::string());
   const test::TempDir out;

@@ -183,7 +183,8 @@ TEST(CheckRoute, CityStraightTrajectoriesCrossTheNoFlySquares) {
 TEST(CheckRoute, CoastalTownRoutesAreClear) {
   const auto r = run_planner("check missions/examples/coastal_town.yaml --json");
   EXPECT_EQ(r.exit_code, 0) << r.stdout_text;
-  for (const auto& t : parse(r).at("trajectories"))
+  const auto j = parse(r);
+  for (const auto& t : j.at("trajectories"))
     EXPECT_TRUE(t.at("violations").empty()) << t.at("violations").dump();
 }
 
@@ -248,8 +249,10 @@ TEST(EvaluateLostMass, ReportedPerTrajectoryEventAndPrimitive) {
   const auto j = parse(r);
   EXPECT_DOUBLE_EQ(j.at("lost_mass_tolerance").get<double>(), 1e-3);
   const auto& around = by_name(j.at("trajectories"), "around");
-  EXPECT_EQ(around.at("lost_mass").get<double>(), 0.0);  // 300 m from every border
-  EXPECT_EQ(around.at("lost_mass_by_event").at("ballistic").get<double>(), 0.0);
+  // 300 m from every border: nothing off the map but the rounding of 1 - inside / total
+  // (the examples show up to 1e-13).
+  EXPECT_LT(around.at("lost_mass").get<double>(), 1e-12);
+  EXPECT_LT(around.at("lost_mass_by_event").at("ballistic").get<double>(), 1e-12);
   const auto& border = by_name(j.at("trajectories"), "border");
   const double lost = border.at("lost_mass").get<double>();
   // The DLA footprint reaches beyond the impact point (000: (sqrt 7 - 1) d ahead), so near
@@ -269,7 +272,7 @@ TEST(EvaluateLostMass, MaxLostMassExitsOneAboveTheLimitOnly) {
   TempDir dir;
   const std::string mission = shell_quote(write_mission(dir));
   const auto clear = run_planner("evaluate " + mission +
-                                 " --method dla --trajectory around --max-lost-mass 0 --json");
+                                 " --method dla --trajectory around --max-lost-mass 1e-9 --json");
   EXPECT_EQ(clear.exit_code, 0) << clear.stderr_text;
   EXPECT_TRUE(parse(clear).at("within_max_lost_mass").get<bool>());
   const auto near = run_planner("evaluate " + mission +
@@ -289,7 +292,8 @@ TEST(EvaluateLostMass, PofGivesEveryEventsLostMass) {
   const auto r = run_planner("evaluate " + shell_quote(write_mission(dir)) +
                              " --method pof --trajectory border --json");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  const auto& t = parse(r).at("trajectories")[0];
+  const auto j = parse(r);
+  const auto& t = j.at("trajectories")[0];
   const auto& by_event = t.at("lost_mass_by_event");
   for (const char* e : {"ballistic", "glide", "parachute", "flyaway"}) {
     ASSERT_TRUE(by_event.contains(e)) << e;
