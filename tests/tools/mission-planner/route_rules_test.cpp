@@ -305,5 +305,25 @@ TEST(EvaluateLostMass, PofGivesEveryEventsLostMass) {
   EXPECT_GT(t.at("lost_mass").get<double>(), 0.0);
 }
 
+TEST(EvaluateLostMass, MapMethodAveragesTheMapsLostMassAlongTheTrack) {
+  TempDir dir;
+  const auto r = run_planner("evaluate " + shell_quote(write_mission(dir)) +
+                             " --method map --trajectory around --trajectory border --json");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto j = parse(r);
+  const auto& border = by_name(j.at("trajectories"), "border");
+  const auto& by_event = border.at("lost_mass_by_event");
+  EXPECT_EQ(by_event.size(), 4u);
+  // Cells within a ballistic range of the east border lose part of their kernel.
+  const double ballistic = by_event.at("ballistic").get<double>();
+  EXPECT_GT(ballistic, 0.0);
+  // Only the ballistic rate is non-zero; one primitive: its share is the trajectory's.
+  EXPECT_NEAR(border.at("lost_mass").get<double>(), ballistic, 1e-12);
+  ASSERT_EQ(border.at("primitives").size(), 1u);
+  EXPECT_NEAR(border.at("primitives")[0].at("lost_mass").get<double>(), ballistic, 1e-12);
+  // 200 m and more from every border the kernel stays on the map.
+  EXPECT_LT(by_name(j.at("trajectories"), "around").at("lost_mass").get<double>(), ballistic);
+}
+
 }  // namespace
 }  // namespace riskplan::test
