@@ -17,8 +17,18 @@ RiskMapEvaluator::RiskMapEvaluator(const RiskMap& map, const MapEvaluatorOptions
     : RiskMapEvaluator(map.total_per_h, map.blocked, options) {
   for (const EventMap& e : map.events) {
     events_.push_back(e.risk_per_h);
-    lost_.push_back(e.lost_mass);
     rates_per_h_.push_back(e.rate_per_h);
+    // A map assembled without lost-mass grids knows no lost mass, as one built from a total.
+    if (e.lost_mass.empty()) {
+      lost_.emplace_back(total_.geometry(), 0.0);
+      continue;
+    }
+    if (!e.lost_mass.geometry().same_as(total_.geometry())) {
+      throw InputError("lost-mass grid of the " + std::string(to_string(e.event)) + " map " +
+                       e.lost_mass.geometry().describe() + " does not match the risk map " +
+                       total_.geometry().describe());
+    }
+    lost_.push_back(e.lost_mass);
   }
 }
 

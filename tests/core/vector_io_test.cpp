@@ -253,7 +253,7 @@ TEST(ReadPolygons, ProjectedCoordinatesWithoutACrsAreRefused) {
 const GridGeometry kSmall = make_geometry(3, 3, 10.0, 30.0, 0.0);
 
 LocalPolygon polygon(std::vector<Ring> rings, double value = 0.0) {
-  return LocalPolygon{std::move(rings), value};
+  return LocalPolygon{std::move(rings), value, ""};
 }
 
 std::vector<CellIndex> touched_cells(const Grid<double>& mask) {

@@ -120,5 +120,40 @@ TEST(RiskMapEvaluatorTest, BadMapsAndTrajectoriesOffTheMapAreRefused) {
   EXPECT_THROW(evaluator.evaluate(out), InputError);
 }
 
+TEST(RiskMapEvaluatorTest, LostMassIsTheTimeMeanOfTheMapsAndRateWeightedOverEvents) {
+  RiskMap map;
+  map.geometry = square();
+  map.total_per_h = Grid<double>(map.geometry, 1e-4);
+  map.blocked = Grid<double>(map.geometry, 0.0);
+  const double rates[4] = {1.0, 3.0, 0.0, 0.0};
+  for (std::size_t e = 0; e < 4; ++e) {
+    map.events[e].event = kMapEvents[e];
+    map.events[e].rate_per_h = rates[e];
+    map.events[e].risk_per_h = Grid<double>(map.geometry, 2.5e-5);
+    map.events[e].lost_mass = Grid<double>(map.geometry, 0.0);
+  }
+  // The first event loses 0.2 of its impacts over the west half of the map (east < 500 m).
+  for (std::size_t r = 0; r < 100; ++r)
+    for (std::size_t c = 0; c < 50; ++c)
+      map.events[0].lost_mass(r, c) = 0.2;
+  map.events[1].lost_mass = Grid<double>(map.geometry, 0.1);
+  const RiskMapEvaluator evaluator(map);
+  // Straight east from east 100 m to 900 m at 20 m/s: half the time over each half.
+  const Trajectory t(Pose{Vec3(500.0, 100.0, -50.0), 0.5 * std::acos(-1.0)},
+                     {Primitive{20.0, 0.0, 0.0, 40.0}});
+  const RiskResult r = evaluator.evaluate(t);
+  // Midpoint samples a quarter cell apart: the split at east 500 m falls between two samples,
+  // so the time shares are exact to rounding.
+  EXPECT_NEAR(r.lost_mass_by_event.at(std::string(to_string(kMapEvents[0]))), 0.1, 1e-12);
+  EXPECT_NEAR(r.lost_mass_by_event.at(std::string(to_string(kMapEvents[1]))), 0.1, 1e-12);
+  EXPECT_EQ(r.lost_mass_by_event.at(std::string(to_string(kMapEvents[2]))), 0.0);
+  EXPECT_NEAR(r.lost_mass, (1.0 * 0.1 + 3.0 * 0.1) / 4.0, 1e-12);
+  ASSERT_EQ(r.primitives.size(), 1u);
+  EXPECT_NEAR(r.primitives[0].lost_mass, r.lost_mass, 1e-12);
+  // A lost-mass grid on another geometry is refused.
+  map.events[3].lost_mass = Grid<double>(test::make_geometry(10, 10, 10.0), 0.0);
+  EXPECT_THROW(RiskMapEvaluator{map}, InputError);
+}
+
 }  // namespace
 }  // namespace riskplan
