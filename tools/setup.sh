@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev            # core: Vec2/Vec3, linear algebra
   libgeographiclib-dev     # core: WGS84 <-> local NED (LocalCartesian)
   libgdal-dev              # core: GeoTIFF rasters, GeoJSON/KML/Shapefile vectors
+  gdal-bin                 # examples: gdal_translate makes the EPSG:4326 example GeoTIFF
   libyaml-cpp-dev          # missions: YAML mission files
   libboost-dev libboost-graph-dev   # optimizer: lattice A*, geometry
   libnlopt-cxx-dev         # optimizer: SLSQP / COBYLA

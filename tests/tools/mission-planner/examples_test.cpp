@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -108,6 +109,37 @@ TEST_P(ExampleMission, ExportWritesGeoJsonThatParses) {
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto geojson = nlohmann::json::parse(test::read_text(file_out));
   EXPECT_EQ(geojson.value("type", std::string()), "FeatureCollection");
+}
+
+// The EPSG:4326 population example against its twin written in the local frame (issue 12: the
+// same risk to 1 %), and `check` saying how many people of the GeoTIFF fall outside the map.
+TEST(Wgs84Example, GivesTheSameRiskAsTheSamePopulationInTheLocalFrame) {
+  const auto run = [](const std::string& args) {
+    const auto r = test::run_planner(args + " --json");
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.stderr_text;
+    return nlohmann::json::parse(r.stdout_text);
+  };
+  const auto wgs84 = run("evaluate missions/examples/wgs84_town.yaml --method dla");
+  const auto local = run("evaluate missions/examples/wgs84_town/local_twin.yaml --method dla");
+  ASSERT_EQ(wgs84["trajectories"].size(), 2u);
+  ASSERT_EQ(local["trajectories"].size(), 2u);
+  for (std::size_t t = 0; t < 2; ++t) {
+    const double a = wgs84["trajectories"][t]["fatalities_per_mission"].get<double>();
+    const double b = local["trajectories"][t]["fatalities_per_mission"].get<double>();
+    std::cout << wgs84["trajectories"][t]["name"] << ": EPSG:4326 " << a << ", local " << b
+              << ", ratio " << a / b << "\n";
+    EXPECT_GT(b, 0.0);
+    EXPECT_NEAR(a / b, 1.0, 0.01);  // the issue's 1 %
+  }
+  const auto check = run("check missions/examples/wgs84_town.yaml");
+  const auto& source = check["mission"]["population_source"];
+  EXPECT_TRUE(source["reprojected"].get<bool>());
+  const double outside = source["people_outside_map"].get<double>();
+  const double people = source["source_people"].get<double>();
+  std::cout << "check: " << people << " people in the GeoTIFF, " << outside << " outside the map\n";
+  EXPECT_GT(outside, 0.0);  // the 40 m grid leaves a strip of under one cell east and south
+  EXPECT_LT(outside, 0.05 * people);
+  EXPECT_NEAR(check["mission"]["people"].get<double>() + outside, people, 1e-6 * people);
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, ExampleMission,
