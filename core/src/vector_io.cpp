@@ -11,6 +11,7 @@
 #include <memory>
 #include <mutex>
 #include <utility>
+#include <vector>
 
 #include "riskplan/core/format.hpp"
 
@@ -25,6 +26,17 @@ using Path = std::filesystem::path;
 void register_gdal_drivers() {
   static std::once_flag once;
   std::call_once(once, [] { GDALAllRegister(); });
+}
+
+// The failures GDAL reports while a handler of this kind is pushed (it may report one and carry
+// on, as for a GeoJSON `crs` it cannot read, which it then takes as WGS84).
+struct FailureLog {
+  std::vector<std::string> messages;
+};
+
+void CPL_STDCALL log_failures(CPLErr level, CPLErrorNum, const char* message) {
+  if (level >= CE_Failure && message)
+    static_cast<FailureLog*>(CPLGetErrorHandlerUserData())->messages.emplace_back(message);
 }
 
 std::string gdal_reason() {
@@ -42,12 +54,14 @@ struct TransformDeleter {
   }
 };
 
-// What a feature's coordinates need to become local (north, east): an optional reprojection to
-// WGS84 longitude/latitude, then the local frame.
+// What a feature's coordinates need to become local (north, east): the transformation to WGS84
+// longitude/latitude (null: already), an optional clipping window, then the local frame.
 struct FeatureContext {
   const Path& path;
   const GeoFrame& frame;
   OGRCoordinateTransformation* to_wgs84 = nullptr;  // null: already WGS84 lon/lat
+  const OGRPolygon* window = nullptr;               // null: no clipping
+  double segment_deg = 0.0;                         // edge split length with a window
   std::string where;                                // "layer 'x', feature 3"
 };
 
@@ -55,18 +69,31 @@ struct FeatureContext {
   throw FileError(context.path.string() + ": " + context.where + ": " + message);
 }
 
-Vec2 to_local(const FeatureContext& context, double x, double y) {
-  if (context.to_wgs84 && !context.to_wgs84->Transform(1, &x, &y)) {
-    fail(context, "cannot transform (" + format_exact(x) + ", " + format_exact(y) + ") to WGS84" +
-                      gdal_reason());
-  }
-  if (!std::isfinite(x) || !std::isfinite(y) || std::abs(y) > 90.0 || std::abs(x) > 540.0) {
-    fail(context, "coordinate (" + format_exact(x) + ", " + format_exact(y) +
-                      ") is not a longitude/latitude; does the file declare its CRS?");
-  }
-  // Same height as the reference, so the horizontal position is that of the tangent plane.
-  const Vec3 ned = context.frame.to_ned({y, x, context.frame.reference().alt_m});
+// Longitude/latitude (already in WGS84) to local (north, east).
+Vec2 to_local(const FeatureContext& context, double lon, double lat) {
+  // Same height as the reference, so the horizontal position is that of the frame.
+  const Vec3 ned = context.frame.to_ned({lat, lon, context.frame.reference().alt_m});
   return {ned.x(), ned.y()};
+}
+
+// Refuses a WGS84 coordinate out of range: most often local metres in a file read as degrees.
+void check_range(const FeatureContext& context, const OGRLinearRing& ring) {
+  for (int i = 0; i < ring.getNumPoints(); ++i) {
+    const double lon = ring.getX(i), lat = ring.getY(i);
+    if (!std::isfinite(lon) || !std::isfinite(lat) || std::abs(lat) > 90.0 || lon < -180.0 ||
+        lon > 360.0) {
+      fail(context, "coordinate (" + format_exact(lon) + ", " + format_exact(lat) +
+                        ") is not a longitude/latitude (latitude in [-90, 90], longitude in "
+                        "[-180, 360]); are these metres, and does the file declare its CRS?");
+    }
+  }
+}
+
+void check_range(const FeatureContext& context, const OGRPolygon& polygon) {
+  if (const OGRLinearRing* outer = polygon.getExteriorRing())
+    check_range(context, *outer);
+  for (int i = 0; i < polygon.getNumInteriorRings(); ++i)
+    check_range(context, *polygon.getInteriorRing(i));
 }
 
 std::vector<Vec2> read_ring(const FeatureContext& context, const OGRLinearRing& ring) {
@@ -89,6 +116,7 @@ LocalPolygon read_polygon(const FeatureContext& context, const OGRPolygon& polyg
     fail(context, "empty polygon");
   LocalPolygon local;
   local.value = value;
+  local.feature = context.where;
   local.rings.push_back(read_ring(context, *polygon.getExteriorRing()));
   for (int i = 0; i < polygon.getNumInteriorRings(); ++i) {
     local.rings.push_back(read_ring(context, *polygon.getInteriorRing(i)));
@@ -119,52 +147,150 @@ double feature_value(const FeatureContext& context, const OGRFeature& feature, i
   return value;
 }
 
+// The polygons of a (clipped) geometry: a polygon, the parts of a multipolygon, the polygons of
+// a collection (clipping may add the lines and points where a polygon touches the window).
+void collect_polygons(const OGRGeometry& geometry, std::vector<const OGRPolygon*>& out) {
+  const OGRwkbGeometryType type = wkbFlatten(geometry.getGeometryType());
+  if (type == wkbPolygon && !geometry.IsEmpty()) {
+    out.push_back(geometry.toPolygon());
+  } else if (type == wkbMultiPolygon || type == wkbGeometryCollection) {
+    for (const OGRGeometry* part : *geometry.toGeometryCollection())
+      collect_polygons(*part, out);
+  }
+}
+
+using GeometryPtr = std::unique_ptr<OGRGeometry>;
+
+// The feature's geometry in WGS84 lon/lat, range-checked, clipped to the window and split.
+GeometryPtr wgs84_geometry(const FeatureContext& context, const OGRGeometry& geometry) {
+  GeometryPtr wgs84(geometry.clone());
+  if (context.to_wgs84 && wgs84->transform(context.to_wgs84) != OGRERR_NONE)
+    fail(context, "cannot transform the geometry to WGS84" + gdal_reason());
+  std::vector<const OGRPolygon*> parts;
+  collect_polygons(*wgs84, parts);
+  for (const OGRPolygon* part : parts)
+    check_range(context, *part);
+  if (!context.window)
+    return wgs84;
+  GeometryPtr clipped(wgs84->Intersection(context.window));
+  if (!clipped)
+    fail(context, "cannot clip the polygon to the map" + gdal_reason());
+  clipped->segmentize(context.segment_deg);
+  return clipped;
+}
+
 void read_feature(const FeatureContext& context, const OGRFeature& feature, double value,
                   std::vector<LocalPolygon>& out) {
   const OGRGeometry* geometry = feature.GetGeometryRef();
   if (!geometry)
     fail(context, "feature has no geometry");
   const OGRwkbGeometryType type = wkbFlatten(geometry->getGeometryType());
-  if (type == wkbPolygon) {
-    out.push_back(read_polygon(context, *geometry->toPolygon(), value));
-  } else if (type == wkbMultiPolygon) {
-    for (const OGRPolygon* part : *geometry->toMultiPolygon()) {
-      out.push_back(read_polygon(context, *part, value));
-    }
-  } else {
+  if (type != wkbPolygon && type != wkbMultiPolygon) {
     fail(context, std::string("geometry type ") + OGRGeometryTypeToName(type) +
                       " is not supported (only Polygon and MultiPolygon)");
   }
+  const GeometryPtr wgs84 = wgs84_geometry(context, *geometry);
+  std::vector<const OGRPolygon*> parts;
+  collect_polygons(*wgs84, parts);
+  if (parts.empty() && context.window) {
+    out.push_back(LocalPolygon{{}, value, context.where});  // outside the map's window
+    return;
+  }
+  for (const OGRPolygon* part : parts)
+    out.push_back(read_polygon(context, *part, value));
 }
 
-void read_layer(const Path& path, const GeoFrame& frame, OGRLayer& layer,
-                const OGRSpatialReference& wgs84, const std::optional<std::string>& value_field,
-                std::vector<LocalPolygon>& out) {
+// The CRS of a layer that declares none: WGS84 for the formats that define it as their default
+// (GeoJSON, RFC 7946; KML), else an error.
+void require_default_crs(const Path& path, GDALDataset& dataset, const std::string& layer_name) {
+  const std::string driver = dataset.GetDriverName();
+  if (driver == "GeoJSON" || driver == "GeoJSONSeq" || driver == "KML" || driver == "LIBKML")
+    return;
+  throw FileError(path.string() + ": " + layer_name + " declares no CRS (" + driver +
+                  " has no default; a shapefile needs its .prj)");
+}
+
+// Longitude/latitude window around the map: its corners and edge points in WGS84, plus 10 % of
+// the span (and 0.001 deg) on every side, so polygons are clipped well outside the map.
+std::unique_ptr<OGRPolygon> map_window(const GeoFrame& frame, const GridGeometry& g,
+                                       double& segment_deg) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double lon_lo = kInf, lon_hi = -kInf, lat_lo = kInf, lat_hi = -kInf;
+  constexpr int kSteps = 16;
+  for (int i = 0; i <= kSteps; ++i) {
+    for (int j = 0; j <= kSteps; ++j) {
+      if (i != 0 && i != kSteps && j != 0 && j != kSteps)
+        continue;  // the boundary is enough
+      const double north = g.south_m() + (g.north_m - g.south_m()) * i / kSteps;
+      const double east = g.west_m + (g.east_m() - g.west_m) * j / kSteps;
+      const GeoPoint p = frame.to_geo({north, east, 0.0});
+      lon_lo = std::min(lon_lo, p.lon_deg);
+      lon_hi = std::max(lon_hi, p.lon_deg);
+      lat_lo = std::min(lat_lo, p.lat_deg);
+      lat_hi = std::max(lat_hi, p.lat_deg);
+    }
+  }
+  const double lon_pad = 0.1 * (lon_hi - lon_lo) + 1e-3, lat_pad = 0.1 * (lat_hi - lat_lo) + 1e-3;
+  lon_lo = std::max(lon_lo - lon_pad, -180.0);
+  lon_hi = std::min(lon_hi + lon_pad, 360.0);
+  lat_lo = std::max(lat_lo - lat_pad, -90.0);
+  lat_hi = std::min(lat_hi + lat_pad, 90.0);
+  // A degree of latitude is at least 110.5 km: one cell's length in degrees, at most.
+  segment_deg = g.cell_m / 111e3;
+  auto ring = std::make_unique<OGRLinearRing>();
+  ring->addPoint(lon_lo, lat_lo);
+  ring->addPoint(lon_hi, lat_lo);
+  ring->addPoint(lon_hi, lat_hi);
+  ring->addPoint(lon_lo, lat_hi);
+  ring->closeRings();
+  auto window = std::make_unique<OGRPolygon>();
+  window->addRingDirectly(ring.release());
+  return window;
+}
+
+struct ReadSettings {
+  const OGRSpatialReference& wgs84;
+  const std::optional<std::string>& value_field;
+  const OGRPolygon* window = nullptr;
+  double segment_deg = 0.0;
+};
+
+void read_layer(const Path& path, const GeoFrame& frame, GDALDataset& dataset, OGRLayer& layer,
+                const ReadSettings& settings, std::vector<LocalPolygon>& out) {
   const std::string layer_name = std::string("layer '") + layer.GetName() + "'";
   std::unique_ptr<OGRCoordinateTransformation, TransformDeleter> transform;
-  if (const OGRSpatialReference* srs = layer.GetSpatialRef(); srs && !srs->IsSame(&wgs84)) {
+  const OGRSpatialReference* srs = layer.GetSpatialRef();
+  if (!srs)
+    require_default_crs(path, dataset, layer_name);
+  if (srs && !srs->IsSame(&settings.wgs84)) {
     // The layer's own axis mapping says how its x/y map to the CRS axes; the target uses
     // traditional GIS order so that x is longitude and y latitude.
-    transform.reset(OGRCreateCoordinateTransformation(srs, &wgs84));
+    transform.reset(OGRCreateCoordinateTransformation(srs, &settings.wgs84));
     if (!transform) {
       throw FileError(path.string() + ": " + layer_name + ": cannot transform its CRS to WGS84" +
                       gdal_reason());
     }
   }
   int field = -1;
-  if (value_field) {
-    field = layer.GetLayerDefn()->GetFieldIndex(value_field->c_str());
+  if (settings.value_field) {
+    field = layer.GetLayerDefn()->GetFieldIndex(settings.value_field->c_str());
     if (field < 0) {
-      throw FileError(path.string() + ": " + layer_name + " has no field '" + *value_field + "'");
+      throw FileError(path.string() + ": " + layer_name + " has no field '" +
+                      *settings.value_field + "'");
     }
   }
   layer.ResetReading();
   std::size_t index = 0;
   for (OGRFeatureUniquePtr feature(layer.GetNextFeature()); feature;
        feature.reset(layer.GetNextFeature()), ++index) {
-    const FeatureContext context{path, frame, transform.get(),
+    const FeatureContext context{path,
+                                 frame,
+                                 transform.get(),
+                                 settings.window,
+                                 settings.segment_deg,
                                  layer_name + ", feature " + std::to_string(index)};
-    const double value = field >= 0 ? feature_value(context, *feature, field, *value_field) : 0.0;
+    const double value =
+        field >= 0 ? feature_value(context, *feature, field, *settings.value_field) : 0.0;
     read_feature(context, *feature, value, out);
   }
 }
@@ -247,8 +373,8 @@ void validate_polygon(const LocalPolygon& polygon, std::size_t index) {
     }
   }
   if (!std::isfinite(polygon.value)) {
-    throw InputError("polygon " + std::to_string(index) + ": value " +
-                     format_exact(polygon.value) + " is not finite");
+    throw InputError("polygon " + std::to_string(index) + ": value " + format_exact(polygon.value) +
+                     " is not finite");
   }
 }
 
@@ -368,28 +494,52 @@ void for_each_touched_cell(const LocalPolygon& polygon, const GridGeometry& g, C
 }  // namespace
 
 std::vector<LocalPolygon> read_polygons(const std::filesystem::path& path, const GeoFrame& frame,
-                                        const std::optional<std::string>& value_field) {
+                                        const std::optional<std::string>& value_field,
+                                        const std::optional<GridGeometry>& map) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec))
     throw FileError(path.string() + ": file not found");
+  if (map)
+    map->validate();
   register_gdal_drivers();
   CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
   CPLErrorReset();
   // Verbose errors make GDAL say why a file was not recognised.
   constexpr unsigned kOpenFlags = GDAL_OF_VECTOR | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR;
+  FailureLog failures;
+  CPLPushErrorHandlerEx(log_failures, &failures);
   std::unique_ptr<GDALDataset, DatasetCloser> dataset(
       GDALDataset::FromHandle(GDALOpenEx(path.c_str(), kOpenFlags, nullptr, nullptr, nullptr)));
+  for (int i = 0; dataset && i < dataset->GetLayerCount(); ++i)
+    dataset->GetLayer(i)->GetSpatialRef();  // some drivers read the CRS only when asked
+  CPLPopErrorHandler();
   if (!dataset) {
     throw FileError(path.string() + ": cannot open as a vector file" + gdal_reason());
+  }
+  // GDAL opens a GeoJSON whose `crs` it cannot read as WGS84 after reporting an error: refuse.
+  if (!failures.messages.empty()) {
+    throw FileError(path.string() + ": GDAL could not read all of it, e.g. an unknown CRS (GDAL: " +
+                    failures.messages.front() + ")");
   }
   OGRSpatialReference wgs84;
   wgs84.SetWellKnownGeogCS("WGS84");
   wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  double segment_deg = 0.0;
+  const auto window = map ? map_window(frame, *map, segment_deg) : nullptr;
+  const ReadSettings settings{wgs84, value_field, window.get(), segment_deg};
   std::vector<LocalPolygon> polygons;
   for (int i = 0; i < dataset->GetLayerCount(); ++i) {
-    read_layer(path, frame, *dataset->GetLayer(i), wgs84, value_field, polygons);
+    read_layer(path, frame, *dataset, *dataset->GetLayer(i), settings, polygons);
   }
   return polygons;
+}
+
+std::size_t touched_cell_count(const LocalPolygon& polygon, const GridGeometry& geometry) {
+  geometry.validate();
+  validate_polygon(polygon, 0);
+  std::size_t count = 0;
+  for_each_touched_cell(polygon, geometry, [&](std::size_t, std::size_t) { ++count; });
+  return count;
 }
 
 bool polygon_touches_cell(const LocalPolygon& polygon, const GridGeometry& geometry,

@@ -113,13 +113,14 @@ Grid<double> read_layer_raster(const YamlValue& file_value, const fs::path& path
 
 std::vector<LocalPolygon> read_layer_vector(const YamlValue& file_value, const fs::path& path,
                                             const GeoFrame& frame,
-                                            const std::optional<std::string>& value_field) {
+                                            const std::optional<std::string>& value_field,
+                                            const GridGeometry& map) {
   if (!fs::is_regular_file(path)) {
     file_value.fail_file("layer file '" + file_value.text() + "' not found (looked for " +
                          path.string() + ")");
   }
   try {
-    return read_polygons(path, frame, value_field);
+    return read_polygons(path, frame, value_field, map);
   } catch (const Error& e) {
     file_value.fail_file("cannot read layer file '" + file_value.text() + "': " + e.what());
   }
@@ -148,6 +149,7 @@ struct LayerContext {
   bool crs_local = true;                 // layers.crs: local
   std::optional<YamlValue> grid;         // layers.grid, for a reprojected population
   const GridGeometry* target = nullptr;  // the population grid; null while reading it
+  std::vector<std::string>* warnings = nullptr;
 };
 
 // Runs `action`; a riskplan::Error it throws is re-thrown as a FileError at the file entry.
@@ -245,6 +247,28 @@ void read_reprojected(const YamlValue& file_value, const std::string& layer,
   }
 }
 
+// A no-fly or obstacle feature that covers no cell of the map, or all of it, is most likely a
+// mistake (wrong CRS, wrong file, a whole-world polygon): say so, feature by feature.
+void warn_about_coverage(const std::string& layer, const std::string& file,
+                         const std::vector<LocalPolygon>& polygons, const GridGeometry& map,
+                         std::vector<std::string>& warnings) {
+  std::vector<std::pair<std::string, std::size_t>> cells;  // feature -> cells, in file order
+  for (const LocalPolygon& polygon : polygons) {
+    const std::size_t n = touched_cell_count(polygon, map);
+    if (!cells.empty() && cells.back().first == polygon.feature)
+      cells.back().second += n;  // another part of the same multipolygon
+    else
+      cells.emplace_back(polygon.feature, n);
+  }
+  for (const auto& [feature, n] : cells) {
+    if (n == 0 || n >= map.size()) {
+      warnings.push_back("layers." + layer + ": '" + file + "' " + feature + " covers " +
+                         (n == 0 ? "no cell" : "every cell") + " of the map (" + map.describe() +
+                         ")");
+    }
+  }
+}
+
 // One layer entry: {file, units?, value_field?, nodata_fill?}. Rasters are read as they are or
 // reprojected; vectors (obstacles, no_fly only) are rasterised onto the population grid.
 LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerContext& ctx) {
@@ -282,7 +306,9 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     if (obstacles && !out.source.value_field) {
       v.fail("vector obstacles need value_field: the attribute holding the height in metres");
     }
-    const auto polygons = read_layer_vector(file_value, path, ctx.frame, out.source.value_field);
+    const auto polygons =
+        read_layer_vector(file_value, path, ctx.frame, out.source.value_field, *ctx.target);
+    warn_about_coverage(layer, file_value.text(), polygons, *ctx.target, *ctx.warnings);
     out.grid = obstacles ? rasterize_max_value(polygons, *ctx.target)
                          : rasterize_mask(polygons, *ctx.target);
     return out;
@@ -319,7 +345,7 @@ void check_same_grid(const YamlValue& v, const LayerRead& layer, const LayerRead
 
 void read_layers(const YamlValue& v, const fs::path& base_dir, Mission& m) {
   v.expect_map({"crs", "grid", "population", "sheltering", "obstacles", "terrain", "no_fly"});
-  LayerContext ctx{base_dir, m.frame, false, std::nullopt, nullptr};
+  LayerContext ctx{base_dir, m.frame, false, std::nullopt, nullptr, &m.warnings};
   ctx.crs_local = false;
   if (auto crs = v.find("crs")) {
     if (crs->text() != "local") {

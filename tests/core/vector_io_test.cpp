@@ -5,7 +5,9 @@
 #include <ogr_spatialref.h>
 #include <ogrsf_frmts.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <sstream>
 #include <string>
@@ -246,6 +248,99 @@ TEST(ReadPolygons, ProjectedCoordinatesWithoutACrsAreRefused) {
                     {path.string(), "feature 0", "longitude/latitude"});
 }
 
+TEST(ReadPolygons, LocalMetresReadAsDegreesAreRefusedNamingFileAndFeature) {
+  TempDir dir;
+  const auto path = dir / "metres.geojson";
+  // A no-fly square written in local metres (north 100..300, east 100..300) with no CRS: read as
+  // WGS84 degrees its latitudes reach 300.
+  write_text(
+      path, geojson_collection({geojson_feature(polygon_geometry({kSquare})),
+                                geojson_feature("{\"type\":\"Polygon\",\"coordinates\":[[[100,100],"
+                                                "[300,100],[300,300],[100,300],[100,100]]]}")}));
+  expect_file_error([&] { read_polygons(path, kFrame); },
+                    {path.string(), "feature 1", "(100, 100)", "longitude/latitude"});
+}
+
+TEST(ReadPolygons, AnUnknownGeoJsonCrsIsRefused) {
+  TempDir dir;
+  const auto path = dir / "unknown.geojson";
+  write_text(path,
+             "{\"type\":\"FeatureCollection\",\"crs\":{\"type\":\"name\",\"properties\":"
+             "{\"name\":\"urn:ogc:def:crs:EPSG::999999\"}},\"features\":[" +
+                 geojson_feature(polygon_geometry({kSquare})) + "]}");
+  expect_file_error([&] { read_polygons(path, kFrame); }, {path.string(), "CRS"});
+}
+
+TEST(ReadPolygons, AShapefileWithoutPrjIsRefused) {
+  TempDir dir;
+  const auto path = dir / "zones.shp";
+  {
+    GDALAllRegister();
+    GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("ESRI Shapefile");
+    ASSERT_NE(driver, nullptr);
+    GDALDataset* dataset = driver->Create(path.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
+    ASSERT_NE(dataset, nullptr);
+    OGRLayer* layer = dataset->CreateLayer("zones", nullptr, wkbPolygon, nullptr);
+    ASSERT_NE(layer, nullptr);
+    OGRLinearRing ring;
+    for (const Vec2& p : {Vec2{45.07, 7.68}, Vec2{45.08, 7.68}, Vec2{45.08, 7.69}})
+      ring.addPoint(p.y(), p.x());
+    ring.closeRings();
+    OGRPolygon polygon;
+    polygon.addRing(&ring);
+    OGRFeature feature(layer->GetLayerDefn());
+    feature.SetGeometry(&polygon);
+    ASSERT_EQ(layer->CreateFeature(&feature), OGRERR_NONE);
+    GDALClose(GDALDataset::ToHandle(dataset));
+  }
+  ASSERT_FALSE(std::filesystem::exists(dir / "zones.prj"));
+  expect_file_error([&] { read_polygons(path, kFrame); },
+                    {path.string(), "layer 'zones'", "declares no CRS", ".prj"});
+}
+
+TEST(ReadPolygons, AWholeWorldPolygonCoversEveryCellOfTheMap) {
+  TempDir dir;
+  const auto path = dir / "world.geojson";
+  write_text(path, geojson_collection({geojson_feature(
+                       "{\"type\":\"Polygon\",\"coordinates\":[[[-180,-90],[180,-90],[180,90],"
+                       "[-180,90],[-180,-90]]]}")}));
+  const GridGeometry map = make_geometry(40, 50, 20.0, 400.0, -500.0);
+  // Without the map the poles and the antimeridian fold the ring up in the projection: it marks
+  // only part of the map (0 cells in the report, 80 of 2000 here).
+  const auto folded = read_polygons(path, kFrame);
+  ASSERT_EQ(folded.size(), 1u);
+  EXPECT_LT(touched_cell_count(folded[0], map), map.size());
+  const auto clipped = read_polygons(path, kFrame, std::nullopt, map);
+  ASSERT_EQ(clipped.size(), 1u);
+  EXPECT_EQ(clipped[0].feature, "layer 'world', feature 0");
+  EXPECT_EQ(touched_cell_count(clipped[0], map), map.size());
+  const Grid<double> mask = rasterize_mask(clipped, map);
+  EXPECT_EQ(std::count(mask.values().begin(), mask.values().end(), 1.0),
+            static_cast<std::ptrdiff_t>(map.size()));
+}
+
+TEST(ReadPolygons, ClippingToTheMapKeepsASmallPolygonAndEmptiesAFarOne) {
+  TempDir dir;
+  const auto path = dir / "zones.geojson";
+  // kSquare lies on the map; a square 50 km north of it lies outside the window.
+  Ring far = kSquare;
+  for (Vec2& p : far)
+    p.x() += 50000.0;
+  write_text(path, geojson_collection({geojson_feature(polygon_geometry({kSquare, kHole})),
+                                       geojson_feature(polygon_geometry({far}))}));
+  const GridGeometry map = make_geometry(40, 50, 20.0, 405.0, -505.0);
+  const auto plain = read_polygons(path, kFrame);
+  const auto clipped = read_polygons(path, kFrame, std::nullopt, map);
+  ASSERT_EQ(clipped.size(), 2u);
+  // Split edges add vertices within a millimetre of the straight edges (lon/lat lines bend by
+  // L^2 tan(lat) / 8R = 0.8 mm over 200 m); the square's edges lie 5 m from cell edges, so the
+  // same cells.
+  EXPECT_EQ(rasterize_mask({clipped[0]}, map).values(), rasterize_mask({plain[0]}, map).values());
+  EXPECT_TRUE(clipped[1].rings.empty());
+  EXPECT_EQ(clipped[1].feature, "layer 'zones', feature 1");
+  EXPECT_EQ(touched_cell_count(clipped[1], map), 0u);
+}
+
 // ---------------------------------------------------------------- rasterisation
 
 // 3 x 3 cells of 10 m with the north-west corner at (30, 0): cell (r, c) spans northing
@@ -253,7 +348,7 @@ TEST(ReadPolygons, ProjectedCoordinatesWithoutACrsAreRefused) {
 const GridGeometry kSmall = make_geometry(3, 3, 10.0, 30.0, 0.0);
 
 LocalPolygon polygon(std::vector<Ring> rings, double value = 0.0) {
-  return LocalPolygon{std::move(rings), value};
+  return LocalPolygon{std::move(rings), value, ""};
 }
 
 std::vector<CellIndex> touched_cells(const Grid<double>& mask) {

@@ -429,6 +429,42 @@ TEST(MissionLoad, InlineVehicleIsReadInFull) {
   EXPECT_THAT(message, HasSubstr("missing required key 'vehicle.descent.glide_speed_mps'"));
 }
 
+TEST(MissionLoad, NoFlyFeaturesCoveringNoCellOrEveryCellAreWarnedAbout) {
+  const MissionFolder folder;
+  // Feature 0: the whole world. Feature 1: a degree square far from the map (0..1 E, 0..1 N).
+  test::write_text(
+      folder / "nofly.geojson",
+      R"({"type":"FeatureCollection","features":[)"
+      R"({"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":)"
+      R"([[[-180,-90],[180,-90],[180,90],[-180,90],[-180,-90]]]}},)"
+      R"({"type":"Feature","properties":{},"geometry":{"type":"Polygon","coordinates":)"
+      R"([[[0,0],[1,0],[1,1],[0,1],[0,0]]]}}]})");
+  const Mission m =
+      folder.load(replaced(base_mission_yaml(), "layers: {crs: local,\n",
+                           "layers: {crs: local,\n  no_fly: {file: nofly.geojson},\n"));
+  ASSERT_TRUE(m.layers.no_fly.has_value());
+  for (const double v : m.layers.no_fly->values())
+    ASSERT_EQ(v, 1.0);  // the whole world covers every cell
+  ASSERT_EQ(m.warnings.size(), 2u);
+  EXPECT_THAT(m.warnings[0], HasSubstr("layers.no_fly: 'nofly.geojson' layer 'nofly', feature 0 "
+                                       "covers every cell of the map"));
+  EXPECT_THAT(m.warnings[1], HasSubstr("feature 1 covers no cell of the map"));
+}
+
+TEST(MissionLoad, ANoFlyPolygonInLocalMetresIsRefusedNamingFileAndFeature) {
+  const MissionFolder folder;
+  test::write_text(folder / "nofly.geojson",
+                   R"({"type":"FeatureCollection","features":[)"
+                   R"({"type":"Feature","properties":{},"geometry":{"type":"Polygon",)"
+                   R"("coordinates":[[[100,100],[300,100],[300,300],[100,300],[100,100]]]}}]})");
+  const std::string message =
+      folder.error_of(replaced(base_mission_yaml(), "layers: {crs: local,\n",
+                               "layers: {crs: local,\n  no_fly: {file: nofly.geojson},\n"));
+  EXPECT_THAT(message, HasSubstr("layers.no_fly.file"));
+  EXPECT_THAT(message, HasSubstr("feature 0"));
+  EXPECT_THAT(message, HasSubstr("not a longitude/latitude"));
+}
+
 TEST(MissionLoad, VectorNoFlyIsRasterisedOntoThePopulationGrid) {
   const MissionFolder folder;
   const GeoFrame frame(GeoPoint{44.4, 8.93, 0.0});
@@ -455,6 +491,7 @@ TEST(MissionLoad, VectorNoFlyIsRasterisedOntoThePopulationGrid) {
   EXPECT_EQ((*m.layers.no_fly)(4, 2), 1.0);
   ASSERT_EQ(m.layer_sources.size(), 2u);
   EXPECT_EQ(m.layer_sources[1].layer, "no_fly");
+  EXPECT_TRUE(m.warnings.empty());
 }
 
 TEST(MissionLoad, ParseMissionResolvesAgainstTheBaseFolder) {

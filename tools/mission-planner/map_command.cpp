@@ -118,6 +118,7 @@ nlohmann::json summary_json(const RiskMap& map, const Mission& m,
           {"no_fly_cells", s.no_fly_cells},
           {"obstacle_cells", s.obstacle_cells},
           {"lost_mass", lost},
+          {"warnings", m.warnings},
           {"files", names}};
 }
 
@@ -157,6 +158,8 @@ void print_table(const RiskMap& map, const Mission& m, const std::vector<fs::pat
 
 int run_map(const MapArgs& args) {
   const Mission m = load_mission(args.mission_file);
+  for (const std::string& w : m.warnings)
+    std::cerr << "warning: " << w << "\n";
   const RiskMapOptions options = risk_map_options(m, args.common, args.cell_m);
   const fs::path dir(args.out_dir);
   std::error_code ec;
