@@ -14,6 +14,7 @@ using test::expect_same_mission;
 using test::MissionFolder;
 using test::replaced;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 std::filesystem::path example_file() {
   return test::source_dir() / "missions" / "examples" / "coastal_town.yaml";
@@ -28,6 +29,20 @@ TEST(MissionSave, ExampleRoundTripsToAnEqualMission) {
   // Saving the reloaded mission writes the same text again: nothing drifts from save to save.
   save_mission(reloaded, out / "again.yaml");
   EXPECT_EQ(test::read_text(out / "saved.yaml"), test::read_text(out / "again.yaml"));
+}
+
+TEST(MissionSave, AReprojectedPopulationRoundTripsWithItsGrid) {
+  const Mission original =
+      load_mission(test::source_dir() / "missions" / "examples" / "wgs84_town.yaml");
+  ASSERT_TRUE(original.layer_sources.front().reprojected);
+  const test::TempDir out;
+  save_mission(original, out / "saved.yaml");
+  const std::string text = test::read_text(out / "saved.yaml");
+  EXPECT_THAT(text, HasSubstr("grid: {cell_m: 40"));
+  EXPECT_THAT(text, Not(HasSubstr("crs: local")));  // the GeoTIFF declares its CRS
+  const Mission reloaded = load_mission(out / "saved.yaml");
+  EXPECT_EQ(reloaded.layers.geometry(), original.layers.geometry());
+  expect_same_mission(original, reloaded);
 }
 
 TEST(MissionSave, LayerPathsAreRelativeToTheOutputFolder) {

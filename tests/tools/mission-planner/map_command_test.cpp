@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_test_support.hpp"
+#include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/raster_io.hpp"
 
 namespace riskplan::test {
@@ -64,6 +65,33 @@ TEST(MapCommand, JsonHasTheIssueKeysAndTheMapsAreWritten) {
   }
   EXPECT_EQ(blocked, json.at("no_fly_cells").get<std::size_t>() +
                          json.at("obstacle_cells").get<std::size_t>());
+}
+
+// What `gdalinfo` (gdal-bin, installed by tools/setup.sh) says about a map GeoTIFF: the mission
+// CRS, NoData -1, Float32, DEFLATE, COG layout and overviews.
+TEST(MapCommand, GdalinfoShowsTheMissionCrsNodataAndCogLayout) {
+  TempDir out;
+  map_json(out, "--cell-m 25 --no-png");
+  const auto tif = out / "final.tif";
+  const auto r = run_command("gdalinfo -json " + shell_quote(tif.string()));
+  ASSERT_EQ(r.exit_code, 0) << "gdalinfo (gdal-bin, tools/setup.sh) failed: " << r.stderr_text;
+  const auto info = nlohmann::json::parse(r.stdout_text);
+  // The mission frame: azimuthal equidistant around the reference `check` reports.
+  const auto check = run_planner(std::string("check ") + kCity + " --json");
+  const auto reference = nlohmann::json::parse(check.stdout_text).at("mission").at("reference");
+  const GeoFrame frame(GeoPoint{reference.at("lat_deg").get<double>(),
+                                reference.at("lon_deg").get<double>(),
+                                reference.at("alt_m").get<double>()});
+  EXPECT_TRUE(same_crs(info.at("coordinateSystem").at("wkt").get<std::string>(), frame.crs_wkt()));
+  const auto& band = info.at("bands").at(0);
+  EXPECT_EQ(band.at("noDataValue").get<double>(), -1.0);
+  EXPECT_EQ(band.at("type").get<std::string>(), "Float32");
+  const auto& structure = info.at("metadata").at("IMAGE_STRUCTURE");
+  EXPECT_EQ(structure.at("COMPRESSION").get<std::string>(), "DEFLATE");
+  EXPECT_EQ(structure.at("LAYOUT").get<std::string>(), "COG");
+  // 162 x 141 cells in 64-pixel tiles: overviews of 81 x 70 and 40 x 35.
+  EXPECT_EQ(band.at("overviews").size(), 2u) << band.dump();
+  EXPECT_EQ(band.at("block").at(0).get<int>(), 64);
 }
 
 TEST(MapCommand, HalvingTheCellSizeChangesTheMeanByLessThanTenPercent) {
