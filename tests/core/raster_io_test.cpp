@@ -615,6 +615,28 @@ TEST(RasterIo, Wgs84DensityIsConvertedWithTheTrueCellAreas) {
   EXPECT_NEAR(r.source_people, 25e-4 * area, 1e-9 * r.source_people);  // rounding only
 }
 
+TEST(RasterIo, ProjectedDensityIsConvertedWithTheTrueCellAreas) {
+  TempDir dir;
+  const auto path = dir / "utm.tif";
+  // 100 x 100 cells of 100 m in UTM 32N on its central meridian (easting 495-505 km, northing
+  // 50-60 km, latitude 0.45-0.54 deg), a uniform 25 people per hectare.
+  write_tiff_with_gdal(path, {495000.0, 100.0, 0.0, 60000.0, 0.0, -100.0},
+                       std::vector<double>(10000, 25.0), 100, 100, std::nullopt, "EPSG:32632");
+  const GeoFrame frame(GeoPoint{0.5, 9.0, 0.0});
+  const GridGeometry g = footprint_grid(path, frame, 50.0);
+  const ReprojectedRaster r =
+      read_raster_onto(path, frame, g, options_for(RasterQuantity::people_density, 1e-4));
+  // UTM shrinks lengths by k0 = 0.9996 on the central meridian, and by under 1e-7 more within
+  // 5 km of it (k = k0 (1 + x^2 / 2R^2)): a 100 m cell is (100 / 0.9996)^2 m^2 on the ground.
+  const double expected = 25e-4 * 10000.0 * std::pow(100.0 / 0.9996, 2.0);
+  EXPECT_NEAR(r.source_people, expected, 1e-6 * expected);  // 1e-7 scale variation, rounding
+  const double in_map = std::accumulate(r.grid.values().begin(), r.grid.values().end(), 0.0);
+  // The mission cells are metres of the azimuthal equidistant frame (scale 1 within 1e-6 here).
+  const double density_area = 25e-4 * g.cell_area_m2() * static_cast<double>(g.size());
+  EXPECT_NEAR(in_map, density_area, 0.005 * density_area);  // the 0.5 %
+  EXPECT_NEAR(in_map + r.people_outside_map, r.source_people, 1e-9 * r.source_people);
+}
+
 TEST(RasterIo, ARasterWithoutCrsIsRefusedForReprojectionNamingTheFile) {
   TempDir dir;
   const auto path = dir / "nocrs.tif";
