@@ -15,8 +15,8 @@ namespace riskplan {
 namespace fs = std::filesystem;
 namespace {
 
+// Appends piece by piece: GCC 12 reports a false -Wrestrict for "'" + std::string at -O3.
 std::string quoted(const fs::path& path) {
-  // Appending (not "'" + string) avoids GCC 12's false -Wrestrict in Release builds.
   std::string text(1, '\'');
   text += path.string();
   text += '\'';

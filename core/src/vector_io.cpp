@@ -193,7 +193,7 @@ void read_feature(const FeatureContext& context, const OGRFeature& feature, doub
   std::vector<const OGRPolygon*> parts;
   collect_polygons(*wgs84, parts);
   if (parts.empty() && context.window) {
-    out.push_back(LocalPolygon{{}, value, context.where});  // outside the map's window
+    out.push_back(LocalPolygon{{}, value, "", context.where});  // outside the map's window
     return;
   }
   for (const OGRPolygon* part : parts)
@@ -279,6 +279,7 @@ void read_layer(const Path& path, const GeoFrame& frame, GDALDataset& dataset, O
                       *settings.value_field + "'");
     }
   }
+  const int name_field = layer.GetLayerDefn()->GetFieldIndex("name");
   layer.ResetReading();
   std::size_t index = 0;
   for (OGRFeatureUniquePtr feature(layer.GetNextFeature()); feature;
@@ -291,7 +292,12 @@ void read_layer(const Path& path, const GeoFrame& frame, GDALDataset& dataset, O
                                  layer_name + ", feature " + std::to_string(index)};
     const double value =
         field >= 0 ? feature_value(context, *feature, field, *settings.value_field) : 0.0;
+    const std::size_t first = out.size();
     read_feature(context, *feature, value, out);
+    if (name_field >= 0 && feature->IsFieldSetAndNotNull(name_field)) {
+      for (std::size_t i = first; i < out.size(); ++i)
+        out[i].name = feature->GetFieldAsString(name_field);
+    }
   }
 }
 

@@ -21,6 +21,7 @@ namespace riskplan {
 struct LocalPolygon {
   std::vector<std::vector<Vec2>> rings;
   double value = 0.0;
+  std::string name;  ///< the feature's `name` attribute when it has one, else "" (for messages)
   /// Where it came from, for messages: "layer 'zones', feature 3" (empty when built in code).
   std::string feature;
 };
