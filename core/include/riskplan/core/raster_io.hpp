@@ -80,9 +80,10 @@ struct ReprojectedRaster {
 };
 
 /// Reads a raster in the CRS it declares and reprojects it onto `target` (a grid in the mission
-/// frame `frame`) with GDAL's warper. Every target cell must lie inside the source raster's
-/// footprint (its centre transformed to the source CRS is inside the source extent); a cell
-/// outside is an error naming it, unless `nodata_fill` is set, which it then gets. NODATA source
+/// frame `frame`) with GDAL's warper. Every target cell must reach into the source raster (its
+/// centre or a corner, transformed to the source CRS, inside the source extent); a cell wholly
+/// outside is an error naming it, unless `nodata_fill` is set, which it then gets (a cell partly
+/// inside keeps what the warp gives it: for people, those of its covered part). NODATA source
 /// cells are an error naming the cell unless `nodata_fill` is set. Throws FileError naming the
 /// file for a file without a CRS or the errors of read_raster; ResourceError before allocating
 /// anything sized by the file beyond `budget`.
