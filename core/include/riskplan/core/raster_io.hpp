@@ -94,8 +94,8 @@ ReprojectedRaster read_raster_onto(const std::filesystem::path& path, const GeoF
 /// A grid of `cell_m` cells inside the footprint of a raster in another CRS, in the mission
 /// frame: its north-west corner on the footprint's inner west and north edges, as many whole
 /// cells east and south as fit (under one cell of the footprint is left at the east and south).
-/// cell_m <= 0 takes the source's cell size at its centre, rounded to 3 significant digits. Throws FileError naming the file when it declares no CRS or the footprint holds no
-/// cell.
+/// cell_m <= 0 takes the source's cell size at its centre, rounded to 3 significant digits. Throws
+/// FileError naming the file when it declares no CRS or the footprint holds no cell.
 GridGeometry footprint_grid(const std::filesystem::path& path, const GeoFrame& frame,
                             double cell_m);
 
