@@ -276,8 +276,9 @@ std::string no_fly_square_geojson(const std::string& properties) {
 
 TEST(RouteCheck, ZoneFromAVectorFileIsNamedByItsFeature) {
   const test::MissionFolder folder;
-  const std::string yaml = test::replaced(test::base_mission_yaml(), "layers:\n",
-                                          "layers:\n  no_fly: {file: nofly.geojson}\n");
+  const std::string yaml =
+      test::replaced(test::base_mission_yaml(), "layers: {crs: local,\n",
+                     "layers: {crs: local,\n  no_fly: {file: nofly.geojson},\n");
   // The fixture's T flies east along north 100 m (the line between rows 8 and 9) from east
   // 100 m at 20 m/s for 10 s: in the square's cell from east 200 m (5 s) to its end.
   test::write_text(folder / "nofly.geojson", no_fly_square_geojson(R"({"name":"school"})"));

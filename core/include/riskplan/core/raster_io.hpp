@@ -80,9 +80,10 @@ struct ReprojectedRaster {
 };
 
 /// Reads a raster in the CRS it declares and reprojects it onto `target` (a grid in the mission
-/// frame `frame`) with GDAL's warper. Every target cell must lie inside the source raster's
-/// footprint (its centre transformed to the source CRS is inside the source extent); a cell
-/// outside is an error naming it, unless `nodata_fill` is set, which it then gets. NODATA source
+/// frame `frame`) with GDAL's warper. Every target cell must reach into the source raster (its
+/// centre or a corner, transformed to the source CRS, inside the source extent); a cell wholly
+/// outside is an error naming it, unless `nodata_fill` is set, which it then gets (a cell partly
+/// inside keeps what the warp gives it: for people, those of its covered part). NODATA source
 /// cells are an error naming the cell unless `nodata_fill` is set. Throws FileError naming the
 /// file for a file without a CRS or the errors of read_raster; ResourceError before allocating
 /// anything sized by the file beyond `budget`.
@@ -93,8 +94,8 @@ ReprojectedRaster read_raster_onto(const std::filesystem::path& path, const GeoF
 /// A grid of `cell_m` cells inside the footprint of a raster in another CRS, in the mission
 /// frame: its north-west corner on the footprint's inner west and north edges, as many whole
 /// cells east and south as fit (under one cell of the footprint is left at the east and south).
-/// cell_m <= 0 takes the source's cell size at its centre, rounded to 3 significant digits. Throws FileError naming the file when it declares no CRS or the footprint holds no
-/// cell.
+/// cell_m <= 0 takes the source's cell size at its centre, rounded to 3 significant digits. Throws
+/// FileError naming the file when it declares no CRS or the footprint holds no cell.
 GridGeometry footprint_grid(const std::filesystem::path& path, const GeoFrame& frame,
                             double cell_m);
 
