@@ -90,7 +90,7 @@ class ZoneNames {
       if (source.layer != layer || !missions_detail::is_vector_file(source.file))
         continue;
       try {
-        return read_polygons(source.file, mission_.frame);
+        return read_polygons(source.file, mission_.frame, std::nullopt, mission_.layers.geometry());
       } catch (const Error&) {
         return {};
       }
