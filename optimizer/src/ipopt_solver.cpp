@@ -4,6 +4,7 @@
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "nlp_cache.hpp"
 #include "nlp_support.hpp"
@@ -18,9 +19,13 @@ using Ipopt::Number;
 // The problem as an Ipopt TNLP: dense Jacobian, no Hessian (limited-memory approximation).
 class TrajectoryTnlp final : public Ipopt::TNLP {
  public:
+  using Clock = std::chrono::steady_clock;
   TrajectoryTnlp(const TrajectoryProblem& problem, const std::vector<double>& start,
-                 double constraint_tolerance)
-      : problem_(problem), start_(start), cache_(problem, constraint_tolerance) {}
+                 double constraint_tolerance, std::optional<Clock::time_point> deadline)
+      : problem_(problem),
+        start_(start),
+        cache_(problem, constraint_tolerance),
+        deadline_(deadline) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -96,13 +101,16 @@ class TrajectoryTnlp final : public Ipopt::TNLP {
                              const Ipopt::IpoptData* /*ip_data*/,
                              Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
     iterations_ = static_cast<std::size_t>(std::max<Index>(iter, 0));
-    return true;
+    // The wall-clock limit (this Ipopt has only a CPU-time one): stop only when asked for.
+    timed_out_ = deadline_ && Clock::now() > *deadline_;
+    return !timed_out_;
   }
 
   detail::NlpCache& cache() { return cache_; }
   const std::vector<double>& final_x() const { return final_x_; }
   std::size_t iterations() const { return iterations_; }
   const std::string& error() const { return error_; }
+  bool timed_out() const { return timed_out_; }
 
  private:
   // Ipopt must not see an exception: a failed evaluation returns false and is remembered.
@@ -124,6 +132,8 @@ class TrajectoryTnlp final : public Ipopt::TNLP {
   std::vector<double> final_x_;
   std::size_t iterations_ = 0;
   std::string error_;
+  std::optional<Clock::time_point> deadline_;
+  bool timed_out_ = false;
 };
 
 std::string status_name(Ipopt::ApplicationReturnStatus s) {
@@ -177,8 +187,13 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
   options.validate();
   detail::require_size(problem, x);
   const auto t0 = std::chrono::steady_clock::now();
+  std::optional<TrajectoryTnlp::Clock::time_point> deadline;
+  if (options.time_limit_s) {
+    deadline = t0 + std::chrono::duration_cast<TrajectoryTnlp::Clock::duration>(
+                        std::chrono::duration<double>(*options.time_limit_s));
+  }
   Ipopt::SmartPtr<TrajectoryTnlp> tnlp =
-      new TrajectoryTnlp(problem, x, options.constraint_tolerance);
+      new TrajectoryTnlp(problem, x, options.constraint_tolerance, deadline);
   NlpSummary summary;
   summary.solver = name();
   summary.start_objective = tnlp->cache().values(x.data()).objective;
@@ -187,7 +202,8 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
   app->Options()->SetStringValue("sb", "yes");  // no banner
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetIntegerValue("max_iter", static_cast<Index>(options.max_iterations));
-  app->Options()->SetNumericValue("max_cpu_time", options.max_seconds);
+  // Ipopt's CPU-time limit (1e6 s by default) would make the result depend on machine load.
+  app->Options()->SetNumericValue("max_cpu_time", 1e20);
   app->Options()->SetNumericValue("tol", options.relative_tolerance);
   // Finite-difference gradients of a C1 surrogate cannot drive the dual infeasibility to 1e-6:
   // accept a point once the objective stops moving by more than the tolerance for 5 iterations.
@@ -203,7 +219,7 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
   if (status == Ipopt::Solve_Succeeded) {
     status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
   }
-  summary.status = status_name(status);
+  summary.status = tnlp->timed_out() ? "time_limit" : status_name(status);
   summary.converged =
       status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   // Ipopt backtracks from a point whose evaluation failed, so an error need not end the solve.

@@ -90,7 +90,8 @@ NlpSummary NloptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
       std::vector<double>(problem.constraint_count(), options.constraint_tolerance));
   opt.set_ftol_rel(options.relative_tolerance);
   opt.set_xtol_rel(options.relative_tolerance);
-  opt.set_maxtime(options.max_seconds);
+  if (options.time_limit_s)
+    opt.set_maxtime(*options.time_limit_s);
   if (algorithm_ == NloptAlgorithm::cobyla) {
     opt.set_maxeval(static_cast<int>(options.max_iterations * (n + 1)));
     // COBYLA's first simplex: a tenth of each variable's scale (variables are of order one).
@@ -103,7 +104,7 @@ NlpSummary NloptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
   double f = 0.0;
   try {
     const nlopt::result r = opt.optimize(xs, f);
-    summary.status = result_name(r);
+    summary.status = r == nlopt::MAXTIME_REACHED ? "time_limit" : result_name(r);
     summary.converged = r == nlopt::SUCCESS || r == nlopt::FTOL_REACHED ||
                         r == nlopt::XTOL_REACHED || r == nlopt::STOPVAL_REACHED;
   } catch (const nlopt::roundoff_limited&) {

@@ -41,6 +41,7 @@ class NlpCache {
   }
 
   std::size_t evaluations() const { return evaluations_; }
+  const TrajectoryProblem& problem() const { return problem_; }
   std::size_t gradient_evaluations() const { return gradient_evaluations_; }
   /// The nearly feasible point with the lowest objective seen, if any.
   const std::optional<std::vector<double>>& best() const { return best_x_; }

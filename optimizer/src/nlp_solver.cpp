@@ -20,7 +20,8 @@ std::string join(const std::vector<std::string>& parts) {
 void NlpOptions::validate() const {
   if (max_iterations == 0)
     throw InputError("NLP options: max_iterations must be >= 1, got 0");
-  require_positive(max_seconds, "NLP options max_seconds");
+  if (time_limit_s)
+    require_positive(*time_limit_s, "NLP options time_limit_s");
   require_positive(relative_tolerance, "NLP options relative_tolerance");
   require_positive(constraint_tolerance, "NLP options constraint_tolerance");
   if (constraint_tolerance > 1e-4) {

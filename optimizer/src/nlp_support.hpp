@@ -22,8 +22,13 @@ inline void require_size(const TrajectoryProblem& problem, const std::vector<dou
 /// The solver's final point, unless it is not nearly feasible or a better nearly feasible point
 /// was seen on the way (then that one): a solver stopped by an iteration limit may end on a
 /// trial point.
-inline std::vector<double> pick_result(NlpCache& cache, const std::vector<double>& final_x,
+inline std::vector<double> pick_result(NlpCache& cache, std::vector<double> final_x,
                                        double tolerance) {
+  // Ipopt relaxes the bounds by ~1e-8 relative: a point that far outside its box is put back on
+  // it (the bounds are hard limits, e.g. the airspeed band).
+  for (std::size_t j = 0; j < final_x.size(); ++j)
+    final_x[j] = std::clamp(final_x[j], cache.problem().lower_bounds()[j],
+                            cache.problem().upper_bounds()[j]);
   bool final_ok = false;
   double final_f = 0.0;
   try {
@@ -34,9 +39,12 @@ inline std::vector<double> pick_result(NlpCache& cache, const std::vector<double
   } catch (const Error&) {
     final_ok = false;
   }
-  if (cache.best() && (!final_ok || cache.best_objective() < final_f))
-    return *cache.best();
-  return final_x;
+  std::vector<double> out =
+      cache.best() && (!final_ok || cache.best_objective() < final_f) ? *cache.best() : final_x;
+  for (std::size_t j = 0; j < out.size(); ++j)
+    out[j] =
+        std::clamp(out[j], cache.problem().lower_bounds()[j], cache.problem().upper_bounds()[j]);
+  return out;
 }
 
 }  // namespace riskplan::detail

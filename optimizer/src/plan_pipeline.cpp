@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
@@ -20,6 +21,45 @@ Trajectory merge_equal_primitives(const Trajectory& t) {
       out.back().duration_s += p.duration_s;
     } else {
       out.push_back(p);
+    }
+  }
+  return Trajectory(t.start(), out);
+}
+
+// The NLP's start must respect min_primitive_s (a hard bound): a primitive shorter than that is
+// blended with the ones after it into one primitive of their total duration and time-averaged
+// airspeed, climb and turn rate. Heading and altitude change and duration are kept exactly, the
+// end position nearly (the blend spreads a turn over its neighbours, which also lowers its bank).
+Trajectory blend_short_primitives(const Trajectory& t, double min_s) {
+  std::vector<Primitive> out;
+  Primitive acc{};
+  auto flush = [&] {
+    if (acc.duration_s <= 0.0)
+      return;
+    acc.airspeed_mps /= acc.duration_s;
+    acc.climb_rate_mps /= acc.duration_s;
+    acc.turn_rate_radps /= acc.duration_s;
+    out.push_back(acc);
+    acc = Primitive{};
+  };
+  for (const Primitive& p : t.primitives()) {
+    acc.airspeed_mps += p.airspeed_mps * p.duration_s;
+    acc.climb_rate_mps += p.climb_rate_mps * p.duration_s;
+    acc.turn_rate_radps += p.turn_rate_radps * p.duration_s;
+    acc.duration_s += p.duration_s;
+    if (acc.duration_s >= min_s)
+      flush();
+  }
+  if (acc.duration_s > 0.0) {
+    if (out.empty()) {
+      flush();
+    } else {  // a short tail joins the last primitive
+      Primitive& last = out.back();
+      const double d = last.duration_s + acc.duration_s;
+      last.airspeed_mps = (last.airspeed_mps * last.duration_s + acc.airspeed_mps) / d;
+      last.climb_rate_mps = (last.climb_rate_mps * last.duration_s + acc.climb_rate_mps) / d;
+      last.turn_rate_radps = (last.turn_rate_radps * last.duration_s + acc.turn_rate_radps) / d;
+      last.duration_s = d;
     }
   }
   return Trajectory(t.start(), out);
@@ -92,6 +132,7 @@ PlanPipeline::PlanPipeline(const RiskEvaluator& evaluator, const RiskScene& scen
                            const std::optional<Grid<double>>& risk_map_per_h)
     : evaluator_(evaluator), scene_(scene), problem_(problem) {
   problem_.goal.validate();
+  problem_.limits.validate();
   require_non_negative(problem_.terrain_clearance_m, "planning terrain_clearance_m");
   scene_.layers.validate();
   library_ = std::make_unique<PrimitiveLibrary>(scene_.vehicle, problem_.library);
@@ -105,8 +146,10 @@ PlanPipeline::PlanPipeline(const RiskEvaluator& evaluator, const RiskScene& scen
   } else {
     cost_ = std::make_unique<StencilCostModel>(*lattice_, evaluator_, scene_);
     const double altitude = std::max(library_->layer_altitude_m(0), 1.0);
+    RiskFieldOptions fo;
+    fo.lost_mass_fraction = std::max(problem_.limits.max_lost_mass_fraction, 1e-12);
     field_ = std::make_unique<RiskField>(RiskField::for_linear_evaluator(
-        evaluator_, scene_, {altitude, library_->airspeeds_mps().front()}));
+        evaluator_, scene_, {altitude, library_->airspeeds_mps().front()}, fo));
   }
 }
 
@@ -131,12 +174,24 @@ PlanResult PlanPipeline::lattice_route(double lambda_per_s, const PlanOptions& o
   return out;
 }
 
-void PlanPipeline::refine(PlanResult& result, const PlanOptions& options) const {
-  if (options.solver == "none" || result.status != PlanStatus::planned)
+double PlanPipeline::exact_risk(const Trajectory& trajectory) const {
+  return evaluator_.evaluate(trajectory, scene_).fatalities_per_mission;
+}
+
+void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
+                          const std::optional<RiskBudget>& budget) const {
+  result.surrogate_fatalities_per_mission = result.lattice.risk_per_mission;
+  if (options.solver == "none" ||
+      (result.status != PlanStatus::planned && result.status != PlanStatus::over_budget))
     return;
   RefinementResult r;
   r.trajectory = result.trajectory;
   TrajectoryProblemOptions po;
+  po.limits = problem_.limits;
+  if (budget) {
+    po.risk_budget_per_mission = budget->per_mission;
+    po.risk_budget_per_h = budget->per_h;
+  }
   po.lambda_per_s = result.lambda_per_s;
   po.min_altitude_m = problem_.min_altitude_m;
   po.max_altitude_m = problem_.max_altitude_m;
@@ -145,17 +200,112 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options) const 
   // A lattice track may pass a cell from a no-fly cell: ask for half a cell of clearance.
   po.clearance_m = 0.5 * scene_.layers.geometry().cell_m;
   try {
-    const TrajectoryProblem problem(*field_, scene_, merge_equal_primitives(result.trajectory),
-                                    problem_.goal, po);
-    r = refine_trajectory(problem, *make_nlp_solver(options.solver), evaluator_, options.nlp);
+    // The blended start when the exact evaluator can score it (the blend shifts the track by
+    // a few metres, which can cross the border of a map the route hugs), else the merged lattice
+    // path, whose short primitives start on the bound and must be made flyable by the NLP.
+    const Trajectory merged = merge_equal_primitives(result.trajectory);
+    Trajectory start = blend_short_primitives(merged, problem_.limits.min_primitive_s);
+    try {
+      (void)evaluator_.evaluate(start, scene_);
+    } catch (const InputError&) {
+      start = merged;
+    }
+    r = refine_rounds(start, po, options, budget);
   } catch (const InputError& e) {
     r.summary.solver = options.solver;
     r.summary.status = "NOT_RUN";
     r.reason = std::string("the NLP could not be set up: ") + e.what();
   }
-  if (r.improved)
+  if (r.improved) {
     result.trajectory = r.trajectory;
+    result.surrogate_fatalities_per_mission = r.surrogate_fatalities_per_mission;
+  }
   result.refinement = std::move(r);
+}
+
+// Sequential correction (issue 11 part 1): each round adds to the field the exact-minus-field
+// risk of every primitive of the current route, so that the surrogate equals the exact risk
+// there and keeps the field's gradients, and solves from that route; a round's answer is kept
+// only when refine_trajectory accepts it (exact risk + lambda T no worse, exact checks pass) and
+// the exact risk meets the budget (a breach tightens the NLP's budget by the overshoot and
+// tries again). Stops when the corrected surrogate is within 1% of the exact risk at a round's
+// answer, when a round is rejected, or after kMaxRounds.
+RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, TrajectoryProblemOptions po,
+                                             const PlanOptions& options,
+                                             const std::optional<RiskBudget>& budget) const {
+  constexpr std::size_t kMaxRounds = 4;
+  constexpr double kCloseEnough = 0.01;
+  const auto solver = make_nlp_solver(options.solver);
+  RefinementResult out;
+  Trajectory current = start;
+  double tighten = 1.0;
+  for (std::size_t round = 0; round < kMaxRounds; ++round) {
+    po.risk_correction_per_mission.clear();
+    const TrajectoryProblem plain(*field_, scene_, current, problem_.goal, po);
+    const RiskResult exact = evaluator_.evaluate(current, scene_);
+    const std::vector<double> field_risks = plain.surrogate_primitive_risks(current);
+    for (std::size_t k = 0; k < field_risks.size(); ++k)
+      po.risk_correction_per_mission.push_back(exact.primitives.at(k).fatalities_per_mission -
+                                               field_risks[k]);
+    if (budget && budget->per_mission)
+      po.risk_budget_per_mission = *budget->per_mission * tighten;
+    if (budget && budget->per_h)
+      po.risk_budget_per_h = *budget->per_h * tighten;
+    const TrajectoryProblem problem(*field_, scene_, current, problem_.goal, po);
+    RefinementResult r = refine_trajectory(problem, *solver, evaluator_, options.nlp);
+    if (round == 0) {
+      out = r;
+      out.improved = false;
+      out.trajectory = current;
+      out.surrogate_fatalities_per_mission = exact.fatalities_per_mission;
+      out.field_fatalities_per_mission = plain.surrogate_risk_per_mission(current);
+    } else {
+      out.summary.iterations += r.summary.iterations;
+      out.summary.evaluations += r.summary.evaluations;
+      out.summary.seconds += r.summary.seconds;
+      out.summary.status = r.summary.status;
+      out.summary.converged = r.summary.converged;
+    }
+    out.rounds = round + 1;
+    if (r.summary.status == "time_limit") {
+      out.summary.status = "time_limit";
+    }
+    if (r.improved && budget &&
+        !budget->met_by(r.final_fatalities_per_mission, r.trajectory.duration_s())) {
+      const double limit = budget->per_mission
+                               ? *budget->per_mission
+                               : *budget->per_h * r.trajectory.duration_s() / 3600.0;
+      tighten *= 0.99 * limit / r.final_fatalities_per_mission;
+      out.reason = "a refined route broke the risk budget by the exact evaluator (" +
+                   format_exact(r.final_fatalities_per_mission) +
+                   "); retried with the NLP's budget " + "tightened";
+      if (r.summary.status == "time_limit")
+        break;
+      continue;
+    }
+    if (!r.improved) {
+      if (!out.improved)
+        out.reason = r.reason;
+      break;
+    }
+    out.improved = true;
+    out.reason.clear();
+    out.trajectory = r.trajectory;
+    out.final_fatalities_per_mission = r.final_fatalities_per_mission;
+    out.final_objective = r.final_objective;
+    out.surrogate_fatalities_per_mission = problem.surrogate_risk_per_mission(r.trajectory);
+    po.risk_correction_per_mission.clear();
+    out.field_fatalities_per_mission =
+        TrajectoryProblem(*field_, scene_, r.trajectory, problem_.goal, po)
+            .surrogate_risk_per_mission(r.trajectory);
+    current = r.trajectory;
+    const double error =
+        std::abs(out.surrogate_fatalities_per_mission - out.final_fatalities_per_mission) /
+        std::max(out.final_fatalities_per_mission, 1e-300);
+    if (error < kCloseEnough || r.summary.status == "time_limit")
+      break;
+  }
+  return out;
 }
 
 void PlanPipeline::finish(PlanResult& result) const {
@@ -182,16 +332,29 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
   options.validate();
   search.validate();
   BudgetResult out;
+  // Budgets bound the exact risk (issue 11 part 2), never the lattice's edge-cost estimate.
   auto meets = [&](const PlanResult& p) {
-    return budget.met_by(p.lattice.risk_per_mission, p.lattice.duration_s);
+    return budget.met_by(exact_risk(p.trajectory), p.trajectory.duration_s());
   };
   PlanResult best = lattice_route(0.0, options);
   ++out.lattice_runs;
   if (best.status == PlanStatus::planned && !meets(best)) {
-    best.status = PlanStatus::over_budget;
-    best.message = "even the minimum-risk route (" + format_exact(best.lattice.risk_per_mission) +
-                   " fatalities per mission over " + format_exact(best.lattice.duration_s) +
-                   " s) exceeds the risk budget";
+    // The minimum-risk lattice route breaks the budget: minimise the risk in the NLP with the
+    // budget as a constraint, and verify the answer with the exact evaluator.
+    PlanOptions min_risk = options;
+    min_risk.lambda_per_s = 0.0;
+    refine(best, min_risk, budget);
+    finish(best);
+    if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s())) {
+      best.status = PlanStatus::over_budget;
+      best.message = "the lowest exact risk found (" +
+                     format_exact(best.risk.fatalities_per_mission) + " fatalities per mission, " +
+                     format_exact(best.risk.fatalities_per_flight_hour) +
+                     " per flight hour, over " + format_exact(best.trajectory.duration_s()) +
+                     " s) exceeds the risk budget";
+    }
+    out.plan = std::move(best);
+    return out;
   }
   if (best.status != PlanStatus::planned) {
     finish(best);
@@ -224,7 +387,7 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
       ++out.lattice_runs;
       if (p.status == PlanStatus::planned && meets(p)) {
         lo = mid;
-        if (p.lattice.duration_s <= best.lattice.duration_s)
+        if (p.trajectory.duration_s() <= best.trajectory.duration_s())
           best = std::move(p);
       } else {
         upper = mid;
@@ -233,18 +396,12 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     out.lambda_hi_per_s = upper;
   }
   out.lambda_lo_per_s = lo;
-  const Trajectory lattice_path = best.trajectory;
-  refine(best, options);
-  if (best.refinement && best.refinement->improved &&
-      !budget.met_by(best.refinement->final_fatalities_per_mission, best.trajectory.duration_s())) {
-    best.trajectory = lattice_path;  // the refined route trades risk past the budget
-    RefinementResult& r = *best.refinement;
-    r.improved = false;
-    r.final_fatalities_per_mission = r.start_fatalities_per_mission;
-    r.final_objective = r.start_objective;
-    r.reason = "the refined route exceeds the risk budget";
-  }
+  PlanOptions at_lambda = options;
+  at_lambda.lambda_per_s = best.lambda_per_s;
+  refine(best, at_lambda, budget);  // refine_rounds keeps only answers the exact risk confirms
   finish(best);
+  if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()))
+    throw std::logic_error("plan_within_budget: a route above the budget survived");
   out.plan = std::move(best);
   return out;
 }

@@ -119,6 +119,19 @@ void require_point(const Vec2& p) {
 void RiskFieldOptions::validate() const {
   require_non_negative(smoothing_sigma_m, "risk field smoothing_sigma_m");
   require_positive(calibration_density_ppm2, "risk field calibration_density_ppm2");
+  if (sheltering == ShelteringModel::fatality_001)
+    throw InputError("risk field: sheltering fatality_001 is not a per-cell density factor");
+  if (!(lost_mass_fraction > 0.0 && lost_mass_fraction < 1.0))
+    throw InputError("risk field lost_mass_fraction must be in (0, 1), got " +
+                     format_exact(lost_mass_fraction));
+}
+
+double FlightScaling::factor(double airspeed_mps, double altitude_m) const {
+  if (airspeed_ref_mps <= 0.0)
+    return 1.0;
+  const double v = std::max(airspeed_mps, 0.1 * airspeed_ref_mps) / airspeed_ref_mps;
+  const double h = std::max(altitude_m, 0.1 * altitude_ref_m) / altitude_ref_m;
+  return std::pow(v, airspeed_exponent) * std::pow(h, altitude_exponent);
 }
 
 Grid<double> gaussian_smooth(const Grid<double>& grid, double sigma_m) {
@@ -227,17 +240,21 @@ RiskField::RiskField(const Grid<double>& rate_per_h, const std::optional<Grid<do
   distance_ = blocked_distance(geometry, blocked);
 }
 
-RiskField RiskField::for_linear_evaluator(const RiskEvaluator& evaluator, const RiskScene& scene,
-                                          const CalibrationFlight& flight,
-                                          const RiskFieldOptions& options) {
-  options.validate();
-  require_positive(flight.altitude_m, "calibration flight altitude_m");
-  require_positive(flight.airspeed_mps, "calibration flight airspeed_mps");
-  scene.layers.validate();
+namespace {
+
+struct Calibration {
+  RiskResult result;
+  Vec2 track_from;  // the probe's track, for the footprint's offset and reach
+  Vec2 track_to;
+};
+
+// A straight level flight north through the middle half of the map's height and its central
+// column, over a uniform-density copy of the map.
+Calibration calibrate(const RiskEvaluator& evaluator, const RiskScene& scene,
+                      const CalibrationFlight& flight, double density_ppm2) {
   const GridGeometry& g = scene.layers.geometry();
   Layers uniform;
-  uniform.population_ppm2 = Grid<double>(g, options.calibration_density_ppm2);
-  // Fly the middle half of the map's height, north, through its central column.
+  uniform.population_ppm2 = Grid<double>(g, density_ppm2);
   const double height_m = g.cell_m * static_cast<double>(g.rows);
   const double east_m = 0.5 * (g.west_m + g.east_m());
   const Pose start{Vec3(g.south_m() + 0.25 * height_m, east_m, -flight.altitude_m), 0.0};
@@ -246,19 +263,107 @@ RiskField RiskField::for_linear_evaluator(const RiskEvaluator& evaluator, const 
   const RiskScene calibration{
       uniform,   scene.vehicle, scene.wind, scene.failure_rates, scene.reference_alt_msl_m,
       scene.seed};
-  RiskResult result;
+  Calibration out;
+  out.track_from = start.position_ned_m.head<2>();
+  out.track_to = probe.end().position_ne();
   try {
-    result = evaluator.evaluate(probe, calibration);
+    out.result = evaluator.evaluate(probe, calibration);
   } catch (const InputError& e) {
-    throw InputError("risk field: the " + evaluator.name() +
-                     " calibration flight (straight, half the map's height of " + g.describe() +
-                     ") could not be scored: " + e.what());
+    throw InputError("risk field: the " + evaluator.name() + " calibration flight (straight at " +
+                     format_exact(flight.airspeed_mps) + " m/s and " +
+                     format_exact(flight.altitude_m) + " m, half the map's height of " +
+                     g.describe() + ") could not be scored: " + e.what());
   }
-  const double per_density = result.fatalities_per_flight_hour / options.calibration_density_ppm2;
+  if (!(out.result.fatalities_per_flight_hour > 0.0))
+    throw InputError("risk field: the " + evaluator.name() +
+                     " calibration flight scores no risk over a uniform population");
+  return out;
+}
+
+// Footprint centre ahead of the vehicle, cross-track spread and reach (all [m]) from the per-cell
+// contributions of a northbound calibration flight.
+struct Footprint {
+  double offset_ahead_m = 0.0;
+  double cross_sigma_m = 0.0;
+  double reach_m = 0.0;
+};
+
+Footprint footprint_of(const Calibration& c, const GridGeometry& g, double lost_fraction) {
+  Footprint out;
+  std::vector<std::pair<double, double>> by_distance;  // (distance to the track, weight)
+  double total = 0.0;
+  double north = 0.0;
+  double cross2 = 0.0;
+  for (const PrimitiveRisk& p : c.result.primitives) {
+    for (const CellContribution& cell : p.cells) {
+      const Vec2 centre = g.cell_center(cell.cell);
+      const double w = cell.fatalities_per_mission;
+      const double dn = std::max(
+          {centre.x() - c.track_to.x(), c.track_from.x() - centre.x(), 0.0});  // beyond the ends
+      const double de = centre.y() - c.track_from.y();
+      total += w;
+      north += w * centre.x();
+      cross2 += w * de * de;
+      by_distance.emplace_back(std::hypot(dn, de), w);
+    }
+  }
+  if (total <= 0.0)
+    return out;  // an evaluator without per-cell contributions: no offset, reach 0
+  out.offset_ahead_m = north / total - 0.5 * (c.track_from.x() + c.track_to.x());
+  out.cross_sigma_m = std::sqrt(cross2 / total);
+  std::sort(by_distance.begin(), by_distance.end());
+  double beyond = total;
+  for (const auto& [d, w] : by_distance) {
+    if (beyond <= lost_fraction * total)
+      break;
+    out.reach_m = d;  // to the cell's centre, as the lattice's footprint-inside-the-map test
+    beyond -= w;
+  }
+  return out;
+}
+
+}  // namespace
+
+RiskField RiskField::for_linear_evaluator(const RiskEvaluator& evaluator, const RiskScene& scene,
+                                          const CalibrationFlight& flight,
+                                          const RiskFieldOptions& options) {
+  options.validate();
+  require_positive(flight.altitude_m, "calibration flight altitude_m");
+  require_positive(flight.airspeed_mps, "calibration flight airspeed_mps");
+  scene.layers.validate();
+  const GridGeometry& g = scene.layers.geometry();
+  const double rho = options.calibration_density_ppm2;
+  const Calibration base = calibrate(evaluator, scene, flight, rho);
+  const Calibration faster =
+      calibrate(evaluator, scene, {flight.altitude_m, 1.25 * flight.airspeed_mps}, rho);
+  const Calibration higher =
+      calibrate(evaluator, scene, {1.5 * flight.altitude_m, flight.airspeed_mps}, rho);
+  const double c0 = base.result.fatalities_per_flight_hour;
+  FlightScaling scaling;
+  scaling.airspeed_ref_mps = flight.airspeed_mps;
+  scaling.altitude_ref_m = flight.altitude_m;
+  scaling.airspeed_exponent =
+      std::log(faster.result.fatalities_per_flight_hour / c0) / std::log(1.25);
+  scaling.altitude_exponent =
+      std::log(higher.result.fatalities_per_flight_hour / c0) / std::log(1.5);
+  const Footprint fp = footprint_of(base, g, options.lost_mass_fraction);
+  scaling.offset_ahead_m = fp.offset_ahead_m;
+  scaling.footprint_reach_m = fp.reach_m;
+  const double per_density = c0 / rho;
   Grid<double> rate(g, 0.0);
-  for (std::size_t i = 0; i < rate.size(); ++i)
-    rate.values()[i] = per_density * scene.layers.population_ppm2.values()[i];
-  return RiskField(rate, scene.layers.no_fly, options);
+  const auto& pop = scene.layers.population_ppm2.values();
+  for (std::size_t i = 0; i < rate.size(); ++i) {
+    double shelter = 1.0;
+    if (options.sheltering == ShelteringModel::linear && scene.layers.sheltering)
+      shelter = 1.0 - scene.layers.sheltering->values()[i] / 10.0;
+    rate.values()[i] = per_density * pop[i] * shelter;
+  }
+  RiskFieldOptions smoothing = options;
+  if (smoothing.smoothing_sigma_m == 0.0)
+    smoothing.smoothing_sigma_m = std::max(g.cell_m, fp.cross_sigma_m);
+  RiskField field(rate, scene.layers.no_fly, smoothing);
+  field.scaling_ = scaling;
+  return field;
 }
 
 double RiskField::rate_per_h(const Vec2& point_ne) const {
@@ -266,11 +371,14 @@ double RiskField::rate_per_h(const Vec2& point_ne) const {
 }
 
 double RiskField::clearance_m(const Vec2& point_ne) const {
-  const double interior = sample_bicubic(distance_, point_ne);
+  return std::min(sample_bicubic(distance_, point_ne), border_distance_m(point_ne));
+}
+
+double RiskField::border_distance_m(const Vec2& point_ne) const {
+  require_point(point_ne);
   const GridGeometry& g = geometry();
-  const double border = std::min({g.north_m - point_ne.x(), point_ne.x() - g.south_m(),
-                                  point_ne.y() - g.west_m, g.east_m() - point_ne.y()});
-  return std::min(interior, border);
+  return std::min({g.north_m - point_ne.x(), point_ne.x() - g.south_m(), point_ne.y() - g.west_m,
+                   g.east_m() - point_ne.y()});
 }
 
 }  // namespace riskplan

@@ -21,7 +21,74 @@ double heading_error_rad(double a, double b) {
   return std::abs(wrap_pi(a - b));
 }
 
+// Terrain + obstacle height of every cell, each cell raised to the highest of its 3 x 3
+// neighbourhood, so that the C1 interpolation between centres stays at or above the true height
+// of the cell a point is in (the exact check of violations() backs it up); none without layers.
+std::optional<Grid<double>> dilated_floor(const Layers& layers) {
+  if (!layers.terrain_height_m && !layers.obstacle_height_m)
+    return std::nullopt;
+  const GridGeometry& g = layers.geometry();
+  Grid<double> top(g, 0.0);
+  for (std::size_t i = 0; i < top.size(); ++i) {
+    top.values()[i] = (layers.terrain_height_m ? layers.terrain_height_m->values()[i] : 0.0) +
+                      (layers.obstacle_height_m ? layers.obstacle_height_m->values()[i] : 0.0);
+  }
+  Grid<double> out = top;
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      double m = top(r, c);
+      for (std::size_t rr = r > 0 ? r - 1 : 0; rr <= std::min(r + 1, g.rows - 1); ++rr)
+        for (std::size_t cc = c > 0 ? c - 1 : 0; cc <= std::min(c + 1, g.cols - 1); ++cc)
+          m = std::max(m, top(rr, cc));
+      out(r, c) = m;
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+std::vector<std::string> flight_limit_violations(const Trajectory& trajectory,
+                                                 const FlightLimits& limits, bool fixed_wing,
+                                                 double vmin_mps, double vmax_mps,
+                                                 double gravity_mps2) {
+  constexpr double kRel = 1e-9;  // rounding of the solver's variables
+  constexpr double kDeg = 180.0 / kPi;
+  std::vector<std::string> out;
+  const auto& ps = trajectory.primitives();
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    const Primitive& p = ps[k];
+    const std::string at = "primitive " + std::to_string(k) + " ";
+    if (p.duration_s < limits.min_primitive_s * (1.0 - kRel))
+      out.push_back(at + "lasts " + format_exact(p.duration_s) + " s, below min_primitive_s " +
+                    format_exact(limits.min_primitive_s) + " s");
+    if (p.airspeed_mps < vmin_mps * (1.0 - kRel) || p.airspeed_mps > vmax_mps * (1.0 + kRel))
+      out.push_back(at + "airspeed " + format_exact(p.airspeed_mps) + " m/s is outside [" +
+                    format_exact(vmin_mps) + ", " + format_exact(vmax_mps) + "] m/s");
+    if (k > 0) {
+      const double dv = std::abs(p.airspeed_mps - ps[k - 1].airspeed_mps);
+      const double allowed = limits.max_accel_mps2 * std::min(p.duration_s, ps[k - 1].duration_s);
+      if (dv > allowed * (1.0 + kRel) + 1e-12)
+        out.push_back(at + "changes airspeed by " + format_exact(dv) + " m/s, above " +
+                      format_exact(allowed) + " m/s (max_accel_mps2)");
+    }
+    if (!fixed_wing)
+      continue;
+    const double bank = bank_angle_rad(p, gravity_mps2) * kDeg;
+    if (std::abs(bank) > limits.max_bank_deg * (1.0 + kRel))
+      out.push_back(at + "banks " + format_exact(bank) + " deg, beyond max_bank_deg " +
+                    format_exact(limits.max_bank_deg));
+    const double before = k > 0 ? bank_angle_rad(ps[k - 1], gravity_mps2) * kDeg : 0.0;
+    const double window = k > 0 ? roll_transition_s(ps[k - 1].duration_s, p.duration_s)
+                                : roll_transition_s(p.duration_s, p.duration_s);
+    const double allowed = limits.max_roll_rate_deg_s * window;
+    if (std::abs(bank - before) > allowed * (1.0 + kRel) + 1e-9)
+      out.push_back(at + "rolls " + format_exact(std::abs(bank - before)) + " deg in " +
+                    format_exact(window) + " s, above max_roll_rate_deg_s " +
+                    format_exact(limits.max_roll_rate_deg_s));
+  }
+  return out;
+}
 
 void gauss_legendre(std::size_t n, std::vector<double>& nodes, std::vector<double>& weights) {
   if (n == 0)
@@ -78,15 +145,20 @@ void TrajectoryProblemOptions::validate() const {
   }
   require_non_negative(clearance_m, "trajectory problem clearance_m");
   require_non_negative(terrain_clearance_m, "trajectory problem terrain_clearance_m");
-  require_non_negative(airspeed_min_mps, "trajectory problem airspeed_min_mps");
-  require_non_negative(airspeed_max_mps, "trajectory problem airspeed_max_mps");
-  if (airspeed_max_mps > 0.0 && airspeed_max_mps <= airspeed_min_mps) {
-    throw InputError("trajectory problem airspeed_max_mps (" + format_exact(airspeed_max_mps) +
-                     ") must exceed airspeed_min_mps (" + format_exact(airspeed_min_mps) + ")");
-  }
+  limits.validate();
   require_positive(max_turn_rate_radps, "trajectory problem max_turn_rate_radps");
   require_non_negative(max_climb_rate_mps, "trajectory problem max_climb_rate_mps");
-  require_positive(min_duration_s, "trajectory problem min_duration_s");
+  if (risk_budget_per_mission && risk_budget_per_h)
+    throw InputError(
+        "trajectory problem: give at most one of risk_budget_per_mission and "
+        "risk_budget_per_h");
+  if (risk_budget_per_mission)
+    require_positive(*risk_budget_per_mission, "trajectory problem risk_budget_per_mission");
+  if (risk_budget_per_h)
+    require_positive(*risk_budget_per_h, "trajectory problem risk_budget_per_h");
+  for (std::size_t k = 0; k < risk_correction_per_mission.size(); ++k)
+    require_finite(risk_correction_per_mission[k],
+                   "trajectory problem risk_correction_per_mission[" + std::to_string(k) + "]");
   require_finite(max_duration_factor, "trajectory problem max_duration_factor");
   if (!(max_duration_factor > 1.0)) {
     throw InputError("trajectory problem max_duration_factor must be > 1, got " +
@@ -110,11 +182,22 @@ TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& sc
     throw InputError("trajectory problem: the start trajectory has no primitives");
   const Vehicle& v = scene_.vehicle;
   const bool fixed = v.type == VehicleType::fixed_wing;
-  const double vmin = options_.airspeed_min_mps > 0.0 ? options_.airspeed_min_mps
-                                                      : (fixed ? 0.25 * v.cruise_speed_mps : 0.0);
-  const double vmax = options_.airspeed_max_mps > 0.0
-                          ? options_.airspeed_max_mps
+  if (!options_.risk_correction_per_mission.empty() &&
+      options_.risk_correction_per_mission.size() != start_.size())
+    throw InputError(
+        "trajectory problem: " + std::to_string(options_.risk_correction_per_mission.size()) +
+        " risk corrections for " + std::to_string(start_.size()) + " primitives");
+  const FlightLimits& lim = options_.limits;
+  const double vmin =
+      lim.min_airspeed_mps > 0.0 ? lim.min_airspeed_mps : (fixed ? 0.25 * v.cruise_speed_mps : 0.0);
+  const double vmax = lim.max_airspeed_mps > 0.0
+                          ? lim.max_airspeed_mps
                           : (fixed ? 2.0 * v.cruise_speed_mps : v.rotorcraft.max_speed_mps);
+  if (!(vmax > vmin))
+    throw InputError("trajectory problem: the airspeed band [" + format_exact(vmin) + ", " +
+                     format_exact(vmax) + "] m/s is empty (planning min/max_airspeed_mps)");
+  vmin_ = vmin;
+  vmax_ = vmax;
   if (options_.clearance_m == 0.0)
     options_.clearance_m = field_.geometry().cell_m;
   // Scales: one unit of each variable moves the primitive's end by a similar few tens of
@@ -143,10 +226,10 @@ TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& sc
       throw InputError(where + "climb rate " + format_exact(p.climb_rate_mps) +
                        " m/s exceeds the bound " + format_exact(climb) + " m/s");
     }
-    const double lo[4] = {vmin, -climb, -options_.max_turn_rate_radps,
-                          std::min(options_.min_duration_s, dt)};
+    // min_primitive_s is a hard bound (a shorter start primitive is clamped by start_point()).
+    const double lo[4] = {vmin, -climb, -options_.max_turn_rate_radps, lim.min_primitive_s};
     const double hi[4] = {vmax, climb, options_.max_turn_rate_radps,
-                          options_.max_duration_factor * dt};
+                          std::max(options_.max_duration_factor * dt, 2.0 * lim.min_primitive_s)};
     const double sc4[4] = {sv, 2.0 / dt, 0.1 / dt, 0.1 * dt};
     for (int i = 0; i < 4; ++i) {
       scale_.push_back(sc4[i]);
@@ -169,6 +252,13 @@ TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& sc
     nodes_.push_back(nodes);
     weights_.push_back(weights);
   }
+  floor_m_ = dilated_floor(scene_.layers);
+  // The start pose and the goal are given: where either lies closer to the border than the
+  // footprint's reach, the route may come as close as the closer of them (no nearer).
+  footprint_reach_m_ = std::min({field_.scaling().footprint_reach_m,
+                                 field_.border_distance_m(start_.start().position_ned_m.head<2>()),
+                                 field_.border_distance_m(goal_.position_ned_m.head<2>())});
+  footprint_reach_m_ = std::max(footprint_reach_m_, 0.0);
   add_constraint_names();
   const double start_value =
       surrogate_risk_per_mission(start_) + options_.lambda_per_s * start_.duration_s();
@@ -190,7 +280,18 @@ void TrajectoryProblem::add_constraint_names() {
     constraint_names_.push_back(p + "airspeed above sink rate");
     constraint_names_.push_back(p + "end above min altitude");
     constraint_names_.push_back(p + "end below max altitude");
+    if (fixed) {
+      constraint_names_.push_back(p + "bank (right)");
+      constraint_names_.push_back(p + "bank (left)");
+      constraint_names_.push_back(p + "roll rate (right)");
+      constraint_names_.push_back(p + "roll rate (left)");
+    }
+    if (k > 0) {
+      constraint_names_.push_back(p + "acceleration");
+      constraint_names_.push_back(p + "deceleration");
+    }
   }
+
   for (const char* name :
        {"goal north (short)", "goal north (beyond)", "goal east (short)", "goal east (beyond)"})
     constraint_names_.push_back(name);
@@ -204,8 +305,17 @@ void TrajectoryProblem::add_constraint_names() {
     for (std::size_t i = 1; i <= clearance_samples_[k]; ++i) {
       constraint_names_.push_back("primitive " + std::to_string(k) + " clearance at " +
                                   std::to_string(i) + "/" + std::to_string(clearance_samples_[k]));
+      constraint_names_.push_back("primitive " + std::to_string(k) +
+                                  " footprint inside the map at " + std::to_string(i) + "/" +
+                                  std::to_string(clearance_samples_[k]));
+      if (floor_m_)
+        constraint_names_.push_back("primitive " + std::to_string(k) + " terrain clearance at " +
+                                    std::to_string(i) + "/" +
+                                    std::to_string(clearance_samples_[k]));
     }
   }
+  if (options_.risk_budget_per_mission || options_.risk_budget_per_h)
+    constraint_names_.push_back("risk budget");
 }
 
 std::vector<double> TrajectoryProblem::to_variables(const Trajectory& trajectory) const {
@@ -251,25 +361,54 @@ Trajectory TrajectoryProblem::to_trajectory(const std::vector<double>& x) const 
   return Trajectory(start_.start(), std::move(primitives));
 }
 
-double TrajectoryProblem::surrogate_risk_per_mission(const Trajectory& trajectory) const {
+std::vector<double> TrajectoryProblem::start_point() const {
+  std::vector<double> x = to_variables(start_);
+  for (std::size_t j = 0; j < x.size(); ++j)
+    x[j] = std::clamp(x[j], lower_[j], upper_[j]);
+  return x;
+}
+
+// The field at the footprint's centre (offset ahead along the heading), scaled for the
+// primitive's airspeed and altitude, integrated over the primitive (Gauss-Legendre).
+double TrajectoryProblem::primitive_risk(const Trajectory& trajectory, std::size_t k) const {
+  const std::vector<double>& nodes = nodes_[k];
+  const std::vector<double>& weights = weights_[k];
+  const Primitive& p = trajectory.primitives()[k];
+  const FlightScaling& s = field_.scaling();
+  const double dt = p.duration_s;
+  double sum = 0.0;
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const State st = trajectory.state_in_primitive(k, 0.5 * dt * (1.0 + nodes[i]));
+    const Vec2 at = st.position_ne() +
+                    s.offset_ahead_m * Vec2(std::cos(st.heading_rad), std::sin(st.heading_rad));
+    sum += weights[i] * field_.rate_per_h(at) * s.factor(p.airspeed_mps, st.altitude_m());
+  }
+  return 0.5 * dt * sum / kSecondsPerHour;
+}
+
+std::vector<double> TrajectoryProblem::surrogate_primitive_risks(
+    const Trajectory& trajectory) const {
   if (trajectory.size() != start_.size()) {
     throw InputError("trajectory problem: trajectory has " + std::to_string(trajectory.size()) +
                      " primitives, the problem " + std::to_string(start_.size()));
   }
+  std::vector<double> out;
+  for (std::size_t k = 0; k < trajectory.size(); ++k)
+    out.push_back(primitive_risk(trajectory, k));
+  return out;
+}
+
+double TrajectoryProblem::surrogate_risk_per_mission(const Trajectory& trajectory) const {
   double risk = 0.0;
-  for (std::size_t k = 0; k < trajectory.size(); ++k) {
-    const std::vector<double>& nodes = nodes_[k];
-    const std::vector<double>& weights = weights_[k];
-    const std::size_t n = nodes.size();
-    const double dt = trajectory.primitives()[k].duration_s;
-    double sum = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const double tau = 0.5 * dt * (1.0 + nodes[i]);
-      sum += weights[i] * field_.rate_per_h(trajectory.state_in_primitive(k, tau).position_ne());
-    }
-    risk += 0.5 * dt * sum / kSecondsPerHour;
-  }
+  for (double r : surrogate_primitive_risks(trajectory))
+    risk += r;
+  for (double c : options_.risk_correction_per_mission)
+    risk += c;
   return risk;
+}
+
+double bank_angle_rad(const Primitive& p, double gravity_mps2) {
+  return std::atan(p.airspeed_mps * p.turn_rate_radps / gravity_mps2);
 }
 
 ProblemValues TrajectoryProblem::evaluate(const std::vector<double>& x) const {
@@ -317,7 +456,9 @@ ProblemValues TrajectoryProblem::evaluate(const std::vector<double>& x) const {
       push(f.lift_coefficient_margin.value_or(-v.fixed_wing.cl_max), v.fixed_wing.cl_max,
            "lift coefficient");
     }
-    push(f.power_margin_w, v.max_power_w, "power");
+    // The power reserve: P_n <= (1 - reserve) P_max.
+    push(f.power_margin_w - options_.limits.power_reserve_fraction * v.max_power_w, v.max_power_w,
+         "power");
     if (!fixed)
       push(f.airspeed_margin_mps.value_or(0.0), v.rotorcraft.max_speed_mps, "airspeed");
     const double speed = x[4 * k] * scale_[4 * k];
@@ -326,6 +467,33 @@ ProblemValues TrajectoryProblem::evaluate(const std::vector<double>& x) const {
     const double h = trajectory.primitive_start(k + 1).altitude_m();
     out.constraints.push_back((h - options_.min_altitude_m) / hscale - kLimitInset);
     out.constraints.push_back((options_.max_altitude_m - h) / hscale - kLimitInset);
+    const FlightLimits& lim = options_.limits;
+    if (fixed) {
+      const double g = options_.gravity_mps2;
+      const double max_bank = lim.max_bank_deg * kPi / 180.0;
+      const double tan_max = std::tan(max_bank);
+      const double lateral = primitives[k].airspeed_mps * primitives[k].turn_rate_radps / g;
+      out.constraints.push_back((tan_max - lateral) / tan_max - kLimitInset);
+      out.constraints.push_back((tan_max + lateral) / tan_max - kLimitInset);
+      // Roll from the previous primitive's bank (wings level before the first) within the
+      // transition time (FlightLimits::max_roll_rate_deg_s).
+      const double before = k > 0 ? bank_angle_rad(primitives[k - 1], g) : 0.0;
+      const double window =
+          k > 0 ? roll_transition_s(primitives[k - 1].duration_s, primitives[k].duration_s)
+                : roll_transition_s(primitives[k].duration_s, primitives[k].duration_s);
+      const double allowed = lim.max_roll_rate_deg_s * kPi / 180.0 * window;
+      const double step = bank_angle_rad(primitives[k], g) - before;
+      const double roll_scale = lim.max_roll_rate_deg_s * kPi / 180.0;
+      out.constraints.push_back((allowed - step) / roll_scale - kLimitInset);
+      out.constraints.push_back((allowed + step) / roll_scale - kLimitInset);
+    }
+    if (k > 0) {
+      const double allowed =
+          lim.max_accel_mps2 * std::min(primitives[k - 1].duration_s, primitives[k].duration_s);
+      const double step = primitives[k].airspeed_mps - primitives[k - 1].airspeed_mps;
+      out.constraints.push_back((allowed - step) / lim.max_accel_mps2 - kLimitInset);
+      out.constraints.push_back((allowed + step) / lim.max_accel_mps2 - kLimitInset);
+    }
   }
   // Goal: the inscribed square of the position disc and linear heading/altitude bands, all at
   // kGoalShare of the tolerance, so that gradients are informative at the goal itself (a
@@ -350,25 +518,40 @@ ProblemValues TrajectoryProblem::evaluate(const std::vector<double>& x) const {
   out.constraints.push_back((atol - dh) / atol);
   out.constraints.push_back((atol + dh) / atol);
   const double cell = field_.geometry().cell_m;
+  // 5% of a cell above the reach: the track may bow out between two samples, the exact check
+  // of violations() looks every quarter cell.
+  const double reach = std::max(options_.clearance_m, footprint_reach_m_ + 0.05 * cell);
   double risk = 0.0;
   for (std::size_t k = 0; k < primitives.size(); ++k) {
-    const std::vector<double>& nodes = nodes_[k];
-    const std::vector<double>& weights = weights_[k];
+    risk += primitive_risk(trajectory, k);
+    if (!options_.risk_correction_per_mission.empty())
+      risk += options_.risk_correction_per_mission[k];
     const double dt = primitives[k].duration_s;
-    double sum = 0.0;
-    for (std::size_t i = 0; i < nodes.size(); ++i) {
-      const Vec2 p = trajectory.state_in_primitive(k, 0.5 * dt * (1.0 + nodes[i])).position_ne();
-      sum += weights[i] * field_.rate_per_h(p);
-    }
-    risk += 0.5 * dt * sum / kSecondsPerHour;
     const std::size_t samples = clearance_samples_[k];
     for (std::size_t i = 1; i <= samples; ++i) {
       const double tau = dt * static_cast<double>(i) / static_cast<double>(samples);
-      const Vec2 p = trajectory.state_in_primitive(k, std::min(tau, dt)).position_ne();
+      const State s = trajectory.state_in_primitive(k, std::min(tau, dt));
+      const Vec2 p = s.position_ne();
       out.constraints.push_back((field_.clearance_m(p) - options_.clearance_m) / cell);
+      // Off the map is not safe: the footprint's reach stays inside it (issue 11 part 3).
+      out.constraints.push_back((field_.border_distance_m(p) - reach) / cell);
+      if (floor_m_) {
+        const double above = s.altitude_m() - sample_bicubic(*floor_m_, p);
+        out.constraints.push_back((above - options_.terrain_clearance_m) / hscale - kLimitInset);
+      }
     }
   }
-  out.objective = (risk + options_.lambda_per_s * trajectory.duration_s()) / objective_scale_;
+  const double duration = trajectory.duration_s();
+  if (options_.risk_budget_per_mission || options_.risk_budget_per_h) {
+    const double budget = options_.risk_budget_per_mission
+                              ? *options_.risk_budget_per_mission
+                              : *options_.risk_budget_per_h * duration / kSecondsPerHour;
+    const double scale = options_.risk_budget_per_mission
+                             ? *options_.risk_budget_per_mission
+                             : *options_.risk_budget_per_h * start_.duration_s() / kSecondsPerHour;
+    out.constraints.push_back((budget - risk) / scale);
+  }
+  out.objective = (risk + options_.lambda_per_s * duration) / objective_scale_;
   return out;
 }
 
@@ -418,6 +601,19 @@ std::vector<std::string> TrajectoryProblem::violations(const Trajectory& traject
     if (!feas[k].feasible)
       out.push_back("primitive " + std::to_string(k) + " infeasible: " + feas[k].reason);
   }
+  const bool fixed = scene_.vehicle.type == VehicleType::fixed_wing;
+  for (std::string& s : flight_limit_violations(trajectory, options_.limits, fixed, vmin_, vmax_,
+                                                options_.gravity_mps2))
+    out.push_back(std::move(s));
+  for (std::size_t k = 0; k < feas.size(); ++k) {
+    const double reserve = options_.limits.power_reserve_fraction * scene_.vehicle.max_power_w;
+    if (feas[k].feasible && feas[k].power_margin_w < reserve) {
+      out.push_back("primitive " + std::to_string(k) + " needs " +
+                    format_exact(feas[k].power_required_w) + " W, above " +
+                    format_exact(scene_.vehicle.max_power_w - reserve) +
+                    " W (max power less the power_reserve_fraction)");
+    }
+  }
   // Altitude is linear in time within a primitive, so its ends bound it.
   constexpr double kSlack_m = 1e-6;  // rounding of the closed-form end states
   for (std::size_t k = 0; k <= trajectory.size(); ++k) {
@@ -454,6 +650,13 @@ std::vector<std::string> TrajectoryProblem::violations(const Trajectory& traject
     const auto cell = layers.geometry().cell_of(p);
     if (!cell) {
       out.push_back(at + " is outside the map");
+      break;
+    }
+    const double reach = footprint_reach_m_;
+    if (field_.border_distance_m(p) < reach - kSlack_m) {
+      out.push_back(at + " is " + format_exact(field_.border_distance_m(p)) +
+                    " m from the map border, within the footprint's reach of " +
+                    format_exact(reach) + " m");
       break;
     }
     if (layers.is_no_fly(p)) {

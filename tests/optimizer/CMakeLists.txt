@@ -15,5 +15,6 @@ riskplan_add_test(optimizer_nlp_tests
     nlp_solver_test.cpp
     nlopt_solver_test.cpp
     ipopt_solver_test.cpp
+    nlp_known_optimum_test.cpp
     plan_pipeline_test.cpp
   DEPS riskplan::optimizer riskplan::missions)

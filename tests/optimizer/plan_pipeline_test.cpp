@@ -48,9 +48,10 @@ TEST_F(PlanPipelineTest, PlansAroundTheBlobAndTheRefinementNeverWorsensTheRoute)
   ASSERT_TRUE(refined.refinement.has_value());
   const RefinementResult& r = *refined.refinement;
   EXPECT_LE(r.final_objective, r.start_objective) << r.reason;
-  // The start of the NLP is the lattice route (merged): same exact risk.
-  EXPECT_NEAR(r.start_fatalities_per_mission, lattice_only.risk.fatalities_per_mission,
-              1e-9 * lattice_only.risk.fatalities_per_mission);
+  // The start of the NLP is the lattice route, merged and with primitives shorter than
+  // min_primitive_s blended into their neighbours: the same flight time (rounding only).
+  EXPECT_NEAR(r.start_objective - r.start_fatalities_per_mission,
+              1e-9 * lattice_only.trajectory.duration_s(), 1e-12 * r.start_objective);
   EXPECT_TRUE(refined.feasible);
   for (const State& s : refined.trajectory.sample_by_distance(2.0))
     ASSERT_FALSE(blob.layers().is_no_fly(s.position_ne()));

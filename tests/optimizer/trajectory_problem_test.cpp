@@ -141,7 +141,7 @@ TEST_F(TrajectoryProblemTest, RefusesAnEmptyStartAndAStartOutsideTheBounds) {
   EXPECT_THROW(TrajectoryProblem(field, blob.scene(), Trajectory{}, test::BlobScene::goal()),
                InputError);
   TrajectoryProblemOptions o = test::BlobScene::options(0.0);
-  o.airspeed_max_mps = 15.0;  // the detour flies at 18 m/s
+  o.limits.max_airspeed_mps = 15.0;  // the detour flies at 18 m/s
   try {
     TrajectoryProblem(field, blob.scene(), test::BlobScene::detour(), test::BlobScene::goal(), o);
     FAIL() << "no exception";

@@ -41,7 +41,7 @@ struct PlanArgs {
   std::string pareto;  // comma-separated lambdas
   std::string out_dir;
   std::size_t nlp_iterations = 300;
-  double nlp_seconds = 20.0;
+  std::optional<double> time_limit_s;    // NLP wall-clock limit; none by default (deterministic)
   std::optional<double> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   CommonOptions common;
 };
@@ -130,14 +130,26 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r,
   if (r.refinement) {
     nlp = {{"status", r.refinement->summary.status},
            {"iterations", r.refinement->summary.iterations},
+           {"evaluations", r.refinement->summary.evaluations},
+           {"rounds", r.refinement->rounds},
+           {"improved", r.refinement->improved},
            {"seconds", r.refinement->summary.seconds},
-           {"improvement", nlp_improvement(r)}};
+           {"improvement", nlp_improvement(r)},
+           {"field_fatalities_per_mission",
+            number_or_null(r.refinement->field_fatalities_per_mission)}};
   }
+  const double exact = r.risk.fatalities_per_mission;
+  const double surrogate = r.surrogate_fatalities_per_mission;
   return {{"method", args.evaluator.method},
           {"solver", args.solver},
+          {"status", to_string(r.status)},
           {"planned",
-           {{"fatalities_per_mission", number_or_null(r.risk.fatalities_per_mission)},
+           {{"fatalities_per_mission", number_or_null(exact)},
             {"fatalities_per_flight_hour", number_or_null(r.risk.fatalities_per_flight_hour)},
+            {"surrogate_fatalities_per_mission", number_or_null(surrogate)},
+            {"surrogate_error_relative",
+             exact > 0.0 ? number_or_null((surrogate - exact) / exact) : nlohmann::json(nullptr)},
+            {"lost_mass", number_or_null(r.risk.lost_mass)},
             {"duration_s", r.trajectory.duration_s()},
             {"length_m", r.trajectory.length_m()},
             {"feasible", r.feasible},
@@ -166,7 +178,8 @@ void print_text(const PlanArgs& args, const PlanResult& r, const std::vector<Bas
             << (r.feasible ? "feasible" : "NOT feasible") << "\n";
   std::cout << "  risk " << format_number(r.risk.fatalities_per_mission)
             << " fatalities per mission, " << format_number(r.risk.fatalities_per_flight_hour)
-            << " per flight hour\n";
+            << " per flight hour (exact " << args.evaluator.method << "; the optimiser's surrogate "
+            << format_number(r.surrogate_fatalities_per_mission) << ")\n";
   std::cout << "  #  airspeed_mps  climb_rate_mps  turn_rate_radps  duration_s  margins\n";
   for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
     const Primitive& p = r.trajectory.primitives()[k];
@@ -284,7 +297,7 @@ int run_plan(PlanArgs& args) {
   options.solver = args.solver;
   options.lambda_per_s = args.lambda_per_s.value_or(mission.planning.lambda_per_s);
   options.nlp.max_iterations = args.nlp_iterations;
-  options.nlp.max_seconds = args.nlp_seconds;
+  options.nlp.time_limit_s = args.time_limit_s;
   RiskBudget budget;
   budget.per_h = args.budget_per_h;
   budget.per_mission = args.budget_per_mission;
@@ -295,6 +308,17 @@ int run_plan(PlanArgs& args) {
   const bool with_budget = budget.per_h || budget.per_mission;
   const PlanResult result =
       with_budget ? pipeline.plan_within_budget(budget, options).plan : pipeline.plan(options);
+  if (result.status == PlanStatus::over_budget) {
+    // Exit 3, but show the lowest exact risk found and its route (issue 11 part 2).
+    std::cerr << mission.file.string() << ": no route within the risk budget: " << result.message
+              << "\n";
+    const auto base = baselines(mission, *evaluator, scene);
+    if (args.common.json)
+      print_json(plan_json(args, result, base));
+    else if (!args.common.quiet)
+      print_text(args, result, base);
+    return exit_for(result.status);
+  }
   if (result.status != PlanStatus::planned) {
     const std::string message = mission.file.string() + ": no route planned (" +
                                 std::string(to_string(result.status)) + "): " + result.message;
@@ -349,7 +373,9 @@ void register_plan_command(CLI::App& app, int& exit_code) {
                   "Folder for plan_primitives.csv, plan_mission.yaml, plan_map.png (and pareto.*)");
   cmd->add_option("--nlp-iterations", args->nlp_iterations, "Iteration limit of the NLP")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--nlp-seconds", args->nlp_seconds, "Wall-time limit of the NLP [s]")
+  cmd->add_option("--time-limit-s", args->time_limit_s,
+                  "Wall-clock limit of the NLP [s] (default none: the result then depends only "
+                  "on the inputs; a stopped run reports nlp.status time_limit)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-risk", args->max_risk_per_h,
                   "Exit code 1 when the planned route is above this [fatalities per flight hour]")

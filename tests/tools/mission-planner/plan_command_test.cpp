@@ -136,6 +136,76 @@ TEST(PlanCommand, ABudgetBelowTheMinimumRiskExitsWithCodeThree) {
   EXPECT_NE(r.stderr_text.find("exceeds the risk budget"), std::string::npos) << r.stderr_text;
 }
 
+// Timing fields removed (recursively), for byte comparisons of two runs.
+nlohmann::json without_timing(nlohmann::json j) {
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      if (it.key() != "seconds")
+        out[it.key()] = without_timing(it.value());
+    }
+    return out;
+  }
+  if (j.is_array()) {
+    for (auto& v : j)
+      v = without_timing(v);
+  }
+  return j;
+}
+
+// Issue 11 part 4: no clock in the NLP by default, so two runs and any thread count agree.
+TEST(PlanCommand, TwoRunsAndOneOrTwoThreadsGiveTheSameJson) {
+  TempDir dir;
+  const std::string base = "plan " + shell_quote(write_mission(dir, kGoal)) +
+                           " --json --solver nlopt --nlp-iterations 30 --seed 7";
+  const auto a = run_planner(base + " --threads 1");
+  const auto b = run_planner(base + " --threads 1");
+  const auto c = run_planner(base + " --threads 2");
+  ASSERT_EQ(a.exit_code, 0) << a.stderr_text;
+  ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
+  const auto ja = without_timing(nlohmann::json::parse(a.stdout_text));
+  EXPECT_EQ(ja.dump(), without_timing(nlohmann::json::parse(b.stdout_text)).dump());
+  EXPECT_EQ(ja.dump(), without_timing(nlohmann::json::parse(c.stdout_text)).dump());
+  EXPECT_NE(ja.at("nlp").at("status"), "time_limit");
+}
+
+// Issue 11 parts 1-2: the surrogate is reported next to the exact risk, and a budget bounds the
+// exact risk of the returned route (or the exit code is 3 with the lowest risk found).
+TEST(PlanCommand, ABudgetBoundsTheExactRiskOrExitsThreeWithTheLowestRiskFound) {
+  TempDir dir;
+  const std::string mission = shell_quote(write_mission(dir, kGoal));
+  const auto free = run_planner("plan " + mission + " --json --lambda 0 --nlp-iterations 40");
+  ASSERT_EQ(free.exit_code, 0) << free.stderr_text;
+  const auto jf = nlohmann::json::parse(free.stdout_text);
+  const double optimum = jf.at("planned").at("fatalities_per_mission").get<double>();
+  const double surrogate = jf.at("planned").at("surrogate_fatalities_per_mission").get<double>();
+  // Corrected by the exact per-primitive risks, the surrogate is within 5% at the route.
+  EXPECT_NEAR(surrogate, optimum, 0.05 * optimum);
+  EXPECT_NEAR(jf.at("planned").at("surrogate_error_relative").get<double>(),
+              (surrogate - optimum) / optimum, 1e-12);  // the same two numbers
+  std::ostringstream just_above;
+  just_above.precision(17);
+  just_above << 1.02 * optimum;
+  const auto met = run_planner("plan " + mission + " --json --nlp-iterations 40" +
+                               " --risk-budget-per-mission " + just_above.str());
+  ASSERT_EQ(met.exit_code, 0) << met.stderr_text;
+  EXPECT_LE(nlohmann::json::parse(met.stdout_text)
+                .at("planned")
+                .at("fatalities_per_mission")
+                .get<double>(),
+            1.02 * optimum);
+  std::ostringstream below;
+  below.precision(17);
+  below << 0.5 * optimum;
+  const auto over = run_planner("plan " + mission + " --json --nlp-iterations 40" +
+                                " --risk-budget-per-mission " + below.str());
+  EXPECT_EQ(over.exit_code, 3) << over.stdout_text;
+  const auto jo = nlohmann::json::parse(over.stdout_text);
+  EXPECT_EQ(jo.at("status"), "over_budget");
+  EXPECT_GT(jo.at("planned").at("fatalities_per_mission").get<double>(), 0.5 * optimum);
+  EXPECT_FALSE(jo.at("planned").at("primitives").empty());
+}
+
 TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {
   TempDir dir;
   const auto r = run_planner("plan " + shell_quote(write_mission(dir, "")) + " --solver none");

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,9 @@ struct NlpOptions {
   /// >= 1. Ipopt: its iterations; SLSQP: gradient evaluations (SQP steps and line-search
   /// trials); COBYLA: max_iterations x (n + 1) evaluations, a simplex's worth per iteration.
   std::size_t max_iterations = 300;
-  double max_seconds = 30.0;         ///< wall-time limit [s], > 0
+  /// Wall-clock limit [s], > 0; absent (the default): none, so that the result depends only on
+  /// the inputs (issue 11 part 4). A solve it stops reports status "time_limit".
+  std::optional<double> time_limit_s;
   double relative_tolerance = 1e-6;  ///< on the objective (and x for NLopt), > 0
   /// On the scaled constraints, > 0 and <= 1e-4 (the problem keeps 1e-3 of every limit and 1% of
   /// every goal tolerance in reserve, so a point this close to feasible passes the exact checks).
@@ -31,9 +34,11 @@ struct NlpOptions {
 
 /// What a solve did.
 struct NlpSummary {
-  std::string solver;      ///< "nlopt-slsqp", "nlopt-cobyla", "ipopt"
-  std::string status;      ///< the backend's status name, e.g. "FTOL_REACHED", "Solve_Succeeded"
-  bool converged = false;  ///< the backend reports success
+  std::string solver;  ///< "nlopt-slsqp", "nlopt-cobyla", "ipopt"
+  /// The backend's status name, e.g. "FTOL_REACHED", "Solve_Succeeded"; "time_limit" when the
+  /// wall-clock limit stopped it.
+  std::string status;
+  bool converged = false;       ///< the backend reports success
   std::size_t iterations = 0;   ///< solver iterations
   std::size_t evaluations = 0;  ///< evaluations of (f, g), finite differences included
   double seconds = 0.0;
@@ -71,6 +76,15 @@ struct RefinementResult {
   /// Why the start was kept (empty when improved): e.g. "the solver's trajectory breaks
   /// constraints: ..." or "the solver's trajectory is worse: ...".
   std::string reason;
+  /// The surrogate the NLP minimised, at the returned trajectory [fatalities per mission]: the
+  /// corrected field (TrajectoryProblemOptions::risk_correction_per_mission) of the last round
+  /// that moved the route; and the uncorrected field alone.
+  double surrogate_fatalities_per_mission = 0.0;
+  double field_fatalities_per_mission = 0.0;
+  /// Solves made: each re-corrects the surrogate with the exact per-primitive risks of the
+  /// current route and solves again from it (PlanPipeline), until the surrogate is within 1% of
+  /// the exact risk at the solve's answer or a round gains nothing.
+  std::size_t rounds = 0;
   /// Relative improvement of the exact objective, (start - final) / start (0 when kept).
   double improvement() const;
 };

@@ -51,7 +51,9 @@ enum class PlanStatus {
   start_blocked,  ///< the start is not a lattice pose or violates a hard constraint
   goal_blocked,   ///< every lattice state in the goal region violates a hard constraint
   no_path,        ///< no route within the limits
-  over_budget,    ///< even the minimum-risk route exceeds the risk budget
+  /// Even the lowest exact risk found (the refined minimum-risk route) exceeds the risk budget;
+  /// the result holds that route and its exact risk.
+  over_budget,
 };
 
 /// "planned", "start_blocked", "goal_blocked", "no_path", "over_budget".
@@ -66,6 +68,10 @@ struct PlanResult {
   std::optional<RefinementResult> refinement;  ///< present when a solver was asked for
   Trajectory trajectory;                       ///< the route flown: refined, or the lattice path
   RiskResult risk;  ///< the exact evaluator's risk of `trajectory` (when planned)
+  /// The surrogate the last optimisation step minimised, at `trajectory` [fatalities per
+  /// mission]: the NLP's corrected field when the refinement moved the route, else the
+  /// lattice's edge costs. Its error against `risk` is what `plan` reports.
+  double surrogate_fatalities_per_mission = 0.0;
   std::vector<PrimitiveFeasibility> feasibility;  ///< per primitive of `trajectory`
   bool feasible = false;                          ///< every primitive feasible (when planned)
 };
@@ -127,10 +133,13 @@ class PlanPipeline {
   /// One route for the options' lambda, refined when a solver is named. Never throws for a
   /// blocked or unreachable goal (the status says so); throws InputError for invalid options.
   PlanResult plan(const PlanOptions& options) const;
-  /// The fastest route whose risk meets the budget: lambda = 0 first (if even that breaks the
-  /// budget: over_budget, with the minimum-risk route), then x10 steps to bracket and
-  /// bisection on log lambda, keeping the best route that meets it. The refinement (if any) is
-  /// applied to the final route and kept only when it still meets the budget.
+  /// The fastest route whose EXACT risk meets the budget: lambda = 0 first; when that lattice
+  /// route breaks the budget, the NLP (if a solver is named) minimises its risk with the budget
+  /// as a constraint, and if the exact risk of the result still breaks it: over_budget, with the
+  /// lowest-risk route found. Otherwise x10 steps to bracket and bisection on log lambda over
+  /// lattice routes judged by their exact risk, keeping the fastest that meets it; the
+  /// refinement of that route carries the budget as an NLP constraint and is kept only when the
+  /// exact evaluator confirms the budget and the objective improves.
   BudgetResult plan_within_budget(const RiskBudget& budget, const PlanOptions& options,
                                   const BudgetSearchOptions& search = {}) const;
   /// Lattice routes (no refinement) for each lambda, in the order given.
@@ -144,7 +153,12 @@ class PlanPipeline {
 
  private:
   PlanResult lattice_route(double lambda_per_s, const PlanOptions& options) const;
-  void refine(PlanResult& result, const PlanOptions& options) const;
+  void refine(PlanResult& result, const PlanOptions& options,
+              const std::optional<RiskBudget>& budget = std::nullopt) const;
+  double exact_risk(const Trajectory& trajectory) const;
+  RefinementResult refine_rounds(const Trajectory& start, TrajectoryProblemOptions po,
+                                 const PlanOptions& options,
+                                 const std::optional<RiskBudget>& budget) const;
   void finish(PlanResult& result) const;
 
   const RiskEvaluator& evaluator_;

@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "riskplan/core/grid.hpp"
+#include "riskplan/risk/corridor_geometry.hpp"
 #include "riskplan/risk/evaluator.hpp"
 
 namespace riskplan {
@@ -21,6 +22,11 @@ struct RiskFieldOptions {
   double smoothing_sigma_m = 0.0;
   /// Uniform density of the calibration scene of for_linear_evaluator [people/m^2], > 0.
   double calibration_density_ppm2 = 1e-3;
+  /// How the evaluator treats the sheltering layer (must match it, as for the lattice's
+  /// StencilCostOptions): linear multiplies the density by 1 - S/10; fatality_001 is refused.
+  ShelteringModel sheltering = ShelteringModel::linear;
+  /// Share of a primitive's impact mass allowed beyond footprint_reach_m, in (0, 1).
+  double lost_mass_fraction = 1e-3;
 
   /// Throws InputError naming the field.
   void validate() const;
@@ -31,6 +37,23 @@ struct RiskFieldOptions {
 struct CalibrationFlight {
   double altitude_m = 100.0;   ///< above the reference point [m], > 0
   double airspeed_mps = 20.0;  ///< [m/s], > 0
+};
+
+/// How the rate of a linear evaluator depends on the flight (fitted by for_linear_evaluator to
+/// three calibration flights): rate(V, h) = rate_ref (V / V_ref)^a (h / h_ref)^b, and the
+/// footprint's centre lies offset_ahead_m ahead of the vehicle along its heading.
+struct FlightScaling {
+  double airspeed_ref_mps = 0.0;  ///< 0: no scaling (a risk map: rate per hour at its altitude)
+  double altitude_ref_m = 0.0;
+  double airspeed_exponent = 0.0;  ///< a
+  double altitude_exponent = 0.0;  ///< b
+  double offset_ahead_m = 0.0;     ///< footprint centre ahead of the vehicle [m]
+  /// Distance from the track within which all but lost_mass_fraction of the footprint's mass
+  /// falls [m] (0 for a risk map): the track must keep it from the map border.
+  double footprint_reach_m = 0.0;
+  /// The factor (V / V_ref)^a (h / h_ref)^b, 1 without scaling; V and h clamped to >= 10% of the
+  /// reference so a trial point of a solver stays finite.
+  double factor(double airspeed_mps, double altitude_m) const;
 };
 
 /// Smoothed risk rate and clearance over a grid. Immutable; const methods are thread-safe.
@@ -45,13 +68,17 @@ class RiskField {
             const RiskFieldOptions& options = {});
 
   /// For an evaluator that is linear in population density (DLA, SIF, path POF): the evaluator
-  /// scores a straight level flight over a uniform-density copy of the scene's map (no sheltering,
-  /// terrain, obstacles or no-fly) to get c = risk rate per unit density [fatalities per flight
-  /// hour per person/m^2] (000: p_F A_l for the DLA), and the field is c x density. The
-  /// surrogate ignores sheltering and the footprint's offset ahead of the vehicle (the smoothing
-  /// spreads it); the exact evaluator still scores every result. Blocked cells: the scene's
-  /// no-fly layer. Throws InputError when the map is too small for the calibration flight (the
-  /// message says so), for an invalid scene, flight or options.
+  /// scores straight level flights over a uniform-density copy of the scene's map (no sheltering,
+  /// terrain, obstacles or no-fly) at the flight's airspeed and altitude, at 1.25 x the airspeed
+  /// and at 1.5 x the altitude, to get c = risk rate per unit density [fatalities per flight
+  /// hour per person/m^2] (000: p_F A_l for the DLA) and its power-law dependence on speed and
+  /// altitude (scaling()); the field is c x the effective density rho (1 - p_S) of the
+  /// sheltering model, smoothed with the footprint's cross-track spread (at least one cell); the
+  /// footprint's centre offset ahead of the vehicle and its reach come from the per-cell
+  /// contributions of the first flight. The exact evaluator still scores every result (and the
+  /// NLP corrects this surrogate with it, see TrajectoryProblemOptions::risk_correction).
+  /// Blocked cells: the scene's no-fly layer. Throws InputError when the map is too small for the
+  /// calibration flight (the message says so), for an invalid scene, flight or options.
   static RiskField for_linear_evaluator(const RiskEvaluator& evaluator, const RiskScene& scene,
                                         const CalibrationFlight& flight,
                                         const RiskFieldOptions& options = {});
@@ -64,6 +91,8 @@ class RiskField {
   const Grid<double>& blocked_distance_m() const { return distance_; }
   /// The smoothing sigma actually used [m].
   double sigma_m() const { return sigma_m_; }
+  /// The flight dependence of the rate (no scaling for a field built from a risk map).
+  const FlightScaling& scaling() const { return scaling_; }
 
   /// Smoothed rate at a point [fatalities per flight hour], bicubic between cell centres. A
   /// point outside the map takes the value at the nearest point of the map (the clearance keeps
@@ -72,11 +101,14 @@ class RiskField {
   /// Clearance at a point [m]: min(bicubic blocked_distance_m, signed distance to the map border
   /// (negative outside)). Throws InputError for a non-finite point.
   double clearance_m(const Vec2& point_ne) const;
+  /// Signed distance from a point to the map border [m], negative outside.
+  double border_distance_m(const Vec2& point_ne) const;
 
  private:
   Grid<double> rate_;
   Grid<double> distance_;
   double sigma_m_ = 0.0;
+  FlightScaling scaling_;
 };
 
 /// Separable Gaussian smoothing of a grid with standard deviation sigma [m] (cut at 3 sigma,

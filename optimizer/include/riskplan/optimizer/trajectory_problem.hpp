@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "riskplan/optimizer/flight_limits.hpp"
 #include "riskplan/optimizer/risk_field.hpp"
 #include "riskplan/primitives/feasibility.hpp"
 #include "riskplan/primitives/trajectory.hpp"
@@ -53,20 +54,35 @@ struct TrajectoryProblemOptions {
   /// >= 0; 0 takes one cell. Samples are spaced at most 2 x clearance along a primitive of up to
   /// twice its start length, so the track between them cannot enter a blocked cell.
   double clearance_m = 0.0;
-  /// Smallest height above terrain plus obstacles of every track sample [m], >= 0; checked on the
-  /// result (violations() ), not an NLP constraint (the layers are piecewise constant).
+  /// Smallest height above terrain plus obstacles of every track sample [m], >= 0: an NLP
+  /// constraint at the clearance samples against the terrain + obstacle heights dilated by one
+  /// cell and interpolated C1 (when the scene has either layer), and an exact check of the
+  /// result (violations()).
   double terrain_clearance_m = 0.0;
   /// Gauss-Legendre nodes per primitive; 0: one per cell of the start primitive's ground length,
   /// within [4, 24]. Fixed for the whole solve so the objective stays smooth.
   std::size_t quadrature_points = 0;
-  double airspeed_min_mps = 0.0;     ///< 0: 0.25 x cruise (fixed wing) or 0 (rotorcraft)
-  double airspeed_max_mps = 0.0;     ///< 0: 2 x cruise (fixed wing) or the rotorcraft's top speed
+  /// Flyability limits, all hard (bounds or constraints, never bypassed; issue 11 part 5): the
+  /// airspeed band (0: 0.25 x cruise (fixed wing) or 0 (rotorcraft), and 2 x cruise or the
+  /// rotorcraft's top speed), min_primitive_s as the lower bound of every duration, the power
+  /// reserve, and for a fixed wing the bank limit and the roll-rate limit between consecutive
+  /// primitives (bank = atan(V chidot / g); the first primitive rolls from wings level), and the
+  /// acceleration limit between consecutive primitives (see FlightLimits for the transition
+  /// times). The footprint's reach (RiskField::scaling) must stay inside the map.
+  FlightLimits limits;
   double max_turn_rate_radps = 1.0;  ///< bound on |chidot| [rad/s], > 0
   double max_climb_rate_mps = 0.0;   ///< bound on |hdot| [m/s], >= 0; 0: a quarter of cruise
-  double min_duration_s = 0.5;       ///< shortest primitive [s], > 0
   /// Longest primitive as a multiple of its start duration, > 1.
   double max_duration_factor = 4.0;
   double gravity_mps2 = 9.80665;
+  /// Exact-minus-surrogate risk of each primitive at the point the surrogate was last corrected
+  /// [fatalities per mission], added to the surrogate (empty: none; else one per primitive). With
+  /// it the surrogate equals the exact evaluator at that point and keeps the field's gradients.
+  std::vector<double> risk_correction_per_mission;
+  /// Risk budget as an NLP constraint on the corrected surrogate risk: per mission, or per
+  /// flight hour of the trajectory's duration (at most one set; each > 0).
+  std::optional<double> risk_budget_per_mission;
+  std::optional<double> risk_budget_per_h;
 
   /// Throws InputError naming the field.
   void validate() const;
@@ -105,8 +121,10 @@ class TrajectoryProblem {
   const TrajectoryProblemOptions& options() const { return options_; }
   const RiskScene& scene() const { return scene_; }
 
-  /// Scaled variables of the start trajectory.
-  std::vector<double> start_point() const { return to_variables(start_); }
+  /// Scaled variables of the start trajectory, clamped into the bounds (a start primitive
+  /// shorter than min_primitive_s or outside the airspeed band is moved onto the bound; the
+  /// start then breaks constraints the solver must restore).
+  std::vector<double> start_point() const;
   /// Scaled bounds (same order as the variables).
   const std::vector<double>& lower_bounds() const { return lower_; }
   const std::vector<double>& upper_bounds() const { return upper_; }
@@ -125,20 +143,29 @@ class TrajectoryProblem {
   ProblemValues evaluate(const std::vector<double>& x) const;
   /// f, g and their central-difference derivatives (see the file comment for the step).
   ProblemDerivatives derivatives(const std::vector<double>& x) const;
-  /// Surrogate total risk of a trajectory [fatalities per mission] (the field integrated along
-  /// it with this problem's quadrature). Throws InputError when its primitive count differs from
-  /// the start's.
+  /// Surrogate total risk of a trajectory [fatalities per mission]: the field (at the footprint's
+  /// centre, scaled for each primitive's airspeed and altitude) integrated along it with this
+  /// problem's quadrature, plus the risk corrections. Throws InputError when its primitive count
+  /// differs from the start's.
   double surrogate_risk_per_mission(const Trajectory& trajectory) const;
+  /// The uncorrected surrogate risk of each primitive [fatalities per mission].
+  std::vector<double> surrogate_primitive_risks(const Trajectory& trajectory) const;
 
   /// Exact checks of a trajectory, each broken rule as one message: every primitive feasible
-  /// (check_feasibility), altitude within limits, the end within the goal's tolerances, and every
-  /// track sample (every quarter cell) inside the map, outside no-fly cells and at least
+  /// (check_feasibility) and within the flight limits (flight_limit_violations), altitude within
+  /// limits, the end within the goal's tolerances, and every track sample (every quarter cell)
+  /// inside the map with the footprint's reach, outside no-fly cells and at least
   /// terrain_clearance_m above terrain plus obstacles. Empty when all hold.
   std::vector<std::string> violations(const Trajectory& trajectory) const;
 
  private:
   Primitive primitive_of(const std::vector<double>& x, std::size_t k) const;
   void add_constraint_names();
+  double primitive_risk(const Trajectory& trajectory, std::size_t k) const;
+  double vmin_ = 0.0;
+  double vmax_ = 0.0;
+  std::optional<Grid<double>> floor_m_;  // terrain + obstacles, dilated by one cell
+  double footprint_reach_m_ = 0.0;       // distance the track keeps from the map border
 
   const RiskField& field_;
   const RiskScene& scene_;
@@ -155,6 +182,17 @@ class TrajectoryProblem {
   double objective_scale_ = 1.0;
   std::vector<std::string> constraint_names_;
 };
+
+/// Bank angle of a coordinated turn [rad]: atan(V chidot / g).
+double bank_angle_rad(const Primitive& p, double gravity_mps2);
+
+/// The flight limits a fixed wing (bank, roll rate) or any vehicle (min duration, airspeed
+/// band [vmin, vmax], acceleration) breaks, one message each (power is checked with the
+/// vehicle model by the caller). Empty when all hold. Slack 1e-9 relative for rounding.
+std::vector<std::string> flight_limit_violations(const Trajectory& trajectory,
+                                                 const FlightLimits& limits, bool fixed_wing,
+                                                 double vmin_mps, double vmax_mps,
+                                                 double gravity_mps2);
 
 /// Gauss-Legendre nodes on [-1, 1] and their weights (n >= 1), by Newton iteration on P_n to
 /// machine precision. Throws InputError for n = 0.
