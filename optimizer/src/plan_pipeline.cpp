@@ -343,8 +343,20 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     // budget as a constraint, and verify the answer with the exact evaluator.
     PlanOptions min_risk = options;
     min_risk.lambda_per_s = 0.0;
+    const PlanResult lattice_min_risk = best;
     refine(best, min_risk, budget);
     finish(best);
+    if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) &&
+        options.solver != "none") {
+      // The constrained solve found nothing within the budget: the unconstrained minimum-risk
+      // refinement may still (it starts without the budget's pull) and otherwise gives the
+      // lowest exact risk to report.
+      PlanResult unconstrained = lattice_min_risk;
+      refine(unconstrained, min_risk);
+      finish(unconstrained);
+      if (unconstrained.risk.fatalities_per_mission < best.risk.fatalities_per_mission)
+        best = std::move(unconstrained);
+    }
     if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s())) {
       best.status = PlanStatus::over_budget;
       best.message = "the lowest exact risk found (" +
