@@ -40,7 +40,8 @@ struct PlanArgs {
   std::optional<double> budget_per_mission;
   std::string pareto;  // comma-separated lambdas
   std::string out_dir;
-  std::size_t nlp_iterations = 300;
+  // The NLP stops on iterations, never on the clock: 100 per round keeps the city's runs short.
+  std::size_t nlp_iterations = 100;
   std::optional<double> time_limit_s;    // NLP wall-clock limit; none by default (deterministic)
   std::optional<double> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   CommonOptions common;
@@ -371,7 +372,8 @@ void register_plan_command(CLI::App& app, int& exit_code) {
                   "Comma-separated lambda values for a risk-time Pareto sweep (CSV/PNG in --out)");
   cmd->add_option("--out", args->out_dir,
                   "Folder for plan_primitives.csv, plan_mission.yaml, plan_map.png (and pareto.*)");
-  cmd->add_option("--nlp-iterations", args->nlp_iterations, "Iteration limit of the NLP")
+  cmd->add_option("--nlp-iterations", args->nlp_iterations,
+                  "Iteration limit of the NLP per round (default 100)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--time-limit-s", args->time_limit_s,
                   "Wall-clock limit of the NLP [s] (default none: the result then depends only "
