@@ -276,7 +276,7 @@ int run_plan(PlanArgs& args) {
     // Exit 3, but show the lowest exact risk found and its route (issue 11 part 2).
     std::cerr << mission.file.string() << ": no route within the risk budget: " << result.message
               << "\n";
-    const auto base = baselines(mission, *evaluator, scene);
+    const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene);
     if (args.common.json)
       print_json(plan_json(args, result, base));
     else if (!args.common.quiet)
