@@ -4,6 +4,7 @@ riskplan_add_module(core
   SOURCES
     src/error.cpp
     src/format.cpp
+    src/csv_writer.cpp
     src/types.cpp
     src/atmosphere.cpp
     src/random.cpp

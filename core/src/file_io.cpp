@@ -15,16 +15,48 @@ namespace riskplan {
 namespace fs = std::filesystem;
 namespace {
 
+// Built by appending: GCC 12 warns falsely (-Wrestrict) about "'" + std::string&&.
 std::string quoted(const fs::path& path) {
-  return "'" + path.string() + "'";
+  std::string out(1, '\'');
+  out += path.string();
+  out += '\'';
+  return out;
 }
 
-// A unique name beside `final_path`: same folder, so the rename stays on one file system.
+// A unique hidden name beside `final_path`: same folder, so the rename stays on one file system,
+// and the same extension, so writers that pick their format by it (GDAL, raster_io) still do.
 fs::path temporary_beside(const fs::path& final_path) {
   static std::atomic<unsigned> counter{0};
-  fs::path temp = final_path;
-  temp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  return temp;
+  std::string name(1, '.');  // appended: GCC 12 warns falsely about "." + std::string&&
+  name += final_path.stem().string();
+  name += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  name += final_path.extension().string();
+  return final_path.parent_path() / name;
+}
+
+// An output may replace a regular file, never a folder, device, FIFO or socket (as root a rename
+// would replace /dev/null itself).
+void require_replaceable(const fs::path& final_path) {
+  struct stat st {};
+  if (::stat(final_path.c_str(), &st) != 0)
+    return;
+  if (S_ISDIR(st.st_mode))
+    throw FileError(quoted(final_path) + ": is a folder, expected an output file name");
+  if (!S_ISREG(st.st_mode))
+    throw FileError(quoted(final_path) +
+                    ": is not a regular file (a device, FIFO or socket is never replaced)");
+}
+
+// Flushes a file another writer (GDAL, libpng) produced, so the rename publishes whole content.
+void sync_written(const fs::path& temp, const fs::path& target) {
+  const int fd = ::open(temp.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0)
+    throw FileError(quoted(target) + ": was not written (" + std::strerror(errno) + ")");
+  const bool synced = ::fsync(fd) == 0;
+  const std::string reason = synced ? "" : std::strerror(errno);
+  ::close(fd);
+  if (!synced)
+    throw FileError(quoted(target) + ": cannot flush: " + reason);
 }
 
 void write_all(int fd, std::string_view content, const fs::path& target) {
@@ -109,6 +141,7 @@ std::string read_regular_file(const fs::path& path, std::uint64_t max_bytes) {
 }
 
 void write_file_atomically(const fs::path& path, std::string_view content) {
+  require_replaceable(path);
   const fs::path temp = temporary_beside(path);
   write_and_sync(temp, content, path);
   rename_onto(temp, path);
@@ -145,16 +178,34 @@ void OutputSet::require_not_input(const fs::path& output) const {
 
 fs::path OutputSet::stage(const fs::path& final_path) {
   require_not_input(final_path);
-  staged_.push_back({final_path, temporary_beside(final_path)});
+  require_replaceable(final_path);
+  staged_.push_back({final_path, temporary_beside(final_path), false});
   return staged_.back().temp_path;
 }
 
 void OutputSet::stage_text(const fs::path& final_path, std::string_view content) {
   const fs::path temp = stage(final_path);
   write_and_sync(temp, content, final_path);
+  staged_.back().synced = true;
+}
+
+void OutputSet::stage_with(const fs::path& final_path,
+                           const std::function<void(const fs::path&)>& write) {
+  const fs::path temp = stage(final_path);
+  try {
+    write(temp);
+  } catch (const FileError& e) {  // the writer names the temporary file; name the output too
+    throw FileError(quoted(final_path) + ": cannot be written: " + e.what());
+  }
 }
 
 void OutputSet::commit() {
+  // Everything that can fail for lack of space or a missing file happens before the first rename.
+  for (auto& s : staged_) {
+    if (!s.synced)
+      sync_written(s.temp_path, s.final_path);
+    s.synced = true;
+  }
   for (const auto& s : staged_)
     rename_onto(s.temp_path, s.final_path);
   committed_ = true;

@@ -13,6 +13,28 @@ const NamedTrajectory* Mission::find_trajectory(const std::string& name) const {
   return it == trajectories.end() ? nullptr : &*it;
 }
 
+std::vector<std::filesystem::path> Mission::input_files() const {
+  std::vector<std::filesystem::path> out;
+  if (!file.empty())
+    out.push_back(file);
+  for (const LayerSource& source : layer_sources) {
+    out.push_back(source.file);
+    std::string ext = source.file.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext != ".shp")
+      continue;
+    for (const char* companion : {".shx", ".dbf", ".prj", ".cpg"}) {
+      std::filesystem::path other = source.file;
+      other.replace_extension(companion);
+      std::error_code ec;
+      if (std::filesystem::exists(other, ec))
+        out.push_back(other);
+    }
+  }
+  return out;
+}
+
 namespace missions_detail {
 namespace {
 

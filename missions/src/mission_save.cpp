@@ -8,6 +8,7 @@
 #include "mission_format.hpp"
 #include "mission_settings.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/missions/vehicle_catalogue.hpp"
 #include "vehicle_yaml.hpp"
@@ -240,12 +241,8 @@ std::string mission_to_yaml(const Mission& m, const fs::path& base_dir) {
 
 void save_mission(const Mission& mission, const fs::path& file) {
   const fs::path absolute = fs::absolute(file).lexically_normal();
-  const std::string text = mission_to_yaml(mission, absolute.parent_path());
-  std::ofstream out(absolute, std::ios::binary | std::ios::trunc);
-  out << text;
-  out.close();
-  if (!out)
-    throw FileError(file.string() + ": cannot write the mission file");
+  // Atomic: a failed write (full disk) leaves the previous file as it was.
+  write_file_atomically(absolute, mission_to_yaml(mission, absolute.parent_path()));
 }
 
 }  // namespace riskplan

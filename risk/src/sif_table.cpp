@@ -4,18 +4,22 @@
 #include <cstdio>
 #include <cstdlib>
 #include <istream>
+#include <iterator>
 #include <memory>
 #include <ostream>
 #include <set>
 #include <sstream>
 #include <utility>
 
+#include "riskplan/core/checksum.hpp"
 #include "riskplan/core/error.hpp"
 
 namespace riskplan {
 namespace {
 
-constexpr const char* kHeader = "riskplan-sif-table 1";
+// Version 2: a checksum line after "end" (version 1 tables had none and are rebuilt).
+constexpr const char* kHeader = "riskplan-sif-table 2";
+constexpr const char* kChecksumPrefix = "checksum fnv1a64 ";
 
 std::string full(double v) {
   char buf[40];
@@ -208,14 +212,7 @@ std::string SifTableSpec::key() const {
 }
 
 std::string SifTableSpec::key_hash() const {
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : key()) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
+  return hex16(fnv1a_64(key()));
 }
 
 void SifTableSpec::validate() const {
@@ -332,18 +329,23 @@ std::optional<SifStats> SifTable::lookup(const SifState& state) const {
 }
 
 void SifTable::serialize(std::ostream& out) const {
-  out << kHeader << "\n";
+  std::ostringstream body;
+  body << kHeader << "\n";
   for (const auto& [name, value] : fields_of(spec_))
-    out << name << " " << value << "\n";
-  out << "nodes " << nodes_.size() << "\n";
+    body << name << " " << value << "\n";
+  body << "nodes " << nodes_.size() << "\n";
   for (const auto& n : nodes_) {
-    out << hex(n[0]) << " " << hex(n[1]) << " " << hex(n[2]) << " " << hex(n[3]) << " " << hex(n[4])
-        << "\n";
+    body << hex(n[0]) << " " << hex(n[1]) << " " << hex(n[2]) << " " << hex(n[3]) << " "
+         << hex(n[4]) << "\n";
   }
-  out << "end\n";
+  body << "end\n";
+  const std::string text = body.str();
+  out << text << kChecksumPrefix << hex16(fnv1a_64(text)) << "\n";
 }
 
-SifTable SifTable::deserialize(std::istream& in) {
+SifTable SifTable::deserialize(std::istream& stream) {
+  const std::string all{std::istreambuf_iterator<char>(stream), std::istreambuf_iterator<char>()};
+  std::istringstream in(all);
   std::string text;
   std::size_t line_no = 0;
   auto next = [&](const char* expecting) {
@@ -394,6 +396,15 @@ SifTable SifTable::deserialize(std::istream& in) {
   }
   if (next("'end'") != "end")
     bad_line(line_no, "expected 'end', got '" + text + "'");
+  // The parse above finds malformed text; the checksum finds a damaged but well-formed one.
+  const std::string body = all.substr(0, static_cast<std::size_t>(in.tellg()));
+  const std::string expected = kChecksumPrefix + hex16(fnv1a_64(body));
+  if (next("the checksum line") != expected) {
+    bad_line(line_no, "checksum mismatch: expected '" + expected + "', got '" + text +
+                          "' (the table is damaged)");
+  }
+  if (std::getline(in, text))
+    bad_line(line_no + 1, "text after the checksum line");
   return table;
 }
 

@@ -3,6 +3,7 @@ riskplan_add_test(core_tests
     error_test.cpp
     enum_names_test.cpp
     format_test.cpp
+    csv_writer_test.cpp
     types_test.cpp
     atmosphere_test.cpp
     random_test.cpp

@@ -157,6 +157,29 @@ TEST(SifTable, RefusesMalformedText) {
   EXPECT_NE(error_of(model).find("line 9"), std::string::npos) << error_of(model);
 }
 
+TEST(SifTable, ADamagedButWellFormedTableFailsItsChecksum) {
+  const std::string text = test_table().to_string();
+  auto error_of = [](const std::string& t) {
+    try {
+      SifTable::from_string(t);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  ASSERT_EQ(error_of(text), "");
+  // One hex digit of the first node changed: still five finite numbers, so only the checksum
+  // can tell.
+  std::string damaged = text;
+  const auto first_node = damaged.find('\n', damaged.find("\nnodes ") + 1) + 1;
+  const auto digit = damaged.find_first_of("123456789abcdef", damaged.find("0x", first_node) + 3);
+  damaged[digit] = damaged[digit] == '1' ? '2' : '1';
+  EXPECT_NE(error_of(damaged).find("checksum mismatch"), std::string::npos) << error_of(damaged);
+  const std::string no_checksum = text.substr(0, text.rfind("checksum"));
+  EXPECT_NE(error_of(no_checksum).find("checksum line"), std::string::npos);
+  EXPECT_NE(error_of(text + "more\n").find("after the checksum"), std::string::npos);
+}
+
 TEST(SifTable, KeyNamesEveryInput) {
   const Layers layers = test::uniform_layers(2, 2, 10.0, 0.0);
   const Vehicle v = corridor_test_vehicle();

@@ -30,3 +30,12 @@ add_subdirectory(exchange)
 
 # `mission-planner import` (issue 7), next to the other subcommand tests.
 target_sources(mission_planner_tests PRIVATE mission-planner/import_command_test.cpp)
+
+# The safe command-line boundary and output safety (issue 13 parts 2, 4, 5). cli_common_test
+# calls the option parsers and the exception boundary directly, so cli_common.cpp is built in.
+target_sources(mission_planner_tests PRIVATE
+  mission-planner/cli_common_test.cpp
+  mission-planner/output_safety_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/mission-planner/cli_common.cpp)
+target_include_directories(mission_planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/mission-planner)
+target_link_libraries(mission_planner_tests PRIVATE riskplan::missions CLI11::CLI11)

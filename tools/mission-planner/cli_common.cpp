@@ -1,22 +1,61 @@
 #include "cli_common.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <iostream>
+#include <new>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
+#include "riskplan/missions/mission.hpp"
 
 namespace riskplan::cli {
+
+namespace fs = std::filesystem;
+
+const char* exit_code_help() {
+  return "Exit codes:\n"
+         "  0   done, within every limit\n"
+         "  1   done, but outside a limit (infeasible, above --max-risk, rows not evaluated)\n"
+         "  2   input refused: bad option, key, value or file; output onto an input; not enough\n"
+         "      memory for the requested size (the message names what)\n"
+         "  3   a search found no solution (plan: no route, none within the risk budget)\n"
+         "  70  internal error (a bug; please report the message)";
+}
+
+void RunState::set_stage(std::string stage) {
+  std::lock_guard lock(mutex_);
+  stage_ = std::move(stage);
+}
+
+std::string RunState::stage() const {
+  std::lock_guard lock(mutex_);
+  return stage_;
+}
+
+void RunState::add_input(const fs::path& file) {
+  std::lock_guard lock(mutex_);
+  inputs_.push_back(file);
+}
+
+std::vector<fs::path> RunState::inputs() const {
+  std::lock_guard lock(mutex_);
+  return inputs_;
+}
 
 void add_common_options(CLI::App& command, CommonOptions& options) {
   command.add_flag("--json", options.json, "Print one JSON object on stdout and nothing else");
   command.add_flag("--quiet", options.quiet, "Print nothing but errors (exit code tells)");
-  command.add_option("--seed", options.seed,
-                     "Seed of every random draw (default: the mission's seed, else 1)");
-  command.add_option("--threads", options.threads, "Worker threads (default 0: one per core)")
-      ->check(CLI::Range(0u, 1024u));
+  add_whole_option(command, "--seed", options.seed,
+                   "Seed of every random draw, 0 to 18446744073709551615 (default: the mission's "
+                   "seed, else 1)",
+                   0, UINT64_MAX);
+  add_whole_option(command, "--threads", options.threads,
+                   "Worker threads, 0 to 1024 (default 0: one per core)", 0, 1024);
 }
 
 unsigned CommonOptions::thread_count() const {
@@ -25,19 +64,46 @@ unsigned CommonOptions::thread_count() const {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
+std::vector<fs::path> inputs_of(const Mission& mission, const CommonOptions& options) {
+  std::vector<fs::path> out = mission.input_files();
+  for (const fs::path& f : options.run->inputs())
+    out.push_back(f);
+  return out;
+}
+
+int report_failure(const CommonOptions& options, int exit_code, const std::string& message) {
+  std::cerr << "mission-planner: " << message << "\n";
+  if (options.json)
+    print_json({{"valid", false}, {"error", message}, {"exit_code", exit_code}});
+  return exit_code;
+}
+
 int run_guarded(const CommonOptions& options, const std::function<int()>& body) {
   try {
     return body();
   } catch (const riskplan::Error& e) {
-    std::cerr << "mission-planner: " << e.what() << "\n";
-    if (options.json)
-      print_json({{"valid", false}, {"error", e.what()}});
-    return kBadInput;
+    return report_failure(options, kBadInput, e.what());
+  } catch (const std::bad_alloc&) {
+    return report_failure(options, kBadInput,
+                          std::string("out of memory while ") + options.run->stage() +
+                              " (ask for less: a coarser cell, fewer samples or a smaller area)");
+  } catch (const std::length_error& e) {
+    return report_failure(options, kBadInput,
+                          std::string("out of memory while ") + options.run->stage() +
+                              " (a size beyond " + "what can be allocated: " + e.what() + ")");
+  } catch (const std::exception& e) {
+    return report_failure(
+        options, kInternalError,
+        std::string("internal error while ") + options.run->stage() + ": " + e.what());
+  } catch (...) {
+    return report_failure(options, kInternalError,
+                          std::string("internal error while ") + options.run->stage() +
+                              ": an exception of unknown type");
   }
 }
 
 void print_json(const nlohmann::json& object) {
-  std::cout << object.dump(2) << "\n";
+  std::cout << object.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 
 nlohmann::json number_or_null(double value) {
@@ -49,21 +115,100 @@ nlohmann::json number_or_null(double value) {
 namespace {
 
 double parse_number(const std::string& text, const std::string& option, const std::string& whole) {
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(value)) {
+  if (number_problem(text, Domain::any)) {
     throw riskplan::InputError(option + ": '" + whole +
                                "' is not a number, 'mean,std' (normal) or 'lo:hi' (uniform)");
   }
-  return value;
+  return std::stod(text);
+}
+
+const char* domain_words(Domain domain) {
+  switch (domain) {
+    case Domain::any:
+      return "a finite number";
+    case Domain::non_negative:
+      return "a finite number >= 0";
+    case Domain::positive:
+      return "a finite number > 0";
+  }
+  return "a number";
 }
 
 }  // namespace
+
+std::optional<std::string> number_problem(const std::string& text, Domain domain) {
+  const std::string quoted = "'" + text + "' is not " + domain_words(domain);
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+')
+    ++begin;
+  double value = 0.0;
+  const auto [ptr, ec] = std::from_chars(begin, end, value, std::chars_format::general);
+  if (begin == end || ec == std::errc::invalid_argument || ptr != end)
+    return quoted;
+  if (ec == std::errc::result_out_of_range)
+    return quoted + " (beyond the range of a double)";
+  if (!std::isfinite(value))
+    return quoted;
+  if ((domain == Domain::positive && !(value > 0.0)) ||
+      (domain == Domain::non_negative && !(value >= 0.0)))
+    return quoted;
+  return std::nullopt;
+}
+
+std::optional<std::string> whole_problem(const std::string& text, std::uint64_t min,
+                                         std::uint64_t max) {
+  const std::string range =
+      "a whole number from " + std::to_string(min) + " to " + std::to_string(max);
+  if (text.empty() ||
+      !std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return "'" + text + "' is not " + range;
+  std::uint64_t value = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || ptr != text.data() + text.size() || value < min || value > max)
+    return "'" + text + "' is not " + range;
+  return std::nullopt;
+}
+
+CLI::Validator finite_number(Domain domain) {
+  return CLI::Validator(
+      [domain](std::string& text) { return number_problem(text, domain).value_or(""); }, "NUMBER");
+}
+
+CLI::Validator whole_number(std::uint64_t min, std::uint64_t max) {
+  return CLI::Validator(
+      [min, max](std::string& text) { return whole_problem(text, min, max).value_or(""); },
+      "INT in [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+}
+
+CLI::Option* add_limit_option(CLI::App& command, const std::string& name,
+                              std::optional<Limit>& target, const std::string& help) {
+  return command
+      .add_option_function<std::string>(
+          name,
+          [&target](const std::string& text) {
+            target = Limit{std::stod(text), text};
+          },
+          help)
+      ->check(finite_number(Domain::positive));
+}
+
+void require_finite_result(double value, const std::string& what, const std::string& stage) {
+  if (!std::isfinite(value)) {
+    throw InputError(stage + ": " + what + " is " + format_exact(value) +
+                     ", not a finite number; refusing to report it (an input is outside the "
+                     "range the models handle)");
+  }
+}
+
+bool within_limit(double risk, const Limit& limit, const std::string& option,
+                  const std::string& stage) {
+  if (!std::isfinite(risk)) {
+    throw InputError(stage + ": the risk is " + format_exact(risk) + ", not a finite number, so " +
+                     option + " " + limit.text + " cannot be checked (it never passes)");
+  }
+  return risk <= limit.value;
+}
 
 riskplan::Distribution parse_distribution(const std::string& text, const std::string& option) {
   const auto comma = text.find(',');

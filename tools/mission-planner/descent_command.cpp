@@ -156,6 +156,9 @@ void print_summary(const DescentRequest& r, const DescentSummary& s) {
 
 int run_descent(const DescentArgs& a) {
   const DescentRequest request = build_request(a);
+  a.common.stage(a.samples > 0
+                     ? std::string("drawing ") + std::to_string(a.samples) + " descents (--samples)"
+                     : std::string("computing the descent"));
   if (a.samples > 0) {
     const DescentSummary summary = summarize_descent(request, a.samples, a.common.seed_or(1));
     if (a.common.json) {
@@ -181,7 +184,8 @@ void add_value_options(CLI::App& cmd, DescentArgs& a) {
         "Value, 'mean,std' (normal) or 'lo:hi' (uniform)");
   }
   for (const char* name : kScalarOptions) {
-    cmd.add_option_function<double>(name, [&a, name](double v) { a.scalars[name] = v; });
+    cmd.add_option_function<double>(name, [&a, name](double v) { a.scalars[name] = v; })
+        ->check(finite_number());
   }
 }
 
@@ -199,12 +203,14 @@ void register_descent_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--vehicle", args->vehicle,
                   "Catalogue vehicle giving the defaults (e.g. Talon, 'Phantom 4', 'Penguin C')");
   add_value_options(*cmd, *args);
-  cmd->add_option("--air-density-kgpm3", args->air_density_kgpm3,
-                  "Air density (default 1.225, ISA sea level)");
-  cmd->add_option("--gravity-mps2", args->gravity_mps2, "Gravity (default 9.80665)");
+  add_number_option(*cmd, "--air-density-kgpm3", args->air_density_kgpm3,
+                    "Air density (default 1.225, ISA sea level)", Domain::positive);
+  add_number_option(*cmd, "--gravity-mps2", args->gravity_mps2, "Gravity (default 9.80665)",
+                    Domain::positive);
   cmd->add_option("--impact-frame", args->impact_frame,
                   "Impact velocity relative to the air (default) or the ground");
-  cmd->add_option("--samples", args->samples, "Monte Carlo draws (0: one descent at the means)");
+  add_whole_option(*cmd, "--samples", args->samples,
+                   "Monte Carlo draws (0: one descent at the means)", 0, UINT64_MAX);
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Vertical speed is positive downwards, as in 003.\n"

@@ -4,7 +4,6 @@
 // flags and construction are in evaluator_setup.{hpp,cpp}, shared with plan and study.
 
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -17,7 +16,9 @@
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
 #include "progress.hpp"
+#include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/plot/map_plot.hpp"
 #include "riskplan/risk/dla_corridor.hpp"
@@ -36,7 +37,7 @@ struct EvaluateArgs {
   std::string csv_file;
   std::string png_file;
   int png_pixels = 1000;
-  std::optional<double> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
+  std::optional<Limit> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   CommonOptions common;
 };
 
@@ -127,24 +128,20 @@ void print_human(const Mission& m, const std::string& method, const std::vector<
   }
 }
 
-void write_csv(const fs::path& file, const std::string& method, const std::vector<Evaluated>& all) {
-  std::ofstream out(file);
-  if (!out)
-    throw FileError(file.string() + ": cannot open the CSV file for writing");
-  out << "trajectory,method,primitive,duration_s,fatalities_per_mission,fatalities_per_flight_"
-         "hour\n";
-  out << std::setprecision(10);
+std::string csv_text(const std::string& method, const std::vector<Evaluated>& all) {
+  CsvWriter csv({"trajectory", "method", "primitive", "duration_s", "fatalities_per_mission",
+                 "fatalities_per_flight_hour"});
   for (const Evaluated& e : all) {
     const RiskResult& r = e.evaluation.result;
     for (const PrimitiveRisk& p : r.primitives) {
-      out << e.trajectory->name << "," << method << "," << p.index << "," << p.duration_s << ","
-          << p.fatalities_per_mission << "," << p.fatalities_per_flight_hour << "\n";
+      csv.text(e.trajectory->name).text(method).integer(static_cast<long long>(p.index));
+      csv.number(p.duration_s).number(p.fatalities_per_mission);
+      csv.number(p.fatalities_per_flight_hour).end_row();
     }
-    out << e.trajectory->name << "," << method << ",total," << r.duration_s << ","
-        << r.fatalities_per_mission << "," << r.fatalities_per_flight_hour << "\n";
+    csv.text(e.trajectory->name).text(method).text("total").number(r.duration_s);
+    csv.number(r.fatalities_per_mission).number(r.fatalities_per_flight_hour).end_row();
   }
-  if (!out)
-    throw FileError(file.string() + ": error while writing the CSV file");
+  return csv.str();
 }
 
 // 000 Fig. 16: population in grey, the corridors coloured by the risk per m^2 they put on the
@@ -216,22 +213,57 @@ CorridorEvaluation evaluate_one(const RiskEvaluator& evaluator, const NamedTraje
   return CorridorEvaluation{evaluator.evaluate(trajectory, scene), {}};
 }
 
+// Both files or neither: staged, and committed only when both are written; never onto an input.
+void write_outputs(const EvaluateArgs& args, const Mission& mission,
+                   const std::vector<Evaluated>& all) {
+  if (args.csv_file.empty() && args.png_file.empty())
+    return;
+  args.common.stage("writing the outputs");
+  OutputSet outputs(inputs_of(mission, args.common));
+  if (!args.csv_file.empty())
+    outputs.stage_text(args.csv_file, csv_text(args.evaluator.method, all));
+  if (!args.png_file.empty()) {
+    outputs.stage_with(args.png_file, [&](const fs::path& temp) {
+      write_png_figure(temp, mission, all, args.png_pixels);
+    });
+  }
+  outputs.commit();
+}
+
+// Refuses --csv/--png onto an input before any work is done (staging checks again).
+void check_outputs(const EvaluateArgs& args, const Mission& mission) {
+  const OutputSet outputs(inputs_of(mission, args.common));
+  for (const std::string& f : {args.csv_file, args.png_file}) {
+    if (!f.empty())
+      outputs.require_not_input(f);
+  }
+}
+
 int run_evaluate(EvaluateArgs& args) {
+  args.common.stage("loading the mission");
   const Mission mission = load_mission(args.mission_file);
+  check_outputs(args, mission);
   const RiskScene scene = scene_for(mission, args.common);
   const auto chosen = selected(mission, args);
+  args.common.stage("building the " + args.evaluator.method + " evaluator");
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
   std::vector<Evaluated> all;
-  for (const NamedTrajectory* t : chosen)
+  for (const NamedTrajectory* t : chosen) {
+    const std::string stage =
+        "evaluating trajectory " + t->name + " (" + args.evaluator.method + ")";
+    args.common.stage(stage);
     all.push_back(Evaluated{t, evaluate_one(*evaluator, *t, scene, args.common)});
-  if (!args.csv_file.empty())
-    write_csv(args.csv_file, args.evaluator.method, all);
-  if (!args.png_file.empty())
-    write_png_figure(args.png_file, mission, all, args.png_pixels);
-  // With --max-risk, a trajectory above the limit is a result outside limits (exit code 1).
+    const RiskResult& r = all.back().evaluation.result;
+    require_finite_result(r.fatalities_per_flight_hour, "fatalities per flight hour", stage);
+    require_finite_result(r.fatalities_per_mission, "fatalities per mission", stage);
+  }
+  write_outputs(args, mission, all);
+  // With --max-risk, a trajectory above the limit is a result outside limits (exit code 1); a
+  // non-finite risk was refused above, so the gate never opens on NaN.
   const auto above_limit = [&](const Evaluated& e) {
     return args.max_risk_per_h &&
-           e.evaluation.result.fatalities_per_flight_hour > *args.max_risk_per_h;
+           !within_limit(e.evaluation.result.fatalities_per_flight_hour, *args.max_risk_per_h,
+                         "--max-risk", "evaluating trajectory " + e.trajectory->name);
   };
   bool within = true;
   for (const Evaluated& e : all)
@@ -247,7 +279,7 @@ int run_evaluate(EvaluateArgs& args) {
                           {"mission", mission.name},
                           {"trajectories", trajectories}};
     if (args.max_risk_per_h) {
-      out["max_risk_per_flight_hour"] = *args.max_risk_per_h;
+      out["max_risk_per_flight_hour"] = args.max_risk_per_h->value;
       out["within_max_risk"] = within;
     }
     print_json(out);
@@ -257,8 +289,8 @@ int run_evaluate(EvaluateArgs& args) {
       if (above_limit(e)) {
         std::cout << "\n! trajectory " << e.trajectory->name << ": "
                   << format_number(e.evaluation.result.fatalities_per_flight_hour)
-                  << " fatalities per flight hour is above --max-risk "
-                  << format_number(*args.max_risk_per_h) << "\n";
+                  << " fatalities per flight hour is above --max-risk " << args.max_risk_per_h->text
+                  << "\n";
       }
     }
   }
@@ -281,14 +313,13 @@ void register_evaluate_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--csv", args->csv_file, "Also write per-primitive risk to this CSV file");
   cmd->add_option("--png", args->png_file,
                   "Also draw population, corridors shaded by risk and ground tracks to this PNG");
-  cmd->add_option("--png-size", args->png_pixels, "Longer side of the PNG [pixels]")
-      ->check(CLI::Range(16, 8000))
+  add_whole_option(*cmd, "--png-size", args->png_pixels, "Longer side of the PNG [pixels]", 16,
+                   8000)
       ->capture_default_str();
   add_evaluator_options(*cmd, args->evaluator);
-  cmd->add_option_function<double>(
-         "--max-risk", [args](double v) { args->max_risk_per_h = v; },
-         "Limit on fatalities per flight hour (e.g. 1e-6): exit code 1 when a trajectory is above")
-      ->check(CLI::PositiveNumber);
+  add_limit_option(
+      *cmd, "--max-risk", args->max_risk_per_h,
+      "Limit on fatalities per flight hour (e.g. 1e-6): exit code 1 when a trajectory is above");
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Example:\n  mission-planner evaluate missions/examples/coastal_town.yaml "

@@ -3,17 +3,15 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
 #include <system_error>
 #include <utility>
 
-#include <unistd.h>
-
 #include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/risk/map_evaluator.hpp"
 #include "riskplan/risk/path_pof.hpp"
 #include "riskplan/risk/risk_map.hpp"
@@ -40,47 +38,51 @@ std::optional<fs::path> cache_folder(const EvaluatorArgs& args) {
   return std::nullopt;
 }
 
+// A cached table larger than this is not a table this program wrote (10^7 nodes at most, about
+// 120 bytes each).
+constexpr std::uint64_t kMaxCacheBytes = 2'000'000'000ull;
+
+// The cached table for `spec`, or nothing (then it is rebuilt). A table that fails its checksum
+// or parse is rebuilt with a warning; the file read is recorded so no output replaces it.
 std::optional<SifTable> read_cached(const fs::path& file, const SifTableSpec& spec,
                                     const CommonOptions& common) {
-  std::ifstream in(file);
-  if (!in)
+  std::error_code ec;
+  if (!fs::exists(file, ec))
     return std::nullopt;
+  common.run->add_input(file);
   try {
-    SifTable table = SifTable::deserialize(in);
+    SifTable table = SifTable::from_string(read_regular_file(file, kMaxCacheBytes));
     if (table.spec().key() == spec.key())
       return table;
     note(common, "cached SIF table " + file.string() + " is for other inputs; rebuilding it");
-  } catch (const InputError& e) {
-    note(common, "ignoring unreadable cached SIF table " + file.string() + ": " + e.what());
+  } catch (const Error& e) {
+    note(common, "warning: cached SIF table " + file.string() + " failed its check (" + e.what() +
+                     "); rebuilding it");
   }
   return std::nullopt;
 }
 
-// Written to a temporary file first and renamed, so concurrent runs never read half a table.
-void write_cached(const fs::path& file, const SifTable& table, const CommonOptions& common) {
+// Written atomically (concurrent runs never read half a table) and never onto another file the
+// run read; a cache that cannot be written is only a note: the table is rebuilt next time.
+void write_cached(const fs::path& file, const SifTable& table, const Mission& mission,
+                  const CommonOptions& common) {
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
-  const fs::path tmp = file.string() + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp);
-    if (out)
-      table.serialize(out);
-    if (!out) {
-      note(common,
-           "cannot write the SIF table cache " + tmp.string() + "; it will be rebuilt next time");
-      fs::remove(tmp, ec);
-      return;
-    }
-  }
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    note(common, "cannot move the SIF table to " + file.string() + ": " + ec.message());
-    fs::remove(tmp, ec);
+  try {
+    // A damaged table this run read is replaced by its rebuilt copy; no other input is.
+    std::vector<fs::path> inputs = inputs_of(mission, common);
+    std::erase(inputs, file);
+    OutputSet outputs(std::move(inputs));
+    outputs.stage_text(file, table.to_string());
+    outputs.commit();
+  } catch (const Error& e) {
+    note(common, std::string("cannot write the SIF table cache (") + e.what() +
+                     "); it will be rebuilt next time");
   }
 }
 
 std::shared_ptr<const SifTable> sif_table_for(const SifOptions& options, const RiskScene& scene,
-                                              const EvaluatorArgs& args,
+                                              const EvaluatorArgs& args, const Mission& mission,
                                               const CommonOptions& common) {
   const SifTableSpec spec = sif_table_spec(options, scene);
   const auto folder = args.no_cache ? std::nullopt : cache_folder(args);
@@ -94,20 +96,21 @@ std::shared_ptr<const SifTable> sif_table_for(const SifOptions& options, const R
                    std::to_string(a.sqrt_pi_nodes * a.h_hat_nodes * a.climb_nodes) + " states x " +
                    std::to_string(spec.samples) + " draws)" +
                    (folder ? "; it is cached in " + file.string() : std::string()));
+  common.stage("computing the SIF table");
   auto table = std::make_shared<const SifTable>(SifTable::build(spec));
   if (folder)
-    write_cached(file, *table, common);
+    write_cached(file, *table, mission, common);
   return table;
 }
 
-std::unique_ptr<RiskEvaluator> make_sif(const EvaluatorArgs& args, const RiskScene& scene,
-                                        const CommonOptions& common) {
+std::unique_ptr<RiskEvaluator> make_sif(const EvaluatorArgs& args, const Mission& mission,
+                                        const RiskScene& scene, const CommonOptions& common) {
   SifOptions o = args.sif;
   o.corridor = corridor_options(args);
   o.tail_mass = parse_sif_tail_mass(args.tail);
   o.weighting = parse_sif_weighting(args.weighting);
   o.validate();
-  return std::make_unique<SifCorridorEvaluator>(o, sif_table_for(o, scene, args, common));
+  return std::make_unique<SifCorridorEvaluator>(o, sif_table_for(o, scene, args, mission, common));
 }
 
 // "EVENT=VALUE" flags of the path POF, applied to the options' field for that event.
@@ -190,20 +193,23 @@ void add_evaluator_options(CLI::App& cmd, EvaluatorArgs& args) {
                  "Sheltering layer: none, linear (p_S = S/10) or fatality_001 (001 eq 8)")
       ->check(CLI::IsMember({"none", "linear", "fatality_001"}))
       ->capture_default_str();
-  cmd.add_option("--sigma-h", args.sif.sigma_altitude_m, "SIF: height error sigma_h [m]")
+  add_number_option(cmd, "--sigma-h", args.sif.sigma_altitude_m, "SIF: height error sigma_h [m]",
+                    Domain::non_negative)
       ->capture_default_str();
-  cmd.add_option("--sigma-v", args.sif.sigma_airspeed_mps, "SIF: speed error sigma_V [m/s]")
+  add_number_option(cmd, "--sigma-v", args.sif.sigma_airspeed_mps, "SIF: speed error sigma_V [m/s]",
+                    Domain::non_negative)
       ->capture_default_str();
-  cmd.add_option("--sigma-hdot", args.sif.sigma_climb_rate_mps,
-                 "SIF: climb-rate error sigma_hdot [m/s]")
+  add_number_option(cmd, "--sigma-hdot", args.sif.sigma_climb_rate_mps,
+                    "SIF: climb-rate error sigma_hdot [m/s]", Domain::non_negative)
       ->capture_default_str();
-  cmd.add_option("--sigma-s", args.sif.sigma_cross_track_m,
-                 "SIF: cross-track position error sigma_s [m]")
+  add_number_option(cmd, "--sigma-s", args.sif.sigma_cross_track_m,
+                    "SIF: cross-track position error sigma_s [m]", Domain::non_negative)
       ->capture_default_str();
-  cmd.add_option("--sigma-vs", args.sif.sigma_cross_speed_mps,
-                 "SIF: cross-track speed error sigma_v [m/s]")
+  add_number_option(cmd, "--sigma-vs", args.sif.sigma_cross_speed_mps,
+                    "SIF: cross-track speed error sigma_v [m/s]", Domain::non_negative)
       ->capture_default_str();
-  cmd.add_option("--samples", args.sif.samples, "SIF: Monte Carlo draws per state")
+  add_whole_option(cmd, "--samples", args.sif.samples, "SIF: Monte Carlo draws per state", 1,
+                   UINT64_MAX)
       ->capture_default_str();
   cmd.add_option("--tail", args.tail,
                  "SIF: the 1.1% outside 3 sigma: spread over the rings or drop")
@@ -245,11 +251,12 @@ std::unique_ptr<RiskEvaluator> make_evaluator(const EvaluatorArgs& args, const M
   if (args.method == "dla")
     return std::make_unique<DlaCorridorEvaluator>(corridor_options(args));
   if (args.method == "sif")
-    return make_sif(args, scene, common);
+    return make_sif(args, mission, scene, common);
   if (args.method == "pof")
     return std::make_unique<PathPofEvaluator>(pof_options(args, common));
   if (args.method == "map") {
     note(common, "computing the risk map of 001 for the mission");
+    common.stage("computing the risk map of 001 (--method map)");
     const RiskMap map = compute_risk_map(scene.layers, scene.vehicle, scene.wind,
                                          scene.failure_rates, risk_map_options(mission, common));
     return std::make_unique<RiskMapEvaluator>(map);

@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/exchange/export.hpp"
 
 namespace riskplan::cli {
@@ -61,17 +62,24 @@ void add_risk(exchange::TrackExport& track, const ExportArgs& args, const Missio
 }
 
 int run_export(ExportArgs& args) {
+  args.common.stage("loading the mission");
   const Mission mission = load_mission(args.mission_file);
+  OutputSet(inputs_of(mission, args.common)).require_not_input(args.file);
   const NamedTrajectory& named = find_named(mission, args.trajectory);
   exchange::TrackExport track = exchange::track_export_for(mission, named);
   track.geofence = exchange::parse_geofence_mode(args.geofence);
   track.sample_step_m = args.sample_step_m;
-  if (args.with_risk)
+  if (args.with_risk) {
+    args.common.stage("evaluating trajectory " + named.name + " (" + args.evaluator.method + ")");
     add_risk(track, args, mission);
+  }
   exchange::QgcOptions qgc;
   qgc.firmware_type = args.firmware == "ardupilot" ? 3 : 12;
   const auto format = exchange::parse_export_format(args.format);
-  const auto files = exchange::write_export(track, format, args.file, qgc);
+  args.common.stage("writing the export");
+  OutputSet outputs(inputs_of(mission, args.common));
+  const auto files = exchange::stage_export(track, format, args.file, outputs, qgc);
+  outputs.commit();
   const std::size_t waypoints = exchange::route_points(track).size();
   const std::size_t fences =
       track.no_fly ? exchange::no_fly_outlines(*track.no_fly, track.geofence).polygons.size() : 0;
@@ -125,9 +133,8 @@ void register_export_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--firmware", args->firmware, ".plan firmwareType: px4 or ardupilot")
       ->check(CLI::IsMember({"px4", "ardupilot"}))
       ->capture_default_str();
-  cmd->add_option("--sample-step-m", args->sample_step_m,
-                  "Spacing of the sampled track (GeoJSON, KML, sample CSV) [m]")
-      ->check(CLI::PositiveNumber)
+  add_number_option(*cmd, "--sample-step-m", args->sample_step_m,
+                    "Spacing of the sampled track (GeoJSON, KML, sample CSV) [m]", Domain::positive)
       ->capture_default_str();
   add_evaluator_options(*cmd, args->evaluator);
   add_common_options(*cmd, args->common);

@@ -11,6 +11,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/exchange/import.hpp"
 
 namespace riskplan::cli {
@@ -27,10 +28,14 @@ struct ImportArgs {
 };
 
 int run_import(ImportArgs& args) {
+  args.common.stage("loading the mission");
   Mission mission = load_mission(args.mission_file);
+  args.common.run->add_input(args.route_file);
+  OutputSet(inputs_of(mission, args.common)).require_not_input(args.out);
   if (mission.find_trajectory(args.name))
     throw InputError(args.mission_file + ": the mission already has a trajectory named '" +
                      args.name + "' (choose another --name)");
+  args.common.stage("reading the route " + args.route_file);
   const exchange::ImportedRoute route = exchange::read_route(args.route_file);
   WaypointOptions options;
   options.airspeed_mps =
@@ -40,8 +45,12 @@ int run_import(ImportArgs& args) {
       exchange::route_to_trajectory(route, mission.frame, args.name, options));
   // Check the new mission as load_mission would (map, altitude limits) before writing it.
   const std::filesystem::path out = std::filesystem::absolute(args.out);
-  parse_mission(mission_to_yaml(mission, out.parent_path()), out.parent_path(), out.string());
-  save_mission(mission, out);
+  const std::string yaml = mission_to_yaml(mission, out.parent_path());
+  parse_mission(yaml, out.parent_path(), out.string());
+  args.common.stage("writing " + out.string());
+  OutputSet outputs(inputs_of(mission, args.common));
+  outputs.stage_text(out, yaml);
+  outputs.commit();
   const Trajectory& t = mission.trajectories.back().trajectory;
   if (args.common.json) {
     print_json({{"mission", mission.name},
@@ -80,14 +89,12 @@ void register_import_command(CLI::App& app, int& exit_code) {
   cmd->add_option("file", args->route_file, "Route file")->required();
   cmd->add_option("--name", args->name, "Name of the new trajectory")->required();
   cmd->add_option("--out", args->out, "Mission file to write")->required();
-  cmd->add_option_function<double>(
-         "--airspeed-mps", [args](double v) { args->airspeed_mps = v; },
-         "Airspeed along the route [m/s] (default: the file's first speed, else the vehicle's "
-         "cruise speed)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--turn-rate-deg-s", args->turn_rate_deg_s,
-                  "Turn rate of the fly-by arcs [deg/s]")
-      ->check(CLI::PositiveNumber)
+  add_number_option(*cmd, "--airspeed-mps", args->airspeed_mps,
+                    "Airspeed along the route [m/s] (default: the file's first speed, else the "
+                    "vehicle's cruise speed)",
+                    Domain::positive);
+  add_number_option(*cmd, "--turn-rate-deg-s", args->turn_rate_deg_s,
+                    "Turn rate of the fly-by arcs [deg/s]", Domain::positive)
       ->capture_default_str();
   add_common_options(*cmd, args->common);
   cmd->footer(

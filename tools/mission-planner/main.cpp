@@ -1,6 +1,9 @@
 // mission-planner: plans and scores drone missions by ground risk. See README.md.
 
+#include <cstdlib>
+#include <exception>
 #include <iostream>
+#include <new>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
@@ -25,9 +28,24 @@ void print_short_usage() {
             << kExampleCommand << "\n";
 }
 
-}  // namespace
+// The last line of the error boundary: an exception that escapes a thread or a noexcept
+// function ends the process with the documented internal-error code, never with SIGABRT.
+[[noreturn]] void on_terminate() {
+  std::string what = "terminated without an exception";
+  if (const std::exception_ptr e = std::current_exception()) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::exception& x) {
+      what = x.what();
+    } catch (...) {
+      what = "an exception of unknown type";
+    }
+  }
+  std::cerr << "mission-planner: internal error: " << what << "\n";
+  std::_Exit(riskplan::cli::kInternalError);
+}
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc <= 1) {
     print_short_usage();
     return riskplan::cli::kOk;
@@ -35,7 +53,8 @@ int main(int argc, char** argv) {
   CLI::App app{"mission-planner: plan and score drone missions by ground risk"};
   app.set_version_flag("--version", std::string("mission-planner ") + RISKPLAN_VERSION);
   app.require_subcommand(1);
-  app.footer(std::string("Example:\n  ") + kExampleCommand);
+  app.footer(std::string("Example:\n  ") + kExampleCommand + "\n\n" +
+             riskplan::cli::exit_code_help());
   int exit_code = riskplan::cli::kOk;
   riskplan::cli::register_check_command(app, exit_code);
   riskplan::cli::register_descent_command(app, exit_code);
@@ -45,6 +64,8 @@ int main(int argc, char** argv) {
   riskplan::cli::register_study_command(app, exit_code);
   riskplan::cli::register_export_command(app, exit_code);
   riskplan::cli::register_import_command(app, exit_code);
+  for (CLI::App* sub : app.get_subcommands({}))
+    sub->footer([] { return std::string(riskplan::cli::exit_code_help()) + "\n"; });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -52,4 +73,19 @@ int main(int argc, char** argv) {
     return code == 0 ? riskplan::cli::kOk : riskplan::cli::kBadInput;
   }
   return exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::set_terminate(on_terminate);
+  try {
+    return run(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "mission-planner: out of memory\n";
+    return riskplan::cli::kBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "mission-planner: internal error: " << e.what() << "\n";
+    return riskplan::cli::kInternalError;
+  }
 }

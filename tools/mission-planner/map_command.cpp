@@ -19,6 +19,7 @@
 #include "evaluator_setup.hpp"
 #include "progress.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/core/raster_io.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/plot/figure.hpp"
@@ -38,20 +39,22 @@ struct MapArgs {
   CommonOptions common;
 };
 
-std::vector<fs::path> write_rasters(const RiskMap& map, const fs::path& dir) {
+// Staged in `outputs` (committed by the caller with the PNGs, all or nothing).
+std::vector<fs::path> write_rasters(const RiskMap& map, const fs::path& dir, OutputSet& outputs) {
   std::vector<fs::path> files;
-  for (const EventMap& e : map.events) {
-    files.push_back(dir / (std::string(to_string(e.event)) + ".tif"));
-    write_raster(files.back(), e.risk_per_h);
-  }
-  files.push_back(dir / "final.tif");
-  write_raster(files.back(), map.final_per_h);
+  const auto put = [&](const fs::path& file, const Grid<double>& grid) {
+    files.push_back(file);
+    outputs.stage_with(file, [&grid](const fs::path& temp) { write_raster(temp, grid); });
+  };
+  for (const EventMap& e : map.events)
+    put(dir / (std::string(to_string(e.event)) + ".tif"), e.risk_per_h);
+  put(dir / "final.tif", map.final_per_h);
   return files;
 }
 
 /// Heat maps on one log colour scale, so the event maps and the final map compare by colour.
 std::vector<fs::path> write_pngs(const RiskMap& map, const Mission& m, const fs::path& dir,
-                                 int pixels) {
+                                 int pixels, OutputSet& outputs) {
   plot::ColourScale scale;
   scale.log10 = true;
   scale.label = "fatalities per flight hour";
@@ -72,7 +75,8 @@ std::vector<fs::path> write_pngs(const RiskMap& map, const Mission& m, const fs:
     if (m.goal)
       figure.add_marker(m.goal->pose.position_ned_m.head<2>(), {0, 0, 200}, "goal");
     files.push_back(dir / name);
-    plot::write_png(figure.render(), files.back());
+    outputs.stage_with(files.back(),
+                       [&figure](const fs::path& temp) { plot::write_png(figure.render(), temp); });
   };
   for (const EventMap& e : map.events) {
     const std::string event(to_string(e.event));
@@ -153,25 +157,44 @@ void print_table(const RiskMap& map, const Mission& m, const std::vector<fs::pat
     std::cout << "wrote " << f.string() << "\n";
 }
 
+// The names `map --out` writes, so an input among them is refused before the map is computed.
+void check_outputs(const MapArgs& args, const Mission& m, const fs::path& dir) {
+  const OutputSet outputs(inputs_of(m, args.common));
+  std::vector<std::string> stems{"final"};
+  for (DescentEvent e : kMapEvents)
+    stems.emplace_back(to_string(e));
+  for (const std::string& stem : stems) {
+    outputs.require_not_input(dir / (stem + ".tif"));
+    if (!args.no_png)
+      outputs.require_not_input(dir / (stem + ".png"));
+  }
+}
+
 int run_map(const MapArgs& args) {
+  args.common.stage("loading the mission");
   const Mission m = load_mission(args.mission_file);
   const RiskMapOptions options = risk_map_options(m, args.common, args.cell_m);
   const fs::path dir(args.out_dir);
+  check_outputs(args, m, dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
     throw FileError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
   RiskMap map;
   {
+    args.common.stage("computing the risk map");
     Progress bar("risk map", kMapEvents.size(), args.common);
     map = compute_risk_map(m.layers, m.vehicle, m.wind, m.failure_rates, options,
                            [&bar](std::size_t, std::size_t) { bar.advance(); });
   }
-  std::vector<fs::path> files = write_rasters(map, dir);
+  args.common.stage("writing the maps");
+  OutputSet outputs(inputs_of(m, args.common));
+  std::vector<fs::path> files = write_rasters(map, dir, outputs);
   if (!args.no_png) {
-    for (fs::path& f : write_pngs(map, m, dir, args.png_pixels))
+    for (fs::path& f : write_pngs(map, m, dir, args.png_pixels, outputs))
       files.push_back(std::move(f));
   }
+  outputs.commit();
   if (args.common.json)
     print_json(summary_json(map, m, files));
   else if (!args.common.quiet)
@@ -190,13 +213,13 @@ void register_map_command(CLI::App& app, int& exit_code) {
   cmd->add_option("mission", args->mission_file, "Mission file (riskplan-mission/1 YAML)")
       ->required();
   cmd->add_option("--out", args->out_dir, "Folder for the maps (created if missing)")->required();
-  cmd->add_option_function<double>(
-         "--cell-m", [args](double v) { args->cell_m = v; },
-         "Map cell side [m] (default: risk_map.cell_m of the mission, else the population cell)")
-      ->check(CLI::PositiveNumber);
+  add_number_option(
+      *cmd, "--cell-m", args->cell_m,
+      "Map cell side [m] (default: risk_map.cell_m of the mission, else the population cell)",
+      Domain::positive);
   cmd->add_flag("--no-png", args->no_png, "Write the GeoTIFFs only");
-  cmd->add_option("--png-size", args->png_pixels, "Longer side of the PNG maps [pixels]")
-      ->check(CLI::Range(64, 8000))
+  add_whole_option(*cmd, "--png-size", args->png_pixels, "Longer side of the PNG maps [pixels]", 64,
+                   8000)
       ->capture_default_str();
   add_common_options(*cmd, args->common);
   cmd->footer(

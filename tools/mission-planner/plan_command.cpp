@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -19,7 +18,9 @@
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
 #include "riskplan/api/plan.hpp"
+#include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/optimizer/plan_pipeline.hpp"
 #include "riskplan/plot/figure.hpp"
@@ -42,7 +43,7 @@ struct PlanArgs {
   std::string out_dir;
   std::size_t nlp_iterations = 300;
   double nlp_seconds = 20.0;
-  std::optional<double> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
+  std::optional<Limit> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   CommonOptions common;
 };
 
@@ -195,26 +196,30 @@ void print_text(const PlanArgs& args, const PlanResult& r, const std::vector<Bas
   }
 }
 
-void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResult& r,
-                   const std::vector<Baseline>& base, const std::vector<ParetoPoint>& pareto) {
-  const fs::path dir(args.out_dir);
-  fs::create_directories(dir);
-  {
-    std::ofstream csv(dir / "plan_primitives.csv");
-    csv << "index,airspeed_mps,climb_rate_mps,turn_rate_radps,duration_s,feasible\n";
-    csv.precision(17);
-    for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
-      const Primitive& p = r.trajectory.primitives()[k];
-      csv << k << ',' << p.airspeed_mps << ',' << p.climb_rate_mps << ',' << p.turn_rate_radps
-          << ',' << p.duration_s << ',' << (r.feasibility[k].feasible ? 1 : 0) << '\n';
-    }
-    if (!csv)
-      throw FileError((dir / "plan_primitives.csv").string() + ": cannot write");
+std::string primitives_csv(const PlanResult& r) {
+  CsvWriter csv(
+      {"index", "airspeed_mps", "climb_rate_mps", "turn_rate_radps", "duration_s", "feasible"});
+  for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+    const Primitive& p = r.trajectory.primitives()[k];
+    csv.integer(static_cast<long long>(k)).number(p.airspeed_mps).number(p.climb_rate_mps);
+    csv.number(p.turn_rate_radps).number(p.duration_s);
+    csv.integer(r.feasibility[k].feasible ? 1 : 0).end_row();
   }
-  Mission planned = mission;
-  planned.trajectories.insert(planned.trajectories.begin(),
-                              NamedTrajectory{"planned", r.trajectory, "primitives", {}, {}});
-  save_mission(planned, dir / "plan_mission.yaml");
+  return csv.str();
+}
+
+std::string pareto_csv(const std::vector<ParetoPoint>& pareto) {
+  CsvWriter csv({"lambda_per_s", "status", "fatalities_per_mission", "exact_fatalities_per_mission",
+                 "duration_s", "length_m"});
+  for (const ParetoPoint& p : pareto) {
+    csv.number(p.lambda_per_s).text(to_string(p.status)).number(p.fatalities_per_mission);
+    csv.number(p.exact_fatalities_per_mission).number(p.duration_s).number(p.length_m).end_row();
+  }
+  return csv.str();
+}
+
+plot::Image plan_map(const PlanArgs& args, const Mission& mission, const PlanResult& r,
+                     const std::vector<Baseline>& base) {
   plot::MapFigure fig(mission.layers.geometry());
   fig.set_title(mission.name + ": planned route (" + args.evaluator.method + ")");
   plot::ColourScale scale;
@@ -231,13 +236,11 @@ void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResul
                 "planned");
   fig.add_marker(mission.start.position_ned_m.head<2>(), {0, 0, 0}, "start");
   fig.add_marker(mission.goal->pose.position_ned_m.head<2>(), {0, 0, 0}, "goal");
-  plot::write_png(fig.render(), dir / "plan_map.png");
-  if (pareto.empty())
-    return;
-  std::ofstream csv(dir / "pareto.csv");
-  csv.precision(17);
-  csv << "lambda_per_s,status,fatalities_per_mission,exact_fatalities_per_mission,duration_s,"
-         "length_m\n";
+  return fig.render();
+}
+
+// The Pareto front's chart; nothing when no point was planned.
+std::optional<plot::Image> pareto_chart(const std::vector<ParetoPoint>& pareto) {
   plot::LineChart chart;
   chart.title = "risk against flight time";
   chart.x_label = "flight time [s]";
@@ -245,19 +248,50 @@ void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResul
   chart.log_y = true;
   plot::Series front{"Pareto front", {}, {}, std::nullopt};
   for (const ParetoPoint& p : pareto) {
-    csv << p.lambda_per_s << ',' << to_string(p.status) << ',' << p.fatalities_per_mission << ','
-        << p.exact_fatalities_per_mission << ',' << p.duration_s << ',' << p.length_m << '\n';
     if (p.status == PlanStatus::planned) {
       front.x.push_back(p.duration_s);
       front.y.push_back(p.exact_fatalities_per_mission);
     }
   }
-  if (!csv)
-    throw FileError((dir / "pareto.csv").string() + ": cannot write");
-  if (!front.x.empty()) {
-    chart.series.push_back(front);
-    plot::write_png(chart.render(), dir / "pareto.png");
+  if (front.x.empty())
+    return std::nullopt;
+  chart.series.push_back(front);
+  return chart.render();
+}
+
+// The names `plan --out` may write.
+std::vector<fs::path> output_names(const fs::path& dir) {
+  return {dir / "plan_primitives.csv", dir / "plan_mission.yaml", dir / "plan_map.png",
+          dir / "pareto.csv", dir / "pareto.png"};
+}
+
+// Every file or none: staged in one set, never onto an input, committed when all are written.
+void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResult& r,
+                   const std::vector<Baseline>& base, const std::vector<ParetoPoint>& pareto) {
+  args.common.stage("writing the outputs");
+  const fs::path dir(args.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw FileError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+  OutputSet outputs(inputs_of(mission, args.common));
+  outputs.stage_text(dir / "plan_primitives.csv", primitives_csv(r));
+  Mission planned = mission;
+  planned.trajectories.insert(planned.trajectories.begin(),
+                              NamedTrajectory{"planned", r.trajectory, "primitives", {}, {}});
+  outputs.stage_text(dir / "plan_mission.yaml",
+                     mission_to_yaml(planned, fs::absolute(dir).lexically_normal()));
+  const plot::Image map = plan_map(args, mission, r, base);
+  outputs.stage_with(dir / "plan_map.png",
+                     [&map](const fs::path& temp) { plot::write_png(map, temp); });
+  if (!pareto.empty()) {
+    outputs.stage_text(dir / "pareto.csv", pareto_csv(pareto));
+    if (const auto chart = pareto_chart(pareto)) {
+      outputs.stage_with(dir / "pareto.png",
+                         [&chart](const fs::path& temp) { plot::write_png(*chart, temp); });
+    }
   }
+  outputs.commit();
 }
 
 int exit_for(PlanStatus s) {
@@ -275,9 +309,17 @@ int exit_for(PlanStatus s) {
 }
 
 int run_plan(PlanArgs& args) {
+  args.common.stage("loading the mission");
   const Mission mission = load_mission(args.mission_file);
+  if (!args.out_dir.empty()) {
+    const OutputSet outputs(inputs_of(mission, args.common));
+    for (const fs::path& f : output_names(args.out_dir))
+      outputs.require_not_input(f);
+  }
   const RiskScene scene = scene_for(mission, args.common);
+  args.common.stage("building the " + args.evaluator.method + " evaluator");
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
+  args.common.stage("planning the route");
   const PlanningProblem problem = api::planning_problem(mission);
   const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
   PlanOptions options;
@@ -303,10 +345,17 @@ int run_plan(PlanArgs& args) {
       print_json({{"valid", false}, {"status", to_string(result.status)}, {"error", message}});
     return exit_for(result.status);
   }
+  require_finite_result(result.risk.fatalities_per_flight_hour,
+                        "the planned route's fatalities per flight hour", "planning the route");
+  require_finite_result(result.risk.fatalities_per_mission,
+                        "the planned route's fatalities per mission", "planning the route");
+  args.common.stage("scoring the baselines");
   const auto base = baselines(mission, *evaluator, scene);
   std::vector<ParetoPoint> pareto;
-  if (!args.pareto.empty())
+  if (!args.pareto.empty()) {
+    args.common.stage("sweeping the Pareto front (--pareto)");
     pareto = pipeline.pareto(parse_lambdas(args.pareto), options);
+  }
   if (!args.out_dir.empty())
     write_outputs(args, mission, result, base, pareto);
   if (args.common.json)
@@ -314,12 +363,14 @@ int run_plan(PlanArgs& args) {
   else if (!args.common.quiet)
     print_text(args, result, base);
   const bool within_max_risk =
-      !args.max_risk_per_h || result.risk.fatalities_per_flight_hour <= *args.max_risk_per_h;
+      !args.max_risk_per_h ||
+      within_limit(result.risk.fatalities_per_flight_hour, *args.max_risk_per_h, "--max-risk",
+                   "planning the route");
   if (!within_max_risk && !args.common.quiet) {
     std::cerr << "mission-planner: the planned route's risk "
               << format_number(result.risk.fatalities_per_flight_hour)
-              << " fatalities per flight hour is above --max-risk "
-              << format_number(*args.max_risk_per_h) << "\n";
+              << " fatalities per flight hour is above --max-risk " << args.max_risk_per_h->text
+              << "\n";
   }
   return result.feasible && within_max_risk ? kOk : kOutsideLimits;
 }
@@ -335,25 +386,27 @@ void register_plan_command(CLI::App& app, int& exit_code) {
   add_evaluator_options(*cmd, args->evaluator);
   cmd->add_option("--solver", args->solver, "NLP refinement: nlopt | nlopt-cobyla | ipopt | none")
       ->check(CLI::IsMember({"nlopt", "nlopt-cobyla", "ipopt", "none"}));
-  auto* lambda = cmd->add_option("--lambda", args->lambda_per_s,
-                                 "Weight of flight time [fatalities per second]; 0: minimum risk");
-  auto* per_h = cmd->add_option("--risk-budget", args->budget_per_h,
-                                "Fastest route under this risk [fatalities per flight hour]");
-  auto* per_mission = cmd->add_option("--risk-budget-per-mission", args->budget_per_mission,
-                                      "Fastest route under this risk [fatalities per mission]");
+  auto* lambda = add_number_option(*cmd, "--lambda", args->lambda_per_s,
+                                   "Weight of flight time [fatalities per second]; 0: minimum risk",
+                                   Domain::non_negative);
+  auto* per_h = add_number_option(*cmd, "--risk-budget", args->budget_per_h,
+                                  "Fastest route under this risk [fatalities per flight hour]",
+                                  Domain::positive);
+  auto* per_mission =
+      add_number_option(*cmd, "--risk-budget-per-mission", args->budget_per_mission,
+                        "Fastest route under this risk [fatalities per mission]", Domain::positive);
   lambda->excludes(per_h)->excludes(per_mission);
   per_h->excludes(per_mission);
   cmd->add_option("--pareto", args->pareto,
                   "Comma-separated lambda values for a risk-time Pareto sweep (CSV/PNG in --out)");
   cmd->add_option("--out", args->out_dir,
                   "Folder for plan_primitives.csv, plan_mission.yaml, plan_map.png (and pareto.*)");
-  cmd->add_option("--nlp-iterations", args->nlp_iterations, "Iteration limit of the NLP")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--nlp-seconds", args->nlp_seconds, "Wall-time limit of the NLP [s]")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--max-risk", args->max_risk_per_h,
-                  "Exit code 1 when the planned route is above this [fatalities per flight hour]")
-      ->check(CLI::PositiveNumber);
+  add_whole_option(*cmd, "--nlp-iterations", args->nlp_iterations, "Iteration limit of the NLP", 1,
+                   100'000'000);
+  add_number_option(*cmd, "--nlp-seconds", args->nlp_seconds, "Wall-time limit of the NLP [s]",
+                    Domain::positive);
+  add_limit_option(*cmd, "--max-risk", args->max_risk_per_h,
+                   "Exit code 1 when the planned route is above this [fatalities per flight hour]");
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Examples:\n"

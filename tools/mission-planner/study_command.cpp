@@ -25,7 +25,6 @@
 #include <deque>
 #include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -42,7 +41,10 @@
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
 #include "progress.hpp"
+#include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/missions/mission_check.hpp"
 #include "riskplan/missions/vehicle_catalogue.hpp"
@@ -514,43 +516,24 @@ std::vector<Row> run_jobs(const Plan& plan, const StudyArgs& args) {
   return rows;
 }
 
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos)
-    return text;
-  std::string out = "\"";
-  for (char c : text)
-    out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
-  return out + "\"";
-}
-
-std::string csv_number(double v) {
-  if (!std::isfinite(v))
-    return "";
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
-
-void write_csv(const fs::path& file, const Plan& plan, const std::vector<Row>& rows) {
-  std::ofstream out(file);
-  if (!out)
-    throw FileError(file.string() + ": cannot open the CSV file for writing");
-  out << "vehicle";
+std::string csv_text(const Plan& plan, const std::vector<Row>& rows) {
+  std::vector<std::string> header{"vehicle"};
   for (const Axis& a : plan.axes)
-    out << "," << a.name;
-  out << ",trajectory,method,event,fatalities_per_flight_hour,fatalities_per_mission,duration_s,"
-         "feasible,infeasible_reason,error\n";
+    header.push_back(a.name);
+  for (const char* name :
+       {"trajectory", "method", "event", "fatalities_per_flight_hour", "fatalities_per_mission",
+        "duration_s", "feasible", "infeasible_reason", "error"})
+    header.emplace_back(name);
+  CsvWriter csv(header);
   for (const Row& r : rows) {
-    out << csv_field(r.vehicle);
+    csv.text(r.vehicle);
     for (double p : r.parameters)
-      out << "," << csv_number(p);
-    out << "," << csv_field(r.trajectory) << "," << r.method << "," << r.event << ","
-        << csv_number(r.fatalities_per_flight_hour) << "," << csv_number(r.fatalities_per_mission)
-        << "," << csv_number(r.duration_s) << "," << (r.feasible ? "true" : "false") << ","
-        << csv_field(r.infeasible_reason) << "," << csv_field(r.error) << "\n";
+      csv.number(p);
+    csv.text(r.trajectory).text(r.method).text(r.event);
+    csv.number(r.fatalities_per_flight_hour).number(r.fatalities_per_mission).number(r.duration_s);
+    csv.boolean(r.feasible).text(r.infeasible_reason).text(r.error).end_row();
   }
-  if (!out)
-    throw FileError(file.string() + ": error while writing the CSV file");
+  return csv.str();
 }
 
 std::string file_safe(const std::string& text) {
@@ -563,7 +546,8 @@ std::string file_safe(const std::string& text) {
 // One chart per method and event: risk per flight hour against the first axis, one line per
 // vehicle, trajectory and value of the second axis. Returns the files written.
 std::vector<fs::path> write_charts(const fs::path& dir, const Mission& mission, const Plan& plan,
-                                   const std::vector<Row>& rows, const StudyArgs& args) {
+                                   const std::vector<Row>& rows, const StudyArgs& args,
+                                   OutputSet& outputs) {
   std::map<std::pair<std::string, std::string>, std::map<std::string, plot::Series>> charts;
   // A line's name holds only what differs between the lines.
   const bool several_vehicles =
@@ -611,7 +595,8 @@ std::vector<fs::path> write_charts(const fs::path& dir, const Mission& mission, 
       chart.reference_lines.push_back({kTargetPerHour, "1e-6 per flight hour"});
     const fs::path file =
         dir / ("risk_" + file_safe(key.first) + "_" + file_safe(key.second) + ".png");
-    plot::write_png(chart.render(args.png_width, args.png_height), file);
+    const plot::Image image = chart.render(args.png_width, args.png_height);
+    outputs.stage_with(file, [&image](const fs::path& temp) { plot::write_png(image, temp); });
     files.push_back(file);
   }
   return files;
@@ -661,23 +646,49 @@ void print_human(const Mission& mission, const Plan& plan, const std::vector<Row
     std::cout << "wrote " << f.string() << "\n";
 }
 
-int run_study(StudyArgs& args) {
-  const Mission mission = load_mission(args.mission_file);
-  Plan plan = make_plan(mission, args);
-  build_evaluators(plan, args);
-  const std::vector<Row> rows = run_jobs(plan, args);
-  std::vector<fs::path> files;
-  if (!args.out_dir.empty()) {
-    const fs::path dir(args.out_dir);
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec)
-      throw FileError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
-    files.push_back(dir / "study.csv");
-    write_csv(files.back(), plan, rows);
-    const auto charts = write_charts(dir, mission, plan, rows, args);
-    files.insert(files.end(), charts.begin(), charts.end());
+// study.csv and the charts, all or none, never onto an input.
+std::vector<fs::path> write_outputs(const StudyArgs& args, const Mission& mission, const Plan& plan,
+                                    const std::vector<Row>& rows) {
+  args.common.stage("writing the outputs");
+  const fs::path dir(args.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw FileError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+  OutputSet outputs(inputs_of(mission, args.common));
+  std::vector<fs::path> files{dir / "study.csv"};
+  outputs.stage_text(files.back(), csv_text(plan, rows));
+  const auto charts = write_charts(dir, mission, plan, rows, args, outputs);
+  files.insert(files.end(), charts.begin(), charts.end());
+  outputs.commit();
+  return files;
+}
+
+// A risk that came out NaN or infinite is a row that was not evaluated, never a number.
+void refuse_non_finite(std::vector<Row>& rows) {
+  for (Row& r : rows) {
+    if (r.error.empty() &&
+        (!std::isfinite(r.fatalities_per_flight_hour) || !std::isfinite(r.fatalities_per_mission)))
+      r.error = "the risk came out " + format_exact(r.fatalities_per_flight_hour) +
+                " per flight hour, not a finite number";
   }
+}
+
+int run_study(StudyArgs& args) {
+  args.common.stage("loading the mission");
+  const Mission mission = load_mission(args.mission_file);
+  if (!args.out_dir.empty())
+    OutputSet(inputs_of(mission, args.common))
+        .require_not_input(fs::path(args.out_dir) / "study.csv");
+  Plan plan = make_plan(mission, args);
+  args.common.stage("building the evaluators");
+  build_evaluators(plan, args);
+  args.common.stage("evaluating the study's combinations");
+  std::vector<Row> rows = run_jobs(plan, args);
+  refuse_non_finite(rows);
+  std::vector<fs::path> files;
+  if (!args.out_dir.empty())
+    files = write_outputs(args, mission, plan, rows);
   const std::size_t failed = static_cast<std::size_t>(
       std::ranges::count_if(rows, [](const Row& r) { return !r.error.empty(); }));
   if (args.common.json) {
@@ -726,11 +737,9 @@ void register_study_command(CLI::App& app, int& exit_code) {
                   "Study only this named trajectory (repeatable; default: all)");
   cmd->add_option("--out", args->out_dir,
                   "Folder for study.csv and the charts risk_<method>_<event>.png");
-  cmd->add_option("--png-width", args->png_width, "Chart width [pixels]")
-      ->check(CLI::Range(200, 8000))
+  add_whole_option(*cmd, "--png-width", args->png_width, "Chart width [pixels]", 200, 8000)
       ->capture_default_str();
-  cmd->add_option("--png-height", args->png_height, "Chart height [pixels]")
-      ->check(CLI::Range(150, 8000))
+  add_whole_option(*cmd, "--png-height", args->png_height, "Chart height [pixels]", 150, 8000)
       ->capture_default_str();
   add_evaluator_options(*cmd, args->evaluator);
   // The study takes several methods at once, so it replaces the single --method.

@@ -16,12 +16,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
 
+#include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/risk/dla_corridor.hpp"
 #include "riskplan/risk/sif_corridor.hpp"
@@ -73,19 +74,18 @@ DlaFootprint dla_at(double pi) {
 
 void write(const fs::path& dir, const std::string& stem, const std::string& what,
            const std::vector<Curve>& curves) {
-  std::ofstream csv(dir / (stem + ".csv"));
-  csv << "pi";
+  std::vector<std::string> header{"pi"};
   for (const Curve& c : curves)
-    csv << "," << c.name;
-  csv << "\n";
+    header.push_back(c.name);
+  CsvWriter csv(header);
   for (std::size_t i = 0; i < kPi.size(); ++i) {
-    csv << kPi[i];
+    csv.number(kPi[i]);
     for (const Curve& c : curves)
-      csv << "," << c.value[i];
-    csv << "\n";
+      csv.number(c.value[i]);
+    csv.end_row();
   }
-  if (!csv)
-    throw FileError((dir / (stem + ".csv")).string() + ": cannot write");
+  OutputSet outputs;
+  outputs.stage_text(dir / (stem + ".csv"), csv.str());
   plot::LineChart chart;
   chart.title = what + " of the 3-sigma SIF, h_hat = 30 (000)";
   chart.x_label = "Pi = V0^2 / (g h0)";
@@ -93,7 +93,10 @@ void write(const fs::path& dir, const std::string& stem, const std::string& what
   for (const Curve& c : curves)
     chart.series.push_back({c.name, kPi, c.value, std::nullopt});
   chart.series.back().colour = plot::Rgb{0, 0, 0};  // the DLA, 000's thick dashed line
-  plot::write_png(chart.render(1000, 600), dir / (stem + ".png"));
+  const plot::Image image = chart.render(1000, 600);
+  outputs.stage_with(dir / (stem + ".png"),
+                     [&image](const fs::path& temp) { plot::write_png(image, temp); });
+  outputs.commit();
   for (const Curve& c : curves) {
     std::printf("%s %-28s", stem.c_str(), c.name.c_str());
     for (std::size_t i = 0; i < kPi.size(); ++i)

@@ -71,5 +71,22 @@ TEST(Csv, QuotesNamesThatHoldSeparators) {
   EXPECT_NE(csv.find("\n\"a,\"\"b\"\"\",0,"), std::string::npos) << csv;
 }
 
+TEST(Csv, SampleTableQuotesTheNameAndKeepsEveryRowAsWideAsTheHeader) {
+  auto t = sample_track_export();
+  t.trajectory_name = "north, then \"east\"\nloop";
+  const std::string csv = exchange::to_sample_csv(t);
+  const std::string quoted = "\"north, then \"\"east\"\"\nloop\"";
+  std::size_t rows = 0;
+  for (std::size_t at = csv.find(quoted); at != std::string::npos; at = csv.find(quoted, at + 1))
+    ++rows;
+  EXPECT_EQ(rows, exchange::track_samples(t).size());
+  // Outside the quoted name no row holds more than the header's 12 separators.
+  std::string plain = csv;
+  for (std::size_t at; (at = plain.find(quoted)) != std::string::npos;)
+    plain.replace(at, quoted.size(), "NAME");
+  for (const auto& row : rows_of(plain))
+    EXPECT_EQ(row.size(), 13u);
+}
+
 }  // namespace
 }  // namespace riskplan::test

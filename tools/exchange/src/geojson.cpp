@@ -188,6 +188,8 @@ ImportedRoute parse_geojson_route(const std::string& text, const std::string& di
   } catch (const json::parse_error& e) {
     fail(display_name + ":" + std::to_string(detail::line_of_offset(text, e.byte)),
          std::string("not valid JSON: ") + e.what());
+  } catch (const json::exception& e) {  // e.g. out_of_range: a number such as 1e999
+    fail(display_name, std::string("not valid JSON: ") + e.what());
   }
   const auto [line, path] = find_line(doc, display_name);
   const std::string key = display_name + ": " + path + "coordinates";

@@ -177,6 +177,8 @@ ImportedRoute parse_qgc_plan(const std::string& text, const std::string& display
   } catch (const json::parse_error& e) {
     fail(display_name + ":" + std::to_string(detail::line_of_offset(text, e.byte)),
          std::string("not valid JSON: ") + e.what());
+  } catch (const json::exception& e) {  // e.g. out_of_range: a number such as 1e999
+    fail(display_name, std::string("not valid JSON: ") + e.what());
   }
   const std::string top = display_name + ": ";
   if (!doc.is_object())

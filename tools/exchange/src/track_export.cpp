@@ -126,40 +126,49 @@ void write_text_file(const std::filesystem::path& file, const std::string& text)
     if (ec)
       throw FileError(file.string() + ": cannot create the folder: " + ec.message());
   }
-  std::ofstream out(file, std::ios::binary);
-  if (!out)
-    throw FileError(file.string() + ": cannot open the file for writing");
-  out << text;
-  out.close();
-  if (!out)
-    throw FileError(file.string() + ": error while writing the file");
+  write_file_atomically(file, text);
+}
+
+std::vector<std::filesystem::path> stage_export(const TrackExport& track, ExportFormat format,
+                                                const std::filesystem::path& file,
+                                                OutputSet& outputs, const QgcOptions& options) {
+  if (file.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(file.parent_path(), ec);
+    if (ec)
+      throw FileError(file.string() + ": cannot create the folder: " + ec.message());
+  }
+  switch (format) {
+    case ExportFormat::geojson:
+      outputs.stage_text(file, to_geojson(track));
+      break;
+    case ExportFormat::kml:
+      outputs.stage_text(file, to_kml(track));
+      break;
+    case ExportFormat::csv: {
+      const std::filesystem::path samples =
+          file.parent_path() / (file.stem().string() + "-samples.csv");
+      outputs.stage_text(file, to_primitive_csv(track));
+      outputs.stage_text(samples, to_sample_csv(track));
+      return {file, samples};
+    }
+    case ExportFormat::plan:
+      outputs.stage_text(file, to_qgc_plan(track, options));
+      break;
+    case ExportFormat::waypoints:
+      outputs.stage_text(file, to_qgc_wpl(track, options));
+      break;
+  }
+  return {file};
 }
 
 std::vector<std::filesystem::path> write_export(const TrackExport& track, ExportFormat format,
                                                 const std::filesystem::path& file,
                                                 const QgcOptions& options) {
-  switch (format) {
-    case ExportFormat::geojson:
-      write_text_file(file, to_geojson(track));
-      break;
-    case ExportFormat::kml:
-      write_text_file(file, to_kml(track));
-      break;
-    case ExportFormat::csv: {
-      const std::filesystem::path samples =
-          file.parent_path() / (file.stem().string() + "-samples.csv");
-      write_text_file(file, to_primitive_csv(track));
-      write_text_file(samples, to_sample_csv(track));
-      return {file, samples};
-    }
-    case ExportFormat::plan:
-      write_text_file(file, to_qgc_plan(track, options));
-      break;
-    case ExportFormat::waypoints:
-      write_text_file(file, to_qgc_wpl(track, options));
-      break;
-  }
-  return {file};
+  OutputSet outputs;
+  auto files = stage_export(track, format, file, outputs, options);
+  outputs.commit();
+  return files;
 }
 
 std::vector<std::filesystem::path> write_all_exports(const TrackExport& track,
@@ -167,11 +176,13 @@ std::vector<std::filesystem::path> write_all_exports(const TrackExport& track,
                                                      const QgcOptions& options) {
   track.validate();
   std::vector<std::filesystem::path> written;
+  OutputSet outputs;
   for (const auto& row : kFormats) {
     const auto file = folder / (track.trajectory_name + std::string(file_extension(row.value)));
-    for (auto& f : write_export(track, row.value, file, options))
+    for (auto& f : stage_export(track, row.value, file, outputs, options))
       written.push_back(std::move(f));
   }
+  outputs.commit();
   return written;
 }
 

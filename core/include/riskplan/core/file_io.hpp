@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -31,7 +32,8 @@ void require_regular_file(const std::filesystem::path& path);
 
 /// Writes `content` to `path` atomically: a temporary file beside it, flushed and fsync'ed, then
 /// renamed over `path`. On any failure (e.g. ENOSPC) `path` keeps its previous content and the
-/// temporary file is removed; throws FileError naming `path` and the reason.
+/// temporary file is removed; throws FileError naming `path` and the reason (also when `path` is
+/// a folder, device, FIFO or socket: those are never replaced).
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 /// A set of output files written all-or-nothing, never onto a file the run read.
@@ -54,11 +56,19 @@ class OutputSet {
   /// Throws InputError naming both paths when `output` is (by device and inode) one of the
   /// inputs, or was already staged in this set.
   void require_not_input(const std::filesystem::path& output) const;
-  /// A temporary path beside `final_path` to write the output to; checks require_not_input.
+  /// A temporary path beside `final_path` to write the output to (hidden, same folder, same
+  /// extension, so writers that choose their format by extension still do). Checks
+  /// require_not_input; throws FileError when `final_path` is a folder, device, FIFO or socket.
   std::filesystem::path stage(const std::filesystem::path& final_path);
   /// Stages `content` for `final_path` (written and fsync'ed now). Throws FileError on failure.
   void stage_text(const std::filesystem::path& final_path, std::string_view content);
-  /// Renames every staged file onto its final path. Throws FileError naming the file on failure.
+  /// Stages `final_path` and calls `write(temporary path)`: for writers that open files
+  /// themselves (GDAL, libpng). What `write` throws propagates; the temporary is removed with
+  /// the uncommitted set.
+  void stage_with(const std::filesystem::path& final_path,
+                  const std::function<void(const std::filesystem::path&)>& write);
+  /// Flushes every staged file (throws FileError naming a file that was not written or cannot
+  /// be flushed, before any rename), then renames them onto their final paths.
   void commit();
   /// The final paths staged so far, in order.
   std::vector<std::filesystem::path> outputs() const;
@@ -67,6 +77,7 @@ class OutputSet {
   struct Staged {
     std::filesystem::path final_path;
     std::filesystem::path temp_path;
+    bool synced = false;  ///< written and fsync'ed by this set
   };
   std::vector<std::filesystem::path> inputs_;
   std::vector<Staged> staged_;

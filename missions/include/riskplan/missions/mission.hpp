@@ -111,6 +111,10 @@ struct Mission {
 
   /// Trajectory by name; nullptr when absent (non-owning view into this mission).
   const NamedTrajectory* find_trajectory(const std::string& name) const;
+  /// Every file loading it read: `file` (when set) and each layer file, with a shapefile's
+  /// companions (.shx, .dbf, .prj, .cpg) that exist. Outputs are checked against these
+  /// (core/file_io.hpp OutputSet) so a run never overwrites its own input.
+  std::vector<std::filesystem::path> input_files() const;
 };
 
 /// How strict loading is.

@@ -91,10 +91,12 @@ class SifTable {
   std::size_t node_count() const { return nodes_.size(); }
 
   /// Writes the table as text: a header line, the spec fields, the node values (hex floats, so
-  /// reading gives the same bits) and an end line.
+  /// reading gives the same bits), an end line and a checksum line (64-bit FNV-1a of everything
+  /// before it, core/checksum.hpp).
   void serialize(std::ostream& out) const;
   /// Reads what serialize() wrote. Throws InputError naming the line for anything else
-  /// (truncated text, unknown format version, wrong node count, non-finite values).
+  /// (truncated text, unknown format version, wrong node count, non-finite values, a checksum
+  /// that does not match the text, text after the checksum).
   static SifTable deserialize(std::istream& in);
   std::string to_string() const;
   static SifTable from_string(const std::string& text);

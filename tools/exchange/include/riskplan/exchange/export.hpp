@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/grid.hpp"
 #include "riskplan/core/vehicle.hpp"
@@ -124,11 +125,21 @@ ExportFormat parse_export_format(std::string_view text);
 /// The file extension of a format (".geojson", ".kml", ".csv", ".plan", ".waypoints").
 std::string_view file_extension(ExportFormat format);
 
-/// Writes text to a file (creating its folder). Throws FileError naming the file.
+/// Writes text to a file atomically (creating its folder; core/file_io.hpp). Throws FileError
+/// naming the file.
 void write_text_file(const std::filesystem::path& file, const std::string& text);
 
+/// Stages one format for `file` in `outputs` (nothing is replaced until outputs.commit()) and
+/// returns the final paths: csv also stages the per-sample table as "<stem>-samples.csv".
+/// Throws InputError when a path is an input of `outputs` (by device and inode), FileError /
+/// InputError as write_export.
+std::vector<std::filesystem::path> stage_export(const TrackExport& track, ExportFormat format,
+                                                const std::filesystem::path& file,
+                                                OutputSet& outputs, const QgcOptions& options = {});
+
 /// Writes one format to `file` and returns the files written: csv also writes the per-sample
-/// table next to it as "<stem>-samples.csv". Throws FileError / InputError.
+/// table next to it as "<stem>-samples.csv". Every file is written atomically and all or none.
+/// Throws FileError / InputError.
 std::vector<std::filesystem::path> write_export(const TrackExport& track, ExportFormat format,
                                                 const std::filesystem::path& file,
                                                 const QgcOptions& options = {});
