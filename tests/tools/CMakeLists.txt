@@ -31,6 +31,9 @@ add_subdirectory(exchange)
 # `mission-planner import` (issue 7), next to the other subcommand tests.
 target_sources(mission_planner_tests PRIVATE mission-planner/import_command_test.cpp)
 
+# Route rules end to end (issue 11): check's violations, plan's baselines, evaluate's lost mass.
+target_sources(mission_planner_tests PRIVATE mission-planner/route_rules_test.cpp)
+
 # The safe command-line boundary and output safety (issue 13 parts 2, 4, 5). cli_common_test
 # calls the option parsers and the exception boundary directly, so cli_common.cpp is built in.
 target_sources(mission_planner_tests PRIVATE

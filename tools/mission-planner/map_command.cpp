@@ -39,12 +39,16 @@ struct MapArgs {
   CommonOptions common;
 };
 
-// Staged in `outputs` (committed by the caller with the PNGs, all or nothing).
-std::vector<fs::path> write_rasters(const RiskMap& map, const fs::path& dir, OutputSet& outputs) {
+/// Cloud Optimized GeoTIFFs in the mission CRS with -1 (no-fly / obstacle cells) as NoData,
+/// staged in `outputs` (committed by the caller with the PNGs, all or nothing).
+std::vector<fs::path> write_rasters(const RiskMap& map, const Mission& m, const fs::path& dir,
+                                    OutputSet& outputs) {
+  const MapGeoTiffOptions tiff{m.frame.crs_wkt(), -1.0};
   std::vector<fs::path> files;
   const auto put = [&](const fs::path& file, const Grid<double>& grid) {
     files.push_back(file);
-    outputs.stage_with(file, [&grid](const fs::path& temp) { write_raster(temp, grid); });
+    outputs.stage_with(file,
+                       [&](const fs::path& temp) { write_map_geotiff(temp, grid, tiff); });
   };
   for (const EventMap& e : map.events)
     put(dir / (std::string(to_string(e.event)) + ".tif"), e.risk_per_h);
@@ -189,7 +193,7 @@ int run_map(const MapArgs& args) {
   }
   args.common.stage("writing the maps");
   OutputSet outputs(inputs_of(m, args.common));
-  std::vector<fs::path> files = write_rasters(map, dir, outputs);
+  std::vector<fs::path> files = write_rasters(map, m, dir, outputs);
   if (!args.no_png) {
     for (fs::path& f : write_pngs(map, m, dir, args.png_pixels, outputs))
       files.push_back(std::move(f));
