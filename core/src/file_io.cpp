@@ -16,7 +16,11 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string quoted(const fs::path& path) {
-  return "'" + path.string() + "'";
+  // Appending (not "'" + string + "'") avoids a GCC 12 -Wrestrict false positive at -O3.
+  std::string out = "'";
+  out += path.string();
+  out += '\'';
+  return out;
 }
 
 // A unique name beside `final_path`: same folder, so the rename stays on one file system.

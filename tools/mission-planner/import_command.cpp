@@ -22,6 +22,7 @@ struct ImportArgs {
   std::string name;
   std::string out;
   std::optional<double> airspeed_mps;
+  std::string geoid_file = exchange::kDefaultGeoidFile;
   double turn_rate_deg_s = 11.459155902616464;  // 0.2 rad/s, the mission format's default
   CommonOptions common;
 };
@@ -36,8 +37,10 @@ int run_import(ImportArgs& args) {
   options.airspeed_mps =
       args.airspeed_mps.value_or(route.airspeed_mps.value_or(mission.vehicle.cruise_speed_mps));
   options.turn_rate_radps = args.turn_rate_deg_s * std::numbers::pi / 180.0;
-  mission.trajectories.push_back(
-      exchange::route_to_trajectory(route, mission.frame, args.name, options));
+  exchange::RouteDatum datum{mission.frame, nullptr, mission.layers.terrain_height_m};
+  if (exchange::needs_geoid(route))
+    datum.geoid = std::make_shared<const exchange::Geoid>(exchange::Geoid::load(args.geoid_file));
+  mission.trajectories.push_back(exchange::route_to_trajectory(route, datum, args.name, options));
   // Check the new mission as load_mission would (map, altitude limits) before writing it.
   const std::filesystem::path out = std::filesystem::absolute(args.out);
   parse_mission(mission_to_yaml(mission, out.parent_path()), out.parent_path(), out.string());
@@ -89,9 +92,15 @@ void register_import_command(CLI::App& app, int& exit_code) {
                   "Turn rate of the fly-by arcs [deg/s]")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_option("--geoid", args->geoid_file,
+                  "EGM96 geoid grid for items in AMSL or relative to an AMSL home (frames 0, 3)")
+      ->capture_default_str();
   add_common_options(*cmd, args->common);
   cmd->footer(
-      "Example:\n  mission-planner import missions/examples/coastal_town.yaml route.plan "
+      "Each item's altitude is read in the frame it declares: 0/5 AMSL (EGM96), 3/6 relative to "
+      "the file's home (AMSL), 10/11 above the mission's terrain layer; GeoJSON heights are "
+      "above the ellipsoid.\nExample:\n  mission-planner import "
+      "missions/examples/coastal_town.yaml route.plan "
       "--name D --out coastal_with_d.yaml");
   cmd->callback([args, &exit_code] {
     exit_code = run_guarded(args->common, [&] { return run_import(*args); });

@@ -2,6 +2,7 @@
 // The trajectory, frame, risk and no-fly mask every exchange test exports.
 
 #include <cmath>
+#include <memory>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -11,6 +12,11 @@
 #include "riskplan_test/support.hpp"
 
 namespace riskplan::test {
+
+/// The EGM96 geoid of Debian's proj-data (tools/setup.sh installs it).
+inline std::shared_ptr<const exchange::Geoid> egm96() {
+  return std::make_shared<const exchange::Geoid>(exchange::Geoid::load());
+}
 
 /// Straight at 20 m/s, a climbing right turn, then a slower descent: one airspeed change and
 /// heights that vary, near the coastal-town reference with a non-zero reference altitude.
@@ -25,6 +31,7 @@ inline exchange::TrackExport sample_track_export() {
                                                                    {15.0, -0.5, 0.0, 12.0},
                                                                    {15.0, 0.0, -4.0 * deg, 10.0}});
   t.cruise_speed_mps = 20.0;
+  t.geoid = egm96();
   return t;
 }
 
@@ -58,15 +65,24 @@ inline Grid<double> sample_no_fly() {
   return g;
 }
 
-/// Waypoints within the round-trip tolerance of the issue: 1e-7 degrees and 0.1 m (formats
-/// write shortest round-trip decimals, so the parsed values differ by rounding only).
-inline void expect_same_waypoints(const std::vector<exchange::RoutePoint>& written,
-                                  const std::vector<GeoPoint>& read) {
-  ASSERT_EQ(written.size(), read.size());
-  for (std::size_t i = 0; i < read.size(); ++i) {
-    EXPECT_NEAR(read[i].lat_deg, written[i].position.lat_deg, 1e-7) << "waypoint " << i;
-    EXPECT_NEAR(read[i].lon_deg, written[i].position.lon_deg, 1e-7) << "waypoint " << i;
-    EXPECT_NEAR(read[i].alt_m, written[i].position.alt_m, 0.1) << "waypoint " << i;
+/// The datum an export's own files are read back with.
+inline exchange::RouteDatum datum_of(const exchange::TrackExport& t) {
+  return {t.frame, t.geoid, t.terrain_height_m};
+}
+
+/// The route read back from a file lands on the exported waypoints: 1e-7 degrees (GeoJSON's 7
+/// decimals round to 5e-8) and 1 mm in height (GeoJSON rounds heights to 0.5 mm; the
+/// QGroundControl formats subtract and add back the same geoid undulation).
+inline void expect_same_waypoints(const exchange::TrackExport& t,
+                                  const exchange::ImportedRoute& read) {
+  const auto written = exchange::route_points(t);
+  const auto ned = exchange::route_ned(read, datum_of(t));
+  ASSERT_EQ(written.size(), ned.size());
+  for (std::size_t i = 0; i < ned.size(); ++i) {
+    const GeoPoint g = t.frame.to_geo(ned[i]);
+    EXPECT_NEAR(g.lat_deg, written[i].position.lat_deg, 1e-7) << "waypoint " << i;
+    EXPECT_NEAR(g.lon_deg, written[i].position.lon_deg, 1e-7) << "waypoint " << i;
+    EXPECT_NEAR(g.alt_m, written[i].position.alt_m, 1e-3) << "waypoint " << i;
   }
 }
 

@@ -1,3 +1,6 @@
+#include <algorithm>
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include "exchange_fixture.hpp"
@@ -32,7 +35,7 @@ std::size_t count_kind(const json& doc, const std::string& kind) {
 TEST(GeoJson, RouteParsesBackToTheSameWaypoints) {
   const auto t = full_export();
   const auto read = exchange::parse_geojson_route(exchange::to_geojson(t), "t.geojson");
-  expect_same_waypoints(exchange::route_points(t), read.waypoints);
+  expect_same_waypoints(t, read);
 }
 
 TEST(GeoJson, FeatureCollectionHoldsPrimitivesWithRiskAndEveryArea) {
@@ -55,9 +58,53 @@ TEST(GeoJson, FeatureCollectionHoldsPrimitivesWithRiskAndEveryArea) {
     // Each primitive's line starts at its start and ends at its end.
     const auto& c = f["geometry"]["coordinates"];
     const GeoPoint end = t.frame.to_geo(t.trajectory.primitive_start(k + 1).position_ned_m);
-    EXPECT_EQ(c.back()[0].get<double>(), end.lon_deg);
-    EXPECT_EQ(c.back()[1].get<double>(), end.lat_deg);
+    // 7 decimals (RFC 7946 11.2) round by at most 5e-8 deg.
+    EXPECT_NEAR(c.back()[0].get<double>(), end.lon_deg, 5e-8 + 1e-15);
+    EXPECT_NEAR(c.back()[1].get<double>(), end.lat_deg, 5e-8 + 1e-15);
   }
+}
+
+TEST(GeoJson, Rfc7946CounterClockwiseRingsSevenDecimalsAndBoundingBoxes) {
+  const auto t = full_export();
+  const json doc = json::parse(exchange::to_geojson(t));
+  double west = 1e9, east = -1e9, south = 1e9, north = -1e9;
+  std::size_t rings = 0;
+  for (const json& f : doc["features"]) {
+    ASSERT_TRUE(f.contains("bbox"));
+    const json& g = f["geometry"];
+    auto visit = [&](const json& pos) {
+      const double lon = pos[0], lat = pos[1];
+      west = std::min(west, lon), east = std::max(east, lon);
+      south = std::min(south, lat), north = std::max(north, lat);
+      // At most 7 decimals: the value times 1e7 is an integer up to the double's rounding.
+      EXPECT_NEAR(lon * 1e7, std::round(lon * 1e7), 1e-3) << pos;
+      EXPECT_NEAR(lat * 1e7, std::round(lat * 1e7), 1e-3) << pos;
+    };
+    if (g["type"] == "Polygon") {
+      const json& ring = g["coordinates"][0];
+      EXPECT_EQ(ring.front(), ring.back());
+      double area2 = 0.0;  // shoelace in (lon, lat): positive counter-clockwise
+      for (std::size_t i = 0; i + 1 < ring.size(); ++i) {
+        area2 += ring[i][0].get<double>() * ring[i + 1][1].get<double>() -
+                 ring[i + 1][0].get<double>() * ring[i][1].get<double>();
+        visit(ring[i]);
+      }
+      EXPECT_GT(area2, 0.0) << f["properties"].dump();
+      EXPECT_EQ(f["bbox"].size(), 4u);
+      ++rings;
+    } else {
+      for (const json& pos : g["coordinates"])
+        visit(pos);
+      EXPECT_EQ(f["bbox"].size(), 6u);  // lines carry heights
+    }
+  }
+  EXPECT_EQ(rings, 2u + 6u + 4u);  // corridors, risk map cells, no-fly outlines
+  // The collection's box: 2D since the polygons have no heights, and tight around everything.
+  ASSERT_EQ(doc["bbox"].size(), 4u);
+  EXPECT_EQ(doc["bbox"][0].get<double>(), west);
+  EXPECT_EQ(doc["bbox"][1].get<double>(), south);
+  EXPECT_EQ(doc["bbox"][2].get<double>(), east);
+  EXPECT_EQ(doc["bbox"][3].get<double>(), north);
 }
 
 TEST(GeoJson, GdalReadsTheExportWithTheRouteVertices) {
@@ -71,7 +118,7 @@ TEST(GeoJson, GdalReadsTheExportWithTheRouteVertices) {
   ASSERT_EQ(features[0].points.size(), route.size());
   for (std::size_t i = 0; i < route.size(); ++i) {
     EXPECT_NEAR(features[0].points[i].getY(), route[i].position.lat_deg, 1e-7);
-    EXPECT_NEAR(features[0].points[i].getZ(), route[i].position.alt_m, 0.1);
+    EXPECT_NEAR(features[0].points[i].getZ(), route[i].position.alt_m, 1e-3);  // mm rounding
   }
 }
 

@@ -19,22 +19,24 @@ TEST(RouteImport, ReadRouteChoosesTheParserByContent) {
   exchange::write_text_file(dir / "b.json", exchange::to_geojson(t));
   exchange::write_text_file(dir / "c.json", exchange::to_qgc_wpl(t));
   for (const char* name : {"a.json", "b.json", "c.json"})
-    expect_same_waypoints(exchange::route_points(t), exchange::read_route(dir / name).waypoints);
+    expect_same_waypoints(t, exchange::read_route(dir / name));
 }
 
 TEST(RouteImport, ImportedRouteBecomesAWaypointsTrajectoryThroughTheSamePoints) {
   const auto t = waypoint_export();
   const auto route = exchange::parse_qgc_plan(exchange::to_qgc_plan(t), "t.plan");
+  // The export puts waypoints on the arcs, a polygon inscribed in them: flying it by again with
+  // the scored turn rate would need longer legs than the arc pieces have, so the import turns
+  // four times as fast (fly-by arcs of 18 m instead of 72 m radius).
   const NamedTrajectory named =
-      exchange::route_to_trajectory(route, t.frame, "imported", WaypointOptions{18.0, 0.25});
+      exchange::route_to_trajectory(route, datum_of(t), "imported", WaypointOptions{18.0, 1.0});
   EXPECT_EQ(named.source, "waypoints");
   EXPECT_EQ(named.name, "imported");
   const auto points = exchange::route_points(t);
   ASSERT_EQ(named.waypoints_ned_m.size(), points.size());
-  for (std::size_t k = 0; k <= t.trajectory.size(); ++k) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
     // 1e-6 m: the WGS84 round trip through shortest decimals loses ~1e-9 m.
-    EXPECT_LT((named.waypoints_ned_m[k] - t.trajectory.primitive_start(k).position_ned_m).norm(),
-              1e-6);
+    EXPECT_LT((named.waypoints_ned_m[i] - t.frame.to_ned(points[i].position)).norm(), 1e-6);
   }
   EXPECT_NEAR(named.trajectory.end().position_ned_m.x(), 800.0, 1e-6);  // ends at the last point
 }
@@ -46,10 +48,12 @@ TEST(RouteImport, RefusalsNameTheFileOrTheTrajectory) {
   expect_file_error([&] { exchange::read_route(dir / "missing.plan"); },
                     {"missing.plan", "cannot open"});
   exchange::ImportedRoute back_and_forth;
-  back_and_forth.waypoints = {{40.14, 18.478, 50}, {40.141, 18.478, 50}, {40.14, 18.478, 50}};
+  const auto e = exchange::AltitudeDatum::ellipsoid;
+  back_and_forth.waypoints = {
+      {40.14, 18.478, 50, e, "a"}, {40.141, 18.478, 50, e, "b"}, {40.14, 18.478, 50, e, "c"}};
   try {
-    exchange::route_to_trajectory(back_and_forth, GeoFrame(GeoPoint{40.14, 18.478, 0}), "R",
-                                  WaypointOptions{});
+    exchange::route_to_trajectory(back_and_forth, {GeoFrame(GeoPoint{40.14, 18.478, 0}), {}, {}},
+                                  "R", WaypointOptions{});
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("trajectory 'R'"), std::string::npos) << e.what();

@@ -3,19 +3,30 @@
 namespace riskplan::test {
 namespace {
 
-TEST(TrackExport, RoutePointsAreTheStartAndEveryPrimitiveEnd) {
+TEST(TrackExport, RoutePointsAreTheStartEveryPrimitiveEndAndPointsAlongTheTurns) {
   const auto t = sample_track_export();
   const auto points = exchange::route_points(t);
-  ASSERT_EQ(points.size(), t.trajectory.size() + 1);
-  for (std::size_t k = 0; k < points.size(); ++k) {
+  std::vector<exchange::RoutePoint> ends;
+  for (const auto& p : points)
+    if (p.primitive_end)
+      ends.push_back(p);
+  ASSERT_EQ(ends.size(), t.trajectory.size() + 1);
+  EXPECT_GT(points.size(), ends.size());  // the two turns are split
+  for (std::size_t k = 0; k < ends.size(); ++k) {
     const State s = t.trajectory.primitive_start(k);
-    EXPECT_EQ(points[k].time_s, s.time_s);
-    EXPECT_EQ(points[k].altitude_m, s.altitude_m());
+    EXPECT_EQ(ends[k].time_s, s.time_s);
+    EXPECT_EQ(ends[k].altitude_m, s.altitude_m());
     // The frame's inverse gives the local point back to 1e-6 m (GeographicLib round trip).
-    EXPECT_LT((t.frame.to_ned(points[k].position) - s.position_ned_m).norm(), 1e-6);
+    EXPECT_LT((t.frame.to_ned(ends[k].position) - s.position_ned_m).norm(), 1e-6);
   }
-  EXPECT_EQ(points[3].airspeed_mps, 15.0);
-  EXPECT_EQ(points[0].airspeed_mps, 20.0);
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    EXPECT_GT(points[i].time_s, points[i - 1].time_s);
+    const State s = t.trajectory.state_at(points[i].time_s);
+    EXPECT_LT((t.frame.to_ned(points[i].position) - s.position_ned_m).norm(), 1e-6) << i;
+    EXPECT_EQ(points[i].airspeed_mps, t.trajectory.primitives()[points[i].primitive].airspeed_mps);
+  }
+  EXPECT_EQ(ends[3].airspeed_mps, 15.0);
+  EXPECT_EQ(ends[0].airspeed_mps, 20.0);
 }
 
 TEST(TrackExport, SamplesIncludeEveryPrimitiveBoundary) {

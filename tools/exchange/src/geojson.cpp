@@ -1,5 +1,6 @@
 // GeoJSON (RFC 7946) export of a trajectory, and the LineString route reader.
 
+#include <algorithm>
 #include <cmath>
 
 #include <nlohmann/json.hpp>
@@ -13,8 +14,13 @@ namespace {
 
 using nlohmann::json;
 
+// RFC 7946 section 11.2: 7 decimals of a degree are about 1 cm; heights keep millimetres.
+double rounded(double v, double scale) {
+  return std::round(v * scale) / scale;
+}
+
 json position(const GeoPoint& p) {
-  return json::array({p.lon_deg, p.lat_deg, p.alt_m});
+  return json::array({rounded(p.lon_deg, 1e7), rounded(p.lat_deg, 1e7), rounded(p.alt_m, 1e3)});
 }
 
 json line_string(const std::vector<GeoPoint>& points) {
@@ -24,19 +30,49 @@ json line_string(const std::vector<GeoPoint>& points) {
   return {{"type", "LineString"}, {"coordinates", coords}};
 }
 
-// A closed exterior ring at the reference altitude from local (north, east) points.
+// A closed counter-clockwise exterior ring (RFC 7946 section 3.1.6) from local points.
 json polygon(const std::vector<Vec2>& ring, const GeoFrame& frame) {
   json coords = json::array();
-  for (const Vec2& p : ring) {
-    const GeoPoint g = frame.to_geo(Vec3(p.x(), p.y(), 0.0));
-    coords.push_back(json::array({g.lon_deg, g.lat_deg}));
-  }
-  coords.push_back(coords.front());
+  for (const GeoPoint& g : detail::exterior_ring(ring, frame))
+    coords.push_back(json::array({rounded(g.lon_deg, 1e7), rounded(g.lat_deg, 1e7)}));
   return {{"type", "Polygon"}, {"coordinates", json::array({coords})}};
 }
 
+// The bounding box of every position in a geometry (RFC 7946 section 5): [west, south, east,
+// north], with the heights' range as well when every position has a height.
+struct Bounds {
+  double west = 1e300, south = 1e300, low = 1e300, east = -1e300, north = -1e300, high = -1e300;
+  bool all_3d = true;
+  void add(const json& coordinates) {
+    if (coordinates.is_array() && !coordinates.empty() && coordinates[0].is_number()) {
+      west = std::min(west, coordinates[0].get<double>());
+      east = std::max(east, coordinates[0].get<double>());
+      south = std::min(south, coordinates[1].get<double>());
+      north = std::max(north, coordinates[1].get<double>());
+      if (coordinates.size() > 2) {
+        low = std::min(low, coordinates[2].get<double>());
+        high = std::max(high, coordinates[2].get<double>());
+      } else {
+        all_3d = false;
+      }
+      return;
+    }
+    for (const json& c : coordinates)
+      add(c);
+  }
+  json box() const {
+    return all_3d ? json::array({west, south, low, east, north, high})
+                  : json::array({west, south, east, north});
+  }
+};
+
 json feature(json geometry, json properties) {
-  return {{"type", "Feature"}, {"geometry", std::move(geometry)}, {"properties", properties}};
+  Bounds b;
+  b.add(geometry["coordinates"]);
+  return {{"type", "Feature"},
+          {"bbox", b.box()},
+          {"geometry", std::move(geometry)},
+          {"properties", properties}};
 }
 
 json primitive_properties(const TrackExport& t, std::size_t k) {
@@ -59,12 +95,16 @@ json primitive_properties(const TrackExport& t, std::size_t k) {
 
 void add_track_features(const TrackExport& t, json& features) {
   std::vector<GeoPoint> route;
-  for (const RoutePoint& p : route_points(t))
+  const ExportRoute exported = route_of(t);
+  for (const RoutePoint& p : exported.points)
     route.push_back(p.position);
   json route_props = {{"kind", "route"},
                       {"mission", t.mission_name},
                       {"name", t.trajectory_name},
-                      {"duration_s", t.trajectory.duration_s()}};
+                      {"duration_s", t.trajectory.duration_s()},
+                      {"altitude_datum", "WGS84 ellipsoid"},
+                      {"tolerance_m", t.tolerance_m},
+                      {"max_deviation_m", exported.max_deviation_m}};
   if (t.risk) {
     route_props["method"] = t.risk->method;
     route_props["fatalities_per_mission"] = t.risk->fatalities_per_mission;
@@ -176,8 +216,13 @@ std::string to_geojson(const TrackExport& track) {
   json features = json::array();
   add_track_features(track, features);
   add_area_features(track, features);
-  json doc = {
-      {"type", "FeatureCollection"}, {"name", track.trajectory_name}, {"features", features}};
+  Bounds all;
+  for (const json& f : features)
+    all.add(f["geometry"]["coordinates"]);
+  json doc = {{"type", "FeatureCollection"},
+              {"name", track.trajectory_name},
+              {"bbox", all.box()},
+              {"features", features}};
   return doc.dump(1) + "\n";
 }
 
@@ -205,7 +250,7 @@ ImportedRoute parse_geojson_route(const std::string& text, const std::string& di
     const double lon = coordinate(pos, 0, 360.0, where + "[0]");
     const double lat = coordinate(pos, 1, 90.0, where + "[1]");
     const double alt = coordinate(pos, 2, 1e5, where + "[2]");
-    route.waypoints.push_back({lat, lon, alt});
+    route.waypoints.push_back({lat, lon, alt, AltitudeDatum::ellipsoid, where});
   }
   detail::require_route(route, display_name);
   return route;

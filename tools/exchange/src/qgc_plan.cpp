@@ -12,20 +12,36 @@
 namespace riskplan::exchange {
 namespace detail {
 
-GeoPoint qgc_home(const TrackExport& track) {
-  GeoPoint home = track.frame.to_geo(track.trajectory.start().position_ned_m);
-  home.alt_m = track.frame.reference().alt_m;
-  return home;
+const Geoid& require_geoid(const TrackExport& track, const std::string& format) {
+  if (!track.geoid) {
+    throw InputError("export of '" + track.trajectory_name + "' as " + format +
+                     ": heights above mean sea level need the EGM96 geoid (" + kDefaultGeoidFile +
+                     ", Debian package proj-data)");
+  }
+  return *track.geoid;
 }
 
 namespace {
 
-QgcItem position_item(int command, const RoutePoint& p, double home_alt_m, double hold_s) {
+// The altitude of a waypoint in the chosen frame [m].
+double item_altitude(const TrackExport& t, const RoutePoint& p, AltitudeFrame frame,
+                     double home_ellipsoidal_m) {
+  switch (frame) {
+    case AltitudeFrame::relative:
+      return p.position.alt_m - home_ellipsoidal_m;
+    case AltitudeFrame::amsl:
+      return t.geoid->amsl_m(p.position.lat_deg, p.position.lon_deg, p.position.alt_m);
+    case AltitudeFrame::terrain:
+      return p.altitude_m - terrain_at(t, t.frame.to_ned(p.position).head<2>());
+  }
+  return p.position.alt_m - home_ellipsoidal_m;
+}
+
+QgcItem position_item(int command, int frame, const RoutePoint& p, double altitude_m,
+                      double hold_s) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  return {command,
-          kFrameRelative,
-          {hold_s, 0.0, 0.0, nan, p.position.lat_deg, p.position.lon_deg,
-           p.position.alt_m - home_alt_m}};
+  return {
+      command, frame, {hold_s, 0.0, 0.0, nan, p.position.lat_deg, p.position.lon_deg, altitude_m}};
 }
 
 QgcItem speed_item(double airspeed_mps) {
@@ -36,23 +52,43 @@ QgcItem speed_item(double airspeed_mps) {
 
 std::vector<QgcItem> qgc_items(const TrackExport& track, const QgcOptions& options) {
   options.validate();
+  require_geoid(track, "a QGroundControl mission");
   const auto points = route_points(track);
-  const double home_alt = qgc_home(track).alt_m;
+  const double home_alt = home_position(track).alt_m;
+  const int frame = mav_frame(options.altitude_frame);
+  auto item = [&](int command, const RoutePoint& p, double hold_s) {
+    return position_item(command, frame, p,
+                         item_altitude(track, p, options.altitude_frame, home_alt), hold_s);
+  };
   const auto& prims = track.trajectory.primitives();
-  std::vector<QgcItem> items{
-      position_item(options.takeoff ? kCmdTakeoff : kCmdWaypoint, points[0], home_alt, 0.0)};
-  for (std::size_t k = 0; k < prims.size(); ++k) {
+  std::vector<QgcItem> items{item(options.takeoff ? kCmdTakeoff : kCmdWaypoint, points[0], 0.0)};
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const std::size_t k = points[i].primitive;
     const double v = prims[k].airspeed_mps;
-    if (v > 0.0 && (k == 0 || v != prims[k - 1].airspeed_mps))
+    const bool first_of_primitive = points[i - 1].primitive_end;
+    if (first_of_primitive && v > 0.0 && (k == 0 || v != prims[k - 1].airspeed_mps))
       items.push_back(speed_item(v));
     // A hover primitive holds at its point for its duration (param 1 of NAV_WAYPOINT).
-    const double hold = v > 0.0 ? 0.0 : prims[k].duration_s;
-    items.push_back(position_item(kCmdWaypoint, points[k + 1], home_alt, hold));
+    const double hold = v > 0.0 || !points[i].primitive_end ? 0.0 : prims[k].duration_s;
+    items.push_back(item(kCmdWaypoint, points[i], hold));
   }
   return items;
 }
 
 }  // namespace detail
+
+GeoPoint home_position(const TrackExport& track) {
+  const Vec3 start = track.trajectory.start().position_ned_m;
+  GeoPoint home = track.frame.to_geo(start);
+  home.alt_m = track.frame.reference().alt_m + terrain_at(track, start.head<2>());
+  return home;
+}
+
+double home_amsl_m(const TrackExport& track) {
+  const GeoPoint home = home_position(track);
+  return detail::require_geoid(track, "a QGroundControl mission")
+      .amsl_m(home.lat_deg, home.lon_deg, home.alt_m);
+}
 
 void QgcOptions::validate() const {
   if (firmware_type < 0)
@@ -74,10 +110,16 @@ json plan_item(const detail::QgcItem& item, std::size_t jump_id) {
     params.push_back(param_value(p));
   json out = {{"autoContinue", true}, {"command", item.command}, {"doJumpId", jump_id},
               {"frame", item.frame},  {"params", params},        {"type", "SimpleItem"}};
-  if (item.frame == detail::kFrameRelative) {
+  // QGroundControl's own altitude mode beside the MAVLink frame: 1 relative, 2 AMSL, 4 terrain
+  // frame (QGroundControlQmlGlobal::AltMode).
+  const int mode = item.frame == detail::kFrameRelative  ? 1
+                   : item.frame == detail::kFrameGlobal  ? 2
+                   : item.frame == detail::kFrameTerrain ? 4
+                                                         : 0;
+  if (mode != 0) {
     out["AMSLAltAboveTerrain"] = nullptr;
     out["Altitude"] = item.params[6];
-    out["AltitudeMode"] = 1;
+    out["AltitudeMode"] = mode;
   }
   return out;
 }
@@ -119,8 +161,7 @@ double number(const json& v, const std::string& where) {
   return v.get<double>();
 }
 
-void import_plan_item(ImportedRoute& route, const json& item, double home_alt,
-                      const std::string& where) {
+void import_plan_item(ImportedRoute& route, const json& item, const std::string& where) {
   const json& type = member(item, "type", where);
   if (type != "SimpleItem") {
     fail(where + ".type", "only SimpleItem is supported, got " + type.dump() +
@@ -138,7 +179,7 @@ void import_plan_item(ImportedRoute& route, const json& item, double home_alt,
                     ? std::numeric_limits<double>::quiet_NaN()
                     : number(params[i], where + ".params[" + std::to_string(i) + "]");
   }
-  detail::import_item(route, command, frame, values, home_alt, where);
+  detail::import_item(route, command, frame, values, where);
 }
 
 }  // namespace
@@ -149,16 +190,19 @@ std::string to_qgc_plan(const TrackExport& track, const QgcOptions& options) {
   const auto list = detail::qgc_items(track, options);
   for (std::size_t i = 0; i < list.size(); ++i)
     items.push_back(plan_item(list[i], i + 1));
-  const GeoPoint home = detail::qgc_home(track);
+  const GeoPoint home = home_position(track);
+  const double home_amsl = home_amsl_m(track);
   const double cruise = track.cruise_speed_mps > 0.0
                             ? track.cruise_speed_mps
                             : track.trajectory.primitives().front().airspeed_mps;
   json mission = {{"cruiseSpeed", cruise},
                   {"firmwareType", options.firmware_type},
-                  {"globalPlanAltitudeMode", 1},
+                  {"globalPlanAltitudeMode", options.altitude_frame == AltitudeFrame::relative ? 1
+                                             : options.altitude_frame == AltitudeFrame::amsl   ? 2
+                                                                                               : 4},
                   {"hoverSpeed", cruise},
                   {"items", items},
-                  {"plannedHomePosition", json::array({home.lat_deg, home.lon_deg, home.alt_m})},
+                  {"plannedHomePosition", json::array({home.lat_deg, home.lon_deg, home_amsl})},
                   {"vehicleType", track.vehicle_type == VehicleType::fixed_wing ? 1 : 2},
                   {"version", 2}};
   json doc = {{"fileType", "Plan"},
@@ -189,13 +233,15 @@ ImportedRoute parse_qgc_plan(const std::string& text, const std::string& display
   const json& home = member(mission, "plannedHomePosition", top + "mission");
   if (!home.is_array() || home.size() != 3)
     fail(top + "mission.plannedHomePosition", "must be [lat, lon, alt]");
-  const double home_alt = number(home[2], top + "mission.plannedHomePosition[2]");
+  ImportedRoute route;
+  route.home_amsl = GeoPoint{number(home[0], top + "mission.plannedHomePosition[0]"),
+                             number(home[1], top + "mission.plannedHomePosition[1]"),
+                             number(home[2], top + "mission.plannedHomePosition[2]")};
   const json& items = member(mission, "items", top + "mission");
   if (!items.is_array())
     fail(top + "mission.items", "must be a list");
-  ImportedRoute route;
   for (std::size_t i = 0; i < items.size(); ++i)
-    import_plan_item(route, items[i], home_alt, top + "mission.items[" + std::to_string(i) + "]");
+    import_plan_item(route, items[i], top + "mission.items[" + std::to_string(i) + "]");
   if (!route.airspeed_mps && mission.contains("cruiseSpeed") &&
       mission["cruiseSpeed"].is_number() && mission["cruiseSpeed"].get<double>() > 0.0)
     route.airspeed_mps = mission["cruiseSpeed"].get<double>();

@@ -52,13 +52,13 @@ int parse_int(const std::string& text, const std::string& where) {
 
 std::string to_qgc_wpl(const TrackExport& track, const QgcOptions& options) {
   track.validate();
-  const GeoPoint home = detail::qgc_home(track);
+  const auto items = detail::qgc_items(track, options);
+  const GeoPoint home = home_position(track);
   std::string out = "QGC WPL 110\n";
   out += wpl_line(0, true,
                   {detail::kCmdWaypoint,
                    detail::kFrameGlobal,
-                   {0.0, 0.0, 0.0, 0.0, home.lat_deg, home.lon_deg, home.alt_m}});
-  const auto items = detail::qgc_items(track, options);
+                   {0.0, 0.0, 0.0, 0.0, home.lat_deg, home.lon_deg, home_amsl_m(track)}});
   for (std::size_t i = 0; i < items.size(); ++i)
     out += wpl_line(i + 1, false, items[i]);
   return out;
@@ -72,7 +72,7 @@ ImportedRoute parse_qgc_wpl(const std::string& text, const std::string& display_
     throw FileError(display_name + ":1: expected the header 'QGC WPL 110', got '" + line + "'");
   }
   ImportedRoute route;
-  std::optional<double> home_alt;
+  bool home_seen = false;
   std::size_t expected_index = 0;
   while (std::getline(in, line)) {
     ++line_no;
@@ -91,15 +91,17 @@ ImportedRoute parse_qgc_wpl(const std::string& text, const std::string& display_
     std::array<double, 7> params{};
     for (std::size_t i = 0; i < 7; ++i)
       params[i] = parse_number(f[4 + i], where + ": PARAM" + std::to_string(i + 1));
-    if (index == 0) {  // home: its altitude is the datum of relative heights
-      if (!std::isfinite(params[6]))
-        throw FileError(where + ": the home altitude must be finite");
-      home_alt = params[6];
+    if (index == 0) {  // home: the datum of relative heights when given AMSL
+      if (!std::isfinite(params[4]) || !std::isfinite(params[5]) || !std::isfinite(params[6]))
+        throw FileError(where + ": the home position must be finite");
+      home_seen = true;
+      if (frame == detail::kFrameGlobal || frame == detail::kFrameGlobalInt)
+        route.home_amsl = GeoPoint{params[4], params[5], params[6]};
       continue;
     }
-    detail::import_item(route, command, frame, params, *home_alt, where);
+    detail::import_item(route, command, frame, params, where);
   }
-  if (!home_alt)
+  if (!home_seen)
     throw FileError(display_name + ": no items (expected the home position on line 2)");
   detail::require_route(route, display_name);
   return route;

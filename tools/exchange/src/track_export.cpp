@@ -1,10 +1,11 @@
+#include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 
 #include "exchange_support.hpp"
 #include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/core/format.hpp"
 
 namespace riskplan::exchange {
@@ -15,6 +16,9 @@ constexpr EnumName<ExportFormat> kFormats[] = {{ExportFormat::geojson, "geojson"
                                                {ExportFormat::csv, "csv"},
                                                {ExportFormat::plan, "plan"},
                                                {ExportFormat::waypoints, "waypoints"}};
+constexpr EnumName<AltitudeFrame> kAltitudeFrames[] = {{AltitudeFrame::relative, "relative"},
+                                                       {AltitudeFrame::amsl, "amsl"},
+                                                       {AltitudeFrame::terrain, "terrain"}};
 
 void check_risk(const TrackExport& t) {
   const RiskResult& r = *t.risk;
@@ -38,6 +42,7 @@ void TrackExport::validate() const {
   if (trajectory.empty())
     throw InputError("export of '" + trajectory_name + "': the trajectory has no primitives");
   require_positive(sample_step_m, "export sample_step_m");
+  require_positive(tolerance_m, "export tolerance_m");
   require_non_negative(cruise_speed_mps, "export cruise_speed_mps");
   if (risk)
     check_risk(*this);
@@ -60,21 +65,31 @@ TrackExport track_export_for(const Mission& mission, const NamedTrajectory& traj
   t.cruise_speed_mps = mission.vehicle.cruise_speed_mps;
   t.risk = std::move(risk);
   t.no_fly = mission.layers.no_fly;
+  t.terrain_height_m = mission.layers.terrain_height_m;
   return t;
 }
 
-std::vector<RoutePoint> route_points(const TrackExport& track) {
-  const Trajectory& traj = track.trajectory;
-  if (traj.empty())
+ExportRoute route_of(const TrackExport& track) {
+  if (track.trajectory.empty())
     throw InputError("export of '" + track.trajectory_name + "': the trajectory has no primitives");
-  std::vector<RoutePoint> out;
-  for (std::size_t k = 0; k <= traj.size(); ++k) {
-    const State s = traj.primitive_start(k);
-    const std::size_t primitive = k == 0 ? 0 : k - 1;
-    out.push_back({track.frame.to_geo(s.position_ned_m), s.altitude_m(),
-                   traj.primitives()[primitive].airspeed_mps, primitive, s.time_s});
+  return export_route(track.trajectory, track.frame, track.tolerance_m);
+}
+
+std::vector<RoutePoint> route_points(const TrackExport& track) {
+  return route_of(track).points;
+}
+
+double terrain_at(const TrackExport& track, const Vec2& point_ne) {
+  if (!track.terrain_height_m)
+    return 0.0;
+  const auto cell = track.terrain_height_m->geometry().cell_of(point_ne);
+  if (!cell) {
+    throw InputError("export of '" + track.trajectory_name + "': the point north " +
+                     format_exact(point_ne.x()) + " m, east " + format_exact(point_ne.y()) +
+                     " m is off the terrain layer (" +
+                     track.terrain_height_m->geometry().describe() + ")");
   }
-  return out;
+  return (*track.terrain_height_m)(cell->row, cell->col);
 }
 
 std::vector<State> track_samples(const TrackExport& track) {
@@ -103,6 +118,26 @@ ExportFormat parse_export_format(std::string_view text) {
   return parse_enum(text, kFormats, "export format");
 }
 
+std::string_view to_string(AltitudeFrame frame) {
+  return enum_name(frame, kAltitudeFrames);
+}
+
+AltitudeFrame parse_altitude_frame(std::string_view text) {
+  return parse_enum(text, kAltitudeFrames, "altitude frame");
+}
+
+int mav_frame(AltitudeFrame frame) {
+  switch (frame) {
+    case AltitudeFrame::relative:
+      return detail::kFrameRelative;
+    case AltitudeFrame::amsl:
+      return detail::kFrameGlobal;
+    case AltitudeFrame::terrain:
+      return detail::kFrameTerrain;
+  }
+  return detail::kFrameRelative;
+}
+
 std::string_view file_extension(ExportFormat format) {
   switch (format) {
     case ExportFormat::geojson:
@@ -126,13 +161,7 @@ void write_text_file(const std::filesystem::path& file, const std::string& text)
     if (ec)
       throw FileError(file.string() + ": cannot create the folder: " + ec.message());
   }
-  std::ofstream out(file, std::ios::binary);
-  if (!out)
-    throw FileError(file.string() + ": cannot open the file for writing");
-  out << text;
-  out.close();
-  if (!out)
-    throw FileError(file.string() + ": error while writing the file");
+  write_file_atomically(file, text);
 }
 
 std::vector<std::filesystem::path> write_export(const TrackExport& track, ExportFormat format,
@@ -182,6 +211,21 @@ std::size_t line_of_offset(const std::string& text, std::size_t offset) {
   for (std::size_t i = 0; i < std::min(offset, text.size()); ++i)
     line += text[i] == '\n' ? 1 : 0;
   return line;
+}
+
+std::vector<GeoPoint> exterior_ring(const std::vector<Vec2>& ring_ne, const GeoFrame& frame) {
+  std::vector<GeoPoint> out;
+  for (const Vec2& p : ring_ne)
+    out.push_back(frame.to_geo(Vec3(p.x(), p.y(), 0.0)));
+  if (out.empty())
+    return out;
+  out.push_back(out.front());
+  double area2 = 0.0;  // shoelace in (lon, lat): positive counter-clockwise
+  for (std::size_t i = 0; i + 1 < out.size(); ++i)
+    area2 += out[i].lon_deg * out[i + 1].lat_deg - out[i + 1].lon_deg * out[i].lat_deg;
+  if (area2 < 0.0)
+    std::reverse(out.begin(), out.end());
+  return out;
 }
 
 double degrees(double radians) {

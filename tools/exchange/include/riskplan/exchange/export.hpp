@@ -4,13 +4,23 @@
 // Every writer returns the file's text; write_export / write_all_exports put it into files
 // (tools only: the algorithm modules read and write no files).
 //
-// Altitudes: local positions go through GeoFrame (GeographicLib LocalCartesian), so a point's
-// exported altitude is its height above the WGS84 ellipsoid when the mission reference's alt_m
-// is one. The .plan and QGC WPL files give waypoint heights relative to the home position,
-// whose altitude is the reference's alt_m (MAV_FRAME_GLOBAL_RELATIVE_ALT); the files treat that
-// datum as mean sea level (the geoid separation is not applied).
+// Positions: every local position goes through the mission frame (GeoFrame: azimuthal
+// equidistant north/east around the reference, height above the reference's ellipsoidal height;
+// no tangent-plane z). Heights, per format:
+// - GeoJSON and CSV: height above the WGS84 ellipsoid (RFC 7946 section 4).
+// - KML: altitudeMode absolute, i.e. above mean sea level: ellipsoidal height minus the EGM96
+//   undulation (geoid.hpp).
+// - .plan and QGC WPL 110: the frame of QgcOptions::altitude_frame, stated in every item:
+//   relative to home (MAV_FRAME_GLOBAL_RELATIVE_ALT = 3, the default), AMSL through EGM96
+//   (MAV_FRAME_GLOBAL = 0) or above the mission's terrain layer (MAV_FRAME_GLOBAL_TERRAIN_ALT =
+//   10). Home is the route's start on the ground: the terrain layer's height at the start, or
+//   the reference height when the mission has no terrain layer; its altitude in the file
+//   (plannedHomePosition, WPL line 0) is AMSL.
+// The waypoints are those of export_route (route_geometry.hpp): turns become enough waypoints to
+// stay within TrackExport::tolerance_m of the scored path.
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,6 +30,8 @@
 #include "riskplan/core/grid.hpp"
 #include "riskplan/core/vehicle.hpp"
 #include "riskplan/exchange/geofence.hpp"
+#include "riskplan/exchange/geoid.hpp"
+#include "riskplan/exchange/route_geometry.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/primitives/trajectory.hpp"
 #include "riskplan/risk/corridor_geometry.hpp"
@@ -46,31 +58,34 @@ struct TrackExport {
   std::optional<Grid<double>> no_fly;
   GeofenceMode geofence = GeofenceMode::merged;
   double sample_step_m = 10.0;  ///< spacing of the sampled track (GeoJSON/KML/sample CSV) [m]
+  /// Terrain height above the reference [m] on the map grid: the home altitude and the
+  /// terrain-relative frame. Absent: flat ground at the reference height.
+  std::optional<Grid<double>> terrain_height_m;
+  /// EGM96 geoid for AMSL heights (KML, .plan, WPL); those formats refuse to write without it.
+  std::shared_ptr<const Geoid> geoid;
+  /// Largest cross-track distance of the exported legs from the scored path [m] (> 0).
+  double tolerance_m = 1.0;
 
   /// Throws InputError naming the field: an empty trajectory, a risk result whose primitive
-  /// count differs from the trajectory's, a non-finite risk, a sample step <= 0 or non-finite,
-  /// a negative cruise speed.
+  /// count differs from the trajectory's, a non-finite risk, a sample step or tolerance <= 0 or
+  /// non-finite, a negative cruise speed.
   void validate() const;
 };
 
-/// The export of a mission's trajectory: name, frame, vehicle, no-fly layer (when the mission
-/// has one) and the optional risk.
+/// The export of a mission's trajectory: name, frame, vehicle, no-fly and terrain layers (when
+/// the mission has them) and the optional risk; no geoid (the caller loads it).
 TrackExport track_export_for(const Mission& mission, const NamedTrajectory& trajectory,
                              std::optional<RiskResult> risk = std::nullopt);
 
-/// A waypoint of the exported route: the trajectory's start, then the end of every primitive.
-struct RoutePoint {
-  GeoPoint position;          ///< WGS84 (alt: see the file comment) [deg, deg, m]
-  double altitude_m = 0.0;    ///< height above the reference point, h = -z [m]
-  double airspeed_mps = 0.0;  ///< airspeed of the primitive flown to this point (the first
-                              ///< primitive's for the start) [m/s]
-  std::size_t primitive = 0;  ///< that primitive's index
-  double time_s = 0.0;        ///< time of arrival [s]
-};
-
-/// The route of an export: start plus one point per primitive end. Throws InputError for an
-/// empty trajectory.
+/// The waypoints of the export (export_route with the track's frame and tolerance). Throws
+/// InputError for an empty trajectory or a bad tolerance.
+ExportRoute route_of(const TrackExport& track);
+/// route_of(track).points.
 std::vector<RoutePoint> route_points(const TrackExport& track);
+
+/// Height of the terrain layer above the reference at a local point [m] (0 without the layer).
+/// Throws InputError naming the point when it is off the terrain grid.
+double terrain_at(const TrackExport& track, const Vec2& point_ne);
 
 /// States along the track at most `sample_step_m` of ground track apart, including every
 /// primitive's start and end (hover primitives give their start and end only).
@@ -94,8 +109,29 @@ std::string to_primitive_csv(const TrackExport& track);
 /// WGS84 position, heading, airspeed and the primitive. Throws as validate().
 std::string to_sample_csv(const TrackExport& track);
 
+/// The altitude frame of the QGroundControl exports.
+enum class AltitudeFrame {
+  relative,  ///< above home, MAV_FRAME_GLOBAL_RELATIVE_ALT (3)
+  amsl,      ///< above mean sea level (EGM96), MAV_FRAME_GLOBAL (0)
+  terrain,   ///< above the mission's terrain layer, MAV_FRAME_GLOBAL_TERRAIN_ALT (10)
+};
+/// "relative", "amsl", "terrain".
+std::string_view to_string(AltitudeFrame frame);
+/// Inverse of to_string. Throws InputError naming the value and the accepted names.
+AltitudeFrame parse_altitude_frame(std::string_view text);
+/// The MAV_FRAME number of a frame (3, 0, 10).
+int mav_frame(AltitudeFrame frame);
+
+/// Home of the QGroundControl exports: the trajectory's start on the ground (the terrain
+/// layer's height there, else the reference height), alt_m above the ellipsoid. Throws
+/// InputError when the start is off the terrain layer.
+GeoPoint home_position(const TrackExport& track);
+/// Home's altitude above mean sea level [m] (EGM96). Throws InputError without a geoid.
+double home_amsl_m(const TrackExport& track);
+
 /// Settings of the QGroundControl exports.
 struct QgcOptions {
+  AltitudeFrame altitude_frame = AltitudeFrame::relative;
   int firmware_type = 12;  ///< MAV_AUTOPILOT: 12 PX4, 3 ArduPilot
   /// Write MAV_CMD_NAV_TAKEOFF (22) at the start point (else a waypoint there).
   bool takeoff = true;
@@ -111,7 +147,7 @@ struct QgcOptions {
 std::string to_qgc_plan(const TrackExport& track, const QgcOptions& options = {});
 
 /// The MAVLink plain-text mission `QGC WPL 110` (tab-separated; line 0 is the home position in
-/// MAV_FRAME_GLOBAL) with the same items as to_qgc_plan. Throws as validate().
+/// MAV_FRAME_GLOBAL, AMSL) with the same items as to_qgc_plan. Throws as to_qgc_plan.
 std::string to_qgc_wpl(const TrackExport& track, const QgcOptions& options = {});
 
 /// The export formats.
@@ -124,7 +160,8 @@ ExportFormat parse_export_format(std::string_view text);
 /// The file extension of a format (".geojson", ".kml", ".csv", ".plan", ".waypoints").
 std::string_view file_extension(ExportFormat format);
 
-/// Writes text to a file (creating its folder). Throws FileError naming the file.
+/// Writes text to a file atomically (creating its folder; write_file_atomically). Throws
+/// FileError naming the file.
 void write_text_file(const std::filesystem::path& file, const std::string& text);
 
 /// Writes one format to `file` and returns the files written: csv also writes the per-sample
