@@ -104,7 +104,8 @@ TEST_P(ExampleMission, ExportWritesGeoJsonThatParses) {
   const test::TempDir out;
   const auto file_out = out / "track.geojson";
   const auto r = test::run_planner("export " + file() + " --trajectory " + test::shell_quote(name) +
-                                   " --to geojson " + test::shell_quote(file_out.string()));
+                                   " --to geojson " + test::shell_quote(file_out.string()) +
+                                   " --allow-violations");  // city routes cross no-fly cells
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto geojson = nlohmann::json::parse(test::read_text(file_out));
   EXPECT_EQ(geojson.value("type", std::string()), "FeatureCollection");

@@ -1,7 +1,11 @@
 // End-to-end tests of `mission-planner export`: every format for every example mission, parsed
-// back.
+// back; altitudes computed by hand, the cross-track tolerance, the route check, and the risk of
+// the exported polyline against the scored route.
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -35,10 +39,12 @@ TEST(ExportCommand, EveryFormatOfEveryExampleMissionIsWrittenAndReported) {
       const auto file = dir / (std::string("out.") + format);
       const auto r = run_planner("export " + shell_quote(mission) + " --trajectory " +
                                  shell_quote(trajectory) + " --to " + format + " " +
-                                 shell_quote(file.string()) + " --json");
+                                 shell_quote(file.string()) + " --json --allow-violations");
       ASSERT_EQ(r.exit_code, 0) << mission << " " << format << ": " << r.stderr_text;
       const json j = json::parse(r.stdout_text);
       EXPECT_EQ(j.at("format"), format);
+      EXPECT_LE(j.at("max_deviation_m").get<double>(), j.at("tolerance_m").get<double>());
+      EXPECT_EQ(j.at("tolerance_m"), 1.0);
       EXPECT_EQ(j.at("trajectory"), trajectory);
       EXPECT_GE(j.at("waypoints").get<int>(), 2);
       for (const auto& f : j.at("files"))
@@ -106,6 +112,120 @@ TEST(ExportCommand, RefusesAnUnknownTrajectoryAndFormat) {
                              shell_quote((dir / "c.gpx").string()));
   EXPECT_EQ(f.exit_code, 2);
   EXPECT_FALSE(std::filesystem::exists(dir / "z.kml"));
+}
+
+// The relative heights of the items with a position (not the speed changes).
+std::vector<double> plan_altitudes(const json& plan) {
+  std::vector<double> out;
+  for (const json& item : plan.at("mission").at("items"))
+    if (item.at("command") != 178)
+      out.push_back(item.at("params")[6].get<double>());
+  return out;
+}
+
+TEST(ExportCommand, KoldingAalborgPlanAltitudesAreTheHeightsAboveTheGroundAtTheStart) {
+  TempDir dir;
+  const auto file = dir / "o.plan";
+  const auto r = run_planner(
+      "export missions/examples/kolding_aalborg.yaml --trajectory original "
+      "--to plan " +
+      shell_quote(file.string()) + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const json out = json::parse(r.stdout_text);
+  EXPECT_EQ(out.at("mav_frame"), 3);
+  const json plan = json::parse(read_text(file));
+  const auto alts = plan_altitudes(plan);
+  ASSERT_FALSE(alts.empty());
+  // By hand from the mission file: no terrain layer, so home is the ground at the reference
+  // height and the altitude above home is the file's altitude_m: 20 m at the start, 150 m at the
+  // highest waypoint (the fly-by arc there is level at its altitude), never below 0 m (0.1 m,
+  // the tolerance; the old tangent-plane export gave 88-625 m).
+  EXPECT_NEAR(alts.front(), 20.0, 0.1);
+  EXPECT_NEAR(*std::max_element(alts.begin(), alts.end()), 150.0, 0.1);
+  EXPECT_GE(*std::min_element(alts.begin(), alts.end()), -0.1);
+  for (const json& item : plan.at("mission").at("items"))
+    if (item.at("command") != 178) {
+      EXPECT_EQ(item.at("frame"), 3);
+    }
+}
+
+TEST(ExportCommand, AmslFrameAndTighterToleranceAreReported) {
+  TempDir dir;
+  const auto file = dir / "a.waypoints";
+  const auto r =
+      run_planner("export missions/examples/coastal_town.yaml --trajectory A --to waypoints " +
+                  shell_quote(file.string()) + " --altitude-frame amsl --tolerance-m 0.1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const json out = json::parse(r.stdout_text);
+  EXPECT_EQ(out.at("mav_frame"), 0);
+  EXPECT_EQ(out.at("altitude_frame"), "amsl");
+  EXPECT_LE(out.at("max_deviation_m").get<double>(), 0.1);
+  const auto loose = run_planner(
+      "export missions/examples/coastal_town.yaml --trajectory A --to "
+      "waypoints " +
+      shell_quote((dir / "b.waypoints").string()) + " --json");
+  ASSERT_EQ(loose.exit_code, 0) << loose.stderr_text;
+  EXPECT_GT(out.at("waypoints").get<int>(),
+            json::parse(loose.stdout_text).at("waypoints").get<int>());
+  // Every item but the speed changes (frame 2) is in MAV_FRAME_GLOBAL.
+  const std::string text = read_text(file);
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);  // header
+  while (std::getline(lines, line)) {
+    std::istringstream f(line);
+    int index = 0, current = 0, frame = -1;
+    f >> index >> current >> frame;
+    EXPECT_TRUE(frame == 0 || frame == 2) << line;
+  }
+}
+
+TEST(ExportCommand, RouteThroughANoFlyZoneIsRefusedUnlessAllowed) {
+  TempDir dir;
+  const auto file = dir / "s.plan";
+  const std::string base =
+      "export missions/examples/city_center.yaml --trajectory straight --to "
+      "plan " +
+      shell_quote(file.string());
+  const auto refused = run_planner(base);
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.stderr_text.find("no_fly at primitive 0"), std::string::npos)
+      << refused.stderr_text;
+  EXPECT_NE(refused.stderr_text.find("no-fly cell (row"), std::string::npos);
+  EXPECT_NE(refused.stderr_text.find("--allow-violations"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(file));
+  const auto allowed = run_planner(base + " --allow-violations --json");
+  ASSERT_EQ(allowed.exit_code, 0) << allowed.stderr_text;
+  const json out = json::parse(allowed.stdout_text);
+  ASSERT_FALSE(out.at("violations").empty());
+  EXPECT_EQ(out.at("violations")[0].at("kind"), "no_fly");
+  EXPECT_TRUE(std::filesystem::exists(file));
+}
+
+TEST(ExportCommand, ExportedPolylineHasTheDlaRiskOfTheScoredRoute) {
+  // Coastal A's 90 deg turn becomes 8 chords. Imported back as a waypoint route it flies those
+  // chords (fly-by arcs at 24 deg/s, a quarter of the scored radius, cut each corner by
+  // 0.2 m): the DLA risk of the exported polyline must be within 1% of A's.
+  TempDir dir;
+  const auto plan = dir / "a.plan";
+  ASSERT_EQ(run_planner("export missions/examples/coastal_town.yaml --trajectory A --to plan " +
+                        shell_quote(plan.string()) + " --quiet")
+                .exit_code,
+            0);
+  const auto mission = dir / "with_a2.yaml";
+  const auto imported =
+      run_planner("import missions/examples/coastal_town.yaml " + shell_quote(plan.string()) +
+                  " --name A2 --turn-rate-deg-s 24 --out " + shell_quote(mission.string()));
+  ASSERT_EQ(imported.exit_code, 0) << imported.stderr_text;
+  const auto e = run_planner("evaluate " + shell_quote(mission.string()) +
+                             " --trajectory A --trajectory A2 --method dla --json");
+  ASSERT_EQ(e.exit_code, 0) << e.stderr_text;
+  const json t = json::parse(e.stdout_text).at("trajectories");
+  ASSERT_EQ(t.size(), 2u);
+  const double a = t[0].at("fatalities_per_mission").get<double>();
+  const double a2 = t[1].at("fatalities_per_mission").get<double>();
+  EXPECT_GT(a, 0.0);
+  EXPECT_NEAR(a2, a, 0.01 * a);
 }
 
 }  // namespace
