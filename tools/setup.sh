@@ -6,7 +6,9 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev            # core: Vec2/Vec3, linear algebra
-  libgeographiclib-dev     # core: WGS84 <-> local NED (LocalCartesian)
+  libgeographiclib-dev     # core: WGS84 <-> mission frame (azimuthal equidistant), geodesics
+  proj-data                # exchange: EGM96 geoid /usr/share/proj/egm96_15.gtx (AMSL heights)
+  proj-bin gdal-bin        # tests: reference values from cct / gdallocationinfo by hand
   libgdal-dev              # core: GeoTIFF rasters, GeoJSON/KML/Shapefile vectors
   libyaml-cpp-dev          # missions: YAML mission files
   libboost-dev libboost-graph-dev   # optimizer: lattice A*, geometry

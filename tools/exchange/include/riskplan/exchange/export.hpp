@@ -91,14 +91,18 @@ double terrain_at(const TrackExport& track, const Vec2& point_ne);
 /// primitive's start and end (hover primitives give their start and end only).
 std::vector<State> track_samples(const TrackExport& track);
 
-/// GeoJSON FeatureCollection (RFC 7946, [lon, lat, alt]): a "route" LineString through
-/// route_points (what read_route imports), a "track" LineString sampled along the flight, one
+/// GeoJSON FeatureCollection (RFC 7946: [lon, lat, height above the ellipsoid], 7 decimals of a
+/// degree, counter-clockwise exterior rings, `bbox` on the collection and every feature): a
+/// "route" LineString through route_points (what read_route imports; its properties give
+/// tolerance_m and max_deviation_m), a "track" LineString sampled along the flight, one
 /// "primitive" LineString per primitive with its parameters and risk as properties, and
 /// "corridor", "risk_map_cell" and "no_fly" polygons when given. Throws InputError as validate().
 std::string to_geojson(const TrackExport& track);
 
-/// KML 2.2 document: the track as a LineString placemark (altitudeMode absolute) and one point
-/// placemark per route point with its primitive's risk in ExtendedData. Throws as validate().
+/// KML 2.2 document: the route as a LineString placemark and one point placemark per route
+/// point (altitudeMode absolute: AMSL through the geoid), the no-fly outlines and the corridor
+/// pieces as ground polygons, all with typed attributes (Schema / SchemaData: the primitive's
+/// risk, times, heights). Throws as validate(), and InputError without a geoid.
 std::string to_kml(const TrackExport& track);
 
 /// CSV with a header and one row per primitive: parameters, end point and risk (empty risk
