@@ -10,6 +10,7 @@ packages=(
   proj-data                # exchange: EGM96 geoid /usr/share/proj/egm96_15.gtx (AMSL heights)
   proj-bin gdal-bin        # tests: reference values from cct / gdallocationinfo by hand
   libgdal-dev              # core: GeoTIFF rasters, GeoJSON/KML/Shapefile vectors
+  gdal-bin                 # examples: gdal_translate makes the EPSG:4326 example GeoTIFF
   libyaml-cpp-dev          # missions: YAML mission files
   libboost-dev libboost-graph-dev   # optimizer: lattice A*, geometry
   libnlopt-cxx-dev         # optimizer: SLSQP / COBYLA
