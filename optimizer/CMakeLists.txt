@@ -10,6 +10,7 @@ riskplan_add_module(optimizer
     src/lattice_planner.cpp
     # continuous refinement, risk budget and Pareto sweep (issue 6)
     src/flight_limits.cpp
+    src/flight_margins.cpp
     src/risk_field.cpp
     src/trajectory_problem.cpp
     src/nlp_solver.cpp

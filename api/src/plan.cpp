@@ -48,6 +48,16 @@ PlanningProblem planning_problem(const Mission& m) {
   p.goal.position_tolerance_m = m.goal->position_tolerance_m;
   p.goal.altitude_tolerance_m = m.goal->altitude_tolerance_m;
   p.library.airspeeds_mps = m.planning.airspeeds_mps;
+  p.library.airspeed_count = m.planning.airspeed_count;
+  p.limits.min_airspeed_mps = m.planning.min_airspeed_mps;
+  p.limits.max_airspeed_mps = m.planning.max_airspeed_mps;
+  p.limits.power_reserve_fraction = m.planning.power_reserve_fraction;
+  p.limits.max_bank_deg = m.planning.max_bank_deg;
+  p.limits.max_roll_rate_deg_s = m.planning.max_roll_rate_deg_s;
+  p.limits.max_accel_mps2 = m.planning.max_accel_mps2;
+  p.limits.min_primitive_s = m.planning.min_primitive_s;
+  p.limits.max_lost_mass_fraction = m.planning.max_lost_mass_fraction;
+  p.library.limits = p.limits;
   p.library.altitude_layers_m = m.planning.altitude_layers_m;
   if (p.library.altitude_layers_m.empty())
     p.library.altitude_layers_m = {-m.start.position_ned_m.z()};

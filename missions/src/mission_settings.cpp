@@ -38,12 +38,59 @@ std::vector<double> read_number_list(const YamlValue& list) {
   return values;
 }
 
+// The flyability keys (issue 11 part 5): ranges as FlightLimits::validate checks them, refused
+// here already so that the message names the file and line.
+void read_flight_limits(const YamlValue& v, PlanningSpec& spec) {
+  if (auto count = v.find("airspeed_count")) {
+    const std::uint64_t n = count->unsigned_integer();
+    if (n < 1 || n > 16)
+      count->fail("must be 1 to 16 airspeeds, got " + std::to_string(n));
+    spec.airspeed_count = static_cast<unsigned>(n);
+  }
+  spec.min_airspeed_mps = v.non_negative_or("min_airspeed_mps", spec.min_airspeed_mps);
+  spec.max_airspeed_mps = v.non_negative_or("max_airspeed_mps", spec.max_airspeed_mps);
+  if (spec.min_airspeed_mps > 0.0 && spec.max_airspeed_mps > 0.0 &&
+      spec.min_airspeed_mps > spec.max_airspeed_mps) {
+    v.at("min_airspeed_mps")
+        .fail("must not exceed max_airspeed_mps (" + format_double(spec.max_airspeed_mps) +
+              "), got " + format_double(spec.min_airspeed_mps));
+  }
+  if (auto f = v.find("power_reserve_fraction")) {
+    spec.power_reserve_fraction = f->number();
+    if (!(spec.power_reserve_fraction >= 0.0 && spec.power_reserve_fraction < 1.0))
+      f->fail("must be in [0, 1), got " + format_double(spec.power_reserve_fraction));
+  }
+  if (auto bank = v.find("max_bank_deg")) {
+    spec.max_bank_deg = bank->number();
+    if (!(spec.max_bank_deg > 0.0 && spec.max_bank_deg < 90.0))
+      bank->fail("must be in (0, 90) degrees, got " + format_double(spec.max_bank_deg));
+  }
+  spec.max_roll_rate_deg_s = v.positive_or("max_roll_rate_deg_s", spec.max_roll_rate_deg_s);
+  spec.max_accel_mps2 = v.positive_or("max_accel_mps2", spec.max_accel_mps2);
+  spec.min_primitive_s = v.positive_or("min_primitive_s", spec.min_primitive_s);
+  if (auto lost = v.find("max_lost_mass_fraction"))
+    spec.max_lost_mass_fraction = lost->number_in(0.0, 1.0);
+  for (double speed : spec.airspeeds_mps) {
+    const bool below = spec.min_airspeed_mps > 0.0 && speed < spec.min_airspeed_mps;
+    const bool above = spec.max_airspeed_mps > 0.0 && speed > spec.max_airspeed_mps;
+    if (below || above) {
+      v.at("airspeeds_mps")
+          .fail(format_double(speed) + " m/s lies outside the airspeed band [" +
+                format_double(spec.min_airspeed_mps) + ", " +
+                (spec.max_airspeed_mps > 0.0 ? format_double(spec.max_airspeed_mps) : "vehicle") +
+                "] m/s of min_airspeed_mps / max_airspeed_mps");
+    }
+  }
+}
+
 }  // namespace
 
 PlanningSpec read_planning(const YamlValue& v) {
   v.expect_map({"airspeeds_mps", "altitude_layers_m", "headings", "lattice_spacing_m",
                 "lambda_per_s", "risk_budget_per_mission", "risk_budget_per_h",
-                "terrain_clearance_m"});
+                "terrain_clearance_m", "airspeed_count", "min_airspeed_mps", "max_airspeed_mps",
+                "power_reserve_fraction", "max_bank_deg", "max_roll_rate_deg_s", "max_accel_mps2",
+                "min_primitive_s", "max_lost_mass_fraction"});
   PlanningSpec spec;
   if (auto speeds = v.find("airspeeds_mps"))
     spec.airspeeds_mps = read_positive_list(*speeds);
@@ -67,6 +114,7 @@ PlanningSpec read_planning(const YamlValue& v) {
   if (auto budget = v.find("risk_budget_per_h"))
     spec.risk_budget_per_h = budget->positive();
   spec.terrain_clearance_m = v.non_negative_or("terrain_clearance_m", spec.terrain_clearance_m);
+  read_flight_limits(v, spec);
   return spec;
 }
 
@@ -116,6 +164,17 @@ void write_planning(YAML::Emitter& out, const PlanningSpec& spec) {
   if (spec.risk_budget_per_h)
     emit_number(out, "risk_budget_per_h", *spec.risk_budget_per_h);
   emit_number(out, "terrain_clearance_m", spec.terrain_clearance_m);
+  out << YAML::Key << "airspeed_count" << YAML::Value << spec.airspeed_count;
+  if (spec.min_airspeed_mps > 0.0)
+    emit_number(out, "min_airspeed_mps", spec.min_airspeed_mps);
+  if (spec.max_airspeed_mps > 0.0)
+    emit_number(out, "max_airspeed_mps", spec.max_airspeed_mps);
+  emit_number(out, "power_reserve_fraction", spec.power_reserve_fraction);
+  emit_number(out, "max_bank_deg", spec.max_bank_deg);
+  emit_number(out, "max_roll_rate_deg_s", spec.max_roll_rate_deg_s);
+  emit_number(out, "max_accel_mps2", spec.max_accel_mps2);
+  emit_number(out, "min_primitive_s", spec.min_primitive_s);
+  emit_number(out, "max_lost_mass_fraction", spec.max_lost_mass_fraction);
   out << YAML::EndMap;
 }
 

@@ -58,10 +58,9 @@ Trajectory move_trajectory(const PrimitiveLibrary& lib, std::size_t move) {
       m.primitives);
 }
 
-// Cells the move's ground track passes over, each with the lowest altitude there.
-std::vector<TrackCell> move_track_cells(const Lattice& lattice, const SubCell& sc,
-                                        std::size_t move) {
-  const Trajectory t = move_trajectory(lattice.library(), move);
+// Cells the ground track of `t` (starting at a lattice point) passes over, each with the
+// lowest altitude there.
+std::vector<TrackCell> track_cells_of(const Trajectory& t, const SubCell& sc) {
   const auto samples = t.sample_by_distance(sc.cell_m / kSamplesPerCell);
   std::map<std::pair<int, int>, double> cells;
   auto put = [&](std::pair<int, int> c, double alt) {
@@ -90,6 +89,11 @@ std::vector<TrackCell> move_track_cells(const Lattice& lattice, const SubCell& s
   return out;
 }
 
+std::vector<TrackCell> move_track_cells(const Lattice& lattice, const SubCell& sc,
+                                        std::size_t move) {
+  return track_cells_of(move_trajectory(lattice.library(), move), sc);
+}
+
 struct Box {
   int row_lo = 0, row_hi = 0, col_lo = 0, col_hi = 0;
   bool contains(int r, int c) const {
@@ -112,7 +116,8 @@ Box bounding_box(const std::vector<TrackCell>& cells) {
 // smallest sum of weights per metre of ground track of any move (every weight of an allowed
 // edge lies on the map: track cells by TrackConstraints, footprints by StencilCostModel).
 double min_rate(const PrimitiveLibrary& library,
-                const std::vector<std::vector<StencilCell>>& stencils, double min_value) {
+                const std::vector<std::vector<StencilCell>>& stencils, double min_value,
+                double on_map_share = 1.0) {
   if (!(min_value > 0.0))
     return 0.0;
   double best = std::numeric_limits<double>::infinity();
@@ -125,7 +130,7 @@ double min_rate(const PrimitiveLibrary& library,
       w += c.weight;
     best = std::min(best, w / len);
   }
-  return std::isfinite(best) ? best * min_value : 0.0;
+  return std::isfinite(best) ? best * min_value * on_map_share : 0.0;
 }
 
 // The smallest risk per metre of ground track of any move from any lattice point (edges the
@@ -139,7 +144,8 @@ double scan_min_rate(const Lattice& lattice, const EdgeCostModel& model) {
       continue;
     for (int n = lattice.north_min(); n <= lattice.north_max(); ++n) {
       for (int e = lattice.east_min(); e <= lattice.east_max(); ++e) {
-        const auto r = model.risk({n, e, moves[m].start_heading, moves[m].start_layer}, m);
+        const auto r = model.risk(
+            {n, e, moves[m].start_heading, moves[m].start_layer, moves[m].start_speed}, m);
         if (r)
           best = std::min(best, *r / len);
       }
@@ -248,6 +254,16 @@ std::optional<std::string> TrackConstraints::blocked_reason(const LatticeState& 
   return std::nullopt;
 }
 
+std::optional<std::string> TrackConstraints::path_blocked(const LatticeState& from,
+                                                          const Trajectory& relative) const {
+  const auto [r0, c0] = lattice_->cell_of(from);
+  for (const TrackCell& c : track_cells_of(relative, sub_cell(*lattice_))) {
+    if (auto why = cell_blocked(r0 + c.d_row, c0 + c.d_col, c.min_altitude_m))
+      return why;
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> TrackConstraints::point_blocked(const LatticeState& state) const {
   const auto [r0, c0] = lattice_->cell_of(state);
   return cell_blocked(r0, c0, lattice_->library().layer_altitude_m(state.layer));
@@ -264,6 +280,10 @@ const std::vector<TrackCell>& TrackConstraints::track_cells(std::size_t move) co
 
 void StencilCostOptions::validate() const {
   require_positive(probe_margin_m, "stencil cost probe_margin_m");
+  if (!(max_lost_mass_fraction >= 0.0 && max_lost_mass_fraction <= 1.0)) {
+    throw InputError("planning max_lost_mass_fraction must be in [0, 1], got " +
+                     fmt(max_lost_mass_fraction));
+  }
   if (sheltering == ShelteringModel::fatality_001) {
     throw InputError(
         "stencil cost sheltering: fatality_001 depends on the impact energy of each move, not a "
@@ -275,11 +295,10 @@ namespace {
 
 // The evaluator's per-cell risk of one move at density 1 on a flat probe map that puts the
 // start at the lattice's sub-cell offset, as weights relative to the start cell.
-std::vector<StencilCell> probe_move(const Lattice& lattice, const SubCell& sc,
-                                    const RiskEvaluator& evaluator, const RiskScene& scene,
-                                    double margin_m, std::size_t move) {
-  const Trajectory traj = move_trajectory(lattice.library(), move);
-  const Box box = bounding_box(move_track_cells(lattice, sc, move));
+std::vector<StencilCell> probe_trajectory(const Trajectory& traj, const SubCell& sc,
+                                          const RiskEvaluator& evaluator, const ProbeScene& scene,
+                                          double margin_m, const std::string& what) {
+  const Box box = bounding_box(track_cells_of(traj, sc));
   for (int attempt = 0; attempt < 7; ++attempt, margin_m *= 2.0) {
     const int m = static_cast<int>(std::ceil(margin_m / sc.cell_m));
     GridGeometry g;
@@ -292,14 +311,14 @@ std::vector<StencilCell> probe_move(const Lattice& lattice, const SubCell& sc,
     g.west_m = -sc.east_of_west_m - start_col * sc.cell_m;
     Layers probe{Grid<double>(g, 1.0), std::nullopt, std::nullopt, std::nullopt, std::nullopt};
     const RiskScene ps{
-        probe,     scene.vehicle, scene.wind, scene.failure_rates, scene.reference_alt_msl_m,
+        probe,     *scene.vehicle, scene.wind, scene.failure_rates, scene.reference_alt_msl_m,
         scene.seed};
     RiskResult r;
     try {
       r = evaluator.evaluate(traj, ps);
     } catch (const Error& e) {
-      throw InputError("stencil cost: evaluator '" + evaluator.name() + "' failed on move " +
-                       std::to_string(move) + ": " + e.what());
+      throw InputError("stencil cost: evaluator '" + evaluator.name() + "' failed on " + what +
+                       ": " + e.what());
     }
     // lost_mass is 1 - inside / total: rounding leaves ~1e-16 when nothing is lost.
     if (r.lost_mass > kLostMassRounding)
@@ -322,15 +341,55 @@ std::vector<StencilCell> probe_move(const Lattice& lattice, const SubCell& sc,
     }
     return out;
   }
-  throw InputError("stencil cost: the footprint of move " + std::to_string(move) +
-                   " does not fit a probe map with " + fmt(margin_m) + " m margin");
+  throw InputError("stencil cost: the footprint of " + what + " does not fit a probe map with " +
+                   fmt(margin_m) + " m margin");
+}
+
+}  // namespace
+
+namespace {
+
+// The scene the stencils are probed with: the POF evaluator's flyaway reaches beyond any probe
+// map (004 eqs 3-5: R_max of kilometres), so its rate is taken out and costed per second of
+// flight instead (StencilCostModel::flyaway_risk_per_s).
+FailureRates probe_rates(const RiskEvaluator& evaluator, const FailureRates& rates) {
+  FailureRates out = rates;
+  if (evaluator.name() == "pof")
+    out.flyaway_per_h = 0.0;
+  return out;
+}
+
+// Sum of the stencil over the grid, and the share of its weight that falls off the grid.
+std::pair<double, double> dot_and_off_share(const std::vector<StencilCell>& stencil,
+                                            const Grid<double>& grid, long r0, long c0,
+                                            double total) {
+  const long rows = static_cast<long>(grid.rows());
+  const long cols = static_cast<long>(grid.cols());
+  const double* data = grid.values().data();
+  double sum = 0.0;
+  double off = 0.0;
+  for (const StencilCell& c : stencil) {
+    const long r = r0 + c.d_row;
+    const long col = c0 + c.d_col;
+    if (r < 0 || r >= rows || col < 0 || col >= cols) {
+      off += c.weight;
+      continue;
+    }
+    sum += c.weight * data[r * cols + col];
+  }
+  return {sum, total > 0.0 ? off / total : 0.0};
 }
 
 }  // namespace
 
 StencilCostModel::StencilCostModel(const Lattice& lattice, const RiskEvaluator& evaluator,
                                    const RiskScene& scene, const StencilCostOptions& options)
-    : lattice_(&lattice), name_("stencil:" + evaluator.name()) {
+    : lattice_(&lattice),
+      name_("stencil:" + evaluator.name()),
+      evaluator_(&evaluator),
+      probe_scene_{&scene.vehicle, scene.wind, probe_rates(evaluator, scene.failure_rates),
+                   scene.reference_alt_msl_m, scene.seed},
+      options_(options) {
   options.validate();
   scene.layers.validate();
   require_same_map(lattice, scene.layers.geometry(), "risk scene layers");
@@ -339,18 +398,35 @@ StencilCostModel::StencilCostModel(const Lattice& lattice, const RiskEvaluator& 
     for (std::size_t i = 0; i < density_.size(); ++i)
       density_.values()[i] *= 1.0 - scene.layers.sheltering->values()[i] / 10.0;
   }
-  const SubCell sc = sub_cell(lattice);
-  const auto& moves = lattice.library().moves();
+  const PrimitiveLibrary& lib = lattice.library();
+  const auto& moves = lib.moves();
   stencils_.reserve(moves.size());
   for (std::size_t m = 0; m < moves.size(); ++m) {
-    stencils_.push_back(probe_move(lattice, sc, evaluator, scene, options.probe_margin_m, m));
+    stencils_.push_back(probe(move_trajectory(lib, m), "move " + std::to_string(m)));
     double sum = 0.0;
     for (const auto& c : stencils_.back())
       sum += c.weight;
     unit_risk_.push_back(sum);
   }
+  if (probe_scene_.failure_rates.flyaway_per_h != scene.failure_rates.flyaway_per_h) {
+    // One 10 s level straight per airspeed from the lattice origin on the real map: the
+    // flyaway's impact spreads over kilometres, so where on the map the vehicle flies changes
+    // its risk little; the lattice charges it per second.
+    FailureRates only = {};
+    only.flyaway_per_h = scene.failure_rates.flyaway_per_h;
+    const RiskScene fs{scene.layers, scene.vehicle, scene.wind, only, scene.reference_alt_msl_m,
+                       scene.seed};
+    for (unsigned v = 0; v < lib.speed_count(); ++v) {
+      const Trajectory t(
+          Pose{Vec3(lattice.origin_ne().x(), lattice.origin_ne().y(), -lib.layer_altitude_m(0)),
+               0.0},
+          {Primitive{lib.airspeeds_mps()[v], 0.0, 0.0, 10.0}});
+      flyaway_per_s_.push_back(evaluator.evaluate(t, fs).fatalities_per_mission / 10.0);
+    }
+  }
   const double dmin = *std::min_element(density_.values().begin(), density_.values().end());
-  min_risk_per_m_ = min_rate(lattice.library(), stencils_, dmin);
+  min_risk_per_m_ =
+      min_rate(lattice.library(), stencils_, dmin, 1.0 - options.max_lost_mass_fraction);
   for (const auto& st : stencils_) {
     Box b{0, 0, 0, 0};
     for (const auto& c : st) {
@@ -365,13 +441,45 @@ StencilCostModel::StencilCostModel(const Lattice& lattice, const RiskEvaluator& 
     min_risk_per_m_ = std::max(min_risk_per_m_, scan_min_rate(lattice, *this));
 }
 
+std::vector<StencilCell> StencilCostModel::probe(const Trajectory& relative,
+                                                 const std::string& what) const {
+  return probe_trajectory(relative, sub_cell(*lattice_), *evaluator_, probe_scene_,
+                          options_.probe_margin_m, what);
+}
+
+double StencilCostModel::flyaway_risk(unsigned speed, double duration_s) const {
+  return flyaway_per_s_.empty() ? 0.0 : flyaway_per_s_[speed] * duration_s;
+}
+
 std::optional<double> StencilCostModel::risk(const LatticeState& state, std::size_t move) const {
   const auto [r0, c0] = lattice_->cell_of(state);
   const auto& b = reach_[move];
-  if (r0 + b[0] < 0 || c0 + b[2] < 0 || r0 + b[1] >= static_cast<long>(density_.rows()) ||
-      c0 + b[3] >= static_cast<long>(density_.cols()))
+  const double fly = flyaway_risk(state.speed, lattice_->library().moves()[move].duration_s);
+  if (r0 + b[0] >= 0 && c0 + b[2] >= 0 && r0 + b[1] < static_cast<long>(density_.rows()) &&
+      c0 + b[3] < static_cast<long>(density_.cols()))
+    return *stencil_dot(stencils_[move], density_, r0, c0, false) + fly;
+  const auto [sum, off] = dot_and_off_share(stencils_[move], density_, r0, c0, unit_risk_[move]);
+  if (off > options_.max_lost_mass_fraction)
     return std::nullopt;
-  return stencil_dot(stencils_[move], density_, r0, c0, false);
+  return sum + fly;
+}
+
+std::optional<double> StencilCostModel::path_risk(const LatticeState& from,
+                                                  const Trajectory& relative) const {
+  const auto st = probe(relative, "a connector from " + to_string(from));
+  double total = 0.0;
+  for (const auto& c : st)
+    total += c.weight;
+  const auto [r0, c0] = lattice_->cell_of(from);
+  const auto [sum, off] = dot_and_off_share(st, density_, r0, c0, total);
+  if (off > options_.max_lost_mass_fraction)
+    return std::nullopt;
+  double fly = 0.0;
+  for (const Primitive& p : relative.primitives())
+    fly += flyaway_per_s_.empty()
+               ? 0.0
+               : flyaway_per_s_[lattice_->library().nearest_speed(p.airspeed_mps)] * p.duration_s;
+  return sum + fly;
 }
 
 const std::vector<StencilCell>& StencilCostModel::stencil(std::size_t move) const {
@@ -389,6 +497,30 @@ double StencilCostModel::unit_risk(std::size_t move) const {
 // ---------------------------------------------------------------------------------------------
 // MapCostModel
 
+namespace {
+
+// Hours the trajectory spends over each cell, relative to its start cell (midpoint rule).
+std::vector<StencilCell> time_stencil(const Trajectory& t, const SubCell& sc) {
+  std::map<std::pair<int, int>, double> cells;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const Primitive& p = t.primitives()[k];
+    const double len = p.ground_length_m();
+    const std::size_t n = std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::ceil(len * kSamplesPerCell / sc.cell_m)));
+    const double dt = p.duration_s / static_cast<double>(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const State s = t.state_in_primitive(k, (static_cast<double>(i) + 0.5) * dt);
+      cells[sc.offset(s.position_ne())] += dt / kSecondsPerHour;
+    }
+  }
+  std::vector<StencilCell> st;
+  for (const auto& [c, w] : cells)
+    st.push_back({c.first, c.second, w});
+  return st;
+}
+
+}  // namespace
+
 MapCostModel::MapCostModel(const Lattice& lattice, const Grid<double>& risk_map_per_h,
                            bool scan_min_risk)
     : lattice_(&lattice), map_(risk_map_per_h) {
@@ -405,25 +537,8 @@ MapCostModel::MapCostModel(const Lattice& lattice, const Grid<double>& risk_map_
   }
   const SubCell sc = sub_cell(lattice);
   const PrimitiveLibrary& lib = lattice.library();
-  for (std::size_t m = 0; m < lib.moves().size(); ++m) {
-    const Trajectory t = move_trajectory(lib, m);
-    std::map<std::pair<int, int>, double> cells;
-    for (std::size_t k = 0; k < t.size(); ++k) {
-      const Primitive& p = t.primitives()[k];
-      const double len = p.ground_length_m();
-      const std::size_t n = std::max<std::size_t>(
-          1, static_cast<std::size_t>(std::ceil(len * kSamplesPerCell / sc.cell_m)));
-      const double dt = p.duration_s / static_cast<double>(n);
-      for (std::size_t i = 0; i < n; ++i) {
-        const State s = t.state_in_primitive(k, (static_cast<double>(i) + 0.5) * dt);
-        cells[sc.offset(s.position_ne())] += dt / kSecondsPerHour;
-      }
-    }
-    std::vector<StencilCell> st;
-    for (const auto& [c, w] : cells)
-      st.push_back({c.first, c.second, w});
-    stencils_.push_back(std::move(st));
-  }
+  for (std::size_t m = 0; m < lib.moves().size(); ++m)
+    stencils_.push_back(time_stencil(move_trajectory(lib, m), sc));
   min_risk_per_m_ = std::isfinite(vmin) ? min_rate(lib, stencils_, vmin) : 0.0;
   if (scan_min_risk)
     min_risk_per_m_ = std::max(min_risk_per_m_, scan_min_rate(lattice, *this));
@@ -432,6 +547,12 @@ MapCostModel::MapCostModel(const Lattice& lattice, const Grid<double>& risk_map_
 std::optional<double> MapCostModel::risk(const LatticeState& state, std::size_t move) const {
   const auto [r0, c0] = lattice_->cell_of(state);
   return stencil_dot(stencils_[move], map_, r0, c0, true);
+}
+
+std::optional<double> MapCostModel::path_risk(const LatticeState& from,
+                                              const Trajectory& relative) const {
+  const auto [r0, c0] = lattice_->cell_of(from);
+  return stencil_dot(time_stencil(relative, sub_cell(*lattice_)), map_, r0, c0, true);
 }
 
 const std::vector<StencilCell>& MapCostModel::stencil(std::size_t move) const {

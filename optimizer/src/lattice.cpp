@@ -24,7 +24,8 @@ long ceil_div(long a, long b) {
 
 std::string to_string(const LatticeState& s) {
   return "(north " + std::to_string(s.north) + ", east " + std::to_string(s.east) + ", heading " +
-         std::to_string(s.heading) + ", layer " + std::to_string(s.layer) + ")";
+         std::to_string(s.heading) + ", layer " + std::to_string(s.layer) + ", airspeed " +
+         std::to_string(s.speed) + ")";
 }
 
 Lattice::Lattice(const PrimitiveLibrary& library, const GridGeometry& map, const Vec2& origin_ne)
@@ -69,13 +70,18 @@ Lattice::Lattice(const PrimitiveLibrary& library, const GridGeometry& map, const
 std::uint64_t Lattice::state_count() const {
   const std::uint64_t ni = static_cast<std::uint64_t>(north_max_ - north_min_ + 1);
   const std::uint64_t nj = static_cast<std::uint64_t>(east_max_ - east_min_ + 1);
-  return ni * nj * library_->heading_count() * library_->layer_count();
+  return ni * nj * per_point();
+}
+
+std::uint64_t Lattice::per_point() const {
+  return static_cast<std::uint64_t>(library_->heading_count()) * library_->layer_count() *
+         library_->speed_count();
 }
 
 bool Lattice::contains(const LatticeState& s) const {
   return s.north >= north_min_ && s.north <= north_max_ && s.east >= east_min_ &&
          s.east <= east_max_ && s.heading < library_->heading_count() &&
-         s.layer < library_->layer_count();
+         s.layer < library_->layer_count() && s.speed < library_->speed_count();
 }
 
 std::uint64_t Lattice::id(const LatticeState& s) const {
@@ -87,10 +93,12 @@ std::uint64_t Lattice::id(const LatticeState& s) const {
   // Heading and layer vary fastest, so that the states of one point (and of neighbouring
   // points) get nearby numbers: the search's hash table then keeps them close in memory.
   const std::uint64_t hl =
-      static_cast<std::uint64_t>(s.layer) * library_->heading_count() + s.heading;
+      (static_cast<std::uint64_t>(s.speed) * library_->layer_count() + s.layer) *
+          library_->heading_count() +
+      s.heading;
   const std::uint64_t point = static_cast<std::uint64_t>(s.north - north_min_) * nj +
                               static_cast<std::uint64_t>(s.east - east_min_);
-  return point * library_->heading_count() * library_->layer_count() + hl;
+  return point * per_point() + hl;
 }
 
 LatticeState Lattice::state(std::uint64_t id) const {
@@ -100,13 +108,12 @@ LatticeState Lattice::state(std::uint64_t id) const {
   const std::uint64_t ni = static_cast<std::uint64_t>(north_max_ - north_min_ + 1);
   const std::uint64_t nj = static_cast<std::uint64_t>(east_max_ - east_min_ + 1);
   (void)ni;
-  const std::uint64_t per_point =
-      static_cast<std::uint64_t>(library_->heading_count()) * library_->layer_count();
-  const std::uint64_t hl = id % per_point;
-  const std::uint64_t point = id / per_point;
+  const std::uint64_t hl = id % per_point();
+  const std::uint64_t point = id / per_point();
   LatticeState s;
   s.heading = static_cast<unsigned>(hl % library_->heading_count());
-  s.layer = static_cast<unsigned>(hl / library_->heading_count());
+  s.layer = static_cast<unsigned>((hl / library_->heading_count()) % library_->layer_count());
+  s.speed = static_cast<unsigned>(hl / library_->heading_count() / library_->layer_count());
   s.east = static_cast<int>(point % nj) + east_min_;
   s.north = static_cast<int>(point / nj) + north_min_;
   return s;
@@ -123,8 +130,8 @@ Pose Lattice::pose(const LatticeState& s) const {
               library_->heading_rad(s.heading)};
 }
 
-std::optional<LatticeState> Lattice::state_at(const Pose& pose, double tol,
-                                              double heading_tol) const {
+std::optional<LatticeState> Lattice::state_at(const Pose& pose, double tol, double heading_tol,
+                                              unsigned speed) const {
   const double sp = library_->spacing_m();
   const Vec2 d = pose.position_ned_m.head<2>() - origin_;
   if (!std::isfinite(d.x()) || !std::isfinite(d.y()) || !std::isfinite(pose.position_ned_m.z()))
@@ -139,7 +146,7 @@ std::optional<LatticeState> Lattice::state_at(const Pose& pose, double tol,
   const auto l = library_->layer_index(-pose.position_ned_m.z(), tol);
   if (!k || !l)
     return std::nullopt;
-  LatticeState s{static_cast<int>(fi), static_cast<int>(fj), *k, *l};
+  LatticeState s{static_cast<int>(fi), static_cast<int>(fj), *k, *l, speed};
   if (!contains(s))
     return std::nullopt;
   return s;
@@ -154,23 +161,29 @@ LatticeState Lattice::apply(const LatticeState& s, std::size_t move) const {
   if (move >= library_->moves().size())
     throw InputError("move index " + std::to_string(move) + " out of range");
   const LatticeMove& m = library_->moves()[move];
-  if (m.start_heading != s.heading || m.start_layer != s.layer) {
+  if (m.start_heading != s.heading || m.start_layer != s.layer || m.start_speed != s.speed) {
     throw InputError("move " + std::to_string(move) + " starts at heading " +
                      std::to_string(m.start_heading) + " layer " + std::to_string(m.start_layer) +
-                     ", not at state " + to_string(s));
+                     " airspeed " + std::to_string(m.start_speed) + ", not at state " +
+                     to_string(s));
   }
-  return {s.north + m.d_north, s.east + m.d_east, m.end_heading, m.end_layer};
+  return {s.north + m.d_north, s.east + m.d_east, m.end_heading, m.end_layer, m.end_speed};
+}
+
+void Lattice::append_primitives(const LatticeState& start, const std::vector<std::size_t>& moves,
+                                std::vector<Primitive>& out) const {
+  LatticeState s = start;
+  for (std::size_t m : moves) {
+    s = apply(s, m);
+    const auto& ps = library_->moves()[m].primitives;
+    out.insert(out.end(), ps.begin(), ps.end());
+  }
 }
 
 Trajectory Lattice::trajectory(const LatticeState& start,
                                const std::vector<std::size_t>& moves) const {
   std::vector<Primitive> prims;
-  LatticeState s = start;
-  for (std::size_t m : moves) {
-    s = apply(s, m);
-    const auto& ps = library_->moves()[m].primitives;
-    prims.insert(prims.end(), ps.begin(), ps.end());
-  }
+  append_primitives(start, moves, prims);
   return Trajectory(pose(start), std::move(prims));
 }
 

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
@@ -30,6 +31,23 @@ struct Edge {
   bool operator==(const Edge&) const = default;
 };
 
+// A goal connector found for a lattice state (the edge into the virtual goal vertex).
+struct GoalLink {
+  std::vector<Primitive> primitives;
+  double risk = 0.0;
+};
+
+// Edges from lattice states near the goal into one virtual goal vertex, when no lattice state
+// lies within the goal tolerances (issue 11 part 8: any goal pose). Computed on first
+// expansion and kept for the path's reconstruction.
+struct GoalConnectors {
+  bool enabled = false;
+  Vertex goal_vertex = 0;
+  const LatticeGoal* goal = nullptr;
+  double radius_m = 0.0;
+  std::map<Vertex, GoalLink> links;
+};
+
 // The implicit lattice graph: out_edges() generates a vertex's allowed edges into a buffer when
 // asked. Boost's breadth_first_visit walks one vertex's out-edges completely before it asks for
 // the next vertex's, so one buffer suffices. One graph per plan() call.
@@ -44,21 +62,55 @@ class SearchGraph {
   using degree_size_type = std::size_t;
   static Vertex null_vertex() { return std::numeric_limits<Vertex>::max(); }
 
-  explicit SearchGraph(const LatticePlanner& planner) : planner_(&planner) {}
+  SearchGraph(const LatticePlanner& planner, GoalConnectors& connectors)
+      : planner_(&planner), connectors_(&connectors) {}
 
   std::pair<out_edge_iterator, out_edge_iterator> out_edges(Vertex u) const {
     const Lattice& lat = planner_->lattice();
     buffer_.clear();
-    planner_->successors(lat.state(u), successors_);
+    if (connectors_->enabled && u == connectors_->goal_vertex)
+      return {buffer_.cbegin(), buffer_.cend()};
+    const LatticeState state = lat.state(u);
+    planner_->successors(state, successors_);
     for (const LatticeSuccessor& s : successors_)
       buffer_.push_back({u, lat.id(s.target), s.move, s.cost});
+    if (connectors_->enabled)
+      add_goal_edge(u, state);
     generated_ += buffer_.size();
     return {buffer_.cbegin(), buffer_.cend()};
   }
   std::size_t generated() const { return generated_; }
 
  private:
+  void add_goal_edge(Vertex u, const LatticeState& state) const {
+    const Lattice& lat = planner_->lattice();
+    const PrimitiveLibrary& lib = lat.library();
+    const LatticeGoal& goal = *connectors_->goal;
+    const Vec2 target = goal.pose.position_ned_m.head<2>() - lat.position_ne(state);
+    if (target.norm() > connectors_->radius_m)
+      return;
+    if (std::abs(lib.layer_altitude_m(state.layer) + goal.pose.position_ned_m.z()) >
+        goal.altitude_tolerance_m + kGoalSlack)
+      return;
+    auto c = lib.goal_connector(state.heading, state.layer, state.speed, target,
+                                goal.pose.heading_rad, goal.heading_tolerance_rad);
+    if (!c)
+      return;
+    const Trajectory relative(
+        Pose{Vec3(0.0, 0.0, -lib.layer_altitude_m(state.layer)), lib.heading_rad(state.heading)},
+        c->primitives);
+    if (planner_->constraints().path_blocked(state, relative))
+      return;
+    const auto risk = planner_->cost_model().path_risk(state, relative);
+    if (!risk)
+      return;
+    const double cost = *risk + planner_->options().lambda_per_s * c->duration_s;
+    connectors_->links[u] = GoalLink{std::move(c->primitives), *risk};
+    buffer_.push_back({u, connectors_->goal_vertex, std::numeric_limits<std::size_t>::max(), cost});
+  }
+
   const LatticePlanner* planner_;
+  GoalConnectors* connectors_;
   mutable std::vector<Edge> buffer_;
   mutable std::vector<LatticeSuccessor> successors_;
   mutable std::size_t generated_ = 0;
@@ -217,7 +269,10 @@ double get(const EdgeWeight&, const Edge& e) {
 struct Heuristic : boost::astar_heuristic<SearchGraph, double> {
   const LatticePlanner* planner;
   const LatticeGoal* goal;
+  const GoalConnectors* connectors;
   double operator()(Vertex v) const {
+    if (connectors->enabled && v == connectors->goal_vertex)
+      return 0.0;
     return planner->heuristic(planner->lattice().state(v), *goal);
   }
 };
@@ -233,15 +288,25 @@ struct Visitor : boost::default_astar_visitor {
   NodeTable* table;
   std::size_t* expanded;
   std::size_t max_expansions;
+  const GoalConnectors* connectors;
+  Vertex* goal_source;
 
   void examine_vertex(Vertex u, const SearchGraph&) const {
     ++*expanded;
-    if (planner->is_goal(planner->lattice().state(u), *goal))
+    if (connectors->enabled) {
+      if (u == connectors->goal_vertex)
+        throw FoundGoal{u};
+    } else if (planner->is_goal(planner->lattice().state(u), *goal)) {
       throw FoundGoal{u};
+    }
     if (*expanded >= max_expansions)
       throw LimitReached{};
   }
   void edge_relaxed(const Edge& e, const SearchGraph&) const {
+    if (connectors->enabled && e.target == connectors->goal_vertex) {
+      *goal_source = e.source;
+      return;
+    }
     table->at(e.target).move = static_cast<std::uint16_t>(e.move);
   }
 };
@@ -309,7 +374,7 @@ void LatticePlanner::successors(const LatticeState& state,
                                 std::vector<LatticeSuccessor>& out) const {
   out.clear();
   const PrimitiveLibrary& lib = lattice_->library();
-  for (std::size_t m : lib.moves_from(state.heading, state.layer)) {
+  for (std::size_t m : lib.moves_from(state.heading, state.layer, state.speed)) {
     const LatticeState t = lattice_->apply(state, m);
     if (!lattice_->contains(t) || !constraints_->allowed(state, m))
       continue;
@@ -351,7 +416,7 @@ namespace {
 // Whether the goal region holds an unblocked lattice state; the message when it does not.
 std::optional<std::string> goal_region_blocked(const LatticePlanner& planner,
                                                const TrackConstraints& constraints,
-                                               const LatticeGoal& goal) {
+                                               const LatticeGoal& goal, bool& any) {
   const Lattice& lat = planner.lattice();
   const double s = lat.library().spacing_m();
   const Vec2 g = goal.pose.position_ned_m.head<2>() - lat.origin_ne();
@@ -361,12 +426,12 @@ std::optional<std::string> goal_region_blocked(const LatticePlanner& planner,
   const int e0 = std::max(lat.east_min(), static_cast<int>(std::floor(g.y() / s - r)));
   const int e1 = std::min(lat.east_max(), static_cast<int>(std::ceil(g.y() / s + r)));
   std::optional<std::string> first;
-  bool any = false;
+  any = false;
   for (int n = n0; n <= n1; ++n) {
     for (int e = e0; e <= e1; ++e) {
       for (unsigned l = 0; l < lat.library().layer_count(); ++l) {
         for (unsigned k = 0; k < lat.library().heading_count(); ++k) {
-          const LatticeState st{n, e, k, l};
+          const LatticeState st{n, e, k, l, 0};
           if (!planner.is_goal(st, goal))
             continue;
           any = true;
@@ -385,6 +450,31 @@ std::optional<std::string> goal_region_blocked(const LatticePlanner& planner,
            format_exact(goal.altitude_tolerance_m) + " m) on the map; widen them or move the goal";
   }
   return first;
+}
+
+}  // namespace
+
+double LatticePlanner::goal_connect_radius_m() const {
+  // A turn of up to 180 degrees at the slowest turn, a straight before and after it, and two
+  // lattice steps: beyond it a connector only repeats what lattice moves can fly.
+  const PrimitiveLibrary& lib = lattice_->library();
+  double r = 0.0;
+  for (unsigned v = 0; v < lib.speed_count(); ++v) {
+    const double speed = lib.airspeeds_mps()[v];
+    const double w = lib.turn_rate_radps(v);
+    const double radius = w > 0.0 ? speed / w : 0.0;
+    r = std::max(r, 2.0 * radius + 2.0 * speed * lib.options().limits.min_primitive_s);
+  }
+  return r + 2.0 * lib.spacing_m();
+}
+
+namespace {
+
+std::string pose_text(const Pose& p) {
+  return "(north " + format_exact(p.position_ned_m.x()) + " m, east " +
+         format_exact(p.position_ned_m.y()) + " m, altitude " +
+         format_exact(-p.position_ned_m.z()) + " m, heading " + format_exact(p.heading_rad) +
+         " rad)";
 }
 
 }  // namespace
@@ -409,41 +499,90 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     return out;
   };
 
-  const auto s0 = lattice_->state_at(start);
-  if (!s0) {
+  const PrimitiveLibrary& lib = lattice_->library();
+  const unsigned speed =
+      lib.nearest_speed(options_.start_airspeed_mps.value_or(lib.vehicle().cruise_speed_mps));
+  // The start's point and layer must be on the lattice; its heading may be anything.
+  const auto point = lattice_->state_at(start, 1e-6, kPi, speed);
+  if (!point) {
     return finish(LatticeStatus::start_blocked,
-                  "start (north " + format_exact(start.position_ned_m.x()) + " m, east " +
-                      format_exact(start.position_ned_m.y()) + " m, altitude " +
-                      format_exact(-start.position_ned_m.z()) + " m, heading " +
-                      format_exact(start.heading_rad) +
-                      " rad) is not a lattice pose (point on the map, lattice heading, layer)");
+                  "start " + pose_text(start) +
+                      " is not on the lattice (a lattice point on the map at the height of one of "
+                      "the altitude_layers_m)");
   }
-  if (auto why = constraints_->point_blocked(*s0))
+  if (auto why = constraints_->point_blocked(*point))
     return finish(LatticeStatus::start_blocked, "start: " + *why);
-  if (auto why = goal_region_blocked(*this, *constraints_, goal))
-    return finish(LatticeStatus::goal_blocked, *why);
-  if (!is_goal(*s0, goal) && successors(*s0).empty()) {
+  LatticeState first = *point;
+  double start_cost = 0.0;
+  if (!lattice_->state_at(start, 1e-6, 1e-6, speed)) {
+    auto c = lib.start_connector(start.heading_rad, point->layer, speed);
+    if (!c) {
+      return finish(LatticeStatus::start_blocked,
+                    "start " + pose_text(start) +
+                        ": no flyable turn onto a lattice heading (min_primitive_s, max_bank_deg)");
+    }
+    const Trajectory relative(Pose{Vec3(0.0, 0.0, start.position_ned_m.z()), start.heading_rad},
+                              c->primitives);
+    if (auto why = constraints_->path_blocked(*point, relative))
+      return finish(LatticeStatus::start_blocked, "start connector: " + *why);
+    const auto risk = cost_->path_risk(*point, relative);
+    if (!risk) {
+      return finish(LatticeStatus::start_blocked,
+                    "start connector: its footprint leaves the map beyond max_lost_mass_fraction");
+    }
+    first = {point->north + c->d_north, point->east + c->d_east, c->end_heading, point->layer,
+             speed};
+    if (!lattice_->contains(first))
+      return finish(LatticeStatus::start_blocked, "start connector ends off the map");
+    out.start_connector = c->primitives;
+    out.risk_per_mission += *risk;
+    out.duration_s += c->duration_s;
+    out.length_m += c->length_m;
+    start_cost = *risk + options_.lambda_per_s * c->duration_s;
+  }
+
+  GoalConnectors connectors;
+  connectors.goal = &goal;
+  bool any_goal_state = false;
+  const auto goal_why = goal_region_blocked(*this, *constraints_, goal, any_goal_state);
+  if (!any_goal_state) {
+    connectors.enabled = true;
+    connectors.goal_vertex = lattice_->state_count();
+    connectors.radius_m = goal_connect_radius_m();
+    if (!lattice_->map().contains(goal.pose.position_ned_m.head<2>())) {
+      return finish(LatticeStatus::goal_blocked, "goal " + pose_text(goal.pose) +
+                                                     " is outside the map (" +
+                                                     lattice_->map().describe() + ")");
+    }
+  } else if (goal_why) {
+    return finish(LatticeStatus::goal_blocked, *goal_why);
+  }
+  if (!connectors.enabled && !is_goal(first, goal) && successors(first).empty()) {
     std::string why = "no move out of the start is allowed";
-    const auto moves = lattice_->library().moves_from(s0->heading, s0->layer);
-    if (auto r = constraints_->blocked_reason(*s0, moves.front()))
+    const auto moves = lib.moves_from(first.heading, first.layer, first.speed);
+    if (auto r = constraints_->blocked_reason(first, moves.front()))
       why += " (first move: " + *r + ")";
     return finish(LatticeStatus::start_blocked, why);
   }
 
-  SearchGraph graph(*this);
+  SearchGraph graph(*this, connectors);
   NodeTable table;
-  const Vertex v0 = lattice_->id(*s0);
+  const Vertex v0 = lattice_->id(first);
   Heuristic h;
   h.planner = this;
   h.goal = &goal;
-  table.at(v0).g = 0.0;
-  table.at(v0).f = h(v0);
+  h.connectors = &connectors;
+  table.at(v0).g = start_cost;
+  table.at(v0).f = start_cost + h(v0);
+  Vertex goal_source = v0;
   Visitor vis;
   vis.planner = this;
   vis.goal = &goal;
   vis.table = &table;
   vis.expanded = &out.expanded;
   vis.max_expansions = options_.max_expansions;
+  vis.connectors = &connectors;
+  vis.goal_source = &goal_source;
 
   std::optional<Vertex> reached;
   try {
@@ -461,19 +600,35 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
   out.generated = graph.generated();
   if (!reached) {
     return finish(LatticeStatus::no_path,
-                  "the goal region cannot be reached from the start on the lattice within the "
-                  "hard constraints (every reachable state was expanded)");
+                  std::string("the goal region cannot be reached from the start on the lattice "
+                              "within the hard constraints (every reachable state was expanded)") +
+                      (connectors.enabled ? "; no lattice state lies within the goal tolerances, "
+                                            "and no flyable connector to the exact goal pose was "
+                                            "found"
+                                          : ""));
   }
 
-  const PrimitiveLibrary& lib = lattice_->library();
-  for (Vertex v = *reached; v != v0;) {
+  out.cost = table.find(*reached)->g;
+  Vertex last = *reached;
+  if (connectors.enabled) {
+    last = goal_source;
+    const GoalLink& link = connectors.links.at(last);
+    out.goal_connector = link.primitives;
+    out.risk_per_mission += link.risk;
+    for (const Primitive& p : link.primitives) {
+      out.duration_s += p.duration_s;
+      out.length_m += p.ground_length_m();
+    }
+  }
+  for (Vertex v = last; v != v0;) {
     const LatticeMove& m = lib.moves()[table.find(v)->move];
     out.moves.push_back(table.find(v)->move);
     const LatticeState s = lattice_->state(v);
-    v = lattice_->id({s.north - m.d_north, s.east - m.d_east, m.start_heading, m.start_layer});
+    v = lattice_->id(
+        {s.north - m.d_north, s.east - m.d_east, m.start_heading, m.start_layer, m.start_speed});
   }
   std::reverse(out.moves.begin(), out.moves.end());
-  out.states.push_back(*s0);
+  out.states.push_back(first);
   for (std::size_t m : out.moves) {
     const LatticeState& s = out.states.back();
     out.risk_per_mission += cost_->risk(s, m).value();
@@ -481,8 +636,11 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     out.length_m += lib.moves()[m].ground_length_m;
     out.states.push_back(lattice_->apply(s, m));
   }
-  out.cost = table.find(*reached)->g;
-  out.trajectory = lattice_->trajectory(*s0, out.moves);
+  std::vector<Primitive> prims = out.start_connector;
+  lattice_->append_primitives(first, out.moves, prims);
+  prims.insert(prims.end(), out.goal_connector.begin(), out.goal_connector.end());
+  out.trajectory =
+      Trajectory(Pose{lattice_->pose(*point).position_ned_m, start.heading_rad}, std::move(prims));
   return finish(LatticeStatus::found, "");
 }
 

@@ -94,7 +94,10 @@ PlanPipeline::PlanPipeline(const RiskEvaluator& evaluator, const RiskScene& scen
   problem_.goal.validate();
   require_non_negative(problem_.terrain_clearance_m, "planning terrain_clearance_m");
   scene_.layers.validate();
-  library_ = std::make_unique<PrimitiveLibrary>(scene_.vehicle, problem_.library);
+  // The flight limits of the problem are the library's (one source: PlanningProblem::limits).
+  PrimitiveLibraryOptions library_options = problem_.library;
+  library_options.limits = problem_.limits;
+  library_ = std::make_unique<PrimitiveLibrary>(scene_.vehicle, library_options);
   lattice_ = std::make_unique<Lattice>(*library_, scene_.layers.geometry(),
                                        problem_.start.position_ned_m.head<2>());
   constraints_ =
@@ -103,7 +106,9 @@ PlanPipeline::PlanPipeline(const RiskEvaluator& evaluator, const RiskScene& scen
     cost_ = std::make_unique<MapCostModel>(*lattice_, *risk_map_per_h);
     field_ = std::make_unique<RiskField>(*risk_map_per_h, scene_.layers.no_fly);
   } else {
-    cost_ = std::make_unique<StencilCostModel>(*lattice_, evaluator_, scene_);
+    StencilCostOptions cost_options;
+    cost_options.max_lost_mass_fraction = problem_.limits.max_lost_mass_fraction;
+    cost_ = std::make_unique<StencilCostModel>(*lattice_, evaluator_, scene_, cost_options);
     const double altitude = std::max(library_->layer_altitude_m(0), 1.0);
     field_ = std::make_unique<RiskField>(RiskField::for_linear_evaluator(
         evaluator_, scene_, {altitude, library_->airspeeds_mps().front()}));
@@ -127,7 +132,7 @@ PlanResult PlanPipeline::lattice_route(double lambda_per_s, const PlanOptions& o
   out.lattice = planner.plan(problem_.start, goal);
   out.status = status_of(out.lattice.status);
   out.message = out.lattice.message;
-  out.trajectory = out.lattice.trajectory;
+  out.trajectory = merge_equal_primitives(out.lattice.trajectory);
   return out;
 }
 

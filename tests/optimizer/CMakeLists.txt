@@ -5,6 +5,7 @@ riskplan_add_test(optimizer_lattice_tests
     lattice_test.cpp
     edge_cost_test.cpp
     lattice_planner_test.cpp
+    flyable_lattice_test.cpp
   DEPS riskplan::optimizer riskplan::missions)
 
 # Continuous refinement, risk budget and Pareto sweep (issue 6).

@@ -283,11 +283,19 @@ TEST(LatticePlanner, SaysWhichConstraintBlocksTheStartOrGoal) {
   EXPECT_NE(start_blocked.message.find("start: no-fly zone"), std::string::npos)
       << start_blocked.message;
 
+  // Any start heading is connected to the lattice (issue 11 part 8); a start off the lattice
+  // points is not.
   Pose skew = w.pose(0, 0);
   skew.heading_rad += 0.1;
-  const LatticePlan off = planner.plan(skew, goal_at(w, 2, 2));
+  const LatticePlan turned = planner.plan(skew, goal_at(w, 0, 8));
+  ASSERT_EQ(turned.status, LatticeStatus::found) << turned.message;
+  EXPECT_FALSE(turned.start_connector.empty());
+  EXPECT_DOUBLE_EQ(turned.trajectory.start().heading_rad, skew.heading_rad);
+  Pose shifted = w.pose(0, 0);
+  shifted.position_ned_m.x() += 3.0;
+  const LatticePlan off = planner.plan(shifted, goal_at(w, 2, 2));
   EXPECT_EQ(off.status, LatticeStatus::start_blocked);
-  EXPECT_NE(off.message.find("not a lattice pose"), std::string::npos);
+  EXPECT_NE(off.message.find("is not on the lattice"), std::string::npos) << off.message;
 
   LatticePlannerOptions o;
   o.max_expansions = 5;

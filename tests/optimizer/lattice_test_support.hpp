@@ -17,10 +17,27 @@
 
 namespace riskplan::test {
 
+/// Flight limits that leave the lattice geometry as in issue 6 (one arc per turn at the
+/// feasible turn rate, one-step straights): the tests of the geometry, costs and search use
+/// them; the flyability tests (flyable_lattice_test.cpp) use the defaults of issue 11.
+inline FlightLimits geometry_limits() {
+  FlightLimits l;
+  l.min_airspeed_mps = 1.0;
+  l.max_airspeed_mps = 100.0;
+  l.power_reserve_fraction = 0.0;
+  l.max_bank_deg = 89.0;
+  l.max_roll_rate_deg_s = 1e6;
+  l.max_accel_mps2 = 1e6;
+  l.min_primitive_s = 1e-3;
+  return l;
+}
+
 /// Library options for the small test lattices: 16 headings, layers at 40 and 60 m, 20 m
-/// spacing, one airspeed (the vehicle's cruise speed).
+/// spacing, one airspeed (the vehicle's cruise speed), geometry_limits().
 inline PrimitiveLibraryOptions small_library_options() {
   PrimitiveLibraryOptions o;
+  o.airspeed_count = 1;
+  o.limits = geometry_limits();
   o.altitude_layers_m = {40.0, 60.0};
   o.lattice_spacing_m = 20.0;
   return o;

@@ -18,6 +18,8 @@ namespace {
 
 PrimitiveLibraryOptions three_layers(std::vector<double> speeds) {
   PrimitiveLibraryOptions o;
+  o.airspeed_count = 1;
+  o.limits = test::geometry_limits();
   o.airspeeds_mps = std::move(speeds);
   o.altitude_layers_m = {30.0, 60.0, 90.0};
   o.lattice_spacing_m = 25.0;
@@ -186,7 +188,7 @@ TEST(PrimitiveLibrary, RefusesBadOptionsAndImpossibleVehicles) {
     PrimitiveLibrary(test::talon(), three_layers({5.0}));
     ADD_FAILURE() << "no exception";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("no feasible move from heading 0 in layer 0"),
+    EXPECT_NE(std::string(e.what()).find("no flyable move from heading 0 in layer 0"),
               std::string::npos)
         << e.what();
   }

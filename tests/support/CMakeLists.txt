@@ -1,7 +1,7 @@
 # Shared test fixtures and helpers (never copied between test files).
-add_library(riskplan_test_support STATIC support.cpp vehicles.cpp)
+add_library(riskplan_test_support STATIC support.cpp vehicles.cpp flyability.cpp)
 target_include_directories(riskplan_test_support PUBLIC include)
-target_link_libraries(riskplan_test_support PUBLIC riskplan::core GTest::gtest
+target_link_libraries(riskplan_test_support PUBLIC riskplan::core riskplan::primitives GTest::gtest
   PRIVATE riskplan_build_flags)
 target_compile_definitions(riskplan_test_support PRIVATE
   RISKPLAN_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}"

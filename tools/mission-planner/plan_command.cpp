@@ -21,6 +21,7 @@
 #include "riskplan/api/plan.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/missions/mission.hpp"
+#include "riskplan/optimizer/flight_margins.hpp"
 #include "riskplan/optimizer/plan_pipeline.hpp"
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/plot/png_writer.hpp"
@@ -101,15 +102,42 @@ std::vector<double> parse_lambdas(const std::string& text) {
   return out;
 }
 
-nlohmann::json primitives_json(const Trajectory& t) {
+nlohmann::json primitives_json(const Trajectory& t, const std::vector<PrimitiveFeasibility>& f,
+                               double gravity_mps2) {
   nlohmann::json out = nlohmann::json::array();
-  for (const Primitive& p : t.primitives()) {
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const Primitive& p = t.primitives()[k];
     out.push_back({{"airspeed_mps", p.airspeed_mps},
                    {"climb_rate_mps", p.climb_rate_mps},
                    {"turn_rate_radps", p.turn_rate_radps},
-                   {"duration_s", p.duration_s}});
+                   {"duration_s", p.duration_s},
+                   {"bank_deg", bank_angle_rad(p, gravity_mps2) * 180.0 / kPi},
+                   {"power_w", number_or_null(f.at(k).power_required_w)}});
   }
   return out;
+}
+
+// The `limits` object: each flight limit used and its tightest margin over the route.
+nlohmann::json limits_json(const FlightLimits& l, const FlightMargins& m) {
+  auto opt = [](const std::optional<double>& v) {
+    return v ? number_or_null(*v) : nlohmann::json(nullptr);
+  };
+  return {
+      {"min_airspeed_mps",
+       {{"limit", m.min_airspeed_mps}, {"margin", number_or_null(m.airspeed_low_margin_mps)}}},
+      {"max_airspeed_mps",
+       {{"limit", m.max_airspeed_mps}, {"margin", number_or_null(m.airspeed_high_margin_mps)}}},
+      {"power_reserve_fraction",
+       {{"limit", l.power_reserve_fraction}, {"margin_w", number_or_null(m.power_margin_w)}}},
+      {"max_bank_deg", {{"limit", l.max_bank_deg}, {"margin", opt(m.bank_margin_deg)}}},
+      {"max_roll_rate_deg_s",
+       {{"limit", l.max_roll_rate_deg_s}, {"margin_deg", opt(m.roll_margin_deg)}}},
+      {"max_accel_mps2", {{"limit", l.max_accel_mps2}, {"margin_mps", opt(m.accel_margin_mps)}}},
+      {"min_primitive_s",
+       {{"limit", l.min_primitive_s}, {"margin", number_or_null(m.duration_margin_s)}}},
+      {"max_lost_mass_fraction", {{"limit", l.max_lost_mass_fraction}}},
+      {"within", m.within},
+      {"tightest", m.tightest}};
 }
 
 double nlp_improvement(const PlanResult& r) {
@@ -117,7 +145,8 @@ double nlp_improvement(const PlanResult& r) {
 }
 
 nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r,
-                         const std::vector<Baseline>& base) {
+                         const std::vector<Baseline>& base, const PlanPipeline& pipeline,
+                         const Mission& mission) {
   nlohmann::json baselines = nlohmann::json::array();
   for (const Baseline& b : base) {
     baselines.push_back({{"name", b.name},
@@ -133,18 +162,31 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r,
            {"seconds", r.refinement->summary.seconds},
            {"improvement", nlp_improvement(r)}};
   }
-  return {{"method", args.evaluator.method},
-          {"solver", args.solver},
-          {"planned",
-           {{"fatalities_per_mission", number_or_null(r.risk.fatalities_per_mission)},
-            {"fatalities_per_flight_hour", number_or_null(r.risk.fatalities_per_flight_hour)},
-            {"duration_s", r.trajectory.duration_s()},
-            {"length_m", r.trajectory.length_m()},
-            {"feasible", r.feasible},
-            {"primitives", primitives_json(r.trajectory)}}},
-          {"baselines", baselines},
-          {"lattice", {{"expanded", r.lattice.expanded}, {"seconds", r.lattice.seconds}}},
-          {"nlp", nlp}};
+  return {
+      {"method", args.evaluator.method},
+      {"solver", args.solver},
+      {"planned",
+       {{"fatalities_per_mission", number_or_null(r.risk.fatalities_per_mission)},
+        {"fatalities_per_flight_hour", number_or_null(r.risk.fatalities_per_flight_hour)},
+        {"duration_s", r.trajectory.duration_s()},
+        {"length_m", r.trajectory.length_m()},
+        {"feasible", r.feasible},
+        {"primitives",
+         primitives_json(r.trajectory, r.feasibility, pipeline.problem().library.gravity_mps2)}}},
+      {"limits",
+       limits_json(pipeline.problem().limits,
+                   flight_margins(r.trajectory, mission.vehicle, pipeline.problem().limits,
+                                  pipeline.library().min_airspeed_mps(),
+                                  pipeline.library().max_airspeed_mps(), mission.reference.alt_m,
+                                  pipeline.problem().library.gravity_mps2))},
+      {"baselines", baselines},
+      {"lattice",
+       {{"expanded", r.lattice.expanded},
+        {"seconds", r.lattice.seconds},
+        {"airspeeds_mps", pipeline.library().airspeeds_mps()},
+        {"moves", pipeline.library().moves().size()},
+        {"states", pipeline.lattice().state_count()}}},
+      {"nlp", nlp}};
 }
 
 std::string margins_text(const PrimitiveFeasibility& f) {
@@ -310,7 +352,7 @@ int run_plan(PlanArgs& args) {
   if (!args.out_dir.empty())
     write_outputs(args, mission, result, base, pareto);
   if (args.common.json)
-    print_json(plan_json(args, result, base));
+    print_json(plan_json(args, result, base, pipeline, mission));
   else if (!args.common.quiet)
     print_text(args, result, base);
   const bool within_max_risk =

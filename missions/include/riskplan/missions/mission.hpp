@@ -86,6 +86,18 @@ struct PlanningSpec {
   std::optional<double> risk_budget_per_h;
   /// Smallest clearance above terrain and obstacles along the track [m].
   double terrain_clearance_m = 0.0;
+  /// Number of airspeeds the lattice spreads evenly over the band when airspeeds_mps is empty,
+  /// >= 1.
+  unsigned airspeed_count = 3;
+  // Flyability limits (issue 11 part 5; optimizer/flight_limits.hpp says how each is applied).
+  double min_airspeed_mps = 0.0;          ///< lowest airspeed [m/s]; 0: from the vehicle
+  double max_airspeed_mps = 0.0;          ///< highest airspeed [m/s]; 0: from the vehicle
+  double power_reserve_fraction = 0.2;    ///< power kept in reserve, share of max_power_w, [0, 1)
+  double max_bank_deg = 30.0;             ///< fixed wings [deg], in (0, 90)
+  double max_roll_rate_deg_s = 30.0;      ///< bounds the bank change between primitives, > 0
+  double max_accel_mps2 = 1.5;            ///< bounds the airspeed change between primitives, > 0
+  double min_primitive_s = 2.0;           ///< shortest primitive [s], > 0
+  double max_lost_mass_fraction = 0.001;  ///< impact mass allowed off the map per primitive, [0, 1]
   bool operator==(const PlanningSpec&) const = default;
 };
 

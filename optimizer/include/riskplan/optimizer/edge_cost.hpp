@@ -17,10 +17,12 @@
 //    sum_i w_i rho_i (1 - p_S,i) over the real map (000: Gamma_j = p_F sum A_c t_e rho, linear
 //    in rho; p_S = S/10 for ShelteringModel::linear), which equals the evaluator's own risk of
 //    that move when the map has no terrain layer (the footprint depends on the height above
-//    ground, taken here as the layer altitude). An edge whose footprint reaches beyond the map
-//    is forbidden: the evaluators would count that exposure as lost mass, so such edges would
-//    look cheaper than they are and a planner would hug the border (the map border is a hard
-//    constraint for the footprint as well as for the track).
+//    ground, taken here as the layer altitude). An edge whose footprint weight falls off the
+//    map by more than max_lost_mass_fraction of its total (the evaluators' lost mass, weighted
+//    by lethal area and exposure time) is forbidden: the evaluators count that exposure as
+//    lost, so such edges would look cheaper than they are and a planner would hug the border
+//    (issue 11 part 3: unknown is not safe). The POF flyaway reaches beyond any map: it is
+//    charged per second of flight instead (flyaway_risk) and its lost mass only reported.
 //  - MapCostModel, for a risk map (001 section 5: the minimum-risk path on the map): the map's
 //    value [fatalities per flight hour if an event starts in the cell] integrated over the time
 //    the move spends over each cell (midpoint rule at cell/20 steps; hover time goes to its
@@ -28,6 +30,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,6 +73,10 @@ class TrackConstraints {
   /// Why the move is not allowed (the first blocking cell and constraint), std::nullopt when it
   /// is allowed.
   std::optional<std::string> blocked_reason(const LatticeState& state, std::size_t move) const;
+  /// Why the primitives `relative`, flown from the point of `from` (as
+  /// EdgeCostModel::path_risk), cannot be flown; std::nullopt when they can.
+  std::optional<std::string> path_blocked(const LatticeState& from,
+                                          const Trajectory& relative) const;
   /// Why a state's own point cannot be flown through (off map, no-fly, below the clearance),
   /// std::nullopt when it can.
   std::optional<std::string> point_blocked(const LatticeState& state) const;
@@ -94,8 +101,13 @@ class EdgeCostModel {
   virtual std::string name() const = 0;
   /// Expected fatalities per mission while flying `move` from `state` (a lattice state whose
   /// move is allowed by TrackConstraints); std::nullopt when the model itself forbids the edge
-  /// (a risk-map cell marked < 0, a footprint reaching beyond the map).
+  /// (a risk-map cell marked < 0, a footprint beyond the map above the lost-mass tolerance).
   virtual std::optional<double> risk(const LatticeState& state, std::size_t move) const = 0;
+  /// The same for any primitives `relative` flown from the point of `from` (the trajectory's
+  /// start position is (0, 0) relative to that point, any heading, the altitude its own): the
+  /// start and goal connectors. Slower than risk(): it costs the track afresh.
+  virtual std::optional<double> path_risk(const LatticeState& from,
+                                          const Trajectory& relative) const = 0;
   /// A lower bound, over every allowed edge, of risk / ground length [fatalities per mission
   /// per metre], >= 0: the heuristic's risk rate. Either the smallest map value times the
   /// smallest stencil weight per metre of any move, or (scan_min_risk) the smallest risk per
@@ -105,6 +117,15 @@ class EdgeCostModel {
   virtual double min_risk_per_m() const = 0;
   /// The cells and weights of a move (relative to its start cell).
   virtual const std::vector<StencilCell>& stencil(std::size_t move) const = 0;
+};
+
+/// What the stencil probes need of a scene besides its layers (the vehicle is not owned).
+struct ProbeScene {
+  const Vehicle* vehicle = nullptr;
+  Wind wind;
+  FailureRates failure_rates;
+  double reference_alt_msl_m = 0.0;
+  std::uint64_t seed = 1;
 };
 
 /// Options of the stencil model.
@@ -118,11 +139,15 @@ struct StencilCostOptions {
   double probe_margin_m = 300.0;
   /// Find min_risk_per_m() by costing every move at every lattice point (see EdgeCostModel).
   bool scan_min_risk = false;
+  /// Largest share of a move's footprint weight that may fall off the map, in [0, 1] (issue 11
+  /// part 3: unknown is not safe); an edge above it is forbidden.
+  double max_lost_mass_fraction = 0.001;
   void validate() const;  ///< Throws InputError naming the field.
 };
 
-/// Stencil costs from an evaluator linear in density (see the file comment). Holds a reference
-/// to the lattice; copies what it needs from the scene.
+/// Stencil costs from an evaluator linear in density (see the file comment). Holds references
+/// to the lattice, the evaluator and the scene's vehicle, which must outlive it; copies the
+/// rest of what it needs from the scene.
 class StencilCostModel final : public EdgeCostModel {
  public:
   /// Probes every move of the library with `evaluator` (the scene gives the vehicle, failure
@@ -134,8 +159,13 @@ class StencilCostModel final : public EdgeCostModel {
                    const StencilCostOptions& options = {});
   std::string name() const override { return name_; }
   std::optional<double> risk(const LatticeState& state, std::size_t move) const override;
+  std::optional<double> path_risk(const LatticeState& from,
+                                  const Trajectory& relative) const override;
   double min_risk_per_m() const override { return min_risk_per_m_; }
   const std::vector<StencilCell>& stencil(std::size_t move) const override;
+  /// The POF flyaway's risk of `duration_s` of flight at airspeed index `speed`, charged per
+  /// second (its impact spreads beyond any probe map; 0 for other evaluators).
+  double flyaway_risk(unsigned speed, double duration_s) const;
   /// rho (1 - p_S) per cell [people/m^2]: the density the stencils are dotted with.
   const Grid<double>& effective_density() const { return density_; }
   /// The evaluator's risk of each move on the probe scene at density 1 [fatalities per mission
@@ -143,8 +173,13 @@ class StencilCostModel final : public EdgeCostModel {
   double unit_risk(std::size_t move) const;
 
  private:
+  std::vector<StencilCell> probe(const Trajectory& relative, const std::string& what) const;
   const Lattice* lattice_;
   std::string name_;
+  const RiskEvaluator* evaluator_;
+  ProbeScene probe_scene_;
+  StencilCostOptions options_;
+  std::vector<double> flyaway_per_s_;  // per airspeed index; empty without a split flyaway
   Grid<double> density_;
   std::vector<std::vector<StencilCell>> stencils_;
   std::vector<double> unit_risk_;
@@ -162,6 +197,8 @@ class MapCostModel final : public EdgeCostModel {
                bool scan_min_risk = false);
   std::string name() const override { return "map"; }
   std::optional<double> risk(const LatticeState& state, std::size_t move) const override;
+  std::optional<double> path_risk(const LatticeState& from,
+                                  const Trajectory& relative) const override;
   double min_risk_per_m() const override { return min_risk_per_m_; }
   /// Weights are hours over each cell [h].
   const std::vector<StencilCell>& stencil(std::size_t move) const override;

@@ -16,17 +16,18 @@
 
 namespace riskplan {
 
-/// A lattice state: the point (north, east) * spacing from the lattice origin, heading and layer
-/// indices of the library.
+/// A lattice state: the point (north, east) * spacing from the lattice origin, heading, layer
+/// and airspeed indices of the library.
 struct LatticeState {
   int north = 0;
   int east = 0;
   unsigned heading = 0;
   unsigned layer = 0;
+  unsigned speed = 0;  ///< airspeed index (the airspeed the state is flown at)
   bool operator==(const LatticeState&) const = default;
 };
 
-/// "(north 3, east -2, heading 4, layer 1)" for messages.
+/// "(north 3, east -2, heading 4, layer 1, airspeed 0)" for messages.
 std::string to_string(const LatticeState& state);
 
 /// A library laid over a map. Holds a reference to the library, which must outlive it.
@@ -51,10 +52,11 @@ class Lattice {
   int north_max() const { return north_max_; }
   int east_min() const { return east_min_; }
   int east_max() const { return east_max_; }
-  /// Number of states (points x headings x layers).
+  /// Number of states (points x headings x layers x airspeeds).
   std::uint64_t state_count() const;
 
-  /// True when the state's cell (cell_of) lies in the map and its heading and layer exist.
+  /// True when the state's cell (cell_of) lies in the map and its heading, layer and airspeed
+  /// exist.
   bool contains(const LatticeState& state) const;
   /// A number unique to each contained state, < state_count() (the vertex of the implicit
   /// graph). Throws InputError for a state outside the lattice.
@@ -70,7 +72,8 @@ class Lattice {
   /// lattice point inside the map, its heading not within `heading_tolerance_rad` of a lattice
   /// heading or its altitude not within `tolerance_m` of a layer.
   std::optional<LatticeState> state_at(const Pose& pose, double tolerance_m = 1e-6,
-                                       double heading_tolerance_rad = 1e-6) const;
+                                       double heading_tolerance_rad = 1e-6,
+                                       unsigned speed = 0) const;
   /// The cell that contains the state's point, by integer arithmetic from the origin's cell
   /// (so all points share one sub-cell offset) as (row, col); out of [0, rows) x [0, cols)
   /// exactly for points outside the lattice. The origin's cell follows GridGeometry::cell_of,
@@ -84,8 +87,12 @@ class Lattice {
   /// The trajectory that flies `moves` from `start` (the moves' primitives concatenated, from the
   /// start's pose). Throws InputError when a move does not start where the previous one ended.
   Trajectory trajectory(const LatticeState& start, const std::vector<std::size_t>& moves) const;
+  /// The primitives of `moves` flown from `start`, appended to `out` (checked as trajectory()).
+  void append_primitives(const LatticeState& start, const std::vector<std::size_t>& moves,
+                         std::vector<Primitive>& out) const;
 
  private:
+  std::uint64_t per_point() const;
   const PrimitiveLibrary* library_;
   GridGeometry map_;
   Vec2 origin_;

@@ -36,6 +36,9 @@ struct LatticeGoal {
 /// Search settings.
 struct LatticePlannerOptions {
   double lambda_per_s = 0.0;  ///< weight of flight time [fatalities per mission per s], >= 0
+  /// Airspeed at the start [m/s] (the lattice airspeed nearest it is flown first); absent: the
+  /// vehicle's cruise speed.
+  std::optional<double> start_airspeed_mps;
   std::size_t max_expansions = 20'000'000;  ///< states expanded before giving up, >= 1
   void validate() const;                    ///< Throws InputError naming the field.
 };
@@ -63,8 +66,14 @@ struct LatticePlan {
   LatticeStatus status = LatticeStatus::no_path;
   std::string message;    ///< for anything but found: what blocks (constraint, cell, position)
   Trajectory trajectory;  ///< the path's primitives from the start pose (empty if none)
+  /// Primitives from an off-lattice start heading to the first lattice state (empty when the
+  /// start is a lattice pose); they begin `trajectory`.
+  std::vector<Primitive> start_connector;
+  /// Primitives from the last lattice state to the exact goal pose when no lattice state lies
+  /// within the goal tolerances (empty otherwise); they end `trajectory`.
+  std::vector<Primitive> goal_connector;
   std::vector<std::size_t> moves;    ///< the moves flown, in order
-  std::vector<LatticeState> states;  ///< start, then the state after each move
+  std::vector<LatticeState> states;  ///< first lattice state, then the state after each move
   double cost = 0.0;                 ///< sum of edge costs
   double risk_per_mission = 0.0;     ///< sum of the edges' risks [fatalities per mission]
   double duration_s = 0.0;
@@ -84,10 +93,12 @@ class LatticePlanner {
   LatticePlanner(const Lattice& lattice, const TrackConstraints& constraints,
                  const EdgeCostModel& cost, const LatticePlannerOptions& options = {});
 
-  /// Plans from `start` (must be a lattice pose: within 1e-6 m of a point, 1e-6 rad of a
-  /// heading and 1e-6 m of a layer; otherwise start_blocked saying so) to the goal region.
-  /// Throws InputError for an invalid goal. Never throws for a blocked or unreachable goal:
-  /// the status and message say why.
+  /// Plans from `start` (its position within 1e-6 m of a lattice point and 1e-6 m of a layer,
+  /// otherwise start_blocked saying so; any heading: an off-lattice heading is connected to the
+  /// lattice by PrimitiveLibrary::start_connector) to the goal region. When no lattice state lies
+  /// within the goal's tolerances, the lattice states near the goal are connected to its exact
+  /// pose by PrimitiveLibrary::goal_connector. Throws InputError for an invalid goal. Never
+  /// throws for a blocked or unreachable goal: the status and message say why.
   LatticePlan plan(const Pose& start, const LatticeGoal& goal) const;
 
   /// The allowed edges out of a state, with their costs (what A* expands; exposed for tests).
@@ -101,6 +112,10 @@ class LatticePlanner {
 
   const Lattice& lattice() const { return *lattice_; }
   const LatticePlannerOptions& options() const { return options_; }
+  const TrackConstraints& constraints() const { return *constraints_; }
+  const EdgeCostModel& cost_model() const { return *cost_; }
+  /// Distance from the goal within which lattice states try a goal connector [m].
+  double goal_connect_radius_m() const;
 
  private:
   const Lattice* lattice_;

@@ -12,18 +12,35 @@
 //    (1,0), (0,1), ...; 8 add (1,1), ...; 16 add (2,1) and (1,2), ... (north, east) steps. The
 //    16 headings are therefore 0, 26.57, 45, 63.43, 90, ... degrees.
 //  - Altitude layers are given heights above the reference point.
+//  - Airspeeds: several within the band of the FlightLimits (issue 11 part 5); a lattice state
+//    carries the index of its airspeed.
+// Flyability (FlightLimits, enforced by construction so that EVERY concatenation of moves is
+// flyable): every primitive lasts at least min_primitive_s, keeps the power reserve, and (fixed
+// wings) banks at most max_bank_deg; every move ENDS with a wings-level primitive of at least
+// min_primitive_s, so the bank change at a move boundary is the bank of one arc, which is kept
+// within max_roll_rate_deg_s * roll_transition_s(min_primitive_s, min_primitive_s); a move
+// flies one airspeed except a speed change, whose primitives step by at most
+// max_accel_mps2 * min_primitive_s (so every airspeed step meets the acceleration limit).
 // Moves generated for every start heading, layer and airspeed:
-//  - straight: one offset step along the heading (length 1, sqrt2 or sqrt5 spacings);
-//  - turn: by 1..max_heading_steps heading steps left or right, as straight + arc + straight,
-//    the arc flown at the turn rate below and the two straight lengths (>= 0) solved so that the
-//    end lands on the lattice point that gives the shortest move;
+//  - straight: n offset steps along the heading, for n = n_min .. 2 n_min - 1 where n_min is the
+//    fewest steps of at least min_primitive_s (so that straights of any n >= n_min steps can be
+//    flown as one merged primitive);
+//  - turn: by 1..max_heading_steps heading steps left or right, as [straight] + arc + straight,
+//    the arc flown at the turn rate below (slower when the turn is short, so the arc lasts
+//    min_primitive_s), the first straight 0 or >= V min_primitive_s, the last >= V
+//    min_primitive_s, solved so that the end lands on the lattice point that gives the
+//    shortest move;
 //  - climb / descent: a straight of n offset steps that changes to the adjacent layer, n the
 //    smallest that keeps the flight-path angle within the limit and the primitive feasible;
-//  - hover turn (rotorcraft only): V = 0, heading change of 1..max_heading_steps steps.
-// The turn rate of an airspeed is turn_rate_fraction times the largest feasible level turn rate
-// at that airspeed (bisection on check_feasibility at the highest layer), capped at
-// max_turn_rate_radps. Every primitive of every move passes check_feasibility at the air density
-// of the highest altitude it reaches; a move that does not is left out and named in notes().
+//  - speed change: to the adjacent airspeed (up or down), straight, in steps of at most
+//    max_accel_mps2 * min_primitive_s, ending on the lattice point n_min steps or more ahead;
+//  - hover turn (rotorcraft only, from the lowest airspeed when it is within one acceleration
+//    step of hover): V = 0, heading change of 1..max_heading_steps steps.
+// The turn rate of an airspeed is the smallest of: turn_rate_fraction times the largest turn
+// rate that keeps the power reserve and the vehicle limits (bisection on check_feasibility at
+// the highest layer), max_turn_rate_radps, and (fixed wings) the rate of the bank limit
+// g tan(bank) / V with bank = min(max_bank_deg, the roll-rate bound above). A move that breaks a
+// limit is left out and named in notes().
 
 #include <cstddef>
 #include <optional>
@@ -35,6 +52,7 @@
 
 #include "riskplan/core/types.hpp"
 #include "riskplan/core/vehicle.hpp"
+#include "riskplan/optimizer/flight_limits.hpp"
 #include "riskplan/primitives/primitive.hpp"
 
 namespace riskplan {
@@ -42,15 +60,22 @@ namespace riskplan {
 /// What to build the library from (mirrors the mission's PlanningSpec, which the optimizer does
 /// not depend on, plus the generation limits).
 struct PrimitiveLibraryOptions {
-  /// Airspeeds of the moves [m/s], each > 0; empty: the vehicle's cruise speed.
+  /// Airspeeds of the moves [m/s], each > 0 and inside the airspeed band, increasing; empty:
+  /// airspeed_count speeds spread evenly over the band.
   std::vector<double> airspeeds_mps;
+  /// Number of airspeeds when airspeeds_mps is empty, >= 1 (1: the cruise speed, or the middle
+  /// of the band when the cruise speed lies outside it).
+  unsigned airspeed_count = 3;
+  /// Flyability limits every move keeps (see the file comment).
+  FlightLimits limits;
   /// Altitude layers above the reference point [m], strictly increasing, at least one.
   std::vector<double> altitude_layers_m;
-  unsigned headings = 16;            ///< lattice headings: 4, 8 or 16
-  double lattice_spacing_m = 25.0;   ///< lattice position step [m], > 0
-  unsigned max_heading_steps = 2;    ///< turns by 1..this many heading steps, >= 1, < headings/2
-  double turn_rate_fraction = 0.8;   ///< of the largest feasible turn rate, in (0, 1]
-  double max_turn_rate_radps = 0.6;  ///< cap on the turn rate used [rad/s], > 0
+  unsigned headings = 16;           ///< lattice headings: 4, 8 or 16
+  double lattice_spacing_m = 25.0;  ///< lattice position step [m], > 0
+  /// Turns by 1..this many heading steps, < headings / 2; 0: min(2, headings / 2 - 1).
+  unsigned max_heading_steps = 0;
+  double turn_rate_fraction = 0.8;         ///< of the largest feasible turn rate, in (0, 1]
+  double max_turn_rate_radps = 0.6;        ///< cap on the turn rate used [rad/s], > 0
   double max_flight_path_angle_rad = 0.2;  ///< steepest climb/descent, in (0, pi/2)
   unsigned max_climb_steps = 64;           ///< longest climb/descent in offset steps, >= 1
   bool hover_turns = true;                 ///< rotorcraft: also turn on the spot (V = 0)
@@ -63,9 +88,9 @@ struct PrimitiveLibraryOptions {
 };
 
 /// What a move does.
-enum class MoveKind { straight, turn, climb, descent, hover_turn };
+enum class MoveKind { straight, turn, climb, descent, hover_turn, speed_change };
 
-/// "straight", "turn", "climb", "descent", "hover_turn".
+/// "straight", "turn", "climb", "descent", "hover_turn", "speed_change".
 std::string_view to_string(MoveKind kind);
 
 /// One lattice move: from (start_heading, start_layer) at any lattice point to the lattice point
@@ -78,14 +103,31 @@ struct LatticeMove {
   unsigned end_heading = 0;
   unsigned start_layer = 0;  ///< altitude layer index
   unsigned end_layer = 0;
-  int d_north = 0;  ///< lattice steps north
-  int d_east = 0;   ///< lattice steps east
-  double airspeed_mps = 0.0;
-  std::vector<Primitive> primitives;  ///< 1 to 3 constant-(V, hdot, chidot) segments
+  unsigned start_speed = 0;  ///< airspeed index (into airspeeds_mps())
+  unsigned end_speed = 0;
+  int d_north = 0;                    ///< lattice steps north
+  int d_east = 0;                     ///< lattice steps east
+  double airspeed_mps = 0.0;          ///< the airspeed of the start state
+  std::vector<Primitive> primitives;  ///< constant-(V, hdot, chidot) segments
   double duration_s = 0.0;
   double ground_length_m = 0.0;  ///< length of the ground track [m]
   /// Smallest power margin P_max - P_n over the primitives [W] (> 0: all feasible).
   double min_power_margin_w = 0.0;
+};
+
+/// Bank angle of a coordinated turn [rad]: atan(V chidot / g) (000 eq 5, corrected; signed like
+/// the turn rate). Zero for V = 0.
+double bank_angle_rad(const Primitive& primitive, double gravity_mps2);
+
+/// A connection between an exact pose and the lattice (or the goal): its primitives, flown from
+/// `from`, and where it ends.
+struct LatticeConnector {
+  std::vector<Primitive> primitives;
+  int d_north = 0;           ///< lattice steps from the start point (start connectors)
+  int d_east = 0;            ///< lattice steps from the start point (start connectors)
+  unsigned end_heading = 0;  ///< lattice heading at the end (start connectors)
+  double duration_s = 0.0;
+  double length_m = 0.0;
 };
 
 /// The generated library. Immutable after construction; const methods are thread-safe.
@@ -97,8 +139,38 @@ class PrimitiveLibrary {
   PrimitiveLibrary(const Vehicle& vehicle, const PrimitiveLibraryOptions& options);
 
   const PrimitiveLibraryOptions& options() const { return options_; }
-  /// The airspeeds used [m/s] (the options', or the cruise speed).
+  const Vehicle& vehicle() const { return vehicle_; }
+  /// The airspeeds used [m/s], increasing (the options', or spread over the band).
   const std::vector<double>& airspeeds_mps() const { return airspeeds_; }
+  unsigned speed_count() const { return static_cast<unsigned>(airspeeds_.size()); }
+  /// The airspeed band [m/s] the limits resolve to for this vehicle (see missions/README.md).
+  double min_airspeed_mps() const { return band_lo_; }
+  double max_airspeed_mps() const { return band_hi_; }
+  /// Index of the airspeed closest to `airspeed_mps` (the start state's airspeed).
+  unsigned nearest_speed(double airspeed_mps) const;
+  /// Turn rate of the turns at airspeed index `speed` [rad/s] (0 when no turn is flyable).
+  double turn_rate_radps(unsigned speed) const;
+  /// The largest bank an arc may have so that rolling into it from wings level meets the roll
+  /// rate and the bank limit [rad].
+  double max_entry_bank_rad() const { return entry_bank_rad_; }
+  /// Whether one primitive keeps every limit of the options (vehicle feasibility at the air
+  /// density of `alt_msl_m`, power reserve, bank, duration, airspeed band); why not otherwise.
+  std::optional<std::string> primitive_violation(const Primitive& primitive,
+                                                 double alt_msl_m) const;
+  /// Connects a start pose at the lattice origin (0, 0) in layer `layer` with any heading to a
+  /// lattice state: an arc to a lattice heading (left or right, the nearest two headings tried)
+  /// then a straight of at least min_primitive_s to a lattice point, at airspeed index `speed`.
+  /// The shortest flyable one; std::nullopt when none is.
+  std::optional<LatticeConnector> start_connector(double heading_rad, unsigned layer,
+                                                  unsigned speed) const;
+  /// Connects the lattice state (heading `heading`, layer, airspeed `speed`) at relative
+  /// position 0 to the exact relative position `target_ne` [m] with an end heading within
+  /// `heading_tolerance_rad` of `target_heading_rad` (absent: any): [straight] + arc +
+  /// [straight], each piece 0 or at least min_primitive_s, level, at the state's airspeed.
+  /// The shortest flyable one; std::nullopt when none is.
+  std::optional<LatticeConnector> goal_connector(unsigned heading, unsigned layer, unsigned speed,
+                                                 const Vec2& target_ne, double target_heading_rad,
+                                                 std::optional<double> heading_tolerance_rad) const;
   double spacing_m() const { return options_.lattice_spacing_m; }
 
   unsigned heading_count() const { return options_.headings; }
@@ -120,9 +192,10 @@ class PrimitiveLibrary {
 
   /// Every move.
   const std::vector<LatticeMove>& moves() const { return moves_; }
-  /// Indices (into moves()) of the moves that start at heading k in layer l. Throws InputError
-  /// out of range.
-  std::span<const std::size_t> moves_from(unsigned heading, unsigned layer) const;
+  /// Indices (into moves()) of the moves that start at heading k in layer l at airspeed index
+  /// `speed`. Throws InputError out of range.
+  std::span<const std::size_t> moves_from(unsigned heading, unsigned layer,
+                                          unsigned speed = 0) const;
   /// Largest horizontal speed of any move [m/s] (for the heuristic: no move covers ground
   /// faster).
   double top_ground_speed_mps() const { return top_ground_speed_; }
@@ -138,11 +211,16 @@ class PrimitiveLibrary {
 
  private:
   PrimitiveLibraryOptions options_;
+  Vehicle vehicle_;
   std::vector<double> airspeeds_;
+  std::vector<double> turn_rates_;
+  double band_lo_ = 0.0;
+  double band_hi_ = 0.0;
+  double entry_bank_rad_ = 0.0;
   std::vector<double> headings_rad_;
   std::vector<std::pair<int, int>> offsets_;
   std::vector<LatticeMove> moves_;
-  std::vector<std::vector<std::size_t>> by_start_;  // [layer * headings + heading]
+  std::vector<std::vector<std::size_t>> by_start_;  // [(speed * layers + layer) * headings + k]
   double top_ground_speed_ = 0.0;
   std::vector<std::string> notes_;
 };
