@@ -459,7 +459,11 @@ std::optional<double> StencilCostModel::risk(const LatticeState& state, std::siz
       c0 + b[3] < static_cast<long>(density_.cols()))
     return *stencil_dot(stencils_[move], density_, r0, c0, false) + fly;
   const auto [sum, off] = dot_and_off_share(stencils_[move], density_, r0, c0, unit_risk_[move]);
-  if (off > options_.max_lost_mass_fraction)
+  // Only a footprint that fits the map somewhere is held to the tolerance (issue 11 part 3);
+  // a wider one (a glide or parachute drift beyond a small map) is costed on the map part.
+  const bool fits = b[1] - b[0] < static_cast<long>(density_.rows()) &&
+                    b[3] - b[2] < static_cast<long>(density_.cols());
+  if (fits && off > options_.max_lost_mass_fraction)
     return std::nullopt;
   return sum + fly;
 }

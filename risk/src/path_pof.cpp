@@ -282,9 +282,11 @@ CompactKernel build_compact(const EventModel& m, const StateKey& key, const PofC
 struct Correlation {
   double lethal_people = 0.0;  // sum PDF x P(fatal) x D
   double off_map = 0.0;
+  std::vector<std::pair<std::size_t, double>> cells;  // (cell, its lethal_people) if asked
 };
 
-Correlation correlate(const CompactKernel& k, const Vec2& event_ne, const Grid<double>& density) {
+Correlation correlate(const CompactKernel& k, const Vec2& event_ne, const Grid<double>& density,
+                      bool keep_cells = false) {
   const GridGeometry& g = density.geometry();
   const double inv = 1.0 / g.cell_m;
   Correlation c;
@@ -298,8 +300,10 @@ Correlation correlate(const CompactKernel& k, const Vec2& event_ne, const Grid<d
       c.off_map += p.probability;
       continue;
     }
-    c.lethal_people +=
-        p.lethal * values[static_cast<std::size_t>(row) * g.cols + static_cast<std::size_t>(col)];
+    const std::size_t cell = static_cast<std::size_t>(row) * g.cols + static_cast<std::size_t>(col);
+    c.lethal_people += p.lethal * values[cell];
+    if (keep_cells)
+      c.cells.emplace_back(cell, p.lethal * values[cell]);
   }
   return c;
 }
@@ -459,8 +463,35 @@ EventPlan plan_event(DescentEvent e, const PathPofOptions& o, const Trajectory& 
 struct EventRun {
   PofEventTotal total;
   PofSeries series;
-  std::vector<double> per_primitive;  // fatalities per mission
+  std::vector<double> per_primitive;                 // fatalities per mission
+  std::vector<std::map<std::size_t, double>> cells;  // per primitive, when keep_cells
+  GridGeometry cell_grid;                            // the grid `cells` index
 };
+
+// Adds a contribution on `from` (a population grid, possibly coarser than the layers) to the
+// cells of `to` whose centres it covers, in equal shares (the layer cells it averages).
+void add_to_layer_cells(std::map<std::size_t, double>& out, const GridGeometry& from,
+                        std::size_t cell, double f, const GridGeometry& to) {
+  if (from.same_as(to)) {
+    out[cell] += f;
+    return;
+  }
+  const std::size_t r = cell / from.cols, c = cell % from.cols;
+  const double north = from.north_m - static_cast<double>(r) * from.cell_m;
+  const double west = from.west_m + static_cast<double>(c) * from.cell_m;
+  const auto r0 = static_cast<long>(std::ceil((to.north_m - north) / to.cell_m - 0.5));
+  const auto r1 =
+      static_cast<long>(std::ceil((to.north_m - north + from.cell_m) / to.cell_m - 0.5));
+  const auto c0 = static_cast<long>(std::ceil((west - to.west_m) / to.cell_m - 0.5));
+  const auto c1 = static_cast<long>(std::ceil((west + from.cell_m - to.west_m) / to.cell_m - 0.5));
+  std::vector<std::size_t> hit;
+  for (long i = std::max(0L, r0); i < std::min<long>(r1, static_cast<long>(to.rows)); ++i) {
+    for (long j = std::max(0L, c0); j < std::min<long>(c1, static_cast<long>(to.cols)); ++j)
+      hit.push_back(static_cast<std::size_t>(i) * to.cols + static_cast<std::size_t>(j));
+  }
+  for (std::size_t h : hit)
+    out[h] += f / static_cast<double>(hit.size());
+}
 
 EventRun run_event(const EventPlan& plan, const PathPofOptions& o, const RiskScene& scene,
                    std::size_t primitives, ProgressSink& progress) {
@@ -469,12 +500,14 @@ EventRun run_event(const EventPlan& plan, const PathPofOptions& o, const RiskSce
   run.total.event = e;
   run.series.event = e;
   run.per_primitive.assign(primitives, 0.0);
+  run.cells.assign(primitives, {});
   run.total.samples = plan.samples.size();
   std::vector<Correlation> results(plan.samples.size());
   if (plan.model) {
     const PofEventOptions& eo = o.event(e);
     const EventModel& model = *plan.model;
     const ExposedPopulation exposed = exposed_population(scene.layers, eo, o.sheltering);
+    run.cell_grid = exposed.density.geometry();
     std::vector<CompactKernel> kernels(plan.kernel_keys.size());
     parallel_for(kernels.size(), o.threads, [&](std::size_t i) {
       kernels[i] = build_compact(model, plan.kernel_keys[i], o.cache, eo.population_cell_m);
@@ -493,9 +526,12 @@ EventRun run_event(const EventPlan& plan, const PathPofOptions& o, const RiskSce
         results[i] = correlate_flyaway(density, flyaway_fatal, s.state.position_ne(),
                                        exposed.density, eo.kernel_cell_m);
       } else {
-        results[i] = correlate(kernels[plan.kernel_of[i]], s.state.position_ne(), exposed.density);
+        results[i] = correlate(kernels[plan.kernel_of[i]], s.state.position_ne(), exposed.density,
+                               o.keep_cells);
       }
       results[i].lethal_people *= exposed.factor * eo.person_area_m2;
+      for (auto& cell : results[i].cells)
+        cell.second *= exposed.factor * eo.person_area_m2;
       progress.advance(1);
     });
   } else {
@@ -509,6 +545,10 @@ EventRun run_event(const EventPlan& plan, const PathPofOptions& o, const RiskSce
     // Eq 1 with eq 7's expected number of people killed per event (a probability while < 1).
     const double per_h = plan.rate_per_h * c.lethal_people;
     run.per_primitive[s.state.primitive_index] += per_h * s.duration_s / kSecondsPerHour;
+    for (const auto& [cell, lethal] : c.cells) {
+      run.cells[s.state.primitive_index][cell] +=
+          plan.rate_per_h * lethal * s.duration_s / kSecondsPerHour;
+    }
     fatal_time += per_h * s.duration_s;
     lost_time += c.off_map * s.duration_s;
     time += s.duration_s;
@@ -654,10 +694,14 @@ PathPofResult PathPofEvaluator::evaluate_detailed(const Trajectory& trajectory,
   }
   ProgressSink sink(progress, work);
   double rate_total = 0.0, lost_weighted = 0.0;
+  std::vector<std::map<std::size_t, double>> cells(trajectory.size());
   for (std::size_t i = 0; i < kEvents.size(); ++i) {
     EventRun run = run_event(plans[i], options_, scene, trajectory.size(), sink);
-    for (std::size_t k = 0; k < trajectory.size(); ++k)
+    for (std::size_t k = 0; k < trajectory.size(); ++k) {
       out.result.primitives[k].fatalities_per_mission += run.per_primitive[k];
+      for (const auto& [cell, f] : run.cells[k])
+        add_to_layer_cells(cells[k], run.cell_grid, cell, f, scene.layers.geometry());
+    }
     out.result.events_per_flight_hour[event_name(kEvents[i])] =
         run.total.fatalities_per_flight_hour;
     const double rate = rate_per_h(scene.failure_rates, kEvents[i]);
@@ -666,6 +710,11 @@ PathPofResult PathPofEvaluator::evaluate_detailed(const Trajectory& trajectory,
     out.events[i] = run.total;
     if (options_.keep_series)
       out.series.push_back(std::move(run.series));
+  }
+  const std::size_t cols = scene.layers.geometry().cols;
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    for (const auto& [cell, f] : cells[k])
+      out.result.primitives[k].cells.push_back({CellIndex{cell / cols, cell % cols}, f});
   }
   out.result.duration_s = trajectory.duration_s();
   double per_mission = 0.0;

@@ -153,6 +153,7 @@ PathPofOptions pof_options(const EvaluatorArgs& args, const CommonOptions& commo
   apply_event_values(args.pof_population_cell, "--pof-population-cell", o,
                      &PofEventOptions::population_cell_m);
   o.sheltering = pof_sheltering(args.sheltering);
+  o.keep_cells = args.keep_cells;
   o.threads = common.thread_count();
   o.validate();
   return o;

@@ -39,6 +39,8 @@ struct EvaluatorArgs {
   std::vector<std::string> pof_kernel_cell;
   /// --pof-population-cell EVENT=M (repeatable): population resolution per event [m].
   std::vector<std::string> pof_population_cell;
+  /// Per-cell contributions from the POF (set by `plan`: its lattice stencils need them).
+  bool keep_cells = false;
 };
 
 /// The method names make_evaluator accepts in this build.

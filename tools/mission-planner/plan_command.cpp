@@ -319,6 +319,7 @@ int exit_for(PlanStatus s) {
 int run_plan(PlanArgs& args) {
   const Mission mission = load_mission(args.mission_file);
   const RiskScene scene = scene_for(mission, args.common);
+  args.evaluator.keep_cells = true;  // the lattice's stencils are the evaluator's cells
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
   const PlanningProblem problem = api::planning_problem(mission);
   const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));

@@ -105,6 +105,9 @@ struct PathPofOptions {
   double flyaway_max_range_m = 0.0;
   double air_density_kgpm3 = 0.0;  ///< >= 0; 0: ISA at the scene's reference altitude
   bool keep_series = true;         ///< fill PathPofResult::series
+  /// Fill PrimitiveRisk::cells with each population cell's share (the planner's stencils need
+  /// them); the flyaway's spread over the whole map is left out of the cells (not of the risk).
+  bool keep_cells = false;
   /// Worker threads for kernel builds and correlations (results do not depend on it), >= 1.
   unsigned threads = 1;
 
