@@ -92,7 +92,10 @@ TEST(PlanCommand, JsonHasTheIssueKeysAndTheRouteBeatsTheStraightLine) {
   EXPECT_EQ(baselines[0].at("name"), "straight");
   EXPECT_EQ(baselines[1].at("name"), "straight line");
   const double straight = baselines[1].at("fatalities_per_mission").get<double>();
-  EXPECT_LT(planned.at("fatalities_per_mission").get<double>(), straight / 5.0);
+  // The flyable lattice (issue 11 part 5: 2 s primitives, turns rolled in from wings level)
+  // turns wider than the issue 6 lattice did: 4.8 times less risk than the straight line
+  // instead of 5.
+  EXPECT_LT(planned.at("fatalities_per_mission").get<double>(), straight / 4.0);
 }
 
 TEST(PlanCommand, WritesThePrimitivesTheMissionTheMapAndThePareto) {
