@@ -38,4 +38,8 @@ double roll_transition_s(double duration_a_s, double duration_b_s) {
   return std::min({duration_a_s, duration_b_s, 1.0});
 }
 
+double bank_angle_rad(const Primitive& p, double gravity_mps2) {
+  return std::atan(p.airspeed_mps * p.turn_rate_radps / gravity_mps2);
+}
+
 }  // namespace riskplan

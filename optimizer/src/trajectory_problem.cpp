@@ -407,10 +407,6 @@ double TrajectoryProblem::surrogate_risk_per_mission(const Trajectory& trajector
   return risk;
 }
 
-double bank_angle_rad(const Primitive& p, double gravity_mps2) {
-  return std::atan(p.airspeed_mps * p.turn_rate_radps / gravity_mps2);
-}
-
 ProblemValues TrajectoryProblem::evaluate(const std::vector<double>& x) const {
   if (x.size() != variable_count()) {
     throw InputError("trajectory problem: " + std::to_string(x.size()) + " variables given, " +

@@ -183,8 +183,6 @@ class TrajectoryProblem {
   std::vector<std::string> constraint_names_;
 };
 
-/// Bank angle of a coordinated turn [rad]: atan(V chidot / g).
-double bank_angle_rad(const Primitive& p, double gravity_mps2);
 
 /// The flight limits a fixed wing (bank, roll rate) or any vehicle (min duration, airspeed
 /// band [vmin, vmax], acceleration) breaks, one message each (power is checked with the
