@@ -193,6 +193,10 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
   r.trajectory = result.trajectory;
   TrajectoryProblemOptions po;
   po.limits = problem_.limits;
+  // One airspeed band for the lattice and the NLP: the library resolved the band's open ends
+  // ("from the vehicle", 0) with the bank and power reserve in mind; the NLP keeps that band.
+  po.limits.min_airspeed_mps = library_->min_airspeed_mps();
+  po.limits.max_airspeed_mps = library_->max_airspeed_mps();
   if (budget) {
     po.risk_budget_per_mission = budget->per_mission;
     po.risk_budget_per_h = budget->per_h;

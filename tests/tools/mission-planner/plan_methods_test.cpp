@@ -1,8 +1,7 @@
 // `mission-planner plan --method dla|sif|pof|map` on the examples with a goal (issue 11 part 8):
 // every method plans (exit 0), the route is flyable by the independent checker of tests/support
-// (from the returned primitives only), and on the coastal town, whose straight line from the
-// start to the goal is a legal route, the planned exact risk is no higher than the straight
-// line's.
+// (from the returned primitives only), and the planned exact risk is no higher than that of
+// every legal start-to-goal baseline.
 
 #include <gtest/gtest.h>
 
@@ -18,7 +17,6 @@ namespace {
 struct Case {
   const char* mission;
   const char* method;
-  bool straight_line_legal;  // the straight start-goal line avoids no-fly zones and obstacles
 };
 
 class PlanMethods : public ::testing::TestWithParam<Case> {};
@@ -58,23 +56,24 @@ TEST_P(PlanMethods, PlansAFlyableRouteNoRiskierThanTheLegalStraightLine) {
     all += v + "\n";
   EXPECT_TRUE(all.empty()) << all;
 
-  if (c.straight_line_legal) {
-    double straight = -1.0;
-    for (const auto& b : j.at("baselines")) {
-      if (b.at("name") == "straight line")
-        straight = b.at("fatalities_per_mission").get<double>();
+  // Issue 11: no higher than every legal start-to-goal baseline (the JSON marks legality with
+  // the route checker; the coastal straight line crosses the hospital helipad and the city's
+  // crosses two no-fly squares, so they are listed but not legal).
+  for (const auto& b : j.at("baselines")) {
+    if (b.at("legal").get<bool>() && b.at("start_to_goal").get<bool>()) {
+      EXPECT_LE(planned.at("fatalities_per_mission").get<double>(),
+                b.at("fatalities_per_mission").get<double>())
+          << c.method << " vs " << b.at("name");
     }
-    ASSERT_GT(straight, 0.0);
-    EXPECT_LE(planned.at("fatalities_per_mission").get<double>(), straight) << c.method;
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Examples, PlanMethods,
-    ::testing::Values(Case{"coastal_town", "dla", true}, Case{"coastal_town", "sif", true},
-                      Case{"coastal_town", "pof", true}, Case{"coastal_town", "map", true},
-                      Case{"city_crossing", "dla", false}, Case{"city_crossing", "sif", false},
-                      Case{"city_crossing", "pof", false}, Case{"city_crossing", "map", false}),
+    ::testing::Values(Case{"coastal_town", "dla"}, Case{"coastal_town", "sif"},
+                      Case{"coastal_town", "pof"}, Case{"coastal_town", "map"},
+                      Case{"city_crossing", "dla"}, Case{"city_crossing", "sif"},
+                      Case{"city_crossing", "pof"}, Case{"city_crossing", "map"}),
     [](const ::testing::TestParamInfo<Case>& info) {
       return std::string(info.param.mission) + "_" + info.param.method;
     });
