@@ -8,9 +8,9 @@ packages=(
   libeigen3-dev            # core: Vec2/Vec3, linear algebra
   libgeographiclib-dev     # core: WGS84 <-> mission frame (azimuthal equidistant), geodesics
   proj-data                # exchange: EGM96 geoid /usr/share/proj/egm96_15.gtx (AMSL heights)
-  proj-bin gdal-bin        # tests: reference values from cct / gdallocationinfo by hand
+  proj-bin                 # tests: reference values from cct by hand
   libgdal-dev              # core: GeoTIFF rasters, GeoJSON/KML/Shapefile vectors
-  gdal-bin                 # examples: gdal_translate makes the EPSG:4326 example GeoTIFF
+  gdal-bin                 # examples and tests: gdal_translate (EPSG:4326 example), gdalinfo
   libyaml-cpp-dev          # missions: YAML mission files
   libboost-dev libboost-graph-dev   # optimizer: lattice A*, geometry
   libnlopt-cxx-dev         # optimizer: SLSQP / COBYLA
