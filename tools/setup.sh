@@ -18,6 +18,7 @@ packages=(
   nlohmann-json3-dev       # tools: JSON output
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev         # tools/bench
+  clang libfuzzer-14-dev   # tests/fuzz: libFuzzer targets (tools/run-fuzz.sh)
 )
 
 missing=()

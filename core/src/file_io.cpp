@@ -16,7 +16,11 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string quoted(const fs::path& path) {
-  return "'" + path.string() + "'";
+  // Appended piecewise: "'" + s + "'" trips GCC 12's false -Wrestrict positive at -O3.
+  std::string text = "'";
+  text += path.string();
+  text += '\'';
+  return text;
 }
 
 // A unique name beside `final_path`: same folder, so the rename stays on one file system.

@@ -288,7 +288,8 @@ void register_evaluate_command(CLI::App& app, int& exit_code) {
   cmd->add_option_function<double>(
          "--max-risk", [args](double v) { args->max_risk_per_h = v; },
          "Limit on fatalities per flight hour (e.g. 1e-6): exit code 1 when a trajectory is above")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->check(in_range(ranges::risk_per_h));
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Example:\n  mission-planner evaluate missions/examples/coastal_town.yaml "

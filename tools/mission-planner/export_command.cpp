@@ -128,6 +128,7 @@ void register_export_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--sample-step-m", args->sample_step_m,
                   "Spacing of the sampled track (GeoJSON, KML, sample CSV) [m]")
       ->check(CLI::PositiveNumber)
+      ->check(in_range(ranges::cell_m))
       ->capture_default_str();
   add_evaluator_options(*cmd, args->evaluator);
   add_common_options(*cmd, args->common);

@@ -84,10 +84,12 @@ void register_import_command(CLI::App& app, int& exit_code) {
          "--airspeed-mps", [args](double v) { args->airspeed_mps = v; },
          "Airspeed along the route [m/s] (default: the file's first speed, else the vehicle's "
          "cruise speed)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->check(in_range(ranges::speed_mps));
   cmd->add_option("--turn-rate-deg-s", args->turn_rate_deg_s,
                   "Turn rate of the fly-by arcs [deg/s]")
       ->check(CLI::PositiveNumber)
+      ->check(in_range({0.0, ranges::turn_rate_deg_s.hi, "deg/s", true}))
       ->capture_default_str();
   add_common_options(*cmd, args->common);
   cmd->footer(

@@ -167,6 +167,7 @@ int run_map(const MapArgs& args) {
     map = compute_risk_map(m.layers, m.vehicle, m.wind, m.failure_rates, options,
                            [&bar](std::size_t, std::size_t) { bar.advance(); });
   }
+  require_finite_json(summary_json(map, m, {}), "the risk map summary");
   std::vector<fs::path> files = write_rasters(map, dir);
   if (!args.no_png) {
     for (fs::path& f : write_pngs(map, m, dir, args.png_pixels))
@@ -193,7 +194,7 @@ void register_map_command(CLI::App& app, int& exit_code) {
   cmd->add_option_function<double>(
          "--cell-m", [args](double v) { args->cell_m = v; },
          "Map cell side [m] (default: risk_map.cell_m of the mission, else the population cell)")
-      ->check(CLI::PositiveNumber);
+      ->check(in_range(ranges::cell_m));
   cmd->add_flag("--no-png", args->no_png, "Write the GeoTIFFs only");
   cmd->add_option("--png-size", args->png_pixels, "Longer side of the PNG maps [pixels]")
       ->check(CLI::Range(64, 8000))

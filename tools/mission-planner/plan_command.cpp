@@ -94,6 +94,7 @@ std::vector<double> parse_lambdas(const std::string& text) {
     }
     if (used != item.size() || !std::isfinite(v) || v < 0.0)
       throw InputError("--pareto: '" + item + "' is not a lambda >= 0 [fatalities per second]");
+    require_option_in(v, ranges::lambda_per_s, "--pareto");
     out.push_back(v);
   }
   if (out.empty())
@@ -337,10 +338,13 @@ void register_plan_command(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"nlopt", "nlopt-cobyla", "ipopt", "none"}));
   auto* lambda = cmd->add_option("--lambda", args->lambda_per_s,
                                  "Weight of flight time [fatalities per second]; 0: minimum risk");
+  lambda->check(in_range(ranges::lambda_per_s));
   auto* per_h = cmd->add_option("--risk-budget", args->budget_per_h,
                                 "Fastest route under this risk [fatalities per flight hour]");
+  per_h->check(in_range(ranges::risk_per_h));
   auto* per_mission = cmd->add_option("--risk-budget-per-mission", args->budget_per_mission,
                                       "Fastest route under this risk [fatalities per mission]");
+  per_mission->check(in_range(ranges::risk_per_mission));
   lambda->excludes(per_h)->excludes(per_mission);
   per_h->excludes(per_mission);
   cmd->add_option("--pareto", args->pareto,
@@ -350,10 +354,12 @@ void register_plan_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--nlp-iterations", args->nlp_iterations, "Iteration limit of the NLP")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--nlp-seconds", args->nlp_seconds, "Wall-time limit of the NLP [s]")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->check(in_range(ranges::duration_s));
   cmd->add_option("--max-risk", args->max_risk_per_h,
                   "Exit code 1 when the planned route is above this [fatalities per flight hour]")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->check(in_range(ranges::risk_per_h));
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Examples:\n"
