@@ -15,9 +15,9 @@ namespace riskplan {
 namespace fs = std::filesystem;
 namespace {
 
+// Appends piece by piece: GCC 12 reports a false -Wrestrict for "'" + std::string at -O3.
 std::string quoted(const fs::path& path) {
-  // Appended piecewise: "'" + s + "'" trips GCC 12's false -Wrestrict positive at -O3.
-  std::string text = "'";
+  std::string text(1, '\'');
   text += path.string();
   text += '\'';
   return text;
