@@ -701,8 +701,9 @@ TEST_P(HostileInput, RefusedByNameWithInputsUnchanged) {
   const ExampleCopy copy(c.from, c.to);
   for (const auto& [name, content] : c.files)
     write_text(copy / name, content);
-  if (c.label == "mission_fifo")
+  if (c.label == "mission_fifo") {
     ASSERT_EQ(run_command("mkfifo " + shell_quote((copy / "fifo").string())).exit_code, 0);
+  }
   const auto before = hash_tree(copy.path());
   const CommandResult r = run_planner(substituted(c.args, copy.path().string()));
   EXPECT_EQ(r.exit_code, c.exit_code) << "stderr: " << r.stderr_text;
