@@ -11,6 +11,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <map>
 #include <string>
 #include <tuple>
@@ -402,7 +403,8 @@ void add_option_cases(std::vector<HostileCase>& out) {
   for (const auto& [name, model] : options) {
     const std::string base = std::string("descent ") + model + " --vehicle Talon --altitude-m 100 ";
     const std::string flag(name);
-    const std::string stem = flag.substr(2);
+    std::string stem = flag.substr(2);  // a test name takes letters, digits and '_' only
+    std::replace(stem.begin(), stem.end(), '-', '_');
     out.push_back(option_case("descent_" + stem + "_huge", base + flag + " 1e300",
                               {flag, "1e+300", "outside the accepted range"}));
     out.push_back(option_case("descent_" + stem + "_negative_huge", base + flag + " -1e300",
