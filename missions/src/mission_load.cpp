@@ -150,6 +150,8 @@ std::optional<PhysicalRange> layer_range(const std::string& layer) {
     return PhysicalRange{0.0, ranges::height_m.hi, "m"};
   if (layer == "terrain")
     return ranges::height_m;
+  if (layer == "sheltering")
+    return PhysicalRange{0.0, 10.0, ""};  // 001 eq 8: S in [0, 10]
   return std::nullopt;
 }
 
@@ -167,7 +169,9 @@ void check_layer_values(const YamlValue& file_value, const LayerRead& layer) {
     file_value.fail_file(
         "layer file '" + file_value.text() + "': cell (row " + std::to_string(i / g.cols()) +
         ", col " + std::to_string(i % g.cols()) + ") holds " + num(value) +
-        (layer.source.layer == "population" ? " people/m^2 after unit conversion" : " m") +
+        (layer.source.layer == "population"   ? " people/m^2 after unit conversion"
+         : layer.source.layer == "sheltering" ? ""
+                                              : " m") +
         ", outside the accepted range " + range->describe() + " for layers." + layer.source.layer);
   }
 }
@@ -311,7 +315,8 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     if (out.source.nodata_fill)
       v.at("nodata_fill").fail("applies to raster files only");
     if (obstacles && !out.source.value_field) {
-      v.fail("vector obstacles need value_field: the attribute holding the height in metres");
+      v.fail("vector obstacles ('" + file_value.text() +
+             "') need value_field: the attribute holding the height in metres");
     }
     const auto polygons = read_layer_vector(file_value, path, ctx.frame, out.source.value_field);
     out.grid = obstacles ? rasterize_max_value(polygons, *ctx.target)
@@ -319,8 +324,8 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     return out;
   }
   if (!missions_detail::is_raster_file(path)) {
-    file_value.fail_file("unsupported file type '" + path.extension().string() +
-                         "'; rasters: .asc, .tif, .tiff, .csv" +
+    file_value.fail_file("'" + file_value.text() + "': unsupported file type '" +
+                         path.extension().string() + "'; rasters: .asc, .tif, .tiff, .csv" +
                          (vector_allowed ? "; vectors: .geojson, .json, .kml, .shp, .gpkg" : ""));
   }
   if (out.source.value_field)

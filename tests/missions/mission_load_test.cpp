@@ -306,16 +306,16 @@ TEST(MissionLoad, MismatchedRasterGridsNameBothLayersAndGrids) {
   EXPECT_THAT(message, HasSubstr(sheltering.describe()));
 }
 
-TEST(MissionLoad, LayerValuesOutOfRangeAreRefusedThroughLayersValidate) {
+TEST(MissionLoad, LayerValuesOutOfRangeAreRefusedNamingTheFileAndCell) {
   const MissionFolder folder;
   test::write_text(folder / "shelter.asc", test::uniform_asc(10, 10, 100.0, 12.0));
   const std::string message =
       folder.error_of(replaced(base_mission_yaml(), "layers: {crs: local,\n",
                                "layers: {crs: local,\n  sheltering: {file: shelter.asc},\n"));
-  // At the layers mapping, which opens on line 5.
-  EXPECT_THAT(message, StartsWith(at_line(folder, 5)));
-  EXPECT_THAT(message, HasSubstr("layers: "));
-  EXPECT_THAT(message, HasSubstr("shelter"));
+  // At the layer's file entry (line 6), with the cell, its value and the accepted range.
+  EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
+  EXPECT_THAT(message, HasSubstr("layers.sheltering.file: layer file 'shelter.asc': cell (row 0, "
+                                 "col 0) holds 12, outside the accepted range [0, 10]"));
 }
 
 TEST(MissionLoad, VectorObstaclesNeedAValueField) {
@@ -325,7 +325,8 @@ TEST(MissionLoad, VectorObstaclesNeedAValueField) {
       folder.error_of(replaced(base_mission_yaml(), "layers: {crs: local,\n",
                                "layers: {crs: local,\n  obstacles: {file: b.geojson},\n"));
   EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
-  EXPECT_THAT(message, HasSubstr("layers.obstacles: vector obstacles need value_field"));
+  EXPECT_THAT(message,
+              HasSubstr("layers.obstacles: vector obstacles ('b.geojson') need value_field"));
 }
 
 TEST(MissionLoad, TerrainCountsInTheAltitudeAboveGround) {

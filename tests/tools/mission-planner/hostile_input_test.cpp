@@ -245,14 +245,15 @@ void add_raster_cases(std::vector<HostileCase>& out) {
   out.push_back(population_case("asc_nan_value", "nan.asc", asc(h2, "1 nan\n3 4\n"), {"nan.asc"}));
   out.push_back(population_case("asc_inf_value", "inf.asc", asc(h2, "1 inf\n3 4\n"), {"inf.asc"}));
   out.push_back(population_case("asc_huge_value", "huge.asc", asc(h2, "1 1e308\n3 4\n"),
-                                {"1e+308", "[0, 100] people/m^2"}, "people_per_cell"));
+                                {"4e+302", "[0, 100] people/m^2"}, "people_per_cell"));
   out.push_back(population_case("asc_two_huge_values", "huge2.asc", asc(h2, "1e308 1e308\n3 4\n"),
-                                {"row 0, col 0", "1e+308"}, "people_per_cell"));
+                                {"row 0, col 0", "4e+302"}, "people_per_cell"));
   out.push_back(
       population_case("asc_negative_value", "neg.asc", asc(h2, "1 -5\n3 4\n"), {"neg.asc"}));
   out.push_back(population_case(
       "asc_negative_cols", "negc.asc",
-      asc("ncols -2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 500\n", "1 2\n3 4\n"), {"ncols"}));
+      asc("ncols -2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 500\n", "1 2\n3 4\n"),
+      {"-2 x 2"}));
   out.push_back(population_case(
       "asc_fraction_rows", "fr.asc",
       asc("ncols 2\nnrows 2.5\nxllcorner 0\nyllcorner 0\ncellsize 500\n", "1 2\n3 4\n"),
@@ -302,7 +303,7 @@ void add_raster_cases(std::vector<HostileCase>& out) {
                                    b += "11 11 11 11 11 11 11 11 11 11\n";
                                  return b;
                                }()),
-                           {"sheltering"}));
+                           {"layers.sheltering", "holds 11", "[0, 10]"}));
   out.push_back(layer_case("raster_terrain_huge", "terrain: {file: data/terrain.asc}",
                            "terrain: {file: t.asc}", "t.asc",
                            asc("ncols 10\nnrows 10\nxllcorner 0\nyllcorner 0\ncellsize 100\n",
@@ -401,7 +402,8 @@ void add_option_cases(std::vector<HostileCase>& out) {
       {"--gravity-mps2", "ballistic"},
   };
   for (const auto& [name, model] : options) {
-    const std::string base = std::string("descent ") + model + " --vehicle Talon --altitude-m 100 ";
+    const std::string base = std::string("descent ") + model + " --vehicle Talon " +
+                             (std::string(name) == "--altitude-m" ? "" : "--altitude-m 100 ");
     const std::string flag(name);
     std::string stem = flag.substr(2);  // a test name takes letters, digits and '_' only
     std::replace(stem.begin(), stem.end(), '-', '_');
@@ -530,7 +532,11 @@ HostileCase import_case(const std::string& label, const std::string& file,
   c.files = {{file, content}};
   c.args = "import {dir}/mission.yaml {dir}/" + file + " --name D --out {dir}/out.yaml";
   c.fragments = std::move(fragments);
-  c.fragments.push_back(file);
+  // Refused while parsing: the message names the route file. Refused when the new mission is
+  // checked (off the map, out of range): it names the new trajectory in the output instead.
+  const bool checked_as_mission =
+      c.fragments.size() == 1 && (c.fragments[0] == "leaves the map" || c.fragments[0] == "1e+300");
+  c.fragments.push_back(checked_as_mission ? std::string("trajectories[3]") : file);
   c.needs = needs;
   return c;
 }
@@ -567,10 +573,10 @@ void add_import_cases(std::vector<HostileCase>& out) {
   out.push_back(import_case("plan_deep_nesting", "r.plan", std::string(100000, '['), {"r.plan"}));
   out.push_back(import_case("plan_off_map", "r.plan",
                             plan_with(good1 + ", " + plan_item("41.5", "18.483", "50")),
-                            {"outside the map"}));
+                            {"leaves the map"}));
   out.push_back(import_case("plan_huge_altitude", "r.plan",
                             plan_with(good1 + ", " + plan_item("40.143", "18.483", "1e300")),
-                            {"r.plan"}));
+                            {"1e+300"}));
   out.push_back(import_case("plan_good_then_garbage", "r.plan",
                             plan_with(good1 + ", " + good2) + "garbage", {"r.plan"}));
   const std::string wpl_home = "QGC WPL 110\n0\t1\t0\t16\t0\t0\t0\t0\t40.141\t18.48\t0\t1\n";
@@ -666,7 +672,7 @@ void add_output_cases(std::vector<HostileCase>& out) {
        "evaluate " + m + " --csv {dir}/no/such/dir/r.csv",
        {"r.csv"}},
       {"export_into_missing_folder",
-       "export " + m + " {dir}/no/such/c.geojson --trajectory C --to geojson",
+       "export " + m + " {dir}/mission.yaml/c.geojson --trajectory C --to geojson",
        {"c.geojson"}},
   };
   for (const auto& [label, args, fragments] : cases) {
