@@ -5,6 +5,7 @@ riskplan_add_test(optimizer_lattice_tests
     lattice_test.cpp
     edge_cost_test.cpp
     lattice_planner_test.cpp
+    flyable_lattice_test.cpp
   DEPS riskplan::optimizer riskplan::missions)
 
 # Continuous refinement, risk budget and Pareto sweep (issue 6).
@@ -15,5 +16,6 @@ riskplan_add_test(optimizer_nlp_tests
     nlp_solver_test.cpp
     nlopt_solver_test.cpp
     ipopt_solver_test.cpp
+    nlp_known_optimum_test.cpp
     plan_pipeline_test.cpp
   DEPS riskplan::optimizer riskplan::missions)

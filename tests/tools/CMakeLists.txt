@@ -11,7 +11,8 @@ riskplan_add_test(mission_planner_tests
     mission-planner/export_command_test.cpp
     mission-planner/examples_test.cpp
     mission-planner/hostile_input_test.cpp
-  DEPS nlohmann_json::nlohmann_json GTest::gmock)
+    mission-planner/plan_methods_test.cpp
+  DEPS nlohmann_json::nlohmann_json GTest::gmock riskplan::missions)
 target_compile_definitions(mission_planner_tests PRIVATE
   MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")
 add_dependencies(mission_planner_tests mission-planner)
@@ -34,3 +35,12 @@ target_sources(mission_planner_tests PRIVATE mission-planner/import_command_test
 
 # Route rules end to end (issue 11): check's violations, plan's baselines, evaluate's lost mass.
 target_sources(mission_planner_tests PRIVATE mission-planner/route_rules_test.cpp)
+
+# The safe command-line boundary and output safety (issue 13 parts 2, 4, 5). cli_common_test
+# calls the option parsers and the exception boundary directly, so cli_common.cpp is built in.
+target_sources(mission_planner_tests PRIVATE
+  mission-planner/cli_common_test.cpp
+  mission-planner/output_safety_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/mission-planner/cli_common.cpp)
+target_include_directories(mission_planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/mission-planner)
+target_link_libraries(mission_planner_tests PRIVATE riskplan::missions CLI11::CLI11)

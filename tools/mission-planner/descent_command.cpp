@@ -191,6 +191,9 @@ void print_summary(const DescentRequest& r, const DescentSummary& s) {
 int run_descent(const DescentArgs& a) {
   const DescentRequest request = build_request(a);
   const std::size_t samples = sample_count(a.samples, a.common.budget());
+  a.common.stage(samples > 0
+                     ? std::string("drawing ") + std::to_string(samples) + " descents (--samples)"
+                     : std::string("computing the descent"));
   if (samples > 0) {
     const DescentSummary summary =
         summarize_descent(request, samples, a.common.seed_or(1), a.common.budget());
@@ -218,7 +221,8 @@ void add_value_options(CLI::App& cmd, DescentArgs& a) {
         "Value, 'mean,std' (normal) or 'lo:hi' (uniform)");
   }
   for (const char* name : kScalarOptions) {
-    cmd.add_option_function<double>(name, [&a, name](double v) { a.scalars[name] = v; });
+    cmd.add_option_function<double>(name, [&a, name](double v) { a.scalars[name] = v; })
+        ->check(finite_number());
   }
 }
 
@@ -236,9 +240,10 @@ void register_descent_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--vehicle", args->vehicle,
                   "Catalogue vehicle giving the defaults (e.g. Talon, 'Phantom 4', 'Penguin C')");
   add_value_options(*cmd, *args);
-  cmd->add_option("--air-density-kgpm3", args->air_density_kgpm3,
-                  "Air density (default 1.225, ISA sea level)");
-  cmd->add_option("--gravity-mps2", args->gravity_mps2, "Gravity (default 9.80665)");
+  add_number_option(*cmd, "--air-density-kgpm3", args->air_density_kgpm3,
+                    "Air density (default 1.225, ISA sea level)", Domain::positive);
+  add_number_option(*cmd, "--gravity-mps2", args->gravity_mps2, "Gravity (default 9.80665)",
+                    Domain::positive);
   cmd->add_option("--impact-frame", args->impact_frame,
                   "Impact velocity relative to the air (default) or the ground");
   cmd->add_option("--samples", args->samples,

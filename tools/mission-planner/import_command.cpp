@@ -11,6 +11,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/exchange/import.hpp"
 
 namespace riskplan::cli {
@@ -22,26 +23,37 @@ struct ImportArgs {
   std::string name;
   std::string out;
   std::optional<double> airspeed_mps;
+  std::string geoid_file = exchange::kDefaultGeoidFile;
   double turn_rate_deg_s = 11.459155902616464;  // 0.2 rad/s, the mission format's default
   CommonOptions common;
 };
 
 int run_import(ImportArgs& args) {
+  args.common.stage("loading the mission");
   Mission mission = load_mission(args.mission_file);
+  args.common.run->add_input(args.route_file);
+  OutputSet(inputs_of(mission, args.common)).require_not_input(args.out);
   if (mission.find_trajectory(args.name))
     throw InputError(args.mission_file + ": the mission already has a trajectory named '" +
                      args.name + "' (choose another --name)");
+  args.common.stage("reading the route " + args.route_file);
   const exchange::ImportedRoute route = exchange::read_route(args.route_file);
   WaypointOptions options;
   options.airspeed_mps =
       args.airspeed_mps.value_or(route.airspeed_mps.value_or(mission.vehicle.cruise_speed_mps));
   options.turn_rate_radps = args.turn_rate_deg_s * std::numbers::pi / 180.0;
-  mission.trajectories.push_back(
-      exchange::route_to_trajectory(route, mission.frame, args.name, options));
+  exchange::RouteDatum datum{mission.frame, nullptr, mission.layers.terrain_height_m};
+  if (exchange::needs_geoid(route))
+    datum.geoid = std::make_shared<const exchange::Geoid>(exchange::Geoid::load(args.geoid_file));
+  mission.trajectories.push_back(exchange::route_to_trajectory(route, datum, args.name, options));
   // Check the new mission as load_mission would (map, altitude limits) before writing it.
   const std::filesystem::path out = std::filesystem::absolute(args.out);
-  parse_mission(mission_to_yaml(mission, out.parent_path()), out.parent_path(), out.string());
-  save_mission(mission, out);
+  const std::string yaml = mission_to_yaml(mission, out.parent_path());
+  parse_mission(yaml, out.parent_path(), out.string());
+  args.common.stage("writing " + out.string());
+  OutputSet outputs(inputs_of(mission, args.common));
+  outputs.stage_text(out, yaml);
+  outputs.commit();
   const Trajectory& t = mission.trajectories.back().trajectory;
   if (args.common.json) {
     print_json({{"mission", mission.name},
@@ -80,20 +92,24 @@ void register_import_command(CLI::App& app, int& exit_code) {
   cmd->add_option("file", args->route_file, "Route file")->required();
   cmd->add_option("--name", args->name, "Name of the new trajectory")->required();
   cmd->add_option("--out", args->out, "Mission file to write")->required();
-  cmd->add_option_function<double>(
-         "--airspeed-mps", [args](double v) { args->airspeed_mps = v; },
-         "Airspeed along the route [m/s] (default: the file's first speed, else the vehicle's "
-         "cruise speed)")
-      ->check(CLI::PositiveNumber)
+  add_number_option(*cmd, "--airspeed-mps", args->airspeed_mps,
+                    "Airspeed along the route [m/s] (default: the file's first speed, else the "
+                    "vehicle's cruise speed)",
+                    Domain::positive)
       ->check(in_range(ranges::speed_mps));
-  cmd->add_option("--turn-rate-deg-s", args->turn_rate_deg_s,
-                  "Turn rate of the fly-by arcs [deg/s]")
-      ->check(CLI::PositiveNumber)
+  add_number_option(*cmd, "--turn-rate-deg-s", args->turn_rate_deg_s,
+                    "Turn rate of the fly-by arcs [deg/s]", Domain::positive)
       ->check(in_range({0.0, ranges::turn_rate_deg_s.hi, "deg/s", true}))
+      ->capture_default_str();
+  cmd->add_option("--geoid", args->geoid_file,
+                  "EGM96 geoid grid for items in AMSL or relative to an AMSL home (frames 0, 3)")
       ->capture_default_str();
   add_common_options(*cmd, args->common);
   cmd->footer(
-      "Example:\n  mission-planner import missions/examples/coastal_town.yaml route.plan "
+      "Each item's altitude is read in the frame it declares: 0/5 AMSL (EGM96), 3/6 relative to "
+      "the file's home (AMSL), 10/11 above the mission's terrain layer; GeoJSON heights are "
+      "above the ellipsoid.\nExample:\n  mission-planner import "
+      "missions/examples/coastal_town.yaml route.plan "
       "--name D --out coastal_with_d.yaml");
   cmd->callback([args, &exit_code] {
     exit_code = run_guarded(args->common, [&] { return run_import(*args); });

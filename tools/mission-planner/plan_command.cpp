@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -21,8 +20,11 @@
 #include "evaluator_setup.hpp"
 #include "plan_baselines.hpp"
 #include "riskplan/api/plan.hpp"
+#include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/missions/mission.hpp"
+#include "riskplan/optimizer/flight_margins.hpp"
 #include "riskplan/optimizer/plan_pipeline.hpp"
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/plot/png_writer.hpp"
@@ -42,9 +44,10 @@ struct PlanArgs {
   std::optional<double> budget_per_mission;
   std::string pareto;  // comma-separated lambdas
   std::string out_dir;
-  std::size_t nlp_iterations = 300;
-  double nlp_seconds = 20.0;
-  std::optional<double> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
+  // The NLP stops on iterations, never on the clock: 100 per round keeps the city's runs short.
+  std::size_t nlp_iterations = 100;
+  std::optional<double> time_limit_s;   // NLP wall-clock limit; none by default (deterministic)
+  std::optional<Limit> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   CommonOptions common;
 };
 
@@ -70,22 +73,50 @@ std::vector<double> parse_lambdas(const std::string& text) {
   return out;
 }
 
-nlohmann::json primitives_json(const Trajectory& t) {
+nlohmann::json primitives_json(const Trajectory& t, const std::vector<PrimitiveFeasibility>& f,
+                               double gravity_mps2) {
   nlohmann::json out = nlohmann::json::array();
-  for (const Primitive& p : t.primitives()) {
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const Primitive& p = t.primitives()[k];
     out.push_back({{"airspeed_mps", p.airspeed_mps},
                    {"climb_rate_mps", p.climb_rate_mps},
                    {"turn_rate_radps", p.turn_rate_radps},
-                   {"duration_s", p.duration_s}});
+                   {"duration_s", p.duration_s},
+                   {"bank_deg", bank_angle_rad(p, gravity_mps2) * 180.0 / kPi},
+                   {"power_w", number_or_null(f.at(k).power_required_w)}});
   }
   return out;
+}
+
+// The `limits` object: each flight limit used and its tightest margin over the route.
+nlohmann::json limits_json(const FlightLimits& l, const FlightMargins& m) {
+  auto opt = [](const std::optional<double>& v) {
+    return v ? number_or_null(*v) : nlohmann::json(nullptr);
+  };
+  return {
+      {"min_airspeed_mps",
+       {{"limit", m.min_airspeed_mps}, {"margin", number_or_null(m.airspeed_low_margin_mps)}}},
+      {"max_airspeed_mps",
+       {{"limit", m.max_airspeed_mps}, {"margin", number_or_null(m.airspeed_high_margin_mps)}}},
+      {"power_reserve_fraction",
+       {{"limit", l.power_reserve_fraction}, {"margin_w", number_or_null(m.power_margin_w)}}},
+      {"max_bank_deg", {{"limit", l.max_bank_deg}, {"margin", opt(m.bank_margin_deg)}}},
+      {"max_roll_rate_deg_s",
+       {{"limit", l.max_roll_rate_deg_s}, {"margin_deg", opt(m.roll_margin_deg)}}},
+      {"max_accel_mps2", {{"limit", l.max_accel_mps2}, {"margin_mps", opt(m.accel_margin_mps)}}},
+      {"min_primitive_s",
+       {{"limit", l.min_primitive_s}, {"margin", number_or_null(m.duration_margin_s)}}},
+      {"max_lost_mass_fraction", {{"limit", l.max_lost_mass_fraction}}},
+      {"within", m.within},
+      {"tightest", m.tightest}};
 }
 
 double nlp_improvement(const PlanResult& r) {
   return r.refinement ? r.refinement->improvement() : 0.0;
 }
 
-nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const BaselineSet& base) {
+nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const BaselineSet& base,
+                         const PlanPipeline& pipeline, const Mission& mission) {
   nlohmann::json baselines = nlohmann::json::array();
   for (const Baseline& b : base.baselines)
     baselines.push_back(baseline_json(b));
@@ -97,21 +128,46 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
   if (r.refinement) {
     nlp = {{"status", r.refinement->summary.status},
            {"iterations", r.refinement->summary.iterations},
+           {"evaluations", r.refinement->summary.evaluations},
+           {"rounds", r.refinement->rounds},
+           {"improved", r.refinement->improved},
            {"seconds", r.refinement->summary.seconds},
-           {"improvement", nlp_improvement(r)}};
+           {"improvement", nlp_improvement(r)},
+           {"field_fatalities_per_mission",
+            number_or_null(r.refinement->field_fatalities_per_mission)}};
   }
+  const double exact = r.risk.fatalities_per_mission;
+  const double surrogate = r.surrogate_fatalities_per_mission;
+  const PlanningProblem& problem = pipeline.problem();
   return {{"method", args.evaluator.method},
           {"solver", args.solver},
+          {"status", to_string(r.status)},
           {"planned",
-           {{"fatalities_per_mission", number_or_null(r.risk.fatalities_per_mission)},
+           {{"fatalities_per_mission", number_or_null(exact)},
             {"fatalities_per_flight_hour", number_or_null(r.risk.fatalities_per_flight_hour)},
+            {"surrogate_fatalities_per_mission", number_or_null(surrogate)},
+            {"surrogate_error_relative",
+             exact > 0.0 ? number_or_null((surrogate - exact) / exact) : nlohmann::json(nullptr)},
+            {"lost_mass", number_or_null(r.risk.lost_mass)},
             {"duration_s", r.trajectory.duration_s()},
             {"length_m", r.trajectory.length_m()},
             {"feasible", r.feasible},
-            {"primitives", primitives_json(r.trajectory)}}},
+            {"primitives",
+             primitives_json(r.trajectory, r.feasibility, problem.library.gravity_mps2)}}},
+          {"limits",
+           limits_json(problem.limits,
+                       flight_margins(r.trajectory, mission.vehicle, problem.limits,
+                                      pipeline.library().min_airspeed_mps(),
+                                      pipeline.library().max_airspeed_mps(),
+                                      mission.reference.alt_m, problem.library.gravity_mps2))},
           {"baselines", baselines},
           {"other_routes", other_routes},
-          {"lattice", {{"expanded", r.lattice.expanded}, {"seconds", r.lattice.seconds}}},
+          {"lattice",
+           {{"expanded", r.lattice.expanded},
+            {"seconds", r.lattice.seconds},
+            {"airspeeds_mps", pipeline.library().airspeeds_mps()},
+            {"moves", pipeline.library().moves().size()},
+            {"states", pipeline.lattice().state_count()}}},
           {"nlp", nlp}};
 }
 
@@ -134,7 +190,8 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
             << (r.feasible ? "feasible" : "NOT feasible") << "\n";
   std::cout << "  risk " << format_number(r.risk.fatalities_per_mission)
             << " fatalities per mission, " << format_number(r.risk.fatalities_per_flight_hour)
-            << " per flight hour\n";
+            << " per flight hour (exact " << args.evaluator.method << "; the optimiser's surrogate "
+            << format_number(r.surrogate_fatalities_per_mission) << ")\n";
   std::cout << "  #  airspeed_mps  climb_rate_mps  turn_rate_radps  duration_s  margins\n";
   for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
     const Primitive& p = r.trajectory.primitives()[k];
@@ -156,26 +213,30 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
   }
 }
 
-void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResult& r,
-                   const BaselineSet& base, const std::vector<ParetoPoint>& pareto) {
-  const fs::path dir(args.out_dir);
-  fs::create_directories(dir);
-  {
-    std::ofstream csv(dir / "plan_primitives.csv");
-    csv << "index,airspeed_mps,climb_rate_mps,turn_rate_radps,duration_s,feasible\n";
-    csv.precision(17);
-    for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
-      const Primitive& p = r.trajectory.primitives()[k];
-      csv << k << ',' << p.airspeed_mps << ',' << p.climb_rate_mps << ',' << p.turn_rate_radps
-          << ',' << p.duration_s << ',' << (r.feasibility[k].feasible ? 1 : 0) << '\n';
-    }
-    if (!csv)
-      throw FileError((dir / "plan_primitives.csv").string() + ": cannot write");
+std::string primitives_csv(const PlanResult& r) {
+  CsvWriter csv(
+      {"index", "airspeed_mps", "climb_rate_mps", "turn_rate_radps", "duration_s", "feasible"});
+  for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
+    const Primitive& p = r.trajectory.primitives()[k];
+    csv.integer(static_cast<long long>(k)).number(p.airspeed_mps).number(p.climb_rate_mps);
+    csv.number(p.turn_rate_radps).number(p.duration_s);
+    csv.integer(r.feasibility[k].feasible ? 1 : 0).end_row();
   }
-  Mission planned = mission;
-  planned.trajectories.insert(planned.trajectories.begin(),
-                              NamedTrajectory{"planned", r.trajectory, "primitives", {}, {}});
-  save_mission(planned, dir / "plan_mission.yaml");
+  return csv.str();
+}
+
+std::string pareto_csv(const std::vector<ParetoPoint>& pareto) {
+  CsvWriter csv({"lambda_per_s", "status", "fatalities_per_mission", "exact_fatalities_per_mission",
+                 "duration_s", "length_m"});
+  for (const ParetoPoint& p : pareto) {
+    csv.number(p.lambda_per_s).text(to_string(p.status)).number(p.fatalities_per_mission);
+    csv.number(p.exact_fatalities_per_mission).number(p.duration_s).number(p.length_m).end_row();
+  }
+  return csv.str();
+}
+
+plot::Image plan_map(const PlanArgs& args, const Mission& mission, const PlanResult& r,
+                     const BaselineSet& base) {
   plot::MapFigure fig(mission.layers.geometry());
   fig.set_title(mission.name + ": planned route (" + args.evaluator.method + ")");
   plot::ColourScale scale;
@@ -195,13 +256,11 @@ void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResul
                 "planned");
   fig.add_marker(mission.start.position_ned_m.head<2>(), {0, 0, 0}, "start");
   fig.add_marker(mission.goal->pose.position_ned_m.head<2>(), {0, 0, 0}, "goal");
-  plot::write_png(fig.render(), dir / "plan_map.png");
-  if (pareto.empty())
-    return;
-  std::ofstream csv(dir / "pareto.csv");
-  csv.precision(17);
-  csv << "lambda_per_s,status,fatalities_per_mission,exact_fatalities_per_mission,duration_s,"
-         "length_m\n";
+  return fig.render();
+}
+
+// The Pareto front's chart; nothing when no point was planned.
+std::optional<plot::Image> pareto_chart(const std::vector<ParetoPoint>& pareto) {
   plot::LineChart chart;
   chart.title = "risk against flight time";
   chart.x_label = "flight time [s]";
@@ -209,19 +268,50 @@ void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResul
   chart.log_y = true;
   plot::Series front{"Pareto front", {}, {}, std::nullopt};
   for (const ParetoPoint& p : pareto) {
-    csv << p.lambda_per_s << ',' << to_string(p.status) << ',' << p.fatalities_per_mission << ','
-        << p.exact_fatalities_per_mission << ',' << p.duration_s << ',' << p.length_m << '\n';
     if (p.status == PlanStatus::planned) {
       front.x.push_back(p.duration_s);
       front.y.push_back(p.exact_fatalities_per_mission);
     }
   }
-  if (!csv)
-    throw FileError((dir / "pareto.csv").string() + ": cannot write");
-  if (!front.x.empty()) {
-    chart.series.push_back(front);
-    plot::write_png(chart.render(), dir / "pareto.png");
+  if (front.x.empty())
+    return std::nullopt;
+  chart.series.push_back(front);
+  return chart.render();
+}
+
+// The names `plan --out` may write.
+std::vector<fs::path> output_names(const fs::path& dir) {
+  return {dir / "plan_primitives.csv", dir / "plan_mission.yaml", dir / "plan_map.png",
+          dir / "pareto.csv", dir / "pareto.png"};
+}
+
+// Every file or none: staged in one set, never onto an input, committed when all are written.
+void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResult& r,
+                   const BaselineSet& base, const std::vector<ParetoPoint>& pareto) {
+  args.common.stage("writing the outputs");
+  const fs::path dir(args.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw FileError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+  OutputSet outputs(inputs_of(mission, args.common));
+  outputs.stage_text(dir / "plan_primitives.csv", primitives_csv(r));
+  Mission planned = mission;
+  planned.trajectories.insert(planned.trajectories.begin(),
+                              NamedTrajectory{"planned", r.trajectory, "primitives", {}, {}});
+  outputs.stage_text(dir / "plan_mission.yaml",
+                     mission_to_yaml(planned, fs::absolute(dir).lexically_normal()));
+  const plot::Image map = plan_map(args, mission, r, base);
+  outputs.stage_with(dir / "plan_map.png",
+                     [&map](const fs::path& temp) { plot::write_png(map, temp); });
+  if (!pareto.empty()) {
+    outputs.stage_text(dir / "pareto.csv", pareto_csv(pareto));
+    if (const auto chart = pareto_chart(pareto)) {
+      outputs.stage_with(dir / "pareto.png",
+                         [&chart](const fs::path& temp) { plot::write_png(*chart, temp); });
+    }
   }
+  outputs.commit();
 }
 
 int exit_for(PlanStatus s) {
@@ -239,16 +329,26 @@ int exit_for(PlanStatus s) {
 }
 
 int run_plan(PlanArgs& args) {
+  args.common.stage("loading the mission");
   const Mission mission = load_mission(args.mission_file);
+  if (!args.out_dir.empty()) {
+    const OutputSet outputs(inputs_of(mission, args.common));
+    for (const fs::path& f : output_names(args.out_dir))
+      outputs.require_not_input(f);
+  }
   const RiskScene scene = scene_for(mission, args.common);
+  args.common.stage("building the " + args.evaluator.method + " evaluator");
+
+  args.evaluator.keep_cells = true;  // the lattice's stencils are the evaluator's cells
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
+  args.common.stage("planning the route");
   const PlanningProblem problem = api::planning_problem(mission);
   const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
   PlanOptions options;
   options.solver = args.solver;
   options.lambda_per_s = args.lambda_per_s.value_or(mission.planning.lambda_per_s);
   options.nlp.max_iterations = args.nlp_iterations;
-  options.nlp.max_seconds = args.nlp_seconds;
+  options.nlp.time_limit_s = args.time_limit_s;
   RiskBudget budget;
   budget.per_h = args.budget_per_h;
   budget.per_mission = args.budget_per_mission;
@@ -259,6 +359,17 @@ int run_plan(PlanArgs& args) {
   const bool with_budget = budget.per_h || budget.per_mission;
   const PlanResult result =
       with_budget ? pipeline.plan_within_budget(budget, options).plan : pipeline.plan(options);
+  if (result.status == PlanStatus::over_budget) {
+    // Exit 3, but show the lowest exact risk found and its route (issue 11 part 2).
+    std::cerr << mission.file.string() << ": no route within the risk budget: " << result.message
+              << "\n";
+    const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene);
+    if (args.common.json)
+      print_json(plan_json(args, result, base, pipeline, mission));
+    else if (!args.common.quiet)
+      print_text(args, result, base);
+    return exit_for(result.status);
+  }
   if (result.status != PlanStatus::planned) {
     const std::string message = mission.file.string() + ": no route planned (" +
                                 std::string(to_string(result.status)) + "): " + result.message;
@@ -267,23 +378,32 @@ int run_plan(PlanArgs& args) {
       print_json({{"valid", false}, {"status", to_string(result.status)}, {"error", message}});
     return exit_for(result.status);
   }
+  require_finite_result(result.risk.fatalities_per_flight_hour,
+                        "the planned route's fatalities per flight hour", "planning the route");
+  require_finite_result(result.risk.fatalities_per_mission,
+                        "the planned route's fatalities per mission", "planning the route");
+  args.common.stage("scoring the baselines");
   const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene);
   std::vector<ParetoPoint> pareto;
-  if (!args.pareto.empty())
+  if (!args.pareto.empty()) {
+    args.common.stage("sweeping the Pareto front (--pareto)");
     pareto = pipeline.pareto(parse_lambdas(args.pareto), options);
+  }
   if (!args.out_dir.empty())
     write_outputs(args, mission, result, base, pareto);
   if (args.common.json)
-    print_json(plan_json(args, result, base));
+    print_json(plan_json(args, result, base, pipeline, mission));
   else if (!args.common.quiet)
     print_text(args, result, base);
   const bool within_max_risk =
-      !args.max_risk_per_h || result.risk.fatalities_per_flight_hour <= *args.max_risk_per_h;
+      !args.max_risk_per_h ||
+      within_limit(result.risk.fatalities_per_flight_hour, *args.max_risk_per_h, "--max-risk",
+                   "planning the route");
   if (!within_max_risk && !args.common.quiet) {
     std::cerr << "mission-planner: the planned route's risk "
               << format_number(result.risk.fatalities_per_flight_hour)
-              << " fatalities per flight hour is above --max-risk "
-              << format_number(*args.max_risk_per_h) << "\n";
+              << " fatalities per flight hour is above --max-risk " << args.max_risk_per_h->text
+              << "\n";
   }
   return result.feasible && within_max_risk ? kOk : kOutsideLimits;
 }
@@ -299,14 +419,17 @@ void register_plan_command(CLI::App& app, int& exit_code) {
   add_evaluator_options(*cmd, args->evaluator);
   cmd->add_option("--solver", args->solver, "NLP refinement: nlopt | nlopt-cobyla | ipopt | none")
       ->check(CLI::IsMember({"nlopt", "nlopt-cobyla", "ipopt", "none"}));
-  auto* lambda = cmd->add_option("--lambda", args->lambda_per_s,
-                                 "Weight of flight time [fatalities per second]; 0: minimum risk");
+  auto* lambda = add_number_option(*cmd, "--lambda", args->lambda_per_s,
+                                   "Weight of flight time [fatalities per second]; 0: minimum risk",
+                                   Domain::non_negative);
   lambda->check(in_range(ranges::lambda_per_s));
-  auto* per_h = cmd->add_option("--risk-budget", args->budget_per_h,
-                                "Fastest route under this risk [fatalities per flight hour]");
+  auto* per_h = add_number_option(*cmd, "--risk-budget", args->budget_per_h,
+                                  "Fastest route under this risk [fatalities per flight hour]",
+                                  Domain::positive);
   per_h->check(in_range(ranges::risk_per_h));
-  auto* per_mission = cmd->add_option("--risk-budget-per-mission", args->budget_per_mission,
-                                      "Fastest route under this risk [fatalities per mission]");
+  auto* per_mission =
+      add_number_option(*cmd, "--risk-budget-per-mission", args->budget_per_mission,
+                        "Fastest route under this risk [fatalities per mission]", Domain::positive);
   per_mission->check(in_range(ranges::risk_per_mission));
   lambda->excludes(per_h)->excludes(per_mission);
   per_h->excludes(per_mission);
@@ -314,14 +437,15 @@ void register_plan_command(CLI::App& app, int& exit_code) {
                   "Comma-separated lambda values for a risk-time Pareto sweep (CSV/PNG in --out)");
   cmd->add_option("--out", args->out_dir,
                   "Folder for plan_primitives.csv, plan_mission.yaml, plan_map.png (and pareto.*)");
-  cmd->add_option("--nlp-iterations", args->nlp_iterations, "Iteration limit of the NLP")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--nlp-seconds", args->nlp_seconds, "Wall-time limit of the NLP [s]")
-      ->check(CLI::PositiveNumber)
+  add_whole_option(*cmd, "--nlp-iterations", args->nlp_iterations,
+                   "Iteration limit of the NLP per round (default 100)", 1, 100'000'000);
+  add_number_option(*cmd, "--time-limit-s", args->time_limit_s,
+                    "Wall-clock limit of the NLP [s] (default none: the result then depends only "
+                    "on the inputs; a stopped run reports nlp.status time_limit)",
+                    Domain::positive)
       ->check(in_range(ranges::duration_s));
-  cmd->add_option("--max-risk", args->max_risk_per_h,
-                  "Exit code 1 when the planned route is above this [fatalities per flight hour]")
-      ->check(CLI::PositiveNumber)
+  add_limit_option(*cmd, "--max-risk", args->max_risk_per_h,
+                   "Exit code 1 when the planned route is above this [fatalities per flight hour]")
       ->check(in_range(ranges::risk_per_h));
   add_common_options(*cmd, args->common);
   cmd->footer(

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -27,6 +28,8 @@ void PrintTo(const Example& e, std::ostream* out) {
 class ExampleMission : public ::testing::TestWithParam<Example> {
  protected:
   std::string file() const { return "missions/examples/" + GetParam().name + ".yaml"; }
+  // `check`'s exit code: the city examples' `straight` trajectories cross the no-fly squares.
+  int check_exit() const { return GetParam().name.rfind("city_", 0) == 0 ? 1 : 0; }
 
   // Runs a subcommand with --json; checks the exit code and returns the parsed object.
   nlohmann::json run_json(const std::string& args, int expected_exit = 0) const {
@@ -49,9 +52,7 @@ void expect_keys(const nlohmann::json& json, const std::vector<std::string>& key
 }
 
 TEST_P(ExampleMission, CheckSaysValidAndFeasible) {
-  // The city examples' `straight` trajectories cross the no-fly squares: exit code 1.
-  const bool city = GetParam().name.rfind("city_", 0) == 0;
-  const auto json = run_json("check " + file(), city ? 1 : 0);
+  const auto json = run_json("check " + file(), check_exit());
   expect_keys(json, {"valid", "feasible", "mission", "trajectories"}, "check");
   EXPECT_EQ(json.value("valid", false), true);
 }
@@ -100,16 +101,48 @@ TEST_P(ExampleMission, StudyHasRowsForEveryValue) {
 }
 
 TEST_P(ExampleMission, ExportWritesGeoJsonThatParses) {
-  const auto check = run_json("check " + file());
+  const auto check = run_json("check " + file(), check_exit());
   ASSERT_FALSE(check["trajectories"].empty());
   const std::string name = check["trajectories"][0].value("name", std::string());
   const test::TempDir out;
   const auto file_out = out / "track.geojson";
   const auto r = test::run_planner("export " + file() + " --trajectory " + test::shell_quote(name) +
-                                   " --to geojson " + test::shell_quote(file_out.string()));
+                                   " --to geojson " + test::shell_quote(file_out.string()) +
+                                   " --allow-violations");  // city routes cross no-fly cells
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto geojson = nlohmann::json::parse(test::read_text(file_out));
   EXPECT_EQ(geojson.value("type", std::string()), "FeatureCollection");
+}
+
+// The EPSG:4326 population example against its twin written in the local frame (issue 12: the
+// same risk to 1 %), and `check` saying how many people of the GeoTIFF fall outside the map.
+TEST(Wgs84Example, GivesTheSameRiskAsTheSamePopulationInTheLocalFrame) {
+  const auto run = [](const std::string& args) {
+    const auto r = test::run_planner(args + " --json");
+    EXPECT_EQ(r.exit_code, 0) << args << "\n" << r.stderr_text;
+    return nlohmann::json::parse(r.stdout_text);
+  };
+  const auto wgs84 = run("evaluate missions/examples/wgs84_town.yaml --method dla");
+  const auto local = run("evaluate missions/examples/wgs84_town/local_twin.yaml --method dla");
+  ASSERT_EQ(wgs84["trajectories"].size(), 2u);
+  ASSERT_EQ(local["trajectories"].size(), 2u);
+  for (std::size_t t = 0; t < 2; ++t) {
+    const double a = wgs84["trajectories"][t]["fatalities_per_mission"].get<double>();
+    const double b = local["trajectories"][t]["fatalities_per_mission"].get<double>();
+    std::cout << wgs84["trajectories"][t]["name"] << ": EPSG:4326 " << a << ", local " << b
+              << ", ratio " << a / b << "\n";
+    EXPECT_GT(b, 0.0);
+    EXPECT_NEAR(a / b, 1.0, 0.01);  // the issue's 1 %
+  }
+  const auto check = run("check missions/examples/wgs84_town.yaml");
+  const auto& source = check["mission"]["population_source"];
+  EXPECT_TRUE(source["reprojected"].get<bool>());
+  const double outside = source["people_outside_map"].get<double>();
+  const double people = source["source_people"].get<double>();
+  std::cout << "check: " << people << " people in the GeoTIFF, " << outside << " outside the map\n";
+  EXPECT_GT(outside, 0.0);  // the 40 m grid leaves a strip of under one cell east and south
+  EXPECT_LT(outside, 0.05 * people);
+  EXPECT_NEAR(check["mission"]["people"].get<double>() + outside, people, 1e-6 * people);
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, ExampleMission,

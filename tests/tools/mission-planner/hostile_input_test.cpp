@@ -3,8 +3,8 @@
 // signal, no abort), that the message names the file, key or option and the value, and that
 // every file in the case's folder (the mission, its layers, routes) is byte-identical afterwards.
 //
-// Cases whose fix lives on another branch until the lead merges it carry `needs` = that branch and
-// are skipped (GTEST_SKIP) until then; the report lists them so the skips can be removed.
+// Cases whose fix came from another branch carry `needs` = that branch (safe-cli, now merged);
+// every case runs.
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -466,7 +466,7 @@ void add_option_cases(std::vector<HostileCase>& out) {
            {"--pareto", "'x'"},
            ""},
           {"plan_max_risk_nan", "plan " + m + " --max-risk nan", {"--max-risk"}, ""},
-          {"plan_nlp_seconds_huge", "plan " + m + " --nlp-seconds 1e300", {"--nlp-seconds"}, ""},
+          {"plan_time_limit_huge", "plan " + m + " --time-limit-s 1e300", {"--time-limit-s"}, ""},
           {"evaluate_max_risk_nan", "evaluate " + m + " --max-risk nan", {"--max-risk"}, ""},
           {"evaluate_max_risk_huge", "evaluate " + m + " --max-risk 1e300", {"--max-risk"}, ""},
           {"evaluate_sigma_h_huge",
@@ -704,8 +704,6 @@ class HostileInput : public ::testing::TestWithParam<HostileCase> {};
 
 TEST_P(HostileInput, RefusedByNameWithInputsUnchanged) {
   const HostileCase& c = GetParam();
-  if (!c.needs.empty())
-    GTEST_SKIP() << "needs " << c.needs;
   const ExampleCopy copy(c.from, c.to);
   for (const auto& [name, content] : c.files)
     write_text(copy / name, content);

@@ -2,6 +2,8 @@
 // Flyability limits of a planned route (issue 11 part 5): the `planning:` keys a pilot sets. The
 // lattice enforces them on its moves and the NLP as constraints; neither may bypass them.
 
+#include "riskplan/primitives/primitive.hpp"
+
 namespace riskplan {
 
 /// Limits a planned route must respect. Units in the names; defaults a pilot would accept.
@@ -33,6 +35,10 @@ struct FlightLimits {
   /// the airspeed band is empty (min > max, both set).
   void validate() const;
 };
+
+/// Bank angle of a coordinated turn [rad]: atan(V chidot / g) (000 eq 5, corrected; signed like
+/// the turn rate). Zero for V = 0.
+double bank_angle_rad(const Primitive& primitive, double gravity_mps2);
 
 /// Roll transition time [s] between two consecutive primitives of these durations (see
 /// FlightLimits::max_roll_rate_deg_s): min(a, b, 1 s).
