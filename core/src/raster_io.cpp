@@ -205,20 +205,12 @@ void require_cells(const MemoryBudget& budget, const Path& path, double cols, do
                  format_exact(cols) + " x " + format_exact(rows) + " cells");
 }
 
+DatasetPtr open_raster(const Path& path);  // defined with the CRS helpers below
+
 Grid<double> read_geotiff(const Path& path, const RasterReadOptions& options,
                           const MemoryBudget& budget) {
-  require_readable_file(path);
-  register_gdal_drivers();
   CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
-  CPLErrorReset();
-  // Verbose errors make GDAL say why a file was not recognised.
-  constexpr unsigned kOpenFlags = GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR;
-  DatasetPtr dataset(
-      GDALDataset::FromHandle(GDALOpenEx(path.c_str(), kOpenFlags, nullptr, nullptr, nullptr)));
-  if (!dataset)
-    fail(path, "cannot open as a raster" + gdal_reason());
-  if (dataset->GetRasterCount() < 1)
-    fail(path, "has no raster band");
+  DatasetPtr dataset = open_raster(path);
   std::array<double, 6> gt{};
   if (dataset->GetGeoTransform(gt.data()) != CE_None) {
     fail(path, "has no geotransform (georeference)");
@@ -668,6 +660,7 @@ DatasetPtr open_raster(const Path& path) {
   require_readable_file(path);
   register_gdal_drivers();
   CPLErrorReset();
+  // Verbose errors make GDAL say why a file was not recognised.
   constexpr unsigned kOpenFlags = GDAL_OF_RASTER | GDAL_OF_READONLY | GDAL_OF_VERBOSE_ERROR;
   DatasetPtr dataset(
       GDALDataset::FromHandle(GDALOpenEx(path.c_str(), kOpenFlags, nullptr, nullptr, nullptr)));
