@@ -13,10 +13,25 @@ option(RISKPLAN_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RISKPLAN_BUILD_BENCHMARKS "Build the programs under tools/bench" ON)
 option(RISKPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RISKPLAN_WERROR "Treat compiler warnings as errors" ON)
+option(RISKPLAN_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang; tools/run-fuzz.sh)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RiskplanDependencies)
 include(RiskplanModule)
+
+# The fuzz build is small: only the readers' modules and the targets (tests/fuzz/README.md).
+if(RISKPLAN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "RISKPLAN_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_subdirectory(core)
+  add_subdirectory(primitives)
+  add_subdirectory(risk)
+  add_subdirectory(missions)
+  add_subdirectory(tools/exchange)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # Order matters: a module may use only the modules added before it (DESIGN.md).
 add_subdirectory(core)

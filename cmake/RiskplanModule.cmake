@@ -16,6 +16,13 @@ if(RISKPLAN_SANITIZE)
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(riskplan_build_flags INTERFACE -fsanitize=address,undefined)
 endif()
+if(RISKPLAN_FUZZ)
+  # Coverage for libFuzzer in every library; the targets link the fuzzer itself (tests/fuzz).
+  target_compile_options(riskplan_build_flags INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g)
+  target_link_options(riskplan_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 # riskplan_add_module(NAME SOURCES a.cpp ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
 # Creates target riskplan_<NAME> with alias riskplan::<NAME>; public headers live in

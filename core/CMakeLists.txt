@@ -11,6 +11,7 @@ riskplan_add_module(core
     src/wind.cpp
     src/geo_frame.cpp
     src/memory_budget.cpp
+    src/physical_ranges.cpp
     src/file_io.cpp
     src/grid.cpp
     src/raster_io.cpp

@@ -8,9 +8,8 @@ packages=(
   libeigen3-dev            # core: Vec2/Vec3, linear algebra
   libgeographiclib-dev     # core: WGS84 <-> mission frame (azimuthal equidistant), geodesics
   proj-data                # exchange: EGM96 geoid /usr/share/proj/egm96_15.gtx (AMSL heights)
-  proj-bin                 # tests: reference values from cct by hand
+  proj-bin gdal-bin        # tests: reference values from cct / gdallocationinfo; examples: gdal_translate
   libgdal-dev              # core: GeoTIFF rasters, GeoJSON/KML/Shapefile vectors
-  gdal-bin                 # examples and tests: gdal_translate (EPSG:4326 example), gdalinfo
   libyaml-cpp-dev          # missions: YAML mission files
   libboost-dev libboost-graph-dev   # optimizer: lattice A*, geometry
   libnlopt-cxx-dev         # optimizer: SLSQP / COBYLA
@@ -21,6 +20,7 @@ packages=(
   nlohmann-json3-dev       # tools: JSON output
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev         # tools/bench
+  clang libfuzzer-14-dev   # tests/fuzz: libFuzzer targets (tools/run-fuzz.sh)
 )
 
 missing=()

@@ -22,6 +22,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -564,29 +565,56 @@ Grid<double> read_csv(const Path& path, const RasterReadOptions& options) {
   g.rows = northings.size();
   g.west_m = eastings.front().first - 0.5 * g.cell_m;
   g.north_m = northings.back().first + 0.5 * g.cell_m;
-  std::vector<double> values(g.size(), 0.0);
-  std::vector<std::size_t> line_of(g.size(), 0);
-  for (const CsvRow& row : rows) {
+  const auto cell_index = [&](const CsvRow& row) {
     const auto col =
         static_cast<std::size_t>(std::lround((row.east_m - eastings.front().first) / g.cell_m));
     const auto r =
         static_cast<std::size_t>(std::lround((northings.back().first - row.north_m) / g.cell_m));
-    const std::size_t i = r * g.cols + col;
-    if (line_of[i] != 0) {
-      fail_at(path, row.line,
-              "cell centre (" + format_exact(row.east_m) + ", " + format_exact(row.north_m) +
-                  ") repeats line " + std::to_string(line_of[i]));
+    return r * g.cols + col;
+  };
+  const auto repeats = [&](const CsvRow& row, std::size_t first_line) {
+    fail_at(path, row.line,
+            "cell centre (" + format_exact(row.east_m) + ", " + format_exact(row.north_m) +
+                ") repeats line " + std::to_string(first_line));
+  };
+  const auto missing = [&](std::size_t i) {
+    const Vec2 center = g.cell_center({i / g.cols, i % g.cols});
+    fail(path, "no value for the cell centred at east_m " + format_exact(center.y()) +
+                   ", north_m " + format_exact(center.x()) + " (" +
+                   cell_name(i / g.cols, i % g.cols) + "); the file must hold a full grid");
+  };
+  // Fewer rows than cells: a cell is missing, and the grid the centres span may be far larger
+  // than the file (20000 rows on a diagonal span 4e8 cells). Find the error with memory for the
+  // rows only, never allocating the grid.
+  if (rows.size() < g.size()) {
+    std::unordered_map<std::size_t, std::size_t> line_of;
+    for (const CsvRow& row : rows) {
+      const auto [it, added] = line_of.emplace(cell_index(row), row.line);
+      if (!added)
+        repeats(row, it->second);
     }
+    std::vector<std::size_t> present;
+    present.reserve(line_of.size());
+    for (const auto& entry : line_of)
+      present.push_back(entry.first);
+    std::sort(present.begin(), present.end());
+    std::size_t i = 0;
+    while (i < present.size() && present[i] == i)
+      ++i;
+    missing(i);
+  }
+  std::vector<double> values(g.size(), 0.0);
+  std::vector<std::size_t> line_of(g.size(), 0);
+  for (const CsvRow& row : rows) {
+    const std::size_t i = cell_index(row);
+    if (line_of[i] != 0)
+      repeats(row, line_of[i]);
     line_of[i] = row.line;
     values[i] = row.value;
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
-    if (line_of[i] == 0) {
-      const Vec2 center = g.cell_center({i / g.cols, i % g.cols});
-      fail(path, "no value for the cell centred at east_m " + format_exact(center.y()) +
-                     ", north_m " + format_exact(center.x()) + " (" +
-                     cell_name(i / g.cols, i % g.cols) + "); the file must hold a full grid");
-    }
+    if (line_of[i] == 0)
+      missing(i);
   }
   return Grid<double>(g, std::move(values));
 }

@@ -11,6 +11,7 @@
 #include "mission_format.hpp"
 #include "mission_settings.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/file_io.hpp"
 #include "riskplan/core/raster_io.hpp"
 #include "riskplan/core/vector_io.hpp"
 #include "riskplan/missions/mission.hpp"
@@ -65,7 +66,7 @@ GeoPoint read_reference(const YamlValue& v) {
   p.lat_deg = v.at("lat_deg").number_in(-90.0, 90.0);
   p.lon_deg = v.at("lon_deg").number_in(-180.0, 180.0);
   if (auto alt = v.find("alt_m"))
-    p.alt_m = alt->number();
+    p.alt_m = alt->in(ranges::reference_alt_m);
   return p;
 }
 
@@ -141,6 +142,40 @@ struct LayerRead {
   Grid<double> grid;
   LayerSource source;
 };
+
+// The documented range of a layer's values, when it has one beyond Layers::validate's.
+std::optional<PhysicalRange> layer_range(const std::string& layer) {
+  if (layer == "population")
+    return ranges::population_ppm2;
+  if (layer == "obstacles")
+    return PhysicalRange{0.0, ranges::height_m.hi, "m"};
+  if (layer == "terrain")
+    return ranges::height_m;
+  if (layer == "sheltering")
+    return PhysicalRange{0.0, 10.0, ""};  // 001 eq 8: S in [0, 10]
+  return std::nullopt;
+}
+
+// Refuses the first cell outside the layer's range (so sums over the map stay finite), naming
+// the file, the cell and its value.
+void check_layer_values(const YamlValue& file_value, const LayerRead& layer) {
+  const auto range = layer_range(layer.source.layer);
+  if (!range)
+    return;
+  const Grid<double>& g = layer.grid;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double value = g.values()[i];
+    if (range->contains(value))
+      continue;
+    file_value.fail_file(
+        "layer file '" + file_value.text() + "': cell (row " + std::to_string(i / g.cols()) +
+        ", col " + std::to_string(i % g.cols()) + ") holds " + num(value) +
+        (layer.source.layer == "population"   ? " people/m^2 after unit conversion"
+         : layer.source.layer == "sheltering" ? ""
+                                              : " m") +
+        ", outside the accepted range " + range->describe() + " for layers." + layer.source.layer);
+  }
+}
 
 // What every layer entry needs to know about the others.
 struct LayerContext {
@@ -304,7 +339,8 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     if (out.source.nodata_fill)
       v.at("nodata_fill").fail("applies to raster files only");
     if (obstacles && !out.source.value_field) {
-      v.fail("vector obstacles need value_field: the attribute holding the height in metres");
+      v.fail("vector obstacles ('" + file_value.text() +
+             "') need value_field: the attribute holding the height in metres");
     }
     const auto polygons =
         read_layer_vector(file_value, path, ctx.frame, out.source.value_field, *ctx.target);
@@ -314,8 +350,8 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     return out;
   }
   if (!missions_detail::is_raster_file(path)) {
-    file_value.fail_file("unsupported file type '" + path.extension().string() +
-                         "'; rasters: .asc, .tif, .tiff, .csv" +
+    file_value.fail_file("'" + file_value.text() + "': unsupported file type '" +
+                         path.extension().string() + "'; rasters: .asc, .tif, .tiff, .csv" +
                          (vector_allowed ? "; vectors: .geojson, .json, .kml, .shp, .gpkg" : ""));
   }
   if (out.source.value_field)
@@ -326,11 +362,13 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
   }
   if (!raster_is_local(file_value, path, ctx)) {
     read_reprojected(file_value, layer, ctx, out);
+    check_layer_values(file_value, out);
     return out;
   }
   out.grid = read_layer_raster(file_value, path, out.source.nodata_fill);
   if (population)
     out.grid = to_density(out.grid, out.source.units);
+  check_layer_values(file_value, out);
   return out;
 }
 
@@ -394,8 +432,8 @@ Wind read_wind(const YamlValue& v) {
   w.from_rad = deg_to_rad(v.at("from_deg").number_in(0.0, 360.0));
   if (auto s = v.find("from_std_deg"))
     w.from_std_rad = deg_to_rad(s->number_in(0.0, 180.0));
-  w.speed_mps = v.non_negative("speed_mps");
-  w.speed_std_mps = v.non_negative_or("speed_std_mps", 0.0);
+  w.speed_mps = v.at("speed_mps").in(ranges::wind_speed_mps);
+  w.speed_std_mps = v.in_or("speed_std_mps", ranges::wind_speed_std_mps, 0.0);
   wrapped(v, "", [&] { w.validate(); });
   return w;
 }
@@ -403,10 +441,10 @@ Wind read_wind(const YamlValue& v) {
 FailureRates read_failure_rates(const YamlValue& v) {
   v.expect_map({"ballistic", "glide", "parachute", "flyaway"});
   FailureRates r;
-  r.ballistic_per_h = v.non_negative("ballistic");
-  r.glide_per_h = v.non_negative("glide");
-  r.parachute_per_h = v.non_negative("parachute");
-  r.flyaway_per_h = v.non_negative("flyaway");
+  r.ballistic_per_h = v.at("ballistic").in(ranges::failure_rate_per_h);
+  r.glide_per_h = v.at("glide").in(ranges::failure_rate_per_h);
+  r.parachute_per_h = v.at("parachute").in(ranges::failure_rate_per_h);
+  r.flyaway_per_h = v.at("flyaway").in(ranges::failure_rate_per_h);
   return r;
 }
 
@@ -419,9 +457,10 @@ Vec3 read_position(const YamlValue& v, const GeoFrame& frame) {
     v.fail("give north_m/east_m or lat_deg/lon_deg, not both");
   if (!local && !geo)
     v.fail("missing the position: give north_m and east_m, or lat_deg and lon_deg");
-  const double altitude_m = v.number("altitude_m");
+  const double altitude_m = v.at("altitude_m").in(ranges::altitude_m);
   if (local)
-    return Vec3(v.number("north_m"), v.number("east_m"), -altitude_m);
+    return Vec3(v.at("north_m").in(ranges::position_m), v.at("east_m").in(ranges::position_m),
+                -altitude_m);
   const double lat = v.at("lat_deg").number_in(-90.0, 90.0);
   const double lon = v.at("lon_deg").number_in(-180.0, 180.0);
   const Vec3 ned = frame.to_ned({lat, lon, frame.reference().alt_m + altitude_m});
@@ -451,16 +490,18 @@ GoalSpec read_goal(const YamlValue& v, const GeoFrame& frame) {
       v.at("heading_tolerance_deg").fail("must be > 0, got 0");
     goal.heading_tolerance_rad = deg_to_rad(tolerance);
   }
-  goal.position_tolerance_m = v.positive_or("position_tolerance_m", goal.position_tolerance_m);
-  goal.altitude_tolerance_m = v.positive_or("altitude_tolerance_m", goal.altitude_tolerance_m);
+  goal.position_tolerance_m =
+      v.in_or("position_tolerance_m", ranges::tolerance_m, goal.position_tolerance_m);
+  goal.altitude_tolerance_m =
+      v.in_or("altitude_tolerance_m", ranges::tolerance_m, goal.altitude_tolerance_m);
   return goal;
 }
 
 AltitudeLimits read_altitude_limits(const YamlValue& v) {
   v.expect_map({"min_agl_m", "max_agl_m"});
   AltitudeLimits limits;
-  limits.min_agl_m = v.non_negative_or("min_agl_m", limits.min_agl_m);
-  limits.max_agl_m = v.positive_or("max_agl_m", limits.max_agl_m);
+  limits.min_agl_m = v.in_or("min_agl_m", ranges::agl_m, limits.min_agl_m);
+  limits.max_agl_m = v.in_or("max_agl_m", ranges::agl_m, limits.max_agl_m);
   if (limits.max_agl_m <= limits.min_agl_m) {
     v.fail("max_agl_m (" + num(limits.max_agl_m) + ") must be above min_agl_m (" +
            num(limits.min_agl_m) + ")");
@@ -535,7 +576,17 @@ void check_trajectory(const YamlValue& v, const std::vector<YamlValue>& primitiv
            std::to_string(s.primitive_index) + ")";
   };
   double last_ok_s = 0.0;
-  for (const State& s : check_states(t, g.cell_m)) {
+  // A route too long for a check every quarter cell is refused naming it, the cell and length.
+  const std::vector<State> states = wrapped(v, "", [&] {
+    try {
+      return check_states(t, g.cell_m);
+    } catch (const InputError& e) {
+      throw InputError(label + " (" + num(t.primitive_start(t.size()).distance_m) +
+                       " m long) is too long to check every quarter cell of the " + num(g.cell_m) +
+                       " m map: " + e.what());
+    }
+  });
+  for (const State& s : states) {
     if (!on_map(s) && s.time_s == 0.0) {
       v.fail(label + " starts outside the map (" + point_text(s.position_ne()) + "); " +
              map_text(m.layers));
@@ -575,12 +626,12 @@ void check_trajectory(const YamlValue& v, const std::vector<YamlValue>& primitiv
 Primitive read_primitive(const YamlValue& v) {
   v.expect_map({"airspeed_mps", "climb_rate_mps", "turn_rate_deg_s", "duration_s"});
   Primitive p;
-  p.airspeed_mps = v.non_negative("airspeed_mps");
+  p.airspeed_mps = v.at("airspeed_mps").in(ranges::speed_or_zero_mps);
   if (auto climb = v.find("climb_rate_mps"))
-    p.climb_rate_mps = climb->number();
+    p.climb_rate_mps = climb->in(ranges::vertical_speed_mps);
   if (auto turn = v.find("turn_rate_deg_s"))
-    p.turn_rate_radps = deg_to_rad(turn->number());
-  p.duration_s = v.positive("duration_s");
+    p.turn_rate_radps = deg_to_rad(turn->in(ranges::turn_rate_deg_s));
+  p.duration_s = v.at("duration_s").in(ranges::duration_s);
   wrapped(v, "", [&] { p.validate("primitive"); });
   return p;
 }
@@ -610,9 +661,10 @@ void read_waypoint_route(const YamlValue& v, const Mission& m, NamedTrajectory& 
     node.expect_map({"north_m", "east_m", "lat_deg", "lon_deg", "altitude_m"});
     t.waypoints_ned_m.push_back(read_position(node, m.frame));
   }
-  t.waypoint_options.airspeed_mps = v.positive("airspeed_mps");
+  t.waypoint_options.airspeed_mps = v.at("airspeed_mps").in(ranges::speed_mps);
   if (auto turn = v.find("turn_rate_deg_s")) {
-    t.waypoint_options.turn_rate_radps = deg_to_rad(turn->positive());
+    t.waypoint_options.turn_rate_radps =
+        deg_to_rad(turn->in({0.0, ranges::turn_rate_deg_s.hi, "deg/s", true}));
   }
   t.trajectory = wrapped(
       list, "", [&] { return trajectory_from_waypoints(t.waypoints_ned_m, t.waypoint_options); });
@@ -656,7 +708,7 @@ void read_document(const YamlValue& doc, const fs::path& base_dir,
   check_format(doc);
   doc.expect_map({"format", "name", "reference", "vehicle", "layers", "wind", "failure_rates_per_h",
                   "start", "goal", "altitude_limits", "seed", "trajectories", "risk_map",
-                  "planning"});
+                  "planning", "memory"});
   m.name = doc.text("name");
   m.reference = read_reference(doc.at("reference"));
   m.frame = GeoFrame(m.reference);
@@ -668,6 +720,10 @@ void read_document(const YamlValue& doc, const fs::path& base_dir,
     m.altitude_limits = read_altitude_limits(*limits);
   if (auto seed = doc.find("seed"))
     m.seed = seed->unsigned_integer();
+  if (auto memory = doc.find("memory")) {
+    memory->expect_map({"max_gb"});
+    m.max_memory_gb = memory->at("max_gb").in(ranges::memory_gb);
+  }
   if (auto risk_map = doc.find("risk_map"))
     m.risk_map = missions_detail::read_risk_map(*risk_map);
   if (auto planning = doc.find("planning"))
@@ -694,17 +750,14 @@ Mission parse_mission(const std::string& yaml_text, const fs::path& base_dir,
 }
 
 Mission load_mission(const fs::path& file, const MissionLoadOptions& options) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
-    throw FileError(file.string() + ": cannot open the mission file (" + std::strerror(errno) +
-                    ")");
+  std::string text;
+  try {
+    text = read_regular_file(file, kMaxMissionFileBytes);
+  } catch (const FileError& e) {
+    throw FileError(std::string("the mission file: ") + e.what());
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad())
-    throw FileError(file.string() + ": cannot read the mission file");
   const fs::path absolute = fs::absolute(file).lexically_normal();
-  Mission mission = parse_mission(text.str(), absolute.parent_path(), file.string(), options);
+  Mission mission = parse_mission(text, absolute.parent_path(), file.string(), options);
   mission.file = absolute;
   return mission;
 }

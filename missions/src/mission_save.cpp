@@ -243,6 +243,11 @@ std::string mission_to_yaml(const Mission& m, const fs::path& base_dir) {
   emit_number(out, "max_agl_m", m.altitude_limits.max_agl_m);
   out << YAML::EndMap;
   out << YAML::Key << "seed" << YAML::Value << m.seed;
+  if (m.max_memory_gb) {
+    out << YAML::Key << "memory" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    emit_number(out, "max_gb", *m.max_memory_gb);
+    out << YAML::EndMap;
+  }
   missions_detail::write_risk_map(out, m.risk_map);
   missions_detail::write_planning(out, m.planning);
   write_trajectories(out, m);

@@ -10,31 +10,24 @@ RiskMapSpec read_risk_map(const YamlValue& v) {
   v.expect_map({"altitude_m", "airspeed_mps", "cell_m", "threshold_per_h"});
   RiskMapSpec spec;
   if (auto altitude = v.find("altitude_m"))
-    spec.altitude_m = read_distribution(*altitude);
+    spec.altitude_m = read_distribution(*altitude, ranges::altitude_m);
   if (auto airspeed = v.find("airspeed_mps")) {
-    spec.airspeed_mps = read_distribution(*airspeed);
+    spec.airspeed_mps = read_distribution(*airspeed, ranges::speed_or_zero_mps);
     if (spec.airspeed_mps->mean() < 0.0)
       airspeed->fail("the mean airspeed must be >= 0, got " + spec.airspeed_mps->to_string());
   }
   if (auto cell = v.find("cell_m"))
-    spec.cell_m = cell->positive();
-  spec.threshold_per_h = v.positive_or("threshold_per_h", spec.threshold_per_h);
+    spec.cell_m = cell->in(ranges::cell_m);
+  spec.threshold_per_h = v.in_or("threshold_per_h", ranges::risk_per_h, spec.threshold_per_h);
   return spec;
 }
 
 namespace {
 
-std::vector<double> read_positive_list(const YamlValue& list) {
+std::vector<double> read_list_in(const YamlValue& list, const PhysicalRange& range) {
   std::vector<double> values;
   for (const YamlValue& item : list.items(true))
-    values.push_back(item.positive());
-  return values;
-}
-
-std::vector<double> read_number_list(const YamlValue& list) {
-  std::vector<double> values;
-  for (const YamlValue& item : list.items(true))
-    values.push_back(item.number());
+    values.push_back(item.in(range));
   return values;
 }
 
@@ -93,9 +86,9 @@ PlanningSpec read_planning(const YamlValue& v) {
                 "min_primitive_s", "max_lost_mass_fraction"});
   PlanningSpec spec;
   if (auto speeds = v.find("airspeeds_mps"))
-    spec.airspeeds_mps = read_positive_list(*speeds);
+    spec.airspeeds_mps = read_list_in(*speeds, ranges::speed_mps);
   if (auto layers = v.find("altitude_layers_m"))
-    spec.altitude_layers_m = read_number_list(*layers);
+    spec.altitude_layers_m = read_list_in(*layers, ranges::altitude_m);
   if (auto headings = v.find("headings")) {
     const std::uint64_t n = headings->unsigned_integer();
     // The lattice's headings point along small integer offsets that only exist for 4, 8 and 16
@@ -105,15 +98,16 @@ PlanningSpec read_planning(const YamlValue& v) {
     spec.headings = static_cast<unsigned>(n);
   }
   if (auto spacing = v.find("lattice_spacing_m"))
-    spec.lattice_spacing_m = spacing->positive();
-  spec.lambda_per_s = v.non_negative_or("lambda_per_s", spec.lambda_per_s);
+    spec.lattice_spacing_m = spacing->in(ranges::cell_m);
+  spec.lambda_per_s = v.in_or("lambda_per_s", ranges::lambda_per_s, spec.lambda_per_s);
   if (v.has("risk_budget_per_mission") && v.has("risk_budget_per_h"))
     v.fail("give risk_budget_per_mission or risk_budget_per_h, not both");
   if (auto budget = v.find("risk_budget_per_mission"))
-    spec.risk_budget_per_mission = budget->positive();
+    spec.risk_budget_per_mission = budget->in(ranges::risk_per_mission);
   if (auto budget = v.find("risk_budget_per_h"))
-    spec.risk_budget_per_h = budget->positive();
-  spec.terrain_clearance_m = v.non_negative_or("terrain_clearance_m", spec.terrain_clearance_m);
+    spec.risk_budget_per_h = budget->in(ranges::risk_per_h);
+  spec.terrain_clearance_m =
+      v.in_or("terrain_clearance_m", ranges::clearance_m, spec.terrain_clearance_m);
   read_flight_limits(v, spec);
   return spec;
 }

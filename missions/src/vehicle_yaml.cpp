@@ -8,37 +8,23 @@
 namespace riskplan::missions_detail {
 namespace {
 
-enum class Range { positive, non_negative, at_least_one };
-
-double read_in_range(const YamlValue& value, Range range) {
-  switch (range) {
-    case Range::positive:
-      return value.positive();
-    case Range::non_negative:
-      return value.non_negative();
-    case Range::at_least_one:
-      return value.number_in(1.0, std::numeric_limits<double>::max());
-  }
-  return value.number();
-}
-
 // Sets `target` from `key` when present; a complete mapping must have the key unless it is
 // optional (a documented default).
-void read_number(const YamlValue& map, std::string_view key, VehicleKeys keys, Range range,
-                 double& target, bool optional = false) {
+void read_number(const YamlValue& map, std::string_view key, VehicleKeys keys,
+                 const PhysicalRange& range, double& target, bool optional = false) {
   if (keys == VehicleKeys::complete && !optional) {
-    target = read_in_range(map.at(key), range);
+    target = map.at(key).in(range);
   } else if (auto value = map.find(key)) {
-    target = read_in_range(*value, range);
+    target = value->in(range);
   }
 }
 
-void read_dist(const YamlValue& map, std::string_view key, VehicleKeys keys, Distribution& target,
-               bool optional = false) {
+void read_dist(const YamlValue& map, std::string_view key, VehicleKeys keys,
+               const PhysicalRange& range, Distribution& target, bool optional = false) {
   if (keys == VehicleKeys::complete && !optional) {
-    target = read_distribution(map.at(key));
+    target = read_distribution(map.at(key), range);
   } else if (auto value = map.find(key)) {
-    target = read_distribution(*value);
+    target = read_distribution(*value, range);
   }
 }
 
@@ -54,18 +40,18 @@ VehicleType read_type(const YamlValue& value) {
 void read_fixed_wing(const YamlValue& map, VehicleKeys keys, FixedWingParams& p) {
   map.expect_map(
       {"wing_area_m2", "wing_span_m", "cd0", "induced_drag_k", "cl_max", "load_factor_max"});
-  read_number(map, "wing_area_m2", keys, Range::positive, p.wing_area_m2);
-  read_number(map, "wing_span_m", keys, Range::positive, p.wing_span_m);
-  read_number(map, "cd0", keys, Range::non_negative, p.cd0);
-  read_number(map, "induced_drag_k", keys, Range::non_negative, p.induced_drag_k);
-  read_number(map, "cl_max", keys, Range::positive, p.cl_max);
-  read_number(map, "load_factor_max", keys, Range::at_least_one, p.load_factor_max);
+  read_number(map, "wing_area_m2", keys, ranges::area_m2, p.wing_area_m2);
+  read_number(map, "wing_span_m", keys, ranges::length_m, p.wing_span_m);
+  read_number(map, "cd0", keys, ranges::drag_coef, p.cd0);
+  read_number(map, "induced_drag_k", keys, ranges::drag_coef, p.induced_drag_k);
+  read_number(map, "cl_max", keys, ranges::lift_coef, p.cl_max);
+  read_number(map, "load_factor_max", keys, ranges::load_factor, p.load_factor_max);
 }
 
 void read_rotorcraft(const YamlValue& map, VehicleKeys keys, RotorcraftParams& p) {
   map.expect_map({"rotor_radius_m", "rotor_count", "induced_power_factor", "parasite_drag_area_m2",
                   "max_speed_mps"});
-  read_number(map, "rotor_radius_m", keys, Range::positive, p.rotor_radius_m);
+  read_number(map, "rotor_radius_m", keys, ranges::length_m, p.rotor_radius_m);
   const auto count = keys == VehicleKeys::complete ? std::optional(map.at("rotor_count"))
                                                    : map.find("rotor_count");
   if (count) {
@@ -74,9 +60,10 @@ void read_rotorcraft(const YamlValue& map, VehicleKeys keys, RotorcraftParams& p
       count->fail("must be a whole number in [1, 64], got " + count->text());
     p.rotor_count = static_cast<int>(n);
   }
-  read_number(map, "induced_power_factor", keys, Range::at_least_one, p.induced_power_factor, true);
-  read_number(map, "parasite_drag_area_m2", keys, Range::non_negative, p.parasite_drag_area_m2);
-  read_number(map, "max_speed_mps", keys, Range::positive, p.max_speed_mps);
+  read_number(map, "induced_power_factor", keys, ranges::power_factor, p.induced_power_factor,
+              true);
+  read_number(map, "parasite_drag_area_m2", keys, ranges::area_or_zero_m2, p.parasite_drag_area_m2);
+  read_number(map, "max_speed_mps", keys, ranges::speed_mps, p.max_speed_mps);
 }
 
 void read_descent(const YamlValue& map, VehicleKeys keys, DescentParams& d) {
@@ -84,21 +71,23 @@ void read_descent(const YamlValue& map, VehicleKeys keys, DescentParams& d) {
                   "initial_vertical_speed_mps", "glide_speed_mps", "glide_ratio",
                   "parachute_area_m2", "parachute_drag_coef", "parachute_deploy_delay_s",
                   "impact_area_ballistic_m2", "impact_area_glide_m2", "characteristic_radius_m"});
-  read_number(map, "frontal_area_m2", keys, Range::positive, d.frontal_area_m2);
-  read_dist(map, "ballistic_drag_coef", keys, d.ballistic_drag_coef);
-  read_dist(map, "initial_speed_mps", keys, d.initial_speed_mps);
-  read_dist(map, "initial_vertical_speed_mps", keys, d.initial_vertical_speed_mps);
-  read_number(map, "glide_speed_mps", keys, Range::positive, d.glide_speed_mps);
-  read_dist(map, "glide_ratio", keys, d.glide_ratio);
-  read_number(map, "parachute_area_m2", keys, Range::non_negative, d.parachute_area_m2, true);
+  read_number(map, "frontal_area_m2", keys, ranges::area_m2, d.frontal_area_m2);
+  read_dist(map, "ballistic_drag_coef", keys, ranges::drag_coef, d.ballistic_drag_coef);
+  read_dist(map, "initial_speed_mps", keys, ranges::speed_or_zero_mps, d.initial_speed_mps);
+  read_dist(map, "initial_vertical_speed_mps", keys, ranges::vertical_speed_mps,
+            d.initial_vertical_speed_mps);
+  read_number(map, "glide_speed_mps", keys, ranges::speed_mps, d.glide_speed_mps);
+  read_dist(map, "glide_ratio", keys, ranges::glide_ratio, d.glide_ratio);
+  read_number(map, "parachute_area_m2", keys, ranges::area_or_zero_m2, d.parachute_area_m2, true);
   // Without a canopy (area 0) its drag coefficient and delay mean nothing and may be left out.
   const bool has_parachute = d.parachute_area_m2 > 0.0;
-  read_dist(map, "parachute_drag_coef", keys, d.parachute_drag_coef, !has_parachute);
-  read_number(map, "parachute_deploy_delay_s", keys, Range::non_negative,
-              d.parachute_deploy_delay_s, !has_parachute);
-  read_number(map, "impact_area_ballistic_m2", keys, Range::positive, d.impact_area_ballistic_m2);
-  read_number(map, "impact_area_glide_m2", keys, Range::positive, d.impact_area_glide_m2);
-  read_number(map, "characteristic_radius_m", keys, Range::positive, d.characteristic_radius_m);
+  read_dist(map, "parachute_drag_coef", keys, ranges::drag_coef, d.parachute_drag_coef,
+            !has_parachute);
+  read_number(map, "parachute_deploy_delay_s", keys, ranges::delay_s, d.parachute_deploy_delay_s,
+              !has_parachute);
+  read_number(map, "impact_area_ballistic_m2", keys, ranges::area_m2, d.impact_area_ballistic_m2);
+  read_number(map, "impact_area_glide_m2", keys, ranges::area_m2, d.impact_area_glide_m2);
+  read_number(map, "characteristic_radius_m", keys, ranges::length_m, d.characteristic_radius_m);
 }
 
 // The section for the vehicle's own type is read; the other type's section is refused so that
@@ -124,16 +113,18 @@ void read_performance(const YamlValue& value, VehicleKeys keys, Vehicle& v) {
 
 }  // namespace
 
-Distribution read_distribution(const YamlValue& value) {
+Distribution read_distribution(const YamlValue& value, const PhysicalRange& range) {
+  // The spread may not exceed the width of the range, so mean + k std stays far from overflow.
+  const PhysicalRange spread{0.0, range.hi - range.lo, range.unit};
   Distribution d;
   if (value.is_scalar()) {
-    d = Distribution::fixed(value.number());
+    d = Distribution::fixed(value.in(range));
   } else if (value.is_map() && value.has("mean")) {
     value.expect_map({"mean", "std"});
-    d = Distribution::normal(value.number("mean"), value.non_negative("std"));
+    d = Distribution::normal(value.at("mean").in(range), value.at("std").in(spread));
   } else if (value.is_map() && (value.has("min") || value.has("max"))) {
     value.expect_map({"min", "max"});
-    d = Distribution::uniform(value.number("min"), value.number("max"));
+    d = Distribution::uniform(value.at("min").in(range), value.at("max").in(range));
     if (d.b < d.a)
       value.fail("max must be >= min, got " + d.to_string());
   } else {
@@ -152,10 +143,10 @@ void read_vehicle_into(const YamlValue& value, VehicleKeys keys, Vehicle& v) {
     value.fail("the vehicle name must not be empty");
   if (complete || value.has("type"))
     v.type = read_type(value.at("type"));
-  read_number(value, "mass_kg", keys, Range::positive, v.mass_kg);
-  read_number(value, "max_power_w", keys, Range::positive, v.max_power_w);
-  read_number(value, "cruise_speed_mps", keys, Range::positive, v.cruise_speed_mps);
-  read_number(value, "endurance_s", keys, Range::non_negative, v.endurance_s, true);
+  read_number(value, "mass_kg", keys, ranges::mass_kg, v.mass_kg);
+  read_number(value, "max_power_w", keys, ranges::power_w, v.max_power_w);
+  read_number(value, "cruise_speed_mps", keys, ranges::speed_mps, v.cruise_speed_mps);
+  read_number(value, "endurance_s", keys, ranges::duration_or_zero_s, v.endurance_s, true);
   read_performance(value, keys, v);
   if (complete || value.has("descent"))
     read_descent(value.at("descent"), keys, v.descent);

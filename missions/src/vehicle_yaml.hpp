@@ -25,8 +25,9 @@ void read_vehicle_into(const YamlValue& value, VehicleKeys keys, Vehicle& vehicl
 /// A complete vehicle mapping.
 Vehicle read_vehicle(const YamlValue& value);
 
-/// A distribution: a number (fixed), {mean, std} (normal) or {min, max} (uniform).
-Distribution read_distribution(const YamlValue& value);
+/// A distribution: a number (fixed), {mean, std} (normal) or {min, max} (uniform). The number,
+/// mean, min and max must lie in `range`, the std in [0, range width].
+Distribution read_distribution(const YamlValue& value, const PhysicalRange& range);
 
 /// Writes a complete vehicle mapping that read_vehicle reads back to an equal Vehicle.
 void write_vehicle(YAML::Emitter& out, const Vehicle& vehicle);

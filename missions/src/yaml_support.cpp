@@ -172,6 +172,7 @@ std::vector<YamlValue> YamlValue::items(bool non_empty) const {
 double YamlValue::number() const {
   if (!node_.IsScalar())
     fail("expected a number, got " + described());
+  refuse_quoted("a number");
   const auto value = parse_double(node_.Scalar());
   if (!value)
     fail("expected a number, got " + described());
@@ -202,6 +203,24 @@ double YamlValue::number_in(double lo, double hi) const {
   return value;
 }
 
+double YamlValue::in(const PhysicalRange& range) const {
+  const double value = number();
+  if (!range.contains(value))
+    fail("must be in " + range.describe() + ", got " + described());
+  return value;
+}
+
+double YamlValue::in_or(std::string_view key, const PhysicalRange& range, double fallback) const {
+  const auto value = find(key);
+  return value ? value->in(range) : fallback;
+}
+
+// yaml-cpp tags a quoted scalar "!" and a plain one "?": only plain scalars are numbers.
+void YamlValue::refuse_quoted(const std::string& expected) const {
+  if (node_.Tag() == "!")
+    fail("expected " + expected + ", got the quoted text " + described() + "; remove the quotes");
+}
+
 std::string YamlValue::text() const {
   if (!node_.IsScalar())
     fail("expected text, got " + described());
@@ -211,6 +230,7 @@ std::string YamlValue::text() const {
 std::uint64_t YamlValue::unsigned_integer() const {
   if (!node_.IsScalar())
     fail("expected a whole number >= 0, got " + described());
+  refuse_quoted("a whole number");
   const std::string& s = node_.Scalar();
   std::uint64_t value = 0;
   const auto result = std::from_chars(s.data(), s.data() + s.size(), value);

@@ -13,6 +13,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "riskplan/core/physical_ranges.hpp"
+
 namespace riskplan::missions_detail {
 
 /// Parses YAML text. Throws FileError "<file>:<line>:<column>: YAML syntax error: ..." for text
@@ -54,7 +56,8 @@ class YamlValue {
   /// with `non_empty`, when it has no elements.
   std::vector<YamlValue> items(bool non_empty) const;
 
-  /// A finite number. Refuses non-numbers and NaN/inf (".nan", ".inf") naming the value.
+  /// A finite number. Refuses non-numbers, NaN/inf (".nan", ".inf") and quoted scalars ("25"
+  /// is text in YAML, and a number written as text is most likely a mistake) naming the value.
   double number() const;
   /// A finite number >= 0.
   double non_negative() const;
@@ -62,6 +65,10 @@ class YamlValue {
   double positive() const;
   /// A finite number in [lo, hi].
   double number_in(double lo, double hi) const;
+  /// A number in a documented physical range; refused naming the key, the range and its unit.
+  double in(const PhysicalRange& range) const;
+  /// Optional key in a range, or `fallback` when absent.
+  double in_or(std::string_view key, const PhysicalRange& range, double fallback) const;
   /// A scalar read as text. Refuses mappings, sequences and null.
   std::string text() const;
   /// A non-negative integer written in decimal digits, at most 2^64 - 1.
@@ -81,6 +88,7 @@ class YamlValue {
             YAML::Mark fallback_mark);
   std::string child_path(std::string_view key) const;
   std::string described() const;
+  void refuse_quoted(const std::string& expected) const;
 
   YAML::Node node_;
   std::string path_;

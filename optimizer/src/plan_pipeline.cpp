@@ -195,10 +195,8 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
   po.limits = problem_.limits;
   // One airspeed band for the lattice and the NLP: the library resolved the band's open ends
   // ("from the vehicle", 0) with the bank and power reserve in mind; the NLP keeps that band.
-  // The lattice's end speeds equal the band's ends up to rounding (measured 4e-15 m/s above the
-  // top); 1e-12 relative (3e-11 m/s) admits that start and nothing a pilot could notice.
-  po.limits.min_airspeed_mps = library_->min_airspeed_mps() * (1.0 - 1e-12);
-  po.limits.max_airspeed_mps = library_->max_airspeed_mps() * (1.0 + 1e-12);
+  po.limits.min_airspeed_mps = library_->min_airspeed_mps();
+  po.limits.max_airspeed_mps = library_->max_airspeed_mps();
   if (budget) {
     po.risk_budget_per_mission = budget->per_mission;
     po.risk_budget_per_h = budget->per_h;

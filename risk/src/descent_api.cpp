@@ -156,10 +156,19 @@ QuantitySummary summarize(std::vector<double> v) {
   return {sum / static_cast<double>(v.size()), quantile(0.5), quantile(0.05), quantile(0.95)};
 }
 
-DescentSummary summarize_descent(const DescentRequest& r, std::size_t samples, std::uint64_t seed) {
+double descent_summary_bytes(double samples) {
+  // Per draw: the sample, its result (twice: the vector may double while growing) and one
+  // value of the column being summarised.
+  const double per_draw = double(sizeof(ImpactSample) + 2 * sizeof(DescentResult) + sizeof(double));
+  return bytes_for(samples, per_draw);
+}
+
+DescentSummary summarize_descent(const DescentRequest& r, std::size_t samples, std::uint64_t seed,
+                                 const MemoryBudget& budget) {
   r.validate();
   if (samples == 0)
     throw InputError("--samples must be >= 1, got 0");
+  budget.require(descent_summary_bytes(double(samples)), "--samples", std::to_string(samples));
   std::vector<DescentResult> results;
   DescentSummary out;
   out.samples = samples;

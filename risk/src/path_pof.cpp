@@ -443,7 +443,13 @@ EventPlan plan_event(DescentEvent e, const PathPofOptions& o, const Trajectory& 
   EventPlan plan;
   plan.event = e;
   plan.rate_per_h = rate_per_h(scene.failure_rates, e);
-  plan.samples = sample_path(trajectory, scene.layers, o.event(e).sample_spacing_m);
+  try {
+    plan.samples = sample_path(trajectory, scene.layers, o.event(e).sample_spacing_m);
+  } catch (const InputError& err) {
+    throw InputError("path POF, " + std::string(to_string(e)) + " samples every " +
+                     format_exact(o.event(e).sample_spacing_m) + " m (--pof-spacing " +
+                     std::string(to_string(e)) + "=M): " + err.what());
+  }
   if (plan.rate_per_h == 0.0)
     return plan;
   plan.model.emplace(make_event_model(e, o, scene, rho));

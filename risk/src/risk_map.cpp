@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/risk/ballistic.hpp"
 #include "riskplan/risk/descent.hpp"
 #include "riskplan/risk/fft_convolution.hpp"
@@ -505,6 +506,57 @@ void run_parallel(std::size_t n, unsigned threads, const std::function<void(std:
 
 enum class Method { fft, direct };
 
+// Map grids held at once per map cell: 5 resampled layers, the no-fly and obstacle masks, 7 per
+// event (risk, p_impact, energy, sheltering, p_fatality, lost mass, one temporary) and the total,
+// blocked and final maps, as doubles: the floor below which no map can be computed.
+constexpr double kMapGridsPerCell = 5 + 2 + 7 * 4 + 3;
+// One event's FFT correlation per padded cell: two real buffers and up to four half spectra
+// (kernel, density, kernel x area, sheltering) of complex doubles, i.e. 2 x 8 + 4 x 8 bytes.
+constexpr double kFftBytesPerPaddedCell = 48.0;
+// Peak memory per map cell of a whole map, measured (peak resident size of `mission-planner map`
+// on coastal_town at 2, 1 and 0.5 m cells: 597 MB for 250000 cells, 2.18 GB for 1e6, 6.4 GB for
+// 4e6, i.e. 2.4, 2.2 and 1.6 kB per cell). More than the grids above, because the flyaway kernel
+// spans twice the map in each direction (4 map sizes, 9 padded) and kernels shrink in metres but
+// not in cells with the map cell. 2.6 kB is the largest measured value plus 8%.
+constexpr double kMeasuredBytesPerMapCell = 2600.0;
+
+// The event's kernel; a kernel too large for max_kernel_cells is refused naming the cell's source.
+std::optional<ImpactKernel> kernel_named(DescentEvent event, const Vehicle& v, const Wind& wind,
+                                         const RiskMapOptions& o, const GridGeometry& g) {
+  try {
+    return map_kernel_on(event, v, wind, o, g);
+  } catch (const InputError& e) {
+    throw InputError(o.cell_m_source + " = " + format_exact(g.cell_m) + ": the " +
+                     std::string(to_string(event)) +
+                     " kernel (its extent follows the wind and "
+                     "the altitude): " +
+                     e.what());
+  }
+}
+
+unsigned parallel_events(unsigned threads) {
+  const unsigned t = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
+  return std::min(t, 4u);
+}
+
+std::string cell_text(const RiskMapOptions& o, const GridGeometry& src) {
+  return format_exact(o.cell_m > 0.0 ? o.cell_m : src.cell_m) +
+         (o.cell_m > 0.0 ? std::string() : " (the population layer's cell)");
+}
+
+// The event's FFT with its actual kernel, all events at once, against the budget.
+void require_fft_memory(const RiskMapOptions& o, const GridGeometry& g, const GridGeometry& kernel,
+                        DescentEvent event) {
+  const double padded =
+      (double(g.rows) + double(kernel.rows)) * (double(g.cols) + double(kernel.cols));
+  const double bytes = double(g.size()) * kMapGridsPerCell * 8.0 +
+                       double(parallel_events(o.threads)) * kFftBytesPerPaddedCell * padded;
+  o.memory.require(bytes,
+                   o.cell_m_source + " with the " + std::string(to_string(event)) + " kernel of " +
+                       std::to_string(kernel.rows) + " x " + std::to_string(kernel.cols) + " cells",
+                   format_exact(g.cell_m));
+}
+
 RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const FailureRates& rates,
                 const RiskMapOptions& o, Method method,
                 const std::optional<std::vector<CellIndex>>& only,
@@ -514,6 +566,9 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
   v.validate();
   wind.validate();
   validate_rates(rates);
+  in.validate();
+  o.memory.require(risk_map_bytes(in.geometry(), o.cell_m, parallel_events(o.threads)),
+                   o.cell_m_source, cell_text(o, in.geometry()));
   RiskMap map;
   map.flight_altitude_m = o.altitude_m.mean();
   MapLayers ml = map_layers(in, o.cell_m, map.flight_altitude_m);
@@ -551,12 +606,14 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
     const DescentEvent event = kMapEvents[e];
     EventMap& m = map.events[e];
     m = empty_event(event, failure_rate_per_h(rates, event), g);
-    const auto kernel = map_kernel_on(event, v, wind, o, g);
+    const auto kernel = kernel_named(event, v, wind, o, g);
     if (!kernel) {
       m.modelled = false;
       advance(method == Method::fft ? 1 : cells.size());
       return;
     }
+    if (method == Method::fft)
+      require_fft_memory(o, g, kernel->geometry(), event);
     m.kernel_mass = kernel->mass();
     m.kernel_rows = kernel->geometry().rows;
     m.kernel_cols = kernel->geometry().cols;
@@ -586,6 +643,19 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
 }
 
 }  // namespace
+
+double risk_map_bytes(const GridGeometry& layers, double cell_m, unsigned parallel) {
+  const double cell = cell_m > 0.0 ? cell_m : layers.cell_m;
+  const double rows = std::ceil(layers.cell_m * double(layers.rows) / cell);
+  const double cols = std::ceil(layers.cell_m * double(layers.cols) / cell);
+  // Resampling also holds one source-rows x map-cols pass per layer.
+  const double resample = double(layers.rows) * cols * 8.0;
+  const double cells = rows * cols;
+  // The measured peak holds up to 4 events in flight; fewer threads need less FFT memory.
+  const double fft_saved =
+      double(4u - std::clamp(parallel, 1u, 4u)) * kFftBytesPerPaddedCell * cells;
+  return cells * kMeasuredBytesPerMapCell - fft_saved + resample;
+}
 
 std::optional<ImpactKernel> risk_map_kernel(DescentEvent event, const Vehicle& vehicle,
                                             const Wind& wind, const RiskMapOptions& options,

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "mission_fixture.hpp"
 #include "riskplan/core/error.hpp"
@@ -123,11 +124,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"inf_duration", "duration_s: 10}", "duration_s: .inf}", 15,
                  "trajectories[0].primitives[0].duration_s", "finite"},
         BadInput{"negative_wind_speed", "speed_mps: 5}", "speed_mps: -5}", 7, "wind.speed_mps",
-                 "must be >= 0, got '-5'"},
+                 "must be in [0, 100] m/s, got '-5'"},
         BadInput{"negative_airspeed", "airspeed_mps: 20", "airspeed_mps: -20", 15,
-                 "trajectories[0].primitives[0].airspeed_mps", "must be >= 0, got '-20'"},
+                 "trajectories[0].primitives[0].airspeed_mps",
+                 "must be in [0, 300] m/s, got '-20'"},
         BadInput{"negative_duration", "duration_s: 10}", "duration_s: -10}", 15,
-                 "trajectories[0].primitives[0].duration_s", "must be > 0, got '-10'"},
+                 "trajectories[0].primitives[0].duration_s",
+                 "must be in (0, 1000000] s, got '-10'"},
         BadInput{"negative_failure_rate", "ballistic: 1e-4", "ballistic: -1e-4", 8,
                  "failure_rates_per_h.ballistic", "'-1e-4'"},
         BadInput{"unknown_vehicle", "vehicle: Talon", "vehicle: Talonn", 4,
@@ -170,7 +173,31 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"position_twice", "north_m: 100, east_m: 100,",
                  "north_m: 100, east_m: 100, lat_deg: 44.4, lon_deg: 8.9,", 9, "start", "not both"},
         BadInput{"duplicate_key", "seed: 7\n", "seed: 7\nseed: 8\n", 12, "duplicate key 'seed'",
-                 "seed"}),
+                 "seed"},
+        // Documented ranges (missions/README.md, "Accepted ranges"): no overflow downstream.
+        BadInput{"huge_wind", "speed_mps: 5}", "speed_mps: 1e20}", 7, "wind.speed_mps",
+                 "must be in [0, 100] m/s, got '1e20'"},
+        BadInput{"huge_wind_std", "speed_mps: 5}", "speed_mps: 5, speed_std_mps: 1e9}", 7,
+                 "wind.speed_std_mps", "[0, 50] m/s, got '1e9'"},
+        BadInput{"huge_mass", "vehicle: Talon",
+                 "vehicle: {catalogue: Talon, override: {mass_kg: 1e308}}", 4,
+                 "vehicle.override.mass_kg", "must be in (0, 10000] kg, got '1e308'"},
+        BadInput{"huge_failure_rate", "ballistic: 1e-4", "ballistic: 1e300", 8,
+                 "failure_rates_per_h.ballistic", "[0, 100] per flight hour, got '1e300'"},
+        BadInput{"huge_lambda", "seed: 7\n", "seed: 7\nplanning: {lambda_per_s: 1e308}\n", 12,
+                 "planning.lambda_per_s", "must be in [0, 1000] per s, got '1e308'"},
+        BadInput{"huge_altitude", "altitude_m: 50, heading_deg: 90}",
+                 "altitude_m: 1e300, heading_deg: 90}", 9, "start.altitude_m",
+                 "[-1000, 20000] m, got '1e300'"},
+        BadInput{"huge_duration", "duration_s: 10}", "duration_s: 1e300}", 15,
+                 "trajectories[0].primitives[0].duration_s", "(0, 1000000] s, got '1e300'"},
+        BadInput{"quoted_number", "speed_mps: 5}", "speed_mps: \"25\"}", 7, "wind.speed_mps",
+                 "expected a number, got the quoted text '25'"},
+        BadInput{"quoted_seed", "seed: 7", "seed: '7'", 11, "seed", "quoted text '7'"},
+        BadInput{"memory_zero", "seed: 7\n", "seed: 7\nmemory: {max_gb: 0}\n", 12, "memory.max_gb",
+                 "(0, 1000000] GB, got '0'"},
+        BadInput{"memory_unknown_key", "seed: 7\n", "seed: 7\nmemory: {max_mb: 5}\n", 12,
+                 "memory.max_mb", "allowed keys here: max_gb"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.label); });
 
 TEST(MissionLoad, YamlSyntaxErrorNamesFileLineAndColumn) {
@@ -182,6 +209,55 @@ TEST(MissionLoad, YamlSyntaxErrorNamesFileLineAndColumn) {
     EXPECT_THAT(std::string(e.what()), StartsWith((folder / "mission.yaml").string() + ":"));
     EXPECT_THAT(std::string(e.what()), HasSubstr("YAML syntax error"));
   }
+}
+
+TEST(MissionLoad, MemoryBudgetKeyIsRead) {
+  const MissionFolder folder;
+  EXPECT_FALSE(folder.load(base_mission_yaml()).max_memory_gb);
+  const Mission m =
+      folder.load(replaced(base_mission_yaml(), "seed: 7\n", "seed: 7\nmemory: {max_gb: 2.5}\n"));
+  ASSERT_TRUE(m.max_memory_gb);
+  EXPECT_EQ(*m.max_memory_gb, 2.5);
+}
+
+TEST(MissionLoad, DeviceAsMissionFileIsRefusedAtOnce) {
+  // /dev/zero never ends: reading it "until the end" would fill the memory.
+  try {
+    load_mission("/dev/zero");
+    FAIL() << "/dev/zero loaded";
+  } catch (const FileError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/dev/zero"));
+    EXPECT_THAT(e.what(), HasSubstr("not a regular file"));
+  }
+}
+
+TEST(MissionLoad, MissionFileAboveTheSizeLimitIsRefused) {
+  const MissionFolder folder;
+  const auto file = folder / "big.yaml";
+  {
+    std::ofstream out(file);
+    out << base_mission_yaml() << "# " << std::string(kMaxMissionFileBytes, 'x') << "\n";
+  }
+  try {
+    load_mission(file);
+    FAIL() << "a mission above the limit loaded";
+  } catch (const FileError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("big.yaml"));
+    EXPECT_THAT(e.what(), HasSubstr("limit"));
+  }
+}
+
+TEST(MissionLoad, PopulationOutOfRangeNamesFileCellAndValue) {
+  const MissionFolder folder;
+  std::string asc = test::uniform_asc(10, 10, 100.0, 10.0);
+  asc = replaced(asc, "10 10 10", "1e308 10 10");
+  test::write_text(folder / "huge.asc", asc);
+  const std::string message =
+      folder.error_of(replaced(base_mission_yaml(), "file: pop.asc, units: people_per_hectare",
+                               "file: huge.asc, units: people_per_cell"));
+  EXPECT_THAT(message, HasSubstr("huge.asc"));
+  EXPECT_THAT(message, HasSubstr("row 0, col 0"));
+  EXPECT_THAT(message, HasSubstr("[0, 100] people/m^2"));
 }
 
 TEST(MissionLoad, MissingMissionFileIsFileError) {
@@ -230,16 +306,16 @@ TEST(MissionLoad, MismatchedRasterGridsNameBothLayersAndGrids) {
   EXPECT_THAT(message, HasSubstr(sheltering.describe()));
 }
 
-TEST(MissionLoad, LayerValuesOutOfRangeAreRefusedThroughLayersValidate) {
+TEST(MissionLoad, LayerValuesOutOfRangeAreRefusedNamingTheFileAndCell) {
   const MissionFolder folder;
   test::write_text(folder / "shelter.asc", test::uniform_asc(10, 10, 100.0, 12.0));
   const std::string message =
       folder.error_of(replaced(base_mission_yaml(), "layers: {crs: local,\n",
                                "layers: {crs: local,\n  sheltering: {file: shelter.asc},\n"));
-  // At the layers mapping, which opens on line 5.
-  EXPECT_THAT(message, StartsWith(at_line(folder, 5)));
-  EXPECT_THAT(message, HasSubstr("layers: "));
-  EXPECT_THAT(message, HasSubstr("shelter"));
+  // At the layer's file entry (line 6), with the cell, its value and the accepted range.
+  EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
+  EXPECT_THAT(message, HasSubstr("layers.sheltering.file: layer file 'shelter.asc': cell (row 0, "
+                                 "col 0) holds 12, outside the accepted range [0, 10]"));
 }
 
 TEST(MissionLoad, VectorObstaclesNeedAValueField) {
@@ -249,7 +325,8 @@ TEST(MissionLoad, VectorObstaclesNeedAValueField) {
       folder.error_of(replaced(base_mission_yaml(), "layers: {crs: local,\n",
                                "layers: {crs: local,\n  obstacles: {file: b.geojson},\n"));
   EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
-  EXPECT_THAT(message, HasSubstr("layers.obstacles: vector obstacles need value_field"));
+  EXPECT_THAT(message,
+              HasSubstr("layers.obstacles: vector obstacles ('b.geojson') need value_field"));
 }
 
 TEST(MissionLoad, TerrainCountsInTheAltitudeAboveGround) {
@@ -394,7 +471,7 @@ TEST(MissionLoad, CatalogueVehicleWithOverride) {
       folder.error_of(replaced(base_mission_yaml(), "vehicle: Talon",
                                "vehicle: {catalogue: Talon, override: {mass_kg: -4.5}}"));
   EXPECT_THAT(message, StartsWith(at_line(folder, 4)));
-  EXPECT_THAT(message, HasSubstr("vehicle.override.mass_kg: must be > 0"));
+  EXPECT_THAT(message, HasSubstr("vehicle.override.mass_kg: must be in (0, 10000] kg, got '-4.5'"));
 }
 
 TEST(MissionLoad, InlineVehicleIsReadInFull) {

@@ -93,7 +93,7 @@ TEST(VehicleYaml, RotorCountMustBeAWholeNumber) {
 
 TEST(VehicleYaml, DistributionsAreCheckedWithTheirKey) {
   EXPECT_THAT(error_reading(with("{mean: 0.7, std: 0.2}", "{mean: 0.7, std: -0.2}")),
-              HasSubstr("v.yaml:9:41: descent.ballistic_drag_coef.std: must be >= 0"));
+              HasSubstr("v.yaml:9:41: descent.ballistic_drag_coef.std: must be in [0, 10], got '-0.2'"));
   EXPECT_THAT(error_reading(with("{min: 0, max: 12}", "{min: 5, max: 1}")),
               HasSubstr("descent.initial_speed_mps: max must be >= min"));
   EXPECT_THAT(error_reading(with("{min: 0, max: 12}", "{min: 0, mean: 12}")),
@@ -117,7 +117,7 @@ TEST(VehicleYaml, VehicleValidateMessageGetsFileAndLine) {
 
 TEST(VehicleYaml, NegativeAndNonFiniteValuesAreRefused) {
   EXPECT_THAT(error_reading(with("mass_kg: 1.2", "mass_kg: -1.2")),
-              HasSubstr("v.yaml:3:10: mass_kg: must be > 0, got '-1.2'"));
+              HasSubstr("v.yaml:3:10: mass_kg: must be in (0, 10000] kg, got '-1.2'"));
   EXPECT_THAT(error_reading(with("max_power_w: 300", "max_power_w: .inf")),
               HasSubstr("max_power_w: must be a finite number, got '.inf'"));
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <new>
 #include <sstream>
@@ -56,6 +57,39 @@ void add_common_options(CLI::App& command, CommonOptions& options) {
                    0, UINT64_MAX);
   add_whole_option(command, "--threads", options.threads,
                    "Worker threads, 0 to 1024 (default 0: one per core)", 0, 1024);
+  add_number_option(command, "--max-memory-gb", options.max_memory_gb,
+                    "Memory budget of the run [GB] (default: the mission's memory.max_gb, else "
+                    "half of the machine's memory); inputs that would need more are refused "
+                    "before anything is allocated",
+                    Domain::positive)
+      ->check(in_range(riskplan::ranges::memory_gb));
+}
+
+CLI::Validator in_range(const riskplan::PhysicalRange& range) {
+  return CLI::Validator(
+      [range](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (text.empty() || end != text.c_str() + text.size())
+          return "'" + text + "' is not a number";
+        if (!range.contains(value))
+          return text + " is outside the accepted range " + range.describe();
+        return {};
+      },
+      range.describe());
+}
+
+riskplan::MemoryBudget CommonOptions::budget(const riskplan::Mission* mission) const {
+  if (max_memory_gb)
+    return riskplan::MemoryBudget::from_gb(*max_memory_gb, "--max-memory-gb");
+  if (mission && mission->max_memory_gb)
+    return riskplan::MemoryBudget::from_gb(*mission->max_memory_gb, "memory.max_gb");
+  return riskplan::MemoryBudget::machine_default();
+}
+
+void require_option_in(double value, const riskplan::PhysicalRange& range,
+                       const std::string& option) {
+  riskplan::require_in_range(value, range, option);
 }
 
 unsigned CommonOptions::thread_count() const {
@@ -103,12 +137,55 @@ int run_guarded(const CommonOptions& options, const std::function<int()>& body) 
 }
 
 void print_json(const nlohmann::json& object) {
+  require_finite_json(object, "the JSON result");
   std::cout << object.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
 }
 
-nlohmann::json number_or_null(double value) {
+namespace {
+
+struct NonFinite {
+  std::string path;
+  double value = 0.0;
+};
+
+// The path and value of the first non-finite number below `node`, or nothing.
+std::optional<NonFinite> non_finite_path(const nlohmann::json& node, const std::string& path) {
+  if (node.is_number_float() && !std::isfinite(node.get<double>()))
+    return NonFinite{path, node.get<double>()};
+  if (node.is_object()) {
+    for (const auto& [key, value] : node.items()) {
+      if (auto bad = non_finite_path(value, path.empty() ? key : path + "." + key))
+        return bad;
+    }
+  }
+  if (node.is_array()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      if (auto bad = non_finite_path(node[i], path + "[" + std::to_string(i) + "]"))
+        return bad;
+    }
+  }
+  return std::nullopt;
+}
+
+std::string non_finite_message(const std::string& what, double value) {
+  return what + " is " + format_number(value) +
+         ", not a finite number; the inputs are outside the range the models hold for "
+         "(missions/README.md, \"Accepted ranges\")";
+}
+
+}  // namespace
+
+void require_finite_json(const nlohmann::json& object, const std::string& stage) {
+  if (const auto bad = non_finite_path(object, ""))
+    throw riskplan::Error(non_finite_message(stage + ": '" + bad->path + "'", bad->value));
+}
+
+void require_finite_result(double value, const std::string& stage) {
   if (!std::isfinite(value))
-    return nullptr;
+    throw riskplan::Error(non_finite_message(stage, value));
+}
+
+nlohmann::json number_or_null(double value) {
   return value;
 }
 
@@ -225,6 +302,19 @@ riskplan::Distribution parse_distribution(const std::string& text, const std::st
   }
   d.validate(option);
   return d;
+}
+
+void require_distribution_in(const riskplan::Distribution& d, const riskplan::PhysicalRange& range,
+                             const std::string& option) {
+  using Kind = riskplan::Distribution::Kind;
+  require_option_in(d.a, range,
+                    option + (d.kind == Kind::fixed    ? std::string()
+                              : d.kind == Kind::normal ? std::string(" (mean)")
+                                                       : std::string(" (low bound)")));
+  if (d.kind == Kind::normal)
+    require_option_in(d.b, {0.0, range.hi - range.lo, range.unit}, option + " (std)");
+  if (d.kind == Kind::uniform)
+    require_option_in(d.b, range, option + " (high bound)");
 }
 
 std::string format_number(double value, int digits) {

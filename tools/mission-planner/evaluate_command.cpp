@@ -390,7 +390,8 @@ void register_evaluate_command(CLI::App& app, int& exit_code) {
   add_evaluator_options(*cmd, args->evaluator);
   add_limit_option(
       *cmd, "--max-risk", args->max_risk_per_h,
-      "Limit on fatalities per flight hour (e.g. 1e-6): exit code 1 when a trajectory is above");
+      "Limit on fatalities per flight hour (e.g. 1e-6): exit code 1 when a trajectory is above")
+      ->check(in_range(ranges::risk_per_h));
   add_number_option(*cmd, "--lost-mass-tolerance", args->lost_mass_tolerance,
                     "Warn on stderr when more than this share of a primitive's or an event's "
                     "impact probability falls off the map (risk there is not counted)",

@@ -22,6 +22,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Ranges of the SIF's navigation errors: one standard deviation of height or cross-track
+// position [m] and of a speed [m/s]; far above any navigation system, far below overflow.
+constexpr PhysicalRange kSigmaLengthM{0.0, 1e4, "m"};
+constexpr PhysicalRange kSigmaSpeedMps{0.0, 100.0, "m/s"};
+// The SIF draws all its samples at once (5 doubles each) and reuses them: 1e7 draws hold
+// 400 MB, above which a Monte Carlo estimate gains nothing measurable anyway.
+constexpr std::size_t kMaxSifSamples = 10'000'000;
+
 void note(const CommonOptions& common, const std::string& text) {
   if (!common.quiet)
     std::cerr << "mission-planner: " << text << "\n";
@@ -167,6 +175,10 @@ RiskMapOptions risk_map_options(const Mission& m, const CommonOptions& common,
   RiskMapOptions o = api::risk_map_options(m);
   o.cell_m = cell_m.value_or(o.cell_m);
   o.threads = common.thread_count();
+  o.memory = common.budget(&m);
+  o.cell_m_source = cell_m                  ? "--cell-m"
+                    : m.risk_map.cell_m > 0 ? "risk_map.cell_m"
+                                            : "the map cell (risk_map.cell_m absent)";
   return o;
 }
 
@@ -196,21 +208,26 @@ void add_evaluator_options(CLI::App& cmd, EvaluatorArgs& args) {
       ->capture_default_str();
   add_number_option(cmd, "--sigma-h", args.sif.sigma_altitude_m, "SIF: height error sigma_h [m]",
                     Domain::non_negative)
+      ->check(in_range(kSigmaLengthM))
       ->capture_default_str();
   add_number_option(cmd, "--sigma-v", args.sif.sigma_airspeed_mps, "SIF: speed error sigma_V [m/s]",
                     Domain::non_negative)
+      ->check(in_range(kSigmaSpeedMps))
       ->capture_default_str();
   add_number_option(cmd, "--sigma-hdot", args.sif.sigma_climb_rate_mps,
                     "SIF: climb-rate error sigma_hdot [m/s]", Domain::non_negative)
+      ->check(in_range(kSigmaSpeedMps))
       ->capture_default_str();
   add_number_option(cmd, "--sigma-s", args.sif.sigma_cross_track_m,
                     "SIF: cross-track position error sigma_s [m]", Domain::non_negative)
+      ->check(in_range(kSigmaLengthM))
       ->capture_default_str();
   add_number_option(cmd, "--sigma-vs", args.sif.sigma_cross_speed_mps,
                     "SIF: cross-track speed error sigma_v [m/s]", Domain::non_negative)
+      ->check(in_range(kSigmaSpeedMps))
       ->capture_default_str();
-  add_whole_option(cmd, "--samples", args.sif.samples, "SIF: Monte Carlo draws per state", 1,
-                   UINT64_MAX)
+  add_whole_option(cmd, "--samples", args.sif.samples, "SIF: Monte Carlo draws per state", 2,
+                   kMaxSifSamples)
       ->capture_default_str();
   cmd.add_option("--tail", args.tail,
                  "SIF: the 1.1% outside 3 sigma: spread over the rings or drop")

@@ -249,6 +249,7 @@ void register_export_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   add_number_option(*cmd, "--sample-step-m", args->sample_step_m,
                     "Spacing of the sampled track (GeoJSON, KML, sample CSV) [m]", Domain::positive)
+      ->check(in_range(ranges::cell_m))
       ->capture_default_str();
   add_evaluator_options(*cmd, args->evaluator);
   add_common_options(*cmd, args->common);

@@ -95,9 +95,11 @@ void register_import_command(CLI::App& app, int& exit_code) {
   add_number_option(*cmd, "--airspeed-mps", args->airspeed_mps,
                     "Airspeed along the route [m/s] (default: the file's first speed, else the "
                     "vehicle's cruise speed)",
-                    Domain::positive);
+                    Domain::positive)
+      ->check(in_range(ranges::speed_mps));
   add_number_option(*cmd, "--turn-rate-deg-s", args->turn_rate_deg_s,
                     "Turn rate of the fly-by arcs [deg/s]", Domain::positive)
+      ->check(in_range({0.0, ranges::turn_rate_deg_s.hi, "deg/s", true}))
       ->capture_default_str();
   cmd->add_option("--geoid", args->geoid_file,
                   "EGM96 geoid grid for items in AMSL or relative to an AMSL home (frames 0, 3)")

@@ -194,6 +194,7 @@ int run_map(const MapArgs& args) {
     map = compute_risk_map(m.layers, m.vehicle, m.wind, m.failure_rates, options,
                            [&bar](std::size_t, std::size_t) { bar.advance(); });
   }
+  require_finite_json(summary_json(map, m, {}), "the risk map summary");
   args.common.stage("writing the maps");
   OutputSet outputs(inputs_of(m, args.common));
   std::vector<fs::path> files = write_rasters(map, m, dir, outputs);
@@ -223,7 +224,8 @@ void register_map_command(CLI::App& app, int& exit_code) {
   add_number_option(
       *cmd, "--cell-m", args->cell_m,
       "Map cell side [m] (default: risk_map.cell_m of the mission, else the population cell)",
-      Domain::positive);
+      Domain::positive)
+      ->check(in_range(ranges::cell_m));
   cmd->add_flag("--no-png", args->no_png, "Write the GeoTIFFs only");
   add_whole_option(*cmd, "--png-size", args->png_pixels, "Longer side of the PNG maps [pixels]", 64,
                    8000)

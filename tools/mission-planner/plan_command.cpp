@@ -65,6 +65,7 @@ std::vector<double> parse_lambdas(const std::string& text) {
     }
     if (used != item.size() || !std::isfinite(v) || v < 0.0)
       throw InputError("--pareto: '" + item + "' is not a lambda >= 0 [fatalities per second]");
+    require_option_in(v, ranges::lambda_per_s, "--pareto");
     out.push_back(v);
   }
   if (out.empty())
@@ -421,12 +422,15 @@ void register_plan_command(CLI::App& app, int& exit_code) {
   auto* lambda = add_number_option(*cmd, "--lambda", args->lambda_per_s,
                                    "Weight of flight time [fatalities per second]; 0: minimum risk",
                                    Domain::non_negative);
+  lambda->check(in_range(ranges::lambda_per_s));
   auto* per_h = add_number_option(*cmd, "--risk-budget", args->budget_per_h,
                                   "Fastest route under this risk [fatalities per flight hour]",
                                   Domain::positive);
+  per_h->check(in_range(ranges::risk_per_h));
   auto* per_mission =
       add_number_option(*cmd, "--risk-budget-per-mission", args->budget_per_mission,
                         "Fastest route under this risk [fatalities per mission]", Domain::positive);
+  per_mission->check(in_range(ranges::risk_per_mission));
   lambda->excludes(per_h)->excludes(per_mission);
   per_h->excludes(per_mission);
   cmd->add_option("--pareto", args->pareto,
@@ -438,9 +442,11 @@ void register_plan_command(CLI::App& app, int& exit_code) {
   add_number_option(*cmd, "--time-limit-s", args->time_limit_s,
                     "Wall-clock limit of the NLP [s] (default none: the result then depends only "
                     "on the inputs; a stopped run reports nlp.status time_limit)",
-                    Domain::positive);
+                    Domain::positive)
+      ->check(in_range(ranges::duration_s));
   add_limit_option(*cmd, "--max-risk", args->max_risk_per_h,
-                   "Exit code 1 when the planned route is above this [fatalities per flight hour]");
+                   "Exit code 1 when the planned route is above this [fatalities per flight hour]")
+      ->check(in_range(ranges::risk_per_h));
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Examples:\n"

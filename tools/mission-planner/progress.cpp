@@ -21,7 +21,9 @@ Progress::Progress(std::string label, std::size_t total, const CommonOptions& op
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 void Progress::advance(std::size_t items) {
   const std::size_t done = done_.fetch_add(items) + items;

@@ -120,12 +120,6 @@ TEST(CliGates, ANonFiniteRiskNeverPassesAGate) {
 // budget, or by the boundary's "out of memory while drawing ... (--samples)"), never an abort.
 // The address space is capped at 8 GB so the test cannot exhaust the machine either way.
 TEST(CliBoundary, ASampleCountBeyondMemoryIsBadInputNamingTheOption) {
-#if defined(__SANITIZE_ADDRESS__)
-  // AddressSanitizer reserves terabytes of address space at start (so prlimit --as kills it) and
-  // aborts on an allocation above its 1 TB maximum instead of throwing std::bad_alloc: the
-  // boundary this test checks is the Release build's; the sanitizer run checks the rest.
-  GTEST_SKIP() << "not meaningful under AddressSanitizer";
-#endif
   const auto r = run_command("cd " + shell_quote(source_dir().string()) +
                              " && prlimit --as=8000000000 " + shell_quote(MISSION_PLANNER_EXE) +
                              " descent ballistic --vehicle Talon --altitude-m 100 --samples "
@@ -150,7 +144,7 @@ TEST(CliOptions, NegativeOrNonDigitCountsAreRefusedNamingTheOption) {
   expect_refused("descent ballistic --vehicle Talon --altitude-m 100 --samples -1",
                  {"--samples", "'-1'"});
   expect_refused("descent ballistic --vehicle Talon --altitude-m 100 --samples 1e12",
-                 {"--samples", "'1e12'"});
+                 {"--samples", "1e12"});
   expect_refused("descent ballistic --vehicle Talon --altitude-m 100 --seed -1",
                  {"--seed", "'-1'"});
   expect_refused("check missions/examples/coastal_town.yaml --threads -1", {"--threads"});

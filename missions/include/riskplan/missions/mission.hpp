@@ -132,6 +132,9 @@ struct Mission {
   RiskMapSpec risk_map;
   PlanningSpec planning;
   std::uint64_t seed = 1;
+  /// `memory.max_gb`: the memory budget of runs on this mission [GB]; absent: the machine's
+  /// default (MemoryBudget::machine_default). --max-memory-gb overrides it.
+  std::optional<double> max_memory_gb;
 
   /// Trajectory by name; nullptr when absent (non-owning view into this mission).
   const NamedTrajectory* find_trajectory(const std::string& name) const;
@@ -149,7 +152,13 @@ struct MissionLoadOptions {
   bool require_feasible = false;
 };
 
-/// Loads and validates a mission file. Throws FileError / InputError whose message starts with
+/// The largest mission file load_mission reads [bytes]: far above any real mission (the examples
+/// are a few kB; a 10000-waypoint route is about 1 MB), far below a file that would exhaust memory.
+inline constexpr std::uint64_t kMaxMissionFileBytes = 64ULL << 20;
+
+/// Loads and validates a mission file (a regular file of at most kMaxMissionFileBytes; devices,
+/// FIFOs and larger files are refused with FileError before anything is read). Throws FileError /
+/// InputError whose message starts with
 /// "<file>:<line>:<column>: " and names the key for: unknown keys, missing keys, wrong types,
 /// NaN/inf, negative speeds or durations, unknown vehicle, missing or unreadable layer files,
 /// rasters with mismatched georeference, a start or goal off the map or outside the altitude

@@ -11,6 +11,8 @@
 #include <utility>
 #include <vector>
 
+#include "riskplan/core/memory_budget.hpp"
+
 #include "riskplan/core/random.hpp"
 #include "riskplan/risk/ballistic.hpp"
 #include "riskplan/risk/descent.hpp"
@@ -86,8 +88,14 @@ struct DescentSummary {
 
 /// Draws `samples` failures with Rng(seed) through the request's model and wind (sample_impacts;
 /// flyaway draws from its density) and summarises them. Same seed, same numbers. Throws
-/// InputError for an invalid request, samples = 0, or when every draw is rejected.
+/// InputError for an invalid request, samples = 0, or when every draw is rejected; ResourceError
+/// naming --samples before anything is allocated when the draws would not fit in `budget`.
 DescentSummary summarize_descent(const DescentRequest& request, std::size_t samples,
-                                 std::uint64_t seed);
+                                 std::uint64_t seed,
+                                 const MemoryBudget& budget = MemoryBudget::machine_default());
+
+/// Memory summarize_descent needs for `samples` draws [bytes] (a double, so that any count the
+/// user writes, however large, gives its true size).
+double descent_summary_bytes(double samples);
 
 }  // namespace riskplan

@@ -26,6 +26,7 @@
 #include "riskplan/core/failure_rates.hpp"
 #include "riskplan/core/grid.hpp"
 #include "riskplan/core/layers.hpp"
+#include "riskplan/core/memory_budget.hpp"
 #include "riskplan/core/random.hpp"
 #include "riskplan/core/vehicle.hpp"
 #include "riskplan/core/wind.hpp"
@@ -78,10 +79,20 @@ struct RiskMapOptions {
   std::size_t max_kernel_cells = 16'000'000;  ///< larger kernels are refused
   /// Events computed in parallel (0: one thread per core). The result does not depend on it.
   unsigned threads = 0;
+  /// Memory the map may take: its grids and FFTs are counted before any is allocated, and a map
+  /// that would need more is refused with ResourceError naming `cell_m_source` and cell_m.
+  MemoryBudget memory = MemoryBudget::machine_default();
+  /// How the user set the cell, for that message (e.g. "--cell-m", "risk_map.cell_m").
+  std::string cell_m_source = "risk_map.cell_m";
 
   /// Throws InputError naming the field.
   void validate() const;
 };
+
+/// Memory a risk map of `layers` at `cell_m` (0: the layers' cell) needs, estimated before its
+/// kernels are known [bytes]: the measured peak per map cell (grids, kernels, FFTs) with
+/// `parallel_events` (1..4) events in flight. Never overflows (double).
+double risk_map_bytes(const GridGeometry& layers, double cell_m, unsigned parallel_events);
 
 /// One event's map and the per-cell expectations it was made of.
 struct EventMap {

@@ -1,0 +1,46 @@
+#pragma once
+// Shared by the libFuzzer targets (tests/fuzz/*_fuzz.cpp): a per-process scratch file for readers
+// that take a path, and the rule every target follows: riskplan::Error is the expected refusal of
+// a bad input; anything else escaping (std::bad_alloc, std::length_error, a foreign exception)
+// terminates the process, which libFuzzer reports as a crash.
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+
+#include "riskplan/core/error.hpp"
+
+namespace riskplan::fuzz {
+
+/// Writes the input to a scratch file of this process with `extension` and returns its path.
+inline std::filesystem::path scratch_file(const std::uint8_t* data, std::size_t size,
+                                          std::string_view extension) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() /
+      ("riskplan-fuzz-" + std::to_string(::getpid()) + std::string(extension));
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return path;
+}
+
+/// The input as text.
+inline std::string text_of(const std::uint8_t* data, std::size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
+
+/// Runs `body`; riskplan::Error (the documented refusal) is swallowed, anything else escapes.
+template <typename Body>
+int run_refusing(Body&& body) {
+  try {
+    body();
+  } catch (const riskplan::Error&) {
+  }
+  return 0;
+}
+
+}  // namespace riskplan::fuzz
