@@ -92,8 +92,9 @@ TEST(VehicleYaml, RotorCountMustBeAWholeNumber) {
 }
 
 TEST(VehicleYaml, DistributionsAreCheckedWithTheirKey) {
-  EXPECT_THAT(error_reading(with("{mean: 0.7, std: 0.2}", "{mean: 0.7, std: -0.2}")),
-              HasSubstr("v.yaml:9:41: descent.ballistic_drag_coef.std: must be in [0, 10], got '-0.2'"));
+  EXPECT_THAT(
+      error_reading(with("{mean: 0.7, std: 0.2}", "{mean: 0.7, std: -0.2}")),
+      HasSubstr("v.yaml:9:41: descent.ballistic_drag_coef.std: must be in [0, 10], got '-0.2'"));
   EXPECT_THAT(error_reading(with("{min: 0, max: 12}", "{min: 5, max: 1}")),
               HasSubstr("descent.initial_speed_mps: max must be >= min"));
   EXPECT_THAT(error_reading(with("{min: 0, max: 12}", "{min: 0, mean: 12}")),

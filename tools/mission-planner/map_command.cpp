@@ -47,8 +47,7 @@ std::vector<fs::path> write_rasters(const RiskMap& map, const Mission& m, const 
   std::vector<fs::path> files;
   const auto put = [&](const fs::path& file, const Grid<double>& grid) {
     files.push_back(file);
-    outputs.stage_with(file,
-                       [&](const fs::path& temp) { write_map_geotiff(temp, grid, tiff); });
+    outputs.stage_with(file, [&](const fs::path& temp) { write_map_geotiff(temp, grid, tiff); });
   };
   for (const EventMap& e : map.events)
     put(dir / (std::string(to_string(e.event)) + ".tif"), e.risk_per_h);

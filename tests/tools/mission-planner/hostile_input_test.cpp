@@ -12,6 +12,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <tuple>
@@ -29,10 +30,11 @@ using ::testing::HasSubstr;
 struct HostileCase {
   std::string label;     // test name
   std::string from, to;  // one replacement in the copied coastal_town.yaml ("" : none)
-  std::map<std::string, std::string> files;  // extra files in the case folder: name -> content
-  std::string args;                          // mission-planner arguments; {dir} is the case folder
-  int exit_code = 2;                         // expected exit code
-  std::vector<std::string> fragments;        // each must appear in stderr
+  std::map<std::string, std::string> files;   // extra files in the case folder: name -> content
+  std::map<std::string, std::string> copies;  // files copied in the case folder: new -> existing
+  std::string args;                           // mission-planner arguments; {dir} is the case folder
+  int exit_code = 2;                          // expected exit code
+  std::vector<std::string> fragments;         // each must appear in stderr
   std::string needs;  // branch holding the fix, until merged ("" : this branch)
 };
 
@@ -409,8 +411,10 @@ void add_option_cases(std::vector<HostileCase>& out) {
     std::replace(stem.begin(), stem.end(), '-', '_');
     out.push_back(option_case("descent_" + stem + "_huge", base + flag + " 1e300",
                               {flag, "1e+300", "outside the accepted range"}));
-    out.push_back(option_case("descent_" + stem + "_negative_huge", base + flag + " -1e300",
-                              {flag, "outside the accepted range"}));
+    // Options that must be > 0 are refused by the parser ("not a finite number > 0"), the rest
+    // by their range: both name the option and the value.
+    out.push_back(
+        option_case("descent_" + stem + "_negative_huge", base + flag + " -1e300", {flag, "-1e"}));
     out.push_back(
         option_case("descent_" + stem + "_nan", base + flag + " nan", {flag}, "safe-cli"));
   }
@@ -665,9 +669,6 @@ void add_output_cases(std::vector<HostileCase>& out) {
       {"evaluate_png_onto_layer",
        "evaluate " + m + " --png {dir}/data/terrain.asc",
        {"terrain.asc", "input"}},
-      {"map_out_into_data",
-       "map " + m + " --out {dir}/data --cell-m 100 --no-png",
-       {"data", "input"}},
       {"evaluate_csv_into_missing_folder",
        "evaluate " + m + " --csv {dir}/no/such/dir/r.csv",
        {"r.csv"}},
@@ -685,6 +686,15 @@ void add_output_cases(std::vector<HostileCase>& out) {
     c.needs = label.find("missing") == std::string::npos ? "safe-cli" : "";
     out.push_back(c);
   }
+  // The case: a population layer called final.tif in the folder `map --out` writes to.
+  HostileCase into_data;
+  into_data.label = "output_map_out_into_data";
+  into_data.copies = {{"data/final.tif", "data/population.asc"}};  // GDAL reads it by content
+  into_data.from = "population: {file: data/population.asc";
+  into_data.to = "population: {file: data/final.tif";
+  into_data.args = "map " + m + " --out {dir}/data --cell-m 100 --no-png";
+  into_data.fragments = {"final.tif", "input"};
+  out.push_back(into_data);
 }
 
 std::vector<HostileCase> hostile_cases() {
@@ -707,6 +717,8 @@ TEST_P(HostileInput, RefusedByNameWithInputsUnchanged) {
   const ExampleCopy copy(c.from, c.to);
   for (const auto& [name, content] : c.files)
     write_text(copy / name, content);
+  for (const auto& [name, existing] : c.copies)
+    std::filesystem::copy_file(copy / existing, copy / name);
   if (c.label == "mission_fifo") {
     ASSERT_EQ(run_command("mkfifo " + shell_quote((copy / "fifo").string())).exit_code, 0);
   }
