@@ -14,6 +14,7 @@ riskplan_add_module(risk
     src/fatality.cpp
     src/impact_probability.cpp
     src/descent_api.cpp
+    src/sora.cpp
   PUBLIC_DEPS riskplan::core)
 
 # DLA and SIF corridor evaluators of 000 (issue 4). The evaluator interface uses primitives.

@@ -12,6 +12,7 @@ riskplan_add_test(risk_tests
     fatality_test.cpp
     impact_probability_test.cpp
     descent_api_test.cpp
+    sora_test.cpp
   DEPS riskplan::risk)
 
 # DLA and SIF corridor evaluators (issue 4); the coastal example needs the missions module.

@@ -120,6 +120,11 @@ TEST(CliGates, ANonFiniteRiskNeverPassesAGate) {
 // budget, or by the boundary's "out of memory while drawing ... (--samples)"), never an abort.
 // The address space is capped at 8 GB so the test cannot exhaust the machine either way.
 TEST(CliBoundary, ASampleCountBeyondMemoryIsBadInputNamingTheOption) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer reserves terabytes of address space at start, so prlimit --as kills it
+  // before main: the boundary this test checks is the Release build's.
+  GTEST_SKIP() << "prlimit --as is not meaningful under AddressSanitizer";
+#endif
   const auto r = run_command("cd " + shell_quote(source_dir().string()) +
                              " && prlimit --as=8000000000 " + shell_quote(MISSION_PLANNER_EXE) +
                              " descent ballistic --vehicle Talon --altitude-m 100 --samples "
