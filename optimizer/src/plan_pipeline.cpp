@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "riskplan/core/error.hpp"
@@ -30,36 +31,64 @@ Trajectory merge_equal_primitives(const Trajectory& t) {
 // blended with the ones after it into one primitive of their total duration and time-averaged
 // airspeed, climb and turn rate. Heading and altitude change and duration are kept exactly, the
 // end position nearly (the blend spreads a turn over its neighbours, which also lowers its bank).
+// A time average lies between the values averaged, but its rounding need not: the average of
+// equal airspeeds at the top of the band can come out 4e-15 m/s above it, which the NLP refuses
+// as a start outside its bounds. Each average is therefore kept within the range of its inputs.
 Trajectory blend_short_primitives(const Trajectory& t, double min_s) {
-  std::vector<Primitive> out;
-  Primitive acc{};
-  auto flush = [&] {
-    if (acc.duration_s <= 0.0)
-      return;
-    acc.airspeed_mps /= acc.duration_s;
-    acc.climb_rate_mps /= acc.duration_s;
-    acc.turn_rate_radps /= acc.duration_s;
-    out.push_back(acc);
-    acc = Primitive{};
+  struct Mean {  // time-weighted mean of one primitive parameter, within the inputs' range
+    double sum = 0.0;
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -std::numeric_limits<double>::infinity();
+    void add(double value, double dt) {
+      sum += value * dt;
+      lo = std::min(lo, value);
+      hi = std::max(hi, value);
+    }
+    void add(const Mean& other) {
+      sum += other.sum;
+      lo = std::min(lo, other.lo);
+      hi = std::max(hi, other.hi);
+    }
+    double over(double duration_s) const { return std::clamp(sum / duration_s, lo, hi); }
   };
+  struct Blend {
+    Mean v, climb, turn;
+    double duration_s = 0.0;
+    void add(const Primitive& p) {
+      v.add(p.airspeed_mps, p.duration_s);
+      climb.add(p.climb_rate_mps, p.duration_s);
+      turn.add(p.turn_rate_radps, p.duration_s);
+      duration_s += p.duration_s;
+    }
+    void add(const Blend& other) {
+      v.add(other.v);
+      climb.add(other.climb);
+      turn.add(other.turn);
+      duration_s += other.duration_s;
+    }
+    Primitive primitive() const {
+      return Primitive{v.over(duration_s), climb.over(duration_s), turn.over(duration_s),
+                       duration_s};
+    }
+  };
+  std::vector<Primitive> out;
+  std::vector<Blend> blends;  // the blend behind each primitive of `out`
+  Blend acc;
   for (const Primitive& p : t.primitives()) {
-    acc.airspeed_mps += p.airspeed_mps * p.duration_s;
-    acc.climb_rate_mps += p.climb_rate_mps * p.duration_s;
-    acc.turn_rate_radps += p.turn_rate_radps * p.duration_s;
-    acc.duration_s += p.duration_s;
-    if (acc.duration_s >= min_s)
-      flush();
+    acc.add(p);
+    if (acc.duration_s >= min_s) {
+      out.push_back(acc.primitive());
+      blends.push_back(acc);
+      acc = Blend{};
+    }
   }
   if (acc.duration_s > 0.0) {
     if (out.empty()) {
-      flush();
+      out.push_back(acc.primitive());
     } else {  // a short tail joins the last primitive
-      Primitive& last = out.back();
-      const double d = last.duration_s + acc.duration_s;
-      last.airspeed_mps = (last.airspeed_mps * last.duration_s + acc.airspeed_mps) / d;
-      last.climb_rate_mps = (last.climb_rate_mps * last.duration_s + acc.climb_rate_mps) / d;
-      last.turn_rate_radps = (last.turn_rate_radps * last.duration_s + acc.turn_rate_radps) / d;
-      last.duration_s = d;
+      Blend& last = blends.back();
+      last.add(acc);
+      out.back() = last.primitive();
     }
   }
   return Trajectory(t.start(), out);
