@@ -310,6 +310,8 @@ std::vector<StencilCell> probe_trajectory(const Trajectory& traj, const SubCell&
     g.north_m = sc.below_north_m + start_row * sc.cell_m;
     g.west_m = -sc.east_of_west_m - start_col * sc.cell_m;
     Layers probe{Grid<double>(g, 1.0), std::nullopt, std::nullopt, std::nullopt, std::nullopt};
+    if (scene.zero_sheltering)
+      probe.sheltering = Grid<double>(g, 0.0);
     const RiskScene ps{
         probe,     *scene.vehicle, scene.wind, scene.failure_rates, scene.reference_alt_msl_m,
         scene.seed};
@@ -387,8 +389,12 @@ StencilCostModel::StencilCostModel(const Lattice& lattice, const RiskEvaluator& 
     : lattice_(&lattice),
       name_("stencil:" + evaluator.name()),
       evaluator_(&evaluator),
-      probe_scene_{&scene.vehicle, scene.wind, probe_rates(evaluator, scene.failure_rates),
-                   scene.reference_alt_msl_m, scene.seed},
+      probe_scene_{&scene.vehicle,
+                   scene.wind,
+                   probe_rates(evaluator, scene.failure_rates),
+                   scene.reference_alt_msl_m,
+                   scene.seed,
+                   options.sheltering == ShelteringModel::linear && scene.layers.sheltering},
       options_(options) {
   options.validate();
   scene.layers.validate();
@@ -409,19 +415,31 @@ StencilCostModel::StencilCostModel(const Lattice& lattice, const RiskEvaluator& 
     unit_risk_.push_back(sum);
   }
   if (probe_scene_.failure_rates.flyaway_per_h != scene.failure_rates.flyaway_per_h) {
-    // One 10 s level straight per airspeed from the lattice origin on the real map: the
-    // flyaway's impact spreads over kilometres, so where on the map the vehicle flies changes
-    // its risk little; the lattice charges it per second.
+    // One level straight of up to 10 s per airspeed from the lattice origin on the real map:
+    // the flyaway's impact spreads over kilometres, so where on the map the vehicle flies
+    // changes its risk little; the lattice charges it per second. The straight flies towards
+    // the map's centre, so it stays on the map from any origin (a start near the border, flown
+    // north, would leave it): from p towards the centre c the segment reaches c and then at
+    // least the half of the map's smaller side that a disc around c holds, |c - p| + s/2.
     FailureRates only = {};
     only.flyaway_per_h = scene.failure_rates.flyaway_per_h;
     const RiskScene fs{scene.layers, scene.vehicle, scene.wind, only, scene.reference_alt_msl_m,
                        scene.seed};
+    const GridGeometry& map = scene.layers.geometry();
+    const Vec2 centre(0.5 * (map.north_m + map.south_m()), 0.5 * (map.west_m + map.east_m()));
+    const Vec2 to_centre = centre - lattice.origin_ne();
+    const double heading = to_centre.norm() > 0.0 ? std::atan2(to_centre.y(), to_centre.x()) : 0.0;
+    // 0.99: a margin for the rounding of the track's end point on the map's outer edge.
+    const double room_m = 0.99 * (to_centre.norm() + 0.5 * std::min(map.north_m - map.south_m(),
+                                                                    map.east_m() - map.west_m));
     for (unsigned v = 0; v < lib.speed_count(); ++v) {
+      const double speed = lib.airspeeds_mps()[v];
+      const double duration_s = std::min(10.0, room_m / std::max(speed, 1e-9));
       const Trajectory t(
           Pose{Vec3(lattice.origin_ne().x(), lattice.origin_ne().y(), -lib.layer_altitude_m(0)),
-               0.0},
-          {Primitive{lib.airspeeds_mps()[v], 0.0, 0.0, 10.0}});
-      flyaway_per_s_.push_back(evaluator.evaluate(t, fs).fatalities_per_mission / 10.0);
+               heading},
+          {Primitive{speed, 0.0, 0.0, duration_s}});
+      flyaway_per_s_.push_back(evaluator.evaluate(t, fs).fatalities_per_mission / duration_s);
     }
   }
   const double dmin = *std::min_element(density_.values().begin(), density_.values().end());

@@ -250,11 +250,16 @@ struct Calibration {
 
 // A straight level flight north through the middle half of the map's height and its central
 // column, over a uniform-density copy of the map.
+// `zero_sheltering`: the field applies the map's sheltering layer itself (linear), so the
+// calibration map holds S = 0 for an evaluator that would otherwise use its own factor where
+// there is no layer (the path POF's 004 Table 4 exposure factors), which would count it twice.
 Calibration calibrate(const RiskEvaluator& evaluator, const RiskScene& scene,
-                      const CalibrationFlight& flight, double density_ppm2) {
+                      const CalibrationFlight& flight, double density_ppm2, bool zero_sheltering) {
   const GridGeometry& g = scene.layers.geometry();
   Layers uniform;
   uniform.population_ppm2 = Grid<double>(g, density_ppm2);
+  if (zero_sheltering)
+    uniform.sheltering = Grid<double>(g, 0.0);
   const double height_m = g.cell_m * static_cast<double>(g.rows);
   const double east_m = 0.5 * (g.west_m + g.east_m());
   const Pose start{Vec3(g.south_m() + 0.25 * height_m, east_m, -flight.altitude_m), 0.0};
@@ -333,11 +338,13 @@ RiskField RiskField::for_linear_evaluator(const RiskEvaluator& evaluator, const 
   scene.layers.validate();
   const GridGeometry& g = scene.layers.geometry();
   const double rho = options.calibration_density_ppm2;
-  const Calibration base = calibrate(evaluator, scene, flight, rho);
-  const Calibration faster =
-      calibrate(evaluator, scene, {flight.altitude_m, 1.25 * flight.airspeed_mps}, rho);
-  const Calibration higher =
-      calibrate(evaluator, scene, {1.5 * flight.altitude_m, flight.airspeed_mps}, rho);
+  const bool zero_sheltering =
+      options.sheltering == ShelteringModel::linear && scene.layers.sheltering.has_value();
+  const Calibration base = calibrate(evaluator, scene, flight, rho, zero_sheltering);
+  const Calibration faster = calibrate(
+      evaluator, scene, {flight.altitude_m, 1.25 * flight.airspeed_mps}, rho, zero_sheltering);
+  const Calibration higher = calibrate(
+      evaluator, scene, {1.5 * flight.altitude_m, flight.airspeed_mps}, rho, zero_sheltering);
   const double c0 = base.result.fatalities_per_flight_hour;
   FlightScaling scaling;
   scaling.airspeed_ref_mps = flight.airspeed_mps;

@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 
 #include "lattice_test_support.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/dla_corridor.hpp"
+#include "riskplan/risk/path_pof.hpp"
 #include "riskplan/risk/sif_corridor.hpp"
 
 namespace riskplan {
@@ -85,6 +87,60 @@ TEST(StencilCostModel, IgnoresShelteringWhenTheEvaluatorDoes) {
   const double expected = dla.evaluate(f.lattice.trajectory(s, {m}), scene).fatalities_per_mission;
   EXPECT_NEAR(model.risk(s, m).value(), expected, 1e-9 * expected);
   EXPECT_EQ(model.effective_density(), f.layers.population_ppm2);
+}
+
+// The path POF applies 1 - S/10 from the sheltering layer, and its own 004 Table 4 exposure
+// factor (0.3 for the ballistic event) only where a map has no layer. The stencil applies the
+// layer itself, so the probe map must hold S = 0, not lack the layer: otherwise the stencil
+// costs 0.3 (1 - S/10) rho where the evaluator scores (1 - S/10) rho. On a uniform map the
+// stencil's sum equals the evaluator's risk up to rounding (1e-9, as above): both integrate the
+// same kernel over a constant density, aggregated to the event's 25 m population cells.
+TEST(StencilCostModel, EqualsThePofRiskOverAShelteringLayerWithoutCountingItTwice) {
+  Fixture f;
+  f.layers = test::flat_layers(60, 60, 10.0, 0.01, 300.0, -300.0);
+  f.layers.sheltering = Grid<double>(f.layers.geometry(), 5.0);
+  PathPofOptions o;
+  o.keep_cells = true;
+  o.keep_series = false;
+  const PathPofEvaluator pof(o);
+  ASSERT_EQ(o.sheltering, PofSheltering::layer);
+  const RiskScene scene = test::lattice_scene(f.layers, f.vehicle);  // ballistic only
+  const StencilCostModel model(f.lattice, pof, scene);
+  std::size_t checked = 0;
+  for (unsigned k = 0; k < 16; k += 5) {
+    const LatticeState s{0, 0, k, 1};
+    for (std::size_t m : f.library.moves_from(k, 1)) {
+      const double expected =
+          pof.evaluate(f.lattice.trajectory(s, {m}), scene).fatalities_per_mission;
+      ASSERT_GT(expected, 0.0);
+      EXPECT_NEAR(model.risk(s, m).value(), expected, 1e-9 * expected)
+          << to_string(f.library.moves()[m].kind) << " from " << to_string(s);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 10u);
+}
+
+// The POF flyaway is charged per second from a straight flown on the real map from the lattice
+// origin. From an origin 5 m below the map's north edge a northbound straight leaves the map at
+// once (the path POF refuses that); the straight flies towards the map's centre instead, so the
+// model builds from any origin and charges the flyaway its (positive) risk.
+TEST(StencilCostModel, ChargesThePofFlyawayFromAnOriginAtTheMapBorder) {
+  const Vehicle vehicle = test::talon();
+  const PrimitiveLibrary library{vehicle, test::small_library_options()};
+  const Layers layers = test::flat_layers(60, 60, 10.0, 0.01, 300.0, -300.0);
+  for (const Vec2& origin : {Vec2(295.0, 7.0), Vec2(-3.0, -297.0), Vec2(-295.0, 293.0)}) {
+    const Lattice lattice{library, layers.geometry(), origin};
+    RiskScene scene = test::lattice_scene(layers, vehicle);
+    scene.failure_rates.flyaway_per_h = 0.004;
+    PathPofOptions o;
+    o.keep_cells = true;
+    o.keep_series = false;
+    const PathPofEvaluator pof(o);
+    std::optional<StencilCostModel> model;
+    ASSERT_NO_THROW(model.emplace(lattice, pof, scene)) << origin.transpose();
+    EXPECT_GT(model->flyaway_risk(0, 10.0), 0.0) << origin.transpose();
+  }
 }
 
 // The smallest risk / ground length over every allowed edge, in units of the model's bound.

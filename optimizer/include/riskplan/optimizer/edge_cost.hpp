@@ -126,6 +126,11 @@ struct ProbeScene {
   FailureRates failure_rates;
   double reference_alt_msl_m = 0.0;
   std::uint64_t seed = 1;
+  /// Give the probe map a sheltering layer of zeros. Set when the real map has a sheltering
+  /// layer that the stencils apply (linear): an evaluator that falls back to its own factor
+  /// where a map has no sheltering layer (the path POF's 004 Table 4 exposure factors) must see
+  /// S = 0 on the probe, or the factor is applied twice (once by the evaluator, once as 1 - S/10).
+  bool zero_sheltering = false;
 };
 
 /// Options of the stencil model.
