@@ -14,11 +14,11 @@
 #include <cmath>
 #include <string>
 
-#include "flyability_checker.hpp"
 #include "nlp_test_scene.hpp"
 #include "riskplan/optimizer/ipopt_solver.hpp"
 #include "riskplan/optimizer/nlopt_solver.hpp"
 #include "riskplan/optimizer/nlp_solver.hpp"
+#include "riskplan_test/flyability.hpp"
 
 namespace riskplan {
 namespace {
@@ -77,7 +77,12 @@ TEST_P(KnownOptimumTest, ReachesTheHandDerivedOptimum) {
   EXPECT_NEAR(s.final_objective * f_start, f_star, f_star * 1e-4);
   for (const std::string& v : problem.violations(t))
     ADD_FAILURE() << v;
-  EXPECT_TRUE(test::flyability_problems(t, blob.scene().vehicle, 0.0, {}).empty());
+  // The independent checker (tests/support), with the problem's band and default limits.
+  test::FlyabilityLimits limits;
+  limits.min_airspeed_mps = 14.0;
+  limits.max_airspeed_mps = 22.0;
+  for (const std::string& v : test::check_flyability(t, blob.scene().vehicle, limits, 0.0))
+    ADD_FAILURE() << v;
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, KnownOptimumTest,
@@ -101,7 +106,25 @@ TEST(FlightLimitViolations, NameEachBrokenLimit) {
   EXPECT_TRUE(has("primitive 1 banks 45"));
   EXPECT_TRUE(has("primitive 1 rolls 45"));
   EXPECT_TRUE(has("primitive 2 changes airspeed by 8"));
-  EXPECT_FALSE(test::flyability_problems(t, test::talon(), 0.0, {}).empty());
+  // The independent checker finds the same three breaches (and nothing else: the band holds
+  // both airspeeds and the Talon has the power for them).
+  test::FlyabilityLimits band;
+  band.min_airspeed_mps = 10.0;
+  band.max_airspeed_mps = 30.0;
+  const auto problems = test::check_flyability(t, test::talon(), band, 0.0, g);
+  auto found = [&](const std::string& what) {
+    for (const auto& s : problems)
+      if (s.find(what) != std::string::npos)
+        return true;
+    return false;
+  };
+  EXPECT_TRUE(found("primitive 0: duration 1")) << problems.size();
+  EXPECT_TRUE(found("primitive 1: bank 45")) << problems.size();
+  EXPECT_TRUE(found("primitive 1: bank step 45")) << problems.size();
+  EXPECT_TRUE(found("primitive 2: airspeed step 8")) << problems.size();
+  // Primitive 2 rolls back from 45 deg to wings level in the same 1 s window: a fifth line.
+  EXPECT_TRUE(found("primitive 2: bank step -45")) << problems.size();
+  EXPECT_EQ(problems.size(), 5u);
 }
 
 }  // namespace

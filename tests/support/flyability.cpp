@@ -69,4 +69,11 @@ std::vector<std::string> check_flyability(const std::vector<Primitive>& ps, doub
   return out;
 }
 
+std::vector<std::string> check_flyability(const Trajectory& t, const Vehicle& vehicle,
+                                          const FlyabilityLimits& lim, double reference_alt_msl_m,
+                                          double g) {
+  return check_flyability(t.primitives(), -t.start().position_ned_m.z(), vehicle, lim,
+                          reference_alt_msl_m, g);
+}
+
 }  // namespace riskplan::test

@@ -1,12 +1,15 @@
 #pragma once
-// An independent flyability checker for planned routes (issue 11 part 5, "Must show"): it reads
-// only the primitives and the limits, never the planner's library or margins code.
+// The one independent flyability checker of the tests (issue 11 part 5, "Must show"): it reads
+// only the primitives and the limits, with its own arithmetic, never the planner's library,
+// constraint or margins code. Power comes from the vehicle model (check_feasibility), the one
+// physical model the planner and the checker must share.
 
 #include <string>
 #include <vector>
 
 #include "riskplan/core/vehicle.hpp"
 #include "riskplan/primitives/primitive.hpp"
+#include "riskplan/primitives/trajectory.hpp"
 
 namespace riskplan::test {
 
@@ -30,6 +33,12 @@ struct FlyabilityLimits {
 /// |V step| <= max_accel * min(d_i, d_i+1). Rounding of 1e-9 relative is allowed.
 std::vector<std::string> check_flyability(const std::vector<Primitive>& primitives,
                                           double start_altitude_m, const Vehicle& vehicle,
+                                          const FlyabilityLimits& limits,
+                                          double reference_alt_msl_m,
+                                          double gravity_mps2 = 9.80665);
+
+/// The same for a trajectory: its primitives, from its start altitude (-z of the start).
+std::vector<std::string> check_flyability(const Trajectory& trajectory, const Vehicle& vehicle,
                                           const FlyabilityLimits& limits,
                                           double reference_alt_msl_m,
                                           double gravity_mps2 = 9.80665);
