@@ -47,3 +47,13 @@ trajectories:
       - {north_m: -800, east_m: -1850, altitude_m: 50}
       - {north_m: 800, east_m: 1350, altitude_m: 50}
     airspeed_mps: 18
+  # A hand-made detour, the legal start-to-goal baseline `plan` compares with: east along north
+  # -800 m, south of the dense centre and of both no-fly squares, then north-east to the goal,
+  # east of square B and of the towers (`check` finds no violation).
+  - name: south_detour
+    waypoints:
+      - {north_m: -800, east_m: -1850, altitude_m: 50}
+      - {north_m: -800, east_m: 700, altitude_m: 50}
+      - {north_m: 800, east_m: 1350, altitude_m: 50}
+    airspeed_mps: 18
+    turn_rate_deg_s: 10

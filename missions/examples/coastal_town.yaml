@@ -47,3 +47,14 @@ trajectories:
     primitives:
       - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 0, duration_s: 32}
       - {airspeed_mps: 20, climb_rate_mps: 0, turn_rate_deg_s: 3, duration_s: 8}
+  # around_hospital: a hand-made route from the planning start to the goal (not in 000), the
+  # legal start-to-goal baseline `plan` compares with (the straight line crosses the hospital's
+  # no-fly cells and ends heading 31 deg, outside the goal's 90 +- 30 deg): north along the
+  # western suburbs at east 120 m, then east along north 900 m, 100 m north of the helipad.
+  - name: around_hospital
+    waypoints:
+      - {north_m: 100, east_m: 120, altitude_m: 50}
+      - {north_m: 900, east_m: 120, altitude_m: 50}
+      - {north_m: 900, east_m: 600, altitude_m: 50}
+    airspeed_mps: 20
+    turn_rate_deg_s: 11.5

@@ -142,6 +142,7 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
   return {{"method", args.evaluator.method},
           {"solver", args.solver},
           {"status", to_string(r.status)},
+          {"lambda_per_s", r.lambda_per_s},
           {"planned",
            {{"fatalities_per_mission", number_or_null(exact)},
             {"fatalities_per_flight_hour", number_or_null(r.risk.fatalities_per_flight_hour)},
