@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "riskplan/missions/vehicle_catalogue.hpp"
 #include "riskplan_test/support.hpp"
@@ -53,11 +54,12 @@ TEST(CoastalTownExample, HasTheMapOf000) {
   EXPECT_NO_THROW(m.layers.validate());
 }
 
-TEST(CoastalTownExample, HasTrajectoriesABCFlownByATalonAt20mpsAnd50m) {
+// A, B and C are 000's routes; around_hospital is the hand-made start-to-goal baseline of `plan`.
+TEST(CoastalTownExample, HasTrajectoriesABCAndTheBaselineFlownByATalonAt20mpsAnd50m) {
   const Mission m = example();
   EXPECT_EQ(m.vehicle, catalogue_vehicle("Talon"));
-  ASSERT_EQ(m.trajectories.size(), 3u);
-  for (const char* name : {"A", "B", "C"}) {
+  ASSERT_EQ(m.trajectories.size(), 4u);
+  for (const char* name : {"A", "B", "C", "around_hospital"}) {
     const NamedTrajectory* t = m.find_trajectory(name);
     ASSERT_NE(t, nullptr) << name;
     for (const Primitive& p : t->trajectory.primitives()) {
@@ -72,6 +74,14 @@ TEST(CoastalTownExample, HasTrajectoriesABCFlownByATalonAt20mpsAnd50m) {
     }
   }
   EXPECT_EQ(m.find_trajectory("B")->source, "waypoints");
+  // around_hospital flies from the planning start to the goal (within its tolerances).
+  const Trajectory& h = m.find_trajectory("around_hospital")->trajectory;
+  ASSERT_TRUE(m.goal.has_value());
+  EXPECT_LE((h.start().position_ned_m - m.start.position_ned_m).norm(), 1e-9);
+  EXPECT_LE((h.end().position_ne() - m.goal->pose.position_ned_m.head<2>()).norm(),
+            m.goal->position_tolerance_m);
+  EXPECT_LE(std::abs(h.end().heading_rad - m.goal->pose.heading_rad),
+            *m.goal->heading_tolerance_rad);
 }
 
 TEST(CoastalTownExample, TrajectoriesFlySparseGradientAndDenseAreas) {

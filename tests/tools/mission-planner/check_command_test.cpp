@@ -7,16 +7,16 @@
 namespace riskplan::test {
 namespace {
 
-TEST(CheckCommand, CoastalExampleIsValidAndFeasibleWithTrajectoriesABC) {
+TEST(CheckCommand, CoastalExampleIsValidAndFeasibleWithTrajectoriesABCAndTheBaseline) {
   const auto r = run_planner("check missions/examples/coastal_town.yaml --json");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto json = nlohmann::json::parse(r.stdout_text);  // stdout holds only the JSON object
   EXPECT_TRUE(json.at("valid").get<bool>());
   EXPECT_TRUE(json.at("feasible").get<bool>());
   const auto& trajectories = json.at("trajectories");
-  ASSERT_EQ(trajectories.size(), 3u);
-  const char* names[] = {"A", "B", "C"};
-  for (std::size_t i = 0; i < 3; ++i) {
+  ASSERT_EQ(trajectories.size(), 4u);
+  const char* names[] = {"A", "B", "C", "around_hospital"};
+  for (std::size_t i = 0; i < 4; ++i) {
     const auto& t = trajectories[i];
     EXPECT_EQ(t.at("name"), names[i]);
     EXPECT_TRUE(t.at("feasible").get<bool>());
@@ -37,7 +37,8 @@ TEST(CheckCommand, CoastalExampleIsValidAndFeasibleWithTrajectoriesABC) {
 TEST(CheckCommand, HumanOutputNamesEveryTrajectory) {
   const auto r = run_planner("check missions/examples/coastal_town.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
-  for (const char* name : {"Trajectory A", "Trajectory B", "Trajectory C"}) {
+  for (const char* name :
+       {"Trajectory A", "Trajectory B", "Trajectory C", "Trajectory around_hospital"}) {
     EXPECT_NE(r.stdout_text.find(name), std::string::npos) << name;
   }
 }

@@ -19,7 +19,8 @@ TEST(EvaluateCommand, JsonHasTheIssueKeysAndRanksCAboveBAboveA) {
     const auto json = nlohmann::json::parse(r.stdout_text);  // stdout holds only the JSON
     EXPECT_EQ(json.at("method"), method);
     const auto& t = json.at("trajectories");
-    ASSERT_EQ(t.size(), 3u);
+    ASSERT_EQ(t.size(), 4u);  // A, B, C and around_hospital
+    EXPECT_EQ(t[3].at("name"), "around_hospital");
     for (const auto& traj : t) {
       for (const char* key :
            {"name", "fatalities_per_mission", "fatalities_per_flight_hour", "duration_s"})
@@ -98,7 +99,7 @@ TEST(EvaluateCommand, MaxRiskExitsWithOneAndMarksTheTrajectoriesAboveIt) {
   EXPECT_FALSE(json.at("within_max_risk").get<bool>());
   EXPECT_DOUBLE_EQ(json.at("max_risk_per_flight_hour").get<double>(), 1e-4);
   const auto& t = json.at("trajectories");
-  ASSERT_EQ(t.size(), 3u);
+  ASSERT_EQ(t.size(), 4u);  // A, B, C and around_hospital
   for (const auto& traj : t) {
     const bool below = traj.at("fatalities_per_flight_hour").get<double>() <= 1e-4;
     EXPECT_EQ(traj.at("within_max_risk").get<bool>(), below) << traj.at("name");

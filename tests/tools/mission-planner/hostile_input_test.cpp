@@ -536,7 +536,7 @@ HostileCase import_case(const std::string& label, const std::string& file,
   // checked (off the map, out of range): it names the new trajectory in the output instead.
   const bool checked_as_mission =
       c.fragments.size() == 1 && (c.fragments[0] == "leaves the map" || c.fragments[0] == "1e+300");
-  c.fragments.push_back(checked_as_mission ? std::string("trajectories[3]") : file);
+  c.fragments.push_back(checked_as_mission ? std::string("trajectories[4]") : file);
   c.needs = needs;
   return c;
 }

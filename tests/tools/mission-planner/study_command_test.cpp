@@ -19,6 +19,8 @@ namespace riskplan::test {
 namespace {
 
 const std::string kCoastal = "missions/examples/coastal_town.yaml";
+// 000's three routes (the example also holds around_hospital, the planner's baseline).
+const std::string kRoutesABC = " --trajectory A --trajectory B --trajectory C";
 
 nlohmann::json run_json(const std::string& args, int expected_exit = 0) {
   const CommandResult r = run_planner("study " + args + " --json --quiet");
@@ -91,7 +93,8 @@ TEST(StudyCommand, AltitudeStudyWritesOneCsvRowPerValueAndMethodAndTheCharts) {
 // DLA measures.) The corridor also shifts ahead by the fall distance V sqrt(2 h / g) over the
 // coastal town's density; on all three routes the shrinking area wins.
 TEST(StudyCommand, CoastalDlaRiskFallsWithAltitudeAsTheImpactSteepens) {
-  const auto out = run_json(kCoastal + " --vary altitude_m=30:120:30 --method dla --threads 2");
+  const auto out =
+      run_json(kCoastal + kRoutesABC + " --vary altitude_m=30:120:30 --method dla --threads 2");
   std::map<std::string, std::vector<double>> by_route;
   for (const auto& row : totals(out))
     by_route[row.at("trajectory")].push_back(row.at("fatalities_per_flight_hour"));
@@ -148,7 +151,7 @@ TEST(StudyCommand, UniformDensityRiskFollowsTheLethalLength) {
 
 TEST(StudyCommand, ThreadCountDoesNotChangeTheResults) {
   TempDir dir;
-  const std::string args = kCoastal +
+  const std::string args = kCoastal + kRoutesABC +
                            " --vary altitude_m=40:100:20 --vary airspeed_mps=16,22 "
                            "--method dla,sif --samples 400 --cache-dir " +
                            shell_quote((dir / "cache").string());
