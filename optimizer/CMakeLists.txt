@@ -7,6 +7,7 @@ riskplan_add_module(optimizer
     src/primitive_library.cpp
     src/lattice.cpp
     src/edge_cost.cpp
+    src/lattice_heuristic.cpp
     src/lattice_planner.cpp
     # continuous refinement, risk budget and Pareto sweep (issue 6)
     src/flight_limits.cpp

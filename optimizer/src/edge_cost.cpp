@@ -492,6 +492,23 @@ const std::vector<StencilCell>& StencilCostModel::stencil(std::size_t move) cons
   return stencils_[move];
 }
 
+std::optional<LinearStencilForm> StencilCostModel::linear_form() const {
+  LinearStencilForm f;
+  f.grid = &density_;
+  f.negative_forbids = false;
+  const auto& moves = lattice_->library().moves();
+  for (std::size_t m = 0; m < moves.size(); ++m) {
+    // As risk(): the flyaway per second at the move's airspeed; a footprint that fits the map
+    // is held to the lost-mass tolerance, a wider one is costed on its part on the map.
+    f.fixed_risk.push_back(flyaway_risk(moves[m].start_speed, moves[m].duration_s));
+    const auto& b = reach_[m];
+    const bool fits = b[1] - b[0] < static_cast<long>(density_.rows()) &&
+                      b[3] - b[2] < static_cast<long>(density_.cols());
+    f.max_off_map_share.push_back(fits ? options_.max_lost_mass_fraction : 1.0);
+  }
+  return f;
+}
+
 double StencilCostModel::unit_risk(std::size_t move) const {
   if (move >= unit_risk_.size())
     throw InputError("move index " + std::to_string(move) + " out of range");
@@ -557,6 +574,15 @@ std::optional<double> MapCostModel::path_risk(const LatticeState& from,
                                               const Trajectory& relative) const {
   const auto [r0, c0] = lattice_->cell_of(from);
   return stencil_dot(time_stencil(relative, sub_cell(*lattice_)), map_, r0, c0, true);
+}
+
+std::optional<LinearStencilForm> MapCostModel::linear_form() const {
+  LinearStencilForm f;
+  f.grid = &map_;
+  f.negative_forbids = true;
+  f.fixed_risk.assign(stencils_.size(), 0.0);
+  f.max_off_map_share.assign(stencils_.size(), 1.0);  // risk() skips cells off the map
+  return f;
 }
 
 const std::vector<StencilCell>& MapCostModel::stencil(std::size_t move) const {

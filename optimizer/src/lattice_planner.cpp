@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <memory>
 
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
@@ -68,18 +69,22 @@ class SearchGraph {
   std::pair<out_edge_iterator, out_edge_iterator> out_edges(Vertex u) const {
     const Lattice& lat = planner_->lattice();
     buffer_.clear();
-    if (connectors_->enabled && u == connectors_->goal_vertex)
+    if (u == skip_ || (connectors_->enabled && u == connectors_->goal_vertex)) {
+      skip_ = null_vertex();
       return {buffer_.cbegin(), buffer_.cend()};
+    }
     const LatticeState state = lat.state(u);
     planner_->successors(state, successors_);
     for (const LatticeSuccessor& s : successors_)
-      buffer_.push_back({u, lat.id(s.target), s.move, s.cost});
+      buffer_.push_back({u, s.target_id, s.move, s.cost});
     if (connectors_->enabled)
       add_goal_edge(u, state);
     generated_ += buffer_.size();
     return {buffer_.cbegin(), buffer_.cend()};
   }
   std::size_t generated() const { return generated_; }
+  /// The next out_edges(u) call returns no edges (a stale queue entry, see Visitor).
+  void skip(Vertex u) const { skip_ = u; }
 
  private:
   void add_goal_edge(Vertex u, const LatticeState& state) const {
@@ -114,15 +119,12 @@ class SearchGraph {
   mutable std::vector<Edge> buffer_;
   mutable std::vector<LatticeSuccessor> successors_;
   mutable std::size_t generated_ = 0;
+  mutable Vertex skip_ = null_vertex();
 };
 
 std::pair<SearchGraph::out_edge_iterator, SearchGraph::out_edge_iterator> out_edges(
     Vertex u, const SearchGraph& g) {
   return g.out_edges(u);
-}
-std::size_t out_degree(Vertex u, const SearchGraph& g) {
-  auto [b, e] = g.out_edges(u);
-  return static_cast<std::size_t>(e - b);
 }
 Vertex source(const Edge& e, const SearchGraph&) {
   return e.source;
@@ -131,130 +133,73 @@ Vertex target(const Edge& e, const SearchGraph&) {
   return e.target;
 }
 
-// Search data of one state. A state never seen reads as {inf, inf, white}: what astar_search
-// would have written into every vertex up front.
+// Search data of one state. A state never seen reads as {inf, not expanded}: what
+// astar_search would have written into every vertex up front.
 // The predecessor is not stored: the move that reached a state determines where it came from.
 struct Node {
-  double g = kInf;          // cost from the start
-  double f = kInf;          // g + h
-  std::uint32_t index = 0;  // dense number in order of first sight (for the heap's index map)
-  std::uint16_t move = 0;   // the move of the best known edge into this state
-  std::uint8_t color = boost::white_color;
+  double g = kInf;         // cost from the start
+  std::uint16_t move = 0;  // the move of the best known edge into this state
+  bool expanded = false;   // expanded at its current g (see Visitor)
 };
 
-// Open-addressing hash map from vertex to Node (linear probing, power-of-two capacity, at most
-// half full, key and node in one slot so that a lookup touches one cache line).
-// std::unordered_map spent most of the search time in node allocation and pointer chasing.
+// Nodes by state number, in pages of 1024 consecutive states allocated when one of them is
+// first written: a lookup is two loads, without hashing or probing, and the states of one
+// lattice point and of its east-west neighbours (consecutive numbers, see Lattice::id) share
+// pages. Memory grows with the region the search touches, not with the lattice.
 class NodeTable {
  public:
-  NodeTable() { rehash(1u << 16); }
-  const Node* find(Vertex k) const {
-    for (std::size_t i = slot(k);; i = (i + 1) & mask_) {
-      if (slots_[i].key == k)
-        return &slots_[i].node;
-      if (slots_[i].key == kEmpty)
-        return nullptr;
-    }
+  explicit NodeTable(std::uint64_t vertex_count) : pages_((vertex_count >> kBits) + 1) {}
+  const Node& find(Vertex k) const {
+    const auto& page = pages_[k >> kBits];
+    return page ? page[k & kMask] : kNever;
   }
   Node& at(Vertex k) {
-    for (std::size_t i = slot(k);; i = (i + 1) & mask_) {
-      if (slots_[i].key == k)
-        return slots_[i].node;
-      if (slots_[i].key == kEmpty) {
-        if (2 * (size_ + 1) > slots_.size()) {
-          rehash(2 * slots_.size());
-          return at(k);
-        }
-        slots_[i].key = k;
-        slots_[i].node = Node{};
-        slots_[i].node.index = static_cast<std::uint32_t>(size_++);
-        return slots_[i].node;
-      }
+    auto& page = pages_[k >> kBits];
+    if (!page) {
+      page = std::make_unique<Node[]>(std::size_t{1} << kBits);
+      ++page_count_;
     }
+    return page[k & kMask];
   }
-  std::size_t size() const { return size_; }
+  /// Bytes of the pages allocated.
+  std::size_t bytes() const { return page_count_ * (sizeof(Node) << kBits); }
 
  private:
-  static constexpr Vertex kEmpty = std::numeric_limits<Vertex>::max();
-  struct Slot {
-    Vertex key = kEmpty;
-    Node node;
-  };
-  // Blocks of 32 consecutive vertices (the states of one lattice point, see Lattice::id) land
-  // in 32 consecutive slots; the blocks themselves are scattered by Fibonacci hashing.
-  std::size_t slot(Vertex k) const {
-    const std::uint64_t block = ((k >> 5) * 0x9E3779B97F4A7C15ull) >> shift_;
-    return static_cast<std::size_t>(((block << 5) | (k & 31u)) & mask_);
-  }
-  void rehash(std::size_t capacity) {
-    std::vector<Slot> old(capacity);
-    old.swap(slots_);
-    mask_ = capacity - 1;
-    shift_ = 64 + 5;  // 64 - log2(capacity / 32)
-    for (std::size_t c = capacity; c > 1; c >>= 1)
-      --shift_;
-    for (const Slot& s : old) {
-      if (s.key == kEmpty)
-        continue;
-      std::size_t j = slot(s.key);
-      while (slots_[j].key != kEmpty)
-        j = (j + 1) & mask_;
-      slots_[j] = s;
-    }
-  }
-  std::vector<Slot> slots_;
-  std::size_t mask_ = 0;
-  unsigned shift_ = 64;
-  std::size_t size_ = 0;
+  static constexpr unsigned kBits = 10;
+  static constexpr Vertex kMask = (Vertex{1} << kBits) - 1;
+  static inline const Node kNever{};
+  std::vector<std::unique_ptr<Node[]>> pages_;
+  std::size_t page_count_ = 0;
 };
 
-// Property maps onto one field of the node table.
-template <typename V, V Node::*Field>
-struct NodeField {
+// The distance map of the search (g per state).
+struct DistMap {
   using key_type = Vertex;
-  using value_type = V;
-  using reference = V;
+  using value_type = double;
+  using reference = double;
   using category = boost::read_write_property_map_tag;
   NodeTable* table;
 };
-template <typename V, V Node::*Field>
-V get(const NodeField<V, Field>& m, Vertex k) {
-  const Node* n = m.table->find(k);
-  return n == nullptr ? Node{}.*Field : n->*Field;
+double get(const DistMap& m, Vertex k) {
+  return m.table->find(k).g;
 }
-template <typename V, V Node::*Field>
-void put(const NodeField<V, Field>& m, Vertex k, const V& v) {
-  m.table->at(k).*Field = v;
+void put(const DistMap& m, Vertex k, double v) {
+  m.table->at(k).g = v;
 }
-using DistMap = NodeField<double, &Node::g>;
-using CostMap = NodeField<double, &Node::f>;
 
-struct ColorMap {
+// The cost (f = g + h) map: astar_search_no_init_tree keeps f in its queue entries and reads the
+// map only for the start.
+struct StartCost {
   using key_type = Vertex;
-  using value_type = boost::default_color_type;
-  using reference = boost::default_color_type;
+  using value_type = double;
+  using reference = double;
   using category = boost::read_write_property_map_tag;
-  NodeTable* table;
+  double start_f = 0.0;
 };
-boost::default_color_type get(const ColorMap& m, Vertex k) {
-  const Node* n = m.table->find(k);
-  return static_cast<boost::default_color_type>(n == nullptr ? Node{}.color : n->color);
+double get(const StartCost& m, Vertex) {
+  return m.start_f;
 }
-void put(const ColorMap& m, Vertex k, boost::default_color_type c) {
-  m.table->at(k).color = static_cast<std::uint8_t>(c);
-}
-
-// Dense indices for the heap's index-in-heap map, handed out in order of first sight.
-struct LazyIndex {
-  using key_type = Vertex;
-  using value_type = std::size_t;
-  using reference = std::size_t;
-  using category = boost::readable_property_map_tag;
-  NodeTable* table;
-};
-std::size_t get(const LazyIndex& m, Vertex k) {
-  return m.table->at(k).index;
-}
+void put(const StartCost&, Vertex, double) {}
 
 struct EdgeWeight {
   using key_type = Edge;
@@ -266,15 +211,29 @@ double get(const EdgeWeight&, const Edge& e) {
   return e.cost;
 }
 
+// h(v) * weight: from the relaxed table per lattice point, the distance bound, or 0.
 struct Heuristic : boost::astar_heuristic<SearchGraph, double> {
   const LatticePlanner* planner;
   const LatticeGoal* goal;
   const GoalConnectors* connectors;
-  double operator()(Vertex v) const {
+  LatticeHeuristicKind kind = LatticeHeuristicKind::distance;
+  const std::vector<double>* table = nullptr;  // relaxed: h per lattice point
+  std::uint64_t per_point = 1;                 // states per lattice point (Lattice::id)
+  double weight = 1.0;
+  double unweighted(Vertex v) const {
     if (connectors->enabled && v == connectors->goal_vertex)
       return 0.0;
-    return planner->heuristic(planner->lattice().state(v), *goal);
+    switch (kind) {
+      case LatticeHeuristicKind::none:
+        return 0.0;
+      case LatticeHeuristicKind::relaxed:
+        return (*table)[static_cast<std::size_t>(v / per_point)];
+      case LatticeHeuristicKind::distance:
+        break;
+    }
+    return planner->distance_heuristic(planner->lattice().state(v), *goal);
   }
+  double operator()(Vertex v) const { return weight * unweighted(v); }
 };
 
 struct FoundGoal {
@@ -282,16 +241,27 @@ struct FoundGoal {
 };
 struct LimitReached {};
 
+// astar_search_no_init_tree queues a state again each time its g falls and never removes the
+// older entries. A popped state that is already expanded at its current g is such an entry:
+// the visitor tells the graph to give it no out-edges and does not count it. A state whose g
+// falls after its expansion (possible with a weight above 1, or rounding) is expanded again.
 struct Visitor : boost::default_astar_visitor {
   const LatticePlanner* planner;
   const LatticeGoal* goal;
   NodeTable* table;
+  const SearchGraph* graph;
   std::size_t* expanded;
   std::size_t max_expansions;
   const GoalConnectors* connectors;
   Vertex* goal_source;
 
   void examine_vertex(Vertex u, const SearchGraph&) const {
+    Node& n = table->at(u);
+    if (n.expanded) {
+      graph->skip(u);
+      return;
+    }
+    n.expanded = true;
     ++*expanded;
     if (connectors->enabled) {
       if (u == connectors->goal_vertex)
@@ -303,11 +273,13 @@ struct Visitor : boost::default_astar_visitor {
       throw LimitReached{};
   }
   void edge_relaxed(const Edge& e, const SearchGraph&) const {
+    Node& n = table->at(e.target);
+    n.expanded = false;
     if (connectors->enabled && e.target == connectors->goal_vertex) {
       *goal_source = e.source;
       return;
     }
-    table->at(e.target).move = static_cast<std::uint16_t>(e.move);
+    n.move = static_cast<std::uint16_t>(e.move);
   }
 };
 
@@ -350,18 +322,103 @@ void LatticePlannerOptions::validate() const {
   require_non_negative(lambda_per_s, "planner lambda_per_s");
   if (max_expansions < 1)
     throw InputError("planner max_expansions must be >= 1, got 0");
+  if (!(heuristic_weight >= 1.0) || !std::isfinite(heuristic_weight)) {
+    throw InputError("planner heuristic_weight must be a finite number >= 1, got " +
+                     format_exact(heuristic_weight));
+  }
 }
 
+// Per move: where its track and stencil cells lie relative to its start cell, as offsets into
+// the row-major map, in contiguous arrays (the stencil in the cost model's order, so that the
+// dot product adds the same terms in the same order as EdgeCostModel::risk).
+struct LatticePlanner::Kernel {
+  struct Move {
+    std::uint32_t track_begin = 0, track_end = 0;
+    std::uint32_t stencil_begin = 0, stencil_end = 0;
+    long row_lo = 0, row_hi = 0, col_lo = 0, col_hi = 0;  // box of all its cells
+    std::int64_t id_delta = 0;                            // id(target) - id(start)
+    double fixed_risk = 0.0;
+  };
+  std::vector<Move> moves;
+  std::vector<std::ptrdiff_t> track_offset;
+  std::vector<double> track_altitude_m;
+  std::vector<std::ptrdiff_t> stencil_offset;
+  std::vector<double> stencil_weight;
+  const double* grid = nullptr;
+  const double* floor = nullptr;
+  bool negative_forbids = false;
+  long rows = 0;
+  long cols = 0;
+};
+
 LatticePlanner::LatticePlanner(const Lattice& lattice, const TrackConstraints& constraints,
-                               const EdgeCostModel& cost, const LatticePlannerOptions& options)
-    : lattice_(&lattice), constraints_(&constraints), cost_(&cost), options_(options) {
+                               const EdgeCostModel& cost, const LatticePlannerOptions& options,
+                               std::shared_ptr<const LatticeHeuristic> heuristic)
+    : lattice_(&lattice),
+      constraints_(&constraints),
+      cost_(&cost),
+      options_(options),
+      relaxed_(std::move(heuristic)) {
   options_.validate();
   // The search stores move indices in 16 bits.
-  if (lattice.library().moves().size() > std::numeric_limits<std::uint16_t>::max()) {
-    throw InputError("lattice planner: the library has " +
-                     std::to_string(lattice.library().moves().size()) +
+  const PrimitiveLibrary& lib = lattice.library();
+  if (lib.moves().size() > std::numeric_limits<std::uint16_t>::max()) {
+    throw InputError("lattice planner: the library has " + std::to_string(lib.moves().size()) +
                      " moves, more than the 65535 supported");
   }
+  const auto form = cost.linear_form();
+  if (form && form->grid != nullptr && form->grid->geometry().same_as(lattice.map()) &&
+      constraints.floor_m().size() == lattice.map().size()) {
+    auto k = std::make_shared<Kernel>();
+    k->grid = form->grid->values().data();
+    k->floor = constraints.floor_m().data();
+    k->negative_forbids = form->negative_forbids;
+    k->rows = static_cast<long>(lattice.map().rows);
+    k->cols = static_cast<long>(lattice.map().cols);
+    const std::uint64_t per_point =
+        static_cast<std::uint64_t>(lib.heading_count()) * lib.layer_count() * lib.speed_count();
+    const std::int64_t east_points = lattice.east_max() - lattice.east_min() + 1;
+    for (std::size_t m = 0; m < lib.moves().size(); ++m) {
+      const LatticeMove& mv = lib.moves()[m];
+      Kernel::Move km;
+      auto widen = [&](int r, int c) {
+        km.row_lo = std::min<long>(km.row_lo, r);
+        km.row_hi = std::max<long>(km.row_hi, r);
+        km.col_lo = std::min<long>(km.col_lo, c);
+        km.col_hi = std::max<long>(km.col_hi, c);
+      };
+      km.track_begin = static_cast<std::uint32_t>(k->track_offset.size());
+      for (const TrackCell& c : constraints.track_cells(m)) {
+        widen(c.d_row, c.d_col);
+        k->track_offset.push_back(static_cast<std::ptrdiff_t>(c.d_row) * k->cols + c.d_col);
+        k->track_altitude_m.push_back(c.min_altitude_m);
+      }
+      km.track_end = static_cast<std::uint32_t>(k->track_offset.size());
+      km.stencil_begin = static_cast<std::uint32_t>(k->stencil_offset.size());
+      for (const StencilCell& c : cost.stencil(m)) {
+        widen(c.d_row, c.d_col);
+        k->stencil_offset.push_back(static_cast<std::ptrdiff_t>(c.d_row) * k->cols + c.d_col);
+        k->stencil_weight.push_back(c.weight);
+      }
+      km.stencil_end = static_cast<std::uint32_t>(k->stencil_offset.size());
+      // id = point * per_point + ((speed * layers + layer) * headings + heading) (Lattice::id).
+      auto hl = [&](unsigned speed, unsigned layer, unsigned heading) {
+        return static_cast<std::int64_t>(
+            (static_cast<std::uint64_t>(speed) * lib.layer_count() + layer) * lib.heading_count() +
+            heading);
+      };
+      km.id_delta = (static_cast<std::int64_t>(mv.d_north) * east_points + mv.d_east) *
+                        static_cast<std::int64_t>(per_point) +
+                    hl(mv.end_speed, mv.end_layer, mv.end_heading) -
+                    hl(mv.start_speed, mv.start_layer, mv.start_heading);
+      km.fixed_risk = form->fixed_risk.at(m);
+      k->moves.push_back(km);
+    }
+    kernel_ = std::move(k);
+  }
+  if (options_.heuristic == LatticeHeuristicKind::relaxed && !relaxed_ && form &&
+      LatticeHeuristic::table_entries(lattice) <= LatticeHeuristic::kDefaultMaxEntries)
+    relaxed_ = std::make_shared<const LatticeHeuristic>(lattice, constraints, cost);
 }
 
 std::vector<LatticeSuccessor> LatticePlanner::successors(const LatticeState& state) const {
@@ -373,19 +430,64 @@ std::vector<LatticeSuccessor> LatticePlanner::successors(const LatticeState& sta
 void LatticePlanner::successors(const LatticeState& state,
                                 std::vector<LatticeSuccessor>& out) const {
   out.clear();
+  const std::uint64_t id = lattice_->id(state);
   const PrimitiveLibrary& lib = lattice_->library();
+  const auto& moves = lib.moves();
+  const auto [r0, c0] = lattice_->cell_of(state);
+  const Kernel* k = kernel_.get();
   for (std::size_t m : lib.moves_from(state.heading, state.layer, state.speed)) {
-    const LatticeState t = lattice_->apply(state, m);
-    if (!lattice_->contains(t) || !constraints_->allowed(state, m))
+    const LatticeMove& mv = moves[m];
+    const LatticeState t{state.north + mv.d_north, state.east + mv.d_east, mv.end_heading,
+                         mv.end_layer, mv.end_speed};
+    if (t.north < lattice_->north_min() || t.north > lattice_->north_max() ||
+        t.east < lattice_->east_min() || t.east > lattice_->east_max())
       continue;
-    const auto risk = cost_->risk(state, m);
-    if (!risk)
-      continue;
-    out.push_back({m, t, *risk, *risk + options_.lambda_per_s * lib.moves()[m].duration_s});
+    double risk = 0.0;
+    const Kernel::Move* km = k != nullptr ? &k->moves[m] : nullptr;
+    if (km != nullptr && r0 + km->row_lo >= 0 && r0 + km->row_hi < k->rows &&
+        c0 + km->col_lo >= 0 && c0 + km->col_hi < k->cols) {
+      // Every cell of the move lies on the map: TrackConstraints::allowed and the model's dot
+      // product without bounds checks.
+      const double* floor = k->floor + (r0 * k->cols + c0);
+      bool allowed = true;
+      for (std::uint32_t i = km->track_begin; i < km->track_end; ++i) {
+        if (k->track_altitude_m[i] < floor[k->track_offset[i]]) {
+          allowed = false;
+          break;
+        }
+      }
+      if (!allowed)
+        continue;
+      const double* grid = k->grid + (r0 * k->cols + c0);
+      double sum = 0.0;
+      for (std::uint32_t i = km->stencil_begin; i < km->stencil_end; ++i) {
+        const double v = grid[k->stencil_offset[i]];
+        if (k->negative_forbids && v < 0.0) {
+          allowed = false;
+          break;
+        }
+        sum += k->stencil_weight[i] * v;
+      }
+      if (!allowed)
+        continue;
+      risk = sum + km->fixed_risk;
+    } else {
+      if (!constraints_->allowed(state, m))
+        continue;
+      const auto r = cost_->risk(state, m);
+      if (!r)
+        continue;
+      risk = *r;
+    }
+    const std::uint64_t target_id =
+        km != nullptr ? static_cast<std::uint64_t>(static_cast<std::int64_t>(id) + km->id_delta)
+                      : lattice_->id(t);
+    out.push_back({m, t, risk, risk + options_.lambda_per_s * mv.duration_s, target_id});
   }
 }
 
-double LatticePlanner::heuristic(const LatticeState& state, const LatticeGoal& goal) const {
+double LatticePlanner::distance_heuristic(const LatticeState& state,
+                                          const LatticeGoal& goal) const {
   const Vec2 d = lattice_->position_ne(state) - goal.pose.position_ned_m.head<2>();
   const double remaining = std::max(0.0, d.norm() - goal.position_tolerance_m);
   // A library of hover moves only covers no ground: then only the start point can be reached
@@ -393,6 +495,58 @@ double LatticePlanner::heuristic(const LatticeState& state, const LatticeGoal& g
   const double top = lattice_->library().top_ground_speed_mps();
   const double rate = cost_->min_risk_per_m() + (top > 0.0 ? options_.lambda_per_s / top : 0.0);
   return remaining * rate;
+}
+
+LatticeHeuristicKind LatticePlanner::heuristic_kind() const {
+  if (options_.heuristic == LatticeHeuristicKind::relaxed && !relaxed_)
+    return LatticeHeuristicKind::distance;
+  return options_.heuristic;
+}
+
+std::vector<HeuristicSeed> LatticePlanner::seeds(const LatticeGoal& goal, bool connectors) const {
+  // Points where a path may end, with a lower bound of what is left to pay there: 0 in the goal
+  // region; with goal connectors (no lattice state in the goal region), the points from which
+  // a connector is tried, at lambda times the connector's least flight time (it covers at
+  // least the straight distance, at most at the top speed); its risk is >= 0.
+  std::vector<HeuristicSeed> out;
+  const PrimitiveLibrary& lib = lattice_->library();
+  const double radius = connectors ? goal_connect_radius_m() : goal.position_tolerance_m;
+  double top = lib.top_ground_speed_mps();
+  for (double v : lib.airspeeds_mps())
+    top = std::max(top, v);
+  const Vec2 g = goal.pose.position_ned_m.head<2>();
+  const double s = lib.spacing_m();
+  const Vec2 rel = g - lattice_->origin_ne();
+  const double r = radius / s + 1.0;
+  const int n0 = std::max(lattice_->north_min(), static_cast<int>(std::floor(rel.x() / s - r)));
+  const int n1 = std::min(lattice_->north_max(), static_cast<int>(std::ceil(rel.x() / s + r)));
+  const int e0 = std::max(lattice_->east_min(), static_cast<int>(std::floor(rel.y() / s - r)));
+  const int e1 = std::min(lattice_->east_max(), static_cast<int>(std::ceil(rel.y() / s + r)));
+  for (int n = n0; n <= n1; ++n) {
+    for (int e = e0; e <= e1; ++e) {
+      const LatticeState st{n, e, 0, 0, 0};
+      const double d = (lattice_->position_ne(st) - g).norm();
+      if (d > radius + kGoalSlack)
+        continue;
+      const double cost =
+          connectors && top > 0.0 ? options_.lambda_per_s * std::max(0.0, d) / top : 0.0;
+      out.push_back({relaxed_->point_index(st), cost});
+    }
+  }
+  return out;
+}
+
+std::vector<double> LatticePlanner::table_for(const LatticeGoal& goal, bool connectors) const {
+  std::vector<double> h = relaxed_->cost_to_go(seeds(goal, connectors), options_.lambda_per_s);
+  // The larger of two admissible bounds is admissible.
+  for (int n = lattice_->north_min(); n <= lattice_->north_max(); ++n) {
+    for (int e = lattice_->east_min(); e <= lattice_->east_max(); ++e) {
+      const LatticeState st{n, e, 0, 0, 0};
+      double& v = h[relaxed_->point_index(st)];
+      v = std::max(v, distance_heuristic(st, goal));
+    }
+  }
+  return h;
 }
 
 bool LatticePlanner::is_goal(const LatticeState& state, const LatticeGoal& goal) const {
@@ -454,6 +608,27 @@ std::optional<std::string> goal_region_blocked(const LatticePlanner& planner,
 
 }  // namespace
 
+std::vector<double> LatticePlanner::heuristic_table(const LatticeGoal& goal) const {
+  goal.validate();
+  if (heuristic_kind() != LatticeHeuristicKind::relaxed)
+    return {};
+  bool any = false;
+  (void)goal_region_blocked(*this, *constraints_, goal, any);
+  return table_for(goal, !any);
+}
+
+double LatticePlanner::heuristic(const LatticeState& state, const LatticeGoal& goal) const {
+  switch (heuristic_kind()) {
+    case LatticeHeuristicKind::none:
+      return 0.0;
+    case LatticeHeuristicKind::distance:
+      return distance_heuristic(state, goal);
+    case LatticeHeuristicKind::relaxed:
+      break;
+  }
+  return heuristic_table(goal)[relaxed_->point_index(state)];
+}
+
 double LatticePlanner::goal_connect_radius_m() const {
   // A turn of up to 180 degrees at the slowest turn, a straight before and after it, and two
   // lattice steps: beyond it a connector only repeats what lattice moves can fly.
@@ -489,7 +664,9 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     out.report = "lattice A*: " + std::string(to_string(status)) +
                  (out.message.empty() ? "" : " (" + out.message + ")") + ", " +
-                 std::to_string(out.expanded) + " states expanded in " + num(out.seconds) + " s";
+                 std::to_string(out.expanded) + " states expanded in " + num(out.seconds) +
+                 " s (heuristic " + std::string(to_string(out.heuristic)) +
+                 (out.heuristic_weight > 1.0 ? " weighted " + num(out.heuristic_weight) : "") + ")";
     if (status == LatticeStatus::found) {
       out.report += "; " + std::to_string(out.moves.size()) + " moves, " +
                     std::to_string(out.trajectory.size()) + " primitives, risk " +
@@ -500,6 +677,9 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
   };
 
   const PrimitiveLibrary& lib = lattice_->library();
+  out.heuristic = heuristic_kind();
+  out.heuristic_weight = options_.heuristic_weight;
+  out.suboptimality_bound = options_.heuristic_weight;
   const unsigned speed =
       lib.nearest_speed(options_.start_airspeed_mps.value_or(lib.vehicle().cruise_speed_mps));
   // The start's point and layer must be on the lattice; its heading may be anything.
@@ -566,19 +746,32 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
   }
 
   SearchGraph graph(*this, connectors);
-  NodeTable table;
+  NodeTable table(lattice_->state_count() + 1);
   const Vertex v0 = lattice_->id(first);
   Heuristic h;
   h.planner = this;
   h.goal = &goal;
   h.connectors = &connectors;
+  h.kind = out.heuristic;
+  h.weight = options_.heuristic_weight;
+  h.per_point =
+      static_cast<std::uint64_t>(lib.heading_count()) * lib.layer_count() * lib.speed_count();
+  std::vector<double> relaxed_table;
+  if (h.kind == LatticeHeuristicKind::relaxed) {
+    const auto th = std::chrono::steady_clock::now();
+    relaxed_table = table_for(goal, connectors.enabled);
+    out.heuristic_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - th).count();
+    h.table = &relaxed_table;
+  }
+  out.lower_bound = start_cost + h.unweighted(v0);
   table.at(v0).g = start_cost;
-  table.at(v0).f = start_cost + h(v0);
   Vertex goal_source = v0;
   Visitor vis;
   vis.planner = this;
   vis.goal = &goal;
   vis.table = &table;
+  vis.graph = &graph;
   vis.expanded = &out.expanded;
   vis.max_expansions = options_.max_expansions;
   vis.connectors = &connectors;
@@ -586,9 +779,10 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
 
   std::optional<Vertex> reached;
   try {
-    boost::astar_search_no_init(graph, v0, h, vis, boost::dummy_property_map(), CostMap{&table},
-                                DistMap{&table}, EdgeWeight{}, ColorMap{&table}, LazyIndex{&table},
-                                std::less<double>(), boost::closed_plus<double>(kInf), kInf, 0.0);
+    boost::astar_search_no_init_tree(graph, v0, h, vis, boost::dummy_property_map(),
+                                     StartCost{start_cost + h(v0)}, DistMap{&table}, EdgeWeight{},
+                                     std::less<double>(), boost::closed_plus<double>(kInf), kInf,
+                                     0.0);
   } catch (const FoundGoal& f) {
     reached = f.vertex;
   } catch (const LimitReached&) {
@@ -608,7 +802,7 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
                                           : ""));
   }
 
-  out.cost = table.find(*reached)->g;
+  out.cost = table.find(*reached).g;
   Vertex last = *reached;
   if (connectors.enabled) {
     last = goal_source;
@@ -621,8 +815,8 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     }
   }
   for (Vertex v = last; v != v0;) {
-    const LatticeMove& m = lib.moves()[table.find(v)->move];
-    out.moves.push_back(table.find(v)->move);
+    const LatticeMove& m = lib.moves()[table.find(v).move];
+    out.moves.push_back(table.find(v).move);
     const LatticeState s = lattice_->state(v);
     v = lattice_->id(
         {s.north - m.d_north, s.east - m.d_east, m.start_heading, m.start_layer, m.start_speed});

@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <ctime>
 #include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "riskplan/core/random.hpp"
@@ -74,6 +76,8 @@ Layers bench_layers() {
 
 int main(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  // "relaxed" or "distance" plans with that heuristic only (for profilers); default: both.
+  const std::string only = argc > 2 ? argv[2] : "";
   const Layers layers = bench_layers();
   const Vehicle vehicle = catalogue_vehicle("Talon");
   RiskScene scene{layers, vehicle, {}, {}, 0.0, 7};
@@ -106,28 +110,73 @@ int main(int argc, char** argv) {
   }
   LatticePlannerOptions po;
   po.lambda_per_s = risk / time;
-  const LatticePlanner planner(lattice, constraints, *stencil, po);
 
-  std::vector<double> plan_s, plan_cpu_s;
-  LatticePlan plan;
-  for (int i = 0; i < repeats; ++i) {
+  // One planner per heuristic, the old (distance) and the new (relaxed) in the same run, so
+  // that their ratios do not depend on the machine's load.
+  struct Run {
+    LatticeHeuristicKind kind;
+    double weight;
+    std::vector<double> wall_s, cpu_s, heuristic_s;
+    LatticePlan plan;
+    double setup_s = 0.0;
+    double setup_cpu_s = 0.0;
+  };
+  std::vector<Run> runs;
+  if (only != "relaxed")
+    runs.push_back({LatticeHeuristicKind::distance, 1.0, {}, {}, {}, {}, 0.0, 0.0});
+  if (only != "distance")
+    runs.push_back({LatticeHeuristicKind::relaxed, 1.0, {}, {}, {}, {}, 0.0, 0.0});
+  std::optional<LatticePlanner> planners[2];
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    LatticePlannerOptions o = po;
+    o.heuristic = runs[k].kind;
     const double c0 = cpu_seconds();
-    plan_s.push_back(seconds([&] { plan = planner.plan(lattice.pose(start), goal); }));
-    plan_cpu_s.push_back(cpu_seconds() - c0);
+    runs[k].setup_s = seconds([&] { planners[k].emplace(lattice, constraints, *stencil, o); });
+    runs[k].setup_cpu_s = cpu_seconds() - c0;
   }
-  if (plan.status != LatticeStatus::found) {
-    std::printf("lattice_bench: %s\n", plan.report.c_str());
-    return 1;
+  for (int i = 0; i < repeats; ++i) {
+    for (std::size_t k = 0; k < runs.size(); ++k) {
+      const double c0 = cpu_seconds();
+      runs[k].wall_s.push_back(
+          seconds([&] { runs[k].plan = planners[k]->plan(lattice.pose(start), goal); }));
+      runs[k].cpu_s.push_back(cpu_seconds() - c0);
+      runs[k].heuristic_s.push_back(runs[k].plan.heuristic_seconds);
+    }
   }
-  const double t = median(plan_s);
-  const double cpu = median(plan_cpu_s);
+  for (const Run& r : runs) {
+    if (r.plan.status != LatticeStatus::found) {
+      std::printf("lattice_bench: %s\n", r.plan.report.c_str());
+      return 1;
+    }
+  }
   std::printf(
-      "lattice_bench 200x200 cells of 25 m, 16 headings, 3 layers, %zu moves, %llu states: "
-      "library %.3f s, dla stencils %.3f s, plan median %.3f s wall %.3f s cpu (goal < 2 s), "
-      "%zu expanded, %.0f expanded/s (cpu), %zu edges, path %zu moves %.0f m %.0f s, risk %.3g "
-      "per mission\n",
-      library->moves().size(), static_cast<unsigned long long>(lattice.state_count()), library_s,
-      stencil_s, t, cpu, plan.expanded, static_cast<double>(plan.expanded) / cpu, plan.generated,
-      plan.moves.size(), plan.length_m, plan.duration_s, plan.risk_per_mission);
+      "lattice_bench 200x200 cells of 25 m, 16 headings, 3 layers, %u airspeeds, %zu moves, "
+      "%llu states: library %.3f s, dla stencils %.3f s\n",
+      library->speed_count(), library->moves().size(),
+      static_cast<unsigned long long>(lattice.state_count()), library_s, stencil_s);
+  for (const Run& r : runs) {
+    const double cpu = median(r.cpu_s);
+    std::printf(
+        "  heuristic %-8s: planner set-up %.3f s wall %.3f s cpu, plan median %.3f s wall %.3f s "
+        "cpu (table %.3f "
+        "s; goal < 0.5 s), %zu "
+        "expanded, %.0f expanded/s (cpu), %zu edges, h(start)/cost %.3f, cost %.6g, path %zu "
+        "moves %.0f m %.0f s, risk %.4g per mission\n",
+        std::string(to_string(r.kind)).c_str(), r.setup_s, r.setup_cpu_s, median(r.wall_s), cpu,
+        median(r.heuristic_s), r.plan.expanded, static_cast<double>(r.plan.expanded) / cpu,
+        r.plan.generated, r.plan.lower_bound / r.plan.cost, r.plan.cost, r.plan.moves.size(),
+        r.plan.length_m, r.plan.duration_s, r.plan.risk_per_mission);
+  }
+  if (runs.size() < 2)
+    return 0;
+  const LatticePlan& old_plan = runs[0].plan;
+  const LatticePlan& new_plan = runs[1].plan;
+  std::printf(
+      "  relaxed vs distance: expanded x%.3f, cpu time x%.3f, same cost %s (relative difference "
+      "%.2g), same moves %s\n",
+      static_cast<double>(new_plan.expanded) / static_cast<double>(old_plan.expanded),
+      median(runs[1].cpu_s) / median(runs[0].cpu_s), new_plan.cost == old_plan.cost ? "yes" : "no",
+      std::abs(new_plan.cost - old_plan.cost) / old_plan.cost,
+      new_plan.moves == old_plan.moves ? "yes" : "no");
   return 0;
 }

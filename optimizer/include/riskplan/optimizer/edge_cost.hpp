@@ -83,6 +83,10 @@ class TrackConstraints {
   /// The track cells of a move (relative to its start cell).
   const std::vector<TrackCell>& track_cells(std::size_t move) const;
   double terrain_clearance_m() const { return clearance_m_; }
+  /// Lowest allowed altitude above the reference point per map cell, row-major [m]: terrain +
+  /// obstacle + clearance, +infinity in no-fly cells. A move is allowed when every track cell
+  /// lies on the map and its min_altitude_m is not below this (what allowed() checks).
+  const std::vector<double>& floor_m() const { return floor_m_; }
 
  private:
   std::optional<std::string> cell_blocked(long row, long col, double altitude_m) const;
@@ -91,6 +95,22 @@ class TrackConstraints {
   double clearance_m_ = 0.0;
   std::vector<double> floor_m_;  // lowest allowed altitude per map cell, row-major
   std::vector<std::vector<TrackCell>> tracks_;
+};
+
+/// The linear form of an EdgeCostModel's risk (see EdgeCostModel::linear_form): what the planner
+/// needs to cost an edge without a virtual call, and the heuristic to bound edges from below.
+struct LinearStencilForm {
+  /// The grid the stencils are dotted with (the effective density [people/m^2], or the risk map
+  /// [fatalities per flight hour]); not owned, lives as long as the model.
+  const Grid<double>* grid = nullptr;
+  /// A stencil cell on the map holding a negative value forbids the edge (the risk map's marked
+  /// cells); otherwise the grid holds no negative value.
+  bool negative_forbids = false;
+  /// Risk each move adds to the dot product [fatalities per mission] (the POF flyaway), >= 0.
+  std::vector<double> fixed_risk;
+  /// Per move, in [0, 1]: the largest share of its stencil weight that may lie off the map on an
+  /// edge the model allows (1: no limit).
+  std::vector<double> max_off_map_share;
 };
 
 /// Risk of lattice edges. Implementations are immutable; const methods are thread-safe.
@@ -117,6 +137,13 @@ class EdgeCostModel {
   virtual double min_risk_per_m() const = 0;
   /// The cells and weights of a move (relative to its start cell).
   virtual const std::vector<StencilCell>& stencil(std::size_t move) const = 0;
+  /// The model as a stencil dot product: when every cell of the move's stencil lies on the map,
+  /// risk(state, move) is exactly sum_i w_i grid(start cell + d_i) summed in stencil order, plus
+  /// fixed_risk[move] (std::nullopt when negative_forbids and one of those cells is < 0); when
+  /// some lie off the map, an edge the model allows costs the same sum over the cells on the map
+  /// (or is forbidden). Both models here have one; a model without it returns std::nullopt (the
+  /// planner then calls risk() and the relaxed heuristic is not available).
+  virtual std::optional<LinearStencilForm> linear_form() const { return std::nullopt; }
 };
 
 /// What the stencil probes need of a scene besides its layers (the vehicle is not owned).
@@ -163,6 +190,7 @@ class StencilCostModel final : public EdgeCostModel {
                                   const Trajectory& relative) const override;
   double min_risk_per_m() const override { return min_risk_per_m_; }
   const std::vector<StencilCell>& stencil(std::size_t move) const override;
+  std::optional<LinearStencilForm> linear_form() const override;
   /// The POF flyaway's risk of `duration_s` of flight at airspeed index `speed`, charged per
   /// second (its impact spreads beyond any probe map; 0 for other evaluators).
   double flyaway_risk(unsigned speed, double duration_s) const;
@@ -202,6 +230,7 @@ class MapCostModel final : public EdgeCostModel {
   double min_risk_per_m() const override { return min_risk_per_m_; }
   /// Weights are hours over each cell [h].
   const std::vector<StencilCell>& stencil(std::size_t move) const override;
+  std::optional<LinearStencilForm> linear_form() const override;
 
  private:
   const Lattice* lattice_;

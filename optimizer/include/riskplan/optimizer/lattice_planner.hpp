@@ -1,17 +1,27 @@
 #pragma once
-// A* over the implicit lattice graph (Boost.Graph astar_search_no_init with hash-map property
-// maps: states are generated when first reached, never listed up front).
+// A* over the implicit lattice graph (Boost.Graph astar_search_no_init with property maps onto
+// pages of search nodes indexed by state number: states are generated when first reached, never
+// listed up front).
 //
 // Edge cost = risk of the move (EdgeCostModel) [fatalities per mission] + lambda * flight time
-// [s]; lambda = 0 gives the minimum-risk path. Heuristic (admissible):
-//   h(s) = d(s) * (r_min + lambda / V_top),
-// d(s) = horizontal distance from the state's point to the goal point minus the position
-// tolerance (>= 0), r_min = EdgeCostModel::min_risk_per_m() (no move has less risk per metre of
-// ground track), V_top = the library's top ground speed (no move covers ground faster). Every
-// path to the goal region covers at least d(s) of ground, so h never overestimates.
+// [s]; lambda = 0 gives the minimum-risk path. Heuristics (all admissible, so every one finds
+// the same optimal cost; LatticePlannerOptions::heuristic):
+//  - distance: h(s) = d(s) * (r_min + lambda / V_top), d(s) = horizontal distance from the
+//    state's point to the goal point minus the position tolerance (>= 0), r_min =
+//    EdgeCostModel::min_risk_per_m() (no move has less risk per metre of ground track), V_top =
+//    the library's top ground speed (no move covers ground faster). Every path to the goal
+//    region covers at least d(s) of ground, so h never overestimates.
+//  - relaxed (default): the larger of the distance bound and the relaxed lattice's cost to go
+//    (lattice_heuristic.hpp: a backward Dijkstra over lattice points with lower bounds of the
+//    edge costs from the local density, around no-fly zones), computed once per plan().
+//  - none: h = 0 (Dijkstra; for tests).
+// Edges whose footprint and track lie on the map are costed from contiguous per-move offset
+// tables (the cost model's linear_form and the constraints' floor), bit for bit as
+// EdgeCostModel::risk and TrackConstraints::allowed; the others through those calls.
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -19,6 +29,7 @@
 
 #include "riskplan/optimizer/edge_cost.hpp"
 #include "riskplan/optimizer/lattice.hpp"
+#include "riskplan/optimizer/lattice_heuristic.hpp"
 #include "riskplan/primitives/trajectory.hpp"
 
 namespace riskplan {
@@ -40,7 +51,14 @@ struct LatticePlannerOptions {
   /// vehicle's cruise speed.
   std::optional<double> start_airspeed_mps;
   std::size_t max_expansions = 20'000'000;  ///< states expanded before giving up, >= 1
-  void validate() const;                    ///< Throws InputError naming the field.
+  /// The A* heuristic (see the file comment); relaxed falls back to distance for a cost model
+  /// without a linear form or a lattice too large for its table (LatticePlan::heuristic says).
+  LatticeHeuristicKind heuristic = LatticeHeuristicKind::relaxed;
+  /// Weighted A*: f = g + weight * h, >= 1. Above 1 the plan may cost up to `weight` times the
+  /// optimum (LatticePlan::suboptimality_bound) and is found with fewer expansions; 1 (the
+  /// default) is optimal.
+  double heuristic_weight = 1.0;
+  void validate() const;  ///< Throws InputError naming the field.
 };
 
 enum class LatticeStatus {
@@ -58,7 +76,8 @@ struct LatticeSuccessor {
   std::size_t move = 0;  ///< index into the library's moves
   LatticeState target;
   double risk_per_mission = 0.0;
-  double cost = 0.0;  ///< risk + lambda * duration
+  double cost = 0.0;            ///< risk + lambda * duration
+  std::uint64_t target_id = 0;  ///< Lattice::id(target)
 };
 
 /// The planner's answer.
@@ -80,8 +99,17 @@ struct LatticePlan {
   double length_m = 0.0;      ///< ground track [m]
   std::size_t expanded = 0;   ///< states taken off the open list
   std::size_t generated = 0;  ///< edges costed
-  double seconds = 0.0;       ///< wall time of plan()
-  std::string report;         ///< one human line
+  /// The heuristic the search used (the relaxed one falls back to distance, see options).
+  LatticeHeuristicKind heuristic = LatticeHeuristicKind::distance;
+  double heuristic_weight = 1.0;  ///< the options' weight
+  /// cost <= suboptimality_bound * (optimal cost): the heuristic weight (1: optimal).
+  double suboptimality_bound = 1.0;
+  /// The (unweighted) heuristic at the first lattice state plus the start connector's cost: a
+  /// lower bound of the optimal cost (0 when the search did not start).
+  double lower_bound = 0.0;
+  double heuristic_seconds = 0.0;  ///< wall time of the heuristic's table (in seconds)
+  double seconds = 0.0;            ///< wall time of plan()
+  std::string report;              ///< one human line
 };
 
 /// A* planner. Holds references to the lattice, constraints and cost model, which must outlive
@@ -89,9 +117,12 @@ struct LatticePlan {
 class LatticePlanner {
  public:
   /// Throws InputError for invalid options. The constraints and cost model must be built on
-  /// the same lattice.
+  /// the same lattice. For the relaxed heuristic, `heuristic` may pass the relaxed lattice of
+  /// the same lattice, constraints and cost model (shared by planners that differ only in their
+  /// options); without it the planner builds one.
   LatticePlanner(const Lattice& lattice, const TrackConstraints& constraints,
-                 const EdgeCostModel& cost, const LatticePlannerOptions& options = {});
+                 const EdgeCostModel& cost, const LatticePlannerOptions& options = {},
+                 std::shared_ptr<const LatticeHeuristic> heuristic = nullptr);
 
   /// Plans from `start` (its position within 1e-6 m of a lattice point and 1e-6 m of a layer,
   /// otherwise start_blocked saying so; any heading: an off-lattice heading is connected to the
@@ -105,8 +136,17 @@ class LatticePlanner {
   std::vector<LatticeSuccessor> successors(const LatticeState& state) const;
   /// The same into `out` (cleared first), reusing its storage.
   void successors(const LatticeState& state, std::vector<LatticeSuccessor>& out) const;
-  /// The heuristic h(s) of the file comment.
+  /// The heuristic h(s) of options().heuristic (unweighted). For the relaxed one this builds
+  /// its table for the goal (a Dijkstra over the lattice points); for many states use
+  /// heuristic_table().
   double heuristic(const LatticeState& state, const LatticeGoal& goal) const;
+  /// h of the relaxed heuristic per lattice point (LatticeHeuristic::point_index), already the
+  /// larger of it and the distance bound; empty when the planner uses another heuristic.
+  std::vector<double> heuristic_table(const LatticeGoal& goal) const;
+  /// The distance bound of the file comment.
+  double distance_heuristic(const LatticeState& state, const LatticeGoal& goal) const;
+  /// The heuristic the planner uses (relaxed falls back to distance, see the options).
+  LatticeHeuristicKind heuristic_kind() const;
   /// True when the state lies in the goal region.
   bool is_goal(const LatticeState& state, const LatticeGoal& goal) const;
 
@@ -118,10 +158,15 @@ class LatticePlanner {
   double goal_connect_radius_m() const;
 
  private:
+  struct Kernel;  // per-move offset tables of the edge fast path (lattice_planner.cpp)
+  std::vector<HeuristicSeed> seeds(const LatticeGoal& goal, bool connectors) const;
+  std::vector<double> table_for(const LatticeGoal& goal, bool connectors) const;
   const Lattice* lattice_;
   const TrackConstraints* constraints_;
   const EdgeCostModel* cost_;
   LatticePlannerOptions options_;
+  std::shared_ptr<const LatticeHeuristic> relaxed_;
+  std::shared_ptr<const Kernel> kernel_;
 };
 
 }  // namespace riskplan
