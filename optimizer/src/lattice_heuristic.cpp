@@ -102,17 +102,21 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
   const auto [row0, col0] = lattice.cell_of(LatticeState{});
   int r_lo = 0, r_hi = 0, c_lo = 0, c_hi = 0;
   std::size_t most_cells = 0;
+  auto reach = [&](int dr, int dc) {
+    r_lo = std::min(r_lo, dr);
+    r_hi = std::max(r_hi, dr);
+    c_lo = std::min(c_lo, dc);
+    c_hi = std::max(c_hi, dc);
+  };
   for (std::size_t m = 0; m < moves.size(); ++m) {
     most_cells = std::max(most_cells, cost.stencil(m).size());
-    for (const StencilCell& c : cost.stencil(m)) {
-      r_lo = std::min(r_lo, c.d_row);
-      r_hi = std::max(r_hi, c.d_row);
-      c_lo = std::min(c_lo, c.d_col);
-      c_hi = std::max(c_hi, c.d_col);
-    }
+    for (const StencilCell& c : cost.stencil(m))
+      reach(c.d_row, c.d_col);
+    for (const TrackCell& t : constraints.track_cells(m))
+      reach(t.d_row, t.d_col);
   }
   shrink_ = (1.0 - static_cast<double>(most_cells + 2) * std::ldexp(1.0, -22)) * (1.0 - 1e-9);
-  // Rows and columns of cells the stencils of any lattice point reach.
+  // Rows and columns of cells the stencils and tracks of any lattice point reach.
   const long first_row = row0 - static_cast<long>(lattice.north_max()) * k + r_lo;
   const long last_row = row0 - static_cast<long>(lattice.north_min()) * k + r_hi;
   const long first_col = col0 + static_cast<long>(lattice.east_min()) * k + c_lo;
@@ -121,42 +125,51 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
   const long j_count = floor_div(last_col, k) - j_first + 1;
   const long row_count = last_row - first_row + 1;
   std::vector<std::vector<float>> phase(static_cast<std::size_t>(k));
+  // The same split of TrackConstraints::floor_m (-infinity off the map: the track box test
+  // below keeps tracks on it), and the highest floor of each row, to skip rows that block
+  // nothing.
+  const std::vector<double>& floor = constraints.floor_m();
+  std::vector<std::vector<double>> floor_phase(static_cast<std::size_t>(k));
+  std::vector<double> row_top(static_cast<std::size_t>(row_count), -kInf);
   for (long f = 0; f < k; ++f) {
     auto& ph = phase[static_cast<std::size_t>(f)];
+    auto& fl = floor_phase[static_cast<std::size_t>(f)];
     ph.assign(static_cast<std::size_t>(row_count * j_count), 0.0f);
+    fl.assign(static_cast<std::size_t>(row_count * j_count), -kInf);
     for (long r = std::max(first_row, 0L); r <= std::min(last_row, rows - 1); ++r) {
       for (long j = 0; j < j_count; ++j) {
         const long c = f + (j_first + j) * k;
         if (c < 0 || c >= cols)
           continue;
-        const double v = grid.values()[static_cast<std::size_t>(r * cols + c)];
-        ph[static_cast<std::size_t>((r - first_row) * j_count + j)] =
-            form->negative_forbids && v < 0.0 ? std::numeric_limits<float>::infinity()
-                                              : float_below(std::max(v, 0.0));
+        const std::size_t cell = static_cast<std::size_t>(r * cols + c);
+        const std::size_t at = static_cast<std::size_t>((r - first_row) * j_count + j);
+        const double v = grid.values()[cell];
+        ph[at] = form->negative_forbids && v < 0.0 ? std::numeric_limits<float>::infinity()
+                                                   : float_below(std::max(v, 0.0));
+        fl[at] = floor[cell];
+        double& top = row_top[static_cast<std::size_t>(r - first_row)];
+        top = std::max(top, floor[cell]);
       }
     }
   }
 
-  const std::vector<double>& floor = constraints.floor_m();
   bound_in_.assign(point_count_ * group_count, std::numeric_limits<float>::infinity());
   std::vector<float> least(point_count_);  // min of R_m over the group's moves, per point
   std::vector<float> row_risk(static_cast<std::size_t>(nj));
   struct Term {
     float weight;
-    const float* source;  // phase grid at the cell of the row's first point, for row index 0
+    const float* source;  // phase grid at the cell of north index 0 (minus n k rows per row)
+  };
+  struct Block {
+    double altitude_m;
+    long row;              // phase row of north index 0
+    const double* source;  // floor phase grid at the cell of north index 0
   };
   std::vector<Term> terms;
-  struct Common {
-    int d_row, d_col;
-    double altitude_m;
-  };
-  std::vector<Common> common_cells;
+  std::vector<Block> blocks;
   for (std::size_t gi = 0; gi < group_count; ++gi) {
     const Group& g = groups_[gi];
     std::fill(least.begin(), least.end(), std::numeric_limits<float>::infinity());
-    // The track cells all the group's moves share, with the highest of their lowest altitudes.
-    std::map<std::pair<int, int>, double> common;
-    bool first = true;
     for (std::size_t m : g.moves) {
       terms.clear();
       for (const StencilCell& c : cost.stencil(m)) {
@@ -164,9 +177,17 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
           continue;  // a zero weight adds nothing (and must not meet an infinite cell)
         const long f = ((col0 + c.d_col) % k + k) % k;
         const long j0 = floor_div(col0 + c.d_col - f, k) + lattice.east_min() - j_first;
-        const long r = row0 + c.d_row - first_row;  // row of north index 0, minus n k per row
+        const long r = row0 + c.d_row - first_row;
         terms.push_back(
             {float_below(c.weight), phase[static_cast<std::size_t>(f)].data() + r * j_count + j0});
+      }
+      blocks.clear();
+      for (const TrackCell& t : constraints.track_cells(m)) {
+        const long f = ((col0 + t.d_col) % k + k) % k;
+        const long j0 = floor_div(col0 + t.d_col - f, k) + lattice.east_min() - j_first;
+        const long r = row0 + t.d_row - first_row;
+        blocks.push_back({t.min_altitude_m, r,
+                          floor_phase[static_cast<std::size_t>(f)].data() + r * j_count + j0});
       }
       // Where the move is never allowed: its track leaves the map, or a stencil cell that alone
       // holds more than the allowed off-map share of its weight lies off the map. The points
@@ -198,10 +219,11 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
       const long e_lo = std::max<long>(lattice.east_min(), -floor_div(col0 + b_c_lo, k));
       const long e_hi = std::min<long>(lattice.east_max(), floor_div(cols - 1 - col0 - b_c_hi, k));
       const float fixed = float_below(form->fixed_risk.at(m));
-      for (long n = n_lo; n <= n_hi && e_lo <= e_hi; ++n) {
-        // R_m along the row (single precision: see the file comment), then the running minimum.
+      const long count = e_hi - e_lo + 1;
+      for (long n = n_lo; n <= n_hi && count > 0; ++n) {
+        // R_m along the row (single precision: see the file comment), +infinity where a track
+        // cell is below the floor (TrackConstraints::allowed), then the running minimum.
         float* dst = row_risk.data();
-        const long count = e_hi - e_lo + 1;
         const long shift = -(n * k) * j_count + (e_lo - lattice.east_min());
         for (long e = 0; e < count; ++e)
           dst[e] = fixed;
@@ -211,57 +233,31 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
           for (long e = 0; e < count; ++e)
             dst[e] += w * src[e];
         }
+        for (const Block& b : blocks) {
+          if (!(b.altitude_m < row_top[static_cast<std::size_t>(b.row - n * k)]))
+            continue;
+          const double* fl = b.source + shift;
+          for (long e = 0; e < count; ++e) {
+            if (b.altitude_m < fl[e])
+              dst[e] = std::numeric_limits<float>::infinity();
+          }
+        }
         float* low = least.data() + (n - lattice.north_min()) * nj + (e_lo - lattice.east_min());
         for (long e = 0; e < count; ++e)
           low[e] = dst[e] < low[e] ? dst[e] : low[e];
       }
-      std::map<std::pair<int, int>, double> cells;
-      for (const TrackCell& t : constraints.track_cells(m))
-        cells[{t.d_row, t.d_col}] = t.min_altitude_m;
-      if (first) {
-        common = std::move(cells);
-        first = false;
-        continue;
-      }
-      for (auto it = common.begin(); it != common.end();) {
-        const auto found = cells.find(it->first);
-        if (found == cells.end()) {
-          it = common.erase(it);
-        } else {
-          it->second = std::max(it->second, found->second);
-          ++it;
-        }
-      }
     }
-    common_cells.clear();
-    for (const auto& [d, alt] : common)
-      common_cells.push_back({d.first, d.second, alt});
+    // The edges into each target point q = p + delta.
     for (long n = lattice.north_min(); n <= lattice.north_max(); ++n) {
       const long tn = n + g.d_north;
       if (tn < lattice.north_min() || tn > lattice.north_max())
         continue;
-      const long r = row0 - n * k;
       for (long e = lattice.east_min(); e <= lattice.east_max(); ++e) {
         const long te = e + g.d_east;
         if (te < lattice.east_min() || te > lattice.east_max())
           continue;
         const std::size_t p =
             static_cast<std::size_t>((n - lattice.north_min()) * nj + (e - lattice.east_min()));
-        if (least[p] == std::numeric_limits<float>::infinity())
-          continue;
-        const long c = col0 + e * k;
-        bool open = true;
-        for (const Common& cc : common_cells) {
-          const long cr = r + cc.d_row;
-          const long ccol = c + cc.d_col;
-          if (cr < 0 || cr >= rows || ccol < 0 || ccol >= cols ||
-              cc.altitude_m < floor[static_cast<std::size_t>(cr * cols + ccol)]) {
-            open = false;
-            break;
-          }
-        }
-        if (!open)
-          continue;
         const std::size_t q =
             static_cast<std::size_t>((tn - lattice.north_min()) * nj + (te - lattice.east_min()));
         bound_in_[q * group_count + gi] = least[p];

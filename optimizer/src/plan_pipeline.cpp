@@ -1,6 +1,7 @@
 #include "riskplan/optimizer/plan_pipeline.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -156,6 +157,14 @@ PlanPipeline::PlanPipeline(const RiskEvaluator& evaluator, const RiskScene& scen
     field_ = std::make_unique<RiskField>(RiskField::for_linear_evaluator(
         evaluator_, scene_, {altitude, library_->airspeeds_mps().front()}, fo));
   }
+  // The relaxed heuristic's table does not depend on lambda: one for all the searches.
+  if (cost_->linear_form() &&
+      LatticeHeuristic::table_entries(*lattice_) <= LatticeHeuristic::kDefaultMaxEntries) {
+    const auto t0 = std::chrono::steady_clock::now();
+    heuristic_ = std::make_shared<const LatticeHeuristic>(*lattice_, *constraints_, *cost_);
+    heuristic_setup_s_ =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
 }
 
 PlanPipeline::~PlanPipeline() = default;
@@ -164,7 +173,7 @@ PlanResult PlanPipeline::lattice_route(double lambda_per_s, const PlanOptions& o
   LatticePlannerOptions lo;
   lo.lambda_per_s = lambda_per_s;
   lo.max_expansions = options.max_expansions;
-  const LatticePlanner planner(*lattice_, *constraints_, *cost_, lo);
+  const LatticePlanner planner(*lattice_, *constraints_, *cost_, lo, heuristic_);
   LatticeGoal goal;
   goal.pose = Pose{problem_.goal.position_ned_m, problem_.goal.heading_rad};
   goal.position_tolerance_m = problem_.goal.position_tolerance_m;

@@ -4,6 +4,7 @@ riskplan_add_test(optimizer_lattice_tests
     primitive_library_test.cpp
     lattice_test.cpp
     edge_cost_test.cpp
+    lattice_heuristic_test.cpp
     lattice_planner_test.cpp
     flyable_lattice_test.cpp
   DEPS riskplan::optimizer riskplan::missions)

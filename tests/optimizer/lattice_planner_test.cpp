@@ -345,5 +345,159 @@ TEST(LatticePlanner, SamePlanEveryRun) {
   EXPECT_EQ(a.expanded, b.expanded);
 }
 
+// A 40 x 40 world with random density and sheltering, a no-fly bar across the middle and a
+// 50 m tower: the scene of the heuristic and edge-kernel tests below (issue 14 part 3).
+struct ObstacleWorld : World {
+  ObstacleWorld() : World(40) {
+    test::randomise(layers, 0.001, 0.02, 31, 6.0);
+    const GridGeometry& g = layers.geometry();
+    layers.no_fly = Grid<double>(g, 0.0);
+    layers.obstacle_height_m = Grid<double>(g, 0.0);
+    for (std::size_t r = 0; r < g.rows; ++r) {
+      for (std::size_t c = 0; c < g.cols; ++c) {
+        const Vec2 p = g.cell_center({r, c});
+        if (std::abs(p.x()) < 15.0 && p.y() > -120.0 && p.y() < 90.0)
+          (*layers.no_fly)(r, c) = 1.0;
+        if ((p - Vec2(80.0, -60.0)).norm() < 20.0)
+          (*layers.obstacle_height_m)(r, c) = 50.0;
+      }
+    }
+  }
+};
+
+TEST(LatticePlanner, EveryHeuristicFindsTheSameOptimumAndTheRelaxedOneExpandsLeast) {
+  const ObstacleWorld w;
+  const DlaCorridorEvaluator dla;
+  const RiskScene scene = test::lattice_scene(w.layers, w.vehicle);
+  const StencilCostModel stencil(w.lattice, dla, scene);
+  const MapCostModel map(w.lattice, w.layers.population_ppm2);
+  const TrackConstraints constraints(w.lattice, w.layers);
+  const LatticeGoal goal = goal_at(w, 7, 4);
+  for (const EdgeCostModel* model :
+       {static_cast<const EdgeCostModel*>(&stencil), static_cast<const EdgeCostModel*>(&map)}) {
+    const double lambda0 =
+        balanced_lambda(LatticePlanner(w.lattice, constraints, *model), {-7, -5, 4, 0});
+    for (double lambda : {0.0, lambda0}) {
+      std::vector<LatticePlan> plans;
+      for (LatticeHeuristicKind kind : {LatticeHeuristicKind::none, LatticeHeuristicKind::distance,
+                                        LatticeHeuristicKind::relaxed}) {
+        LatticePlannerOptions o;
+        o.lambda_per_s = lambda;
+        o.heuristic = kind;
+        plans.push_back(
+            LatticePlanner(w.lattice, constraints, *model, o).plan(w.pose(-7, -5), goal));
+        ASSERT_EQ(plans.back().status, LatticeStatus::found) << plans.back().message;
+        EXPECT_EQ(plans.back().heuristic, kind);
+        EXPECT_LE(plans.back().lower_bound, plans.back().cost * (1.0 + 1e-12));
+      }
+      const std::string what = model->name() + " lambda " + std::to_string(lambda);
+      // Dijkstra (none) is the reference optimum; 1e-9 allows for the summation order.
+      EXPECT_NEAR(plans[1].cost, plans[0].cost, 1e-9 * plans[0].cost) << what;
+      EXPECT_NEAR(plans[2].cost, plans[0].cost, 1e-9 * plans[0].cost) << what;
+      EXPECT_LT(plans[2].expanded, plans[1].expanded) << what;
+      EXPECT_LT(plans[1].expanded, plans[0].expanded) << what;
+      EXPECT_GT(plans[2].lower_bound, plans[1].lower_bound) << what;
+    }
+  }
+}
+
+TEST(LatticePlanner, EdgeKernelCostsEveryEdgeExactlyAsTheModelAndConstraints) {
+  // Every state, at the border too (where the kernel defers to the model): the successors are
+  // the moves TrackConstraints allows and the model costs, with the model's risk to the bit.
+  const ObstacleWorld w;
+  const DlaCorridorEvaluator dla;
+  const StencilCostModel stencil(w.lattice, dla, test::lattice_scene(w.layers, w.vehicle));
+  Grid<double> marked = w.layers.population_ppm2;
+  for (std::size_t r = 0; r < marked.rows(); r += 7)
+    marked(r, (5 * r) % marked.cols()) = -1.0;
+  const MapCostModel map(w.lattice, marked);
+  const TrackConstraints constraints(w.lattice, w.layers);
+  for (const EdgeCostModel* model :
+       {static_cast<const EdgeCostModel*>(&stencil), static_cast<const EdgeCostModel*>(&map)}) {
+    LatticePlannerOptions o;
+    o.lambda_per_s = 1e-9;
+    const LatticePlanner planner(w.lattice, constraints, *model, o);
+    std::size_t edges = 0, refused = 0;
+    for (std::uint64_t id = 0; id < w.lattice.state_count(); ++id) {
+      const LatticeState s = w.lattice.state(id);
+      const auto got = planner.successors(s);
+      std::size_t k = 0;
+      for (std::size_t m : w.library.moves_from(s.heading, s.layer, s.speed)) {
+        const LatticeState t = w.lattice.apply(s, m);
+        const auto risk = w.lattice.contains(t) && constraints.allowed(s, m)
+                              ? model->risk(s, m)
+                              : std::optional<double>();
+        if (!risk) {
+          ++refused;
+          continue;
+        }
+        ASSERT_LT(k, got.size()) << to_string(s);
+        EXPECT_EQ(got[k].move, m);
+        EXPECT_EQ(got[k].target, t);
+        EXPECT_EQ(got[k].target_id, w.lattice.id(t));
+        EXPECT_EQ(got[k].risk_per_mission, *risk) << model->name() << " " << to_string(s);
+        EXPECT_EQ(got[k].cost, *risk + 1e-9 * w.library.moves()[m].duration_s);
+        ++k;
+        ++edges;
+      }
+      EXPECT_EQ(k, got.size()) << to_string(s);
+    }
+    EXPECT_GT(edges, 10000u);
+    EXPECT_GT(refused, 1000u);  // border, no-fly bar, tower, marked cells
+  }
+}
+
+TEST(LatticePlanner, WeightedSearchStaysWithinItsBound) {
+  const ObstacleWorld w;
+  const DlaCorridorEvaluator dla;
+  const StencilCostModel stencil(w.lattice, dla, test::lattice_scene(w.layers, w.vehicle));
+  const TrackConstraints constraints(w.lattice, w.layers);
+  const LatticeGoal goal = goal_at(w, 7, 4);
+  const double lambda =
+      balanced_lambda(LatticePlanner(w.lattice, constraints, stencil), {-7, -5, 4, 0});
+  LatticePlannerOptions o;
+  o.lambda_per_s = lambda;
+  const LatticePlan optimal =
+      LatticePlanner(w.lattice, constraints, stencil, o).plan(w.pose(-7, -5), goal);
+  ASSERT_EQ(optimal.status, LatticeStatus::found);
+  EXPECT_EQ(optimal.suboptimality_bound, 1.0);
+  for (double weight : {1.5, 3.0}) {
+    o.heuristic_weight = weight;
+    const LatticePlan p =
+        LatticePlanner(w.lattice, constraints, stencil, o).plan(w.pose(-7, -5), goal);
+    ASSERT_EQ(p.status, LatticeStatus::found) << p.message;
+    EXPECT_EQ(p.suboptimality_bound, weight);
+    EXPECT_GE(p.cost, optimal.cost * (1.0 - 1e-9));
+    EXPECT_LE(p.cost, weight * optimal.cost);
+    EXPECT_LE(p.expanded, optimal.expanded);
+    EXPECT_NEAR(p.risk_per_mission + lambda * p.duration_s, p.cost, 1e-9 * p.cost);
+  }
+  o.heuristic_weight = 0.5;
+  EXPECT_THROW(LatticePlanner(w.lattice, constraints, stencil, o), InputError);
+}
+
+TEST(LatticePlanner, AnOffLatticeGoalCostsTheSameWithEveryHeuristic) {
+  // No lattice state within the goal's tolerances: goal connectors end the route, and the
+  // relaxed heuristic is seeded around the goal instead of in its region.
+  const ObstacleWorld w;
+  const MapCostModel map(w.lattice, w.layers.population_ppm2);
+  const TrackConstraints constraints(w.lattice, w.layers);
+  LatticeGoal goal;
+  goal.pose = Pose{Vec3(148.0, 95.0, -40.0), 1.0};
+  goal.position_tolerance_m = 2.0;
+  goal.altitude_tolerance_m = 2.0;
+  goal.heading_tolerance_rad = 0.2;
+  std::vector<LatticePlan> plans;
+  for (LatticeHeuristicKind kind : {LatticeHeuristicKind::none, LatticeHeuristicKind::relaxed}) {
+    LatticePlannerOptions o;
+    o.heuristic = kind;
+    plans.push_back(LatticePlanner(w.lattice, constraints, map, o).plan(w.pose(-7, -5), goal));
+    ASSERT_EQ(plans.back().status, LatticeStatus::found) << plans.back().message;
+    ASSERT_FALSE(plans.back().goal_connector.empty());
+  }
+  EXPECT_NEAR(plans[1].cost, plans[0].cost, 1e-9 * plans[0].cost);
+  EXPECT_LT(plans[1].expanded, plans[0].expanded);
+}
+
 }  // namespace
 }  // namespace riskplan

@@ -165,6 +165,12 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
           {"lattice",
            {{"expanded", r.lattice.expanded},
             {"seconds", r.lattice.seconds},
+            // The A* heuristic, its bound on the optimal lattice cost at the start, and the time of
+            // its set-up (shared by the pipeline's searches) plus its table for this search.
+            {"heuristic",
+             {{"kind", std::string(to_string(r.lattice.heuristic))},
+              {"lower_bound", number_or_null(r.lattice.lower_bound)},
+              {"seconds", pipeline.heuristic_setup_seconds() + r.lattice.heuristic_seconds}}},
             {"airspeeds_mps", pipeline.library().airspeeds_mps()},
             {"moves", pipeline.library().moves().size()},
             {"states", pipeline.lattice().state_count()}}},

@@ -7,19 +7,19 @@
 // (p, delta) stands for all the moves M(delta) with that displacement flown from any state at
 // p, and costs no more than the cheapest of them:
 //   LB(p, delta) = s [ min_{m in M(delta)} R_m(p) + lambda min_{m in M(delta)} T_m ],
-// with R_m(p) = sum of w_i grid(cell of p + d_i) over the stencil cells on the map, plus the
-// move's fixed risk (EdgeCostModel::linear_form), and T_m its duration. R_m(p) is the risk the
-// model charges for the edge whenever the edge is allowed (a footprint partly off the map is
-// charged its part on the map; a marked risk-map cell counts as +infinity, it forbids the
-// edge), so LB never exceeds an edge's cost. The dot products of every move at every point are
-// computed at once as correlations in single precision; s = (1 - (cells + 2) 2^-22)(1 - 1e-9)
-// absorbs their rounding (all terms are >= 0, so the relative error of a sum is at most its
-// number of terms times 2^-24) and that of the double sums. An edge is dropped when a track
-// cell that every move of M(delta) passes over is off the map or below the floor for all of
-// them (TrackConstraints: the moves there are never allowed), which keeps the bound out of
-// no-fly zones and buildings. Pricing time and risk by separate minima keeps the table
-// independent of lambda and loosens it little: on the 5 km benchmark the bound at the start is
-// 0.861 of the optimum, against 0.866 with the joint minimum.
+// with T_m the move's duration and R_m(p) its risk from p: the sum of w_i grid(cell of p + d_i)
+// over the stencil cells on the map plus the move's fixed risk (EdgeCostModel::linear_form),
+// which is what the model charges whenever it allows the edge (a footprint partly off the map
+// is charged its part on the map; a marked risk-map cell counts as +infinity). R_m(p) is
+// +infinity where the move is never allowed: TrackConstraints forbids it (a track cell off the
+// map or below the floor: no-fly zones, obstacles, terrain), or a stencil cell that alone holds
+// more than the model's max_off_map_share of the weight lies off the map. So LB never exceeds
+// an edge's cost. The dot products of every move at every point are computed at once as
+// correlations in single precision; s = (1 - (cells + 2) 2^-22)(1 - 1e-9) absorbs their
+// rounding (all terms are >= 0, so the relative error of a sum is at most its number of terms
+// times 2^-24) and that of the double sums. Pricing time and risk by separate minima keeps the
+// table independent of lambda and loosens it little: on the 5 km benchmark the bound at the
+// start is 0.861 of the optimum, against 0.866 with the joint minimum.
 //
 // A backward Dijkstra from the points where paths may end (the seeds, each with a lower bound
 // of what is still to pay there) then gives, per point, the least relaxed cost to go. Every

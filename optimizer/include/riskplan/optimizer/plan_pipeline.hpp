@@ -150,6 +150,9 @@ class PlanPipeline {
   const Lattice& lattice() const { return *lattice_; }
   const RiskField& field() const { return *field_; }
   const PlanningProblem& problem() const { return problem_; }
+  /// Wall time of building the relaxed lattice heuristic, shared by every lattice search of
+  /// the pipeline [s] (0 when the cost model has none).
+  double heuristic_setup_seconds() const { return heuristic_setup_s_; }
 
  private:
   PlanResult lattice_route(double lambda_per_s, const PlanOptions& options) const;
@@ -169,6 +172,8 @@ class PlanPipeline {
   std::unique_ptr<TrackConstraints> constraints_;
   std::unique_ptr<EdgeCostModel> cost_;
   std::unique_ptr<RiskField> field_;
+  std::shared_ptr<const LatticeHeuristic> heuristic_;  // lambda-independent, for every search
+  double heuristic_setup_s_ = 0.0;
 };
 
 }  // namespace riskplan
