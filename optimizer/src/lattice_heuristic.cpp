@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <map>
@@ -25,6 +26,17 @@ float float_below(double v) {
   if (static_cast<double>(f) > v)
     f = std::nextafter(f, 0.0f);
   return f;
+}
+
+// Four floats in an SSE register (GCC/Clang vector extension), loaded and stored unaligned.
+using Vec4 = float __attribute__((vector_size(16)));
+Vec4 load4(const float* p) {
+  Vec4 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+void store4(float* p, Vec4 v) {
+  std::memcpy(p, &v, sizeof v);
 }
 
 long floor_div(long a, long b) {
@@ -225,12 +237,31 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
         // cell is below the floor (TrackConstraints::allowed), then the running minimum.
         float* dst = row_risk.data();
         const long shift = -(n * k) * j_count + (e_lo - lattice.east_min());
-        for (long e = 0; e < count; ++e)
+        // In blocks of 16 points whose sums stay in registers over all the stencil's cells
+        // (GCC vector types: plain IEEE single-precision products and sums, as the scalar loop).
+        long e0 = 0;
+        const Vec4 start = {fixed, fixed, fixed, fixed};
+        for (; e0 + 16 <= count; e0 += 16) {
+          Vec4 a0 = start, a1 = start, a2 = start, a3 = start;
+          for (const Term& t : terms) {
+            const float* src = t.source + shift + e0;
+            const Vec4 w = {t.weight, t.weight, t.weight, t.weight};
+            a0 += w * load4(src);
+            a1 += w * load4(src + 4);
+            a2 += w * load4(src + 8);
+            a3 += w * load4(src + 12);
+          }
+          store4(dst + e0, a0);
+          store4(dst + e0 + 4, a1);
+          store4(dst + e0 + 8, a2);
+          store4(dst + e0 + 12, a3);
+        }
+        for (long e = e0; e < count; ++e)
           dst[e] = fixed;
         for (const Term& t : terms) {
           const float* src = t.source + shift;
           const float w = t.weight;
-          for (long e = 0; e < count; ++e)
+          for (long e = e0; e < count; ++e)
             dst[e] += w * src[e];
         }
         for (const Block& b : blocks) {

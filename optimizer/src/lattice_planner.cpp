@@ -16,6 +16,19 @@
 #include "riskplan/core/types.hpp"
 
 namespace riskplan {
+
+namespace detail {
+// The search's access to LatticePlanner::expand.
+class LatticeSearch {
+ public:
+  template <typename Skip, typename Emit>
+  static void expand(const LatticePlanner& planner, const LatticeState& state, std::uint64_t id,
+                     const Skip& skip, const Emit& emit) {
+    planner.expand(state, id, skip, emit);
+  }
+};
+}  // namespace detail
+
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -29,7 +42,16 @@ struct Edge {
   Vertex target = 0;
   std::size_t move = 0;
   double cost = 0.0;
+  std::size_t point = 0;  // the target's lattice point (LatticeHeuristic::point_index)
   bool operator==(const Edge&) const = default;
+};
+
+// The target of the edge last relaxed and its lattice point: astar_search_no_init_tree asks for
+// h(target) right after edge_relaxed, so the heuristic finds the point here instead of
+// dividing the state number.
+struct LastRelaxed {
+  Vertex vertex = std::numeric_limits<Vertex>::max();
+  std::size_t point = 0;
 };
 
 // A goal connector found for a lattice state (the edge into the virtual goal vertex).
@@ -48,90 +70,6 @@ struct GoalConnectors {
   double radius_m = 0.0;
   std::map<Vertex, GoalLink> links;
 };
-
-// The implicit lattice graph: out_edges() generates a vertex's allowed edges into a buffer when
-// asked. Boost's breadth_first_visit walks one vertex's out-edges completely before it asks for
-// the next vertex's, so one buffer suffices. One graph per plan() call.
-class SearchGraph {
- public:
-  using vertex_descriptor = Vertex;
-  using edge_descriptor = Edge;
-  using directed_category = boost::directed_tag;
-  using edge_parallel_category = boost::allow_parallel_edge_tag;
-  using traversal_category = boost::incidence_graph_tag;
-  using out_edge_iterator = std::vector<Edge>::const_iterator;
-  using degree_size_type = std::size_t;
-  static Vertex null_vertex() { return std::numeric_limits<Vertex>::max(); }
-
-  SearchGraph(const LatticePlanner& planner, GoalConnectors& connectors)
-      : planner_(&planner), connectors_(&connectors) {}
-
-  std::pair<out_edge_iterator, out_edge_iterator> out_edges(Vertex u) const {
-    const Lattice& lat = planner_->lattice();
-    buffer_.clear();
-    if (u == skip_ || (connectors_->enabled && u == connectors_->goal_vertex)) {
-      skip_ = null_vertex();
-      return {buffer_.cbegin(), buffer_.cend()};
-    }
-    const LatticeState state = lat.state(u);
-    planner_->successors(state, successors_);
-    for (const LatticeSuccessor& s : successors_)
-      buffer_.push_back({u, s.target_id, s.move, s.cost});
-    if (connectors_->enabled)
-      add_goal_edge(u, state);
-    generated_ += buffer_.size();
-    return {buffer_.cbegin(), buffer_.cend()};
-  }
-  std::size_t generated() const { return generated_; }
-  /// The next out_edges(u) call returns no edges (a stale queue entry, see Visitor).
-  void skip(Vertex u) const { skip_ = u; }
-
- private:
-  void add_goal_edge(Vertex u, const LatticeState& state) const {
-    const Lattice& lat = planner_->lattice();
-    const PrimitiveLibrary& lib = lat.library();
-    const LatticeGoal& goal = *connectors_->goal;
-    const Vec2 target = goal.pose.position_ned_m.head<2>() - lat.position_ne(state);
-    if (target.norm() > connectors_->radius_m)
-      return;
-    if (std::abs(lib.layer_altitude_m(state.layer) + goal.pose.position_ned_m.z()) >
-        goal.altitude_tolerance_m + kGoalSlack)
-      return;
-    auto c = lib.goal_connector(state.heading, state.layer, state.speed, target,
-                                goal.pose.heading_rad, goal.heading_tolerance_rad);
-    if (!c)
-      return;
-    const Trajectory relative(
-        Pose{Vec3(0.0, 0.0, -lib.layer_altitude_m(state.layer)), lib.heading_rad(state.heading)},
-        c->primitives);
-    if (planner_->constraints().path_blocked(state, relative))
-      return;
-    const auto risk = planner_->cost_model().path_risk(state, relative);
-    if (!risk)
-      return;
-    const double cost = *risk + planner_->options().lambda_per_s * c->duration_s;
-    connectors_->links[u] = GoalLink{std::move(c->primitives), *risk};
-    buffer_.push_back({u, connectors_->goal_vertex, std::numeric_limits<std::size_t>::max(), cost});
-  }
-
-  const LatticePlanner* planner_;
-  GoalConnectors* connectors_;
-  mutable std::vector<Edge> buffer_;
-  mutable std::vector<LatticeSuccessor> successors_;
-  mutable std::size_t generated_ = 0;
-  mutable Vertex skip_ = null_vertex();
-};
-
-std::pair<SearchGraph::out_edge_iterator, SearchGraph::out_edge_iterator> out_edges(
-    Vertex u, const SearchGraph& g) {
-  return g.out_edges(u);
-}
-Vertex source(const Edge& e, const SearchGraph&) {
-  return e.source;
-}
-Vertex target(const Edge& e, const SearchGraph&) {
-  return e.target;
-}
 
 // Search data of one state. A state never seen reads as {inf, not expanded}: what
 // astar_search would have written into every vertex up front.
@@ -171,6 +109,101 @@ class NodeTable {
   std::vector<std::unique_ptr<Node[]>> pages_;
   std::size_t page_count_ = 0;
 };
+
+// The implicit lattice graph: out_edges() generates a vertex's allowed edges into a buffer when
+// asked. Boost's breadth_first_visit walks one vertex's out-edges completely before it asks for
+// the next vertex's, so one buffer suffices. One graph per plan() call.
+class SearchGraph {
+ public:
+  using vertex_descriptor = Vertex;
+  using edge_descriptor = Edge;
+  using directed_category = boost::directed_tag;
+  using edge_parallel_category = boost::allow_parallel_edge_tag;
+  using traversal_category = boost::incidence_graph_tag;
+  using out_edge_iterator = std::vector<Edge>::const_iterator;
+  using degree_size_type = std::size_t;
+  static Vertex null_vertex() { return std::numeric_limits<Vertex>::max(); }
+
+  SearchGraph(const LatticePlanner& planner, GoalConnectors& connectors, const NodeTable& table)
+      : planner_(&planner),
+        connectors_(&connectors),
+        table_(&table),
+        east_points_(static_cast<std::size_t>(planner.lattice().east_max() -
+                                              planner.lattice().east_min() + 1)) {}
+
+  std::pair<out_edge_iterator, out_edge_iterator> out_edges(Vertex u) const {
+    const Lattice& lat = planner_->lattice();
+    buffer_.clear();
+    if (u == skip_ || (connectors_->enabled && u == connectors_->goal_vertex)) {
+      skip_ = null_vertex();
+      return {buffer_.cbegin(), buffer_.cend()};
+    }
+    const LatticeState state = lat.state(u);
+    // An expanded state is final: the heuristics are consistent (h(s) <= c(s, t) + h(t)), so
+    // no later path reaches it cheaper, and its edge is not even costed.
+    detail::LatticeSearch::expand(
+        *planner_, state, u, [this](Vertex t) { return table_->find(t).expanded; },
+        [&](std::size_t m, const LatticeState& ts, Vertex t, double, double cost) {
+          buffer_.push_back({u, t, m, cost,
+                             static_cast<std::size_t>(ts.north - lat.north_min()) * east_points_ +
+                                 static_cast<std::size_t>(ts.east - lat.east_min())});
+        });
+    if (connectors_->enabled)
+      add_goal_edge(u, state);
+    generated_ += buffer_.size();
+    return {buffer_.cbegin(), buffer_.cend()};
+  }
+  std::size_t generated() const { return generated_; }
+  /// The next out_edges(u) call returns no edges (a stale queue entry, see Visitor).
+  void skip(Vertex u) const { skip_ = u; }
+
+ private:
+  void add_goal_edge(Vertex u, const LatticeState& state) const {
+    const Lattice& lat = planner_->lattice();
+    const PrimitiveLibrary& lib = lat.library();
+    const LatticeGoal& goal = *connectors_->goal;
+    const Vec2 target = goal.pose.position_ned_m.head<2>() - lat.position_ne(state);
+    if (target.norm() > connectors_->radius_m)
+      return;
+    if (std::abs(lib.layer_altitude_m(state.layer) + goal.pose.position_ned_m.z()) >
+        goal.altitude_tolerance_m + kGoalSlack)
+      return;
+    auto c = lib.goal_connector(state.heading, state.layer, state.speed, target,
+                                goal.pose.heading_rad, goal.heading_tolerance_rad);
+    if (!c)
+      return;
+    const Trajectory relative(
+        Pose{Vec3(0.0, 0.0, -lib.layer_altitude_m(state.layer)), lib.heading_rad(state.heading)},
+        c->primitives);
+    if (planner_->constraints().path_blocked(state, relative))
+      return;
+    const auto risk = planner_->cost_model().path_risk(state, relative);
+    if (!risk)
+      return;
+    const double cost = *risk + planner_->options().lambda_per_s * c->duration_s;
+    connectors_->links[u] = GoalLink{std::move(c->primitives), *risk};
+    buffer_.push_back({u, connectors_->goal_vertex, std::numeric_limits<std::size_t>::max(), cost});
+  }
+
+  const LatticePlanner* planner_;
+  GoalConnectors* connectors_;
+  const NodeTable* table_;
+  std::size_t east_points_;
+  mutable std::vector<Edge> buffer_;
+  mutable std::size_t generated_ = 0;
+  mutable Vertex skip_ = null_vertex();
+};
+
+std::pair<SearchGraph::out_edge_iterator, SearchGraph::out_edge_iterator> out_edges(
+    Vertex u, const SearchGraph& g) {
+  return g.out_edges(u);
+}
+Vertex source(const Edge& e, const SearchGraph&) {
+  return e.source;
+}
+Vertex target(const Edge& e, const SearchGraph&) {
+  return e.target;
+}
 
 // The distance map of the search (g per state).
 struct DistMap {
@@ -220,6 +253,7 @@ struct Heuristic : boost::astar_heuristic<SearchGraph, double> {
   const std::vector<double>* table = nullptr;  // relaxed: h per lattice point
   std::uint64_t per_point = 1;                 // states per lattice point (Lattice::id)
   double weight = 1.0;
+  const LastRelaxed* last = nullptr;
   double unweighted(Vertex v) const {
     if (connectors->enabled && v == connectors->goal_vertex)
       return 0.0;
@@ -227,7 +261,7 @@ struct Heuristic : boost::astar_heuristic<SearchGraph, double> {
       case LatticeHeuristicKind::none:
         return 0.0;
       case LatticeHeuristicKind::relaxed:
-        return (*table)[static_cast<std::size_t>(v / per_point)];
+        return (*table)[v == last->vertex ? last->point : static_cast<std::size_t>(v / per_point)];
       case LatticeHeuristicKind::distance:
         break;
     }
@@ -254,6 +288,7 @@ struct Visitor : boost::default_astar_visitor {
   std::size_t max_expansions;
   const GoalConnectors* connectors;
   Vertex* goal_source;
+  LastRelaxed* last;
 
   void examine_vertex(Vertex u, const SearchGraph&) const {
     Node& n = table->at(u);
@@ -273,6 +308,8 @@ struct Visitor : boost::default_astar_visitor {
       throw LimitReached{};
   }
   void edge_relaxed(const Edge& e, const SearchGraph&) const {
+    last->vertex = e.target;
+    last->point = e.point;
     Node& n = table->at(e.target);
     n.expanded = false;
     if (connectors->enabled && e.target == connectors->goal_vertex) {
@@ -338,11 +375,15 @@ struct LatticePlanner::Kernel {
     long row_lo = 0, row_hi = 0, col_lo = 0, col_hi = 0;  // box of all its cells
     std::int64_t id_delta = 0;                            // id(target) - id(start)
     double fixed_risk = 0.0;
+    double total_weight = 0.0;   // sum of the stencil weights, in stencil order
+    double max_off_share = 1.0;  // LinearStencilForm::max_off_map_share
   };
   std::vector<Move> moves;
   std::vector<std::ptrdiff_t> track_offset;
+  std::vector<int> track_row, track_col;  // the same cells as (row, column) offsets
   std::vector<double> track_altitude_m;
   std::vector<std::ptrdiff_t> stencil_offset;
+  std::vector<int> stencil_row, stencil_col;
   std::vector<double> stencil_weight;
   const double* grid = nullptr;
   const double* floor = nullptr;
@@ -391,6 +432,8 @@ LatticePlanner::LatticePlanner(const Lattice& lattice, const TrackConstraints& c
       for (const TrackCell& c : constraints.track_cells(m)) {
         widen(c.d_row, c.d_col);
         k->track_offset.push_back(static_cast<std::ptrdiff_t>(c.d_row) * k->cols + c.d_col);
+        k->track_row.push_back(c.d_row);
+        k->track_col.push_back(c.d_col);
         k->track_altitude_m.push_back(c.min_altitude_m);
       }
       km.track_end = static_cast<std::uint32_t>(k->track_offset.size());
@@ -398,8 +441,12 @@ LatticePlanner::LatticePlanner(const Lattice& lattice, const TrackConstraints& c
       for (const StencilCell& c : cost.stencil(m)) {
         widen(c.d_row, c.d_col);
         k->stencil_offset.push_back(static_cast<std::ptrdiff_t>(c.d_row) * k->cols + c.d_col);
+        k->stencil_row.push_back(c.d_row);
+        k->stencil_col.push_back(c.d_col);
         k->stencil_weight.push_back(c.weight);
+        km.total_weight += c.weight;
       }
+      km.max_off_share = form->max_off_map_share.at(m);
       km.stencil_end = static_cast<std::uint32_t>(k->stencil_offset.size());
       // id = point * per_point + ((speed * layers + layer) * headings + heading) (Lattice::id).
       auto hl = [&](unsigned speed, unsigned layer, unsigned heading) {
@@ -427,10 +474,9 @@ std::vector<LatticeSuccessor> LatticePlanner::successors(const LatticeState& sta
   return out;
 }
 
-void LatticePlanner::successors(const LatticeState& state,
-                                std::vector<LatticeSuccessor>& out) const {
-  out.clear();
-  const std::uint64_t id = lattice_->id(state);
+template <typename Skip, typename Emit>
+void LatticePlanner::expand(const LatticeState& state, std::uint64_t id, const Skip& skip,
+                            const Emit& emit) const {
   const PrimitiveLibrary& lib = lattice_->library();
   const auto& moves = lib.moves();
   const auto [r0, c0] = lattice_->cell_of(state);
@@ -442,8 +488,13 @@ void LatticePlanner::successors(const LatticeState& state,
     if (t.north < lattice_->north_min() || t.north > lattice_->north_max() ||
         t.east < lattice_->east_min() || t.east > lattice_->east_max())
       continue;
-    double risk = 0.0;
     const Kernel::Move* km = k != nullptr ? &k->moves[m] : nullptr;
+    const std::uint64_t target_id =
+        km != nullptr ? static_cast<std::uint64_t>(static_cast<std::int64_t>(id) + km->id_delta)
+                      : lattice_->id(t);
+    if (skip(target_id))
+      continue;
+    double risk = 0.0;
     if (km != nullptr && r0 + km->row_lo >= 0 && r0 + km->row_hi < k->rows &&
         c0 + km->col_lo >= 0 && c0 + km->col_hi < k->cols) {
       // Every cell of the move lies on the map: TrackConstraints::allowed and the model's dot
@@ -471,6 +522,39 @@ void LatticePlanner::successors(const LatticeState& state,
       if (!allowed)
         continue;
       risk = sum + km->fixed_risk;
+    } else if (km != nullptr) {
+      // Cells may lie off the map: the same with bounds checks, as TrackConstraints::allowed
+      // (the whole track on the map) and EdgeCostModel::risk (the stencil's part on the map,
+      // and no more than max_off_map_share of its weight off it).
+      bool allowed = true;
+      for (std::uint32_t i = km->track_begin; i < km->track_end && allowed; ++i) {
+        const long r = r0 + k->track_row[i];
+        const long c = c0 + k->track_col[i];
+        allowed = r >= 0 && r < k->rows && c >= 0 && c < k->cols &&
+                  !(k->track_altitude_m[i] < k->floor[r * k->cols + c]);
+      }
+      if (!allowed)
+        continue;
+      double sum = 0.0;
+      double off = 0.0;
+      for (std::uint32_t i = km->stencil_begin; i < km->stencil_end; ++i) {
+        const long r = r0 + k->stencil_row[i];
+        const long c = c0 + k->stencil_col[i];
+        if (r < 0 || r >= k->rows || c < 0 || c >= k->cols) {
+          off += k->stencil_weight[i];
+          continue;
+        }
+        const double v = k->grid[r * k->cols + c];
+        if (k->negative_forbids && v < 0.0) {
+          allowed = false;
+          break;
+        }
+        sum += k->stencil_weight[i] * v;
+      }
+      const double off_share = km->total_weight > 0.0 ? off / km->total_weight : 0.0;
+      if (!allowed || off_share > km->max_off_share)
+        continue;
+      risk = sum + km->fixed_risk;
     } else {
       if (!constraints_->allowed(state, m))
         continue;
@@ -479,11 +563,18 @@ void LatticePlanner::successors(const LatticeState& state,
         continue;
       risk = *r;
     }
-    const std::uint64_t target_id =
-        km != nullptr ? static_cast<std::uint64_t>(static_cast<std::int64_t>(id) + km->id_delta)
-                      : lattice_->id(t);
-    out.push_back({m, t, risk, risk + options_.lambda_per_s * mv.duration_s, target_id});
+    emit(m, t, target_id, risk, risk + options_.lambda_per_s * mv.duration_s);
   }
+}
+
+void LatticePlanner::successors(const LatticeState& state,
+                                std::vector<LatticeSuccessor>& out) const {
+  out.clear();
+  expand(
+      state, lattice_->id(state), [](std::uint64_t) { return false; },
+      [&](std::size_t m, const LatticeState& t, std::uint64_t target_id, double risk, double cost) {
+        out.push_back({m, t, risk, cost, target_id});
+      });
 }
 
 double LatticePlanner::distance_heuristic(const LatticeState& state,
@@ -745,10 +836,12 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     return finish(LatticeStatus::start_blocked, why);
   }
 
-  SearchGraph graph(*this, connectors);
   NodeTable table(lattice_->state_count() + 1);
+  SearchGraph graph(*this, connectors, table);
   const Vertex v0 = lattice_->id(first);
+  LastRelaxed last_relaxed;
   Heuristic h;
+  h.last = &last_relaxed;
   h.planner = this;
   h.goal = &goal;
   h.connectors = &connectors;
@@ -776,6 +869,7 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
   vis.max_expansions = options_.max_expansions;
   vis.connectors = &connectors;
   vis.goal_source = &goal_source;
+  vis.last = &last_relaxed;
 
   std::optional<Vertex> reached;
   try {

@@ -34,6 +34,10 @@
 
 namespace riskplan {
 
+namespace detail {
+class LatticeSearch;  // the A* of lattice_planner.cpp
+}
+
 /// Where the search ends: within the position tolerance horizontally, the altitude tolerance
 /// vertically and, if given, the heading tolerance of the goal pose.
 struct LatticeGoal {
@@ -158,7 +162,13 @@ class LatticePlanner {
   double goal_connect_radius_m() const;
 
  private:
+  friend class detail::LatticeSearch;
   struct Kernel;  // per-move offset tables of the edge fast path (lattice_planner.cpp)
+  // The allowed edges out of `state` (number `id`) whose target `skip(target id)` does not
+  // exclude, as emit(move, target state, target id, risk, cost) (lattice_planner.cpp).
+  template <typename Skip, typename Emit>
+  void expand(const LatticeState& state, std::uint64_t id, const Skip& skip,
+              const Emit& emit) const;
   std::vector<HeuristicSeed> seeds(const LatticeGoal& goal, bool connectors) const;
   std::vector<double> table_for(const LatticeGoal& goal, bool connectors) const;
   const Lattice* lattice_;
