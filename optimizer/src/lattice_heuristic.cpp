@@ -1,12 +1,15 @@
 #include "riskplan/optimizer/lattice_heuristic.hpp"
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <functional>
 #include <limits>
 #include <map>
-#include <queue>
+#include <optional>
+#include <tuple>
 #include <utility>
 
 #include "riskplan/core/error.hpp"
@@ -38,6 +41,58 @@ Vec4 load4(const float* p) {
 void store4(float* p, Vec4 v) {
   std::memcpy(p, &v, sizeof v);
 }
+
+// The Dijkstra's queue: a radix heap (keys never fall below the last one taken, as in
+// Dijkstra). Keys are costs >= 0 compared as their IEEE bits, which order non-negative doubles
+// like the numbers; entries go to bucket i by the highest bit in which they differ from the
+// last key taken, so each moves down a few buckets at most. Stale entries (a vertex queued
+// again at a lower cost) are skipped by the caller.
+class RadixHeap {
+ public:
+  bool empty() const { return size_ == 0; }
+  void push(double key, std::size_t vertex) {
+    const std::uint64_t bits = std::bit_cast<std::uint64_t>(key + 0.0);  // -0 -> +0
+    put({bits, vertex});
+    ++size_;
+  }
+  std::pair<double, std::size_t> pop() {
+    if (buckets_[0].empty()) {
+      // The lowest non-empty bucket (bit i - 1 of `filled_` stands for bucket i >= 1).
+      const std::size_t i = static_cast<std::size_t>(std::countr_zero(filled_)) + 1;
+      std::uint64_t least = std::numeric_limits<std::uint64_t>::max();
+      for (const Entry& e : buckets_[i])
+        least = std::min(least, e.key);
+      last_ = least;
+      spill_.swap(buckets_[i]);
+      filled_ &= ~(std::uint64_t{1} << (i - 1));
+      for (const Entry& e : spill_)
+        put(e);
+      spill_.clear();
+    }
+    const Entry e = buckets_[0].back();
+    buckets_[0].pop_back();
+    --size_;
+    return {std::bit_cast<double>(e.key), e.vertex};
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t key;
+    std::size_t vertex;
+  };
+  void put(const Entry& e) {
+    const std::size_t b =
+        e.key == last_ ? 0 : static_cast<std::size_t>(64 - std::countl_zero(e.key ^ last_));
+    buckets_[b].push_back(e);
+    if (b > 0)
+      filled_ |= std::uint64_t{1} << (b - 1);
+  }
+  std::array<std::vector<Entry>, 65> buckets_;
+  std::vector<Entry> spill_;
+  std::uint64_t last_ = 0;
+  std::uint64_t filled_ = 0;  // bit b - 1: bucket b >= 1 holds entries
+  std::size_t size_ = 0;
+};
 
 long floor_div(long a, long b) {
   long q = a / b;
@@ -76,30 +131,47 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
   point_count_ = static_cast<std::size_t>(ni * nj);
   east_points_ = static_cast<std::size_t>(nj);
 
-  // Groups of moves by displacement, in the order of the displacements (deterministic).
-  std::map<std::pair<int, int>, std::vector<std::size_t>> by_delta;
+  // Groups of moves by (end heading, start heading, displacement): the relaxation's edges from
+  // (p, start heading) to (p + delta, end heading); ordered by end heading (deterministic), so
+  // that the edges into one vertex are consecutive.
+  heading_count_ = lib.heading_count();
+  std::map<std::tuple<unsigned, unsigned, int, int>, std::vector<std::size_t>> by_key;
   for (std::size_t m = 0; m < moves.size(); ++m) {
     if (moves[m].d_north == 0 && moves[m].d_east == 0)
-      continue;  // a hover turn: a self-loop of cost >= 0 lowers no bound
-    by_delta[{moves[m].d_north, moves[m].d_east}].push_back(m);
+      continue;  // a hover turn: no ground covered, a bound of 0 between headings (below)
+    by_key[{moves[m].end_heading, moves[m].start_heading, moves[m].d_north, moves[m].d_east}]
+        .push_back(m);
   }
-  for (auto& [d, ms] : by_delta) {
+  group_begin_.assign(heading_count_ + 1, 0);
+  for (auto& [key, ms] : by_key) {
     Group g;
-    g.d_north = d.first;
-    g.d_east = d.second;
+    g.end_heading = std::get<0>(key);
+    g.start_heading = std::get<1>(key);
+    g.d_north = std::get<2>(key);
+    g.d_east = std::get<3>(key);
     g.moves = std::move(ms);
-    g.point_offset = static_cast<std::ptrdiff_t>(d.first) * nj + d.second;
+    g.point_offset = static_cast<std::ptrdiff_t>(g.d_north) * nj + g.d_east;
     double t = kInf;
     for (std::size_t m : g.moves)
       t = std::min(t, moves[m].duration_s);
     min_duration_s_.push_back(t);
+    ++group_begin_[g.end_heading + 1];
     groups_.push_back(std::move(g));
+  }
+  for (unsigned k = 0; k < heading_count_; ++k)
+    group_begin_[k + 1] += group_begin_[k];
+  // Hover turns (rotorcraft) change heading on the spot at a cost >= 0: the relaxation joins
+  // the headings of a point they connect at cost 0.
+  hover_.assign(static_cast<std::size_t>(heading_count_) * heading_count_, 0);
+  for (const LatticeMove& m : moves) {
+    if (m.d_north == 0 && m.d_east == 0 && m.start_heading != m.end_heading)
+      hover_[static_cast<std::size_t>(m.end_heading) * heading_count_ + m.start_heading] = 1;
   }
   const std::size_t group_count = groups_.size();
   if (group_count > 0 && point_count_ > max_entries / group_count) {
     throw InputError("relaxed lattice heuristic: " + std::to_string(point_count_) +
                      " lattice points x " + std::to_string(group_count) +
-                     " move displacements exceed the table limit of " +
+                     " (heading, displacement, heading) move groups exceed the table limit of " +
                      std::to_string(max_entries) + " entries; use the distance heuristic");
   }
 
@@ -291,21 +363,21 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
             static_cast<std::size_t>((n - lattice.north_min()) * nj + (e - lattice.east_min()));
         const std::size_t q =
             static_cast<std::size_t>((tn - lattice.north_min()) * nj + (te - lattice.east_min()));
-        bound_in_[q * group_count + gi] = least[p];
+        bound_in_[slot(q, gi)] = least[p];
       }
     }
   }
 }
 
 std::size_t LatticeHeuristic::table_entries(const Lattice& lattice) {
-  std::map<std::pair<int, int>, bool> deltas;
+  std::map<std::tuple<unsigned, unsigned, int, int>, bool> keys;
   for (const LatticeMove& m : lattice.library().moves()) {
     if (m.d_north != 0 || m.d_east != 0)
-      deltas[{m.d_north, m.d_east}] = true;
+      keys[{m.end_heading, m.start_heading, m.d_north, m.d_east}] = true;
   }
   const std::size_t ni = static_cast<std::size_t>(lattice.north_max() - lattice.north_min() + 1);
   const std::size_t nj = static_cast<std::size_t>(lattice.east_max() - lattice.east_min() + 1);
-  return ni * nj * deltas.size();
+  return ni * nj * keys.size();
 }
 
 std::size_t LatticeHeuristic::point_index(const LatticeState& s) const {
@@ -315,62 +387,108 @@ std::size_t LatticeHeuristic::point_index(const LatticeState& s) const {
          static_cast<std::size_t>(s.east - lattice_->east_min());
 }
 
-double LatticeHeuristic::edge_bound(std::size_t point, int d_north, int d_east,
-                                    double lambda_per_s) const {
+std::size_t LatticeHeuristic::vertex_index(const LatticeState& s) const {
+  return point_index(s) * heading_count_ + s.heading;
+}
+
+double LatticeHeuristic::edge_bound(std::size_t point, unsigned start_heading, int d_north,
+                                    int d_east, unsigned end_heading, double lambda_per_s) const {
   require_non_negative(lambda_per_s, "heuristic lambda_per_s");
   if (point >= point_count_)
     throw InputError("heuristic point " + std::to_string(point) + " out of range");
-  for (std::size_t g = 0; g < groups_.size(); ++g) {
-    if (groups_[g].d_north != d_north || groups_[g].d_east != d_east)
-      continue;
-    const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(point) + groups_[g].point_offset;
-    if (q < 0 || q >= static_cast<std::ptrdiff_t>(point_count_))
-      return kInf;
-    const float risk = bound_in_[static_cast<std::size_t>(q) * groups_.size() + g];
-    if (risk == std::numeric_limits<float>::infinity())
-      return kInf;
-    return shrink_ * (static_cast<double>(risk) + lambda_per_s * min_duration_s_[g]);
+  if (end_heading < heading_count_) {
+    for (std::size_t g = group_begin_[end_heading]; g < group_begin_[end_heading + 1]; ++g) {
+      const Group& gr = groups_[g];
+      if (gr.start_heading != start_heading || gr.d_north != d_north || gr.d_east != d_east)
+        continue;
+      const std::ptrdiff_t q = static_cast<std::ptrdiff_t>(point) + gr.point_offset;
+      if (q < 0 || q >= static_cast<std::ptrdiff_t>(point_count_))
+        return kInf;
+      const float risk = bound_in_[slot(static_cast<std::size_t>(q), g)];
+      if (risk == std::numeric_limits<float>::infinity())
+        return kInf;
+      return shrink_ * (static_cast<double>(risk) + lambda_per_s * min_duration_s_[g]);
+    }
   }
-  throw InputError("no lattice move has the displacement (north " + std::to_string(d_north) +
-                   ", east " + std::to_string(d_east) + ")");
+  throw InputError("no lattice move flies from heading " + std::to_string(start_heading) +
+                   " by (north " + std::to_string(d_north) + ", east " + std::to_string(d_east) +
+                   ") to heading " + std::to_string(end_heading));
 }
 
 std::vector<double> LatticeHeuristic::cost_to_go(const std::vector<HeuristicSeed>& seeds,
-                                                 double lambda_per_s) const {
+                                                 double lambda_per_s,
+                                                 std::optional<std::size_t> start,
+                                                 double settle_factor) const {
   require_non_negative(lambda_per_s, "heuristic lambda_per_s");
+  if (!(settle_factor >= 1.0))
+    throw InputError("heuristic settle_factor must be >= 1, got " + format_exact(settle_factor));
+  if (start && *start >= point_count_ * heading_count_)
+    throw InputError("heuristic start vertex " + std::to_string(*start) + " out of range");
   const std::size_t group_count = groups_.size();
-  std::vector<double> time_cost(group_count);
-  for (std::size_t g = 0; g < group_count; ++g)
-    time_cost[g] = lambda_per_s * min_duration_s_[g];
-  std::vector<double> h(point_count_, kInf);
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  const std::size_t vertex_count = point_count_ * heading_count_;
+  // Per group: how far back the source vertex lies, and the shrunk time cost.
+  struct Edge {
+    std::ptrdiff_t back;  // vertex(q, end heading) - vertex(q - delta, start heading)
+    double time_cost;
+  };
+  std::vector<Edge> edges(group_count);
+  for (std::size_t g = 0; g < group_count; ++g) {
+    edges[g].back = groups_[g].point_offset * static_cast<std::ptrdiff_t>(heading_count_) +
+                    static_cast<std::ptrdiff_t>(groups_[g].end_heading) -
+                    static_cast<std::ptrdiff_t>(groups_[g].start_heading);
+    edges[g].time_cost = shrink_ * (lambda_per_s * min_duration_s_[g]);
+  }
+  std::vector<double> h(vertex_count, kInf);
+  RadixHeap open;
   for (const HeuristicSeed& s : seeds) {
-    if (s.point >= point_count_)
-      throw InputError("heuristic seed point " + std::to_string(s.point) + " out of range");
+    if (s.vertex >= vertex_count)
+      throw InputError("heuristic seed vertex " + std::to_string(s.vertex) + " out of range");
     if (!(s.cost >= 0.0))
       throw InputError("heuristic seed cost must be >= 0, got " + format_exact(s.cost));
-    if (s.cost < h[s.point]) {
-      h[s.point] = s.cost;
-      open.push({s.cost, s.point});
+    if (s.cost < h[s.vertex]) {
+      h[s.vertex] = s.cost;
+      open.push(s.cost, s.vertex);
     }
   }
+  const bool hover = std::find(hover_.begin(), hover_.end(), 1) != hover_.end();
+  double stop_at = kInf;  // settle vertices up to this cost, then stop
   while (!open.empty()) {
-    const auto [d, q] = open.top();
-    open.pop();
-    if (d > h[q])
-      continue;
-    const float* in = bound_in_.data() + q * group_count;
-    for (std::size_t g = 0; g < group_count; ++g) {
-      const float risk = in[g];
+    const auto [d, v] = open.pop();
+    if (d > h[v])
+      continue;  // a stale entry
+    if (d > stop_at) {
+      // Every vertex not settled yet costs at least d (the Dijkstra's invariant): d bounds them
+      // all, and a consistent one (see the header).
+      for (double& x : h)
+        x = std::min(x, d);
+      break;
+    }
+    if (start && v == *start)
+      stop_at = settle_factor * d;
+    const std::size_t q = v / heading_count_;
+    const unsigned k = static_cast<unsigned>(v % heading_count_);
+    const std::size_t begin = group_begin_[k];
+    const std::size_t width = group_begin_[k + 1] - begin;
+    const float* in = bound_in_.data() + begin * point_count_ + q * width;
+    const Edge* edge = edges.data() + begin;
+    for (std::size_t j = 0; j < width; ++j) {
+      const float risk = in[j];
       if (risk == std::numeric_limits<float>::infinity())
         continue;
-      const double candidate = d + shrink_ * (static_cast<double>(risk) + time_cost[g]);
-      const std::size_t p =
-          static_cast<std::size_t>(static_cast<std::ptrdiff_t>(q) - groups_[g].point_offset);
-      if (candidate < h[p]) {
-        h[p] = candidate;
-        open.push({candidate, p});
+      const double candidate = d + (shrink_ * static_cast<double>(risk) + edge[j].time_cost);
+      const std::size_t u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(v) - edge[j].back);
+      if (candidate < h[u]) {
+        h[u] = candidate;
+        open.push(candidate, u);
+      }
+    }
+    if (hover) {
+      for (unsigned from = 0; from < heading_count_; ++from) {
+        const std::size_t u = q * heading_count_ + from;
+        if (hover_[static_cast<std::size_t>(k) * heading_count_ + from] && d < h[u]) {
+          h[u] = d;
+          open.push(d, u);
+        }
       }
     }
   }

@@ -42,16 +42,16 @@ struct Edge {
   Vertex target = 0;
   std::size_t move = 0;
   double cost = 0.0;
-  std::size_t point = 0;  // the target's lattice point (LatticeHeuristic::point_index)
+  std::size_t vertex = 0;  // the target's vertex in the relaxation (point * headings + heading)
   bool operator==(const Edge&) const = default;
 };
 
-// The target of the edge last relaxed and its lattice point: astar_search_no_init_tree asks for
-// h(target) right after edge_relaxed, so the heuristic finds the point here instead of
+// The target of the edge last relaxed and its vertex in the relaxation: astar_search_no_init_tree
+// asks for h(target) right after edge_relaxed, so the heuristic finds it here instead of
 // dividing the state number.
 struct LastRelaxed {
   Vertex vertex = std::numeric_limits<Vertex>::max();
-  std::size_t point = 0;
+  std::size_t relaxed = 0;
 };
 
 // A goal connector found for a lattice state (the edge into the virtual goal vertex).
@@ -129,7 +129,8 @@ class SearchGraph {
         connectors_(&connectors),
         table_(&table),
         east_points_(static_cast<std::size_t>(planner.lattice().east_max() -
-                                              planner.lattice().east_min() + 1)) {}
+                                              planner.lattice().east_min() + 1)),
+        headings_(planner.lattice().library().heading_count()) {}
 
   std::pair<out_edge_iterator, out_edge_iterator> out_edges(Vertex u) const {
     const Lattice& lat = planner_->lattice();
@@ -145,8 +146,10 @@ class SearchGraph {
         *planner_, state, u, [this](Vertex t) { return table_->find(t).expanded; },
         [&](std::size_t m, const LatticeState& ts, Vertex t, double, double cost) {
           buffer_.push_back({u, t, m, cost,
-                             static_cast<std::size_t>(ts.north - lat.north_min()) * east_points_ +
-                                 static_cast<std::size_t>(ts.east - lat.east_min())});
+                             (static_cast<std::size_t>(ts.north - lat.north_min()) * east_points_ +
+                              static_cast<std::size_t>(ts.east - lat.east_min())) *
+                                     headings_ +
+                                 ts.heading});
         });
     if (connectors_->enabled)
       add_goal_edge(u, state);
@@ -189,6 +192,7 @@ class SearchGraph {
   GoalConnectors* connectors_;
   const NodeTable* table_;
   std::size_t east_points_;
+  std::size_t headings_;
   mutable std::vector<Edge> buffer_;
   mutable std::size_t generated_ = 0;
   mutable Vertex skip_ = null_vertex();
@@ -250,8 +254,9 @@ struct Heuristic : boost::astar_heuristic<SearchGraph, double> {
   const LatticeGoal* goal;
   const GoalConnectors* connectors;
   LatticeHeuristicKind kind = LatticeHeuristicKind::distance;
-  const std::vector<double>* table = nullptr;  // relaxed: h per lattice point
+  const std::vector<double>* table = nullptr;  // relaxed: h per (point, heading)
   std::uint64_t per_point = 1;                 // states per lattice point (Lattice::id)
+  std::uint64_t headings = 1;
   double weight = 1.0;
   const LastRelaxed* last = nullptr;
   double unweighted(Vertex v) const {
@@ -261,7 +266,10 @@ struct Heuristic : boost::astar_heuristic<SearchGraph, double> {
       case LatticeHeuristicKind::none:
         return 0.0;
       case LatticeHeuristicKind::relaxed:
-        return (*table)[v == last->vertex ? last->point : static_cast<std::size_t>(v / per_point)];
+        // State number = point * per_point + (...) * headings + heading (Lattice::id).
+        return (*table)[v == last->vertex
+                            ? last->relaxed
+                            : static_cast<std::size_t>(v / per_point * headings + v % headings)];
       case LatticeHeuristicKind::distance:
         break;
     }
@@ -309,7 +317,7 @@ struct Visitor : boost::default_astar_visitor {
   }
   void edge_relaxed(const Edge& e, const SearchGraph&) const {
     last->vertex = e.target;
-    last->point = e.point;
+    last->relaxed = e.vertex;
     Node& n = table->at(e.target);
     n.expanded = false;
     if (connectors->enabled && e.target == connectors->goal_vertex) {
@@ -595,10 +603,11 @@ LatticeHeuristicKind LatticePlanner::heuristic_kind() const {
 }
 
 std::vector<HeuristicSeed> LatticePlanner::seeds(const LatticeGoal& goal, bool connectors) const {
-  // Points where a path may end, with a lower bound of what is left to pay there: 0 in the goal
-  // region; with goal connectors (no lattice state in the goal region), the points from which
-  // a connector is tried, at lambda times the connector's least flight time (it covers at
-  // least the straight distance, at most at the top speed); its risk is >= 0.
+  // (Point, heading) pairs where a path may end, with a lower bound of what is left to pay
+  // there: 0 in the goal region (headings within the goal's tolerance); with goal connectors
+  // (no lattice state in the goal region), every heading at the points from which a connector
+  // is tried, at lambda times the connector's least flight time (it covers at least the
+  // straight distance, at most at the top speed); its risk is >= 0.
   std::vector<HeuristicSeed> out;
   const PrimitiveLibrary& lib = lattice_->library();
   const double radius = connectors ? goal_connect_radius_m() : goal.position_tolerance_m;
@@ -621,20 +630,35 @@ std::vector<HeuristicSeed> LatticePlanner::seeds(const LatticeGoal& goal, bool c
         continue;
       const double cost =
           connectors && top > 0.0 ? options_.lambda_per_s * std::max(0.0, d) / top : 0.0;
-      out.push_back({relaxed_->point_index(st), cost});
+      for (unsigned k = 0; k < lib.heading_count(); ++k) {
+        if (!connectors && goal.heading_tolerance_rad &&
+            std::abs(wrap_pi(lib.heading_rad(k) - goal.pose.heading_rad)) >
+                *goal.heading_tolerance_rad + kGoalSlack)
+          continue;
+        out.push_back({relaxed_->vertex_index({n, e, k, 0, 0}), cost});
+      }
     }
   }
   return out;
 }
 
-std::vector<double> LatticePlanner::table_for(const LatticeGoal& goal, bool connectors) const {
-  std::vector<double> h = relaxed_->cost_to_go(seeds(goal, connectors), options_.lambda_per_s);
+std::vector<double> LatticePlanner::table_for(const LatticeGoal& goal, bool connectors,
+                                              std::optional<LatticeState> start) const {
+  // From a start, the Dijkstra settles the vertices up to 1.5 times the start's bound (an A*
+  // whose bound at the start is within 2/3 of the optimum needs no more), the rest get that.
+  std::optional<std::size_t> from;
+  if (start)
+    from = relaxed_->vertex_index(*start);
+  std::vector<double> h =
+      relaxed_->cost_to_go(seeds(goal, connectors), options_.lambda_per_s, from, 1.5);
   // The larger of two admissible bounds is admissible.
   for (int n = lattice_->north_min(); n <= lattice_->north_max(); ++n) {
     for (int e = lattice_->east_min(); e <= lattice_->east_max(); ++e) {
       const LatticeState st{n, e, 0, 0, 0};
-      double& v = h[relaxed_->point_index(st)];
-      v = std::max(v, distance_heuristic(st, goal));
+      const double distance = distance_heuristic(st, goal);
+      const std::size_t v0 = relaxed_->vertex_index(st);
+      for (unsigned k = 0; k < lattice_->library().heading_count(); ++k)
+        h[v0 + k] = std::max(h[v0 + k], distance);
     }
   }
   return h;
@@ -717,7 +741,7 @@ double LatticePlanner::heuristic(const LatticeState& state, const LatticeGoal& g
     case LatticeHeuristicKind::relaxed:
       break;
   }
-  return heuristic_table(goal)[relaxed_->point_index(state)];
+  return heuristic_table(goal)[relaxed_->vertex_index(state)];
 }
 
 double LatticePlanner::goal_connect_radius_m() const {
@@ -849,10 +873,11 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
   h.weight = options_.heuristic_weight;
   h.per_point =
       static_cast<std::uint64_t>(lib.heading_count()) * lib.layer_count() * lib.speed_count();
+  h.headings = lib.heading_count();
   std::vector<double> relaxed_table;
   if (h.kind == LatticeHeuristicKind::relaxed) {
     const auto th = std::chrono::steady_clock::now();
-    relaxed_table = table_for(goal, connectors.enabled);
+    relaxed_table = table_for(goal, connectors.enabled, first);
     out.heuristic_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - th).count();
     h.table = &relaxed_table;

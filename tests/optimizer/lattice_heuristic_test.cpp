@@ -128,7 +128,8 @@ TEST(LatticeHeuristic, EdgeBoundsNeverExceedTheCostOfAnAllowedEdge) {
           const int de = e.target.east - s.east;
           if (dn == 0 && de == 0)
             continue;
-          const double bound = h.edge_bound(h.point_index(s), dn, de, lambda);
+          const double bound =
+              h.edge_bound(h.point_index(s), s.heading, dn, de, e.target.heading, lambda);
           ASSERT_LE(bound, e.cost) << model->name() << " lambda " << lambda << " from "
                                    << to_string(s) << " move " << e.move;
           ++edges;
@@ -136,8 +137,9 @@ TEST(LatticeHeuristic, EdgeBoundsNeverExceedTheCostOfAnAllowedEdge) {
         }
       }
       ASSERT_GT(edges, 10000u);
-      // The bound is the cheapest move of the same displacement, here in its own cell: it must
-      // carry most of the cost, or the heuristic would be hardly better than zero.
+      // The bound is the cheapest move of the same headings and displacement (any layer and
+      // airspeed): it must carry most of the cost, or the heuristic would be hardly better than
+      // zero.
       EXPECT_GT(tight, edges / 2) << model->name() << " lambda " << lambda;
     }
   }
@@ -163,7 +165,7 @@ TEST(LatticeHeuristic, NeverOverestimatesTheCostToGoAndBeatsTheDistanceBound) {
       std::size_t reachable = 0, better = 0;
       for (const LatticeState& s : sample_states(scene.lattice, 40, 7)) {
         const double truth = exact_cost_to_go(scene, constraints, *model, lambda, s, goal);
-        const double h = table[index.point_index(s)];
+        const double h = table[index.vertex_index(s)];
         const double distance = planner.distance_heuristic(s, goal);
         EXPECT_DOUBLE_EQ(planner.heuristic(s, goal), h);
         EXPECT_GE(h, distance) << to_string(s);
@@ -216,6 +218,33 @@ TEST(LatticeHeuristic, GoesAroundANoFlyWall) {
   EXPECT_GT(bound[1], 1.5 * bound[0]) << bound[0] << " vs " << bound[1];
 }
 
+TEST(LatticeHeuristic, StoppingAfterTheStartCapsTheFarVerticesOnly) {
+  const Scene scene(30);
+  const MapCostModel map(scene.lattice, scene.layers.population_ppm2);
+  const TrackConstraints constraints(scene.lattice, scene.layers);
+  const LatticeHeuristic h(scene.lattice, constraints, map);
+  std::vector<HeuristicSeed> seeds;
+  for (unsigned k = 0; k < scene.library.heading_count(); ++k)
+    seeds.push_back({h.vertex_index({4, 5, k, 0, 0}), 0.0});
+  const std::size_t start = h.vertex_index({1, 2, 4, 0, 0});  // close to the goal
+  const std::vector<double> full = h.cost_to_go(seeds, 0.0);
+  const std::vector<double> part = h.cost_to_go(seeds, 0.0, start, 1.2);
+  ASSERT_EQ(part[start], full[start]);
+  ASSERT_GT(full[start], 0.0);
+  std::size_t capped = 0;
+  for (std::size_t v = 0; v < full.size(); ++v) {
+    EXPECT_LE(part[v], full[v]) << v;
+    if (full[v] <= 1.2 * full[start])
+      EXPECT_EQ(part[v], full[v]) << v;
+    else
+      EXPECT_GT(part[v], 1.2 * full[start]) << v;
+    capped += part[v] < full[v] ? 1 : 0;
+  }
+  EXPECT_GT(capped, full.size() / 2);  // most of the map lies farther than the start
+  EXPECT_THROW(h.cost_to_go(seeds, 0.0, start, 0.5), InputError);
+  EXPECT_THROW(h.cost_to_go(seeds, 0.0, h.vertex_count(), 1.5), InputError);
+}
+
 // A model that is not a stencil dot product.
 class OpaqueModel final : public EdgeCostModel {
  public:
@@ -246,10 +275,11 @@ TEST(LatticeHeuristic, RefusesWhatItCannotBoundAndThePlannerFallsBackToDistance)
   EXPECT_GT(LatticeHeuristic::table_entries(scene.lattice), 10u);
 
   const LatticeHeuristic h(scene.lattice, constraints, map);
-  EXPECT_THROW(h.cost_to_go({{h.point_count(), 0.0}}, 0.0), InputError);
+  EXPECT_THROW(h.cost_to_go({{h.vertex_count(), 0.0}}, 0.0), InputError);
   EXPECT_THROW(h.cost_to_go({{0, -1.0}}, 0.0), InputError);
   EXPECT_THROW(h.cost_to_go({{0, 0.0}}, -1.0), InputError);
-  EXPECT_THROW(h.edge_bound(0, 1000, 0, 0.0), InputError);
+  EXPECT_THROW(h.edge_bound(0, 0, 1000, 0, 0, 0.0), InputError);
+  EXPECT_THROW(h.edge_bound(0, 0, 1, 0, 99, 0.0), InputError);
   EXPECT_THROW(h.point_index({1000, 0, 0, 0, 0}), InputError);
   // No seed: nothing is reachable.
   for (double v : h.cost_to_go({}, 0.0))

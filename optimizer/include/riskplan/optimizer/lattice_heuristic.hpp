@@ -2,11 +2,12 @@
 // Lower bounds of the cost to go on a lattice (issue 14 part 3): the "relaxed lattice" heuristic
 // of the lattice A*.
 //
-// The relaxation forgets heading, layer and airspeed: its vertices are the lattice points, and
-// it has an edge from point p to p + delta for every displacement delta of some move. An edge
-// (p, delta) stands for all the moves M(delta) with that displacement flown from any state at
-// p, and costs no more than the cheapest of them:
-//   LB(p, delta) = s [ min_{m in M(delta)} R_m(p) + lambda min_{m in M(delta)} T_m ],
+// The relaxation forgets altitude layer and airspeed: its vertices are the pairs (lattice
+// point, heading), and it has an edge from (p, k) to (p + delta, k') for every move that flies
+// from heading k by the displacement delta to heading k'. That edge stands for the moves
+// M = M(k, delta, k') of every layer and airspeed flown from p, and costs no more than the
+// cheapest of them:
+//   LB(p, M) = s [ min_{m in M} R_m(p) + lambda min_{m in M} T_m ],
 // with T_m the move's duration and R_m(p) its risk from p: the sum of w_i grid(cell of p + d_i)
 // over the stencil cells on the map plus the move's fixed risk (EdgeCostModel::linear_form),
 // which is what the model charges whenever it allows the edge (a footprint partly off the map
@@ -21,8 +22,12 @@
 // table independent of lambda and loosens it little: on the 5 km benchmark the bound at the
 // start is 0.861 of the optimum, against 0.866 with the joint minimum.
 //
-// A backward Dijkstra from the points where paths may end (the seeds, each with a lower bound
-// of what is still to pay there) then gives, per point, the least relaxed cost to go. Every
+// (Hover turns join the headings of a point at cost 0.) Keeping the heading matters: a state
+// heading away from the goal must turn, which a bound over points alone cannot see; on the
+// benchmark the A* expands about five times fewer states than with points alone.
+//
+// A backward Dijkstra from the vertices where paths may end (the seeds, each with a lower bound
+// of what is still to pay there) then gives, per vertex, the least relaxed cost to go. Every
 // path of lattice moves maps onto a relaxed path of no greater cost, so the value never
 // overestimates: A* with it finds the same optimum as with any other admissible heuristic, and
 // expands fewer states where the straight-line bound ignores the density a route flies over
@@ -33,6 +38,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -51,10 +57,11 @@ enum class LatticeHeuristicKind {
 /// "none", "distance", "relaxed".
 std::string_view to_string(LatticeHeuristicKind kind);
 
-/// A lattice point where a path may end (LatticeHeuristic::point_index) and a lower bound of the
-/// cost still to pay there (>= 0; 0 for a point in the goal region).
+/// A vertex of the relaxation (a lattice point and heading, LatticeHeuristic::vertex_index)
+/// where a path may end, and a lower bound of the cost still to pay there (>= 0; 0 in the goal
+/// region).
 struct HeuristicSeed {
-  std::size_t point = 0;
+  std::size_t vertex = 0;
   double cost = 0.0;
 };
 
@@ -73,27 +80,40 @@ class LatticeHeuristic {
   /// each).
   static std::size_t table_entries(const Lattice& lattice);
 
-  /// Number of lattice points (the relaxation's vertices).
+  /// Number of lattice points.
   std::size_t point_count() const { return point_count_; }
-  /// Number of distinct move displacements (edges per point).
+  /// Number of the relaxation's vertices: lattice points x headings.
+  std::size_t vertex_count() const { return point_count_ * heading_count_; }
+  /// Number of move groups (start heading, displacement, end heading): edges per point.
   std::size_t group_count() const { return groups_.size(); }
-  /// (north - north_min) * (east points) + (east - east_min): the point of a lattice state. The
-  /// state must be in the lattice.
+  /// (north - north_min) * (east points) + (east - east_min): the point of a lattice state.
+  /// Throws InputError for a state outside the lattice.
   std::size_t point_index(const LatticeState& state) const;
-  /// The relaxation's edge from point `point` along the displacement (d_north, d_east) (lattice
-  /// steps): LB(p, delta) of the file comment for `lambda_per_s` [fatalities per mission], or
-  /// +infinity when the relaxation has no such edge (the target is off the lattice, or a track
-  /// cell every move shares is blocked). Throws InputError for a point out of range or a
-  /// displacement no move has.
-  double edge_bound(std::size_t point, int d_north, int d_east, double lambda_per_s) const;
-  /// The lower bound of the cost to go from every point [fatalities per mission] for edges
-  /// costing risk + lambda_per_s * duration: +infinity where no relaxed path reaches a seed.
-  /// Throws InputError for a seed point out of range or a negative/NaN seed cost or lambda.
-  std::vector<double> cost_to_go(const std::vector<HeuristicSeed>& seeds,
-                                 double lambda_per_s) const;
+  /// point_index(state) * headings + heading: the relaxation's vertex of a lattice state.
+  std::size_t vertex_index(const LatticeState& state) const;
+  /// The relaxation's edge from (point, start_heading) along the displacement (d_north, d_east)
+  /// (lattice steps) to end_heading: LB of the file comment for `lambda_per_s` [fatalities per
+  /// mission], or +infinity when the relaxation has no such edge (the target is off the lattice,
+  /// or no move of the group is ever allowed there). Throws InputError for a point out of range
+  /// or a (heading, displacement, heading) that no move has.
+  double edge_bound(std::size_t point, unsigned start_heading, int d_north, int d_east,
+                    unsigned end_heading, double lambda_per_s) const;
+  /// The lower bound of the cost to go from every vertex (vertex_index) [fatalities per
+  /// mission] for edges costing risk + lambda_per_s * duration: +infinity where no relaxed path
+  /// reaches a seed. With `start`, the Dijkstra stops once it has settled every vertex up to
+  /// settle_factor times the start's cost K: the vertices left get the cost D > settle_factor K
+  /// at which it stopped (they all cost at least that; the bound stays consistent), which an A*
+  /// from the start whose heuristic is within 1 / settle_factor of the optimum never needs
+  /// more precisely. Throws InputError for a seed or start vertex out of range, a negative/NaN
+  /// seed cost or lambda, or settle_factor < 1.
+  std::vector<double> cost_to_go(const std::vector<HeuristicSeed>& seeds, double lambda_per_s,
+                                 std::optional<std::size_t> start = std::nullopt,
+                                 double settle_factor = 1.5) const;
 
  private:
   struct Group {
+    unsigned start_heading = 0;
+    unsigned end_heading = 0;
     int d_north = 0;
     int d_east = 0;
     std::vector<std::size_t> moves;
@@ -103,12 +123,21 @@ class LatticeHeuristic {
   const EdgeCostModel* cost_;
   std::size_t point_count_ = 0;
   std::size_t east_points_ = 0;
-  std::vector<Group> groups_;
-  std::vector<double> min_duration_s_;  // per group
-  double shrink_ = 1.0;                 // s of the file comment
-  // min R of the edge (q - delta_g) -> q at [q * groups + g], rounded down: +infinity when there
-  // is no such edge.
+  unsigned heading_count_ = 1;
+  std::vector<Group> groups_;             // by end heading
+  std::vector<std::size_t> group_begin_;  // groups ending at heading k: [begin[k], begin[k+1])
+  std::vector<unsigned char> hover_;      // [to * headings + from]: a hover turn joins them
+  std::vector<double> min_duration_s_;    // per group
+  double shrink_ = 1.0;                   // s of the file comment
+  // min R of the edge of group g into point q (from q - delta_g), rounded down, at slot(q, g):
+  // the edges into one vertex (q, k) are consecutive, and those of neighbouring points with the
+  // same heading are near; +infinity when there is no such edge.
   std::vector<float> bound_in_;
+  std::size_t slot(std::size_t q, std::size_t g) const {
+    const std::size_t begin = group_begin_[groups_[g].end_heading];
+    const std::size_t width = group_begin_[groups_[g].end_heading + 1] - begin;
+    return begin * point_count_ + q * width + (g - begin);
+  }
 };
 
 }  // namespace riskplan

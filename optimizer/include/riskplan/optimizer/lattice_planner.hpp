@@ -144,7 +144,7 @@ class LatticePlanner {
   /// its table for the goal (a Dijkstra over the lattice points); for many states use
   /// heuristic_table().
   double heuristic(const LatticeState& state, const LatticeGoal& goal) const;
-  /// h of the relaxed heuristic per lattice point (LatticeHeuristic::point_index), already the
+  /// h of the relaxed heuristic per (point, heading) (LatticeHeuristic::vertex_index), already the
   /// larger of it and the distance bound; empty when the planner uses another heuristic.
   std::vector<double> heuristic_table(const LatticeGoal& goal) const;
   /// The distance bound of the file comment.
@@ -170,7 +170,8 @@ class LatticePlanner {
   void expand(const LatticeState& state, std::uint64_t id, const Skip& skip,
               const Emit& emit) const;
   std::vector<HeuristicSeed> seeds(const LatticeGoal& goal, bool connectors) const;
-  std::vector<double> table_for(const LatticeGoal& goal, bool connectors) const;
+  std::vector<double> table_for(const LatticeGoal& goal, bool connectors,
+                                std::optional<LatticeState> start = std::nullopt) const;
   const Lattice* lattice_;
   const TrackConstraints* constraints_;
   const EdgeCostModel* cost_;
