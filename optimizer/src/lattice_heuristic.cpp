@@ -328,6 +328,14 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
           store4(dst + e0 + 8, a2);
           store4(dst + e0 + 12, a3);
         }
+        for (; e0 + 4 <= count; e0 += 4) {
+          Vec4 a = start;
+          for (const Term& t : terms) {
+            const Vec4 w = {t.weight, t.weight, t.weight, t.weight};
+            a += w * load4(t.source + shift + e0);
+          }
+          store4(dst + e0, a);
+        }
         for (long e = e0; e < count; ++e)
           dst[e] = fixed;
         for (const Term& t : terms) {
@@ -350,20 +358,21 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
           low[e] = dst[e] < low[e] ? dst[e] : low[e];
       }
     }
-    // The edges into each target point q = p + delta.
-    for (long n = lattice.north_min(); n <= lattice.north_max(); ++n) {
-      const long tn = n + g.d_north;
-      if (tn < lattice.north_min() || tn > lattice.north_max())
-        continue;
-      for (long e = lattice.east_min(); e <= lattice.east_max(); ++e) {
-        const long te = e + g.d_east;
-        if (te < lattice.east_min() || te > lattice.east_max())
-          continue;
-        const std::size_t p =
-            static_cast<std::size_t>((n - lattice.north_min()) * nj + (e - lattice.east_min()));
-        const std::size_t q =
-            static_cast<std::size_t>((tn - lattice.north_min()) * nj + (te - lattice.east_min()));
-        bound_in_[slot(q, gi)] = least[p];
+    // The edges into each target point q = p + delta (slot(q, gi) = base + q * width).
+    const std::size_t width =
+        group_begin_[g.end_heading + 1] - group_begin_[g.end_heading];
+    float* base = bound_in_.data() + slot(0, gi);
+    const long n0 = std::max<long>(lattice.north_min(), lattice.north_min() - g.d_north);
+    const long n1 = std::min<long>(lattice.north_max(), lattice.north_max() - g.d_north);
+    const long e0 = std::max<long>(lattice.east_min(), lattice.east_min() - g.d_east);
+    const long e1 = std::min<long>(lattice.east_max(), lattice.east_max() - g.d_east);
+    for (long n = n0; n <= n1; ++n) {
+      const float* from = least.data() + (n - lattice.north_min()) * nj;
+      float* to = base + static_cast<std::size_t>(n + g.d_north - lattice.north_min()) *
+                             static_cast<std::size_t>(nj) * width;
+      for (long e = e0; e <= e1; ++e) {
+        to[static_cast<std::size_t>(e + g.d_east - lattice.east_min()) * width] =
+            from[e - lattice.east_min()];
       }
     }
   }
@@ -474,7 +483,7 @@ std::vector<double> LatticeHeuristic::cost_to_go(const std::vector<HeuristicSeed
     for (std::size_t j = 0; j < width; ++j) {
       const float risk = in[j];
       if (risk == std::numeric_limits<float>::infinity())
-        continue;
+        continue;  // no such edge (its source may lie off the lattice)
       const double candidate = d + (shrink_ * static_cast<double>(risk) + edge[j].time_cost);
       const std::size_t u = static_cast<std::size_t>(static_cast<std::ptrdiff_t>(v) - edge[j].back);
       if (candidate < h[u]) {
