@@ -297,10 +297,17 @@ struct Visitor : boost::default_astar_visitor {
   const GoalConnectors* connectors;
   Vertex* goal_source;
   LastRelaxed* last;
+  const Heuristic* heuristic;
+  double incumbent = kInf;  // anytime search: cost of the best plan so far
 
   void examine_vertex(Vertex u, const SearchGraph&) const {
     Node& n = table->at(u);
     if (n.expanded) {
+      graph->skip(u);
+      return;
+    }
+    // No path through u can beat the incumbent; a cheaper path to u queues it again.
+    if (incumbent < kInf && n.g + heuristic->unweighted(u) >= incumbent) {
       graph->skip(u);
       return;
     }
@@ -370,6 +377,13 @@ void LatticePlannerOptions::validate() const {
   if (!(heuristic_weight >= 1.0) || !std::isfinite(heuristic_weight)) {
     throw InputError("planner heuristic_weight must be a finite number >= 1, got " +
                      format_exact(heuristic_weight));
+  }
+  for (std::size_t i = 0; i < anytime_weights.size(); ++i) {
+    const double w = anytime_weights[i];
+    if (!(w >= 1.0) || !std::isfinite(w) || (i > 0 && w > anytime_weights[i - 1])) {
+      throw InputError("planner anytime_weights must be finite, >= 1 and non-increasing; entry " +
+                       std::to_string(i) + " is " + format_exact(w));
+    }
   }
 }
 
@@ -860,8 +874,6 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     return finish(LatticeStatus::start_blocked, why);
   }
 
-  NodeTable table(lattice_->state_count() + 1);
-  SearchGraph graph(*this, connectors, table);
   const Vertex v0 = lattice_->id(first);
   LastRelaxed last_relaxed;
   Heuristic h;
@@ -870,7 +882,6 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
   h.goal = &goal;
   h.connectors = &connectors;
   h.kind = out.heuristic;
-  h.weight = options_.heuristic_weight;
   h.per_point =
       static_cast<std::uint64_t>(lib.heading_count()) * lib.layer_count() * lib.speed_count();
   h.headings = lib.heading_count();
@@ -883,77 +894,152 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     h.table = &relaxed_table;
   }
   out.lower_bound = start_cost + h.unweighted(v0);
-  table.at(v0).g = start_cost;
-  Vertex goal_source = v0;
-  Visitor vis;
-  vis.planner = this;
-  vis.goal = &goal;
-  vis.table = &table;
-  vis.graph = &graph;
-  vis.expanded = &out.expanded;
-  vis.max_expansions = options_.max_expansions;
-  vis.connectors = &connectors;
-  vis.goal_source = &goal_source;
-  vis.last = &last_relaxed;
 
-  std::optional<Vertex> reached;
-  try {
-    boost::astar_search_no_init_tree(graph, v0, h, vis, boost::dummy_property_map(),
-                                     StartCost{start_cost + h(v0)}, DistMap{&table}, EdgeWeight{},
-                                     std::less<double>(), boost::closed_plus<double>(kInf), kInf,
-                                     0.0);
-  } catch (const FoundGoal& f) {
-    reached = f.vertex;
-  } catch (const LimitReached&) {
-    out.generated = graph.generated();
-    return finish(LatticeStatus::no_path, "search stopped after max_expansions = " +
-                                              std::to_string(options_.max_expansions) +
-                                              " states without reaching the goal");
-  }
-  out.generated = graph.generated();
-  if (!reached) {
-    return finish(LatticeStatus::no_path,
-                  std::string("the goal region cannot be reached from the start on the lattice "
-                              "within the hard constraints (every reachable state was expanded)") +
-                      (connectors.enabled ? "; no lattice state lies within the goal tolerances, "
-                                            "and no flyable connector to the exact goal pose was "
-                                            "found"
-                                          : ""));
-  }
-
-  out.cost = table.find(*reached).g;
-  Vertex last = *reached;
-  if (connectors.enabled) {
-    last = goal_source;
-    const GoalLink& link = connectors.links.at(last);
-    out.goal_connector = link.primitives;
-    out.risk_per_mission += link.risk;
-    for (const Primitive& p : link.primitives) {
-      out.duration_s += p.duration_s;
-      out.length_m += p.ground_length_m();
+  // One weighted A* (f = g + weight h) below `incumbent`, at most `budget` expansions, into
+  // `into` (which holds the start connector): found, stopped on the budget, or exhausted.
+  enum class Outcome { found, limit, exhausted };
+  auto search = [&](double weight, std::size_t budget, double incumbent,
+                    LatticePlan& into) -> Outcome {
+    NodeTable table(lattice_->state_count() + 1);
+    SearchGraph graph(*this, connectors, table);
+    Heuristic hw = h;
+    hw.weight = weight;
+    last_relaxed = LastRelaxed{};
+    table.at(v0).g = start_cost;
+    Vertex goal_source = v0;
+    Visitor vis;
+    vis.planner = this;
+    vis.goal = &goal;
+    vis.table = &table;
+    vis.graph = &graph;
+    vis.expanded = &into.expanded;
+    vis.max_expansions = budget;
+    vis.connectors = &connectors;
+    vis.goal_source = &goal_source;
+    vis.last = &last_relaxed;
+    vis.heuristic = &h;
+    vis.incumbent = incumbent;
+    std::optional<Vertex> reached;
+    try {
+      boost::astar_search_no_init_tree(graph, v0, hw, vis, boost::dummy_property_map(),
+                                       StartCost{start_cost + hw(v0)}, DistMap{&table},
+                                       EdgeWeight{}, std::less<double>(),
+                                       boost::closed_plus<double>(kInf), kInf, 0.0);
+    } catch (const FoundGoal& f) {
+      reached = f.vertex;
+    } catch (const LimitReached&) {
+      into.generated += graph.generated();
+      return Outcome::limit;
     }
+    into.generated += graph.generated();
+    if (!reached)
+      return Outcome::exhausted;
+    into.cost = table.find(*reached).g;
+    Vertex last = *reached;
+    if (connectors.enabled) {
+      last = goal_source;
+      const GoalLink& link = connectors.links.at(last);
+      into.goal_connector = link.primitives;
+      into.risk_per_mission += link.risk;
+      for (const Primitive& p : link.primitives) {
+        into.duration_s += p.duration_s;
+        into.length_m += p.ground_length_m();
+      }
+    }
+    for (Vertex v = last; v != v0;) {
+      const LatticeMove& m = lib.moves()[table.find(v).move];
+      into.moves.push_back(table.find(v).move);
+      const LatticeState s = lattice_->state(v);
+      v = lattice_->id(
+          {s.north - m.d_north, s.east - m.d_east, m.start_heading, m.start_layer, m.start_speed});
+    }
+    std::reverse(into.moves.begin(), into.moves.end());
+    into.states.push_back(first);
+    for (std::size_t m : into.moves) {
+      const LatticeState& s = into.states.back();
+      into.risk_per_mission += cost_->risk(s, m).value();
+      into.duration_s += lib.moves()[m].duration_s;
+      into.length_m += lib.moves()[m].ground_length_m;
+      into.states.push_back(lattice_->apply(s, m));
+    }
+    std::vector<Primitive> prims = into.start_connector;
+    lattice_->append_primitives(first, into.moves, prims);
+    prims.insert(prims.end(), into.goal_connector.begin(), into.goal_connector.end());
+    into.trajectory = Trajectory(Pose{lattice_->pose(*point).position_ned_m, start.heading_rad},
+                                 std::move(prims));
+    return Outcome::found;
+  };
+
+  const std::string unreachable =
+      std::string(
+          "the goal region cannot be reached from the start on the lattice within the "
+          "hard constraints (every reachable state was expanded)") +
+      (connectors.enabled ? "; no lattice state lies within the goal tolerances, and no flyable "
+                            "connector to the exact goal pose was found"
+                          : "");
+  const std::string stopped =
+      "search stopped after max_expansions = " + std::to_string(options_.max_expansions) +
+      " states without reaching the goal";
+  if (options_.anytime_weights.empty()) {
+    const Outcome o = search(options_.heuristic_weight, options_.max_expansions, kInf, out);
+    if (o == Outcome::limit)
+      return finish(LatticeStatus::no_path, stopped);
+    if (o == Outcome::exhausted)
+      return finish(LatticeStatus::no_path, unreachable);
+    // cost <= weight * optimum, and optimum >= lower_bound.
+    if (out.lower_bound > 0.0)
+      out.suboptimality_bound = std::min(out.suboptimality_bound, out.cost / out.lower_bound);
+    return finish(LatticeStatus::found, "");
   }
-  for (Vertex v = last; v != v0;) {
-    const LatticeMove& m = lib.moves()[table.find(v).move];
-    out.moves.push_back(table.find(v).move);
-    const LatticeState s = lattice_->state(v);
-    v = lattice_->id(
-        {s.north - m.d_north, s.east - m.d_east, m.start_heading, m.start_layer, m.start_speed});
+
+  // Anytime: weighted searches with the weights in order, each pruned by the best plan so far,
+  // within max_expansions in all; the best plan, its bound the smallest proven.
+  const LatticePlan base = out;
+  std::optional<LatticePlan> best;
+  double bound = kInf;
+  std::size_t used = 0;
+  std::size_t generated = 0;
+  bool limited = false;
+  for (double weight : options_.anytime_weights) {
+    if (used >= options_.max_expansions) {
+      limited = true;
+      break;
+    }
+    LatticePlan attempt = base;
+    attempt.expanded = 0;
+    attempt.generated = 0;
+    const Outcome o =
+        search(weight, options_.max_expansions - used, best ? best->cost : kInf, attempt);
+    used += attempt.expanded;
+    generated += attempt.generated;
+    if (o == Outcome::limit) {
+      limited = true;
+      break;
+    }
+    // Found: cost <= weight * optimum. Exhausted below the incumbent: the optimum is at least
+    // incumbent / weight (a weighted search misses nothing cheaper than that).
+    bound = std::min(bound, weight);
+    out.anytime.push_back({weight, o == Outcome::found ? attempt.cost : kInf, attempt.expanded});
+    if (o == Outcome::found) {
+      attempt.heuristic_weight = weight;
+      best = std::move(attempt);
+    }
+    if (weight <= 1.0)
+      break;  // optimal
   }
-  std::reverse(out.moves.begin(), out.moves.end());
-  out.states.push_back(first);
-  for (std::size_t m : out.moves) {
-    const LatticeState& s = out.states.back();
-    out.risk_per_mission += cost_->risk(s, m).value();
-    out.duration_s += lib.moves()[m].duration_s;
-    out.length_m += lib.moves()[m].ground_length_m;
-    out.states.push_back(lattice_->apply(s, m));
+  if (!best) {
+    out.expanded = used;
+    out.generated = generated;
+    return finish(LatticeStatus::no_path, limited ? stopped : unreachable);
   }
-  std::vector<Primitive> prims = out.start_connector;
-  lattice_->append_primitives(first, out.moves, prims);
-  prims.insert(prims.end(), out.goal_connector.begin(), out.goal_connector.end());
-  out.trajectory =
-      Trajectory(Pose{lattice_->pose(*point).position_ned_m, start.heading_rad}, std::move(prims));
+  std::vector<AnytimeStep> steps = std::move(out.anytime);
+  out = std::move(*best);
+  out.anytime = std::move(steps);
+  out.expanded = used;
+  out.generated = generated;
+  out.suboptimality_bound = bound;
+  if (out.lower_bound > 0.0)
+    out.suboptimality_bound = std::min(out.suboptimality_bound, out.cost / out.lower_bound);
   return finish(LatticeStatus::found, "");
 }
 

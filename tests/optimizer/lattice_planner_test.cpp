@@ -466,13 +466,64 @@ TEST(LatticePlanner, WeightedSearchStaysWithinItsBound) {
     const LatticePlan p =
         LatticePlanner(w.lattice, constraints, stencil, o).plan(w.pose(-7, -5), goal);
     ASSERT_EQ(p.status, LatticeStatus::found) << p.message;
-    EXPECT_EQ(p.suboptimality_bound, weight);
+    // The bound is the weight, or cost / lower_bound when that is smaller; it must hold.
+    EXPECT_LE(p.suboptimality_bound, weight);
+    EXPECT_GE(p.suboptimality_bound * optimal.cost, p.cost * (1.0 - 1e-9));
     EXPECT_GE(p.cost, optimal.cost * (1.0 - 1e-9));
     EXPECT_LE(p.cost, weight * optimal.cost);
     EXPECT_LE(p.expanded, optimal.expanded);
     EXPECT_NEAR(p.risk_per_mission + lambda * p.duration_s, p.cost, 1e-9 * p.cost);
   }
   o.heuristic_weight = 0.5;
+  EXPECT_THROW(LatticePlanner(w.lattice, constraints, stencil, o), InputError);
+}
+
+TEST(LatticePlanner, AnytimeSearchImprovesWithinItsBudgetAndEndsOptimal) {
+  const ObstacleWorld w;
+  const DlaCorridorEvaluator dla;
+  const StencilCostModel stencil(w.lattice, dla, test::lattice_scene(w.layers, w.vehicle));
+  const TrackConstraints constraints(w.lattice, w.layers);
+  const LatticeGoal goal = goal_at(w, 7, 4);
+  LatticePlannerOptions o;
+  o.lambda_per_s = balanced_lambda(LatticePlanner(w.lattice, constraints, stencil), {-7, -5, 4, 0});
+  o.heuristic = LatticeHeuristicKind::distance;  // loose enough for the weights to matter
+  const LatticePlan optimal =
+      LatticePlanner(w.lattice, constraints, stencil, o).plan(w.pose(-7, -5), goal);
+  ASSERT_EQ(optimal.status, LatticeStatus::found);
+
+  o.anytime_weights = {4.0, 2.0, 1.0};
+  const LatticePlan full =
+      LatticePlanner(w.lattice, constraints, stencil, o).plan(w.pose(-7, -5), goal);
+  ASSERT_EQ(full.status, LatticeStatus::found) << full.message;
+  ASSERT_EQ(full.anytime.size(), 3u);
+  EXPECT_NEAR(full.cost, optimal.cost, 1e-9 * optimal.cost);
+  EXPECT_EQ(full.suboptimality_bound, 1.0);
+  std::size_t total = 0;
+  double previous = std::numeric_limits<double>::infinity();
+  for (const AnytimeStep& step : full.anytime) {
+    total += step.expanded;
+    // Each search is pruned by the best plan so far: it finds a cheaper one or none (+inf).
+    if (std::isfinite(step.cost)) {
+      EXPECT_LT(step.cost, previous);
+      previous = step.cost;
+    }
+  }
+  EXPECT_EQ(full.expanded, total);
+  EXPECT_NEAR(full.risk_per_mission + o.lambda_per_s * full.duration_s, full.cost,
+              1e-9 * full.cost);
+
+  // A budget that ends during the second search: the first plan, within its weight.
+  o.max_expansions = full.anytime[0].expanded + 1;
+  const LatticePlan cut =
+      LatticePlanner(w.lattice, constraints, stencil, o).plan(w.pose(-7, -5), goal);
+  ASSERT_EQ(cut.status, LatticeStatus::found) << cut.message;
+  EXPECT_EQ(cut.anytime.size(), 1u);
+  EXPECT_EQ(cut.cost, full.anytime[0].cost);
+  EXPECT_LE(cut.suboptimality_bound, 4.0);
+  EXPECT_GE(cut.suboptimality_bound * optimal.cost, cut.cost * (1.0 - 1e-9));
+  EXPECT_LE(cut.expanded, o.max_expansions);
+
+  o.anytime_weights = {1.5, 2.0};
   EXPECT_THROW(LatticePlanner(w.lattice, constraints, stencil, o), InputError);
 }
 

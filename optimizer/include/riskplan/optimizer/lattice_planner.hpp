@@ -62,6 +62,13 @@ struct LatticePlannerOptions {
   /// optimum (LatticePlan::suboptimality_bound) and is found with fewer expansions; 1 (the
   /// default) is optimal.
   double heuristic_weight = 1.0;
+  /// Anytime weighted A* (for re-planning under an expansion budget; empty, the default: off):
+  /// one search per weight, in order (each >= 1, decreasing), each pruned by the best plan so
+  /// far, all within max_expansions together; plan() returns the best plan found and the
+  /// smallest bound proven (LatticePlan::suboptimality_bound, LatticePlan::anytime).
+  /// heuristic_weight is then unused. A last weight of 1 makes the final plan optimal when the
+  /// budget allows it.
+  std::vector<double> anytime_weights;
   void validate() const;  ///< Throws InputError naming the field.
 };
 
@@ -82,6 +89,13 @@ struct LatticeSuccessor {
   double risk_per_mission = 0.0;
   double cost = 0.0;            ///< risk + lambda * duration
   std::uint64_t target_id = 0;  ///< Lattice::id(target)
+};
+
+/// One search of an anytime plan (LatticePlannerOptions::anytime_weights).
+struct AnytimeStep {
+  double weight = 1.0;
+  double cost = 0.0;  ///< of the plan it found (+infinity: none cheaper than the one before)
+  std::size_t expanded = 0;
 };
 
 /// The planner's answer.
@@ -106,8 +120,10 @@ struct LatticePlan {
   /// The heuristic the search used (the relaxed one falls back to distance, see options).
   LatticeHeuristicKind heuristic = LatticeHeuristicKind::distance;
   double heuristic_weight = 1.0;  ///< the options' weight
-  /// cost <= suboptimality_bound * (optimal cost): the heuristic weight (1: optimal).
+  /// cost <= suboptimality_bound * (optimal cost): the smaller of the heuristic weight (of the
+  /// last anytime search that finished) and cost / lower_bound; 1 for an optimal search.
   double suboptimality_bound = 1.0;
+  std::vector<AnytimeStep> anytime;  ///< the anytime searches made (empty when off)
   /// The (unweighted) heuristic at the first lattice state plus the start connector's cost: a
   /// lower bound of the optimal cost (0 when the search did not start).
   double lower_bound = 0.0;
