@@ -1,9 +1,15 @@
-// lattice_bench: the lattice planner (issue 6) on 5 km x 5 km at 25 m cells, 16 headings, 3
-// altitude layers, two airspeeds, DLA stencil costs, across a map with dense blobs between start
-// and goal. Goal: planning under 2 s. Prints one summary line (medians of repeated runs): the
-// library and stencil set-up times, planning time, states expanded and expanded per second.
+// lattice_bench: the lattice planner (issues 6, 14) on 5 km x 5 km at 25 m cells, 16 headings,
+// 3 altitude layers, three airspeeds, DLA stencil costs, across a map with dense blobs between
+// start and goal. Goal (issue 14): planning under 0.5 s. In one run, so that the ratios do not
+// depend on the machine's load, it plans with the straight-line heuristic of issue 6
+// ("distance"), the relaxed-lattice heuristic of issue 14 ("relaxed", the default) and the
+// relaxed one weighted by 1.5 (weighted A*, off by default), and prints per run (medians of
+// repeated plans): the planner's set-up (the relaxed heuristic's lambda-independent table),
+// the plan time (wall and processor; it includes the heuristic's per-goal table), states
+// expanded, expanded per second, edges costed, the heuristic at the start over the optimum,
+// and the path; then the ratios of relaxed to distance.
 //
-// Usage: lattice_bench [repeats]   (default 5)
+// Usage: lattice_bench [repeats] [distance|relaxed]   (default 5 repeats, every heuristic)
 
 #include <algorithm>
 #include <chrono>
@@ -111,8 +117,7 @@ int main(int argc, char** argv) {
   LatticePlannerOptions po;
   po.lambda_per_s = risk / time;
 
-  // One planner per heuristic, the old (distance) and the new (relaxed) in the same run, so
-  // that their ratios do not depend on the machine's load.
+  // One planner per heuristic, the old (distance) and the new (relaxed) in the same run.
   struct Run {
     LatticeHeuristicKind kind;
     double weight;
@@ -126,10 +131,13 @@ int main(int argc, char** argv) {
     runs.push_back({LatticeHeuristicKind::distance, 1.0, {}, {}, {}, {}, 0.0, 0.0});
   if (only != "distance")
     runs.push_back({LatticeHeuristicKind::relaxed, 1.0, {}, {}, {}, {}, 0.0, 0.0});
-  std::optional<LatticePlanner> planners[2];
+  if (only.empty())
+    runs.push_back({LatticeHeuristicKind::relaxed, 1.5, {}, {}, {}, {}, 0.0, 0.0});
+  std::vector<std::optional<LatticePlanner>> planners(runs.size());
   for (std::size_t k = 0; k < runs.size(); ++k) {
     LatticePlannerOptions o = po;
     o.heuristic = runs[k].kind;
+    o.heuristic_weight = runs[k].weight;
     const double c0 = cpu_seconds();
     runs[k].setup_s = seconds([&] { planners[k].emplace(lattice, constraints, *stencil, o); });
     runs[k].setup_cpu_s = cpu_seconds() - c0;
@@ -156,27 +164,31 @@ int main(int argc, char** argv) {
       static_cast<unsigned long long>(lattice.state_count()), library_s, stencil_s);
   for (const Run& r : runs) {
     const double cpu = median(r.cpu_s);
+    const std::string name =
+        std::string(to_string(r.kind)) + (r.weight > 1.0 ? " x" + std::to_string(r.weight) : "");
     std::printf(
-        "  heuristic %-8s: planner set-up %.3f s wall %.3f s cpu, plan median %.3f s wall %.3f s "
-        "cpu (table %.3f "
-        "s; goal < 0.5 s), %zu "
-        "expanded, %.0f expanded/s (cpu), %zu edges, h(start)/cost %.3f, cost %.6g, path %zu "
-        "moves %.0f m %.0f s, risk %.4g per mission\n",
-        std::string(to_string(r.kind)).c_str(), r.setup_s, r.setup_cpu_s, median(r.wall_s), cpu,
-        median(r.heuristic_s), r.plan.expanded, static_cast<double>(r.plan.expanded) / cpu,
-        r.plan.generated, r.plan.lower_bound / r.plan.cost, r.plan.cost, r.plan.moves.size(),
-        r.plan.length_m, r.plan.duration_s, r.plan.risk_per_mission);
+        "  %-17s: set-up %.3f s (%.3f s cpu), plan %.3f s wall %.3f s cpu (goal < 0.5 s; heuristic "
+        "table %.3f s), %zu expanded, %.0f expanded/s, %zu edges, h(start)/cost %.3f, cost %.6g "
+        "(bound x%.3f), path %zu moves %.0f m %.0f s, risk %.4g per mission\n",
+        name.substr(0, name.find_last_not_of('0') + 1).c_str(), r.setup_s, r.setup_cpu_s,
+        median(r.wall_s), cpu, median(r.heuristic_s), r.plan.expanded,
+        static_cast<double>(r.plan.expanded) / cpu, r.plan.generated,
+        r.plan.lower_bound / r.plan.cost, r.plan.cost, r.plan.suboptimality_bound,
+        r.plan.moves.size(), r.plan.length_m, r.plan.duration_s, r.plan.risk_per_mission);
   }
   if (runs.size() < 2)
     return 0;
-  const LatticePlan& old_plan = runs[0].plan;
-  const LatticePlan& new_plan = runs[1].plan;
+  const Run& old_run = runs[0];
+  const Run& new_run = runs[1];
   std::printf(
-      "  relaxed vs distance: expanded x%.3f, cpu time x%.3f, same cost %s (relative difference "
-      "%.2g), same moves %s\n",
-      static_cast<double>(new_plan.expanded) / static_cast<double>(old_plan.expanded),
-      median(runs[1].cpu_s) / median(runs[0].cpu_s), new_plan.cost == old_plan.cost ? "yes" : "no",
-      std::abs(new_plan.cost - old_plan.cost) / old_plan.cost,
-      new_plan.moves == old_plan.moves ? "yes" : "no");
+      "  relaxed vs distance: expanded x%.4f, edges x%.4f, plan cpu x%.3f, plan wall x%.3f; same "
+      "cost %s (relative difference %.2g), same moves %s\n",
+      static_cast<double>(new_run.plan.expanded) / static_cast<double>(old_run.plan.expanded),
+      static_cast<double>(new_run.plan.generated) / static_cast<double>(old_run.plan.generated),
+      median(new_run.cpu_s) / median(old_run.cpu_s),
+      median(new_run.wall_s) / median(old_run.wall_s),
+      new_run.plan.cost == old_run.plan.cost ? "yes" : "no",
+      std::abs(new_run.plan.cost - old_run.plan.cost) / old_run.plan.cost,
+      new_run.plan.moves == old_run.plan.moves ? "yes" : "no");
   return 0;
 }

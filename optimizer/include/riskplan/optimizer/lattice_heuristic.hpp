@@ -19,12 +19,14 @@
 // correlations in single precision; s = (1 - (cells + 2) 2^-22)(1 - 1e-9) absorbs their
 // rounding (all terms are >= 0, so the relative error of a sum is at most its number of terms
 // times 2^-24) and that of the double sums. Pricing time and risk by separate minima keeps the
-// table independent of lambda and loosens it little: on the 5 km benchmark the bound at the
-// start is 0.861 of the optimum, against 0.866 with the joint minimum.
+// table independent of lambda and loosens it little (over points alone, on the benchmark, 0.861
+// of the optimum at the start against 0.866 with the joint minimum, which depends on lambda).
 //
 // (Hover turns join the headings of a point at cost 0.) Keeping the heading matters: a state
-// heading away from the goal must turn, which a bound over points alone cannot see; on the
-// benchmark the A* expands about five times fewer states than with points alone.
+// heading away from the goal must turn, which a bound over points alone cannot see. On
+// lattice_bench the bound at the start is 0.93 of the optimum (points alone: 0.86; the
+// straight-line bound of issue 6: 0.34), and the A* expands 41 thousand states (points alone:
+// 221 thousand; straight line: 1.49 million).
 //
 // A backward Dijkstra from the vertices where paths may end (the seeds, each with a lower bound
 // of what is still to pay there) then gives, per vertex, the least relaxed cost to go. Every
