@@ -26,4 +26,10 @@ double isa_density_kgpm3(double altitude_msl_m) {
   return kSeaLevelDensity_kgpm3 * std::pow(1.0 - kLapse_Kpm * altitude_msl_m / kT0_K, exponent);
 }
 
+double isa_density_slope_kgpm4(double altitude_msl_m) {
+  const double rho = isa_density_kgpm3(altitude_msl_m);  // checks the range
+  const double exponent = kStandardGravity_mps2 / (kGasConstant * kLapse_Kpm) - 1.0;
+  return -exponent * (kLapse_Kpm / kT0_K) * rho / (1.0 - kLapse_Kpm * altitude_msl_m / kT0_K);
+}
+
 }  // namespace riskplan

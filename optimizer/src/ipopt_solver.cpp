@@ -21,10 +21,11 @@ class TrajectoryTnlp final : public Ipopt::TNLP {
  public:
   using Clock = std::chrono::steady_clock;
   TrajectoryTnlp(const TrajectoryProblem& problem, const std::vector<double>& start,
-                 double constraint_tolerance, std::optional<Clock::time_point> deadline)
+                 double constraint_tolerance, NlpDerivatives derivatives,
+                 std::optional<Clock::time_point> deadline)
       : problem_(problem),
         start_(start),
-        cache_(problem, constraint_tolerance),
+        cache_(problem, constraint_tolerance, derivatives),
         deadline_(deadline) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -193,7 +194,7 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
                         std::chrono::duration<double>(*options.time_limit_s));
   }
   Ipopt::SmartPtr<TrajectoryTnlp> tnlp =
-      new TrajectoryTnlp(problem, x, options.constraint_tolerance, deadline);
+      new TrajectoryTnlp(problem, x, options.constraint_tolerance, options.derivatives, deadline);
   NlpSummary summary;
   summary.solver = name();
   summary.start_objective = tnlp->cache().values(x.data()).objective;

@@ -78,7 +78,8 @@ NlpSummary NloptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
   const auto t0 = std::chrono::steady_clock::now();
   const auto n = static_cast<unsigned>(problem.variable_count());
   nlopt::opt opt(algorithm_ == NloptAlgorithm::slsqp ? nlopt::LD_SLSQP : nlopt::LN_COBYLA, n);
-  Context context{detail::NlpCache(problem, options.constraint_tolerance), &opt, {}};
+  Context context{
+      detail::NlpCache(problem, options.constraint_tolerance, options.derivatives), &opt, {}};
   NlpSummary summary;
   summary.solver = name();
   summary.start_objective = context.cache.values(x.data()).objective;

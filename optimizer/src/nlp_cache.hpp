@@ -10,14 +10,18 @@
 #include <optional>
 #include <vector>
 
+#include "riskplan/optimizer/nlp_solver.hpp"
 #include "riskplan/optimizer/trajectory_problem.hpp"
 
 namespace riskplan::detail {
 
 class NlpCache {
  public:
-  NlpCache(const TrajectoryProblem& problem, double constraint_tolerance)
-      : problem_(problem), tolerance_(constraint_tolerance) {}
+  NlpCache(const TrajectoryProblem& problem, double constraint_tolerance,
+           NlpDerivatives derivatives = NlpDerivatives::exact)
+      : problem_(problem),
+        tolerance_(constraint_tolerance),
+        exact_(derivatives == NlpDerivatives::exact) {}
 
   const ProblemValues& values(const double* x) {
     if (!values_ || !same(x, values_x_)) {
@@ -32,7 +36,8 @@ class NlpCache {
   const ProblemDerivatives& derivatives(const double* x) {
     if (!derivatives_ || !same(x, derivatives_x_)) {
       derivatives_x_.assign(x, x + problem_.variable_count());
-      derivatives_ = problem_.derivatives(derivatives_x_);
+      derivatives_ = exact_ ? problem_.exact_derivatives(derivatives_x_)
+                            : problem_.derivatives(derivatives_x_);
       evaluations_ += derivatives_->evaluations;
       ++gradient_evaluations_;
       note(derivatives_x_, derivatives_->values);
@@ -62,6 +67,7 @@ class NlpCache {
 
   const TrajectoryProblem& problem_;
   double tolerance_;
+  bool exact_;
   std::vector<double> values_x_;
   std::optional<ProblemValues> values_;
   std::vector<double> derivatives_x_;

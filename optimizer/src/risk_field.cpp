@@ -107,6 +107,14 @@ double catmull_rom(double p0, double p1, double p2, double p3, double t) {
                    t * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + t * (3.0 * (p1 - p2) + p3 - p0)));
 }
 
+// d/dt of catmull_rom: the interpolant is p1 + t (A + t (B + t C)) / 2.
+double catmull_rom_slope(double p0, double p1, double p2, double p3, double t) {
+  const double a = p2 - p0;
+  const double b = 2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3;
+  const double c = 3.0 * (p1 - p2) + p3 - p0;
+  return 0.5 * (a + t * (2.0 * b + 3.0 * t * c));
+}
+
 void require_point(const Vec2& p) {
   if (!p.allFinite()) {
     throw InputError("risk field: point (" + format_exact(p.x()) + ", " + format_exact(p.y()) +
@@ -127,11 +135,27 @@ void RiskFieldOptions::validate() const {
 }
 
 double FlightScaling::factor(double airspeed_mps, double altitude_m) const {
+  double unused_v = 0.0;
+  double unused_h = 0.0;
+  return factor(airspeed_mps, altitude_m, unused_v, unused_h);
+}
+
+double FlightScaling::factor(double airspeed_mps, double altitude_m, double& d_airspeed_per_mps,
+                             double& d_altitude_per_m) const {
+  d_airspeed_per_mps = 0.0;
+  d_altitude_per_m = 0.0;
   if (airspeed_ref_mps <= 0.0)
     return 1.0;
   const double v = std::max(airspeed_mps, 0.1 * airspeed_ref_mps) / airspeed_ref_mps;
   const double h = std::max(altitude_m, 0.1 * altitude_ref_m) / altitude_ref_m;
-  return std::pow(v, airspeed_exponent) * std::pow(h, altitude_exponent);
+  const double fv = std::pow(v, airspeed_exponent);
+  const double fh = std::pow(h, altitude_exponent);
+  // d/dV of (V / V_ref)^a is a (V / V_ref)^a / V where V is not held at its 10% floor.
+  if (airspeed_mps > 0.1 * airspeed_ref_mps)
+    d_airspeed_per_mps = airspeed_exponent * fv * fh / airspeed_mps;
+  if (altitude_m > 0.1 * altitude_ref_m)
+    d_altitude_per_m = altitude_exponent * fv * fh / altitude_m;
+  return fv * fh;
 }
 
 Grid<double> gaussian_smooth(const Grid<double>& grid, double sigma_m) {
@@ -175,15 +199,21 @@ Grid<double> gaussian_smooth(const Grid<double>& grid, double sigma_m) {
 }
 
 double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne) {
+  return sample_bicubic(grid, point_ne, nullptr);
+}
+
+double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* gradient_ne) {
   require_point(point_ne);
   if (grid.empty())
     throw InputError("sample_bicubic: empty grid");
   const GridGeometry& g = grid.geometry();
   // Fractional row/column of the point relative to the first centre, clamped to the centres.
-  const double fr =
-      std::clamp((g.north_m - point_ne.x()) / g.cell_m - 0.5, 0.0, static_cast<double>(g.rows - 1));
-  const double fc =
-      std::clamp((point_ne.y() - g.west_m) / g.cell_m - 0.5, 0.0, static_cast<double>(g.cols - 1));
+  const double row_max = static_cast<double>(g.rows - 1);
+  const double col_max = static_cast<double>(g.cols - 1);
+  const double raw_r = (g.north_m - point_ne.x()) / g.cell_m - 0.5;
+  const double raw_c = (point_ne.y() - g.west_m) / g.cell_m - 0.5;
+  const double fr = std::clamp(raw_r, 0.0, row_max);
+  const double fc = std::clamp(raw_c, 0.0, col_max);
   const auto r1 =
       std::min(static_cast<std::ptrdiff_t>(fr), static_cast<std::ptrdiff_t>(g.rows) - 1);
   const auto c1 =
@@ -196,12 +226,29 @@ double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne) {
     return grid(static_cast<std::size_t>(r), static_cast<std::size_t>(c));
   };
   std::array<double, 4> col_values{};
+  std::array<double, 4> col_slopes{};  // d/dtc of each row's interpolant
   for (std::ptrdiff_t i = 0; i < 4; ++i) {
     const std::ptrdiff_t r = r1 - 1 + i;
-    col_values[static_cast<std::size_t>(i)] =
-        catmull_rom(at(r, c1 - 1), at(r, c1), at(r, c1 + 1), at(r, c1 + 2), tc);
+    const double p0 = at(r, c1 - 1);
+    const double p1 = at(r, c1);
+    const double p2 = at(r, c1 + 1);
+    const double p3 = at(r, c1 + 2);
+    col_values[static_cast<std::size_t>(i)] = catmull_rom(p0, p1, p2, p3, tc);
+    if (gradient_ne)
+      col_slopes[static_cast<std::size_t>(i)] = catmull_rom_slope(p0, p1, p2, p3, tc);
   }
-  return catmull_rom(col_values[0], col_values[1], col_values[2], col_values[3], tr);
+  const double value = catmull_rom(col_values[0], col_values[1], col_values[2], col_values[3], tr);
+  if (gradient_ne) {
+    // Row index grows southwards (north = -cell_m per row), column index eastwards; a
+    // coordinate clamped to the outermost centres does not move the value.
+    const double d_tr =
+        catmull_rom_slope(col_values[0], col_values[1], col_values[2], col_values[3], tr);
+    const double d_tc = catmull_rom(col_slopes[0], col_slopes[1], col_slopes[2], col_slopes[3], tr);
+    const bool r_free = raw_r > 0.0 && raw_r < row_max;
+    const bool c_free = raw_c > 0.0 && raw_c < col_max;
+    *gradient_ne = Vec2(r_free ? -d_tr / g.cell_m : 0.0, c_free ? d_tc / g.cell_m : 0.0);
+  }
+  return value;
 }
 
 RiskField::RiskField(const Grid<double>& rate_per_h, const std::optional<Grid<double>>& no_fly,
@@ -370,8 +417,21 @@ double RiskField::rate_per_h(const Vec2& point_ne) const {
   return sample_bicubic(rate_, point_ne);
 }
 
+double RiskField::rate_per_h(const Vec2& point_ne, Vec2& gradient_per_h_m) const {
+  return sample_bicubic(rate_, point_ne, &gradient_per_h_m);
+}
+
 double RiskField::clearance_m(const Vec2& point_ne) const {
   return std::min(sample_bicubic(distance_, point_ne), border_distance_m(point_ne));
+}
+
+double RiskField::clearance_m(const Vec2& point_ne, Vec2& gradient) const {
+  Vec2 border_gradient;
+  const double blocked = sample_bicubic(distance_, point_ne, &gradient);
+  const double border = border_distance_m(point_ne, border_gradient);
+  if (border < blocked)
+    gradient = border_gradient;
+  return std::min(blocked, border);
 }
 
 double RiskField::border_distance_m(const Vec2& point_ne) const {
@@ -379,6 +439,22 @@ double RiskField::border_distance_m(const Vec2& point_ne) const {
   const GridGeometry& g = geometry();
   return std::min({g.north_m - point_ne.x(), point_ne.x() - g.south_m(), point_ne.y() - g.west_m,
                    g.east_m() - point_ne.y()});
+}
+
+double RiskField::border_distance_m(const Vec2& point_ne, Vec2& gradient) const {
+  require_point(point_ne);
+  const GridGeometry& g = geometry();
+  const std::array<double, 4> to = {g.north_m - point_ne.x(), point_ne.x() - g.south_m(),
+                                    point_ne.y() - g.west_m, g.east_m() - point_ne.y()};
+  const std::array<Vec2, 4> slope = {Vec2(-1.0, 0.0), Vec2(1.0, 0.0), Vec2(0.0, 1.0),
+                                     Vec2(0.0, -1.0)};
+  std::size_t nearest = 0;  // the first of equal distances, as std::min picks it
+  for (std::size_t i = 1; i < 4; ++i) {
+    if (to[i] < to[nearest])
+      nearest = i;
+  }
+  gradient = slope[nearest];
+  return to[nearest];
 }
 
 }  // namespace riskplan

@@ -4,8 +4,15 @@
 #include <cmath>
 #include <limits>
 
+#include <optional>
+#include <type_traits>
+#include <utility>
+
+#include "dual.hpp"
+#include "riskplan/core/atmosphere.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/primitives/feasibility_model.hpp"
 
 namespace riskplan {
 namespace {
@@ -47,6 +54,507 @@ std::optional<Grid<double>> dilated_floor(const Layers& layers) {
 }
 
 }  // namespace
+
+namespace detail {
+
+// The NLP's functions primitive by primitive (issue 14 parts 1-2). Each primitive's constraints,
+// risk and end state depend only on its start state s_k = (north, east, down, heading), its own
+// four scaled variables and, for the roll-rate and acceleration limits, the previous primitive's
+// four. The pass runs on a number type S: double for values, or a dual number seeded along those
+// 12 local directions for exact local derivatives; the single-shooting Jacobian then follows by
+// the chain rule through ds_k/dx (dense_jacobian), a sparse form reads them directly.
+using LocalDual = Dual<12>;
+constexpr std::size_t kStateDir = 0;  // s_k: north, east, down, heading
+constexpr std::size_t kOwnDir = 4;    // x of primitive k
+constexpr std::size_t kPrevDir = 8;   // x of primitive k - 1
+
+template <class S>
+S seeded(double value, std::size_t direction) {
+  if constexpr (std::is_same_v<S, double>) {
+    (void)direction;
+    return value;
+  } else {
+    return S::variable(value, direction);
+  }
+}
+
+template <class S>
+S with_value(S x, double value) {
+  if constexpr (std::is_same_v<S, double>) {
+    return value;
+  } else {
+    x.v = value;
+    return x;
+  }
+}
+
+// sin(x)/x as primitive_displacement computes it; its slope (x cos x - sin x) / x^2 from the
+// series -x/3 + x^3/30 where the quotient would cancel (|x| < 1e-3: the next term x^5/840 is
+// below 1e-18).
+template <class S>
+S sinc(const S& x) {
+  const double v = value_of(x);
+  const double f = v == 0.0 ? 1.0 : std::sin(v) / v;
+  if constexpr (std::is_same_v<S, double>) {
+    return f;
+  } else {
+    const double slope =
+        std::abs(v) < 1e-3 ? v * (-1.0 / 3.0 + v * v / 30.0) : (std::cos(v) - f) / v;
+    return S::chain(f, slope, x);
+  }
+}
+
+template <class S>
+S field_rate(const RiskField& field, const S& north, const S& east) {
+  if constexpr (std::is_same_v<S, double>) {
+    return field.rate_per_h(Vec2(north, east));
+  } else {
+    Vec2 g;
+    const double f = field.rate_per_h(Vec2(north.v, east.v), g);
+    return S::chain(f, g.x(), north, g.y(), east);
+  }
+}
+
+template <class S>
+S field_clearance(const RiskField& field, const S& north, const S& east) {
+  if constexpr (std::is_same_v<S, double>) {
+    return field.clearance_m(Vec2(north, east));
+  } else {
+    Vec2 g;
+    const double f = field.clearance_m(Vec2(north.v, east.v), g);
+    return S::chain(f, g.x(), north, g.y(), east);
+  }
+}
+
+template <class S>
+S field_border(const RiskField& field, const S& north, const S& east) {
+  if constexpr (std::is_same_v<S, double>) {
+    return field.border_distance_m(Vec2(north, east));
+  } else {
+    Vec2 g;
+    const double f = field.border_distance_m(Vec2(north.v, east.v), g);
+    return S::chain(f, g.x(), north, g.y(), east);
+  }
+}
+
+template <class S>
+S grid_bicubic(const Grid<double>& grid, const S& north, const S& east) {
+  if constexpr (std::is_same_v<S, double>) {
+    return sample_bicubic(grid, Vec2(north, east));
+  } else {
+    Vec2 g;
+    const double f = sample_bicubic(grid, Vec2(north.v, east.v), &g);
+    return S::chain(f, g.x(), north, g.y(), east);
+  }
+}
+
+template <class S>
+S flight_factor(const FlightScaling& scaling, const S& airspeed, const S& altitude) {
+  if constexpr (std::is_same_v<S, double>) {
+    return scaling.factor(airspeed, altitude);
+  } else {
+    double dv = 0.0;
+    double dh = 0.0;
+    const double f = scaling.factor(airspeed.v, altitude.v, dv, dh);
+    return S::chain(f, dv, airspeed, dh, altitude);
+  }
+}
+
+// ISA density at the altitude clamped into the model's range (a trial point far off in
+// altitude still evaluates; the altitude constraints report it).
+template <class S>
+S density(const S& altitude_msl) {
+  const double h = value_of(altitude_msl);
+  const double clamped = std::clamp(h, -400.0, 10900.0);
+  const double rho = isa_density_kgpm3(clamped);
+  if constexpr (std::is_same_v<S, double>) {
+    return rho;
+  } else {
+    return S::chain(rho, clamped == h ? isa_density_slope_kgpm4(h) : 0.0, altitude_msl);
+  }
+}
+
+// The first smallest, as std::min and std::min({...}) pick it.
+template <class S>
+const S& smaller(const S& a, const S& b) {
+  return value_of(b) < value_of(a) ? b : a;
+}
+
+template <class S>
+struct LocalState {
+  S north{};
+  S east{};
+  S down{};
+  S heading{};  // wrapped into [-pi, pi] at every primitive start, as Trajectory does
+};
+
+// A primitive's parameters from the scaled variables, with the clamps evaluate() applies.
+template <class S>
+struct LocalPrimitive {
+  S raw_airspeed{};  // V and hdot as the solver set them (the V +- hdot >= 0 constraints)
+  S raw_climb{};
+  S airspeed{};
+  S climb{};
+  S turn{};
+  S duration{};
+};
+
+template <class S>
+LocalPrimitive<S> local_primitive(const double* x, const double* scale, std::size_t direction) {
+  LocalPrimitive<S> p;
+  p.raw_airspeed = seeded<S>(x[0], direction) * scale[0];
+  p.raw_climb = seeded<S>(x[1], direction + 1) * scale[1];
+  p.turn = seeded<S>(x[2], direction + 2) * scale[2];
+  const S duration = seeded<S>(x[3], direction + 3) * scale[3];
+  p.airspeed = value_of(p.raw_airspeed) < 0.0 ? S(0.0) : p.raw_airspeed;
+  // std::clamp(hdot, -V, V)
+  p.climb = value_of(p.raw_climb) < -value_of(p.airspeed)
+                ? -p.airspeed
+                : (value_of(p.airspeed) < value_of(p.raw_climb) ? p.airspeed : p.raw_climb);
+  p.duration = value_of(duration) < 1e-9 ? S(1e-9) : duration;
+  return p;
+}
+
+// The state tau into a primitive: primitive_displacement and Trajectory::state_in_primitive,
+// operation for operation.
+template <class S>
+LocalState<S> state_at(const LocalState<S>& s0, const LocalPrimitive<S>& p, const S& tau) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const S ground_speed = sqrt((p.airspeed - p.climb) * (p.airspeed + p.climb));
+  const S ground_m = ground_speed * tau;
+  const S half_turn = 0.5 * p.turn * tau;
+  const S chord_m = ground_m * sinc(half_turn);
+  const S direction = s0.heading + half_turn;
+  LocalState<S> s;
+  s.north = s0.north + chord_m * cos(direction);
+  s.east = s0.east + chord_m * sin(direction);
+  s.down = s0.down + (-p.climb * tau);
+  const S heading = s0.heading + p.turn * tau;
+  s.heading = with_value(heading, wrap_pi(value_of(heading)));
+  return s;
+}
+
+template <class S>
+struct Pass {
+  std::vector<S> flight;  // the per-primitive constraints of every primitive, in order
+  std::vector<std::size_t> flight_primitive;
+  std::vector<S> goal;  // depend on the last primitive
+  std::vector<S> clearance;
+  std::vector<std::size_t> clearance_primitive;
+  std::vector<S> risk;             // uncorrected surrogate risk per primitive [per mission]
+  std::vector<S> duration;         // per primitive [s]
+  std::vector<LocalState<S>> end;  // end state per primitive
+};
+
+struct ProblemKernel {
+  // One pass over the primitives; the start state of primitive k is the value of the end of
+  // primitive k - 1 (single shooting).
+  template <class S>
+  static void run(const TrajectoryProblem& problem, const std::vector<double>& x, Pass<S>& out) {
+    const std::size_t n_primitives = problem.start_.size();
+    for (std::size_t j = 0; j < x.size(); ++j)
+      require_finite(x[j], "trajectory problem variable " + std::to_string(j));
+    out.flight.reserve(problem.constraint_count());
+    out.flight_primitive.reserve(problem.constraint_count());
+    const Pose& pose = problem.start_.start();
+    LocalState<double> start{pose.position_ned_m.x(), pose.position_ned_m.y(),
+                             pose.position_ned_m.z(), wrap_pi(pose.heading_rad)};
+    LocalPrimitive<S> previous;
+    for (std::size_t k = 0; k < n_primitives; ++k) {
+      LocalState<S> s0{seeded<S>(start.north, kStateDir), seeded<S>(start.east, kStateDir + 1),
+                       seeded<S>(start.down, kStateDir + 2),
+                       seeded<S>(start.heading, kStateDir + 3)};
+      const LocalPrimitive<S> p =
+          local_primitive<S>(x.data() + 4 * k, problem.scale_.data() + 4 * k, kOwnDir);
+      if (k > 0) {
+        previous = local_primitive<S>(x.data() + 4 * (k - 1), problem.scale_.data() + 4 * (k - 1),
+                                      kPrevDir);
+      }
+      primitive(problem, k, s0, p, k > 0 ? &previous : nullptr, out);
+      const LocalState<S>& e = out.end.back();
+      start = {value_of(e.north), value_of(e.east), value_of(e.down), value_of(e.heading)};
+    }
+    goal(problem, out.end.back(), out);
+  }
+
+  template <class S>
+  static void primitive(const TrajectoryProblem& problem, std::size_t k, const LocalState<S>& s0,
+                        const LocalPrimitive<S>& p, const LocalPrimitive<S>* before, Pass<S>& out) {
+    using std::atan;
+    using std::cos;
+    using std::sin;
+    const TrajectoryProblemOptions& o = problem.options_;
+    const Vehicle& v = problem.scene_.vehicle;
+    const bool fixed = v.type == VehicleType::fixed_wing;
+    const double hscale = o.max_altitude_m - o.min_altitude_m;
+    const LocalState<S> s1 = state_at(s0, p, p.duration);
+    auto push = [&](const S& value) {
+      out.flight.push_back(value);
+      out.flight_primitive.push_back(k);
+    };
+    // Feasibility (000 eqs 5-7) at the density of the primitive's highest point, as
+    // check_feasibility(trajectory) takes it.
+    const S top = problem.scene_.reference_alt_msl_m + smaller(s0.down, s1.down) * -1.0;
+    const S rho = density(top);
+    auto margin = [&](const S& value, double limit, const char* what) {
+      if (!std::isfinite(value_of(value))) {
+        throw InputError("trajectory problem: primitive " + std::to_string(k) + " " + what +
+                         " margin is " + format_exact(value_of(value)));
+      }
+      push(value / limit - kLimitInset);
+    };
+    const double reserve_w = o.limits.power_reserve_fraction * v.max_power_w;
+    if (fixed) {
+      if (value_of(p.airspeed) == 0.0) {
+        throw InputError("trajectory problem: primitive " + std::to_string(k) +
+                         " power margin is " +
+                         format_exact(-std::numeric_limits<double>::infinity()));
+      }
+      const FixedWingPerformance<S> f =
+          fixed_wing_performance(p.airspeed, p.climb, p.turn, rho, v, o.gravity_mps2);
+      margin(v.fixed_wing.load_factor_max - f.load_factor, v.fixed_wing.load_factor_max,
+             "load factor");
+      margin(v.fixed_wing.cl_max - f.lift_coefficient, v.fixed_wing.cl_max, "lift coefficient");
+      margin((v.max_power_w - f.power_required_w) - reserve_w, v.max_power_w, "power");
+    } else {
+      const RotorcraftPerformance<S> f =
+          rotorcraft_performance(p.airspeed, p.climb, p.turn, rho, v, o.gravity_mps2);
+      margin((v.max_power_w - f.power_required_w) - reserve_w, v.max_power_w, "power");
+      margin(v.rotorcraft.max_speed_mps - p.airspeed, v.rotorcraft.max_speed_mps, "airspeed");
+    }
+    push((p.raw_airspeed - p.raw_climb) / v.cruise_speed_mps);
+    push((p.raw_airspeed + p.raw_climb) / v.cruise_speed_mps);
+    const S h = s1.down * -1.0;
+    push((h - o.min_altitude_m) / hscale - kLimitInset);
+    push((o.max_altitude_m - h) / hscale - kLimitInset);
+    const FlightLimits& lim = o.limits;
+    if (fixed) {
+      const double g = o.gravity_mps2;
+      const double tan_max = std::tan(lim.max_bank_deg * kPi / 180.0);
+      const S lateral = p.airspeed * p.turn / g;
+      push((tan_max - lateral) / tan_max - kLimitInset);
+      push((tan_max + lateral) / tan_max - kLimitInset);
+      // Roll from the previous primitive's bank (wings level before the first) within the
+      // transition time (FlightLimits::max_roll_rate_deg_s, roll_transition_s).
+      const S bank_before = before ? atan(before->airspeed * before->turn / g) : S(0.0);
+      const S window = before ? smaller(smaller(before->duration, p.duration), S(1.0))
+                              : smaller(smaller(p.duration, p.duration), S(1.0));
+      const S allowed = lim.max_roll_rate_deg_s * kPi / 180.0 * window;
+      const S step = atan(p.airspeed * p.turn / g) - bank_before;
+      const double roll_scale = lim.max_roll_rate_deg_s * kPi / 180.0;
+      push((allowed - step) / roll_scale - kLimitInset);
+      push((allowed + step) / roll_scale - kLimitInset);
+    }
+    if (before) {
+      const S allowed = lim.max_accel_mps2 * smaller(before->duration, p.duration);
+      const S step = p.airspeed - before->airspeed;
+      push((allowed - step) / lim.max_accel_mps2 - kLimitInset);
+      push((allowed + step) / lim.max_accel_mps2 - kLimitInset);
+    }
+
+    // Surrogate risk: the field at the footprint's centre (offset ahead along the heading),
+    // scaled for the airspeed and altitude, by Gauss-Legendre quadrature over the primitive.
+    const FlightScaling& sc = problem.field_.scaling();
+    const std::vector<double>& nodes = problem.nodes_[k];
+    const std::vector<double>& weights = problem.weights_[k];
+    S sum(0.0);
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const S tau = 0.5 * p.duration * (1.0 + nodes[i]);
+      const LocalState<S> st = state_at(s0, p, smaller(tau, p.duration));
+      const S north = st.north + sc.offset_ahead_m * cos(st.heading);
+      const S east = st.east + sc.offset_ahead_m * sin(st.heading);
+      sum += weights[i] * field_rate(problem.field_, north, east) *
+             flight_factor(sc, p.airspeed, st.down * -1.0);
+    }
+    out.risk.push_back(0.5 * p.duration * sum / kSecondsPerHour);
+    out.duration.push_back(p.duration);
+
+    // Clearance samples: blocked cells, the footprint's reach from the border, the terrain.
+    const double cell = problem.field_.geometry().cell_m;
+    // 5% of a cell above the reach: the track may bow out between two samples, the exact check
+    // of violations() looks every quarter cell.
+    const double reach = std::max(o.clearance_m, problem.footprint_reach_m_ + 0.05 * cell);
+    const std::size_t samples = problem.clearance_samples_[k];
+    for (std::size_t i = 1; i <= samples; ++i) {
+      const S tau = p.duration * static_cast<double>(i) / static_cast<double>(samples);
+      const LocalState<S> st = state_at(s0, p, smaller(tau, p.duration));
+      auto add = [&](const S& value) {
+        out.clearance.push_back(value);
+        out.clearance_primitive.push_back(k);
+      };
+      add((field_clearance(problem.field_, st.north, st.east) - o.clearance_m) / cell);
+      // Off the map is not safe: the footprint's reach stays inside it (issue 11 part 3).
+      add((field_border(problem.field_, st.north, st.east) - reach) / cell);
+      if (problem.floor_m_) {
+        const S above = st.down * -1.0 - grid_bicubic(*problem.floor_m_, st.north, st.east);
+        add((above - o.terrain_clearance_m) / hscale - kLimitInset);
+      }
+    }
+    out.end.push_back(s1);
+  }
+
+  // Goal: the inscribed square of the position disc and linear heading/altitude bands, all at
+  // kGoalShare of the tolerance, so that gradients are informative at the goal itself (a
+  // squared-distance form is flat there) and a point within the solver's constraint tolerance
+  // still meets the exact tolerance.
+  template <class S>
+  static void goal(const TrajectoryProblem& problem, const LocalState<S>& end, Pass<S>& out) {
+    const TrajectoryGoal& goal = problem.goal_;
+    const double tol = kGoalShare * goal.position_tolerance_m;
+    const double half_side = tol / std::sqrt(2.0);
+    const S miss_n = end.north - goal.position_ned_m.x();
+    const S miss_e = end.east - goal.position_ned_m.y();
+    for (const S* miss : {&miss_n, &miss_e}) {
+      out.goal.push_back((half_side - *miss) / tol);
+      out.goal.push_back((half_side + *miss) / tol);
+    }
+    if (goal.heading_tolerance_rad) {
+      const double htol = kGoalShare * *goal.heading_tolerance_rad;
+      const S raw = end.heading - goal.heading_rad;
+      const S miss = with_value(raw, wrap_pi(value_of(raw)));
+      out.goal.push_back((htol - miss) / htol);
+      out.goal.push_back((htol + miss) / htol);
+    }
+    const double atol = kGoalShare * goal.altitude_tolerance_m;
+    const S dh = end.down * -1.0 - (-goal.position_ned_m.z());
+    out.goal.push_back((atol - dh) / atol);
+    out.goal.push_back((atol + dh) / atol);
+  }
+
+  // The risk (with the corrections) and the duration as evaluate() sums them.
+  template <class S>
+  static std::pair<S, S> totals(const TrajectoryProblem& problem, const Pass<S>& pass) {
+    S risk(0.0);
+    S duration(0.0);
+    const auto& corrections = problem.options_.risk_correction_per_mission;
+    for (std::size_t k = 0; k < pass.risk.size(); ++k) {
+      risk += pass.risk[k];
+      if (!corrections.empty())
+        risk += S(corrections[k]);
+      duration += pass.duration[k];
+    }
+    return {risk, duration};
+  }
+
+  // The risk-budget margin (budget - risk) / scale, present when a budget is set.
+  template <class S>
+  static std::optional<S> budget_margin(const TrajectoryProblem& problem, const S& risk,
+                                        const S& duration) {
+    const TrajectoryProblemOptions& o = problem.options_;
+    if (!o.risk_budget_per_mission && !o.risk_budget_per_h)
+      return std::nullopt;
+    const S budget = o.risk_budget_per_mission ? S(*o.risk_budget_per_mission)
+                                               : *o.risk_budget_per_h * duration / kSecondsPerHour;
+    const double scale = o.risk_budget_per_mission
+                             ? *o.risk_budget_per_mission
+                             : *o.risk_budget_per_h * problem.start_.duration_s() / kSecondsPerHour;
+    return (budget - risk) / scale;
+  }
+
+  static ProblemValues values(const TrajectoryProblem& problem, const std::vector<double>& x) {
+    Pass<double> pass;
+    run(problem, x, pass);
+    ProblemValues out;
+    out.constraints = std::move(pass.flight);
+    out.constraints.insert(out.constraints.end(), pass.goal.begin(), pass.goal.end());
+    out.constraints.insert(out.constraints.end(), pass.clearance.begin(), pass.clearance.end());
+    const auto [risk, duration] = totals(problem, pass);
+    if (const auto b = budget_margin(problem, risk, duration))
+      out.constraints.push_back(*b);
+    out.objective = (risk + problem.options_.lambda_per_s * duration) / problem.objective_scale_;
+    return out;
+  }
+
+  // Values and the dense single-shooting derivatives: ds_k/dx by forward propagation of the
+  // primitives' local end-state Jacobians, then each local row through it.
+  static ProblemDerivatives derivatives(const TrajectoryProblem& problem,
+                                        const std::vector<double>& x) {
+    Pass<LocalDual> pass;
+    run(problem, x, pass);
+    const std::size_t n = problem.variable_count();
+    const std::size_t n_primitives = problem.start_.size();
+    // sensitivity[k] = ds_k/dx, 4 x n row-major; only the columns of primitives < k are nonzero.
+    std::vector<std::vector<double>> sensitivity(n_primitives, std::vector<double>(4 * n, 0.0));
+    for (std::size_t k = 0; k + 1 < n_primitives; ++k) {
+      const LocalState<LocalDual>& e = pass.end[k];
+      const LocalDual* rows[4] = {&e.north, &e.east, &e.down, &e.heading};
+      std::vector<double>& next = sensitivity[k + 1];
+      const std::vector<double>& here = sensitivity[k];
+      for (std::size_t r = 0; r < 4; ++r) {
+        for (std::size_t i = 0; i < 4; ++i) {
+          const double a = rows[r]->d[kStateDir + i];
+          if (a == 0.0)
+            continue;
+          for (std::size_t j = 0; j < 4 * k; ++j)
+            next[r * n + j] += a * here[i * n + j];
+        }
+        for (std::size_t c = 0; c < 4; ++c)
+          next[r * n + 4 * k + c] += rows[r]->d[kOwnDir + c];
+      }
+    }
+    // Adds the local derivatives of a function of primitive k to a dense gradient row.
+    auto spread = [&](const LocalDual& f, std::size_t k, double* row) {
+      const std::vector<double>& sk = sensitivity[k];
+      for (std::size_t i = 0; i < 4; ++i) {
+        const double a = f.d[kStateDir + i];
+        if (a == 0.0)
+          continue;
+        for (std::size_t j = 0; j < 4 * k; ++j)
+          row[j] += a * sk[i * n + j];
+      }
+      for (std::size_t c = 0; c < 4; ++c) {
+        row[4 * k + c] += f.d[kOwnDir + c];
+        if (k > 0)
+          row[4 * (k - 1) + c] += f.d[kPrevDir + c];
+      }
+    };
+    ProblemDerivatives out;
+    out.evaluations = 1;
+    const std::size_t m = problem.constraint_count();
+    out.values.constraints.reserve(m);
+    out.constraint_jacobian.assign(m * n, 0.0);
+    std::size_t i = 0;
+    for (std::size_t r = 0; r < pass.flight.size(); ++r, ++i) {
+      out.values.constraints.push_back(pass.flight[r].v);
+      spread(pass.flight[r], pass.flight_primitive[r], &out.constraint_jacobian[i * n]);
+    }
+    for (const LocalDual& g : pass.goal) {
+      out.values.constraints.push_back(g.v);
+      spread(g, n_primitives - 1, &out.constraint_jacobian[i * n]);
+      ++i;
+    }
+    for (std::size_t r = 0; r < pass.clearance.size(); ++r, ++i) {
+      out.values.constraints.push_back(pass.clearance[r].v);
+      spread(pass.clearance[r], pass.clearance_primitive[r], &out.constraint_jacobian[i * n]);
+    }
+    // The totals are sums of per-primitive parts: their derivatives are the sums of the parts'
+    // (each part seeded in its own primitive's local directions).
+    const auto [risk, duration] = totals(problem, pass);
+    out.values.objective =
+        (risk.v + problem.options_.lambda_per_s * duration.v) / problem.objective_scale_;
+    out.objective_gradient.assign(n, 0.0);
+    const double lambda = problem.options_.lambda_per_s;
+    const auto budget = budget_margin(problem, risk, duration);
+    double* budget_row = budget ? &out.constraint_jacobian[i * n] : nullptr;
+    for (std::size_t k = 0; k < n_primitives; ++k) {
+      spread((pass.risk[k] + lambda * pass.duration[k]) / problem.objective_scale_, k,
+             out.objective_gradient.data());
+      if (budget_row) {
+        const LocalDual part = budget_margin(problem, pass.risk[k], pass.duration[k]).value();
+        // The budget margin is affine in (risk, duration): its parts' derivatives add up, the
+        // constant per-mission budget cancels in the derivative.
+        spread(part, k, budget_row);
+      }
+    }
+    if (budget)
+      out.values.constraints.push_back(budget->v);
+    return out;
+  }
+};
+
+}  // namespace detail
 
 std::vector<std::string> flight_limit_violations(const Trajectory& trajectory,
                                                  const FlightLimits& limits, bool fixed_wing,
@@ -412,143 +920,15 @@ ProblemValues TrajectoryProblem::evaluate(const std::vector<double>& x) const {
     throw InputError("trajectory problem: " + std::to_string(x.size()) + " variables given, " +
                      std::to_string(variable_count()) + " expected");
   }
-  const Vehicle& v = scene_.vehicle;
-  const bool fixed = v.type == VehicleType::fixed_wing;
-  ProblemValues out;
-  out.constraints.reserve(constraint_count());
-  std::vector<Primitive> primitives;
-  std::vector<double> raw_climb;
-  for (std::size_t k = 0; k < start_.size(); ++k) {
-    for (std::size_t i = 0; i < 4; ++i)
-      require_finite(x[4 * k + i], "trajectory problem variable " + std::to_string(4 * k + i));
-    Primitive p = primitive_of(x, k);
-    raw_climb.push_back(p.climb_rate_mps);
-    p.airspeed_mps = std::max(p.airspeed_mps, 0.0);
-    p.climb_rate_mps = std::clamp(p.climb_rate_mps, -p.airspeed_mps, p.airspeed_mps);
-    p.duration_s = std::max(p.duration_s, 1e-9);
-    primitives.push_back(p);
+  return detail::ProblemKernel::values(*this, x);
+}
+
+ProblemDerivatives TrajectoryProblem::exact_derivatives(const std::vector<double>& x) const {
+  if (x.size() != variable_count()) {
+    throw InputError("trajectory problem: " + std::to_string(x.size()) + " variables given, " +
+                     std::to_string(variable_count()) + " expected");
   }
-  const Trajectory trajectory(start_.start(), primitives);
-  const double hscale = options_.max_altitude_m - options_.min_altitude_m;
-  for (std::size_t k = 0; k < primitives.size(); ++k) {
-    // Density at the primitive's highest point, as check_feasibility(trajectory) takes it, but
-    // with the altitude held inside the ISA model's range: a trial point far off in altitude
-    // still evaluates, and the altitude constraints report it.
-    const double top =
-        scene_.reference_alt_msl_m + std::max(trajectory.primitive_start(k).altitude_m(),
-                                              trajectory.primitive_start(k + 1).altitude_m());
-    const PrimitiveFeasibility f = check_feasibility(
-        primitives[k], v,
-        FlightConditions{std::clamp(top, -400.0, 10900.0), options_.gravity_mps2});
-    auto push = [&](double margin, double limit, const char* what) {
-      if (!std::isfinite(margin)) {
-        throw InputError("trajectory problem: primitive " + std::to_string(k) + " " + what +
-                         " margin is " + format_exact(margin));
-      }
-      out.constraints.push_back(margin / limit - kLimitInset);
-    };
-    if (fixed) {
-      push(f.load_factor_margin.value_or(-1.0), v.fixed_wing.load_factor_max, "load factor");
-      push(f.lift_coefficient_margin.value_or(-v.fixed_wing.cl_max), v.fixed_wing.cl_max,
-           "lift coefficient");
-    }
-    // The power reserve: P_n <= (1 - reserve) P_max.
-    push(f.power_margin_w - options_.limits.power_reserve_fraction * v.max_power_w, v.max_power_w,
-         "power");
-    if (!fixed)
-      push(f.airspeed_margin_mps.value_or(0.0), v.rotorcraft.max_speed_mps, "airspeed");
-    const double speed = x[4 * k] * scale_[4 * k];
-    out.constraints.push_back((speed - raw_climb[k]) / v.cruise_speed_mps);
-    out.constraints.push_back((speed + raw_climb[k]) / v.cruise_speed_mps);
-    const double h = trajectory.primitive_start(k + 1).altitude_m();
-    out.constraints.push_back((h - options_.min_altitude_m) / hscale - kLimitInset);
-    out.constraints.push_back((options_.max_altitude_m - h) / hscale - kLimitInset);
-    const FlightLimits& lim = options_.limits;
-    if (fixed) {
-      const double g = options_.gravity_mps2;
-      const double max_bank = lim.max_bank_deg * kPi / 180.0;
-      const double tan_max = std::tan(max_bank);
-      const double lateral = primitives[k].airspeed_mps * primitives[k].turn_rate_radps / g;
-      out.constraints.push_back((tan_max - lateral) / tan_max - kLimitInset);
-      out.constraints.push_back((tan_max + lateral) / tan_max - kLimitInset);
-      // Roll from the previous primitive's bank (wings level before the first) within the
-      // transition time (FlightLimits::max_roll_rate_deg_s).
-      const double before = k > 0 ? bank_angle_rad(primitives[k - 1], g) : 0.0;
-      const double window =
-          k > 0 ? roll_transition_s(primitives[k - 1].duration_s, primitives[k].duration_s)
-                : roll_transition_s(primitives[k].duration_s, primitives[k].duration_s);
-      const double allowed = lim.max_roll_rate_deg_s * kPi / 180.0 * window;
-      const double step = bank_angle_rad(primitives[k], g) - before;
-      const double roll_scale = lim.max_roll_rate_deg_s * kPi / 180.0;
-      out.constraints.push_back((allowed - step) / roll_scale - kLimitInset);
-      out.constraints.push_back((allowed + step) / roll_scale - kLimitInset);
-    }
-    if (k > 0) {
-      const double allowed =
-          lim.max_accel_mps2 * std::min(primitives[k - 1].duration_s, primitives[k].duration_s);
-      const double step = primitives[k].airspeed_mps - primitives[k - 1].airspeed_mps;
-      out.constraints.push_back((allowed - step) / lim.max_accel_mps2 - kLimitInset);
-      out.constraints.push_back((allowed + step) / lim.max_accel_mps2 - kLimitInset);
-    }
-  }
-  // Goal: the inscribed square of the position disc and linear heading/altitude bands, all at
-  // kGoalShare of the tolerance, so that gradients are informative at the goal itself (a
-  // squared-distance form is flat there) and a point within the solver's constraint tolerance
-  // still meets the exact tolerance.
-  const State end = trajectory.end();
-  const double tol = kGoalShare * goal_.position_tolerance_m;
-  const double half_side = tol / std::sqrt(2.0);
-  for (int axis = 0; axis < 2; ++axis) {
-    const double miss = end.position_ned_m[axis] - goal_.position_ned_m[axis];
-    out.constraints.push_back((half_side - miss) / tol);
-    out.constraints.push_back((half_side + miss) / tol);
-  }
-  if (goal_.heading_tolerance_rad) {
-    const double htol = kGoalShare * *goal_.heading_tolerance_rad;
-    const double miss = wrap_pi(end.heading_rad - goal_.heading_rad);
-    out.constraints.push_back((htol - miss) / htol);
-    out.constraints.push_back((htol + miss) / htol);
-  }
-  const double atol = kGoalShare * goal_.altitude_tolerance_m;
-  const double dh = end.altitude_m() - (-goal_.position_ned_m.z());
-  out.constraints.push_back((atol - dh) / atol);
-  out.constraints.push_back((atol + dh) / atol);
-  const double cell = field_.geometry().cell_m;
-  // 5% of a cell above the reach: the track may bow out between two samples, the exact check
-  // of violations() looks every quarter cell.
-  const double reach = std::max(options_.clearance_m, footprint_reach_m_ + 0.05 * cell);
-  double risk = 0.0;
-  for (std::size_t k = 0; k < primitives.size(); ++k) {
-    risk += primitive_risk(trajectory, k);
-    if (!options_.risk_correction_per_mission.empty())
-      risk += options_.risk_correction_per_mission[k];
-    const double dt = primitives[k].duration_s;
-    const std::size_t samples = clearance_samples_[k];
-    for (std::size_t i = 1; i <= samples; ++i) {
-      const double tau = dt * static_cast<double>(i) / static_cast<double>(samples);
-      const State s = trajectory.state_in_primitive(k, std::min(tau, dt));
-      const Vec2 p = s.position_ne();
-      out.constraints.push_back((field_.clearance_m(p) - options_.clearance_m) / cell);
-      // Off the map is not safe: the footprint's reach stays inside it (issue 11 part 3).
-      out.constraints.push_back((field_.border_distance_m(p) - reach) / cell);
-      if (floor_m_) {
-        const double above = s.altitude_m() - sample_bicubic(*floor_m_, p);
-        out.constraints.push_back((above - options_.terrain_clearance_m) / hscale - kLimitInset);
-      }
-    }
-  }
-  const double duration = trajectory.duration_s();
-  if (options_.risk_budget_per_mission || options_.risk_budget_per_h) {
-    const double budget = options_.risk_budget_per_mission
-                              ? *options_.risk_budget_per_mission
-                              : *options_.risk_budget_per_h * duration / kSecondsPerHour;
-    const double scale = options_.risk_budget_per_mission
-                             ? *options_.risk_budget_per_mission
-                             : *options_.risk_budget_per_h * start_.duration_s() / kSecondsPerHour;
-    out.constraints.push_back((budget - risk) / scale);
-  }
-  out.objective = (risk + options_.lambda_per_s * duration) / objective_scale_;
-  return out;
+  return detail::ProblemKernel::derivatives(*this, x);
 }
 
 ProblemDerivatives TrajectoryProblem::derivatives(const std::vector<double>& x) const {

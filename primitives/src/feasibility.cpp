@@ -9,6 +9,7 @@
 #include "riskplan/core/atmosphere.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/types.hpp"
+#include "riskplan/primitives/feasibility_model.hpp"
 
 namespace riskplan {
 namespace {
@@ -38,7 +39,6 @@ PrimitiveFeasibility fixed_wing(const Primitive& p, const Vehicle& v, double rho
   const FixedWingParams& fw = v.fixed_wing;
   PrimitiveFeasibility r;
   r.air_density_kgpm3 = rho;
-  const double weight = v.weight_n(g);
   const double speed = p.airspeed_mps;
   if (speed == 0.0) {
     // Lift and the induced-power term of the corrected eq 7 have no finite value at V = 0:
@@ -50,16 +50,14 @@ PrimitiveFeasibility fixed_wing(const Primitive& p, const Vehicle& v, double rho
     r.reason = "fixed wing cannot fly at 0 m/s";
     return r;
   }
-  // Corrected 000 eq 5: lift balances W cos(gamma) in the vertical plane of the flight path and
-  // the centripetal force m V cos(gamma) chidot horizontally, so tan(bank) = V chidot / g.
-  const double cos_gamma = p.ground_speed_mps() / speed;
-  r.load_factor = cos_gamma * std::hypot(1.0, speed * p.turn_rate_radps / g);
-  const double q_s = 0.5 * rho * speed * speed * fw.wing_area_m2;  // dynamic pressure x S [N]
-  const double lift = r.load_factor * weight;
-  r.lift_coefficient = lift / q_s;  // 000 eq 6
-  // Corrected 000 eq 7: (parasite + induced drag) x V + climb power.
-  const double drag = q_s * fw.cd0 + fw.induced_drag_k * lift * lift / q_s;
-  r.power_required_w = drag * speed + weight * p.climb_rate_mps;
+  // Corrected 000 eqs 5-7 (feasibility_model.hpp): lift balances W cos(gamma) in the vertical
+  // plane of the flight path and the centripetal force m V cos(gamma) chidot horizontally, so
+  // tan(bank) = V chidot / g; power is (parasite + induced drag) x V + climb power.
+  const FixedWingPerformance<double> perf =
+      fixed_wing_performance(speed, p.climb_rate_mps, p.turn_rate_radps, rho, v, g);
+  r.load_factor = perf.load_factor;
+  r.lift_coefficient = perf.lift_coefficient;
+  r.power_required_w = perf.power_required_w;
   r.load_factor_margin = fw.load_factor_max - r.load_factor;
   r.lift_coefficient_margin = fw.cl_max - *r.lift_coefficient;
   if (*r.load_factor_margin < 0.0) {
@@ -73,6 +71,58 @@ PrimitiveFeasibility fixed_wing(const Primitive& p, const Vehicle& v, double rho
   check_power(r, v.max_power_w);
   return r;
 }
+
+PrimitiveFeasibility rotorcraft(const Primitive& p, const Vehicle& v, double rho, double g) {
+  const RotorcraftParams& rc = v.rotorcraft;
+  PrimitiveFeasibility r;
+  r.air_density_kgpm3 = rho;
+  const double speed = p.airspeed_mps;
+  const RotorcraftPerformance<double> flow =
+      rotorcraft_performance(speed, p.climb_rate_mps, p.turn_rate_radps, rho, v, g);
+  r.load_factor = flow.thrust_n / v.weight_n(g);
+  r.airspeed_margin_mps = rc.max_speed_mps - speed;
+  if (*r.airspeed_margin_mps < 0.0) {
+    add_reason(
+        r, "airspeed " + num(speed) + " m/s exceeds max speed " + num(rc.max_speed_mps) + " m/s");
+  }
+  r.power_required_w = flow.power_required_w;
+  switch (flow.regime) {
+    case RotorRegime::no_upward_thrust:
+      // Drag along a steep fast descent outweighs the weight: the rotors would have to push down.
+      r.note = "outside momentum-theory range: the required thrust has no upward component";
+      add_reason(r, "descent too fast: drag " + num(flow.drag_n) + " N at flight path angle " +
+                        num(rad_to_deg(p.flight_path_angle_rad())) + " deg outweighs the weight " +
+                        num(v.weight_n(g)) + " N, the rotors would have to push downward");
+      break;
+    case RotorRegime::vortex_ring:
+      // The wake is neither blown clear downward nor swept away edgewise and momentum theory
+      // has no valid solution; hover power at the same thrust is the estimate.
+      r.note = "outside momentum-theory range (vortex ring state): descent rate through the disc " +
+               num(-flow.v_perp_mps) + " m/s below 2 v_h = " + num(2.0 * flow.v_hover_mps) +
+               " m/s with edgewise speed " + num(flow.v_par_mps) +
+               " m/s below v_h; power estimated as hover power kappa T v_h";
+      break;
+    case RotorRegime::windmill_brake:
+      r.note = "windmill-brake state: the descent drives the rotors";
+      break;
+    case RotorRegime::momentum:
+      break;
+  }
+  check_power(r, v.max_power_w);
+  return r;
+}
+
+PrimitiveFeasibility checked(const Primitive& p, const Vehicle& v,
+                             const FlightConditions& conditions) {
+  const double rho = isa_density_kgpm3(conditions.altitude_msl_m);
+  PrimitiveFeasibility r = v.type == VehicleType::fixed_wing
+                               ? fixed_wing(p, v, rho, conditions.gravity_mps2)
+                               : rotorcraft(p, v, rho, conditions.gravity_mps2);
+  r.feasible = r.reason.empty();
+  return r;
+}
+
+}  // namespace
 
 // Root of Glauert's v (V_par^2 + (V_perp + v)^2)^(1/2) = v_h^2 on [0, v_h], for flow outside
 // the vortex ring region. The left side minus v_h^2 is -v_h^2 at 0 and >= 0 at v_h (the root
@@ -101,99 +151,6 @@ double glauert_induced_velocity(double v_par, double v_perp, double v_hover) {
   }
   return v;
 }
-
-// Thrust and the freestream seen by the rotor disc of a rotorcraft flying a primitive.
-struct RotorFlow {
-  double drag_n = 0.0;      // parasite drag D = 0.5 rho V^2 f
-  double up_n = 0.0;        // vertical component of the thrust vector
-  double thrust_n = 0.0;    // |T|
-  double v_perp_mps = 0.0;  // freestream along the thrust axis, > 0 climbing through the disc
-  double v_par_mps = 0.0;   // freestream in the disc plane
-};
-
-RotorFlow rotor_flow(const Primitive& p, const Vehicle& v, double rho, double g) {
-  const double speed = p.airspeed_mps;
-  // cos/sin(gamma) from the speeds, so that vertical flight has exactly cos(gamma) = 0.
-  const double cg = speed > 0.0 ? p.ground_speed_mps() / speed : 1.0;
-  const double sg = speed > 0.0 ? p.climb_rate_mps / speed : 0.0;
-  RotorFlow flow;
-  flow.drag_n = 0.5 * rho * speed * speed * v.rotorcraft.parasite_drag_area_m2;
-  // Thrust = weight relief + drag along the velocity + centripetal force, in (track, right, up).
-  const double t_track = flow.drag_n * cg;
-  const double t_right = v.mass_kg * speed * cg * p.turn_rate_radps;
-  flow.up_n = v.weight_n(g) + flow.drag_n * sg;
-  flow.thrust_n = std::sqrt(t_track * t_track + t_right * t_right + flow.up_n * flow.up_n);
-  if (flow.thrust_n > 0.0) {
-    // The disc is normal to the thrust: V_perp = V u . T / T, V_par = V |u x T| / T with the
-    // velocity direction u = (cos g, 0, sin g).
-    flow.v_perp_mps = speed * (cg * t_track + sg * flow.up_n) / flow.thrust_n;
-    flow.v_par_mps = speed * std::hypot(t_right, sg * t_track - cg * flow.up_n) / flow.thrust_n;
-  }
-  return flow;
-}
-
-// Momentum-theory power P = T (kappa v_i + V_perp), or the hover-power estimate in the vortex
-// ring state, with the regime recorded in r.note.
-void rotor_power(PrimitiveFeasibility& r, const RotorFlow& flow, const RotorcraftParams& rc,
-                 double rho) {
-  const double disc_area = rc.rotor_count * kPi * rc.rotor_radius_m * rc.rotor_radius_m;
-  const double v_hover = std::sqrt(flow.thrust_n / (2.0 * rho * disc_area));
-  const double kappa = rc.induced_power_factor;
-  const double v_perp = flow.v_perp_mps;
-  if (v_perp < 0.0 && v_perp > -2.0 * v_hover && flow.v_par_mps < v_hover) {
-    // Vortex ring state: the wake is neither blown clear downward nor swept away edgewise and
-    // momentum theory has no valid solution; hover power at the same thrust is the estimate.
-    r.power_required_w = kappa * flow.thrust_n * v_hover;
-    r.note = "outside momentum-theory range (vortex ring state): descent rate through the disc " +
-             num(-v_perp) + " m/s below 2 v_h = " + num(2.0 * v_hover) +
-             " m/s with edgewise speed " + num(flow.v_par_mps) +
-             " m/s below v_h; power estimated as hover power kappa T v_h";
-    return;
-  }
-  const double v_induced = glauert_induced_velocity(flow.v_par_mps, v_perp, v_hover);
-  // T . (V + v_i n) with kappa on the induced part: induced + parasite (D V) + climb (W hdot).
-  r.power_required_w = flow.thrust_n * (kappa * v_induced + v_perp);
-  if (v_perp <= -2.0 * v_hover)
-    r.note = "windmill-brake state: the descent drives the rotors";
-}
-
-PrimitiveFeasibility rotorcraft(const Primitive& p, const Vehicle& v, double rho, double g) {
-  const RotorcraftParams& rc = v.rotorcraft;
-  PrimitiveFeasibility r;
-  r.air_density_kgpm3 = rho;
-  const double speed = p.airspeed_mps;
-  const RotorFlow flow = rotor_flow(p, v, rho, g);
-  r.load_factor = flow.thrust_n / v.weight_n(g);
-  r.airspeed_margin_mps = rc.max_speed_mps - speed;
-  if (*r.airspeed_margin_mps < 0.0) {
-    add_reason(
-        r, "airspeed " + num(speed) + " m/s exceeds max speed " + num(rc.max_speed_mps) + " m/s");
-  }
-  if (flow.up_n <= 0.0) {
-    // Drag along a steep fast descent outweighs the weight: the rotors would have to push down.
-    r.power_required_w = flow.drag_n * speed + v.weight_n(g) * p.climb_rate_mps;  // no induced
-    r.note = "outside momentum-theory range: the required thrust has no upward component";
-    add_reason(r, "descent too fast: drag " + num(flow.drag_n) + " N at flight path angle " +
-                      num(rad_to_deg(p.flight_path_angle_rad())) + " deg outweighs the weight " +
-                      num(v.weight_n(g)) + " N, the rotors would have to push downward");
-  } else {
-    rotor_power(r, flow, rc, rho);
-  }
-  check_power(r, v.max_power_w);
-  return r;
-}
-
-PrimitiveFeasibility checked(const Primitive& p, const Vehicle& v,
-                             const FlightConditions& conditions) {
-  const double rho = isa_density_kgpm3(conditions.altitude_msl_m);
-  PrimitiveFeasibility r = v.type == VehicleType::fixed_wing
-                               ? fixed_wing(p, v, rho, conditions.gravity_mps2)
-                               : rotorcraft(p, v, rho, conditions.gravity_mps2);
-  r.feasible = r.reason.empty();
-  return r;
-}
-
-}  // namespace
 
 PrimitiveFeasibility check_feasibility(const Primitive& primitive, const Vehicle& vehicle,
                                        const FlightConditions& conditions) {

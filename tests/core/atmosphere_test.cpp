@@ -28,5 +28,18 @@ TEST(IsaDensity, RefusesAltitudesOutsideTheTroposphereAndNan) {
   EXPECT_THROW(isa_density_kgpm3(std::nan("")), InputError);
 }
 
+TEST(IsaDensitySlope, MatchesACentralDifferenceOfTheDensity) {
+  for (double h : {-400.0, 0.0, 120.0, 3000.0, 10900.0}) {
+    const double step = 1.0;  // [m]
+    const double fd = (isa_density_kgpm3(h + step) - isa_density_kgpm3(h - step)) / (2.0 * step);
+    const double slope = isa_density_slope_kgpm4(h);
+    EXPECT_LT(slope, 0.0);
+    // Relative error of the central difference: step^2 (d3 rho) / (6 d rho) ~ 1e-9 for a 1 m
+    // step (the density's scale height is ~10 km), and rounding eps rho / (step d rho) ~ 1e-12.
+    EXPECT_NEAR(slope, fd, 1e-7 * std::abs(fd)) << h;
+  }
+  EXPECT_THROW(isa_density_slope_kgpm4(12000.0), InputError);
+}
+
 }  // namespace
 }  // namespace riskplan

@@ -79,6 +79,75 @@ TEST(SampleBicubic, HasAContinuousSlopeAcrossCellLines) {
   EXPECT_NEAR(left, right, 1e-4);
 }
 
+TEST(SampleBicubic, GradientMatchesCentralDifferencesInsideCells) {
+  const GridGeometry geo = make_geometry(8, 8, 2.0, 10.0, -4.0);
+  Grid<double> g(geo, 0.0);
+  Rng rng(11);
+  for (double& v : g.values())
+    v = rng.uniform(0.0, 1.0);
+  const double h = 1e-5;  // [m], cells of 2 m: the points below stay > 1e-3 m off cell lines
+  for (const Vec2& p : {Vec2(4.3, 0.7), Vec2(0.1, 5.2), Vec2(-2.9, 2.6)}) {
+    Vec2 grad;
+    const double value = sample_bicubic(g, p, &grad);
+    EXPECT_EQ(value, sample_bicubic(g, p));  // the same value, bit for bit
+    const double dn =
+        (sample_bicubic(g, p + Vec2(h, 0.0)) - sample_bicubic(g, p - Vec2(h, 0.0))) / (2 * h);
+    const double de =
+        (sample_bicubic(g, p + Vec2(0.0, h)) - sample_bicubic(g, p - Vec2(0.0, h))) / (2 * h);
+    // Truncation h^2 f''' / 6 ~ 1e-11 (values of order one over 2 m cells), rounding
+    // eps / h ~ 2e-11.
+    EXPECT_NEAR(grad.x(), dn, 1e-8) << p.transpose();
+    EXPECT_NEAR(grad.y(), de, 1e-8) << p.transpose();
+  }
+  // Clamped onto the outermost centres (north of the first row): no slope along north.
+  Vec2 grad;
+  (void)sample_bicubic(g, Vec2(12.0, 1.0), &grad);
+  EXPECT_EQ(grad.x(), 0.0);
+}
+
+TEST(RiskField, ClearanceAndBorderGradientsPointAwayFromTheNearestObstacle) {
+  test::BlobScene blob;
+  const RiskField field(Grid<double>(blob.layers().geometry(), 1e-6), blob.layers().no_fly);
+  Vec2 grad;
+  // 30 m inside the west border, far from the no-fly box: the border's inward normal is east.
+  EXPECT_DOUBLE_EQ(field.border_distance_m(Vec2(-1000.0, 30.0), grad), 30.0);
+  EXPECT_EQ(grad, Vec2(0.0, 1.0));
+  EXPECT_EQ(field.clearance_m(Vec2(-1000.0, 30.0), grad), field.clearance_m(Vec2(-1000.0, 30.0)));
+  EXPECT_EQ(grad, Vec2(0.0, 1.0));
+  // Just south of the no-fly box (north -450 .. -350 m, east 900 .. 1100 m): the distance grows
+  // southward, i.e. d/dnorth < 0, and matches a central difference of the bicubic distance.
+  const Vec2 p(-480.3, 1003.7);
+  const double value = field.clearance_m(p, grad);
+  EXPECT_EQ(value, field.clearance_m(p));
+  const double h = 1e-4;
+  const double dn =
+      (field.clearance_m(p + Vec2(h, 0.0)) - field.clearance_m(p - Vec2(h, 0.0))) / (2 * h);
+  EXPECT_LT(grad.x(), 0.0);
+  // Truncation h^2 f''' / 6 with f''' ~ 1 / cell^2 ~ 3e-3 per m^2: ~1e-11; rounding ~1e-12.
+  EXPECT_NEAR(grad.x(), dn, 1e-7);
+}
+
+TEST(FlightScaling, FactorDerivativesMatchCentralDifferences) {
+  FlightScaling s;
+  s.airspeed_ref_mps = 18.0;
+  s.altitude_ref_m = 100.0;
+  s.airspeed_exponent = 1.7;
+  s.altitude_exponent = 0.6;
+  double dv = 0.0;
+  double dh = 0.0;
+  const double f = s.factor(21.0, 80.0, dv, dh);
+  EXPECT_EQ(f, s.factor(21.0, 80.0));
+  const double h = 1e-4;
+  // Smooth power laws: truncation h^2 f''' / 6 ~ 1e-13, rounding eps f / h ~ 1e-12.
+  EXPECT_NEAR(dv, (s.factor(21.0 + h, 80.0) - s.factor(21.0 - h, 80.0)) / (2 * h), 1e-9);
+  EXPECT_NEAR(dh, (s.factor(21.0, 80.0 + h) - s.factor(21.0, 80.0 - h)) / (2 * h), 1e-9);
+  EXPECT_NEAR(dv, 1.7 * f / 21.0, 1e-15);
+  // Below the 10% floor the factor is held: no derivative.
+  (void)s.factor(1.0, 5.0, dv, dh);
+  EXPECT_EQ(dv, 0.0);
+  EXPECT_EQ(dh, 0.0);
+}
+
 TEST(RiskField, BlockedDistanceMatchesABruteForceSearch) {
   const GridGeometry geo = make_geometry(30, 40, 10.0);
   Grid<double> rate(geo, 1.0);

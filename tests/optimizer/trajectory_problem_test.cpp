@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "nlp_test_scene.hpp"
 #include "riskplan/core/error.hpp"
@@ -153,6 +156,166 @@ TEST_F(TrajectoryProblemTest, RefusesAnEmptyStartAndAStartOutsideTheBounds) {
   EXPECT_THROW(
       TrajectoryProblem(field, blob.scene(), test::BlobScene::detour(), test::BlobScene::goal(), o),
       InputError);
+}
+
+// Richardson-extrapolated central differences of (f, g) in every variable: (4 D(h/2) - D(h)) / 3
+// with error O(h^4) where the functions are smooth. Entry [j][0] is df/dx_j, [j][1 + i] dg_i/dx_j.
+std::vector<std::vector<double>> richardson(const TrajectoryProblem& p,
+                                            const std::vector<double>& x, double h) {
+  const std::size_t m = p.constraint_count();
+  auto central = [&](std::size_t j, double step) {
+    auto xp = x;
+    auto xm = x;
+    xp[j] += step;
+    xm[j] -= step;
+    const ProblemValues a = p.evaluate(xp);
+    const ProblemValues b = p.evaluate(xm);
+    std::vector<double> out(m + 1);
+    out[0] = (a.objective - b.objective) / (2 * step);
+    for (std::size_t i = 0; i < m; ++i)
+      out[i + 1] = (a.constraints[i] - b.constraints[i]) / (2 * step);
+    return out;
+  };
+  std::vector<std::vector<double>> out;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    const auto d1 = central(j, h);
+    const auto d2 = central(j, 0.5 * h);
+    std::vector<double> r(m + 1);
+    for (std::size_t i = 0; i <= m; ++i)
+      r[i] = (4.0 * d2[i] - d1[i]) / 3.0;
+    out.push_back(r);
+  }
+  return out;
+}
+
+// A map whose risk field, clearance and terrain are smooth everywhere the track goes: a linear
+// rate (Catmull-Rom reproduces it exactly, so the interpolant has no cell-line jumps), no
+// smoothing, no blocked cells, a linear terrain, the track far from the border's corners.
+struct SmoothScene {
+  explicit SmoothScene(const Vehicle& v) : vehicle(v) {
+    const GridGeometry g = test::make_geometry(100, 100, 20.0);  // north 0 .. -2000, east 0 .. 2000
+    Grid<double> rate(g, 0.0);
+    Grid<double> terrain(g, 0.0);
+    for (std::size_t r = 0; r < g.rows; ++r) {
+      for (std::size_t c = 0; c < g.cols; ++c) {
+        const Vec2 at = g.cell_center({r, c});
+        rate(r, c) = 1e-4 * (1.0 + 0.4 * (at.x() + 2000.0) / 2000.0 + 0.7 * at.y() / 2000.0);
+        terrain(r, c) = 5.0 + 0.01 * at.y() - 0.004 * at.x();
+      }
+    }
+    layers.population_ppm2 = Grid<double>(g, 1e-4);
+    layers.terrain_height_m = terrain;
+    RiskFieldOptions fo;
+    fo.smoothing_sigma_m = 1e-6;  // a kernel of one cell whose neighbours weigh exp(-2e14) = 0
+    field.emplace(rate, std::nullopt, fo);
+  }
+  Vehicle vehicle;
+  Layers layers;
+  std::optional<RiskField> field;
+  RiskScene scene{layers, vehicle, Wind{}, FailureRates{1e-3, 0.0, 0.0, 0.0}, 0.0, 1};
+};
+
+// The detour of the blob scene with climbs and descents, a heading goal and a budget per hour,
+// so that every kind of constraint row is present. Neighbours differ in duration by 1-2%: the
+// acceleration limit takes the shorter one's duration, a kink where two are equal (there a
+// central difference averages the two one-sided slopes).
+Trajectory climbing_detour() {
+  const Trajectory t = test::BlobScene::detour(300.0, 2);
+  std::vector<Primitive> ps = t.primitives();
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    ps[k].climb_rate_mps = k % 2 == 0 ? 0.3 : -0.2;
+    ps[k].duration_s *= 1.0 + 0.01 * static_cast<double>(k % 3);
+  }
+  return Trajectory(t.start(), ps);
+}
+
+TrajectoryProblemOptions every_row_options() {
+  TrajectoryProblemOptions o = test::BlobScene::options(3e-8);
+  o.terrain_clearance_m = 10.0;
+  o.risk_budget_per_h = 1e-3;
+  return o;
+}
+
+TrajectoryGoal heading_goal(const Trajectory& t) {
+  TrajectoryGoal g = test::BlobScene::goal();
+  g.position_ned_m = t.end().position_ned_m;
+  g.heading_rad = t.end().heading_rad + 0.1;
+  g.heading_tolerance_rad = 0.5;
+  return g;
+}
+
+TEST(TrajectoryProblemExactDerivatives, AgreeWithCentralDifferencesOnASmoothScene) {
+  for (const Vehicle& vehicle : {test::talon(), test::phantom()}) {
+    SmoothScene smooth(vehicle);
+    const Trajectory start = climbing_detour();
+    const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start),
+                              every_row_options());
+    const auto x = p.start_point();
+    const ProblemDerivatives d = p.exact_derivatives(x);
+    EXPECT_EQ(d.evaluations, 1u);
+    const std::size_t n = p.variable_count();
+    const std::size_t m = p.constraint_count();
+    ASSERT_EQ(d.objective_gradient.size(), n);
+    ASSERT_EQ(d.constraint_jacobian.size(), m * n);
+    // h = 1e-3 scaled: the Richardson reference's truncation error is O(h^4) ~ 1e-12 times the
+    // fifth derivatives (of order one in scaled units), its rounding eps |g| / h ~ 1e-13.
+    const auto ref = richardson(p, x, 1e-3);
+    double largest = 0.0;
+    for (std::size_t j = 0; j < n; ++j) {
+      for (std::size_t i = 0; i <= m; ++i) {
+        const double exact =
+            i == 0 ? d.objective_gradient[j] : d.constraint_jacobian[(i - 1) * n + j];
+        largest = std::max(largest, std::abs(ref[j][i]));
+        // Relative 1e-5 (the bound) plus an absolute 1e-9 for entries that are zero
+        // but whose reference carries rounding (~1e-13, see above).
+        EXPECT_NEAR(exact, ref[j][i], 1e-5 * std::abs(ref[j][i]) + 1e-9)
+            << vehicle.name << ": d "
+            << (i == 0 ? std::string("objective") : p.constraint_name(i - 1)) << " / dx_" << j;
+      }
+    }
+    EXPECT_GT(largest, 0.1);  // the derivatives are of order one after scaling
+  }
+}
+
+TEST_F(TrajectoryProblemTest, ExactDerivativesGiveTheValuesOfEvaluateBitForBit) {
+  const Trajectory start = climbing_detour();
+  const TrajectoryProblem p(field, blob.scene(), start, heading_goal(start), every_row_options());
+  auto x = p.start_point();
+  x[5] *= 1.01;  // off the start, where nothing is at a round value
+  const ProblemValues v = p.evaluate(x);
+  const ProblemDerivatives d = p.exact_derivatives(x);
+  EXPECT_EQ(d.values.objective, v.objective);
+  ASSERT_EQ(d.values.constraints.size(), v.constraints.size());
+  for (std::size_t i = 0; i < v.constraints.size(); ++i)
+    EXPECT_EQ(d.values.constraints[i], v.constraints[i]) << p.constraint_name(i);
+}
+
+TEST_F(TrajectoryProblemTest, ExactDerivativesAgreeWithCentralDifferencesOnTheDlaField) {
+  // The DLA field with its footprint offset, speed and altitude scaling, smoothing and the
+  // no-fly box's distance field, which are bicubic between cell centres.
+  const Trajectory start = climbing_detour();
+  const TrajectoryProblem p(field, blob.scene(), start, heading_goal(start), every_row_options());
+  const auto x = p.start_point();
+  const ProblemDerivatives d = p.exact_derivatives(x);
+  const std::size_t n = p.variable_count();
+  const std::size_t m = p.constraint_count();
+  const auto ref = richardson(p, x, 1e-4);
+  double largest = 0.0;
+  double worst = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t i = 0; i <= m; ++i) {
+      const double exact =
+          i == 0 ? d.objective_gradient[j] : d.constraint_jacobian[(i - 1) * n + j];
+      largest = std::max(largest, std::abs(ref[j][i]));
+      worst = std::max(worst, std::abs(exact - ref[j][i]));
+    }
+  }
+  EXPECT_GT(largest, 0.1);
+  // The bicubic's second derivative jumps on cell lines, so a central difference whose
+  // interval straddles one is only O(h) accurate there: with h = 1e-4 scaled (~1e-4 m of
+  // track), jumps of order one per cell squared and cells of 20 m that error is ~1e-7 of an
+  // order-one entry, within the 1e-5 relative to the largest entry.
+  EXPECT_LT(worst, 1e-5 * largest);
 }
 
 }  // namespace

@@ -10,4 +10,9 @@ namespace riskplan {
 /// Valid from -500 m to 11000 m; throws InputError outside that range or for NaN.
 double isa_density_kgpm3(double altitude_msl_m);
 
+/// Derivative of isa_density_kgpm3 with respect to the altitude [kg/m^4]:
+/// d rho / d h = -(g / (R L) - 1) (L / T0) rho / (1 - L h / T0) (negative: the air thins with
+/// height). Same range and errors as isa_density_kgpm3.
+double isa_density_slope_kgpm4(double altitude_msl_m);
+
 }  // namespace riskplan

@@ -15,6 +15,12 @@
 
 namespace riskplan {
 
+/// How the backends get the NLP's derivatives.
+enum class NlpDerivatives {
+  exact,               ///< TrajectoryProblem::exact_derivatives: one evaluation per gradient
+  central_differences  ///< TrajectoryProblem::derivatives: 2 n + 1 evaluations (the reference)
+};
+
 /// Stopping rules shared by the backends.
 struct NlpOptions {
   /// >= 1. Ipopt: its iterations; SLSQP: gradient evaluations (SQP steps and line-search
@@ -27,6 +33,8 @@ struct NlpOptions {
   /// On the scaled constraints, > 0 and <= 1e-4 (the problem keeps 1e-3 of every limit and 1% of
   /// every goal tolerance in reserve, so a point this close to feasible passes the exact checks).
   double constraint_tolerance = 1e-6;
+  /// Derivatives the gradient-based backends (SLSQP, Ipopt) use; COBYLA uses none.
+  NlpDerivatives derivatives = NlpDerivatives::exact;
 
   /// Throws InputError naming the field.
   void validate() const;

@@ -54,6 +54,10 @@ struct FlightScaling {
   /// The factor (V / V_ref)^a (h / h_ref)^b, 1 without scaling; V and h clamped to >= 10% of the
   /// reference so a trial point of a solver stays finite.
   double factor(double airspeed_mps, double altitude_m) const;
+  /// The factor and its partial derivatives d/dV [1/(m/s)] and d/dh [1/m] (zero where V or h is
+  /// held at its 10% floor, and without scaling).
+  double factor(double airspeed_mps, double altitude_m, double& d_airspeed_per_mps,
+                double& d_altitude_per_m) const;
 };
 
 /// Smoothed risk rate and clearance over a grid. Immutable; const methods are thread-safe.
@@ -98,11 +102,19 @@ class RiskField {
   /// point outside the map takes the value at the nearest point of the map (the clearance keeps
   /// tracks inside). Throws InputError for a non-finite point.
   double rate_per_h(const Vec2& point_ne) const;
+  /// The rate and its gradient d/d(north, east) [fatalities per flight hour per m] (exact
+  /// derivative of the bicubic; zero across a coordinate clamped onto the map).
+  double rate_per_h(const Vec2& point_ne, Vec2& gradient_per_h_m) const;
   /// Clearance at a point [m]: min(bicubic blocked_distance_m, signed distance to the map border
   /// (negative outside)). Throws InputError for a non-finite point.
   double clearance_m(const Vec2& point_ne) const;
+  /// The clearance and its gradient [m per m] (of the nearer of the two distances).
+  double clearance_m(const Vec2& point_ne, Vec2& gradient) const;
   /// Signed distance from a point to the map border [m], negative outside.
   double border_distance_m(const Vec2& point_ne) const;
+  /// The border distance and its gradient [m per m]: the inward normal of the nearest side (the
+  /// first of north, south, west, east at a tie).
+  double border_distance_m(const Vec2& point_ne, Vec2& gradient) const;
 
  private:
   Grid<double> rate_;
@@ -119,5 +131,9 @@ Grid<double> gaussian_smooth(const Grid<double>& grid, double sigma_m);
 /// C1 bicubic (Catmull-Rom) interpolation between cell centres, the point clamped into the
 /// rectangle of the outermost centres. Throws InputError for a non-finite point or an empty grid.
 double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne);
+/// The same value, and when `gradient_ne` is not null its exact gradient d/d(north, east) [value
+/// per m] (the interpolant is C1, so the gradient is continuous; zero along a coordinate clamped
+/// onto the outermost centres).
+double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* gradient_ne);
 
 }  // namespace riskplan

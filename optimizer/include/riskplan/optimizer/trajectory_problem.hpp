@@ -12,12 +12,22 @@
 // of nodes) plus lambda * time, divided by its value at the start. The goal is constrained as the
 // square inscribed in the position tolerance disc plus linear heading and altitude bands, all at
 // 99% of the tolerances, and every flight margin must keep 0.1% of its limit: a point within a
-// solver's constraint tolerance (<= 1e-4 scaled) then still passes the exact checks. Derivatives
-// are central finite differences (one-sided at a bound) with step h = cbrt(eps) max(1, |x|) ~ 6e-6
-// in scaled units: the truncation error h^2 f''' / 6 and the rounding error eps |f| / h balance
-// there for an order-one function, so the derivative is good to ~1e-10 relative where the surrogate
-// is smooth (the C1 bicubic field has second-derivative jumps on cell lines, where the error is
-// O(h) instead).
+// solver's constraint tolerance (<= 1e-4 scaled) then still passes the exact checks.
+//
+// Derivatives (issue 14 part 1): exact_derivatives() differentiates every function exactly (to
+// rounding) by forward-mode automatic differentiation: each primitive's constraints, risk and
+// end state are evaluated once with a dual number seeded along its start state (north, east,
+// down, heading), its own four variables and the previous primitive's four (roll-rate and
+// acceleration limits), through the closed-form kinematics, the feasibility model
+// (feasibility_model.hpp), the ISA density and the exact gradients of the bicubic field, the
+// clearance and the flight-speed scaling; the chain rule through each primitive's end-state
+// Jacobian gives the dense single-shooting derivatives. At a kink (a min or max, a bound clamp)
+// it takes the derivative of the branch the value takes. derivatives() keeps the central finite
+// differences, the reference they are tested against, with step h = cbrt(eps) max(1, |x|) ~ 6e-6
+// in scaled units (one-sided at a bound): the truncation error h^2 f''' / 6 and the rounding
+// error eps |f| / h balance there for an order-one function, so they are good to ~1e-10 relative
+// where the surrogate is smooth (the C1 bicubic field has second-derivative jumps on cell lines,
+// where their error is O(h) instead; the exact derivatives have no such error).
 
 #include <cstddef>
 #include <optional>
@@ -31,6 +41,10 @@
 #include "riskplan/risk/evaluator.hpp"
 
 namespace riskplan {
+
+namespace detail {
+struct ProblemKernel;
+}
 
 /// Where the path must end.
 struct TrajectoryGoal {
@@ -94,7 +108,7 @@ struct ProblemValues {
   std::vector<double> constraints;  ///< scaled g, feasible when all >= 0
 };
 
-/// Values with finite-difference derivatives.
+/// Values with derivatives (exact, or central differences).
 struct ProblemDerivatives {
   ProblemValues values;
   std::vector<double> objective_gradient;   ///< df/dx, n entries
@@ -141,8 +155,15 @@ class TrajectoryProblem {
   /// clipped to +-V for the kinematics and the V +- hdot >= 0 constraints report the breach.
   /// Throws InputError for a wrong size or non-finite x.
   ProblemValues evaluate(const std::vector<double>& x) const;
-  /// f, g and their central-difference derivatives (see the file comment for the step).
+  /// f, g and their central-difference derivatives (see the file comment for the step): the
+  /// reference the exact derivatives are tested against, and the backends' derivatives when
+  /// NlpOptions::derivatives asks for central differences. Costs 2 n + 1 evaluations.
   ProblemDerivatives derivatives(const std::vector<double>& x) const;
+  /// f, g and their exact derivatives (one evaluation; see the file comment): forward-mode
+  /// automatic differentiation of each primitive's functions in its start state and variables,
+  /// chained through the closed-form kinematics. Same values as evaluate(x), bit for bit.
+  /// Throws like evaluate().
+  ProblemDerivatives exact_derivatives(const std::vector<double>& x) const;
   /// Surrogate total risk of a trajectory [fatalities per mission]: the field (at the footprint's
   /// centre, scaled for each primitive's airspeed and altitude) integrated along it with this
   /// problem's quadrature, plus the risk corrections. Throws InputError when its primitive count
@@ -159,6 +180,7 @@ class TrajectoryProblem {
   std::vector<std::string> violations(const Trajectory& trajectory) const;
 
  private:
+  friend struct detail::ProblemKernel;
   Primitive primitive_of(const std::vector<double>& x, std::size_t k) const;
   void add_constraint_names();
   double primitive_risk(const Trajectory& trajectory, std::size_t k) const;
@@ -182,7 +204,6 @@ class TrajectoryProblem {
   double objective_scale_ = 1.0;
   std::vector<std::string> constraint_names_;
 };
-
 
 /// The flight limits a fixed wing (bank, roll rate) or any vehicle (min duration, airspeed
 /// band [vmin, vmax], acceleration) breaks, one message each (power is checked with the
