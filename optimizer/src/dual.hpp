@@ -154,6 +154,10 @@ Dual<N> exp(const Dual<N>& a) {
   const double f = std::exp(a.v);
   return Dual<N>::chain(f, f, a);
 }
+template <std::size_t N>
+Dual<N> log(const Dual<N>& a) {
+  return Dual<N>::chain(std::log(a.v), 1.0 / a.v, a);
+}
 /// a^p for a constant exponent; a > 0 where the derivative is used.
 template <std::size_t N>
 Dual<N> pow(const Dual<N>& a, double p) {

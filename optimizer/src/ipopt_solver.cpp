@@ -197,6 +197,8 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
       new TrajectoryTnlp(problem, x, options.constraint_tolerance, options.derivatives, deadline);
   NlpSummary summary;
   summary.solver = name();
+  summary.variables = problem.variable_count();
+  summary.constraints = problem.constraint_count();
   summary.start_objective = tnlp->cache().values(x.data()).objective;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);

@@ -82,6 +82,8 @@ NlpSummary NloptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
       detail::NlpCache(problem, options.constraint_tolerance, options.derivatives), &opt, {}};
   NlpSummary summary;
   summary.solver = name();
+  summary.variables = problem.variable_count();
+  summary.constraints = problem.constraint_count();
   summary.start_objective = context.cache.values(x.data()).objective;
   opt.set_lower_bounds(problem.lower_bounds());
   opt.set_upper_bounds(problem.upper_bounds());

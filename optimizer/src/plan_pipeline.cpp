@@ -202,6 +202,7 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
     po.risk_budget_per_h = budget->per_h;
   }
   po.lambda_per_s = result.lambda_per_s;
+  po.smooth_min_clearance = options.smooth_min_clearance;
   po.min_altitude_m = problem_.min_altitude_m;
   po.max_altitude_m = problem_.max_altitude_m;
   po.terrain_clearance_m = problem_.terrain_clearance_m;

@@ -1,6 +1,7 @@
 #include "riskplan/optimizer/trajectory_problem.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -23,6 +24,10 @@ constexpr double kSecondsPerHour = 3600.0;
 // kNearlyFeasible of zero still passes the exact checks of violations().
 constexpr double kGoalShare = 0.99;
 constexpr double kLimitInset = 1e-3;
+// Length of the smooth minimum over a primitive's clearance samples [cells]: it keeps at most
+// log(64) x 0.05 = 0.21 cell more than the closest sample needs (when all 64 are equally close),
+// and ~0.05 log(3) = 0.055 cell where a few samples are closest.
+constexpr double kSmoothMinCells = 0.05;
 
 double heading_error_rad(double a, double b) {
   return std::abs(wrap_pi(a - b));
@@ -180,6 +185,22 @@ const S& smaller(const S& a, const S& b) {
   return value_of(b) < value_of(a) ? b : a;
 }
 
+// Kreisselmeier-Steinhauser smooth minimum over a length l: m - l log sum exp(-(g_i - m) / l)
+// with m = min g_i. It lies in [m - l log(n), m], so a point where it is >= 0 keeps every
+// g_i >= 0, and it is smooth (C-infinity) where min is not.
+template <class S>
+S smooth_min(const std::vector<S>& g, double length) {
+  using std::exp;
+  using std::log;
+  double m = value_of(g.front());
+  for (const S& v : g)
+    m = std::min(m, value_of(v));
+  S sum(0.0);
+  for (const S& v : g)
+    sum += exp((v - m) * (-1.0 / length));
+  return m - length * log(sum);
+}
+
 template <class S>
 struct LocalState {
   S north{};
@@ -243,9 +264,10 @@ struct Pass {
   std::vector<S> goal;  // depend on the last primitive
   std::vector<S> clearance;
   std::vector<std::size_t> clearance_primitive;
-  std::vector<S> risk;             // uncorrected surrogate risk per primitive [per mission]
-  std::vector<S> duration;         // per primitive [s]
-  std::vector<LocalState<S>> end;  // end state per primitive
+  std::vector<S> risk;                    // uncorrected surrogate risk per primitive [per mission]
+  std::vector<S> duration;                // per primitive [s]
+  std::vector<LocalState<S>> end;         // end state per primitive
+  std::array<std::vector<S>, 3> scratch;  // one primitive's clearance samples per kind
 };
 
 struct ProblemKernel {
@@ -377,19 +399,42 @@ struct ProblemKernel {
     // of violations() looks every quarter cell.
     const double reach = std::max(o.clearance_m, problem.footprint_reach_m_ + 0.05 * cell);
     const std::size_t samples = problem.clearance_samples_[k];
+    const bool smooth = o.smooth_min_clearance;
+    std::vector<S>& blocked = out.scratch[0];
+    std::vector<S>& border = out.scratch[1];
+    std::vector<S>& terrain = out.scratch[2];
+    for (std::vector<S>& v : out.scratch)
+      v.clear();
     for (std::size_t i = 1; i <= samples; ++i) {
       const S tau = p.duration * static_cast<double>(i) / static_cast<double>(samples);
       const LocalState<S> st = state_at(s0, p, smaller(tau, p.duration));
-      auto add = [&](const S& value) {
-        out.clearance.push_back(value);
-        out.clearance_primitive.push_back(k);
-      };
-      add((field_clearance(problem.field_, st.north, st.east) - o.clearance_m) / cell);
+      blocked.push_back((field_clearance(problem.field_, st.north, st.east) - o.clearance_m) /
+                        cell);
       // Off the map is not safe: the footprint's reach stays inside it (issue 11 part 3).
-      add((field_border(problem.field_, st.north, st.east) - reach) / cell);
+      border.push_back((field_border(problem.field_, st.north, st.east) - reach) / cell);
       if (problem.floor_m_) {
         const S above = st.down * -1.0 - grid_bicubic(*problem.floor_m_, st.north, st.east);
-        add((above - o.terrain_clearance_m) / hscale - kLimitInset);
+        terrain.push_back((above - o.terrain_clearance_m) / hscale - kLimitInset);
+      }
+      if (!smooth) {  // one row per sample and kind
+        for (std::vector<S>* v : {&blocked, &border, &terrain}) {
+          if (!v->empty()) {
+            out.clearance.push_back(v->back());
+            out.clearance_primitive.push_back(k);
+            v->clear();
+          }
+        }
+      }
+    }
+    if (smooth) {
+      // One row per kind: a smooth minimum of the samples, never above the smallest, over a
+      // length of kSmoothMinCells cells (in each kind's scaled units).
+      const double lengths[3] = {kSmoothMinCells, kSmoothMinCells, kSmoothMinCells * cell / hscale};
+      for (std::size_t kind = 0; kind < 3; ++kind) {
+        if (out.scratch[kind].empty())
+          continue;
+        out.clearance.push_back(smooth_min(out.scratch[kind], lengths[kind]));
+        out.clearance_primitive.push_back(k);
       }
     }
     out.end.push_back(s1);
@@ -810,16 +855,22 @@ void TrajectoryProblem::add_constraint_names() {
   constraint_names_.push_back("goal altitude (below)");
   constraint_names_.push_back("goal altitude (above)");
   for (std::size_t k = 0; k < start_.size(); ++k) {
-    for (std::size_t i = 1; i <= clearance_samples_[k]; ++i) {
-      constraint_names_.push_back("primitive " + std::to_string(k) + " clearance at " +
-                                  std::to_string(i) + "/" + std::to_string(clearance_samples_[k]));
-      constraint_names_.push_back("primitive " + std::to_string(k) +
-                                  " footprint inside the map at " + std::to_string(i) + "/" +
-                                  std::to_string(clearance_samples_[k]));
+    const std::string p = "primitive " + std::to_string(k) + " ";
+    const std::string n = std::to_string(clearance_samples_[k]);
+    if (options_.smooth_min_clearance) {
+      const std::string of = " (smooth minimum of " + n + " samples)";
+      constraint_names_.push_back(p + "clearance" + of);
+      constraint_names_.push_back(p + "footprint inside the map" + of);
       if (floor_m_)
-        constraint_names_.push_back("primitive " + std::to_string(k) + " terrain clearance at " +
-                                    std::to_string(i) + "/" +
-                                    std::to_string(clearance_samples_[k]));
+        constraint_names_.push_back(p + "terrain clearance" + of);
+      continue;
+    }
+    for (std::size_t i = 1; i <= clearance_samples_[k]; ++i) {
+      const std::string at = " at " + std::to_string(i) + "/" + n;
+      constraint_names_.push_back(p + "clearance" + at);
+      constraint_names_.push_back(p + "footprint inside the map" + at);
+      if (floor_m_)
+        constraint_names_.push_back(p + "terrain clearance" + at);
     }
   }
   if (options_.risk_budget_per_mission || options_.risk_budget_per_h)

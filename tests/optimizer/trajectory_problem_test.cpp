@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nlp_test_scene.hpp"
@@ -245,11 +247,16 @@ TrajectoryGoal heading_goal(const Trajectory& t) {
 }
 
 TEST(TrajectoryProblemExactDerivatives, AgreeWithCentralDifferencesOnASmoothScene) {
-  for (const Vehicle& vehicle : {test::talon(), test::phantom()}) {
+  // Fixed wing and rotorcraft with the smooth-minimum clearance rows, and the fixed wing with
+  // one row per sample.
+  const std::vector<std::pair<Vehicle, bool>> cases = {
+      {test::talon(), true}, {test::phantom(), true}, {test::talon(), false}};
+  for (const auto& [vehicle, smooth_min] : cases) {
     SmoothScene smooth(vehicle);
     const Trajectory start = climbing_detour();
-    const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start),
-                              every_row_options());
+    TrajectoryProblemOptions options = every_row_options();
+    options.smooth_min_clearance = smooth_min;
+    const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start), options);
     const auto x = p.start_point();
     const ProblemDerivatives d = p.exact_derivatives(x);
     EXPECT_EQ(d.evaluations, 1u);
@@ -316,6 +323,43 @@ TEST_F(TrajectoryProblemTest, ExactDerivativesAgreeWithCentralDifferencesOnTheDl
   // track), jumps of order one per cell squared and cells of 20 m that error is ~1e-7 of an
   // order-one entry, within the 1e-5 relative to the largest entry.
   EXPECT_LT(worst, 1e-5 * largest);
+}
+
+TEST_F(TrajectoryProblemTest, SmoothMinimumClearanceRowsNeverExceedTheirClosestSample) {
+  const Trajectory start = climbing_detour();
+  TrajectoryProblemOptions per_sample = every_row_options();
+  per_sample.smooth_min_clearance = false;
+  const TrajectoryProblem a(field, blob.scene(), start, heading_goal(start), per_sample);
+  const TrajectoryProblem b(field, blob.scene(), start, heading_goal(start), every_row_options());
+  const auto x = a.start_point();
+  const ProblemValues va = a.evaluate(x);
+  const ProblemValues vb = b.evaluate(x);
+  EXPECT_EQ(va.objective, vb.objective);
+  EXPECT_LT(b.constraint_count(), a.constraint_count());
+  // For each primitive and kind, the smooth minimum lies in [min - 0.05 log(n), min] of the
+  // per-sample rows (in cells; 0.05 cell is its smoothing length).
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < b.constraint_count(); ++i) {
+    const std::string& name = b.constraint_name(i);
+    const auto open = name.find(" (smooth minimum of ");
+    if (open == std::string::npos)
+      continue;
+    const std::string prefix = name.substr(0, open) + " at ";
+    double smallest = std::numeric_limits<double>::infinity();
+    std::size_t samples = 0;
+    for (std::size_t j = 0; j < a.constraint_count(); ++j) {
+      if (a.constraint_name(j).rfind(prefix, 0) == 0) {
+        smallest = std::min(smallest, va.constraints[j]);
+        ++samples;
+      }
+    }
+    ASSERT_GT(samples, 1u) << name;
+    EXPECT_LE(vb.constraints[i], smallest) << name;
+    EXPECT_GE(vb.constraints[i], smallest - 0.05 * std::log(static_cast<double>(samples)) - 1e-12)
+        << name;  // 1e-12: rounding of the log-sum-exp
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2 * start.size());  // clearance and footprint rows (no terrain layer)
 }
 
 }  // namespace

@@ -25,3 +25,8 @@ add_executable(lattice_bench lattice_bench.cpp)
 target_link_libraries(lattice_bench PRIVATE riskplan_build_flags riskplan::optimizer riskplan::missions)
 add_executable(nlp_bench nlp_bench.cpp)
 target_link_libraries(nlp_bench PRIVATE riskplan_build_flags riskplan::optimizer riskplan::missions)
+
+# End-to-end planning of the examples, NLP derivatives exact against central differences
+# (issue 14).
+add_executable(plan_bench plan_bench.cpp)
+target_link_libraries(plan_bench PRIVATE riskplan_build_flags riskplan::api)

@@ -49,6 +49,8 @@ struct NlpSummary {
   bool converged = false;       ///< the backend reports success
   std::size_t iterations = 0;   ///< solver iterations
   std::size_t evaluations = 0;  ///< evaluations of (f, g), finite differences included
+  std::size_t variables = 0;    ///< size of the NLP the backend solved
+  std::size_t constraints = 0;
   double seconds = 0.0;
   double start_objective = 0.0;  ///< scaled surrogate objective at the start
   double final_objective = 0.0;  ///< scaled surrogate objective at the returned point

@@ -41,6 +41,9 @@ struct PlanOptions {
   /// NLP backend for the refinement ("nlopt", "nlopt-cobyla", "ipopt"), or "none".
   std::string solver = "none";
   NlpOptions nlp;
+  /// TrajectoryProblemOptions::smooth_min_clearance of the NLP (false: one clearance row per
+  /// sample, the form before issue 14, for benchmarks).
+  bool smooth_min_clearance = true;
   std::size_t max_expansions = 20'000'000;  ///< lattice states expanded before giving up
   /// Throws InputError naming the field.
   void validate() const;

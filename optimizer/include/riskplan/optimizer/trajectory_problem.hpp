@@ -73,6 +73,12 @@ struct TrajectoryProblemOptions {
   /// cell and interpolated C1 (when the scene has either layer), and an exact check of the
   /// result (violations()).
   double terrain_clearance_m = 0.0;
+  /// Clearance constraints (blocked cells, the footprint inside the map, terrain) as one row per
+  /// primitive and kind, a smooth minimum of its samples that never exceeds the smallest (so
+  /// every sample still keeps its clearance; it asks for up to 0.21 cell more than the closest
+  /// sample needs): 3 rows per primitive instead of 3 per sample, which makes the dense SLSQP
+  /// subproblem many times cheaper (issue 14). false: one row per sample (the form before).
+  bool smooth_min_clearance = true;
   /// Gauss-Legendre nodes per primitive; 0: one per cell of the start primitive's ground length,
   /// within [4, 24]. Fixed for the whole solve so the objective stays smooth.
   std::size_t quadrature_points = 0;

@@ -1,0 +1,92 @@
+// plan_bench: `mission-planner plan <mission> --method dla` as the CLI runs it (lattice, then the
+// NLP refinement with the CLI's 100 iterations per round), once per NLP backend and derivative
+// mode, so that the figures before and after issue 14 part 1 come from the same run: central
+// differences (the derivatives before it, NlpDerivatives::central_differences) against the exact
+// derivatives. Prints one line per run: wall time of the whole plan and of the NLP, NLP rounds,
+// iterations and evaluations of (f, g), the problem's size, its status, and the exact risk of the
+// returned route (the evaluator's, as `plan` reports it). Goal (issue 14): under 2 s for the
+// city crossing with both backends, Ipopt within 2x of NLopt, the exact risk no worse than with
+// central differences.
+//
+// Usage: plan_bench [--exact-only] [--solver nlopt|ipopt] [--nlp-iterations N] [mission.yaml ...]
+//   (default missions/examples/city_crossing.yaml and missions/examples/coastal_town.yaml, run
+//   from the repository root, both solvers, 100 iterations per round as the CLI; --exact-only
+//   skips the slow central-difference runs)
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "riskplan/api/api.hpp"
+#include "riskplan/api/plan.hpp"
+#include "riskplan/optimizer/plan_pipeline.hpp"
+
+namespace {
+
+using namespace riskplan;
+
+const char* mode_name(NlpDerivatives d) {
+  return d == NlpDerivatives::exact ? "after (exact)" : "before (central-diff)";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool exact_only = false;
+  std::vector<std::string> files;
+  std::vector<std::string> solvers = {"nlopt", "ipopt"};
+  std::size_t iterations = 100;  // the CLI's --nlp-iterations default
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--exact-only") == 0) {
+      exact_only = true;
+    } else if (std::strcmp(argv[i], "--solver") == 0 && i + 1 < argc) {
+      solvers = {argv[++i]};
+    } else if (std::strcmp(argv[i], "--nlp-iterations") == 0 && i + 1 < argc) {
+      iterations = static_cast<std::size_t>(std::max(1, std::atoi(argv[++i])));
+    } else {
+      files.emplace_back(argv[i]);
+    }
+  }
+  if (files.empty())
+    files = {"missions/examples/city_crossing.yaml", "missions/examples/coastal_town.yaml"};
+  std::vector<NlpDerivatives> modes = {NlpDerivatives::exact};
+  if (!exact_only)
+    modes.insert(modes.begin(), NlpDerivatives::central_differences);
+  for (const std::string& file : files) {
+    const Mission mission = api::load(file);
+    const auto evaluator = api::make_evaluator(mission, api::EvaluationOptions{});
+    const RiskScene scene = api::scene_of(mission);
+    const PlanPipeline pipeline(*evaluator, scene, api::planning_problem(mission),
+                                api::planner_map(*evaluator));
+    for (const std::string& solver : solvers) {
+      for (NlpDerivatives mode : modes) {
+        PlanOptions options;
+        options.solver = solver;
+        options.lambda_per_s = mission.planning.lambda_per_s;
+        options.nlp.max_iterations = iterations;
+        options.nlp.derivatives = mode;
+        options.smooth_min_clearance = mode == NlpDerivatives::exact;
+        const auto t0 = std::chrono::steady_clock::now();
+        const PlanResult r = pipeline.plan(options);
+        const double seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const NlpSummary& s = r.refinement ? r.refinement->summary : NlpSummary{};
+        std::printf(
+            "plan_bench %s dla %-6s %-21s: plan %.2f s (goal < 2 s), nlp %.2f s, rounds %zu, "
+            "iterations %zu, evaluations %zu, variables %zu, constraints %zu, status %s, exact "
+            "risk %.6g per mission (lattice %.6g)%s\n",
+            file.c_str(), solver.c_str(), mode_name(mode), seconds, s.seconds,
+            r.refinement ? r.refinement->rounds : 0, s.iterations, s.evaluations, s.variables,
+            s.constraints, s.status.c_str(), r.risk.fatalities_per_mission,
+            r.lattice.risk_per_mission,
+            r.refinement && r.refinement->improved ? "" : " (NLP result not kept)");
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}
