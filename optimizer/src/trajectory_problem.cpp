@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <limits>
 
 #include <optional>
@@ -69,9 +71,29 @@ namespace detail {
 // 12 local directions for exact local derivatives; the single-shooting Jacobian then follows by
 // the chain rule through ds_k/dx (dense_jacobian), a sparse form reads them directly.
 using LocalDual = Dual<12>;
+// Scales of the multiple-shooting state variables (physical = scaled x scale): north and east
+// [m], down [m], heading [rad], of the order one unit of a primitive's variables moves its end.
+constexpr double kStateScale[4] = {20.0, 20.0, 2.0, 0.1};
 constexpr std::size_t kStateDir = 0;  // s_k: north, east, down, heading
 constexpr std::size_t kOwnDir = 4;    // x of primitive k
 constexpr std::size_t kPrevDir = 8;   // x of primitive k - 1
+
+// Which of the 12 local directions a row may depend on (its sparsity structure in the
+// multiple-shooting form): bit i for direction i.
+using Mask = std::uint16_t;
+constexpr Mask bits(std::initializer_list<std::size_t> dirs) {
+  Mask m = 0;
+  for (std::size_t d : dirs)
+    m = static_cast<Mask>(m | (1u << d));
+  return m;
+}
+constexpr Mask kNorth = bits({0}), kEast = bits({1}), kDown = bits({2}), kHeading = bits({3});
+constexpr Mask kV = bits({4}), kClimb = bits({5}), kTurn = bits({6}), kT = bits({7});
+constexpr Mask kPrevV = bits({8}), kPrevTurn = bits({10}), kPrevT = bits({11});
+// A position along the primitive: the start position and heading, and everything but the start
+// altitude (the ground speed depends on the climb rate).
+constexpr Mask kTrack = kNorth | kEast | kHeading | kV | kClimb | kTurn | kT;
+constexpr Mask kLocal = kTrack | kDown;  // every own direction
 
 template <class S>
 S seeded(double value, std::size_t direction) {
@@ -261,20 +283,28 @@ template <class S>
 struct Pass {
   std::vector<S> flight;  // the per-primitive constraints of every primitive, in order
   std::vector<std::size_t> flight_primitive;
+  std::vector<Mask> flight_mask;
   std::vector<S> goal;  // depend on the last primitive
+  std::vector<Mask> goal_mask;
   std::vector<S> clearance;
   std::vector<std::size_t> clearance_primitive;
-  std::vector<S> risk;                    // uncorrected surrogate risk per primitive [per mission]
-  std::vector<S> duration;                // per primitive [s]
+  std::vector<Mask> clearance_mask;
+  std::vector<S> end_heading;  // unwrapped end heading per primitive (start heading + chidot dt)
+  std::vector<S> risk;         // uncorrected surrogate risk per primitive [per mission]
+  std::vector<S> duration;     // per primitive [s]
   std::vector<LocalState<S>> end;         // end state per primitive
   std::array<std::vector<S>, 3> scratch;  // one primitive's clearance samples per kind
 };
 
 struct ProblemKernel {
-  // One pass over the primitives; the start state of primitive k is the value of the end of
-  // primitive k - 1 (single shooting).
+  // One pass over the primitives. Single shooting (states == nullptr): the start state of
+  // primitive k is the value of the end of primitive k - 1 (heading wrapped, as Trajectory
+  // does), seeded as the physical state. Multiple shooting: the start states of primitives
+  // 1 .. N-1 are variables, `states` points at their scaled values (north, east, down, heading
+  // each), seeded as those scaled variables.
   template <class S>
-  static void run(const TrajectoryProblem& problem, const std::vector<double>& x, Pass<S>& out) {
+  static void run(const TrajectoryProblem& problem, const std::vector<double>& x, Pass<S>& out,
+                  const double* states = nullptr) {
     const std::size_t n_primitives = problem.start_.size();
     for (std::size_t j = 0; j < x.size(); ++j)
       require_finite(x[j], "trajectory problem variable " + std::to_string(j));
@@ -285,9 +315,17 @@ struct ProblemKernel {
                              pose.position_ned_m.z(), wrap_pi(pose.heading_rad)};
     LocalPrimitive<S> previous;
     for (std::size_t k = 0; k < n_primitives; ++k) {
-      LocalState<S> s0{seeded<S>(start.north, kStateDir), seeded<S>(start.east, kStateDir + 1),
-                       seeded<S>(start.down, kStateDir + 2),
-                       seeded<S>(start.heading, kStateDir + 3)};
+      LocalState<S> s0;
+      if (states && k > 0) {
+        const double* z = states + 4 * (k - 1);
+        s0 = {seeded<S>(z[0], kStateDir) * kStateScale[0],
+              seeded<S>(z[1], kStateDir + 1) * kStateScale[1],
+              seeded<S>(z[2], kStateDir + 2) * kStateScale[2],
+              seeded<S>(z[3], kStateDir + 3) * kStateScale[3]};
+      } else {
+        s0 = {seeded<S>(start.north, kStateDir), seeded<S>(start.east, kStateDir + 1),
+              seeded<S>(start.down, kStateDir + 2), seeded<S>(start.heading, kStateDir + 3)};
+      }
       const LocalPrimitive<S> p =
           local_primitive<S>(x.data() + 4 * k, problem.scale_.data() + 4 * k, kOwnDir);
       if (k > 0) {
@@ -312,9 +350,10 @@ struct ProblemKernel {
     const bool fixed = v.type == VehicleType::fixed_wing;
     const double hscale = o.max_altitude_m - o.min_altitude_m;
     const LocalState<S> s1 = state_at(s0, p, p.duration);
-    auto push = [&](const S& value) {
+    auto push = [&](const S& value, Mask mask) {
       out.flight.push_back(value);
       out.flight_primitive.push_back(k);
+      out.flight_mask.push_back(mask);
     };
     // Feasibility (000 eqs 5-7) at the density of the primitive's highest point, as
     // check_feasibility(trajectory) takes it.
@@ -325,7 +364,9 @@ struct ProblemKernel {
         throw InputError("trajectory problem: primitive " + std::to_string(k) + " " + what +
                          " margin is " + format_exact(value_of(value)));
       }
-      push(value / limit - kLimitInset);
+      // The performance depends on V, hdot, chidot and the density at the highest altitude,
+      // max(h, h + hdot dt).
+      push(value / limit - kLimitInset, kDown | kV | kClimb | kTurn | kT);
     };
     const double reserve_w = o.limits.power_reserve_fraction * v.max_power_w;
     if (fixed) {
@@ -344,20 +385,24 @@ struct ProblemKernel {
       const RotorcraftPerformance<S> f =
           rotorcraft_performance(p.airspeed, p.climb, p.turn, rho, v, o.gravity_mps2);
       margin((v.max_power_w - f.power_required_w) - reserve_w, v.max_power_w, "power");
-      margin(v.rotorcraft.max_speed_mps - p.airspeed, v.rotorcraft.max_speed_mps, "airspeed");
+      if (!std::isfinite(value_of(p.airspeed)))
+        throw InputError("trajectory problem: primitive " + std::to_string(k) +
+                         " airspeed margin is " + format_exact(value_of(p.airspeed)));
+      push((v.rotorcraft.max_speed_mps - p.airspeed) / v.rotorcraft.max_speed_mps - kLimitInset,
+           kV);
     }
-    push((p.raw_airspeed - p.raw_climb) / v.cruise_speed_mps);
-    push((p.raw_airspeed + p.raw_climb) / v.cruise_speed_mps);
+    push((p.raw_airspeed - p.raw_climb) / v.cruise_speed_mps, kV | kClimb);
+    push((p.raw_airspeed + p.raw_climb) / v.cruise_speed_mps, kV | kClimb);
     const S h = s1.down * -1.0;
-    push((h - o.min_altitude_m) / hscale - kLimitInset);
-    push((o.max_altitude_m - h) / hscale - kLimitInset);
+    push((h - o.min_altitude_m) / hscale - kLimitInset, kDown | kClimb | kT);
+    push((o.max_altitude_m - h) / hscale - kLimitInset, kDown | kClimb | kT);
     const FlightLimits& lim = o.limits;
     if (fixed) {
       const double g = o.gravity_mps2;
       const double tan_max = std::tan(lim.max_bank_deg * kPi / 180.0);
       const S lateral = p.airspeed * p.turn / g;
-      push((tan_max - lateral) / tan_max - kLimitInset);
-      push((tan_max + lateral) / tan_max - kLimitInset);
+      push((tan_max - lateral) / tan_max - kLimitInset, kV | kTurn);
+      push((tan_max + lateral) / tan_max - kLimitInset, kV | kTurn);
       // Roll from the previous primitive's bank (wings level before the first) within the
       // transition time (FlightLimits::max_roll_rate_deg_s, roll_transition_s).
       const S bank_before = before ? atan(before->airspeed * before->turn / g) : S(0.0);
@@ -366,14 +411,16 @@ struct ProblemKernel {
       const S allowed = lim.max_roll_rate_deg_s * kPi / 180.0 * window;
       const S step = atan(p.airspeed * p.turn / g) - bank_before;
       const double roll_scale = lim.max_roll_rate_deg_s * kPi / 180.0;
-      push((allowed - step) / roll_scale - kLimitInset);
-      push((allowed + step) / roll_scale - kLimitInset);
+      const Mask roll = kV | kTurn | kT | kPrevV | kPrevTurn | kPrevT;
+      push((allowed - step) / roll_scale - kLimitInset, roll);
+      push((allowed + step) / roll_scale - kLimitInset, roll);
     }
     if (before) {
       const S allowed = lim.max_accel_mps2 * smaller(before->duration, p.duration);
       const S step = p.airspeed - before->airspeed;
-      push((allowed - step) / lim.max_accel_mps2 - kLimitInset);
-      push((allowed + step) / lim.max_accel_mps2 - kLimitInset);
+      const Mask accel = kV | kT | kPrevV | kPrevT;
+      push((allowed - step) / lim.max_accel_mps2 - kLimitInset, accel);
+      push((allowed + step) / lim.max_accel_mps2 - kLimitInset, accel);
     }
 
     // Surrogate risk: the field at the footprint's centre (offset ahead along the heading),
@@ -421,6 +468,7 @@ struct ProblemKernel {
           if (!v->empty()) {
             out.clearance.push_back(v->back());
             out.clearance_primitive.push_back(k);
+            out.clearance_mask.push_back(v == &terrain ? kLocal : kTrack);
             v->clear();
           }
         }
@@ -435,9 +483,11 @@ struct ProblemKernel {
           continue;
         out.clearance.push_back(smooth_min(out.scratch[kind], lengths[kind]));
         out.clearance_primitive.push_back(k);
+        out.clearance_mask.push_back(kind == 2 ? kLocal : kTrack);
       }
     }
     out.end.push_back(s1);
+    out.end_heading.push_back(s0.heading + p.turn * p.duration);
   }
 
   // Goal: the inscribed square of the position disc and linear heading/altitude bands, all at
@@ -454,6 +504,8 @@ struct ProblemKernel {
     for (const S* miss : {&miss_n, &miss_e}) {
       out.goal.push_back((half_side - *miss) / tol);
       out.goal.push_back((half_side + *miss) / tol);
+      const Mask m = (miss == &miss_n ? kNorth : kEast) | kHeading | kV | kClimb | kTurn | kT;
+      out.goal_mask.insert(out.goal_mask.end(), 2, m);
     }
     if (goal.heading_tolerance_rad) {
       const double htol = kGoalShare * *goal.heading_tolerance_rad;
@@ -461,11 +513,13 @@ struct ProblemKernel {
       const S miss = with_value(raw, wrap_pi(value_of(raw)));
       out.goal.push_back((htol - miss) / htol);
       out.goal.push_back((htol + miss) / htol);
+      out.goal_mask.insert(out.goal_mask.end(), 2, kHeading | kTurn | kT);
     }
     const double atol = kGoalShare * goal.altitude_tolerance_m;
     const S dh = end.down * -1.0 - (-goal.position_ned_m.z());
     out.goal.push_back((atol - dh) / atol);
     out.goal.push_back((atol + dh) / atol);
+    out.goal_mask.insert(out.goal_mask.end(), 2, kDown | kClimb | kT);
   }
 
   // The risk (with the corrections) and the duration as evaluate() sums them.
@@ -595,6 +649,179 @@ struct ProblemKernel {
     }
     if (budget)
       out.values.constraints.push_back(budget->v);
+    return out;
+  }
+
+  // ---- Multiple shooting (SparseTrajectoryProblem) ----
+  // Variables: the 4 N scaled primitive variables, then the scaled start states of primitives
+  // 1 .. N-1 (4 each). Rows: those of the single-shooting form in its order, then for
+  // k = 0 .. N-2 the continuity rows z_(k+1),i - end_k,i / scale_i = 0 (north, east, down,
+  // unwrapped heading).
+
+  // Column of local direction `dir` of primitive k, or none (the fixed start state, or the
+  // previous primitive of the first).
+  static std::optional<std::size_t> column(std::size_t n_primitives, std::size_t k,
+                                           std::size_t dir) {
+    if (dir < kOwnDir)
+      return k == 0 ? std::nullopt
+                    : std::optional<std::size_t>(4 * n_primitives + 4 * (k - 1) + dir);
+    if (dir < kPrevDir)
+      return 4 * k + (dir - kOwnDir);
+    return k == 0 ? std::nullopt : std::optional<std::size_t>(4 * (k - 1) + (dir - kPrevDir));
+  }
+
+  // Where each Jacobian entry's value comes from (SparseEntry::source); index: row: the row;
+  // budget: the primitive; continuity and identity: 4 k + component.
+  struct Source {
+    static constexpr std::size_t row = 0, budget = 1, continuity = 2, identity = 3;
+  };
+  using Entry = SparseEntry;
+
+  static constexpr Mask kContinuityMask[4] = {kNorth | kHeading | kV | kClimb | kTurn | kT,
+                                              kEast | kHeading | kV | kClimb | kTurn | kT,
+                                              kDown | kClimb | kT, kHeading | kTurn | kT};
+
+  static std::vector<Entry> sparse_structure(const TrajectoryProblem& problem) {
+    const std::size_t n_primitives = problem.start_.size();
+    Pass<double> pass;
+    run(problem, problem.start_point(), pass);       // the rows and their masks (values unused)
+    std::vector<std::pair<std::size_t, Mask>> rows;  // (primitive, mask) per row
+    for (std::size_t r = 0; r < pass.flight.size(); ++r)
+      rows.emplace_back(pass.flight_primitive[r], pass.flight_mask[r]);
+    for (Mask m : pass.goal_mask)
+      rows.emplace_back(n_primitives - 1, m);
+    for (std::size_t r = 0; r < pass.clearance.size(); ++r)
+      rows.emplace_back(pass.clearance_primitive[r], pass.clearance_mask[r]);
+    std::vector<Entry> out;
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      for (std::size_t dir = 0; dir < 12; ++dir) {
+        if (!(rows[r].second & (1u << dir)))
+          continue;
+        if (const auto c = column(n_primitives, rows[r].first, dir))
+          out.push_back({r, *c, Source::row, r, dir});
+      }
+    }
+    std::size_t row = rows.size();
+    if (problem.options_.risk_budget_per_mission || problem.options_.risk_budget_per_h) {
+      for (std::size_t k = 0; k < n_primitives; ++k) {
+        for (std::size_t dir = 0; dir < kPrevDir; ++dir) {
+          if (const auto c = column(n_primitives, k, dir))
+            out.push_back({row, *c, Source::budget, k, dir});
+        }
+      }
+      ++row;
+    }
+    for (std::size_t k = 0; k + 1 < n_primitives; ++k) {
+      for (std::size_t i = 0; i < 4; ++i, ++row) {
+        out.push_back({row, 4 * n_primitives + 4 * k + i, Source::identity, 4 * k + i, 0});
+        for (std::size_t dir = 0; dir < kPrevDir; ++dir) {
+          if (!(kContinuityMask[i] & (1u << dir)))
+            continue;
+          if (const auto c = column(n_primitives, k, dir))
+            out.push_back({row, *c, Source::continuity, 4 * k + i, dir});
+        }
+      }
+    }
+    return out;
+  }
+
+  template <class S>
+  static S end_component(const Pass<S>& pass, std::size_t k, std::size_t i) {
+    const LocalState<S>& e = pass.end[k];
+    return i == 0 ? e.north : i == 1 ? e.east : i == 2 ? e.down : pass.end_heading[k];
+  }
+
+  // Values of the multiple-shooting form at x (primitive variables, then states).
+  template <class S>
+  static void sparse_pass(const TrajectoryProblem& problem, const std::vector<double>& x,
+                          Pass<S>& pass, ProblemValues& values) {
+    const std::size_t n_primitives = problem.start_.size();
+    const std::size_t n = 4 * n_primitives;
+    if (x.size() != n + 4 * (n_primitives - 1)) {
+      throw InputError("sparse trajectory problem: " + std::to_string(x.size()) +
+                       " variables given, " + std::to_string(n + 4 * (n_primitives - 1)) +
+                       " expected");
+    }
+    for (std::size_t j = n; j < x.size(); ++j)
+      require_finite(x[j], "sparse trajectory problem state variable " + std::to_string(j));
+    const std::vector<double> primitives(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n));
+    run(problem, primitives, pass, x.data() + n);
+    values.constraints.clear();
+    for (const auto* rows : {&pass.flight, &pass.goal, &pass.clearance}) {
+      for (const S& g : *rows)
+        values.constraints.push_back(value_of(g));
+    }
+    const auto [risk, duration] = totals(problem, pass);
+    if (const auto b = budget_margin(problem, risk, duration))
+      values.constraints.push_back(value_of(*b));
+    for (std::size_t k = 0; k + 1 < n_primitives; ++k) {
+      for (std::size_t i = 0; i < 4; ++i)
+        values.constraints.push_back(x[n + 4 * k + i] -
+                                     value_of(end_component(pass, k, i)) / kStateScale[i]);
+    }
+    values.objective = (value_of(risk) + problem.options_.lambda_per_s * value_of(duration)) /
+                       problem.objective_scale_;
+  }
+
+  static SparseDerivatives sparse_derivatives(const TrajectoryProblem& problem,
+                                              const std::vector<Entry>& structure,
+                                              const std::vector<double>& x) {
+    Pass<LocalDual> pass;
+    SparseDerivatives out;
+    sparse_pass(problem, x, pass, out.values);
+    out.evaluations = 1;
+    const std::size_t n_primitives = problem.start_.size();
+    std::vector<const LocalDual*> rows;
+    for (const auto* list : {&pass.flight, &pass.goal, &pass.clearance}) {
+      for (const LocalDual& g : *list)
+        rows.push_back(&g);
+    }
+    std::vector<LocalDual> budget_parts;
+    if (problem.options_.risk_budget_per_mission || problem.options_.risk_budget_per_h) {
+      for (std::size_t k = 0; k < n_primitives; ++k)
+        budget_parts.push_back(budget_margin(problem, pass.risk[k], pass.duration[k]).value());
+    }
+    out.jacobian_values.reserve(structure.size());
+    for (const Entry& e : structure) {
+      if (e.source == Source::row)
+        out.jacobian_values.push_back(rows[e.index]->d[e.dir]);
+      else if (e.source == Source::budget)
+        out.jacobian_values.push_back(budget_parts[e.index].d[e.dir]);
+      else if (e.source == Source::identity)
+        out.jacobian_values.push_back(1.0);
+      else
+        out.jacobian_values.push_back(-end_component(pass, e.index / 4, e.index % 4).d[e.dir] /
+                                      kStateScale[e.index % 4]);
+    }
+    out.objective_gradient.assign(x.size(), 0.0);
+    const double lambda = problem.options_.lambda_per_s;
+    for (std::size_t k = 0; k < n_primitives; ++k) {
+      const LocalDual part = (pass.risk[k] + lambda * pass.duration[k]) / problem.objective_scale_;
+      for (std::size_t dir = 0; dir < kPrevDir; ++dir) {
+        if (const auto c = column(n_primitives, k, dir))
+          out.objective_gradient[*c] += part.d[dir];
+      }
+    }
+    return out;
+  }
+
+  // The states the primitive variables x fly through (start of primitives 1 .. N-1), scaled,
+  // the heading unwrapped.
+  static std::vector<double> states_of(const TrajectoryProblem& problem,
+                                       const std::vector<double>& x) {
+    Pass<double> pass;
+    run(problem, x, pass);
+    std::vector<double> out;
+    double heading = wrap_pi(problem.start_.start().heading_rad);
+    for (std::size_t k = 0; k + 1 < pass.end.size(); ++k) {
+      // The single-shooting pass wraps each start heading; the turn of primitive k is its end
+      // heading less its start heading.
+      const double start_heading = k == 0 ? heading : pass.end[k - 1].heading;
+      heading += pass.end_heading[k] - start_heading;
+      const LocalState<double>& e = pass.end[k];
+      out.insert(out.end(), {e.north / kStateScale[0], e.east / kStateScale[1],
+                             e.down / kStateScale[2], heading / kStateScale[3]});
+    }
     return out;
   }
 };
@@ -972,6 +1199,52 @@ ProblemValues TrajectoryProblem::evaluate(const std::vector<double>& x) const {
                      std::to_string(variable_count()) + " expected");
   }
   return detail::ProblemKernel::values(*this, x);
+}
+
+SparseTrajectoryProblem::SparseTrajectoryProblem(const TrajectoryProblem& problem)
+    : problem_(problem),
+      lower_(problem.lower_bounds()),
+      upper_(problem.upper_bounds()),
+      structure_(detail::ProblemKernel::sparse_structure(problem)) {
+  const std::size_t states = equality_count();
+  lower_.resize(lower_.size() + states, -std::numeric_limits<double>::infinity());
+  upper_.resize(upper_.size() + states, std::numeric_limits<double>::infinity());
+  for (const detail::SparseEntry& e : structure_) {
+    rows_.push_back(e.row);
+    cols_.push_back(e.col);
+  }
+}
+
+std::size_t SparseTrajectoryProblem::constraint_count() const {
+  return problem_.constraint_count() + equality_count();
+}
+
+std::vector<double> SparseTrajectoryProblem::start_point() const {
+  std::vector<double> x = problem_.start_point();
+  const std::vector<double> states = detail::ProblemKernel::states_of(problem_, x);
+  x.insert(x.end(), states.begin(), states.end());
+  return x;
+}
+
+ProblemValues SparseTrajectoryProblem::evaluate(const std::vector<double>& x) const {
+  detail::Pass<double> pass;
+  ProblemValues out;
+  detail::ProblemKernel::sparse_pass(problem_, x, pass, out);
+  return out;
+}
+
+SparseDerivatives SparseTrajectoryProblem::derivatives(const std::vector<double>& x) const {
+  return detail::ProblemKernel::sparse_derivatives(problem_, structure_, x);
+}
+
+std::vector<double> SparseTrajectoryProblem::primitive_variables(
+    const std::vector<double>& x) const {
+  if (x.size() != variable_count()) {
+    throw InputError("sparse trajectory problem: " + std::to_string(x.size()) +
+                     " variables given, " + std::to_string(variable_count()) + " expected");
+  }
+  return std::vector<double>(x.begin(),
+                             x.begin() + static_cast<std::ptrdiff_t>(problem_.variable_count()));
 }
 
 ProblemDerivatives TrajectoryProblem::exact_derivatives(const std::vector<double>& x) const {

@@ -362,5 +362,77 @@ TEST_F(TrajectoryProblemTest, SmoothMinimumClearanceRowsNeverExceedTheirClosestS
   EXPECT_EQ(checked, 2 * start.size());  // clearance and footprint rows (no terrain layer)
 }
 
+TEST(SparseTrajectoryProblem, StartsOnTheSingleShootingStartWithContinuityHolding) {
+  SmoothScene smooth(test::talon());
+  const Trajectory start = climbing_detour();
+  const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start),
+                            every_row_options());
+  const SparseTrajectoryProblem s(p);
+  ASSERT_EQ(s.variable_count(), p.variable_count() + 4 * (start.size() - 1));
+  ASSERT_EQ(s.constraint_count(), p.constraint_count() + s.equality_count());
+  const auto x = s.start_point();
+  EXPECT_EQ(s.primitive_variables(x), p.start_point());
+  const ProblemValues sv = s.evaluate(x);
+  const ProblemValues pv = p.evaluate(p.start_point());
+  // The states carry the single-shooting positions; only the unwrapped heading rounds
+  // differently (a few ulps of a few radians, moving positions by ~1e-12 m).
+  EXPECT_NEAR(sv.objective, pv.objective, 1e-12);
+  for (std::size_t i = 0; i < p.constraint_count(); ++i)
+    EXPECT_NEAR(sv.constraints[i], pv.constraints[i], 1e-9) << p.constraint_name(i);
+  for (std::size_t i = p.constraint_count(); i < s.constraint_count(); ++i)
+    EXPECT_NEAR(sv.constraints[i], 0.0, 1e-9) << "continuity row " << i;
+  EXPECT_THROW(s.evaluate(p.start_point()), InputError);  // the primitive variables alone
+}
+
+TEST(SparseTrajectoryProblem, SparseDerivativesAgreeWithCentralDifferencesAndCoverEveryEntry) {
+  const std::vector<std::pair<Vehicle, bool>> cases = {{test::talon(), true},
+                                                       {test::phantom(), false}};
+  for (const auto& [vehicle, smooth_min] : cases) {
+    SmoothScene smooth(vehicle);
+    const Trajectory start = climbing_detour();
+    TrajectoryProblemOptions options = every_row_options();
+    options.smooth_min_clearance = smooth_min;
+    const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start), options);
+    const SparseTrajectoryProblem s(p);
+    auto x = s.start_point();
+    for (std::size_t j = p.variable_count(); j < x.size(); ++j)
+      x[j] += 0.01 * std::sin(static_cast<double>(j));  // off continuity: the rows are nonzero
+    const SparseDerivatives d = s.derivatives(x);
+    const ProblemValues v = s.evaluate(x);
+    EXPECT_EQ(d.values.objective, v.objective);
+    EXPECT_EQ(d.values.constraints, v.constraints);
+    const std::size_t n = s.variable_count();
+    const std::size_t m = s.constraint_count();
+    ASSERT_EQ(d.jacobian_values.size(), s.jacobian_rows().size());
+    // Sparse: a row depends on at most 12 local directions, the budget row on 8 per primitive.
+    EXPECT_LE(d.jacobian_values.size(), 12 * m + 8 * start.size());
+    std::vector<double> dense(m * n, 0.0);
+    for (std::size_t e = 0; e < d.jacobian_values.size(); ++e)
+      dense[s.jacobian_rows()[e] * n + s.jacobian_cols()[e]] += d.jacobian_values[e];
+    // Richardson central differences with h = 1e-3 as in the single-shooting test above; an
+    // entry missing from the structure shows up as a nonzero reference against a zero.
+    const double h = 1e-3;
+    for (std::size_t j = 0; j < n; ++j) {
+      auto at = [&](double step) {
+        auto y = x;
+        y[j] += step;
+        return s.evaluate(y);
+      };
+      const ProblemValues a1 = at(h), b1 = at(-h), a2 = at(0.5 * h), b2 = at(-0.5 * h);
+      auto ref = [&](double fa1, double fb1, double fa2, double fb2) {
+        return (4.0 * (fa2 - fb2) / h - (fa1 - fb1) / (2 * h)) / 3.0;
+      };
+      const double df = ref(a1.objective, b1.objective, a2.objective, b2.objective);
+      EXPECT_NEAR(d.objective_gradient[j], df, 1e-5 * std::abs(df) + 1e-9) << "df/dx_" << j;
+      for (std::size_t i = 0; i < m; ++i) {
+        const double r =
+            ref(a1.constraints[i], b1.constraints[i], a2.constraints[i], b2.constraints[i]);
+        EXPECT_NEAR(dense[i * n + j], r, 1e-5 * std::abs(r) + 1e-9)
+            << vehicle.name << ": row " << i << " / x_" << j;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace riskplan

@@ -44,7 +44,15 @@ namespace riskplan {
 
 namespace detail {
 struct ProblemKernel;
-}
+/// One entry of SparseTrajectoryProblem's Jacobian and where its value comes from (internal).
+struct SparseEntry {
+  std::size_t row = 0;
+  std::size_t col = 0;
+  std::size_t source = 0;  // row, budget, continuity or identity
+  std::size_t index = 0;
+  std::size_t dir = 0;
+};
+}  // namespace detail
 
 /// Where the path must end.
 struct TrajectoryGoal {
@@ -209,6 +217,67 @@ class TrajectoryProblem {
   std::vector<std::vector<double>> weights_;
   double objective_scale_ = 1.0;
   std::vector<std::string> constraint_names_;
+};
+
+/// Values with the sparse derivatives of SparseTrajectoryProblem.
+struct SparseDerivatives {
+  ProblemValues values;
+  std::vector<double> objective_gradient;  ///< df/dx, one entry per variable
+  /// dg/dx at the entries (jacobian_rows()[e], jacobian_cols()[e]), in that order.
+  std::vector<double> jacobian_values;
+  std::size_t evaluations = 0;  ///< evaluations of (f, g) it took (1)
+};
+
+/// The trajectory NLP in multiple-shooting form (issue 14 part 2), for a sparse solver (Ipopt).
+/// In the single-shooting form a change to one primitive moves every later position, so its
+/// Jacobian is dense; here the start state of every primitive but the first is a variable too
+/// (north, east, down [m] over 20, 20, 2 and the unwrapped heading [rad] over 0.1), so every
+/// row of the problem depends only on one primitive's start state and variables (and the
+/// previous primitive's for the roll-rate and acceleration limits), and continuity rows
+/// state_(k+1) - end_k = 0 (scaled like the states) tie the primitives together.
+///
+/// Variables: the 4 N scaled primitive variables of TrajectoryProblem (same order and bounds),
+/// then 4 (N - 1) state variables (unbounded). Rows: the TrajectoryProblem's rows in its order
+/// (>= 0), then the 4 (N - 1) continuity rows (= 0). Where the continuity rows hold, every
+/// value equals the TrajectoryProblem's at the primitive variables. Holds a reference to the
+/// problem, which must outlive it. Immutable; const methods are thread-safe.
+class SparseTrajectoryProblem {
+ public:
+  explicit SparseTrajectoryProblem(const TrajectoryProblem& problem);
+
+  const TrajectoryProblem& problem() const { return problem_; }
+  std::size_t variable_count() const { return lower_.size(); }
+  std::size_t constraint_count() const;
+  /// Rows [constraint_count() - equality_count(), constraint_count()) are equalities (= 0), the
+  /// others inequalities (>= 0).
+  std::size_t equality_count() const { return 4 * (problem_.start().size() - 1); }
+  /// The problem's start point and the states it flies through (a consistent start: every
+  /// continuity row is zero to rounding).
+  std::vector<double> start_point() const;
+  /// Bounds (states: -infinity and +infinity).
+  const std::vector<double>& lower_bounds() const { return lower_; }
+  const std::vector<double>& upper_bounds() const { return upper_; }
+  /// The structure of the Jacobian: row and column of each possibly nonzero entry. An entry is
+  /// listed when its row's formula depends on the variable at all, whatever its value at a
+  /// point.
+  const std::vector<std::size_t>& jacobian_rows() const { return rows_; }
+  const std::vector<std::size_t>& jacobian_cols() const { return cols_; }
+  /// f and g at x. Throws InputError for a wrong size or non-finite x (or as
+  /// TrajectoryProblem::evaluate).
+  ProblemValues evaluate(const std::vector<double>& x) const;
+  /// f, g and their exact derivatives (forward-mode automatic differentiation, as
+  /// TrajectoryProblem::exact_derivatives). Throws like evaluate().
+  SparseDerivatives derivatives(const std::vector<double>& x) const;
+  /// The primitive variables of x (its first 4 N entries), for TrajectoryProblem::to_trajectory.
+  std::vector<double> primitive_variables(const std::vector<double>& x) const;
+
+ private:
+  const TrajectoryProblem& problem_;
+  std::vector<double> lower_;
+  std::vector<double> upper_;
+  std::vector<std::size_t> rows_;
+  std::vector<std::size_t> cols_;
+  std::vector<detail::SparseEntry> structure_;
 };
 
 /// The flight limits a fixed wing (bank, roll rate) or any vehicle (min duration, airspeed
