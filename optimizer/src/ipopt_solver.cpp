@@ -4,7 +4,9 @@
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <optional>
+#include <utility>
 
 #include "nlp_cache.hpp"
 #include "nlp_support.hpp"
@@ -16,7 +18,8 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
-// The problem as an Ipopt TNLP: dense Jacobian, no Hessian (limited-memory approximation).
+// The single-shooting problem as an Ipopt TNLP: dense Jacobian, no Hessian (limited-memory
+// approximation).
 class TrajectoryTnlp final : public Ipopt::TNLP {
  public:
   using Clock = std::chrono::steady_clock;
@@ -137,6 +140,167 @@ class TrajectoryTnlp final : public Ipopt::TNLP {
   bool timed_out_ = false;
 };
 
+// The multiple-shooting form (SparseTrajectoryProblem) as an Ipopt TNLP: exact sparse Jacobian,
+// limited-memory Hessian. Remembers the best point whose rows all hold within the tolerance
+// (continuity included), as NlpCache does for the dense form.
+class SparseTnlp final : public Ipopt::TNLP {
+ public:
+  using Clock = std::chrono::steady_clock;
+  SparseTnlp(const SparseTrajectoryProblem& problem, double constraint_tolerance,
+             std::optional<Clock::time_point> deadline)
+      : problem_(problem), tolerance_(constraint_tolerance), deadline_(deadline) {}
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = static_cast<Index>(problem_.variable_count());
+    m = static_cast<Index>(problem_.constraint_count());
+    nnz_jac_g = static_cast<Index>(problem_.jacobian_rows().size());
+    nnz_h_lag = 0;
+    index_style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    // Infinite state bounds become Ipopt's "no bound" (beyond nlp_*_bound_inf = +-1e19).
+    for (Index j = 0; j < n; ++j) {
+      x_l[j] = std::max(problem_.lower_bounds()[static_cast<std::size_t>(j)], -2e19);
+      x_u[j] = std::min(problem_.upper_bounds()[static_cast<std::size_t>(j)], 2e19);
+    }
+    const auto inequalities =
+        static_cast<Index>(problem_.constraint_count() - problem_.equality_count());
+    for (Index i = 0; i < m; ++i) {
+      g_l[i] = 0.0;
+      g_u[i] = i < inequalities ? 2e19 : 0.0;
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool /*init_z*/, Number* /*z_L*/,
+                          Number* /*z_U*/, Index /*m*/, bool /*init_lambda*/,
+                          Number* /*lambda*/) override {
+    if (init_x)
+      std::copy_n(start_.begin(), n, x);
+    return true;
+  }
+
+  bool eval_f(Index /*n*/, const Number* x, bool /*new_x*/, Number& obj_value) override {
+    return guard([&] { obj_value = values(x).objective; });
+  }
+
+  bool eval_grad_f(Index n, const Number* x, bool /*new_x*/, Number* grad_f) override {
+    return guard([&] { std::copy_n(derivatives(x).objective_gradient.begin(), n, grad_f); });
+  }
+
+  bool eval_g(Index /*n*/, const Number* x, bool /*new_x*/, Index m, Number* g) override {
+    return guard([&] { std::copy_n(values(x).constraints.begin(), m, g); });
+  }
+
+  bool eval_jac_g(Index /*n*/, const Number* x, bool /*new_x*/, Index /*m*/, Index nele_jac,
+                  Index* iRow, Index* jCol, Number* values_out) override {
+    if (values_out == nullptr) {
+      for (Index e = 0; e < nele_jac; ++e) {
+        iRow[e] = static_cast<Index>(problem_.jacobian_rows()[static_cast<std::size_t>(e)]);
+        jCol[e] = static_cast<Index>(problem_.jacobian_cols()[static_cast<std::size_t>(e)]);
+      }
+      return true;
+    }
+    return guard(
+        [&] { std::copy_n(derivatives(x).jacobian_values.begin(), nele_jac, values_out); });
+  }
+
+  void finalize_solution(Ipopt::SolverReturn /*status*/, Index n, const Number* x,
+                         const Number* /*z_L*/, const Number* /*z_U*/, Index /*m*/,
+                         const Number* /*g*/, const Number* /*lambda*/, Number /*obj_value*/,
+                         const Ipopt::IpoptData* /*ip_data*/,
+                         Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    final_x_.assign(x, x + n);
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode /*mode*/, Index iter, Number /*obj_value*/,
+                             Number /*inf_pr*/, Number /*inf_du*/, Number /*mu*/, Number /*d_norm*/,
+                             Number /*regularization_size*/, Number /*alpha_du*/,
+                             Number /*alpha_pr*/, Index /*ls_trials*/,
+                             const Ipopt::IpoptData* /*ip_data*/,
+                             Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
+    iterations_ = static_cast<std::size_t>(std::max<Index>(iter, 0));
+    timed_out_ = deadline_ && Clock::now() > *deadline_;
+    return !timed_out_;
+  }
+
+  void set_start(std::vector<double> x) { start_ = std::move(x); }
+  const std::vector<double>& final_x() const { return final_x_; }
+  const std::optional<std::vector<double>>& best() const { return best_x_; }
+  std::size_t iterations() const { return iterations_; }
+  std::size_t evaluations() const { return evaluations_; }
+  const std::string& error() const { return error_; }
+  bool timed_out() const { return timed_out_; }
+
+ private:
+  template <typename F>
+  bool guard(F&& f) {
+    try {
+      f();
+      return true;
+    } catch (const std::exception& e) {
+      if (error_.empty())
+        error_ = e.what();
+      return false;
+    }
+  }
+  bool same(const Number* x, const std::vector<double>& y) const {
+    return !y.empty() && std::equal(y.begin(), y.end(), x);
+  }
+  const ProblemValues& values(const Number* x) {
+    if (derivatives_ && same(x, derivatives_x_))
+      return derivatives_->values;
+    if (!values_ || !same(x, values_x_)) {
+      values_x_.assign(x, x + problem_.variable_count());
+      values_ = problem_.evaluate(values_x_);
+      ++evaluations_;
+      note(values_x_, *values_);
+    }
+    return *values_;
+  }
+  const SparseDerivatives& derivatives(const Number* x) {
+    if (!derivatives_ || !same(x, derivatives_x_)) {
+      derivatives_x_.assign(x, x + problem_.variable_count());
+      derivatives_ = problem_.derivatives(derivatives_x_);
+      ++evaluations_;
+      note(derivatives_x_, derivatives_->values);
+    }
+    return *derivatives_;
+  }
+  void note(const std::vector<double>& x, const ProblemValues& v) {
+    const std::size_t inequalities = problem_.constraint_count() - problem_.equality_count();
+    for (std::size_t i = 0; i < v.constraints.size(); ++i) {
+      const double g = v.constraints[i];
+      if (i < inequalities ? g < -tolerance_ : std::abs(g) > tolerance_)
+        return;
+    }
+    if (v.objective < best_objective_) {
+      best_objective_ = v.objective;
+      best_x_ = x;
+    }
+  }
+
+  const SparseTrajectoryProblem& problem_;
+  double tolerance_;
+  std::optional<Clock::time_point> deadline_;
+  std::vector<double> start_;
+  std::vector<double> values_x_;
+  std::optional<ProblemValues> values_;
+  std::vector<double> derivatives_x_;
+  std::optional<SparseDerivatives> derivatives_;
+  std::size_t evaluations_ = 0;
+  std::optional<std::vector<double>> best_x_;
+  double best_objective_ = std::numeric_limits<double>::infinity();
+  std::vector<double> final_x_;
+  std::size_t iterations_ = 0;
+  std::string error_;
+  bool timed_out_ = false;
+};
+
 std::string status_name(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
     case Ipopt::Solve_Succeeded:
@@ -183,6 +347,55 @@ std::string status_name(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
+namespace {
+
+// The options both forms share.
+void set_options(Ipopt::IpoptApplication& app, const NlpOptions& options) {
+  app.Options()->SetIntegerValue("print_level", 0);
+  app.Options()->SetStringValue("sb", "yes");  // no banner
+  app.Options()->SetStringValue("hessian_approximation", "limited-memory");
+  app.Options()->SetIntegerValue("max_iter", static_cast<Index>(options.max_iterations));
+  // Ipopt's CPU-time limit (1e6 s by default) would make the result depend on machine load.
+  app.Options()->SetNumericValue("max_cpu_time", 1e20);
+  app.Options()->SetNumericValue("tol", options.relative_tolerance);
+  // The surrogate is only C1 (the bicubic field's second derivative jumps on cell lines), so
+  // the dual infeasibility need not reach 1e-6: accept a point once the objective stops moving
+  // by more than the tolerance for 5 iterations.
+  app.Options()->SetNumericValue("acceptable_tol", 1e3 * options.relative_tolerance);
+  app.Options()->SetNumericValue("acceptable_obj_change_tol", options.relative_tolerance * 10);
+  app.Options()->SetIntegerValue("acceptable_iter", 5);
+  app.Options()->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+  // The start is a feasible lattice path: keep Ipopt's first iterate close to it.
+  app.Options()->SetNumericValue("bound_push", 1e-6);
+  app.Options()->SetNumericValue("bound_frac", 1e-6);
+  app.Options()->SetStringValue("mu_strategy", "adaptive");
+}
+
+// The sparse form's continuity rows couple the primitives only through the constraints, so the
+// L-BFGS model must learn their curvature: a longer memory than Ipopt's 6 pairs (30 reached a
+// 30% lower risk on the city crossing in the same iterations), and an acceptable point must be
+// as feasible as a converged one (Ipopt's default acceptable violation is 1e-2, far above what
+// the exact checks allow, so such a point would be thrown away).
+void set_sparse_options(Ipopt::IpoptApplication& app, const NlpOptions& options) {
+  app.Options()->SetIntegerValue("limited_memory_max_history", 30);
+  app.Options()->SetNumericValue("acceptable_constr_viol_tol", options.constraint_tolerance);
+}
+
+template <class Tnlp>
+Ipopt::ApplicationReturnStatus run_ipopt(const Ipopt::SmartPtr<Tnlp>& tnlp,
+                                         const NlpOptions& options, bool sparse) {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  set_options(*app, options);
+  if (sparse)
+    set_sparse_options(*app, options);
+  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  if (status == Ipopt::Solve_Succeeded)
+    status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+  return status;
+}
+
+}  // namespace
+
 NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<double>& x,
                               const NlpOptions& options) const {
   options.validate();
@@ -193,46 +406,55 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
     deadline = t0 + std::chrono::duration_cast<TrajectoryTnlp::Clock::duration>(
                         std::chrono::duration<double>(*options.time_limit_s));
   }
-  Ipopt::SmartPtr<TrajectoryTnlp> tnlp =
-      new TrajectoryTnlp(problem, x, options.constraint_tolerance, options.derivatives, deadline);
   NlpSummary summary;
   summary.solver = name();
-  summary.variables = problem.variable_count();
-  summary.constraints = problem.constraint_count();
-  summary.start_objective = tnlp->cache().values(x.data()).objective;
-  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", 0);
-  app->Options()->SetStringValue("sb", "yes");  // no banner
-  app->Options()->SetStringValue("hessian_approximation", "limited-memory");
-  app->Options()->SetIntegerValue("max_iter", static_cast<Index>(options.max_iterations));
-  // Ipopt's CPU-time limit (1e6 s by default) would make the result depend on machine load.
-  app->Options()->SetNumericValue("max_cpu_time", 1e20);
-  app->Options()->SetNumericValue("tol", options.relative_tolerance);
-  // Finite-difference gradients of a C1 surrogate cannot drive the dual infeasibility to 1e-6:
-  // accept a point once the objective stops moving by more than the tolerance for 5 iterations.
-  app->Options()->SetNumericValue("acceptable_tol", 1e3 * options.relative_tolerance);
-  app->Options()->SetNumericValue("acceptable_obj_change_tol", options.relative_tolerance * 10);
-  app->Options()->SetIntegerValue("acceptable_iter", 5);
-  app->Options()->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
-  // The start is a feasible lattice path: keep Ipopt's first iterate close to it.
-  app->Options()->SetNumericValue("bound_push", 1e-6);
-  app->Options()->SetNumericValue("bound_frac", 1e-6);
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
-  Ipopt::ApplicationReturnStatus status = app->Initialize();
-  if (status == Ipopt::Solve_Succeeded) {
-    status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+  Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
+  std::string error;
+  bool timed_out = false;
+  // The sparse form has exact derivatives only: central differences run the dense form.
+  if (form_ == IpoptForm::sparse && options.derivatives == NlpDerivatives::exact) {
+    const SparseTrajectoryProblem form(problem);
+    summary.variables = form.variable_count();
+    summary.constraints = form.constraint_count();
+    detail::NlpCache cache(problem, options.constraint_tolerance, options.derivatives);
+    summary.start_objective = cache.values(x.data()).objective;
+    Ipopt::SmartPtr<SparseTnlp> tnlp = new SparseTnlp(form, options.constraint_tolerance, deadline);
+    // Warm start: the given point and the states it flies through (continuity holds).
+    tnlp->set_start(form.point_of(x));
+    status = run_ipopt(tnlp, options, true);
+    std::vector<double> final_x = x;
+    if (tnlp->final_x().size() == form.variable_count())
+      final_x = form.primitive_variables(tnlp->final_x());
+    // The best point whose rows all held, judged in the single-shooting form like the rest.
+    if (tnlp->best())
+      (void)cache.values(form.primitive_variables(*tnlp->best()).data());
+    x = detail::pick_result(cache, final_x, options.constraint_tolerance);
+    summary.final_objective = cache.values(x.data()).objective;
+    summary.evaluations = tnlp->evaluations() + cache.evaluations();
+    summary.iterations = tnlp->iterations();
+    error = tnlp->error();
+    timed_out = tnlp->timed_out();
+  } else {
+    summary.variables = problem.variable_count();
+    summary.constraints = problem.constraint_count();
+    Ipopt::SmartPtr<TrajectoryTnlp> tnlp =
+        new TrajectoryTnlp(problem, x, options.constraint_tolerance, options.derivatives, deadline);
+    summary.start_objective = tnlp->cache().values(x.data()).objective;
+    status = run_ipopt(tnlp, options, false);
+    const std::vector<double> final_x = tnlp->final_x().size() == x.size() ? tnlp->final_x() : x;
+    x = detail::pick_result(tnlp->cache(), final_x, options.constraint_tolerance);
+    summary.final_objective = tnlp->cache().values(x.data()).objective;
+    summary.evaluations = tnlp->cache().evaluations();
+    summary.iterations = tnlp->iterations();
+    error = tnlp->error();
+    timed_out = tnlp->timed_out();
   }
-  summary.status = tnlp->timed_out() ? "time_limit" : status_name(status);
+  summary.status = timed_out ? "time_limit" : status_name(status);
   summary.converged =
       status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   // Ipopt backtracks from a point whose evaluation failed, so an error need not end the solve.
-  if (!tnlp->error().empty())
-    summary.message = "an evaluation failed: " + tnlp->error();
-  const std::vector<double> final_x = tnlp->final_x().size() == x.size() ? tnlp->final_x() : x;
-  x = detail::pick_result(tnlp->cache(), final_x, options.constraint_tolerance);
-  summary.final_objective = tnlp->cache().values(x.data()).objective;
-  summary.evaluations = tnlp->cache().evaluations();
-  summary.iterations = tnlp->iterations();
+  if (!error.empty())
+    summary.message = "an evaluation failed: " + error;
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }

@@ -96,8 +96,10 @@ std::unique_ptr<NlpSolver> make_nlp_solver(const std::string& name) {
     return std::make_unique<NloptSolver>(NloptAlgorithm::cobyla);
   if (name == "ipopt")
     return std::make_unique<IpoptSolver>();
+  if (name == "ipopt-dense")
+    return std::make_unique<IpoptSolver>(IpoptForm::dense);
   throw InputError("unknown NLP solver '" + name +
-                   "' (expected nlopt, nlopt-slsqp, nlopt-cobyla or ipopt)");
+                   "' (expected nlopt, nlopt-slsqp, nlopt-cobyla, ipopt or ipopt-dense)");
 }
 
 }  // namespace riskplan

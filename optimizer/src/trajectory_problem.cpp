@@ -1220,10 +1220,19 @@ std::size_t SparseTrajectoryProblem::constraint_count() const {
 }
 
 std::vector<double> SparseTrajectoryProblem::start_point() const {
-  std::vector<double> x = problem_.start_point();
+  return point_of(problem_.start_point());
+}
+
+std::vector<double> SparseTrajectoryProblem::point_of(const std::vector<double>& x) const {
+  if (x.size() != problem_.variable_count()) {
+    throw InputError("sparse trajectory problem: " + std::to_string(x.size()) +
+                     " primitive variables given, " + std::to_string(problem_.variable_count()) +
+                     " expected");
+  }
+  std::vector<double> out = x;
   const std::vector<double> states = detail::ProblemKernel::states_of(problem_, x);
-  x.insert(x.end(), states.begin(), states.end());
-  return x;
+  out.insert(out.end(), states.begin(), states.end());
+  return out;
 }
 
 ProblemValues SparseTrajectoryProblem::evaluate(const std::vector<double>& x) const {

@@ -4,7 +4,9 @@
 // differences (the derivatives before it, NlpDerivatives::central_differences) against the exact
 // derivatives. Prints one line per run: wall time of the whole plan and of the NLP, NLP rounds,
 // iterations and evaluations of (f, g), the problem's size, its status, and the exact risk of the
-// returned route (the evaluator's, as `plan` reports it). Goal (issue 14): under 2 s for the
+// returned route (the evaluator's, as `plan` reports it); and the process CPU time of the plan
+// and of the NLP (the plan's less a lattice-only plan's, run first), which a machine shared with
+// other work inflates less than the wall time. Goal (issue 14): under 2 s for the
 // city crossing with both backends, Ipopt within 2x of NLopt, the exact risk no worse than with
 // central differences.
 //
@@ -18,6 +20,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -62,6 +65,16 @@ int main(int argc, char** argv) {
     const RiskScene scene = api::scene_of(mission);
     const PlanPipeline pipeline(*evaluator, scene, api::planning_problem(mission),
                                 api::planner_map(*evaluator));
+    PlanOptions lattice_only;
+    lattice_only.lambda_per_s = mission.planning.lambda_per_s;
+    const std::clock_t c0 = std::clock();
+    const auto l0 = std::chrono::steady_clock::now();
+    const PlanResult lattice = pipeline.plan(lattice_only);
+    const double lattice_cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    std::printf("plan_bench %s dla lattice only: plan %.2f s, cpu %.2f s, exact risk %.6g\n",
+                file.c_str(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - l0).count(),
+                lattice_cpu, lattice.risk.fatalities_per_mission);
     for (const std::string& solver : solvers) {
       for (NlpDerivatives mode : modes) {
         PlanOptions options;
@@ -70,18 +83,21 @@ int main(int argc, char** argv) {
         options.nlp.max_iterations = iterations;
         options.nlp.derivatives = mode;
         options.smooth_min_clearance = mode == NlpDerivatives::exact;
+        const std::clock_t cpu0 = std::clock();
         const auto t0 = std::chrono::steady_clock::now();
         const PlanResult r = pipeline.plan(options);
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
         const NlpSummary& s = r.refinement ? r.refinement->summary : NlpSummary{};
         std::printf(
-            "plan_bench %s dla %-6s %-21s: plan %.2f s (goal < 2 s), nlp %.2f s, rounds %zu, "
+            "plan_bench %s dla %-6s %-21s: plan %.2f s (goal < 2 s), nlp %.2f s, cpu plan %.2f s "
+            "nlp %.2f s, rounds %zu, "
             "iterations %zu, evaluations %zu, variables %zu, constraints %zu, status %s, exact "
             "risk %.6g per mission (lattice %.6g)%s\n",
-            file.c_str(), solver.c_str(), mode_name(mode), seconds, s.seconds,
-            r.refinement ? r.refinement->rounds : 0, s.iterations, s.evaluations, s.variables,
-            s.constraints, s.status.c_str(), r.risk.fatalities_per_mission,
+            file.c_str(), solver.c_str(), mode_name(mode), seconds, s.seconds, cpu,
+            cpu - lattice_cpu, r.refinement ? r.refinement->rounds : 0, s.iterations, s.evaluations,
+            s.variables, s.constraints, s.status.c_str(), r.risk.fatalities_per_mission,
             r.lattice.risk_per_mission,
             r.refinement && r.refinement->improved ? "" : " (NLP result not kept)");
         std::fflush(stdout);

@@ -1,21 +1,37 @@
 #pragma once
 // Ipopt backend through its TNLP interface: interior point with a limited-memory (L-BFGS)
-// Hessian approximation, so only the problem's finite-difference gradient and dense constraint
-// Jacobian are needed.
+// Hessian approximation. By default it solves the sparse multiple-shooting form
+// (SparseTrajectoryProblem) with its exact sparse Jacobian, warm-started from the given point and
+// the states it flies through (issue 14 part 2): the single-shooting Jacobian is dense (a change
+// to one primitive moves every later position), which makes Ipopt's sparse linear algebra
+// (MUMPS on the KKT system) factor dense blocks at every iteration. The dense form remains, and
+// runs when the derivatives are central differences.
 
 #include "riskplan/optimizer/nlp_solver.hpp"
 
 namespace riskplan {
 
+/// Which form of the NLP Ipopt solves.
+enum class IpoptForm {
+  sparse,  ///< SparseTrajectoryProblem: multiple shooting, exact sparse Jacobian
+  dense,   ///< TrajectoryProblem: single shooting, dense Jacobian (the form before issue 14)
+};
+
 /// NlpSolver over Ipopt. Immutable; solve() builds its own IpoptApplication (no output printed).
 class IpoptSolver final : public NlpSolver {
  public:
-  std::string name() const override { return "ipopt"; }
+  explicit IpoptSolver(IpoptForm form = IpoptForm::sparse) : form_(form) {}
+  std::string name() const override { return form_ == IpoptForm::sparse ? "ipopt" : "ipopt-dense"; }
   /// See NlpSolver. Status is Ipopt's ApplicationReturnStatus name, e.g. "Solve_Succeeded",
   /// "Maximum_Iterations_Exceeded"; iterations are Ipopt's. x is the last iterate Ipopt reports
   /// (which may be infeasible when it did not converge; refine_trajectory checks it).
+  /// The summary's variables and constraints are those of the form solved; its evaluations
+  /// count both forms'.
   NlpSummary solve(const TrajectoryProblem& problem, std::vector<double>& x,
                    const NlpOptions& options) const override;
+
+ private:
+  IpoptForm form_;
 };
 
 }  // namespace riskplan

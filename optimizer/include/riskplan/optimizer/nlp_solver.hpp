@@ -106,7 +106,8 @@ struct RefinementResult {
 RefinementResult refine_trajectory(const TrajectoryProblem& problem, const NlpSolver& solver,
                                    const RiskEvaluator& evaluator, const NlpOptions& options = {});
 
-/// Backend by name: "nlopt", "nlopt-slsqp" or "slsqp" (SLSQP), "nlopt-cobyla" or "cobyla", "ipopt".
+/// Backend by name: "nlopt", "nlopt-slsqp" or "slsqp" (SLSQP), "nlopt-cobyla" or "cobyla", "ipopt"
+/// (the sparse form), "ipopt-dense" (IpoptForm::dense).
 /// Throws InputError naming the value otherwise.
 std::unique_ptr<NlpSolver> make_nlp_solver(const std::string& name);
 

@@ -254,6 +254,9 @@ class SparseTrajectoryProblem {
   /// The problem's start point and the states it flies through (a consistent start: every
   /// continuity row is zero to rounding).
   std::vector<double> start_point() const;
+  /// The point of primitive variables x (of the TrajectoryProblem) and the states they fly
+  /// through. Throws InputError for a wrong size or non-finite x.
+  std::vector<double> point_of(const std::vector<double>& primitive_variables) const;
   /// Bounds (states: -infinity and +infinity).
   const std::vector<double>& lower_bounds() const { return lower_; }
   const std::vector<double>& upper_bounds() const { return upper_; }
