@@ -32,4 +32,11 @@ double isa_density_slope_kgpm4(double altitude_msl_m) {
   return -exponent * (kLapse_Kpm / kT0_K) * rho / (1.0 - kLapse_Kpm * altitude_msl_m / kT0_K);
 }
 
+double isa_density_curvature_kgpm5(double altitude_msl_m) {
+  const double rho = isa_density_kgpm3(altitude_msl_m);  // checks the range
+  const double exponent = kStandardGravity_mps2 / (kGasConstant * kLapse_Kpm) - 1.0;
+  const double u = 1.0 - kLapse_Kpm * altitude_msl_m / kT0_K;
+  return exponent * (exponent - 1.0) * (kLapse_Kpm / kT0_K) * (kLapse_Kpm / kT0_K) * rho / (u * u);
+}
+
 }  // namespace riskplan

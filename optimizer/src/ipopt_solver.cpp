@@ -155,7 +155,7 @@ class SparseTnlp final : public Ipopt::TNLP {
     n = static_cast<Index>(problem_.variable_count());
     m = static_cast<Index>(problem_.constraint_count());
     nnz_jac_g = static_cast<Index>(problem_.jacobian_rows().size());
-    nnz_h_lag = 0;
+    nnz_h_lag = static_cast<Index>(problem_.hessian_rows().size());
     index_style = C_STYLE;
     return true;
   }
@@ -209,6 +209,26 @@ class SparseTnlp final : public Ipopt::TNLP {
         [&] { std::copy_n(derivatives(x).jacobian_values.begin(), nele_jac, values_out); });
   }
 
+  // The exact Hessian of the Lagrangian (lower triangle).
+  bool eval_h(Index /*n*/, const Number* x, bool /*new_x*/, Number obj_factor, Index m,
+              const Number* lambda, bool /*new_lambda*/, Index nele_hess, Index* iRow, Index* jCol,
+              Number* values_out) override {
+    if (values_out == nullptr) {
+      for (Index e = 0; e < nele_hess; ++e) {
+        iRow[e] = static_cast<Index>(problem_.hessian_rows()[static_cast<std::size_t>(e)]);
+        jCol[e] = static_cast<Index>(problem_.hessian_cols()[static_cast<std::size_t>(e)]);
+      }
+      return true;
+    }
+    return guard([&] {
+      const std::vector<double> at(x, x + problem_.variable_count());
+      const std::vector<double> h =
+          problem_.hessian(at, obj_factor, std::vector<double>(lambda, lambda + m));
+      std::copy_n(h.begin(), nele_hess, values_out);
+      ++hessians_;
+    });
+  }
+
   void finalize_solution(Ipopt::SolverReturn /*status*/, Index n, const Number* x,
                          const Number* /*z_L*/, const Number* /*z_U*/, Index /*m*/,
                          const Number* /*g*/, const Number* /*lambda*/, Number /*obj_value*/,
@@ -228,6 +248,7 @@ class SparseTnlp final : public Ipopt::TNLP {
     return !timed_out_;
   }
 
+  std::size_t hessians() const { return hessians_; }
   void set_start(std::vector<double> x) { start_ = std::move(x); }
   const std::vector<double>& final_x() const { return final_x_; }
   const std::optional<std::vector<double>>& best() const { return best_x_; }
@@ -293,6 +314,7 @@ class SparseTnlp final : public Ipopt::TNLP {
   std::vector<double> derivatives_x_;
   std::optional<SparseDerivatives> derivatives_;
   std::size_t evaluations_ = 0;
+  std::size_t hessians_ = 0;
   std::optional<std::vector<double>> best_x_;
   double best_objective_ = std::numeric_limits<double>::infinity();
   std::vector<double> final_x_;
@@ -371,23 +393,31 @@ void set_options(Ipopt::IpoptApplication& app, const NlpOptions& options) {
   app.Options()->SetStringValue("mu_strategy", "adaptive");
 }
 
-// The sparse form's continuity rows couple the primitives only through the constraints, so the
-// L-BFGS model must learn their curvature: a longer memory than Ipopt's 6 pairs (30 reached a
-// 30% lower risk on the city crossing in the same iterations), and an acceptable point must be
-// as feasible as a converged one (Ipopt's default acceptable violation is 1e-2, far above what
-// the exact checks allow, so such a point would be thrown away).
-void set_sparse_options(Ipopt::IpoptApplication& app, const NlpOptions& options) {
-  app.Options()->SetIntegerValue("limited_memory_max_history", 30);
+// The sparse form: an acceptable point must be as feasible as a converged one (Ipopt's default
+// acceptable violation is 1e-2, far above what the exact checks allow, so such a point would be
+// thrown away). With the L-BFGS Hessian the continuity rows' curvature (the kinematics) has to be
+// learnt from gradients: 30 pairs instead of Ipopt's 6 (measured: on the NLP tests' blob scene
+// 6 and 20 pairs found no feasible improvement in 150 iterations, 30 converged in 56; on the
+// city crossing 12, 20 and 30 gave the same risk within 0.5%). With the exact Hessian Ipopt
+// takes Newton steps.
+void set_sparse_options(Ipopt::IpoptApplication& app, const NlpOptions& options,
+                        IpoptHessian hessian) {
   app.Options()->SetNumericValue("acceptable_constr_viol_tol", options.constraint_tolerance);
+  if (hessian == IpoptHessian::exact) {
+    app.Options()->SetStringValue("hessian_approximation", "exact");
+  } else {
+    app.Options()->SetIntegerValue("limited_memory_max_history", 30);
+  }
 }
 
 template <class Tnlp>
 Ipopt::ApplicationReturnStatus run_ipopt(const Ipopt::SmartPtr<Tnlp>& tnlp,
-                                         const NlpOptions& options, bool sparse) {
+                                         const NlpOptions& options,
+                                         std::optional<IpoptHessian> sparse) {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   set_options(*app, options);
   if (sparse)
-    set_sparse_options(*app, options);
+    set_sparse_options(*app, options, *sparse);
   Ipopt::ApplicationReturnStatus status = app->Initialize();
   if (status == Ipopt::Solve_Succeeded)
     status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
@@ -421,7 +451,7 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
     Ipopt::SmartPtr<SparseTnlp> tnlp = new SparseTnlp(form, options.constraint_tolerance, deadline);
     // Warm start: the given point and the states it flies through (continuity holds).
     tnlp->set_start(form.point_of(x));
-    status = run_ipopt(tnlp, options, true);
+    status = run_ipopt(tnlp, options, hessian_);
     std::vector<double> final_x = x;
     if (tnlp->final_x().size() == form.variable_count())
       final_x = form.primitive_variables(tnlp->final_x());
@@ -440,7 +470,7 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
     Ipopt::SmartPtr<TrajectoryTnlp> tnlp =
         new TrajectoryTnlp(problem, x, options.constraint_tolerance, options.derivatives, deadline);
     summary.start_objective = tnlp->cache().values(x.data()).objective;
-    status = run_ipopt(tnlp, options, false);
+    status = run_ipopt(tnlp, options, std::nullopt);
     const std::vector<double> final_x = tnlp->final_x().size() == x.size() ? tnlp->final_x() : x;
     x = detail::pick_result(tnlp->cache(), final_x, options.constraint_tolerance);
     summary.final_objective = tnlp->cache().values(x.data()).objective;

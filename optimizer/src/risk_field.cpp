@@ -115,6 +115,13 @@ double catmull_rom_slope(double p0, double p1, double p2, double p3, double t) {
   return 0.5 * (a + t * (2.0 * b + 3.0 * t * c));
 }
 
+// d2/dt2 of catmull_rom.
+double catmull_rom_curvature(double p0, double p1, double p2, double p3, double t) {
+  const double b = 2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3;
+  const double c = 3.0 * (p1 - p2) + p3 - p0;
+  return b + 3.0 * t * c;
+}
+
 void require_point(const Vec2& p) {
   if (!p.allFinite()) {
     throw InputError("risk field: point (" + format_exact(p.x()) + ", " + format_exact(p.y()) +
@@ -203,6 +210,11 @@ double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne) {
 }
 
 double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* gradient_ne) {
+  return sample_bicubic(grid, point_ne, gradient_ne, nullptr);
+}
+
+double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* gradient_ne,
+                      Eigen::Matrix2d* hessian_ne) {
   require_point(point_ne);
   if (grid.empty())
     throw InputError("sample_bicubic: empty grid");
@@ -227,6 +239,8 @@ double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* grad
   };
   std::array<double, 4> col_values{};
   std::array<double, 4> col_slopes{};  // d/dtc of each row's interpolant
+  std::array<double, 4> col_curvatures{};  // d2/dtc2 of each row's interpolant
+  const bool slopes = gradient_ne != nullptr || hessian_ne != nullptr;
   for (std::ptrdiff_t i = 0; i < 4; ++i) {
     const std::ptrdiff_t r = r1 - 1 + i;
     const double p0 = at(r, c1 - 1);
@@ -234,8 +248,10 @@ double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* grad
     const double p2 = at(r, c1 + 1);
     const double p3 = at(r, c1 + 2);
     col_values[static_cast<std::size_t>(i)] = catmull_rom(p0, p1, p2, p3, tc);
-    if (gradient_ne)
+    if (slopes)
       col_slopes[static_cast<std::size_t>(i)] = catmull_rom_slope(p0, p1, p2, p3, tc);
+    if (hessian_ne)
+      col_curvatures[static_cast<std::size_t>(i)] = catmull_rom_curvature(p0, p1, p2, p3, tc);
   }
   const double value = catmull_rom(col_values[0], col_values[1], col_values[2], col_values[3], tr);
   if (gradient_ne) {
@@ -421,6 +437,11 @@ double RiskField::rate_per_h(const Vec2& point_ne, Vec2& gradient_per_h_m) const
   return sample_bicubic(rate_, point_ne, &gradient_per_h_m);
 }
 
+double RiskField::rate_per_h(const Vec2& point_ne, Vec2& gradient_per_h_m,
+                             Eigen::Matrix2d& hessian_per_h_m2) const {
+  return sample_bicubic(rate_, point_ne, &gradient_per_h_m, &hessian_per_h_m2);
+}
+
 double RiskField::clearance_m(const Vec2& point_ne) const {
   return std::min(sample_bicubic(distance_, point_ne), border_distance_m(point_ne));
 }
@@ -431,6 +452,18 @@ double RiskField::clearance_m(const Vec2& point_ne, Vec2& gradient) const {
   const double border = border_distance_m(point_ne, border_gradient);
   if (border < blocked)
     gradient = border_gradient;
+  return std::min(blocked, border);
+}
+
+double RiskField::clearance_m(const Vec2& point_ne, Vec2& gradient,
+                              Eigen::Matrix2d& hessian) const {
+  Vec2 border_gradient;
+  const double blocked = sample_bicubic(distance_, point_ne, &gradient, &hessian);
+  const double border = border_distance_m(point_ne, border_gradient);
+  if (border < blocked) {
+    gradient = border_gradient;
+    hessian.setZero();  // the border distance is linear on each side
+  }
   return std::min(blocked, border);
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <limits>
+#include <map>
 
 #include <optional>
 #include <type_traits>
@@ -95,6 +96,20 @@ constexpr Mask kPrevV = bits({8}), kPrevTurn = bits({10}), kPrevT = bits({11});
 constexpr Mask kTrack = kNorth | kEast | kHeading | kV | kClimb | kTurn | kT;
 constexpr Mask kLocal = kTrack | kDown;  // every own direction
 
+// Second-order duals: x.d[i].d[j] is d2 / dx_i dx_j along the same 12 directions.
+using HessianDual = Dual<12, LocalDual>;
+
+// 0 for double, 1 for a first-order dual, 2 for a second-order one.
+template <class S>
+constexpr int order() {
+  if constexpr (std::is_same_v<S, double>)
+    return 0;
+  else if constexpr (std::is_same_v<S, LocalDual>)
+    return 1;
+  else
+    return 2;
+}
+
 template <class S>
 S seeded(double value, std::size_t direction) {
   if constexpr (std::is_same_v<S, double>) {
@@ -110,80 +125,125 @@ S with_value(S x, double value) {
   if constexpr (std::is_same_v<S, double>) {
     return value;
   } else {
-    x.v = value;
+    x.v = with_value(x.v, value);
     return x;
+  }
+}
+
+// f(a) from its value f, slope f1 and curvature f2 at a's value (f2 is used by second-order
+// duals only).
+template <class S>
+S lift(double f, double f1, double f2, const S& a) {
+  if constexpr (order<S>() == 0) {
+    return f;
+  } else if constexpr (order<S>() == 1) {
+    return S::chain(f, f1, a);
+  } else {
+    return S::chain(LocalDual::chain(f, f1, a.v), LocalDual::chain(f1, f2, a.v), a);
+  }
+}
+
+// f(a, b) from its value, gradient g and Hessian h at the values of (a, b).
+template <class S>
+S lift(double f, const Vec2& g, const Eigen::Matrix2d& h, const S& a, const S& b) {
+  if constexpr (order<S>() == 0) {
+    return f;
+  } else if constexpr (order<S>() == 1) {
+    return S::chain(f, g.x(), a, g.y(), b);
+  } else {
+    return S::chain(LocalDual::chain(f, g.x(), a.v, g.y(), b.v),
+                    LocalDual::chain(g.x(), h(0, 0), a.v, h(0, 1), b.v), a,
+                    LocalDual::chain(g.y(), h(1, 0), a.v, h(1, 1), b.v), b);
   }
 }
 
 // sin(x)/x as primitive_displacement computes it; its slope (x cos x - sin x) / x^2 from the
 // series -x/3 + x^3/30 where the quotient would cancel (|x| < 1e-3: the next term x^5/840 is
-// below 1e-18).
+// below 1e-18), and its curvature -sinc - 2 sinc' / x from -1/3 + x^2/10 - x^4/280 below 1e-2
+// (next term x^6/15120 < 1e-16).
 template <class S>
 S sinc(const S& x) {
   const double v = value_of(x);
   const double f = v == 0.0 ? 1.0 : std::sin(v) / v;
-  if constexpr (std::is_same_v<S, double>) {
+  if constexpr (order<S>() == 0) {
     return f;
   } else {
     const double slope =
         std::abs(v) < 1e-3 ? v * (-1.0 / 3.0 + v * v / 30.0) : (std::cos(v) - f) / v;
-    return S::chain(f, slope, x);
+    const double v2 = v * v;
+    const double curvature =
+        std::abs(v) < 1e-2 ? -1.0 / 3.0 + v2 / 10.0 - v2 * v2 / 280.0 : -f - 2.0 * slope / v;
+    return lift(f, slope, curvature, x);
   }
 }
 
 template <class S>
 S field_rate(const RiskField& field, const S& north, const S& east) {
-  if constexpr (std::is_same_v<S, double>) {
-    return field.rate_per_h(Vec2(north, east));
-  } else {
-    Vec2 g;
-    const double f = field.rate_per_h(Vec2(north.v, east.v), g);
-    return S::chain(f, g.x(), north, g.y(), east);
-  }
+  const Vec2 at(value_of(north), value_of(east));
+  Vec2 g = Vec2::Zero();
+  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
+  double f = 0.0;
+  if constexpr (order<S>() == 0)
+    f = field.rate_per_h(at);
+  else if constexpr (order<S>() == 1)
+    f = field.rate_per_h(at, g);
+  else
+    f = field.rate_per_h(at, g, h);
+  return lift(f, g, h, north, east);
 }
 
 template <class S>
 S field_clearance(const RiskField& field, const S& north, const S& east) {
-  if constexpr (std::is_same_v<S, double>) {
-    return field.clearance_m(Vec2(north, east));
-  } else {
-    Vec2 g;
-    const double f = field.clearance_m(Vec2(north.v, east.v), g);
-    return S::chain(f, g.x(), north, g.y(), east);
-  }
+  const Vec2 at(value_of(north), value_of(east));
+  Vec2 g = Vec2::Zero();
+  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
+  double f = 0.0;
+  if constexpr (order<S>() == 0)
+    f = field.clearance_m(at);
+  else if constexpr (order<S>() == 1)
+    f = field.clearance_m(at, g);
+  else
+    f = field.clearance_m(at, g, h);
+  return lift(f, g, h, north, east);
 }
 
 template <class S>
 S field_border(const RiskField& field, const S& north, const S& east) {
-  if constexpr (std::is_same_v<S, double>) {
-    return field.border_distance_m(Vec2(north, east));
-  } else {
-    Vec2 g;
-    const double f = field.border_distance_m(Vec2(north.v, east.v), g);
-    return S::chain(f, g.x(), north, g.y(), east);
-  }
+  const Vec2 at(value_of(north), value_of(east));
+  Vec2 g = Vec2::Zero();
+  const double f = order<S>() == 0 ? field.border_distance_m(at) : field.border_distance_m(at, g);
+  return lift(f, g, Eigen::Matrix2d::Zero(), north, east);  // linear on each side
 }
 
 template <class S>
 S grid_bicubic(const Grid<double>& grid, const S& north, const S& east) {
-  if constexpr (std::is_same_v<S, double>) {
-    return sample_bicubic(grid, Vec2(north, east));
-  } else {
-    Vec2 g;
-    const double f = sample_bicubic(grid, Vec2(north.v, east.v), &g);
-    return S::chain(f, g.x(), north, g.y(), east);
-  }
+  const Vec2 at(value_of(north), value_of(east));
+  Vec2 g = Vec2::Zero();
+  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
+  const double f =
+      sample_bicubic(grid, at, order<S>() >= 1 ? &g : nullptr, order<S>() >= 2 ? &h : nullptr);
+  return lift(f, g, h, north, east);
 }
 
+// (V / V_ref)^a (h / h_ref)^b: f_V = a f / V, so f_VV = (a - 1) f_V / V, f_Vh = f_V f_h / f and
+// f_hh = (b - 1) f_h / h (all zero where a clamp holds V or h).
 template <class S>
 S flight_factor(const FlightScaling& scaling, const S& airspeed, const S& altitude) {
-  if constexpr (std::is_same_v<S, double>) {
+  if constexpr (order<S>() == 0) {
     return scaling.factor(airspeed, altitude);
   } else {
     double dv = 0.0;
     double dh = 0.0;
-    const double f = scaling.factor(airspeed.v, altitude.v, dv, dh);
-    return S::chain(f, dv, airspeed, dh, altitude);
+    const double v = value_of(airspeed);
+    const double h = value_of(altitude);
+    const double f = scaling.factor(v, h, dv, dh);
+    Eigen::Matrix2d hess = Eigen::Matrix2d::Zero();
+    if (order<S>() == 2 && f != 0.0) {
+      hess(0, 0) = dv != 0.0 ? (scaling.airspeed_exponent - 1.0) * dv / v : 0.0;
+      hess(1, 1) = dh != 0.0 ? (scaling.altitude_exponent - 1.0) * dh / h : 0.0;
+      hess(0, 1) = hess(1, 0) = dv * dh / f;
+    }
+    return lift(f, Vec2(dv, dh), hess, airspeed, altitude);
   }
 }
 
@@ -194,10 +254,12 @@ S density(const S& altitude_msl) {
   const double h = value_of(altitude_msl);
   const double clamped = std::clamp(h, -400.0, 10900.0);
   const double rho = isa_density_kgpm3(clamped);
-  if constexpr (std::is_same_v<S, double>) {
+  if constexpr (order<S>() == 0) {
     return rho;
   } else {
-    return S::chain(rho, clamped == h ? isa_density_slope_kgpm4(h) : 0.0, altitude_msl);
+    const bool free = clamped == h;
+    return lift(rho, free ? isa_density_slope_kgpm4(h) : 0.0,
+                free && order<S>() == 2 ? isa_density_curvature_kgpm5(h) : 0.0, altitude_msl);
   }
 }
 
@@ -805,6 +867,91 @@ struct ProblemKernel {
     return out;
   }
 
+  // The Hessian of the Lagrangian, lower triangle: every pair of columns that one primitive's
+  // local directions reach. table[144 k + 12 i + j] is the entry of directions (i, j) of
+  // primitive k (kNone where a direction has no column).
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  static void hessian_structure(const TrajectoryProblem& problem, std::vector<std::size_t>& rows,
+                                std::vector<std::size_t>& cols, std::vector<std::size_t>& table) {
+    const std::size_t n_primitives = problem.start_.size();
+    std::map<std::pair<std::size_t, std::size_t>, std::size_t> index;
+    table.assign(144 * n_primitives, kNone);
+    for (std::size_t k = 0; k < n_primitives; ++k) {
+      for (std::size_t i = 0; i < 12; ++i) {
+        const auto ci = column(n_primitives, k, i);
+        if (!ci)
+          continue;
+        for (std::size_t j = 0; j < 12; ++j) {
+          const auto cj = column(n_primitives, k, j);
+          if (!cj)
+            continue;
+          const std::pair<std::size_t, std::size_t> at{std::max(*ci, *cj), std::min(*ci, *cj)};
+          auto [it, added] = index.try_emplace(at, rows.size());
+          if (added) {
+            rows.push_back(at.first);
+            cols.push_back(at.second);
+          }
+          table[144 * k + 12 * i + j] = it->second;
+        }
+      }
+    }
+  }
+
+  static std::vector<double> sparse_hessian(const TrajectoryProblem& problem,
+                                            const std::vector<std::size_t>& table,
+                                            std::size_t entries, const std::vector<double>& x,
+                                            double objective_factor,
+                                            const std::vector<double>& multipliers) {
+    Pass<HessianDual> pass;
+    ProblemValues values;
+    sparse_pass(problem, x, pass, values);
+    if (multipliers.size() != values.constraints.size()) {
+      throw InputError("sparse trajectory problem: " + std::to_string(multipliers.size()) +
+                       " multipliers given, " + std::to_string(values.constraints.size()) +
+                       " expected");
+    }
+    std::vector<double> out(entries, 0.0);
+    // Adds weight x the second derivatives of f, a function of primitive k's directions in mask.
+    auto add = [&](const HessianDual& f, std::size_t k, Mask mask, double weight) {
+      if (weight == 0.0)
+        return;
+      const std::size_t* t = &table[144 * k];
+      for (std::size_t i = 0; i < 12; ++i) {
+        if (!(mask & (1u << i)))
+          continue;
+        for (std::size_t j = 0; j <= i; ++j) {
+          if ((mask & (1u << j)) && t[12 * i + j] != kNone)
+            out[t[12 * i + j]] += weight * f.d[i].d[j];
+        }
+      }
+    };
+    const std::size_t n_primitives = problem.start_.size();
+    std::size_t r = 0;
+    for (std::size_t i = 0; i < pass.flight.size(); ++i, ++r)
+      add(pass.flight[i], pass.flight_primitive[i], pass.flight_mask[i], multipliers[r]);
+    for (std::size_t i = 0; i < pass.goal.size(); ++i, ++r)
+      add(pass.goal[i], n_primitives - 1, pass.goal_mask[i], multipliers[r]);
+    for (std::size_t i = 0; i < pass.clearance.size(); ++i, ++r)
+      add(pass.clearance[i], pass.clearance_primitive[i], pass.clearance_mask[i], multipliers[r]);
+    const double lambda = problem.options_.lambda_per_s;
+    const bool budget =
+        problem.options_.risk_budget_per_mission || problem.options_.risk_budget_per_h;
+    for (std::size_t k = 0; k < n_primitives; ++k) {
+      add((pass.risk[k] + lambda * pass.duration[k]) / problem.objective_scale_, k, kLocal,
+          objective_factor);
+      if (budget)
+        add(budget_margin(problem, pass.risk[k], pass.duration[k]).value(), k, kLocal,
+            multipliers[r]);
+    }
+    if (budget)
+      ++r;
+    for (std::size_t k = 0; k + 1 < n_primitives; ++k) {
+      for (std::size_t i = 0; i < 4; ++i, ++r)
+        add(end_component(pass, k, i), k, kContinuityMask[i], -multipliers[r] / kStateScale[i]);
+    }
+    return out;
+  }
+
   // The states the primitive variables x fly through (start of primitives 1 .. N-1), scaled,
   // the heading unwrapped.
   static std::vector<double> states_of(const TrajectoryProblem& problem,
@@ -990,7 +1137,10 @@ TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& sc
     const Primitive& p = start_.primitives()[k];
     const double dt = p.duration_s;
     const std::string where = "trajectory problem: start primitive " + std::to_string(k) + " ";
-    if (p.airspeed_mps < vmin || p.airspeed_mps > vmax) {
+    // A start within rounding of the band (1e-9 relative: the time-averaged airspeed of blended
+    // lattice primitives flown at the band's ends) is put onto it by start_point().
+    constexpr double kRounding = 1e-9;
+    if (p.airspeed_mps < vmin * (1.0 - kRounding) || p.airspeed_mps > vmax * (1.0 + kRounding)) {
       throw InputError(where + "airspeed " + format_exact(p.airspeed_mps) +
                        " m/s is outside the bounds [" + format_exact(vmin) + ", " +
                        format_exact(vmax) + "] m/s");
@@ -1213,6 +1363,7 @@ SparseTrajectoryProblem::SparseTrajectoryProblem(const TrajectoryProblem& proble
     rows_.push_back(e.row);
     cols_.push_back(e.col);
   }
+  detail::ProblemKernel::hessian_structure(problem, hessian_rows_, hessian_cols_, hessian_table_);
 }
 
 std::size_t SparseTrajectoryProblem::constraint_count() const {
@@ -1244,6 +1395,16 @@ ProblemValues SparseTrajectoryProblem::evaluate(const std::vector<double>& x) co
 
 SparseDerivatives SparseTrajectoryProblem::derivatives(const std::vector<double>& x) const {
   return detail::ProblemKernel::sparse_derivatives(problem_, structure_, x);
+}
+
+std::vector<double> SparseTrajectoryProblem::hessian(const std::vector<double>& x,
+                                                     double objective_factor,
+                                                     const std::vector<double>& multipliers) const {
+  require_finite(objective_factor, "sparse trajectory problem objective factor");
+  for (std::size_t i = 0; i < multipliers.size(); ++i)
+    require_finite(multipliers[i], "sparse trajectory problem multiplier " + std::to_string(i));
+  return detail::ProblemKernel::sparse_hessian(problem_, hessian_table_, hessian_rows_.size(), x,
+                                               objective_factor, multipliers);
 }
 
 std::vector<double> SparseTrajectoryProblem::primitive_variables(

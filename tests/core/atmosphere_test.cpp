@@ -41,5 +41,19 @@ TEST(IsaDensitySlope, MatchesACentralDifferenceOfTheDensity) {
   EXPECT_THROW(isa_density_slope_kgpm4(12000.0), InputError);
 }
 
+TEST(IsaDensityCurvature, MatchesACentralDifferenceOfTheSlope) {
+  for (double h : {-400.0, 0.0, 120.0, 3000.0, 10900.0}) {
+    const double step = 1.0;  // [m]
+    const double fd =
+        (isa_density_slope_kgpm4(h + step) - isa_density_slope_kgpm4(h - step)) / (2.0 * step);
+    const double curvature = isa_density_curvature_kgpm5(h);
+    EXPECT_GT(curvature, 0.0);
+    // As for the slope: truncation ~1e-9 relative over a 10 km scale height, rounding ~1e-8
+    // (the slope is ~1e-4 kg/m^4 and changes by ~1e-8 of itself per metre).
+    EXPECT_NEAR(curvature, fd, 1e-6 * std::abs(fd)) << h;
+  }
+  EXPECT_THROW(isa_density_curvature_kgpm5(-1000.0), InputError);
+}
+
 }  // namespace
 }  // namespace riskplan

@@ -160,6 +160,21 @@ TEST_F(TrajectoryProblemTest, RefusesAnEmptyStartAndAStartOutsideTheBounds) {
       InputError);
 }
 
+TEST_F(TrajectoryProblemTest, TakesAStartAirspeedWithinRoundingOfTheBandAsOnIt) {
+  // Blending lattice primitives flown at the top of the band averages their airspeeds, which
+  // can round a few ulps above it (the coastal town's route did).
+  TrajectoryProblemOptions o = test::BlobScene::options(0.0);
+  o.limits.max_airspeed_mps = 18.0 * (1.0 - 5e-10);  // the detour flies 18 m/s: 5e-10 above
+  const TrajectoryProblem p(field, blob.scene(), test::BlobScene::detour(), test::BlobScene::goal(),
+                            o);
+  EXPECT_LE(p.to_trajectory(p.start_point()).primitives()[0].airspeed_mps,
+            o.limits.max_airspeed_mps * (1.0 + 1e-15));  // clamped onto the bound
+  o.limits.max_airspeed_mps = 18.0 * (1.0 - 1e-6);
+  EXPECT_THROW(
+      TrajectoryProblem(field, blob.scene(), test::BlobScene::detour(), test::BlobScene::goal(), o),
+      InputError);
+}
+
 // Richardson-extrapolated central differences of (f, g) in every variable: (4 D(h/2) - D(h)) / 3
 // with error O(h^4) where the functions are smooth. Entry [j][0] is df/dx_j, [j][1 + i] dg_i/dx_j.
 std::vector<std::vector<double>> richardson(const TrajectoryProblem& p,
@@ -429,6 +444,64 @@ TEST(SparseTrajectoryProblem, SparseDerivativesAgreeWithCentralDifferencesAndCov
             ref(a1.constraints[i], b1.constraints[i], a2.constraints[i], b2.constraints[i]);
         EXPECT_NEAR(dense[i * n + j], r, 1e-5 * std::abs(r) + 1e-9)
             << vehicle.name << ": row " << i << " / x_" << j;
+      }
+    }
+  }
+}
+
+TEST(SparseTrajectoryProblem, LagrangianHessianAgreesWithDifferencesOfTheExactGradient) {
+  const std::vector<std::pair<Vehicle, bool>> cases = {{test::talon(), true},
+                                                       {test::phantom(), false}};
+  for (const auto& [vehicle, smooth_min] : cases) {
+    SmoothScene smooth(vehicle);
+    const Trajectory start = climbing_detour();
+    TrajectoryProblemOptions options = every_row_options();
+    options.smooth_min_clearance = smooth_min;
+    const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start), options);
+    const SparseTrajectoryProblem s(p);
+    auto x = s.start_point();
+    for (std::size_t j = p.variable_count(); j < x.size(); ++j)
+      x[j] += 0.01 * std::sin(static_cast<double>(j));
+    const std::size_t n = s.variable_count();
+    const std::size_t m = s.constraint_count();
+    std::vector<double> lambda(m);
+    for (std::size_t i = 0; i < m; ++i)
+      lambda[i] = 0.3 + std::sin(static_cast<double>(i));  // every row weighs in, both signs
+    const double sigma = 1.7;
+    const std::vector<double> h = s.hessian(x, sigma, lambda);
+    ASSERT_EQ(h.size(), s.hessian_rows().size());
+    std::vector<double> dense(n * n, 0.0);
+    for (std::size_t e = 0; e < h.size(); ++e) {
+      ASSERT_GE(s.hessian_rows()[e], s.hessian_cols()[e]);  // lower triangle
+      dense[s.hessian_rows()[e] * n + s.hessian_cols()[e]] += h[e];
+      if (s.hessian_rows()[e] != s.hessian_cols()[e])
+        dense[s.hessian_cols()[e] * n + s.hessian_rows()[e]] += h[e];
+    }
+    // The gradient of the Lagrangian sigma f + lambda . g from the exact first derivatives.
+    auto gradient = [&](const std::vector<double>& y) {
+      const SparseDerivatives d = s.derivatives(y);
+      std::vector<double> out(n);
+      for (std::size_t j = 0; j < n; ++j)
+        out[j] = sigma * d.objective_gradient[j];
+      for (std::size_t e = 0; e < d.jacobian_values.size(); ++e)
+        out[s.jacobian_cols()[e]] += lambda[s.jacobian_rows()[e]] * d.jacobian_values[e];
+      return out;
+    };
+    // Richardson central differences of the exact gradient, h = 1e-3 scaled: truncation
+    // O(h^4) times fourth derivatives of order one, rounding eps |grad| / h ~ 1e-12. An entry
+    // missing from the structure shows as a nonzero reference against a zero.
+    const double step = 1e-3;
+    for (std::size_t j = 0; j < n; ++j) {
+      auto at = [&](double dx) {
+        auto y = x;
+        y[j] += dx;
+        return gradient(y);
+      };
+      const auto a1 = at(step), b1 = at(-step), a2 = at(0.5 * step), b2 = at(-0.5 * step);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ref = (4.0 * (a2[i] - b2[i]) / step - (a1[i] - b1[i]) / (2 * step)) / 3.0;
+        EXPECT_NEAR(dense[i * n + j], ref, 1e-5 * std::abs(ref) + 1e-8)
+            << vehicle.name << ": d2L / dx_" << i << " dx_" << j;
       }
     }
   }

@@ -15,4 +15,8 @@ double isa_density_kgpm3(double altitude_msl_m);
 /// height). Same range and errors as isa_density_kgpm3.
 double isa_density_slope_kgpm4(double altitude_msl_m);
 
+/// Second derivative of isa_density_kgpm3 with respect to the altitude [kg/m^5]:
+/// e (e - 1) (L / T0)^2 rho / (1 - L h / T0)^2 with e = g / (R L) - 1. Same range and errors.
+double isa_density_curvature_kgpm5(double altitude_msl_m);
+
 }  // namespace riskplan

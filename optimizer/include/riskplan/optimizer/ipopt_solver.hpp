@@ -1,11 +1,11 @@
 #pragma once
 // Ipopt backend through its TNLP interface: interior point with a limited-memory (L-BFGS)
-// Hessian approximation. By default it solves the sparse multiple-shooting form
-// (SparseTrajectoryProblem) with its exact sparse Jacobian, warm-started from the given point and
-// the states it flies through (issue 14 part 2): the single-shooting Jacobian is dense (a change
-// to one primitive moves every later position), which makes Ipopt's sparse linear algebra
-// (MUMPS on the KKT system) factor dense blocks at every iteration. The dense form remains, and
-// runs when the derivatives are central differences.
+// Hessian approximation (or the exact Hessian of the sparse form, IpoptHessian). By default it
+// solves the sparse multiple-shooting form (SparseTrajectoryProblem) with its exact sparse
+// Jacobian, warm-started from the given point and the states it flies through (issue 14 part 2):
+// the single-shooting Jacobian is dense (a change to one primitive moves every later position),
+// which makes Ipopt's sparse linear algebra (MUMPS on the KKT system) factor dense blocks at every
+// iteration. The dense form remains, and runs when the derivatives are central differences.
 
 #include "riskplan/optimizer/nlp_solver.hpp"
 
@@ -17,10 +17,23 @@ enum class IpoptForm {
   dense,   ///< TrajectoryProblem: single shooting, dense Jacobian (the form before issue 14)
 };
 
+/// The Hessian of the Lagrangian Ipopt uses in the sparse form (the dense form has L-BFGS only).
+enum class IpoptHessian {
+  /// Ipopt's L-BFGS approximation (30 pairs), the default: it reaches a lower risk. On the city
+  /// crossing, 2 rounds of 100 iterations: exact risk 2.79e-5 against the lattice's 3.88e-5.
+  limited_memory,
+  /// SparseTrajectoryProblem::hessian (exact second derivatives). Its Newton steps wander where
+  /// the C1 field's second derivatives jump on cell lines: on the city crossing 100 iterations
+  /// found no feasible improvement; kept for a smoother field.
+  exact,
+};
+
 /// NlpSolver over Ipopt. Immutable; solve() builds its own IpoptApplication (no output printed).
 class IpoptSolver final : public NlpSolver {
  public:
-  explicit IpoptSolver(IpoptForm form = IpoptForm::sparse) : form_(form) {}
+  explicit IpoptSolver(IpoptForm form = IpoptForm::sparse,
+                       IpoptHessian hessian = IpoptHessian::limited_memory)
+      : form_(form), hessian_(hessian) {}
   std::string name() const override { return form_ == IpoptForm::sparse ? "ipopt" : "ipopt-dense"; }
   /// See NlpSolver. Status is Ipopt's ApplicationReturnStatus name, e.g. "Solve_Succeeded",
   /// "Maximum_Iterations_Exceeded"; iterations are Ipopt's. x is the last iterate Ipopt reports
@@ -32,6 +45,7 @@ class IpoptSolver final : public NlpSolver {
 
  private:
   IpoptForm form_;
+  IpoptHessian hessian_;
 };
 
 }  // namespace riskplan

@@ -105,11 +105,17 @@ class RiskField {
   /// The rate and its gradient d/d(north, east) [fatalities per flight hour per m] (exact
   /// derivative of the bicubic; zero across a coordinate clamped onto the map).
   double rate_per_h(const Vec2& point_ne, Vec2& gradient_per_h_m) const;
+  /// The rate, its gradient and its Hessian [per flight hour per m^2] (exact second derivatives
+  /// of the bicubic within a cell; they jump on cell lines).
+  double rate_per_h(const Vec2& point_ne, Vec2& gradient_per_h_m,
+                    Eigen::Matrix2d& hessian_per_h_m2) const;
   /// Clearance at a point [m]: min(bicubic blocked_distance_m, signed distance to the map border
   /// (negative outside)). Throws InputError for a non-finite point.
   double clearance_m(const Vec2& point_ne) const;
   /// The clearance and its gradient [m per m] (of the nearer of the two distances).
   double clearance_m(const Vec2& point_ne, Vec2& gradient) const;
+  /// The clearance, its gradient and Hessian [1/m] (zero where the border is the nearer).
+  double clearance_m(const Vec2& point_ne, Vec2& gradient, Eigen::Matrix2d& hessian) const;
   /// Signed distance from a point to the map border [m], negative outside.
   double border_distance_m(const Vec2& point_ne) const;
   /// The border distance and its gradient [m per m]: the inward normal of the nearest side (the
@@ -135,5 +141,9 @@ double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne);
 /// per m] (the interpolant is C1, so the gradient is continuous; zero along a coordinate clamped
 /// onto the outermost centres).
 double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* gradient_ne);
+/// The same, and when `hessian_ne` is not null its Hessian d2/d(north, east)^2 [value per m^2]
+/// (exact within a cell, jumping on cell lines; zero across a clamped coordinate).
+double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* gradient_ne,
+                      Eigen::Matrix2d* hessian_ne);
 
 }  // namespace riskplan

@@ -135,7 +135,8 @@ struct ProblemDerivatives {
 class TrajectoryProblem {
  public:
   /// Throws InputError for an empty start trajectory, invalid goal or options, a vehicle that
-  /// fails validation, or a start primitive outside the variable bounds (the message names it).
+  /// fails validation, or a start primitive outside the variable bounds (the message names it;
+  /// an airspeed within 1e-9 relative of the band counts as on it, start_point() clamps it).
   TrajectoryProblem(const RiskField& field, const RiskScene& scene, Trajectory start,
                     const TrajectoryGoal& goal, const TrajectoryProblemOptions& options = {});
 
@@ -271,6 +272,18 @@ class SparseTrajectoryProblem {
   /// f, g and their exact derivatives (forward-mode automatic differentiation, as
   /// TrajectoryProblem::exact_derivatives). Throws like evaluate().
   SparseDerivatives derivatives(const std::vector<double>& x) const;
+  /// The structure of the Hessian of the Lagrangian, lower triangle (row >= column): every pair
+  /// of variables one primitive's functions depend on (its start state, its own and the
+  /// previous primitive's variables).
+  const std::vector<std::size_t>& hessian_rows() const { return hessian_rows_; }
+  const std::vector<std::size_t>& hessian_cols() const { return hessian_cols_; }
+  /// objective_factor x (Hessian of f) + sum_i multipliers[i] x (Hessian of g_i) at x, at the
+  /// entries of hessian_rows()/hessian_cols(): exact second derivatives by forward-over-forward
+  /// automatic differentiation (at a kink or a cell line of the field, those of the branch the
+  /// value takes). Throws InputError like evaluate(), for a wrong number of multipliers or
+  /// non-finite factors.
+  std::vector<double> hessian(const std::vector<double>& x, double objective_factor,
+                              const std::vector<double>& multipliers) const;
   /// The primitive variables of x (its first 4 N entries), for TrajectoryProblem::to_trajectory.
   std::vector<double> primitive_variables(const std::vector<double>& x) const;
 
@@ -281,6 +294,9 @@ class SparseTrajectoryProblem {
   std::vector<std::size_t> rows_;
   std::vector<std::size_t> cols_;
   std::vector<detail::SparseEntry> structure_;
+  std::vector<std::size_t> hessian_rows_;
+  std::vector<std::size_t> hessian_cols_;
+  std::vector<std::size_t> hessian_table_;  // entry of (primitive, direction, direction)
 };
 
 /// The flight limits a fixed wing (bank, roll rate) or any vehicle (min duration, airspeed

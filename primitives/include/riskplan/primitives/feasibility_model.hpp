@@ -132,12 +132,19 @@ RotorcraftPerformance<T> rotorcraft_performance(const T& airspeed_mps, const T& 
   if constexpr (!std::is_same_v<T, double>) {
     // F(v, p) = v |(V_par, V_perp + v)| - v_h^2 = 0 at the root: dv = -F_p dp / F_v. F(v0, p)
     // in T carries F_p dp with a value of (nearly) zero, which is subtracted so that the value
-    // stays v0 exactly.
+    // stays v0 exactly: first derivatives exact. A second such step, with F_v in T, makes second
+    // derivatives exact too (Newton doubles the order of the derivative parts), for a T that
+    // carries them.
     const T f = v0 * hypot(out.v_par_mps, v_perp + v0) - v_hover * v_hover;
     const double root = std::hypot(value_of(out.v_par_mps), value_of(v_perp) + v0);
     const double slope = root > 0.0 ? root + v0 * (value_of(v_perp) + v0) / root : 0.0;
-    if (slope != 0.0)
+    if (slope != 0.0) {
       v_induced = v_induced - (f - value_of(f)) / slope;
+      const T r = hypot(out.v_par_mps, v_perp + v_induced);
+      const T f2 = v_induced * r - v_hover * v_hover;
+      const T slope2 = r + v_induced * (v_perp + v_induced) / r;
+      v_induced = v_induced - (f2 - value_of(f2)) / slope2;
+    }
   }
   // T . (V + v_i n) with kappa on the induced part: induced + parasite (D V) + climb (W hdot).
   out.power_required_w = out.thrust_n * (kappa * v_induced + v_perp);
