@@ -4,6 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "nlp_test_scene.hpp"
 #include "riskplan/core/error.hpp"
@@ -153,6 +158,353 @@ TEST_F(TrajectoryProblemTest, RefusesAnEmptyStartAndAStartOutsideTheBounds) {
   EXPECT_THROW(
       TrajectoryProblem(field, blob.scene(), test::BlobScene::detour(), test::BlobScene::goal(), o),
       InputError);
+}
+
+TEST_F(TrajectoryProblemTest, TakesAStartAirspeedWithinRoundingOfTheBandAsOnIt) {
+  // Blending lattice primitives flown at the top of the band averages their airspeeds, which
+  // can round a few ulps above it (the coastal town's route did).
+  TrajectoryProblemOptions o = test::BlobScene::options(0.0);
+  o.limits.max_airspeed_mps = 18.0 * (1.0 - 5e-10);  // the detour flies 18 m/s: 5e-10 above
+  const TrajectoryProblem p(field, blob.scene(), test::BlobScene::detour(), test::BlobScene::goal(),
+                            o);
+  EXPECT_LE(p.to_trajectory(p.start_point()).primitives()[0].airspeed_mps,
+            o.limits.max_airspeed_mps * (1.0 + 1e-15));  // clamped onto the bound
+  o.limits.max_airspeed_mps = 18.0 * (1.0 - 1e-6);
+  EXPECT_THROW(
+      TrajectoryProblem(field, blob.scene(), test::BlobScene::detour(), test::BlobScene::goal(), o),
+      InputError);
+}
+
+// Richardson-extrapolated central differences of (f, g) in every variable: (4 D(h/2) - D(h)) / 3
+// with error O(h^4) where the functions are smooth. Entry [j][0] is df/dx_j, [j][1 + i] dg_i/dx_j.
+std::vector<std::vector<double>> richardson(const TrajectoryProblem& p,
+                                            const std::vector<double>& x, double h) {
+  const std::size_t m = p.constraint_count();
+  auto central = [&](std::size_t j, double step) {
+    auto xp = x;
+    auto xm = x;
+    xp[j] += step;
+    xm[j] -= step;
+    const ProblemValues a = p.evaluate(xp);
+    const ProblemValues b = p.evaluate(xm);
+    std::vector<double> out(m + 1);
+    out[0] = (a.objective - b.objective) / (2 * step);
+    for (std::size_t i = 0; i < m; ++i)
+      out[i + 1] = (a.constraints[i] - b.constraints[i]) / (2 * step);
+    return out;
+  };
+  std::vector<std::vector<double>> out;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    const auto d1 = central(j, h);
+    const auto d2 = central(j, 0.5 * h);
+    std::vector<double> r(m + 1);
+    for (std::size_t i = 0; i <= m; ++i)
+      r[i] = (4.0 * d2[i] - d1[i]) / 3.0;
+    out.push_back(r);
+  }
+  return out;
+}
+
+// A map whose risk field, clearance and terrain are smooth everywhere the track goes: a linear
+// rate (Catmull-Rom reproduces it exactly, so the interpolant has no cell-line jumps), no
+// smoothing, no blocked cells, a linear terrain, the track far from the border's corners.
+struct SmoothScene {
+  explicit SmoothScene(const Vehicle& v) : vehicle(v) {
+    const GridGeometry g = test::make_geometry(100, 100, 20.0);  // north 0 .. -2000, east 0 .. 2000
+    Grid<double> rate(g, 0.0);
+    Grid<double> terrain(g, 0.0);
+    for (std::size_t r = 0; r < g.rows; ++r) {
+      for (std::size_t c = 0; c < g.cols; ++c) {
+        const Vec2 at = g.cell_center({r, c});
+        rate(r, c) = 1e-4 * (1.0 + 0.4 * (at.x() + 2000.0) / 2000.0 + 0.7 * at.y() / 2000.0);
+        terrain(r, c) = 5.0 + 0.01 * at.y() - 0.004 * at.x();
+      }
+    }
+    layers.population_ppm2 = Grid<double>(g, 1e-4);
+    layers.terrain_height_m = terrain;
+    RiskFieldOptions fo;
+    fo.smoothing_sigma_m = 1e-6;  // a kernel of one cell whose neighbours weigh exp(-2e14) = 0
+    field.emplace(rate, std::nullopt, fo);
+  }
+  Vehicle vehicle;
+  Layers layers;
+  std::optional<RiskField> field;
+  RiskScene scene{layers, vehicle, Wind{}, FailureRates{1e-3, 0.0, 0.0, 0.0}, 0.0, 1};
+};
+
+// The detour of the blob scene with climbs and descents, a heading goal and a budget per hour,
+// so that every kind of constraint row is present. Neighbours differ in duration by 1-2%: the
+// acceleration limit takes the shorter one's duration, a kink where two are equal (there a
+// central difference averages the two one-sided slopes).
+Trajectory climbing_detour() {
+  const Trajectory t = test::BlobScene::detour(300.0, 2);
+  std::vector<Primitive> ps = t.primitives();
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    ps[k].climb_rate_mps = k % 2 == 0 ? 0.3 : -0.2;
+    ps[k].duration_s *= 1.0 + 0.01 * static_cast<double>(k % 3);
+  }
+  return Trajectory(t.start(), ps);
+}
+
+TrajectoryProblemOptions every_row_options() {
+  TrajectoryProblemOptions o = test::BlobScene::options(3e-8);
+  o.terrain_clearance_m = 10.0;
+  o.risk_budget_per_h = 1e-3;
+  return o;
+}
+
+TrajectoryGoal heading_goal(const Trajectory& t) {
+  TrajectoryGoal g = test::BlobScene::goal();
+  g.position_ned_m = t.end().position_ned_m;
+  g.heading_rad = t.end().heading_rad + 0.1;
+  g.heading_tolerance_rad = 0.5;
+  return g;
+}
+
+TEST(TrajectoryProblemExactDerivatives, AgreeWithCentralDifferencesOnASmoothScene) {
+  // Fixed wing and rotorcraft with the smooth-minimum clearance rows, and the fixed wing with
+  // one row per sample.
+  const std::vector<std::pair<Vehicle, bool>> cases = {
+      {test::talon(), true}, {test::phantom(), true}, {test::talon(), false}};
+  for (const auto& [vehicle, smooth_min] : cases) {
+    SmoothScene smooth(vehicle);
+    const Trajectory start = climbing_detour();
+    TrajectoryProblemOptions options = every_row_options();
+    options.smooth_min_clearance = smooth_min;
+    const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start), options);
+    const auto x = p.start_point();
+    const ProblemDerivatives d = p.exact_derivatives(x);
+    EXPECT_EQ(d.evaluations, 1u);
+    const std::size_t n = p.variable_count();
+    const std::size_t m = p.constraint_count();
+    ASSERT_EQ(d.objective_gradient.size(), n);
+    ASSERT_EQ(d.constraint_jacobian.size(), m * n);
+    // h = 1e-3 scaled: the Richardson reference's truncation error is O(h^4) ~ 1e-12 times the
+    // fifth derivatives (of order one in scaled units), its rounding eps |g| / h ~ 1e-13.
+    const auto ref = richardson(p, x, 1e-3);
+    double largest = 0.0;
+    for (std::size_t j = 0; j < n; ++j) {
+      for (std::size_t i = 0; i <= m; ++i) {
+        const double exact =
+            i == 0 ? d.objective_gradient[j] : d.constraint_jacobian[(i - 1) * n + j];
+        largest = std::max(largest, std::abs(ref[j][i]));
+        // Relative 1e-5 (the bound) plus an absolute 1e-9 for entries that are zero
+        // but whose reference carries rounding (~1e-13, see above).
+        EXPECT_NEAR(exact, ref[j][i], 1e-5 * std::abs(ref[j][i]) + 1e-9)
+            << vehicle.name << ": d "
+            << (i == 0 ? std::string("objective") : p.constraint_name(i - 1)) << " / dx_" << j;
+      }
+    }
+    EXPECT_GT(largest, 0.1);  // the derivatives are of order one after scaling
+  }
+}
+
+TEST_F(TrajectoryProblemTest, ExactDerivativesGiveTheValuesOfEvaluateBitForBit) {
+  const Trajectory start = climbing_detour();
+  const TrajectoryProblem p(field, blob.scene(), start, heading_goal(start), every_row_options());
+  auto x = p.start_point();
+  x[5] *= 1.01;  // off the start, where nothing is at a round value
+  const ProblemValues v = p.evaluate(x);
+  const ProblemDerivatives d = p.exact_derivatives(x);
+  EXPECT_EQ(d.values.objective, v.objective);
+  ASSERT_EQ(d.values.constraints.size(), v.constraints.size());
+  for (std::size_t i = 0; i < v.constraints.size(); ++i)
+    EXPECT_EQ(d.values.constraints[i], v.constraints[i]) << p.constraint_name(i);
+}
+
+TEST_F(TrajectoryProblemTest, ExactDerivativesAgreeWithCentralDifferencesOnTheDlaField) {
+  // The DLA field with its footprint offset, speed and altitude scaling, smoothing and the
+  // no-fly box's distance field, which are bicubic between cell centres.
+  const Trajectory start = climbing_detour();
+  const TrajectoryProblem p(field, blob.scene(), start, heading_goal(start), every_row_options());
+  const auto x = p.start_point();
+  const ProblemDerivatives d = p.exact_derivatives(x);
+  const std::size_t n = p.variable_count();
+  const std::size_t m = p.constraint_count();
+  const auto ref = richardson(p, x, 1e-4);
+  double largest = 0.0;
+  double worst = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    for (std::size_t i = 0; i <= m; ++i) {
+      const double exact =
+          i == 0 ? d.objective_gradient[j] : d.constraint_jacobian[(i - 1) * n + j];
+      largest = std::max(largest, std::abs(ref[j][i]));
+      worst = std::max(worst, std::abs(exact - ref[j][i]));
+    }
+  }
+  EXPECT_GT(largest, 0.1);
+  // The bicubic's second derivative jumps on cell lines, so a central difference whose
+  // interval straddles one is only O(h) accurate there: with h = 1e-4 scaled (~1e-4 m of
+  // track), jumps of order one per cell squared and cells of 20 m that error is ~1e-7 of an
+  // order-one entry, within the 1e-5 relative to the largest entry.
+  EXPECT_LT(worst, 1e-5 * largest);
+}
+
+TEST_F(TrajectoryProblemTest, SmoothMinimumClearanceRowsNeverExceedTheirClosestSample) {
+  const Trajectory start = climbing_detour();
+  TrajectoryProblemOptions per_sample = every_row_options();
+  per_sample.smooth_min_clearance = false;
+  const TrajectoryProblem a(field, blob.scene(), start, heading_goal(start), per_sample);
+  const TrajectoryProblem b(field, blob.scene(), start, heading_goal(start), every_row_options());
+  const auto x = a.start_point();
+  const ProblemValues va = a.evaluate(x);
+  const ProblemValues vb = b.evaluate(x);
+  EXPECT_EQ(va.objective, vb.objective);
+  EXPECT_LT(b.constraint_count(), a.constraint_count());
+  // For each primitive and kind, the smooth minimum lies in [min - 0.05 log(n), min] of the
+  // per-sample rows (in cells; 0.05 cell is its smoothing length).
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < b.constraint_count(); ++i) {
+    const std::string& name = b.constraint_name(i);
+    const auto open = name.find(" (smooth minimum of ");
+    if (open == std::string::npos)
+      continue;
+    const std::string prefix = name.substr(0, open) + " at ";
+    double smallest = std::numeric_limits<double>::infinity();
+    std::size_t samples = 0;
+    for (std::size_t j = 0; j < a.constraint_count(); ++j) {
+      if (a.constraint_name(j).rfind(prefix, 0) == 0) {
+        smallest = std::min(smallest, va.constraints[j]);
+        ++samples;
+      }
+    }
+    ASSERT_GT(samples, 1u) << name;
+    EXPECT_LE(vb.constraints[i], smallest) << name;
+    EXPECT_GE(vb.constraints[i], smallest - 0.05 * std::log(static_cast<double>(samples)) - 1e-12)
+        << name;  // 1e-12: rounding of the log-sum-exp
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2 * start.size());  // clearance and footprint rows (no terrain layer)
+}
+
+TEST(SparseTrajectoryProblem, StartsOnTheSingleShootingStartWithContinuityHolding) {
+  SmoothScene smooth(test::talon());
+  const Trajectory start = climbing_detour();
+  const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start),
+                            every_row_options());
+  const SparseTrajectoryProblem s(p);
+  ASSERT_EQ(s.variable_count(), p.variable_count() + 4 * (start.size() - 1));
+  ASSERT_EQ(s.constraint_count(), p.constraint_count() + s.equality_count());
+  const auto x = s.start_point();
+  EXPECT_EQ(s.primitive_variables(x), p.start_point());
+  const ProblemValues sv = s.evaluate(x);
+  const ProblemValues pv = p.evaluate(p.start_point());
+  // The states carry the single-shooting positions; only the unwrapped heading rounds
+  // differently (a few ulps of a few radians, moving positions by ~1e-12 m).
+  EXPECT_NEAR(sv.objective, pv.objective, 1e-12);
+  for (std::size_t i = 0; i < p.constraint_count(); ++i)
+    EXPECT_NEAR(sv.constraints[i], pv.constraints[i], 1e-9) << p.constraint_name(i);
+  for (std::size_t i = p.constraint_count(); i < s.constraint_count(); ++i)
+    EXPECT_NEAR(sv.constraints[i], 0.0, 1e-9) << "continuity row " << i;
+  EXPECT_THROW(s.evaluate(p.start_point()), InputError);  // the primitive variables alone
+}
+
+TEST(SparseTrajectoryProblem, SparseDerivativesAgreeWithCentralDifferencesAndCoverEveryEntry) {
+  const std::vector<std::pair<Vehicle, bool>> cases = {{test::talon(), true},
+                                                       {test::phantom(), false}};
+  for (const auto& [vehicle, smooth_min] : cases) {
+    SmoothScene smooth(vehicle);
+    const Trajectory start = climbing_detour();
+    TrajectoryProblemOptions options = every_row_options();
+    options.smooth_min_clearance = smooth_min;
+    const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start), options);
+    const SparseTrajectoryProblem s(p);
+    auto x = s.start_point();
+    for (std::size_t j = p.variable_count(); j < x.size(); ++j)
+      x[j] += 0.01 * std::sin(static_cast<double>(j));  // off continuity: the rows are nonzero
+    const SparseDerivatives d = s.derivatives(x);
+    const ProblemValues v = s.evaluate(x);
+    EXPECT_EQ(d.values.objective, v.objective);
+    EXPECT_EQ(d.values.constraints, v.constraints);
+    const std::size_t n = s.variable_count();
+    const std::size_t m = s.constraint_count();
+    ASSERT_EQ(d.jacobian_values.size(), s.jacobian_rows().size());
+    // Sparse: a row depends on at most 12 local directions, the budget row on 8 per primitive.
+    EXPECT_LE(d.jacobian_values.size(), 12 * m + 8 * start.size());
+    std::vector<double> dense(m * n, 0.0);
+    for (std::size_t e = 0; e < d.jacobian_values.size(); ++e)
+      dense[s.jacobian_rows()[e] * n + s.jacobian_cols()[e]] += d.jacobian_values[e];
+    // Richardson central differences with h = 1e-3 as in the single-shooting test above; an
+    // entry missing from the structure shows up as a nonzero reference against a zero.
+    const double h = 1e-3;
+    for (std::size_t j = 0; j < n; ++j) {
+      auto at = [&](double step) {
+        auto y = x;
+        y[j] += step;
+        return s.evaluate(y);
+      };
+      const ProblemValues a1 = at(h), b1 = at(-h), a2 = at(0.5 * h), b2 = at(-0.5 * h);
+      auto ref = [&](double fa1, double fb1, double fa2, double fb2) {
+        return (4.0 * (fa2 - fb2) / h - (fa1 - fb1) / (2 * h)) / 3.0;
+      };
+      const double df = ref(a1.objective, b1.objective, a2.objective, b2.objective);
+      EXPECT_NEAR(d.objective_gradient[j], df, 1e-5 * std::abs(df) + 1e-9) << "df/dx_" << j;
+      for (std::size_t i = 0; i < m; ++i) {
+        const double r =
+            ref(a1.constraints[i], b1.constraints[i], a2.constraints[i], b2.constraints[i]);
+        EXPECT_NEAR(dense[i * n + j], r, 1e-5 * std::abs(r) + 1e-9)
+            << vehicle.name << ": row " << i << " / x_" << j;
+      }
+    }
+  }
+}
+
+TEST(SparseTrajectoryProblem, LagrangianHessianAgreesWithDifferencesOfTheExactGradient) {
+  const std::vector<std::pair<Vehicle, bool>> cases = {{test::talon(), true},
+                                                       {test::phantom(), false}};
+  for (const auto& [vehicle, smooth_min] : cases) {
+    SmoothScene smooth(vehicle);
+    const Trajectory start = climbing_detour();
+    TrajectoryProblemOptions options = every_row_options();
+    options.smooth_min_clearance = smooth_min;
+    const TrajectoryProblem p(*smooth.field, smooth.scene, start, heading_goal(start), options);
+    const SparseTrajectoryProblem s(p);
+    auto x = s.start_point();
+    for (std::size_t j = p.variable_count(); j < x.size(); ++j)
+      x[j] += 0.01 * std::sin(static_cast<double>(j));
+    const std::size_t n = s.variable_count();
+    const std::size_t m = s.constraint_count();
+    std::vector<double> lambda(m);
+    for (std::size_t i = 0; i < m; ++i)
+      lambda[i] = 0.3 + std::sin(static_cast<double>(i));  // every row weighs in, both signs
+    const double sigma = 1.7;
+    const std::vector<double> h = s.hessian(x, sigma, lambda);
+    ASSERT_EQ(h.size(), s.hessian_rows().size());
+    std::vector<double> dense(n * n, 0.0);
+    for (std::size_t e = 0; e < h.size(); ++e) {
+      ASSERT_GE(s.hessian_rows()[e], s.hessian_cols()[e]);  // lower triangle
+      dense[s.hessian_rows()[e] * n + s.hessian_cols()[e]] += h[e];
+      if (s.hessian_rows()[e] != s.hessian_cols()[e])
+        dense[s.hessian_cols()[e] * n + s.hessian_rows()[e]] += h[e];
+    }
+    // The gradient of the Lagrangian sigma f + lambda . g from the exact first derivatives.
+    auto gradient = [&](const std::vector<double>& y) {
+      const SparseDerivatives d = s.derivatives(y);
+      std::vector<double> out(n);
+      for (std::size_t j = 0; j < n; ++j)
+        out[j] = sigma * d.objective_gradient[j];
+      for (std::size_t e = 0; e < d.jacobian_values.size(); ++e)
+        out[s.jacobian_cols()[e]] += lambda[s.jacobian_rows()[e]] * d.jacobian_values[e];
+      return out;
+    };
+    // Richardson central differences of the exact gradient, h = 1e-3 scaled: truncation
+    // O(h^4) times fourth derivatives of order one, rounding eps |grad| / h ~ 1e-12. An entry
+    // missing from the structure shows as a nonzero reference against a zero.
+    const double step = 1e-3;
+    for (std::size_t j = 0; j < n; ++j) {
+      auto at = [&](double dx) {
+        auto y = x;
+        y[j] += dx;
+        return gradient(y);
+      };
+      const auto a1 = at(step), b1 = at(-step), a2 = at(0.5 * step), b2 = at(-0.5 * step);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double ref = (4.0 * (a2[i] - b2[i]) / step - (a1[i] - b1[i]) / (2 * step)) / 3.0;
+        EXPECT_NEAR(dense[i * n + j], ref, 1e-5 * std::abs(ref) + 1e-8)
+            << vehicle.name << ": d2L / dx_" << i << " dx_" << j;
+      }
+    }
+  }
 }
 
 }  // namespace

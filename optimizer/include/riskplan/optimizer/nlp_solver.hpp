@@ -15,6 +15,12 @@
 
 namespace riskplan {
 
+/// How the backends get the NLP's derivatives.
+enum class NlpDerivatives {
+  exact,               ///< TrajectoryProblem::exact_derivatives: one evaluation per gradient
+  central_differences  ///< TrajectoryProblem::derivatives: 2 n + 1 evaluations (the reference)
+};
+
 /// Stopping rules shared by the backends.
 struct NlpOptions {
   /// >= 1. Ipopt: its iterations; SLSQP: gradient evaluations (SQP steps and line-search
@@ -27,6 +33,8 @@ struct NlpOptions {
   /// On the scaled constraints, > 0 and <= 1e-4 (the problem keeps 1e-3 of every limit and 1% of
   /// every goal tolerance in reserve, so a point this close to feasible passes the exact checks).
   double constraint_tolerance = 1e-6;
+  /// Derivatives the gradient-based backends (SLSQP, Ipopt) use; COBYLA uses none.
+  NlpDerivatives derivatives = NlpDerivatives::exact;
 
   /// Throws InputError naming the field.
   void validate() const;
@@ -41,6 +49,8 @@ struct NlpSummary {
   bool converged = false;       ///< the backend reports success
   std::size_t iterations = 0;   ///< solver iterations
   std::size_t evaluations = 0;  ///< evaluations of (f, g), finite differences included
+  std::size_t variables = 0;    ///< size of the NLP the backend solved
+  std::size_t constraints = 0;
   double seconds = 0.0;
   double start_objective = 0.0;  ///< scaled surrogate objective at the start
   double final_objective = 0.0;  ///< scaled surrogate objective at the returned point
@@ -96,7 +106,8 @@ struct RefinementResult {
 RefinementResult refine_trajectory(const TrajectoryProblem& problem, const NlpSolver& solver,
                                    const RiskEvaluator& evaluator, const NlpOptions& options = {});
 
-/// Backend by name: "nlopt", "nlopt-slsqp" or "slsqp" (SLSQP), "nlopt-cobyla" or "cobyla", "ipopt".
+/// Backend by name: "nlopt", "nlopt-slsqp" or "slsqp" (SLSQP), "nlopt-cobyla" or "cobyla", "ipopt"
+/// (the sparse form), "ipopt-dense" (IpoptForm::dense).
 /// Throws InputError naming the value otherwise.
 std::unique_ptr<NlpSolver> make_nlp_solver(const std::string& name);
 

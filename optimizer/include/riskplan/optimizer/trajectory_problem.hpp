@@ -12,12 +12,22 @@
 // of nodes) plus lambda * time, divided by its value at the start. The goal is constrained as the
 // square inscribed in the position tolerance disc plus linear heading and altitude bands, all at
 // 99% of the tolerances, and every flight margin must keep 0.1% of its limit: a point within a
-// solver's constraint tolerance (<= 1e-4 scaled) then still passes the exact checks. Derivatives
-// are central finite differences (one-sided at a bound) with step h = cbrt(eps) max(1, |x|) ~ 6e-6
-// in scaled units: the truncation error h^2 f''' / 6 and the rounding error eps |f| / h balance
-// there for an order-one function, so the derivative is good to ~1e-10 relative where the surrogate
-// is smooth (the C1 bicubic field has second-derivative jumps on cell lines, where the error is
-// O(h) instead).
+// solver's constraint tolerance (<= 1e-4 scaled) then still passes the exact checks.
+//
+// Derivatives (issue 14 part 1): exact_derivatives() differentiates every function exactly (to
+// rounding) by forward-mode automatic differentiation: each primitive's constraints, risk and
+// end state are evaluated once with a dual number seeded along its start state (north, east,
+// down, heading), its own four variables and the previous primitive's four (roll-rate and
+// acceleration limits), through the closed-form kinematics, the feasibility model
+// (feasibility_model.hpp), the ISA density and the exact gradients of the bicubic field, the
+// clearance and the flight-speed scaling; the chain rule through each primitive's end-state
+// Jacobian gives the dense single-shooting derivatives. At a kink (a min or max, a bound clamp)
+// it takes the derivative of the branch the value takes. derivatives() keeps the central finite
+// differences, the reference they are tested against, with step h = cbrt(eps) max(1, |x|) ~ 6e-6
+// in scaled units (one-sided at a bound): the truncation error h^2 f''' / 6 and the rounding
+// error eps |f| / h balance there for an order-one function, so they are good to ~1e-10 relative
+// where the surrogate is smooth (the C1 bicubic field has second-derivative jumps on cell lines,
+// where their error is O(h) instead; the exact derivatives have no such error).
 
 #include <cstddef>
 #include <optional>
@@ -31,6 +41,18 @@
 #include "riskplan/risk/evaluator.hpp"
 
 namespace riskplan {
+
+namespace detail {
+struct ProblemKernel;
+/// One entry of SparseTrajectoryProblem's Jacobian and where its value comes from (internal).
+struct SparseEntry {
+  std::size_t row = 0;
+  std::size_t col = 0;
+  std::size_t source = 0;  // row, budget, continuity or identity
+  std::size_t index = 0;
+  std::size_t dir = 0;
+};
+}  // namespace detail
 
 /// Where the path must end.
 struct TrajectoryGoal {
@@ -59,6 +81,12 @@ struct TrajectoryProblemOptions {
   /// cell and interpolated C1 (when the scene has either layer), and an exact check of the
   /// result (violations()).
   double terrain_clearance_m = 0.0;
+  /// Clearance constraints (blocked cells, the footprint inside the map, terrain) as one row per
+  /// primitive and kind, a smooth minimum of its samples that never exceeds the smallest (so
+  /// every sample still keeps its clearance; it asks for up to 0.21 cell more than the closest
+  /// sample needs): 3 rows per primitive instead of 3 per sample, which makes the dense SLSQP
+  /// subproblem many times cheaper (issue 14). false: one row per sample (the form before).
+  bool smooth_min_clearance = true;
   /// Gauss-Legendre nodes per primitive; 0: one per cell of the start primitive's ground length,
   /// within [4, 24]. Fixed for the whole solve so the objective stays smooth.
   std::size_t quadrature_points = 0;
@@ -94,7 +122,7 @@ struct ProblemValues {
   std::vector<double> constraints;  ///< scaled g, feasible when all >= 0
 };
 
-/// Values with finite-difference derivatives.
+/// Values with derivatives (exact, or central differences).
 struct ProblemDerivatives {
   ProblemValues values;
   std::vector<double> objective_gradient;   ///< df/dx, n entries
@@ -107,7 +135,8 @@ struct ProblemDerivatives {
 class TrajectoryProblem {
  public:
   /// Throws InputError for an empty start trajectory, invalid goal or options, a vehicle that
-  /// fails validation, or a start primitive outside the variable bounds (the message names it).
+  /// fails validation, or a start primitive outside the variable bounds (the message names it;
+  /// an airspeed within 1e-9 relative of the band counts as on it, start_point() clamps it).
   TrajectoryProblem(const RiskField& field, const RiskScene& scene, Trajectory start,
                     const TrajectoryGoal& goal, const TrajectoryProblemOptions& options = {});
 
@@ -141,8 +170,15 @@ class TrajectoryProblem {
   /// clipped to +-V for the kinematics and the V +- hdot >= 0 constraints report the breach.
   /// Throws InputError for a wrong size or non-finite x.
   ProblemValues evaluate(const std::vector<double>& x) const;
-  /// f, g and their central-difference derivatives (see the file comment for the step).
+  /// f, g and their central-difference derivatives (see the file comment for the step): the
+  /// reference the exact derivatives are tested against, and the backends' derivatives when
+  /// NlpOptions::derivatives asks for central differences. Costs 2 n + 1 evaluations.
   ProblemDerivatives derivatives(const std::vector<double>& x) const;
+  /// f, g and their exact derivatives (one evaluation; see the file comment): forward-mode
+  /// automatic differentiation of each primitive's functions in its start state and variables,
+  /// chained through the closed-form kinematics. Same values as evaluate(x), bit for bit.
+  /// Throws like evaluate().
+  ProblemDerivatives exact_derivatives(const std::vector<double>& x) const;
   /// Surrogate total risk of a trajectory [fatalities per mission]: the field (at the footprint's
   /// centre, scaled for each primitive's airspeed and altitude) integrated along it with this
   /// problem's quadrature, plus the risk corrections. Throws InputError when its primitive count
@@ -159,6 +195,7 @@ class TrajectoryProblem {
   std::vector<std::string> violations(const Trajectory& trajectory) const;
 
  private:
+  friend struct detail::ProblemKernel;
   Primitive primitive_of(const std::vector<double>& x, std::size_t k) const;
   void add_constraint_names();
   double primitive_risk(const Trajectory& trajectory, std::size_t k) const;
@@ -183,6 +220,84 @@ class TrajectoryProblem {
   std::vector<std::string> constraint_names_;
 };
 
+/// Values with the sparse derivatives of SparseTrajectoryProblem.
+struct SparseDerivatives {
+  ProblemValues values;
+  std::vector<double> objective_gradient;  ///< df/dx, one entry per variable
+  /// dg/dx at the entries (jacobian_rows()[e], jacobian_cols()[e]), in that order.
+  std::vector<double> jacobian_values;
+  std::size_t evaluations = 0;  ///< evaluations of (f, g) it took (1)
+};
+
+/// The trajectory NLP in multiple-shooting form (issue 14 part 2), for a sparse solver (Ipopt).
+/// In the single-shooting form a change to one primitive moves every later position, so its
+/// Jacobian is dense; here the start state of every primitive but the first is a variable too
+/// (north, east, down [m] over 20, 20, 2 and the unwrapped heading [rad] over 0.1), so every
+/// row of the problem depends only on one primitive's start state and variables (and the
+/// previous primitive's for the roll-rate and acceleration limits), and continuity rows
+/// state_(k+1) - end_k = 0 (scaled like the states) tie the primitives together.
+///
+/// Variables: the 4 N scaled primitive variables of TrajectoryProblem (same order and bounds),
+/// then 4 (N - 1) state variables (unbounded). Rows: the TrajectoryProblem's rows in its order
+/// (>= 0), then the 4 (N - 1) continuity rows (= 0). Where the continuity rows hold, every
+/// value equals the TrajectoryProblem's at the primitive variables. Holds a reference to the
+/// problem, which must outlive it. Immutable; const methods are thread-safe.
+class SparseTrajectoryProblem {
+ public:
+  explicit SparseTrajectoryProblem(const TrajectoryProblem& problem);
+
+  const TrajectoryProblem& problem() const { return problem_; }
+  std::size_t variable_count() const { return lower_.size(); }
+  std::size_t constraint_count() const;
+  /// Rows [constraint_count() - equality_count(), constraint_count()) are equalities (= 0), the
+  /// others inequalities (>= 0).
+  std::size_t equality_count() const { return 4 * (problem_.start().size() - 1); }
+  /// The problem's start point and the states it flies through (a consistent start: every
+  /// continuity row is zero to rounding).
+  std::vector<double> start_point() const;
+  /// The point of primitive variables x (of the TrajectoryProblem) and the states they fly
+  /// through. Throws InputError for a wrong size or non-finite x.
+  std::vector<double> point_of(const std::vector<double>& primitive_variables) const;
+  /// Bounds (states: -infinity and +infinity).
+  const std::vector<double>& lower_bounds() const { return lower_; }
+  const std::vector<double>& upper_bounds() const { return upper_; }
+  /// The structure of the Jacobian: row and column of each possibly nonzero entry. An entry is
+  /// listed when its row's formula depends on the variable at all, whatever its value at a
+  /// point.
+  const std::vector<std::size_t>& jacobian_rows() const { return rows_; }
+  const std::vector<std::size_t>& jacobian_cols() const { return cols_; }
+  /// f and g at x. Throws InputError for a wrong size or non-finite x (or as
+  /// TrajectoryProblem::evaluate).
+  ProblemValues evaluate(const std::vector<double>& x) const;
+  /// f, g and their exact derivatives (forward-mode automatic differentiation, as
+  /// TrajectoryProblem::exact_derivatives). Throws like evaluate().
+  SparseDerivatives derivatives(const std::vector<double>& x) const;
+  /// The structure of the Hessian of the Lagrangian, lower triangle (row >= column): every pair
+  /// of variables one primitive's functions depend on (its start state, its own and the
+  /// previous primitive's variables).
+  const std::vector<std::size_t>& hessian_rows() const { return hessian_rows_; }
+  const std::vector<std::size_t>& hessian_cols() const { return hessian_cols_; }
+  /// objective_factor x (Hessian of f) + sum_i multipliers[i] x (Hessian of g_i) at x, at the
+  /// entries of hessian_rows()/hessian_cols(): exact second derivatives by forward-over-forward
+  /// automatic differentiation (at a kink or a cell line of the field, those of the branch the
+  /// value takes). Throws InputError like evaluate(), for a wrong number of multipliers or
+  /// non-finite factors.
+  std::vector<double> hessian(const std::vector<double>& x, double objective_factor,
+                              const std::vector<double>& multipliers) const;
+  /// The primitive variables of x (its first 4 N entries), for TrajectoryProblem::to_trajectory.
+  std::vector<double> primitive_variables(const std::vector<double>& x) const;
+
+ private:
+  const TrajectoryProblem& problem_;
+  std::vector<double> lower_;
+  std::vector<double> upper_;
+  std::vector<std::size_t> rows_;
+  std::vector<std::size_t> cols_;
+  std::vector<detail::SparseEntry> structure_;
+  std::vector<std::size_t> hessian_rows_;
+  std::vector<std::size_t> hessian_cols_;
+  std::vector<std::size_t> hessian_table_;  // entry of (primitive, direction, direction)
+};
 
 /// The flight limits a fixed wing (bank, roll rate) or any vehicle (min duration, airspeed
 /// band [vmin, vmax], acceleration) breaks, one message each (power is checked with the
