@@ -248,7 +248,7 @@ double get(const EdgeWeight&, const Edge& e) {
   return e.cost;
 }
 
-// h(v) * weight: from the relaxed table per lattice point, the distance bound, or 0.
+// h(v) * weight: from the relaxed table per (lattice point, heading), the distance bound, or 0.
 struct Heuristic : boost::astar_heuristic<SearchGraph, double> {
   const LatticePlanner* planner;
   const LatticeGoal* goal;
@@ -284,9 +284,11 @@ struct FoundGoal {
 struct LimitReached {};
 
 // astar_search_no_init_tree queues a state again each time its g falls and never removes the
-// older entries. A popped state that is already expanded at its current g is such an entry:
-// the visitor tells the graph to give it no out-edges and does not count it. A state whose g
-// falls after its expansion (possible with a weight above 1, or rounding) is expanded again.
+// older entries. A popped state that is already expanded is such an entry: the visitor tells
+// the graph to give it no out-edges and does not count it. Expanded states are final (the graph
+// does not even cost edges into them): the heuristics are consistent, so A* never finds a
+// cheaper path to an expanded state, and weighted A* without re-expansions still costs at most
+// weight times the optimum (Likhachev, Gordon and Thrun, ARA*, NIPS 2003).
 struct Visitor : boost::default_astar_visitor {
   const LatticePlanner* planner;
   const LatticeGoal* goal;

@@ -37,18 +37,8 @@ struct Scene {
     test::randomise(layers, 0.001, 0.02, 21, 6.0);
     if (!with_obstacles)
       return;
-    const GridGeometry& g = layers.geometry();
-    layers.no_fly = Grid<double>(g, 0.0);
-    layers.obstacle_height_m = Grid<double>(g, 0.0);
-    for (std::size_t r = 0; r < g.rows; ++r) {
-      for (std::size_t c = 0; c < g.cols; ++c) {
-        const Vec2 p = g.cell_center({r, c});
-        if (std::abs(p.x() - 20.0) < 15.0 && p.y() > -60.0 && p.y() < 40.0)
-          (*layers.no_fly)(r, c) = 1.0;
-        if ((p - Vec2(-80.0, 60.0)).norm() < 20.0)
-          (*layers.obstacle_height_m)(r, c) = 50.0;
-      }
-    }
+    test::add_no_fly_box(layers, 5.0, 35.0, -60.0, 40.0);
+    test::add_tower(layers, Vec2(-80.0, 60.0), 20.0, 50.0);
   }
   static PrimitiveLibraryOptions options(unsigned airspeeds) {
     PrimitiveLibraryOptions o = test::small_library_options();
@@ -189,15 +179,7 @@ TEST(LatticeHeuristic, GoesAroundANoFlyWall) {
   // the bound at the start rises by at least part of the detour and stays below the truth.
   Scene open(40, false, 1);
   Scene walled(40, false, 1);
-  const GridGeometry& g = walled.layers.geometry();
-  walled.layers.no_fly = Grid<double>(g, 0.0);
-  for (std::size_t r = 0; r < g.rows; ++r) {
-    for (std::size_t c = 0; c < g.cols; ++c) {
-      const Vec2 p = g.cell_center({r, c});
-      if (std::abs(p.x()) < 12.0 && p.y() < 160.0)
-        (*walled.layers.no_fly)(r, c) = 1.0;
-    }
-  }
+  test::add_no_fly_box(walled.layers, -12.0, 12.0, -1e9, 160.0);
   const LatticeState start{-6, 0, 0, 0, 0};
   const LatticeGoal goal = open.goal(6, 0);
   double bound[2] = {0.0, 0.0};

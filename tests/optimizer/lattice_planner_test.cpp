@@ -350,18 +350,8 @@ TEST(LatticePlanner, SamePlanEveryRun) {
 struct ObstacleWorld : World {
   ObstacleWorld() : World(40) {
     test::randomise(layers, 0.001, 0.02, 31, 6.0);
-    const GridGeometry& g = layers.geometry();
-    layers.no_fly = Grid<double>(g, 0.0);
-    layers.obstacle_height_m = Grid<double>(g, 0.0);
-    for (std::size_t r = 0; r < g.rows; ++r) {
-      for (std::size_t c = 0; c < g.cols; ++c) {
-        const Vec2 p = g.cell_center({r, c});
-        if (std::abs(p.x()) < 15.0 && p.y() > -120.0 && p.y() < 90.0)
-          (*layers.no_fly)(r, c) = 1.0;
-        if ((p - Vec2(80.0, -60.0)).norm() < 20.0)
-          (*layers.obstacle_height_m)(r, c) = 50.0;
-      }
-    }
+    test::add_no_fly_box(layers, -15.0, 15.0, -120.0, 90.0);
+    test::add_tower(layers, Vec2(80.0, -60.0), 20.0, 50.0);
   }
 };
 

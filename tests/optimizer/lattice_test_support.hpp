@@ -83,4 +83,34 @@ inline void add_blob(Layers& layers, const Vec2& centre_ne, double radius_m, dou
   }
 }
 
+/// Marks no-fly every cell whose centre lies strictly inside north (north_lo, north_hi) and east
+/// (east_lo, east_hi) [m], creating the layer if needed.
+inline void add_no_fly_box(Layers& layers, double north_lo, double north_hi, double east_lo,
+                           double east_hi) {
+  const GridGeometry& g = layers.geometry();
+  if (!layers.no_fly)
+    layers.no_fly = Grid<double>(g, 0.0);
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      const Vec2 p = g.cell_center({r, c});
+      if (p.x() > north_lo && p.x() < north_hi && p.y() > east_lo && p.y() < east_hi)
+        (*layers.no_fly)(r, c) = 1.0;
+    }
+  }
+}
+
+/// Sets the obstacle height of every cell whose centre lies within `radius_m` of `centre_ne`,
+/// creating the layer if needed.
+inline void add_tower(Layers& layers, const Vec2& centre_ne, double radius_m, double height_m) {
+  const GridGeometry& g = layers.geometry();
+  if (!layers.obstacle_height_m)
+    layers.obstacle_height_m = Grid<double>(g, 0.0);
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      if ((g.cell_center({r, c}) - centre_ne).norm() < radius_m)
+        (*layers.obstacle_height_m)(r, c) = height_m;
+    }
+  }
+}
+
 }  // namespace riskplan::test

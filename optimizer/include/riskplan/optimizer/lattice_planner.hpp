@@ -1,7 +1,8 @@
 #pragma once
-// A* over the implicit lattice graph (Boost.Graph astar_search_no_init with property maps onto
-// pages of search nodes indexed by state number: states are generated when first reached, never
-// listed up front).
+// A* over the implicit lattice graph (Boost.Graph astar_search_no_init_tree, whose queue holds
+// (f, state) pairs, with its distance map on pages of search nodes indexed by state number:
+// states are generated when first reached, never listed up front; stale queue entries are
+// skipped and expanded states are final, the heuristics being consistent).
 //
 // Edge cost = risk of the move (EdgeCostModel) [fatalities per mission] + lambda * flight time
 // [s]; lambda = 0 gives the minimum-risk path. Heuristics (all admissible, so every one finds
@@ -12,12 +13,14 @@
 //    the library's top ground speed (no move covers ground faster). Every path to the goal
 //    region covers at least d(s) of ground, so h never overestimates.
 //  - relaxed (default): the larger of the distance bound and the relaxed lattice's cost to go
-//    (lattice_heuristic.hpp: a backward Dijkstra over lattice points with lower bounds of the
-//    edge costs from the local density, around no-fly zones), computed once per plan().
+//    (lattice_heuristic.hpp: a backward Dijkstra over (lattice point, heading) pairs with lower
+//    bounds of the edge costs from the local density, around no-fly zones and obstacles),
+//    computed once per plan().
 //  - none: h = 0 (Dijkstra; for tests).
-// Edges whose footprint and track lie on the map are costed from contiguous per-move offset
-// tables (the cost model's linear_form and the constraints' floor), bit for bit as
-// EdgeCostModel::risk and TrackConstraints::allowed; the others through those calls.
+// Edges are costed from contiguous per-move offset tables (the cost model's linear_form and the
+// constraints' floor; bounds checks only where a move's cells may leave the map), bit for bit as
+// EdgeCostModel::risk and TrackConstraints::allowed; a model without a linear form through
+// those calls.
 
 #include <cstddef>
 #include <cstdint>
