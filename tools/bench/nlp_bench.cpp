@@ -1,8 +1,10 @@
 // nlp_bench: NLP refinement (issue 6) of a 30-primitive path around a dense population blob on a
 // 2 km x 2 km map of 20 m cells, DLA risk field, lambda = 3e-8 fatalities per second. Goal: under
-// 5 s per backend. The vehicle is the catalogue's Talon. Prints one summary line per backend
-// (median wall time of repeated solves, with the iterations, evaluations and exact risk of the
-// last).
+// 5 s per backend. The vehicle is the catalogue's Talon. Prints one summary line per backend and
+// form (median wall time of repeated solves, with the iterations, evaluations and exact risk of
+// the last): before issue 14 (central-difference derivatives, one clearance row per track
+// sample, Ipopt on the dense single-shooting form) and after it (exact derivatives, a smooth
+// minimum per primitive, Ipopt on the sparse multiple-shooting form), on the same problem and run.
 //
 // Usage: nlp_bench [repeats]   (default 3)
 
@@ -73,25 +75,46 @@ int main(int argc, char** argv) {
   o.lambda_per_s = 3e-8;
   o.min_altitude_m = 60.0;
   o.max_altitude_m = 120.0;
-  const TrajectoryProblem problem(field, scene, bench_path(), goal, o);
-  for (const char* name : {"nlopt", "ipopt"}) {
-    const auto solver = make_nlp_solver(name);
+  TrajectoryProblemOptions per_sample = o;
+  per_sample.smooth_min_clearance = false;
+  const TrajectoryProblem after(field, scene, bench_path(), goal, o);
+  const TrajectoryProblem before(field, scene, bench_path(), goal, per_sample);
+  struct Run {
+    const char* form;
+    const char* solver;
+    NlpDerivatives derivatives;
+    const TrajectoryProblem* problem;
+  };
+  const Run runs[] = {
+      {"before", "nlopt", NlpDerivatives::central_differences, &before},
+      {"after", "nlopt", NlpDerivatives::exact, &after},
+      {"before", "ipopt-dense", NlpDerivatives::central_differences, &before},
+      {"after", "ipopt", NlpDerivatives::exact, &after},
+  };
+  for (const Run& run : runs) {
+    const auto solver = make_nlp_solver(run.solver);
+    NlpOptions options;
+    options.derivatives = run.derivatives;
     std::vector<double> seconds;
     RefinementResult last;
     for (int i = 0; i < repeats; ++i) {
       const auto t0 = std::chrono::steady_clock::now();
-      last = refine_trajectory(problem, *solver, dla);
+      last = refine_trajectory(*run.problem, *solver, dla, options);
       seconds.push_back(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
     std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
     std::printf(
-        "nlp_bench %-12s primitives %zu variables %zu constraints %zu: median %.3f s (goal < 5 s), "
-        "iterations %zu, evaluations %zu, status %s, risk %.4g -> %.4g per mission (%s)\n",
-        solver->name().c_str(), problem.start().size(), problem.variable_count(),
-        problem.constraint_count(), seconds[seconds.size() / 2], last.summary.iterations,
-        last.summary.evaluations, last.summary.status.c_str(), last.start_fatalities_per_mission,
+        "nlp_bench %-6s %-12s %-19s primitives %zu variables %zu constraints %zu: median %.3f s "
+        "(goal < 5 s), iterations %zu, evaluations %zu, status %s, risk %.4g -> %.4g per mission "
+        "(%s)\n",
+        run.form, solver->name().c_str(),
+        run.derivatives == NlpDerivatives::exact ? "exact" : "central-differences",
+        run.problem->start().size(), last.summary.variables, last.summary.constraints,
+        seconds[seconds.size() / 2], last.summary.iterations, last.summary.evaluations,
+        last.summary.status.c_str(), last.start_fatalities_per_mission,
         last.final_fatalities_per_mission, last.improved ? "improved" : "start kept");
+    std::fflush(stdout);
   }
   return 0;
 }

@@ -10,10 +10,12 @@
 // city crossing with both backends, Ipopt within 2x of NLopt, the exact risk no worse than with
 // central differences.
 //
-// Usage: plan_bench [--exact-only] [--solver nlopt|ipopt] [--nlp-iterations N] [mission.yaml ...]
+// Usage: plan_bench [--exact-only] [--before-ipopt] [--solver nlopt|ipopt] [--nlp-iterations N]
+//                   [mission.yaml ...]
 //   (default missions/examples/city_crossing.yaml and missions/examples/coastal_town.yaml, run
 //   from the repository root, both solvers, 100 iterations per round as the CLI; --exact-only
-//   skips the slow central-difference runs)
+//   skips the central-difference runs; Ipopt's before form runs only with --before-ipopt: on
+//   the city crossing it did not finish in 31 CPU minutes)
 
 #include <algorithm>
 #include <chrono>
@@ -40,12 +42,15 @@ const char* mode_name(NlpDerivatives d) {
 
 int main(int argc, char** argv) {
   bool exact_only = false;
+  bool before_ipopt = false;
   std::vector<std::string> files;
   std::vector<std::string> solvers = {"nlopt", "ipopt"};
   std::size_t iterations = 100;  // the CLI's --nlp-iterations default
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--exact-only") == 0) {
       exact_only = true;
+    } else if (std::strcmp(argv[i], "--before-ipopt") == 0) {
+      before_ipopt = true;
     } else if (std::strcmp(argv[i], "--solver") == 0 && i + 1 < argc) {
       solvers = {argv[++i]};
     } else if (std::strcmp(argv[i], "--nlp-iterations") == 0 && i + 1 < argc) {
@@ -77,6 +82,8 @@ int main(int argc, char** argv) {
                 lattice_cpu, lattice.risk.fatalities_per_mission);
     for (const std::string& solver : solvers) {
       for (NlpDerivatives mode : modes) {
+        if (solver == "ipopt" && mode != NlpDerivatives::exact && !before_ipopt)
+          continue;
         PlanOptions options;
         options.solver = solver;
         options.lambda_per_s = mission.planning.lambda_per_s;
