@@ -46,22 +46,33 @@ class NlpCache {
   }
 
   std::size_t evaluations() const { return evaluations_; }
+  /// Whether derivatives() are exact (not central differences).
+  bool exact() const { return exact_; }
   const TrajectoryProblem& problem() const { return problem_; }
   std::size_t gradient_evaluations() const { return gradient_evaluations_; }
   /// The nearly feasible point with the lowest objective seen, if any.
   const std::optional<std::vector<double>>& best() const { return best_x_; }
   double best_objective() const { return best_objective_; }
+  /// The point with the lowest objective seen among those that break no row by more than
+  /// kLoose (scaled), if any: a candidate for restore_feasibility().
+  static constexpr double kLoose = 1e-2;
+  const std::optional<std::vector<double>>& loose_best() const { return loose_x_; }
+  double loose_best_objective() const { return loose_objective_; }
 
  private:
   bool same(const double* x, const std::vector<double>& y) const {
     return !y.empty() && std::equal(y.begin(), y.end(), x);
   }
   void note(const std::vector<double>& x, const ProblemValues& v) {
-    const bool feasible = std::all_of(v.constraints.begin(), v.constraints.end(),
-                                      [&](double g) { return g >= -tolerance_; });
-    if (feasible && v.objective < best_objective_) {
+    const double worst =
+        v.constraints.empty() ? 0.0 : *std::min_element(v.constraints.begin(), v.constraints.end());
+    if (worst >= -tolerance_ && v.objective < best_objective_) {
       best_objective_ = v.objective;
       best_x_ = x;
+    }
+    if (worst >= -kLoose && v.objective < loose_objective_) {
+      loose_objective_ = v.objective;
+      loose_x_ = x;
     }
   }
 
@@ -76,6 +87,8 @@ class NlpCache {
   std::size_t gradient_evaluations_ = 0;
   std::optional<std::vector<double>> best_x_;
   double best_objective_ = std::numeric_limits<double>::infinity();
+  std::optional<std::vector<double>> loose_x_;
+  double loose_objective_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace riskplan::detail

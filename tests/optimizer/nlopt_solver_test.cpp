@@ -55,5 +55,31 @@ TEST_F(NloptSolverTest, CobylaNeverReturnsAWorseOrInfeasibleTrajectory) {
   EXPECT_EQ(r.improved, r.reason.empty()) << r.reason;
 }
 
+TEST_F(NloptSolverTest, AStartOffTheGoalIsMovedOntoItEvenWhenTheSolverStopsAtOnce) {
+  // The detour ends 20 m west of a goal with a 15 m tolerance; one evaluation stops SLSQP on
+  // the start itself, so only the restoration of its final point (Gauss-Newton steps with the
+  // exact Jacobian, nlp_support.hpp) can reach the goal.
+  const Trajectory start = test::BlobScene::detour(250.0, 2);
+  TrajectoryGoal goal = test::BlobScene::goal();
+  goal.position_ned_m = start.end().position_ned_m + Vec3(0.0, 20.0, 0.0);
+  goal.position_tolerance_m = 15.0;
+  const TrajectoryProblem p(field, blob.scene(), start, goal, test::BlobScene::options(3e-8));
+  ASSERT_FALSE(p.violations(start).empty());
+  NlpOptions o;
+  o.max_iterations = 1;
+  const RefinementResult r = refine_trajectory(p, NloptSolver{}, dla, o);
+  ASSERT_TRUE(r.improved) << r.reason;
+  EXPECT_TRUE(p.violations(r.trajectory).empty());
+  EXPECT_LE((r.trajectory.end().position_ne() - goal.position_ned_m.head<2>()).norm(),
+            goal.position_tolerance_m);
+  // A small move: the same route shifted by some 10 m keeps its risk within a quarter.
+  EXPECT_NEAR(r.final_fatalities_per_mission, r.start_fatalities_per_mission,
+              0.25 * r.start_fatalities_per_mission);
+  // With central differences the final point is not restored, and the start is kept.
+  o.derivatives = NlpDerivatives::central_differences;
+  const RefinementResult c = refine_trajectory(p, NloptSolver{}, dla, o);
+  EXPECT_FALSE(c.improved);
+}
+
 }  // namespace
 }  // namespace riskplan

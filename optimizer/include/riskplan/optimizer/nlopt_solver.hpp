@@ -1,7 +1,15 @@
 #pragma once
-// NLopt backend: SLSQP (sequential quadratic programming with the problem's finite-difference
-// gradients) by default, COBYLA (linear approximations, no derivatives) as the derivative-free
-// option. NLopt writes constraints as c(x) <= 0, so the problem's margins are passed negated.
+// NLopt backend: SLSQP (sequential quadratic programming with the problem's exact derivatives,
+// or central differences when NlpOptions::derivatives asks) by default, COBYLA (linear
+// approximations, no derivatives) as the derivative-free option. NLopt writes constraints as
+// c(x) <= 0, so the problem's margins are passed negated.
+//
+// SLSQP keeps the dense single-shooting form (TrajectoryProblem), not the sparse one Ipopt
+// solves: its subproblem is a dense least-squares QP whose cost grows as (rows + 2 n) n^2, and
+// its BFGS Hessian is dense, so the sparse form's extra 4 (N - 1) state variables and continuity
+// rows only add work. Measured on nlp_bench's 30 primitives (issue 14): dense, 120 variables,
+// 17 ms per iteration, risk 1.12e-6 -> 2.40e-7 in 300 iterations; sparse, 236 variables, 90 ms
+// per iteration, stalled at 5.45e-7 after 300.
 
 #include "riskplan/optimizer/nlp_solver.hpp"
 

@@ -12,7 +12,11 @@
 // of nodes) plus lambda * time, divided by its value at the start. The goal is constrained as the
 // square inscribed in the position tolerance disc plus linear heading and altitude bands, all at
 // 99% of the tolerances, and every flight margin must keep 0.1% of its limit: a point within a
-// solver's constraint tolerance (<= 1e-4 scaled) then still passes the exact checks.
+// solver's constraint tolerance (<= 1e-4 scaled) then still passes the exact checks. The track
+// samples' clearance constraints enter as one smooth minimum per primitive and kind (by default,
+// TrajectoryProblemOptions::smooth_min_clearance). This single-shooting form, with a dense
+// Jacobian, is what SLSQP solves; SparseTrajectoryProblem below is the multiple-shooting form
+// (sparse Jacobian, exact Hessian) Ipopt solves.
 //
 // Derivatives (issue 14 part 1): exact_derivatives() differentiates every function exactly (to
 // rounding) by forward-mode automatic differentiation: each primitive's constraints, risk and
