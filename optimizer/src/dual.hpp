@@ -142,11 +142,6 @@ double value_of(const Dual<N, T>& x) {
   return value_of(x.v);
 }
 
-template <class T>
-struct is_dual : std::false_type {};
-template <std::size_t N, class T>
-struct is_dual<Dual<N, T>> : std::true_type {};
-
 template <std::size_t N, class T>
 Dual<N, T> sqrt(const Dual<N, T>& a) {
   using std::sqrt;

@@ -70,7 +70,8 @@ namespace detail {
 // four scaled variables and, for the roll-rate and acceleration limits, the previous primitive's
 // four. The pass runs on a number type S: double for values, or a dual number seeded along those
 // 12 local directions for exact local derivatives; the single-shooting Jacobian then follows by
-// the chain rule through ds_k/dx (dense_jacobian), a sparse form reads them directly.
+// the chain rule through ds_k/dx (ProblemKernel::derivatives), the sparse multiple-shooting form
+// reads them directly (sparse_derivatives); second-order duals give its Hessian (sparse_hessian).
 using LocalDual = Dual<12>;
 // Scales of the multiple-shooting state variables (physical = scaled x scale): north and east
 // [m], down [m], heading [rad], of the order one unit of a primitive's variables moves its end.
