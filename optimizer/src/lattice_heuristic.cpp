@@ -359,8 +359,7 @@ LatticeHeuristic::LatticeHeuristic(const Lattice& lattice, const TrackConstraint
       }
     }
     // The edges into each target point q = p + delta (slot(q, gi) = base + q * width).
-    const std::size_t width =
-        group_begin_[g.end_heading + 1] - group_begin_[g.end_heading];
+    const std::size_t width = group_begin_[g.end_heading + 1] - group_begin_[g.end_heading];
     float* base = bound_in_.data() + slot(0, gi);
     const long n0 = std::max<long>(lattice.north_min(), lattice.north_min() - g.d_north);
     const long n1 = std::min<long>(lattice.north_max(), lattice.north_max() - g.d_north);

@@ -238,7 +238,7 @@ double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* grad
     return grid(static_cast<std::size_t>(r), static_cast<std::size_t>(c));
   };
   std::array<double, 4> col_values{};
-  std::array<double, 4> col_slopes{};  // d/dtc of each row's interpolant
+  std::array<double, 4> col_slopes{};      // d/dtc of each row's interpolant
   std::array<double, 4> col_curvatures{};  // d2/dtc2 of each row's interpolant
   const bool slopes = gradient_ne != nullptr || hessian_ne != nullptr;
   for (std::ptrdiff_t i = 0; i < 4; ++i) {
