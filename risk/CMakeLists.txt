@@ -15,6 +15,7 @@ riskplan_add_module(risk
     src/impact_probability.cpp
     src/descent_api.cpp
     src/sora.cpp
+    src/evaluator.cpp
   PUBLIC_DEPS riskplan::core)
 
 # DLA and SIF corridor evaluators of 000 (issue 4). The evaluator interface uses primitives.

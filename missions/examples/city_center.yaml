@@ -19,26 +19,28 @@ layers:
 wind: {from_deg: 330, from_std_deg: 10, speed_mps: 5, speed_std_mps: 1}
 # 001 Table 3: 1/200, 1/200, 1/100 and 1/250 events per flight hour.
 failure_rates_per_h: {ballistic: 0.005, glide: 0.005, parachute: 0.01, flyaway: 0.004}
-# West and east of the dense centre; no-fly square A lies on the straight line between them.
+# West and east of the dense centre; no-fly square A lies on the straight line between them. The
+# goal lies 625 m inside the east border: the POF glide footprint of a 50 m flight reaches a few
+# hundred metres ahead, and planning refuses impacts off the map (planning.max_lost_mass_fraction).
 start: {north_m: 0, east_m: -1800, altitude_m: 50, heading_deg: 90}
-goal: {north_m: 0, east_m: 1800, altitude_m: 50, heading_deg: 90, heading_tolerance_deg: 45,
+goal: {north_m: 0, east_m: 1400, altitude_m: 50, heading_deg: 90, heading_tolerance_deg: 45,
        position_tolerance_m: 50, altitude_tolerance_m: 5}
 altitude_limits: {min_agl_m: 30, max_agl_m: 120}
 # 001 Fig. 17: flight altitude N(50, 5) m; 1e-6 per flight hour is 001's acceptable level.
 risk_map: {altitude_m: {mean: 50, std: 5}, cell_m: 10, threshold_per_h: 1.0e-6}
 seed: 7
 trajectories:
-  # Straight east through the centre and across no-fly square A (200 s at 18 m/s).
+  # Straight east through the centre and across no-fly square A (178 s at 18 m/s: 3204 m).
   - name: straight
     start: {north_m: 0, east_m: -1800, altitude_m: 50, heading_deg: 90}
     primitives:
-      - {airspeed_mps: 18, climb_rate_mps: 0, turn_rate_deg_s: 0, duration_s: 200}
+      - {airspeed_mps: 18, climb_rate_mps: 0, turn_rate_deg_s: 0, duration_s: 178}
   # Around the south of the centre, clear of both squares and of the towers (north of the line).
   - name: south_bypass
     waypoints:
       - {north_m: 0, east_m: -1800, altitude_m: 50}
-      - {north_m: -800, east_m: -900, altitude_m: 50}
-      - {north_m: -800, east_m: 900, altitude_m: 50}
-      - {north_m: 0, east_m: 1800, altitude_m: 50}
+      - {north_m: -600, east_m: -900, altitude_m: 50}
+      - {north_m: -600, east_m: 600, altitude_m: 50}
+      - {north_m: 0, east_m: 1400, altitude_m: 50}
     airspeed_mps: 18
     turn_rate_deg_s: 10

@@ -284,11 +284,6 @@ void StencilCostOptions::validate() const {
     throw InputError("planning max_lost_mass_fraction must be in [0, 1], got " +
                      fmt(max_lost_mass_fraction));
   }
-  if (sheltering == ShelteringModel::fatality_001) {
-    throw InputError(
-        "stencil cost sheltering: fatality_001 depends on the impact energy of each move, not a "
-        "per-cell factor; use none or linear");
-  }
 }
 
 namespace {
@@ -389,18 +384,26 @@ StencilCostModel::StencilCostModel(const Lattice& lattice, const RiskEvaluator& 
     : lattice_(&lattice),
       name_("stencil:" + evaluator.name()),
       evaluator_(&evaluator),
-      probe_scene_{&scene.vehicle,
-                   scene.wind,
-                   probe_rates(evaluator, scene.failure_rates),
-                   scene.reference_alt_msl_m,
-                   scene.seed,
-                   options.sheltering == ShelteringModel::linear && scene.layers.sheltering},
+      probe_scene_{
+          &scene.vehicle,
+          scene.wind,
+          probe_rates(evaluator, scene.failure_rates),
+          scene.reference_alt_msl_m,
+          scene.seed,
+          evaluator.sheltering_model() == ShelteringModel::linear && scene.layers.sheltering},
       options_(options) {
   options.validate();
+  const ShelteringModel sheltering = evaluator.sheltering_model();
+  if (sheltering == ShelteringModel::fatality_001) {
+    throw InputError(
+        "stencil cost: evaluator '" + evaluator.name() +
+        "' applies sheltering fatality_001, which depends on the impact energy of each move, not a "
+        "per-cell factor; plan with --sheltering none or linear");
+  }
   scene.layers.validate();
   require_same_map(lattice, scene.layers.geometry(), "risk scene layers");
   density_ = scene.layers.population_ppm2;
-  if (options.sheltering == ShelteringModel::linear && scene.layers.sheltering) {
+  if (sheltering == ShelteringModel::linear && scene.layers.sheltering) {
     for (std::size_t i = 0; i < density_.size(); ++i)
       density_.values()[i] *= 1.0 - scene.layers.sheltering->values()[i] / 10.0;
   }

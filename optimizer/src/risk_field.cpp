@@ -134,8 +134,6 @@ void require_point(const Vec2& p) {
 void RiskFieldOptions::validate() const {
   require_non_negative(smoothing_sigma_m, "risk field smoothing_sigma_m");
   require_positive(calibration_density_ppm2, "risk field calibration_density_ppm2");
-  if (sheltering == ShelteringModel::fatality_001)
-    throw InputError("risk field: sheltering fatality_001 is not a per-cell density factor");
   if (!(lost_mass_fraction > 0.0 && lost_mass_fraction < 1.0))
     throw InputError("risk field lost_mass_fraction must be in (0, 1), got " +
                      format_exact(lost_mass_fraction));
@@ -401,8 +399,12 @@ RiskField RiskField::for_linear_evaluator(const RiskEvaluator& evaluator, const 
   scene.layers.validate();
   const GridGeometry& g = scene.layers.geometry();
   const double rho = options.calibration_density_ppm2;
+  const ShelteringModel sheltering = evaluator.sheltering_model();
+  if (sheltering == ShelteringModel::fatality_001)
+    throw InputError("risk field: evaluator '" + evaluator.name() +
+                     "' applies sheltering fatality_001, which is not a per-cell density factor");
   const bool zero_sheltering =
-      options.sheltering == ShelteringModel::linear && scene.layers.sheltering.has_value();
+      sheltering == ShelteringModel::linear && scene.layers.sheltering.has_value();
   const Calibration base = calibrate(evaluator, scene, flight, rho, zero_sheltering);
   const Calibration faster = calibrate(
       evaluator, scene, {flight.altitude_m, 1.25 * flight.airspeed_mps}, rho, zero_sheltering);
@@ -424,7 +426,7 @@ RiskField RiskField::for_linear_evaluator(const RiskEvaluator& evaluator, const 
   const auto& pop = scene.layers.population_ppm2.values();
   for (std::size_t i = 0; i < rate.size(); ++i) {
     double shelter = 1.0;
-    if (options.sheltering == ShelteringModel::linear && scene.layers.sheltering)
+    if (sheltering == ShelteringModel::linear && scene.layers.sheltering)
       shelter = 1.0 - scene.layers.sheltering->values()[i] / 10.0;
     rate.values()[i] = per_density * pop[i] * shelter;
   }

@@ -335,20 +335,6 @@ AnnulusRadii eq8_radii(double turn_radius_m, double fall_distance_m, double fina
           std::hypot(turn_radius_m + ls, fall_distance_m + lb)};
 }
 
-constexpr EnumName<ShelteringModel> kShelteringModelNames[] = {
-    {ShelteringModel::none, "none"},
-    {ShelteringModel::linear, "linear"},
-    {ShelteringModel::fatality_001, "fatality_001"},
-};
-
-std::string_view to_string(ShelteringModel model) {
-  return enum_name(model, kShelteringModelNames);
-}
-
-ShelteringModel parse_sheltering_model(std::string_view text) {
-  return parse_enum(text, kShelteringModelNames, "sheltering model");
-}
-
 CorridorAccumulator::CorridorAccumulator(const Layers& layers, ShelteringModel sheltering,
                                          bool keep_cells, bool keep_pieces)
     : layers_(layers),

@@ -73,15 +73,16 @@ TEST(StencilCostModel, EqualsTheSifRiskOfMovesOverDensityAndSheltering) {
   expect_stencil_matches(f, sif, states);
 }
 
+// The stencil takes the evaluator's sheltering model (RiskEvaluator::sheltering_model), so with
+// the DLA's sheltering off it costs the raw density: no option of its own can disagree.
 TEST(StencilCostModel, IgnoresShelteringWhenTheEvaluatorDoes) {
   const Fixture f;
   CorridorOptions co;
   co.sheltering = ShelteringModel::none;
   const DlaCorridorEvaluator dla(co);
   const RiskScene scene = test::lattice_scene(f.layers, f.vehicle);
-  StencilCostOptions so;
-  so.sheltering = ShelteringModel::none;
-  const StencilCostModel model(f.lattice, dla, scene, so);
+  ASSERT_TRUE(f.layers.sheltering.has_value());
+  const StencilCostModel model(f.lattice, dla, scene);
   const LatticeState s{1, 1, 3, 0};
   const std::size_t m = f.library.moves_from(3, 0).front();
   const double expected = dla.evaluate(f.lattice.trajectory(s, {m}), scene).fatalities_per_mission;
@@ -211,9 +212,9 @@ TEST(StencilCostModel, RefusesFatality001AndAnotherMap) {
   const Fixture f;
   const DlaCorridorEvaluator dla;
   const RiskScene scene = test::lattice_scene(f.layers, f.vehicle);
-  StencilCostOptions so;
-  so.sheltering = ShelteringModel::fatality_001;
-  EXPECT_THROW(StencilCostModel(f.lattice, dla, scene, so), InputError);
+  CorridorOptions energy;
+  energy.sheltering = ShelteringModel::fatality_001;
+  EXPECT_THROW(StencilCostModel(f.lattice, DlaCorridorEvaluator(energy), scene), InputError);
   const Layers other = test::flat_layers(60, 60, 10.0, 0.001, 310.0, -300.0);
   EXPECT_THROW(StencilCostModel(f.lattice, dla, test::lattice_scene(other, f.vehicle)), InputError);
   CorridorOptions co;

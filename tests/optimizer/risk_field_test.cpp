@@ -209,5 +209,32 @@ TEST(RiskField, LinearCalibrationReproducesTheDlaRiskOverUniformDensity) {
   EXPECT_GT(exact, 0.0);
 }
 
+// The field applies the sheltering factor the evaluator applies (RiskEvaluator::
+// sheltering_model): over a uniform S = 6, linear scores 0.4 of the open-air rate and none the
+// open-air rate itself; fatality_001 has no per-cell factor and is refused.
+TEST(RiskField, TakesTheShelteringFactorOfTheEvaluator) {
+  test::BlobScene blob(false);
+  Layers sheltered;
+  sheltered.population_ppm2 = Grid<double>(blob.layers().geometry(), 4e-4);
+  sheltered.sheltering = Grid<double>(blob.layers().geometry(), 6.0);
+  const RiskScene scene{sheltered, blob.scene().vehicle, Wind{}, blob.scene().failure_rates, 0.0,
+                        1};
+  CorridorOptions none;
+  none.sheltering = ShelteringModel::none;
+  const Vec2 at(-700.0, 900.0);
+  const double open_air =
+      RiskField::for_linear_evaluator(DlaCorridorEvaluator(none), scene, {100.0, 18.0})
+          .rate_per_h(at);
+  const double linear =
+      RiskField::for_linear_evaluator(DlaCorridorEvaluator(), scene, {100.0, 18.0}).rate_per_h(at);
+  ASSERT_GT(open_air, 0.0);
+  // Uniform fields: the smoothing keeps them uniform, so the ratio is 1 - 6/10 to rounding.
+  EXPECT_NEAR(linear / open_air, 0.4, 1e-12);
+  CorridorOptions energy;
+  energy.sheltering = ShelteringModel::fatality_001;
+  EXPECT_THROW(RiskField::for_linear_evaluator(DlaCorridorEvaluator(energy), scene, {100.0, 18.0}),
+               InputError);
+}
+
 }  // namespace
 }  // namespace riskplan

@@ -8,6 +8,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
 #include "cli_test_support.hpp"
 
@@ -224,6 +225,30 @@ TEST(PlanCommand, MaxRiskGivesExitCodeOneAboveTheLimitOnly) {
   EXPECT_EQ(run_planner("plan " + mission + " --max-risk 1e-9").exit_code, 1);
   EXPECT_EQ(run_planner("plan " + mission + " --max-risk 1").exit_code, 0);
   EXPECT_EQ(run_planner("plan " + mission + " --max-risk -1").exit_code, 2);
+}
+
+// The lattice's surrogate applies the sheltering of the evaluator the user chose (issue 11 part
+// 1): on the city map (a sheltering layer, no terrain layer) the DLA stencils are exact, so the
+// lattice route's surrogate equals its exact risk for --sheltering none and linear alike, and
+// the two differ by the sheltering factor (with none, the layer's 1 - S/10 must not reach the
+// surrogate). 1e-9: both sum the same clipped areas in frames whose corners differ (rounding of
+// coordinates of order 1e3 m, ~1e-13 relative per area).
+TEST(PlanCommand, TheLatticeSurrogateAppliesTheShelteringOfTheChosenEvaluator) {
+  std::vector<double> exact;
+  for (const char* sheltering : {"none", "linear"}) {
+    const auto r = run_planner(
+        std::string("plan missions/examples/city_center.yaml --json --solver none --sheltering ") +
+        sheltering);
+    ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+    const auto planned = nlohmann::json::parse(r.stdout_text).at("planned");
+    const double risk = planned.at("fatalities_per_mission").get<double>();
+    EXPECT_NEAR(planned.at("surrogate_fatalities_per_mission").get<double>(), risk, 1e-9 * risk)
+        << sheltering;
+    exact.push_back(risk);
+  }
+  ASSERT_EQ(exact.size(), 2u);
+  // Sheltering 2.5-7.5 everywhere: the open-air risk is well above the sheltered one.
+  EXPECT_GT(exact[0], 1.3 * exact[1]);
 }
 
 }  // namespace riskplan::test

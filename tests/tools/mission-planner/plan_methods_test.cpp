@@ -47,6 +47,8 @@ struct Case {
   const char* mission;
   const char* method;
   const char* solver;
+  /// Plan with --lambda 0 (minimum risk) instead of the mission's time weight.
+  bool min_risk = false;
 };
 
 class PlanMethods : public ::testing::TestWithParam<Case> {};
@@ -54,8 +56,8 @@ class PlanMethods : public ::testing::TestWithParam<Case> {};
 TEST_P(PlanMethods, PlansAFlyableRouteNoWorseThanEveryLegalStartToGoalBaseline) {
   const Case c = GetParam();
   const std::string file = std::string("missions/examples/") + c.mission + ".yaml";
-  const CommandResult r =
-      run_planner("plan " + file + " --json --method " + c.method + " --solver " + c.solver);
+  const CommandResult r = run_planner("plan " + file + " --json --method " + c.method +
+                                      " --solver " + c.solver + (c.min_risk ? " --lambda 0" : ""));
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
   const auto j = nlohmann::json::parse(r.stdout_text);
   const auto& planned = j.at("planned");
@@ -75,12 +77,13 @@ TEST_P(PlanMethods, PlansAFlyableRouteNoWorseThanEveryLegalStartToGoalBaseline) 
 
   // The planner minimises exact risk + lambda T (lambda = 0, the default, is minimum risk:
   // coastal_town and city_center; city_crossing weighs a second at 1e-7 and so trades risk
-  // for time). Each legal start-to-goal baseline must cost at least as much by that measure,
-  // i.e. have at least the planned exact risk when lambda = 0. The straight lines cross no-fly
-  // zones; each example holds a hand-made legal route (around_hospital, south_bypass,
-  // south_detour), so the comparison is never empty.
+  // for time, and is also planned with --lambda 0 for the comparison of risk alone). Each legal
+  // start-to-goal baseline must cost at least as much by that measure, i.e. have at least the
+  // planned exact risk when lambda = 0. The straight lines cross no-fly zones; each example holds a
+  // hand-made legal route (around_hospital, south_bypass, south_detour), so the comparison is never
+  // empty.
   const double lambda = j.at("lambda_per_s").get<double>();
-  EXPECT_EQ(lambda, m.planning.lambda_per_s);
+  EXPECT_EQ(lambda, c.min_risk ? 0.0 : m.planning.lambda_per_s);
   const double planned_risk = planned.at("fatalities_per_mission").get<double>();
   const double planned_cost = planned_risk + lambda * planned.at("duration_s").get<double>();
   std::size_t compared = 0;
@@ -103,20 +106,24 @@ TEST_P(PlanMethods, PlansAFlyableRouteNoWorseThanEveryLegalStartToGoalBaseline) 
 // The coastal town plans with the NLP (each run takes under 10 s); the cities' lattice routes
 // (--solver none) already beat their baselines, and the NLP keeps only answers that lower the
 // exact risk + lambda T (plan_pipeline_test), so the claim carries over to its refinements.
-// city_center with pof is not planned: its goal lies 225 m from the east border, and the POF
-// glide footprint of a 50 m flight reaches farther ahead (an eastbound 2 s primitive ending
-// 100 m short of it puts 91% of its glide impacts off the map), so no move into the goal keeps
-// the lost mass under planning.max_lost_mass_fraction (0.1%): no_path, by the rules.
+// The city_center goal lies 625 m inside the east border: the POF glide footprint of a 50 m
+// flight reaches a few hundred metres ahead, and planning holds every move to
+// planning.max_lost_mass_fraction (0.1%) of impacts off the map.
 INSTANTIATE_TEST_SUITE_P(
     Examples, PlanMethods,
     ::testing::Values(Case{"coastal_town", "dla", "nlopt"}, Case{"coastal_town", "sif", "nlopt"},
                       Case{"coastal_town", "pof", "nlopt"}, Case{"coastal_town", "map", "nlopt"},
                       Case{"city_center", "dla", "none"}, Case{"city_center", "sif", "none"},
-                      Case{"city_center", "map", "none"}, Case{"city_crossing", "dla", "none"},
-                      Case{"city_crossing", "sif", "none"}, Case{"city_crossing", "pof", "none"},
-                      Case{"city_crossing", "map", "none"}),
+                      Case{"city_center", "pof", "none"}, Case{"city_center", "map", "none"},
+                      Case{"city_crossing", "dla", "none"}, Case{"city_crossing", "sif", "none"},
+                      Case{"city_crossing", "pof", "none"}, Case{"city_crossing", "map", "none"},
+                      Case{"city_crossing", "dla", "none", true},
+                      Case{"city_crossing", "sif", "none", true},
+                      Case{"city_crossing", "pof", "none", true},
+                      Case{"city_crossing", "map", "none", true}),
     [](const ::testing::TestParamInfo<Case>& info) {
-      return std::string(info.param.mission) + "_" + info.param.method;
+      return std::string(info.param.mission) + "_" + info.param.method +
+             (info.param.min_risk ? "_min_risk" : "");
     });
 
 struct RouteCase {

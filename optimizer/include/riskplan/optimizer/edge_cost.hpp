@@ -162,10 +162,6 @@ struct ProbeScene {
 
 /// Options of the stencil model.
 struct StencilCostOptions {
-  /// How the evaluator treats the sheltering layer; must match it (the corridor evaluators'
-  /// CorridorOptions::sheltering). Only none and linear are per-cell factors independent of the
-  /// move; fatality_001 is refused.
-  ShelteringModel sheltering = ShelteringModel::linear;
   /// Smallest margin of the probe map around a move's track [m], > 0; doubled (up to 6 times)
   /// while the evaluator reports lost mass.
   double probe_margin_m = 300.0;
@@ -185,7 +181,8 @@ class StencilCostModel final : public EdgeCostModel {
   /// Probes every move of the library with `evaluator` (the scene gives the vehicle, failure
   /// rates, wind, reference altitude and seed; its layers give the density and sheltering the
   /// edges are costed on). Throws InputError for invalid options, a scene map different from
-  /// the lattice's, sheltering fatality_001, an evaluator that reports no per-cell
+  /// the lattice's, an evaluator whose sheltering_model() is fatality_001 (the density factor
+  /// 1 - S/10 of linear, or none, comes from the evaluator), one that reports no per-cell
   /// contributions, or an evaluation error (naming the move).
   StencilCostModel(const Lattice& lattice, const RiskEvaluator& evaluator, const RiskScene& scene,
                    const StencilCostOptions& options = {});

@@ -22,9 +22,6 @@ struct RiskFieldOptions {
   double smoothing_sigma_m = 0.0;
   /// Uniform density of the calibration scene of for_linear_evaluator [people/m^2], > 0.
   double calibration_density_ppm2 = 1e-3;
-  /// How the evaluator treats the sheltering layer (must match it, as for the lattice's
-  /// StencilCostOptions): linear multiplies the density by 1 - S/10; fatality_001 is refused.
-  ShelteringModel sheltering = ShelteringModel::linear;
   /// Share of a primitive's impact mass allowed beyond footprint_reach_m, in (0, 1).
   double lost_mass_fraction = 1e-3;
 
@@ -77,7 +74,7 @@ class RiskField {
   /// and at 1.5 x the altitude, to get c = risk rate per unit density [fatalities per flight
   /// hour per person/m^2] (000: p_F A_l for the DLA) and its power-law dependence on speed and
   /// altitude (scaling()); the field is c x the effective density rho (1 - p_S) of the
-  /// sheltering model, smoothed with the footprint's cross-track spread (at least one cell); the
+  /// evaluator's sheltering_model() (fatality_001 is refused), smoothed with the footprint's cross-track spread (at least one cell); the
   /// footprint's centre offset ahead of the vehicle and its reach come from the per-cell
   /// contributions of the first flight. The exact evaluator still scores every result (and the
   /// NLP corrects this surrogate with it, see TrajectoryProblemOptions::risk_correction).

@@ -100,20 +100,7 @@ AnnulusRadii polygon_turn_radii(std::span<const Vec2> polygon, const Vec2& cente
 AnnulusRadii eq8_radii(double turn_radius_m, double fall_distance_m, double final_segment_m,
                        double half_width_m, double skid_area_factor);
 
-/// How the sheltering layer reduces the risk (000: p_I is reduced by the factor 1 - p_S, where
-/// p_S is the fraction of the people sheltered).
-enum class ShelteringModel {
-  none,    ///< ignore the sheltering layer
-  linear,  ///< p_S = S / 10 for the sheltering factor S in [0, 10] (0: open air, 10: all sheltered)
-  /// 1 - p_S = 001 eq 8 (fatality.hpp: fatality_001) at the nominal impact energy and the cell's
-  /// S, so that sheltering acts through the impact energy as in 001.
-  fatality_001,
-};
-
-/// "none" / "linear" / "fatality_001".
-std::string_view to_string(ShelteringModel model);
-/// Inverse of to_string. Throws InputError naming the value.
-ShelteringModel parse_sheltering_model(std::string_view text);
+// ShelteringModel (how the sheltering layer reduces the risk) is declared in evaluator.hpp.
 
 /// One convex piece of a risk corridor, kept for plots (000 Fig. 16): where it is and how much
 /// risk one unit of density inside it causes.

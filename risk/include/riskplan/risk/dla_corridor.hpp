@@ -187,6 +187,8 @@ class DlaCorridorEvaluator final : public RiskEvaluator {
   /// See RiskEvaluator; also throws InputError for invalid failure rates, vehicle or cells
   /// with invalid density or sheltering values inside the corridor.
   RiskResult evaluate(const Trajectory& trajectory, const RiskScene& scene) const override;
+  /// CorridorOptions::sheltering.
+  ShelteringModel sheltering_model() const override { return options_.sheltering; }
   /// evaluate() plus the corridor pieces.
   CorridorEvaluation evaluate_with_corridors(const Trajectory& trajectory,
                                              const RiskScene& scene) const;

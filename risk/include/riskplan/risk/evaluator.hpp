@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "riskplan/core/failure_rates.hpp"
@@ -16,6 +17,21 @@
 #include "riskplan/primitives/trajectory.hpp"
 
 namespace riskplan {
+
+/// How the sheltering layer reduces the risk (000: p_I is reduced by the factor 1 - p_S, where
+/// p_S is the fraction of the people sheltered).
+enum class ShelteringModel {
+  none,    ///< ignore the sheltering layer
+  linear,  ///< p_S = S / 10 for the sheltering factor S in [0, 10] (0: open air, 10: all sheltered)
+  /// 1 - p_S = 001 eq 8 (fatality.hpp: fatality_001) at the nominal impact energy and the cell's
+  /// S, so that sheltering acts through the impact energy as in 001.
+  fatality_001,
+};
+
+/// "none" / "linear" / "fatality_001".
+std::string_view to_string(ShelteringModel model);
+/// Inverse of to_string. Throws InputError naming the value.
+ShelteringModel parse_sheltering_model(std::string_view text);
 
 /// Everything an evaluation needs besides the trajectory. Holds references: the layers and the
 /// vehicle must outlive the scene.
@@ -76,6 +92,12 @@ class RiskEvaluator {
   /// Risk of `trajectory` over `scene`. Throws InputError when the trajectory leaves the map or
   /// the scene is invalid for this method (the message says which).
   virtual RiskResult evaluate(const Trajectory& trajectory, const RiskScene& scene) const = 0;
+  /// How evaluate() uses the scene's sheltering layer, seen as a factor on each cell's density:
+  /// none (the layer is ignored), linear (1 - S/10 per cell) or fatality_001 (through the impact
+  /// energy, so no factor of the cell alone). Surrogates that cost a route as a dot product with
+  /// the density (optimizer's stencils and risk field) apply the same factor from this, so they
+  /// include what the evaluator includes (issue 11 part 1). Default: none.
+  virtual ShelteringModel sheltering_model() const { return ShelteringModel::none; }
 };
 
 }  // namespace riskplan

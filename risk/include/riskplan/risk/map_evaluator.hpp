@@ -44,6 +44,8 @@ class RiskMapEvaluator final : public RiskEvaluator {
   /// not known and reported as 0. The scene is not used (the map was computed for one). Throws
   /// InputError when a sample leaves the map.
   RiskResult evaluate(const Trajectory& trajectory, const RiskScene& scene) const override;
+  /// none: the map was computed with its own sheltering; the scene's layer is not read here.
+  ShelteringModel sheltering_model() const override { return ShelteringModel::none; }
   /// The same without a scene.
   RiskResult evaluate(const Trajectory& trajectory) const;
 

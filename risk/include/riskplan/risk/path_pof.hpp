@@ -162,6 +162,12 @@ class PathPofEvaluator final : public RiskEvaluator {
   /// data an event with a non-zero rate needs, a point below the terrain, or a flyaway range
   /// that runs out (elapsed time beyond the endurance).
   RiskResult evaluate(const Trajectory& trajectory, const RiskScene& scene) const override;
+  /// linear for PofSheltering::layer (1 - S/10 where the map has a sheltering layer), none for
+  /// event_factor (the layer is ignored; the event's exposure factor applies everywhere).
+  ShelteringModel sheltering_model() const override {
+    return options_.sheltering == PofSheltering::layer ? ShelteringModel::linear
+                                                       : ShelteringModel::none;
+  }
   /// evaluate() with the per-event detail and series; `progress` (may be empty) is called after
   /// each block of samples.
   PathPofResult evaluate_detailed(const Trajectory& trajectory, const RiskScene& scene,

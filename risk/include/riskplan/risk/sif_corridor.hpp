@@ -155,6 +155,8 @@ class SifCorridorEvaluator final : public RiskEvaluator {
   /// See RiskEvaluator; also throws InputError when the table was built for other inputs than
   /// the scene and options need (naming both keys), or for a degenerate footprint.
   RiskResult evaluate(const Trajectory& trajectory, const RiskScene& scene) const override;
+  /// SifOptions::corridor.sheltering.
+  ShelteringModel sheltering_model() const override { return options_.corridor.sheltering; }
   /// evaluate() plus the corridor pieces (levels 1-3).
   CorridorEvaluation evaluate_with_corridors(const Trajectory& trajectory,
                                              const RiskScene& scene) const;
