@@ -64,6 +64,7 @@ RefinementResult refine_trajectory(const TrajectoryProblem& problem, const NlpSo
   }
   const auto broken = problem.violations(candidate);
   if (!broken.empty()) {
+    out.broke_constraints = true;
     out.reason = "the solver's trajectory (status " + out.summary.status +
                  ") breaks constraints: " + join(broken);
     return out;

@@ -271,30 +271,57 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
   result.refinement = std::move(r);
 }
 
-// Sequential correction (issue 11 part 1): each round adds to the field the exact-minus-field
-// risk of every primitive of the current route, so that the surrogate equals the exact risk
-// there and keeps the field's gradients, and solves from that route; a round's answer is kept
-// only when refine_trajectory accepts it (exact risk + lambda T no worse, exact checks pass) and
-// the exact risk meets the budget (a breach tightens the NLP's budget by the overshoot and
-// tries again). Stops when the corrected surrogate is within 1% of the exact risk at a round's
-// answer, when a round is rejected, or after kMaxRounds.
+namespace {
+
+// The corrections that make the field equal the exact risk of each primitive at the current
+// route: a factor exact / field where the two are within kMaxRatio of each other (the field's
+// error is mostly one of scale, so the factor keeps the surrogate right in proportion as the
+// primitive moves: on the examples it took the POF surrogate's error at the refined route from
+// 7% to under 1%),
+// else the difference (a field near zero where the exact risk is not, or the reverse).
+void correct_field(const std::vector<double>& field_risks, const RiskResult& exact,
+                   TrajectoryProblemOptions& po) {
+  constexpr double kMaxRatio = 4.0;
+  for (std::size_t k = 0; k < field_risks.size(); ++k) {
+    const double e = exact.primitives.at(k).fatalities_per_mission;
+    const double f = field_risks[k];
+    const bool scale = f > 0.0 && e > 0.0 && e / f <= kMaxRatio && f / e <= kMaxRatio;
+    po.risk_factor_per_primitive.push_back(scale ? e / f : 1.0);
+    po.risk_correction_per_mission.push_back(scale ? 0.0 : e - f);
+  }
+}
+
+}  // namespace
+
+// Sequential correction (issue 11 part 1): each round corrects the field to the exact risk of
+// every primitive of the current route (correct_field), so that the surrogate equals the exact
+// risk there and keeps the field's gradients, and solves from that route; a round's answer is
+// kept only when refine_trajectory accepts it (exact risk + lambda T no worse, exact checks pass)
+// and the exact risk meets the budget (a breach tightens the NLP's budget by the overshoot and
+// tries again). An answer that breaks an exact check (the NLP samples its clearance more
+// sparsely than the check looks, so it can clip a no-fly corner) is retried with the clearance
+// doubled, at most kMaxWidenings times; one that the exact risk finds worse (the surrogate,
+// corrected at the round's start, misled the solver far from it) is retried with the trust
+// region halved, down to kMinTrust. Stops when the corrected surrogate is within 1% of the
+// exact risk at a round's answer, when a round is rejected otherwise, or after kMaxRounds.
 RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, TrajectoryProblemOptions po,
                                              const PlanOptions& options,
                                              const std::optional<RiskBudget>& budget) const {
-  constexpr std::size_t kMaxRounds = 4;
+  constexpr std::size_t kMaxRounds = 6;
+  constexpr std::size_t kMaxWidenings = 2;
+  constexpr double kMinTrust = 0.125;
   constexpr double kCloseEnough = 0.01;
+  std::size_t widenings = 0;
   const auto solver = make_nlp_solver(options.solver);
   RefinementResult out;
   Trajectory current = start;
   double tighten = 1.0;
   for (std::size_t round = 0; round < kMaxRounds; ++round) {
     po.risk_correction_per_mission.clear();
+    po.risk_factor_per_primitive.clear();
     const TrajectoryProblem plain(*field_, scene_, current, problem_.goal, po);
     const RiskResult exact = evaluator_.evaluate(current, scene_);
-    const std::vector<double> field_risks = plain.surrogate_primitive_risks(current);
-    for (std::size_t k = 0; k < field_risks.size(); ++k)
-      po.risk_correction_per_mission.push_back(exact.primitives.at(k).fatalities_per_mission -
-                                               field_risks[k]);
+    correct_field(plain.surrogate_primitive_risks(current), exact, po);
     if (budget && budget->per_mission)
       po.risk_budget_per_mission = *budget->per_mission * tighten;
     if (budget && budget->per_h)
@@ -331,6 +358,22 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
         break;
       continue;
     }
+    if (!r.improved && r.broke_constraints && widenings < kMaxWidenings &&
+        r.summary.status != "time_limit") {
+      ++widenings;
+      po.clearance_m *= 2.0;
+      if (!out.improved)
+        out.reason = r.reason + " (retried with " + format_exact(po.clearance_m) + " m clearance)";
+      continue;
+    }
+    if (!r.improved && !r.broke_constraints && po.trust_fraction > kMinTrust &&
+        r.summary.status != "time_limit" && r.summary.status != "EVALUATION_ERROR") {
+      po.trust_fraction *= 0.5;
+      if (!out.improved)
+        out.reason =
+            r.reason + " (retried with trust region " + format_exact(po.trust_fraction) + ")";
+      continue;
+    }
     if (!r.improved) {
       if (!out.improved)
         out.reason = r.reason;
@@ -343,6 +386,7 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
     out.final_objective = r.final_objective;
     out.surrogate_fatalities_per_mission = problem.surrogate_risk_per_mission(r.trajectory);
     po.risk_correction_per_mission.clear();
+    po.risk_factor_per_primitive.clear();
     out.field_fatalities_per_mission =
         TrajectoryProblem(*field_, scene_, r.trajectory, problem_.goal, po)
             .surrogate_risk_per_mission(r.trajectory);

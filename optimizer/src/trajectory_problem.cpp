@@ -500,7 +500,9 @@ struct ProblemKernel {
       sum += weights[i] * field_rate(problem.field_, north, east) *
              flight_factor(sc, p.airspeed, st.down * -1.0);
     }
-    out.risk.push_back(0.5 * p.duration * sum / kSecondsPerHour);
+    const auto& factors = problem.options_.risk_factor_per_primitive;
+    out.risk.push_back((factors.empty() ? 1.0 : factors[k]) * 0.5 * p.duration * sum /
+                       kSecondsPerHour);
     out.duration.push_back(p.duration);
 
     // Clearance samples: blocked cells, the footprint's reach from the border, the terrain.
@@ -1087,6 +1089,13 @@ void TrajectoryProblemOptions::validate() const {
   for (std::size_t k = 0; k < risk_correction_per_mission.size(); ++k)
     require_finite(risk_correction_per_mission[k],
                    "trajectory problem risk_correction_per_mission[" + std::to_string(k) + "]");
+  for (std::size_t k = 0; k < risk_factor_per_primitive.size(); ++k)
+    require_positive(risk_factor_per_primitive[k],
+                     "trajectory problem risk_factor_per_primitive[" + std::to_string(k) + "]");
+  if (!(trust_fraction > 0.0 && trust_fraction <= 1.0)) {
+    throw InputError("trajectory problem trust_fraction must be in (0, 1], got " +
+                     format_exact(trust_fraction));
+  }
   require_finite(max_duration_factor, "trajectory problem max_duration_factor");
   if (!(max_duration_factor > 1.0)) {
     throw InputError("trajectory problem max_duration_factor must be > 1, got " +
@@ -1115,6 +1124,11 @@ TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& sc
     throw InputError(
         "trajectory problem: " + std::to_string(options_.risk_correction_per_mission.size()) +
         " risk corrections for " + std::to_string(start_.size()) + " primitives");
+  if (!options_.risk_factor_per_primitive.empty() &&
+      options_.risk_factor_per_primitive.size() != start_.size())
+    throw InputError(
+        "trajectory problem: " + std::to_string(options_.risk_factor_per_primitive.size()) +
+        " risk factors for " + std::to_string(start_.size()) + " primitives");
   const FlightLimits& lim = options_.limits;
   const double vmin =
       lim.min_airspeed_mps > 0.0 ? lim.min_airspeed_mps : (fixed ? 0.25 * v.cruise_speed_mps : 0.0);
@@ -1162,10 +1176,13 @@ TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& sc
     const double hi[4] = {vmax, climb, options_.max_turn_rate_radps,
                           std::max(options_.max_duration_factor * dt, 2.0 * lim.min_primitive_s)};
     const double sc4[4] = {sv, 2.0 / dt, 0.1 / dt, 0.1 * dt};
+    const double at[4] = {p.airspeed_mps, p.climb_rate_mps, p.turn_rate_radps, p.duration_s};
     for (int i = 0; i < 4; ++i) {
+      const double reach = options_.trust_fraction * (hi[i] - lo[i]);
+      const double x0 = std::clamp(at[i], lo[i], hi[i]);
       scale_.push_back(sc4[i]);
-      lower_.push_back(lo[i] / sc4[i]);
-      upper_.push_back(hi[i] / sc4[i]);
+      lower_.push_back(std::max(lo[i], x0 - reach) / sc4[i]);
+      upper_.push_back(std::min(hi[i], x0 + reach) / sc4[i]);
     }
     std::size_t n = options_.quadrature_points;
     if (n == 0) {
@@ -1320,7 +1337,8 @@ double TrajectoryProblem::primitive_risk(const Trajectory& trajectory, std::size
                     s.offset_ahead_m * Vec2(std::cos(st.heading_rad), std::sin(st.heading_rad));
     sum += weights[i] * field_.rate_per_h(at) * s.factor(p.airspeed_mps, st.altitude_m());
   }
-  return 0.5 * dt * sum / kSecondsPerHour;
+  const auto& factors = options_.risk_factor_per_primitive;
+  return (factors.empty() ? 1.0 : factors[k]) * 0.5 * dt * sum / kSecondsPerHour;
 }
 
 std::vector<double> TrajectoryProblem::surrogate_primitive_risks(

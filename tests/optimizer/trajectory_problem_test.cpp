@@ -57,6 +57,35 @@ TEST_F(TrajectoryProblemTest, StartPointMapsBackToTheStartTrajectory) {
   }
 }
 
+// The trust region keeps every variable within trust_fraction of its bound range around the
+// start, inside the bounds of the full problem; the start stays inside it.
+TEST_F(TrajectoryProblemTest, ATrustRegionNarrowsTheBoundsAroundTheStart) {
+  const Trajectory start = test::BlobScene::detour(300.0, 2);
+  TrajectoryProblemOptions o = test::BlobScene::options(1e-9);
+  const TrajectoryProblem full(field, blob.scene(), start, test::BlobScene::goal(), o);
+  o.trust_fraction = 0.25;
+  const TrajectoryProblem trust(field, blob.scene(), start, test::BlobScene::goal(), o);
+  const auto x = trust.start_point();
+  ASSERT_EQ(x, full.start_point());
+  std::size_t narrowed = 0;
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    const double range = full.upper_bounds()[j] - full.lower_bounds()[j];
+    EXPECT_GE(trust.lower_bounds()[j], full.lower_bounds()[j]);
+    EXPECT_LE(trust.upper_bounds()[j], full.upper_bounds()[j]);
+    // 1e-12 of the range: the bounds are divided by the variable's scale (rounding only).
+    EXPECT_GE(trust.lower_bounds()[j], x[j] - 0.25 * range - 1e-12 * range);
+    EXPECT_LE(trust.upper_bounds()[j], x[j] + 0.25 * range + 1e-12 * range);
+    EXPECT_LE(trust.lower_bounds()[j], x[j]);
+    EXPECT_GE(trust.upper_bounds()[j], x[j]);
+    if (trust.upper_bounds()[j] - trust.lower_bounds()[j] < 0.75 * range)
+      ++narrowed;
+  }
+  EXPECT_EQ(narrowed, x.size());  // a quarter each side leaves at most half of every range
+  o.trust_fraction = 0.0;
+  EXPECT_THROW(TrajectoryProblem(field, blob.scene(), start, test::BlobScene::goal(), o),
+               InputError);
+}
+
 TEST_F(TrajectoryProblemTest, AFeasibleStartSatisfiesEveryConstraintAndEveryExactCheck) {
   const TrajectoryProblem p(field, blob.scene(), test::BlobScene::detour(300.0, 2),
                             test::BlobScene::goal(), test::BlobScene::options(1e-9));

@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 #include <vector>
 
 #include "cli_test_support.hpp"
@@ -157,14 +159,45 @@ nlohmann::json without_timing(nlohmann::json j) {
   return j;
 }
 
-// Issue 11 part 4: no clock in the NLP by default, so two runs and any thread count agree.
+// Busy-loops on every core of the machine while it lives, so that a run beside it sees another
+// load than a run on a quiet machine.
+class CpuLoad {
+ public:
+  CpuLoad() {
+    const unsigned n = std::max(1u, std::thread::hardware_concurrency());
+    for (unsigned i = 0; i < n; ++i) {
+      spinners_.emplace_back([this] {
+        volatile unsigned long spins = 0;
+        while (!stop_.load(std::memory_order_relaxed))
+          spins = spins + 1;
+      });
+    }
+  }
+  ~CpuLoad() {
+    stop_ = true;
+    for (auto& t : spinners_)
+      t.join();
+  }
+  CpuLoad(const CpuLoad&) = delete;
+  CpuLoad& operator=(const CpuLoad&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> spinners_;
+};
+
+// Issue 11 part 4: no clock in the NLP by default, so two runs, any thread count and another
+// process loading every core give the same JSON.
 TEST(PlanCommand, TwoRunsAndOneOrTwoThreadsGiveTheSameJson) {
   TempDir dir;
   const std::string base = "plan " + shell_quote(write_mission(dir, kGoal)) +
                            " --json --solver nlopt --nlp-iterations 30 --seed 7";
   const auto a = run_planner(base + " --threads 1");
   const auto b = run_planner(base + " --threads 1");
-  const auto c = run_planner(base + " --threads 2");
+  const auto c = [&] {
+    const CpuLoad load;
+    return run_planner(base + " --threads 2");
+  }();
   ASSERT_EQ(a.exit_code, 0) << a.stderr_text;
   ASSERT_EQ(c.exit_code, 0) << c.stderr_text;
   const auto ja = without_timing(nlohmann::json::parse(a.stdout_text));

@@ -86,6 +86,9 @@ struct RefinementResult {
   /// Why the start was kept (empty when improved): e.g. "the solver's trajectory breaks
   /// constraints: ..." or "the solver's trajectory is worse: ...".
   std::string reason;
+  /// The solver's trajectory was kept out because it breaks an exact check of
+  /// problem.violations() (a no-fly cell, the clearance, the goal, a flight limit).
+  bool broke_constraints = false;
   /// The surrogate the NLP minimised, at the returned trajectory [fatalities per mission]: the
   /// corrected field (TrajectoryProblemOptions::risk_correction_per_mission) of the last round
   /// that moved the route; and the uncorrected field alone.

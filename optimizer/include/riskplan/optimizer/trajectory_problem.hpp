@@ -91,6 +91,10 @@ struct TrajectoryProblemOptions {
   /// sample needs): 3 rows per primitive instead of 3 per sample, which makes the dense SLSQP
   /// subproblem many times cheaper (issue 14). false: one row per sample (the form before).
   bool smooth_min_clearance = true;
+  /// Trust region, in (0, 1]: each primitive's airspeed, climb rate, turn rate and duration
+  /// stay within this share of their bound range of the start's values (1: the bounds alone).
+  /// The sequential correction shrinks it when the corrected surrogate misled a solve.
+  double trust_fraction = 1.0;
   /// Gauss-Legendre nodes per primitive; 0: one per cell of the start primitive's ground length,
   /// within [4, 24]. Fixed for the whole solve so the objective stays smooth.
   std::size_t quadrature_points = 0;
@@ -111,6 +115,12 @@ struct TrajectoryProblemOptions {
   /// [fatalities per mission], added to the surrogate (empty: none; else one per primitive). With
   /// it the surrogate equals the exact evaluator at that point and keeps the field's gradients.
   std::vector<double> risk_correction_per_mission;
+  /// Factor on each primitive's field risk, applied before risk_correction_per_mission (empty:
+  /// 1; else one per primitive, each finite and > 0). The sequential correction scales the field
+  /// to the exact risk where the two are of one order, so the surrogate follows the exact risk
+  /// in proportion as the route moves (the field's error is mostly one of scale: its kernel and
+  /// calibration flight), and adds the difference where they are not.
+  std::vector<double> risk_factor_per_primitive;
   /// Risk budget as an NLP constraint on the corrected surrogate risk: per mission, or per
   /// flight hour of the trajectory's duration (at most one set; each > 0).
   std::optional<double> risk_budget_per_mission;
