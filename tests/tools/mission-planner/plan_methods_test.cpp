@@ -70,6 +70,13 @@ TEST_P(PlanMethods, PlansAFlyableRouteNoWorseThanEveryLegalStartToGoalBaseline) 
   }
   const std::string problems = flyability_problems(j, m);
   EXPECT_TRUE(problems.empty()) << problems;
+  // Issue 11 part 1: the surrogate the search or the NLP minimised is within 5% of the exact
+  // risk at the returned route (the issue's design target; the examples show at most 3.8%,
+  // the lattice's POF stencil on the city crossing, whose 25 m population cells the stencil
+  // sees from a probe frame).
+  EXPECT_LT(std::abs(planned.at("surrogate_error_relative").get<double>()), 0.05)
+      << planned.at("surrogate_fatalities_per_mission") << " vs "
+      << planned.at("fatalities_per_mission");
   if (std::string(c.solver) != "none") {
     // The NLP ran (a start it refuses, e.g. by rounding at the edge of the band, is a bug).
     EXPECT_NE(j.at("nlp").at("status").get<std::string>(), "NOT_RUN") << j.at("nlp").dump();
