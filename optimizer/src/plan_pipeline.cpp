@@ -222,7 +222,7 @@ double PlanPipeline::exact_risk(const Trajectory& trajectory) const {
 }
 
 void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
-                          const std::optional<RiskBudget>& budget) const {
+                          const std::optional<RiskBudget>& budget, std::size_t max_rounds) const {
   result.surrogate_fatalities_per_mission = result.lattice.risk_per_mission;
   if (options.solver == "none" ||
       (result.status != PlanStatus::planned && result.status != PlanStatus::over_budget))
@@ -258,7 +258,7 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
     } catch (const InputError&) {
       start = merged;
     }
-    r = refine_rounds(start, po, options, budget);
+    r = refine_rounds(start, po, options, budget, max_rounds);
   } catch (const InputError& e) {
     r.summary.solver = options.solver;
     r.summary.status = "NOT_RUN";
@@ -303,11 +303,11 @@ void correct_field(const std::vector<double>& field_risks, const RiskResult& exa
 // doubled, at most kMaxWidenings times; one that the exact risk finds worse (the surrogate,
 // corrected at the round's start, misled the solver far from it) is retried with the trust
 // region halved, down to kMinTrust. Stops when the corrected surrogate is within 1% of the
-// exact risk at a round's answer, when a round is rejected otherwise, or after kMaxRounds.
+// exact risk at a round's answer, when a round is rejected otherwise, or after max_rounds.
 RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, TrajectoryProblemOptions po,
                                              const PlanOptions& options,
-                                             const std::optional<RiskBudget>& budget) const {
-  constexpr std::size_t kMaxRounds = 6;
+                                             const std::optional<RiskBudget>& budget,
+                                             std::size_t max_rounds) const {
   constexpr std::size_t kMaxWidenings = 2;
   constexpr double kMinTrust = 0.125;
   constexpr double kCloseEnough = 0.01;
@@ -316,7 +316,7 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
   RefinementResult out;
   Trajectory current = start;
   double tighten = 1.0;
-  for (std::size_t round = 0; round < kMaxRounds; ++round) {
+  for (std::size_t round = 0; round < max_rounds; ++round) {
     po.risk_correction_per_mission.clear();
     po.risk_factor_per_primitive.clear();
     const TrajectoryProblem plain(*field_, scene_, current, problem_.goal, po);
@@ -449,6 +449,27 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
       if (unconstrained.risk.fatalities_per_mission < best.risk.fatalities_per_mission)
         best = std::move(unconstrained);
     }
+    if (budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) &&
+        options.solver != "none") {
+      // Within the budget with risk to spare: trade it for time (the budget asks for the
+      // fastest route under it). The time weight makes a second of flight cost the budget's
+      // share of one second of this route, so time dominates until the budget constraint
+      // holds the NLP; kept only when the exact risk stays within the budget.
+      const double limit = budget.per_mission
+                               ? *budget.per_mission
+                               : *budget.per_h * best.trajectory.duration_s() / 3600.0;
+      PlanOptions fast = options;
+      fast.lambda_per_s = limit / std::max(best.trajectory.duration_s(), 1e-9);
+      PlanResult faster = best;
+      faster.lambda_per_s = fast.lambda_per_s;
+      // One solve: the route is already refined; this only spends the budget's slack.
+      refine(faster, fast, budget, 1);
+      finish(faster);
+      if (faster.status == PlanStatus::planned &&
+          budget.met_by(faster.risk.fatalities_per_mission, faster.trajectory.duration_s()) &&
+          faster.trajectory.duration_s() < best.trajectory.duration_s())
+        best = std::move(faster);
+    }
     if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s())) {
       best.status = PlanStatus::over_budget;
       best.message = "the lowest exact risk found (" +
@@ -500,9 +521,14 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     out.lambda_hi_per_s = upper;
   }
   out.lambda_lo_per_s = lo;
+  // The NLP then trades the risk left under the budget for time: its weight of time is the
+  // smallest lambda whose lattice route broke the budget (when one did), so it flies faster than
+  // the lattice's lambda would until the budget constraint holds it; refine_rounds keeps only
+  // answers the exact risk confirms within the budget.
   PlanOptions at_lambda = options;
-  at_lambda.lambda_per_s = best.lambda_per_s;
-  refine(best, at_lambda, budget);  // refine_rounds keeps only answers the exact risk confirms
+  at_lambda.lambda_per_s = out.lambda_hi_per_s.value_or(best.lambda_per_s);
+  best.lambda_per_s = at_lambda.lambda_per_s;
+  refine(best, at_lambda, budget);
   finish(best);
   if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()))
     throw std::logic_error("plan_within_budget: a route above the budget survived");

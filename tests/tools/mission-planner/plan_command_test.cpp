@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -241,6 +242,25 @@ TEST(PlanCommand, ABudgetBoundsTheExactRiskOrExitsThreeWithTheLowestRiskFound) {
   EXPECT_EQ(jo.at("status"), "over_budget");
   EXPECT_GT(jo.at("planned").at("fatalities_per_mission").get<double>(), 0.5 * optimum);
   EXPECT_FALSE(jo.at("planned").at("primitives").empty());
+}
+
+// "Fastest route under this risk": on the coastal town a looser budget never gives a slower
+// route, and each route's exact risk is within its budget. Before the budget's slack was traded
+// for time, 1e-6 returned a slower route than 8.68e-7 (the minimum-risk route, 40.9 s against
+// 39.6 s).
+TEST(PlanCommand, ALooserBudgetNeverGivesASlowerRoute) {
+  double previous_s = std::numeric_limits<double>::infinity();
+  for (const char* budget : {"8.68e-7", "1e-6", "1.365e-6"}) {
+    const auto r = run_planner(
+        std::string("plan missions/examples/coastal_town.yaml --json --risk-budget-per-mission ") +
+        budget);
+    ASSERT_EQ(r.exit_code, 0) << budget << ": " << r.stderr_text;
+    const auto planned = nlohmann::json::parse(r.stdout_text).at("planned");
+    EXPECT_LE(planned.at("fatalities_per_mission").get<double>(), std::stod(budget)) << budget;
+    const double duration_s = planned.at("duration_s").get<double>();
+    EXPECT_LE(duration_s, previous_s) << budget;
+    previous_s = duration_s;
+  }
 }
 
 TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {

@@ -159,12 +159,16 @@ class PlanPipeline {
 
  private:
   PlanResult lattice_route(double lambda_per_s, const PlanOptions& options) const;
+  /// Solves at most `max_rounds` rounds of the sequential correction (refine_rounds).
   void refine(PlanResult& result, const PlanOptions& options,
-              const std::optional<RiskBudget>& budget = std::nullopt) const;
+              const std::optional<RiskBudget>& budget = std::nullopt,
+              std::size_t max_rounds = kMaxRefineRounds) const;
   double exact_risk(const Trajectory& trajectory) const;
   RefinementResult refine_rounds(const Trajectory& start, TrajectoryProblemOptions po,
                                  const PlanOptions& options,
-                                 const std::optional<RiskBudget>& budget) const;
+                                 const std::optional<RiskBudget>& budget,
+                                 std::size_t max_rounds) const;
+  static constexpr std::size_t kMaxRefineRounds = 6;
   void finish(PlanResult& result) const;
 
   const RiskEvaluator& evaluator_;
