@@ -30,3 +30,7 @@ target_link_libraries(nlp_bench PRIVATE riskplan_build_flags riskplan::optimizer
 # (issue 14).
 add_executable(plan_bench plan_bench.cpp)
 target_link_libraries(plan_bench PRIVATE riskplan_build_flags riskplan::api)
+
+# Re-planning from the midpoint of the city crossing after a new no-fly square (issue 14 part 5).
+add_executable(replan_bench replan_bench.cpp)
+target_link_libraries(replan_bench PRIVATE riskplan_build_flags riskplan::api)

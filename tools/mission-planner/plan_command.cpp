@@ -20,6 +20,7 @@
 #include "evaluator_setup.hpp"
 #include "plan_baselines.hpp"
 #include "riskplan/api/plan.hpp"
+#include "riskplan/api/replan.hpp"
 #include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
@@ -48,8 +49,30 @@ struct PlanArgs {
   std::size_t nlp_iterations = 100;
   std::optional<double> time_limit_s;   // NLP wall-clock limit; none by default (deterministic)
   std::optional<Limit> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
+  std::string from_state;               // --from-state NAME@SECONDS: re-plan along a route
   CommonOptions common;
 };
+
+// --from-state NAME@SECONDS: the trajectory's name (which may itself hold '@') and the time.
+api::ReplanState parse_from_state(const std::string& text) {
+  const auto at = text.rfind('@');
+  if (at == std::string::npos || at == 0 || at + 1 == text.size()) {
+    throw InputError("--from-state '" + text +
+                     "': give TRAJECTORY@SECONDS, e.g. planned@90 (a trajectory of the mission and "
+                     "the time along it)");
+  }
+  const std::string time = text.substr(at + 1);
+  std::size_t used = 0;
+  double t = 0.0;
+  try {
+    t = std::stod(time, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != time.size() || !std::isfinite(t) || t < 0.0)
+    throw InputError("--from-state '" + text + "': '" + time + "' is not a time >= 0 [s]");
+  return {text.substr(0, at), t};
+}
 
 std::vector<double> parse_lambdas(const std::string& text) {
   std::vector<double> out;
@@ -139,8 +162,19 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
   const double exact = r.risk.fatalities_per_mission;
   const double surrogate = r.surrogate_fatalities_per_mission;
   const PlanningProblem& problem = pipeline.problem();
+  nlohmann::json from_state = nullptr;
+  if (!args.from_state.empty()) {
+    const api::ReplanState s = parse_from_state(args.from_state);
+    from_state = {{"trajectory", s.trajectory},
+                  {"time_s", s.time_s},
+                  {"north_m", mission.start.position_ned_m.x()},
+                  {"east_m", mission.start.position_ned_m.y()},
+                  {"altitude_m", -mission.start.position_ned_m.z()},
+                  {"heading_deg", mission.start.heading_rad * 180.0 / kPi}};
+  }
   return {{"method", args.evaluator.method},
           {"solver", args.solver},
+          {"from_state", from_state},
           {"status", to_string(r.status)},
           {"lambda_per_s", r.lambda_per_s},
           {"planned",
@@ -337,7 +371,9 @@ int exit_for(PlanStatus s) {
 
 int run_plan(PlanArgs& args) {
   args.common.stage("loading the mission");
-  const Mission mission = load_mission(args.mission_file);
+  Mission mission = load_mission(args.mission_file);
+  if (!args.from_state.empty())
+    mission = api::replan_mission(mission, parse_from_state(args.from_state));
   if (!args.out_dir.empty()) {
     const OutputSet outputs(inputs_of(mission, args.common));
     for (const fs::path& f : output_names(args.out_dir))
@@ -454,6 +490,10 @@ void register_plan_command(CLI::App& app, int& exit_code) {
   add_limit_option(*cmd, "--max-risk", args->max_risk_per_h,
                    "Exit code 1 when the planned route is above this [fatalities per flight hour]")
       ->check(in_range(ranges::risk_per_h));
+  cmd->add_option("--from-state", args->from_state,
+                  "Re-plan from TRAJECTORY@SECONDS: the state that many seconds along a "
+                  "trajectory of the mission (e.g. planned@90 in the plan_mission.yaml of --out); "
+                  "the rest of that trajectory becomes a baseline");
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Examples:\n"

@@ -263,6 +263,38 @@ TEST(PlanCommand, ALooserBudgetNeverGivesASlowerRoute) {
   }
 }
 
+// Issue 14 part 5: `plan --from-state NAME@T` re-plans from the state T seconds along a mission
+// trajectory (here the route `plan --out` saved as "planned"): the JSON names that state, the new
+// route starts there, and the rest of the old route is a legal start-to-goal baseline. A time
+// beyond the route or a malformed value exits 2 naming the flag or the trajectory.
+TEST(PlanCommand, FromStateReplansAlongTheSavedRouteAndComparesWithFlyingOn) {
+  TempDir dir;
+  const auto first =
+      run_planner("plan " + shell_quote(write_mission(dir, kGoal)) +
+                  " --solver none --quiet --out " + shell_quote((dir / "p").string()));
+  ASSERT_EQ(first.exit_code, 0) << first.stderr_text;
+  const std::string saved = shell_quote((dir / "p" / "plan_mission.yaml").string());
+  const auto r = run_planner("plan " + saved + " --solver none --json --from-state planned@20");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto j = nlohmann::json::parse(r.stdout_text);
+  const auto& from = j.at("from_state");
+  EXPECT_EQ(from.at("trajectory"), "planned");
+  EXPECT_EQ(from.at("time_s").get<double>(), 20.0);
+  bool compared = false;
+  for (const auto& b : j.at("baselines")) {
+    if (b.at("name") == "planned from 20 s") {
+      compared = b.at("start_to_goal").get<bool>() && b.at("legal").get<bool>();
+    }
+  }
+  EXPECT_TRUE(compared) << j.at("baselines").dump();
+  const auto late = run_planner("plan " + saved + " --solver none --from-state planned@100000");
+  EXPECT_EQ(late.exit_code, 2);
+  EXPECT_NE(late.stderr_text.find("trajectory 'planned'"), std::string::npos) << late.stderr_text;
+  const auto bad = run_planner("plan " + saved + " --solver none --from-state planned");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.stderr_text.find("--from-state"), std::string::npos) << bad.stderr_text;
+}
+
 TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {
   TempDir dir;
   const auto r = run_planner("plan " + shell_quote(write_mission(dir, "")) + " --solver none");

@@ -1,0 +1,45 @@
+#pragma once
+// Re-planning (issue 14 part 5): a new route from a state along the route being flown, for a
+// ground station whose operator meets a changed situation (a new no-fly zone, other wind) part
+// way through a flight. The re-plan starts at that state, goes to the mission's goal, and is
+// compared with flying on along the old route (its remainder becomes a baseline).
+
+#include <string>
+
+#include "riskplan/api/plan.hpp"
+#include "riskplan/missions/mission.hpp"
+#include "riskplan/primitives/trajectory.hpp"
+
+namespace riskplan::api {
+
+/// Where a re-plan starts: `time_s` seconds into the mission trajectory named `trajectory` (the
+/// route being flown, e.g. "planned" in the plan_mission.yaml that `plan --out` writes).
+struct ReplanState {
+  std::string trajectory;
+  double time_s = 0.0;  ///< [s], in [0, the trajectory's duration)
+};
+
+/// The part of `trajectory` flown from `time_s` on: it starts at the state at that time (its
+/// position, altitude and heading), the primitive under way shortened to what is left of it
+/// and the later ones unchanged, so it ends where the trajectory ends. Throws InputError for a
+/// time that is not finite or outside [0, duration) (naming both).
+Trajectory remainder_after(const Trajectory& trajectory, double time_s);
+
+/// The mission re-posed at `from`: its planning start is the state of the trajectory at
+/// from.time_s (position, altitude, heading), the goal and everything else unchanged, and the
+/// remainder of that trajectory (remainder_after) is added first as trajectory
+/// "<name> from <time> s", so that `plan` compares the new route with flying on. When the
+/// mission lists altitude layers and the state lies between them (a refined route climbs
+/// freely), its altitude is added as a layer, since the lattice starts on one. Throws
+/// InputError naming the trajectory when the mission has none of that name, for a time outside
+/// it, and when the mission has no goal.
+Mission replan_mission(const Mission& mission, const ReplanState& from);
+
+/// Plans from a state along the current route: plan(replan_mission(mission, from), request).
+/// The mission may carry layers changed since the route was planned (a no-fly zone that
+/// appeared). Nothing of the first plan is reused yet: the lattice, its stencils and heuristic
+/// are built again for the new start (tools/bench/plan_bench prints what that costs). Throws
+/// as replan_mission and plan.
+PlanResult replan(const Mission& mission, const ReplanState& from, const PlanRequest& request = {});
+
+}  // namespace riskplan::api

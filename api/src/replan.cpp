@@ -1,0 +1,70 @@
+#include "riskplan/api/replan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
+
+namespace riskplan::api {
+
+Trajectory remainder_after(const Trajectory& trajectory, double time_s) {
+  const double total = trajectory.duration_s();
+  if (!std::isfinite(time_s) || time_s < 0.0 || time_s >= total) {
+    throw InputError("re-plan time " + format_exact(time_s) +
+                     " s is outside the trajectory (0 to " + format_exact(total) + " s)");
+  }
+  const State at = trajectory.state_at(time_s);
+  std::vector<Primitive> rest;
+  for (std::size_t k = at.primitive_index; k < trajectory.size(); ++k) {
+    Primitive p = trajectory.primitives()[k];
+    if (k == at.primitive_index)
+      p.duration_s -= time_s - trajectory.primitive_start_time_s(k);
+    if (p.duration_s > 0.0)
+      rest.push_back(p);
+  }
+  return Trajectory(Pose{at.position_ned_m, at.heading_rad}, std::move(rest));
+}
+
+Mission replan_mission(const Mission& mission, const ReplanState& from) {
+  if (!mission.goal) {
+    throw InputError(mission.file.string() +
+                     ": the mission has no goal to re-plan to (add a `goal:` pose)");
+  }
+  const NamedTrajectory* route = mission.find_trajectory(from.trajectory);
+  if (route == nullptr) {
+    throw InputError(mission.file.string() + ": no trajectory named '" + from.trajectory +
+                     "' to re-plan from");
+  }
+  Trajectory rest;
+  try {
+    rest = remainder_after(route->trajectory, from.time_s);
+  } catch (const InputError& e) {
+    throw InputError(mission.file.string() + ": trajectory '" + from.trajectory + "': " + e.what());
+  }
+  Mission out = mission;
+  out.start = rest.start();
+  // The lattice starts on an altitude layer; a refined route flies between them, so the state's
+  // altitude joins the mission's layers (empty layers already default to the start altitude).
+  std::vector<double>& layers = out.planning.altitude_layers_m;
+  const double altitude = -out.start.position_ned_m.z();
+  constexpr double kSameLayer_m = 1e-6;
+  if (!layers.empty() && std::none_of(layers.begin(), layers.end(), [&](double l) {
+        return std::abs(l - altitude) < kSameLayer_m;
+      })) {
+    layers.push_back(altitude);
+    std::sort(layers.begin(), layers.end());
+  }
+  NamedTrajectory remainder;
+  remainder.name = from.trajectory + " from " + format_exact(from.time_s) + " s";
+  remainder.trajectory = std::move(rest);
+  out.trajectories.insert(out.trajectories.begin(), std::move(remainder));
+  return out;
+}
+
+PlanResult replan(const Mission& mission, const ReplanState& from, const PlanRequest& request) {
+  return plan(replan_mission(mission, from), request);
+}
+
+}  // namespace riskplan::api

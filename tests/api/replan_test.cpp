@@ -1,0 +1,103 @@
+#include "riskplan/api/replan.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "riskplan/core/error.hpp"
+#include "riskplan_test/support.hpp"
+
+namespace riskplan::test {
+namespace {
+
+// A level straight, a turn and a climb: the remainder from inside the turn.
+Trajectory three_primitives() {
+  return Trajectory(Pose{Vec3(10.0, -20.0, -60.0), 0.3},
+                    {Primitive{18.0, 0.0, 0.0, 10.0}, Primitive{18.0, 0.0, 0.15, 8.0},
+                     Primitive{16.0, 1.0, 0.0, 6.0}});
+}
+
+TEST(RemainderAfter, StartsAtTheStateAtThatTimeAndEndsWhereTheRouteEnds) {
+  const Trajectory t = three_primitives();
+  const Trajectory rest = api::remainder_after(t, 13.0);
+  const State at = t.state_at(13.0);
+  EXPECT_EQ(rest.start().position_ned_m, at.position_ned_m);
+  EXPECT_EQ(rest.start().heading_rad, at.heading_rad);
+  ASSERT_EQ(rest.size(), 2u);
+  EXPECT_DOUBLE_EQ(rest.primitives()[0].duration_s, 5.0);  // 8 s turn, 3 s flown
+  EXPECT_NEAR(rest.duration_s(), t.duration_s() - 13.0, 1e-12);
+  // The closed-form primitives flown from the intermediate state land on the same point; the
+  // turn's arc is re-entered part way, so the end agrees to rounding of metre-scale sums.
+  EXPECT_LT((rest.end().position_ned_m - t.end().position_ned_m).norm(), 1e-9);
+  // At a primitive boundary the remainder starts with the next primitive, whole.
+  EXPECT_EQ(api::remainder_after(t, 10.0).size(), 2u);
+  EXPECT_DOUBLE_EQ(api::remainder_after(t, 10.0).primitives()[0].duration_s, 8.0);
+}
+
+TEST(RemainderAfter, RefusesATimeOutsideTheRoute) {
+  const Trajectory t = three_primitives();
+  for (double bad : {-1.0, 24.0, 30.0, std::nan("")})
+    EXPECT_THROW(api::remainder_after(t, bad), InputError) << bad;
+}
+
+// The lattice starts on an altitude layer: a state between the mission's layers joins them.
+TEST(ReplanMission, AddsTheStateAltitudeBetweenTheLayersAndStartsThere) {
+  Mission m = api::load(source_dir() / "missions/examples/city_crossing.yaml");
+  ASSERT_EQ(m.planning.altitude_layers_m, (std::vector<double>{50.0, 100.0}));
+  const Trajectory level(Pose{Vec3(-800.0, -1850.0, -80.0), 1.0},
+                         {Primitive{18.0, 0.0, 0.0, 30.0}});
+  m.trajectories.insert(m.trajectories.begin(),
+                        NamedTrajectory{"flown", level, "primitives", {}, {}});
+  const Mission posed = api::replan_mission(m, {"flown", 10.0});
+  EXPECT_EQ(posed.planning.altitude_layers_m, (std::vector<double>{50.0, 80.0, 100.0}));
+  EXPECT_EQ(posed.start.position_ned_m, level.state_at(10.0).position_ned_m);
+  EXPECT_EQ(posed.trajectories.front().name, "flown from 10 s");
+  EXPECT_EQ(posed.trajectories.size(), m.trajectories.size() + 1);
+}
+
+// Re-plan from the midpoint of the planned city crossing after a no-fly square appears on the
+// route ahead: the new route starts at the state along the old one, never enters the new
+// square, and the old route's remainder (which crosses it) is the mission's first trajectory.
+TEST(ApiReplan, AvoidsANoFlySquareThatAppearsAheadOnTheRoute) {
+  Mission m = api::load(source_dir() / "missions/examples/city_crossing.yaml");
+  api::PlanRequest request;  // lattice only: the test checks the re-plan, not the NLP
+  const PlanResult first = api::plan(m, request);
+  ASSERT_EQ(first.status, PlanStatus::planned) << first.message;
+  m.trajectories.insert(m.trajectories.begin(),
+                        NamedTrajectory{"planned", first.trajectory, "primitives", {}, {}});
+  const double half = 0.5 * first.trajectory.duration_s();
+  // A 200 m square centred on the route 60 s after the midpoint.
+  const Vec2 ahead = first.trajectory.state_at(half + 60.0).position_ne();
+  ASSERT_TRUE(m.layers.no_fly.has_value());
+  Grid<double>& no_fly = *m.layers.no_fly;
+  std::size_t marked = 0;
+  for (std::size_t r = 0; r < no_fly.rows(); ++r) {
+    for (std::size_t c = 0; c < no_fly.cols(); ++c) {
+      const Vec2 centre = no_fly.geometry().cell_center({r, c});
+      if (std::abs(centre.x() - ahead.x()) < 100.0 && std::abs(centre.y() - ahead.y()) < 100.0) {
+        no_fly[{r, c}] = 1.0;
+        ++marked;
+      }
+    }
+  }
+  ASSERT_GT(marked, 300u);  // 20 x 20 cells of 10 m
+  const PlanResult again = api::replan(m, {"planned", half}, request);
+  ASSERT_EQ(again.status, PlanStatus::planned) << again.message;
+  const State from = first.trajectory.state_at(half);
+  EXPECT_EQ(again.trajectory.start().position_ned_m, from.position_ned_m);
+  EXPECT_EQ(again.trajectory.start().heading_rad, from.heading_rad);
+  for (const State& s : again.trajectory.sample_by_distance(2.0))
+    ASSERT_FALSE(m.layers.is_no_fly(s.position_ne())) << "t = " << s.time_s;
+  const Mission posed = api::replan_mission(m, {"planned", half});
+  ASSERT_FALSE(posed.trajectories.empty());
+  bool old_route_enters = false;
+  for (const State& s : posed.trajectories.front().trajectory.sample_by_distance(2.0))
+    old_route_enters = old_route_enters || m.layers.is_no_fly(s.position_ne());
+  EXPECT_TRUE(old_route_enters);
+  EXPECT_NE(posed.trajectories.front().name.find("planned from "), std::string::npos);
+  EXPECT_THROW(api::replan_mission(m, {"no such route", 1.0}), InputError);
+}
+
+}  // namespace
+}  // namespace riskplan::test
