@@ -11,6 +11,7 @@ riskplan_add_module(core
     src/wind.cpp
     src/geo_frame.cpp
     src/memory_budget.cpp
+    src/parallel.cpp
     src/physical_ranges.cpp
     src/file_io.cpp
     src/grid.cpp
@@ -19,4 +20,4 @@ riskplan_add_module(core
     src/layers.cpp
     src/vehicle.cpp
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS riskplan_geographiclib GDAL::GDAL)
+  PRIVATE_DEPS riskplan_geographiclib GDAL::GDAL Threads::Threads)

@@ -8,6 +8,7 @@
 
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/core/parallel.hpp"
 
 namespace riskplan {
 namespace {
@@ -539,12 +540,14 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
 std::vector<ParetoPoint> PlanPipeline::pareto(const std::vector<double>& lambdas_per_s,
                                               const PlanOptions& options) const {
   options.validate();
-  std::vector<ParetoPoint> out;
-  for (double lambda : lambdas_per_s) {
+  for (double lambda : lambdas_per_s)
     require_non_negative(lambda, "Pareto lambda");
-    PlanResult p = lattice_route(lambda, options);
-    ParetoPoint point;
-    point.lambda_per_s = lambda;
+  std::vector<ParetoPoint> out(lambdas_per_s.size());
+  // One lattice search per point, each into its own slot: the same front for any thread count.
+  parallel_for(lambdas_per_s.size(), options.threads, [&](std::size_t i) {
+    const PlanResult p = lattice_route(lambdas_per_s[i], options);
+    ParetoPoint& point = out[i];
+    point.lambda_per_s = lambdas_per_s[i];
     point.status = p.status;
     if (p.status == PlanStatus::planned) {
       point.fatalities_per_mission = p.lattice.risk_per_mission;
@@ -553,8 +556,7 @@ std::vector<ParetoPoint> PlanPipeline::pareto(const std::vector<double>& lambdas
       point.duration_s = p.lattice.duration_s;
       point.length_m = p.lattice.length_m;
     }
-    out.push_back(point);
-  }
+  });
   return out;
 }
 

@@ -4,19 +4,18 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <sstream>
-#include <thread>
 #include <tuple>
 #include <utility>
 
 #include "riskplan/core/atmosphere.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/core/parallel.hpp"
 #include "riskplan/risk/ballistic.hpp"
 #include "riskplan/risk/descent.hpp"
 #include "riskplan/risk/fatality.hpp"
@@ -369,42 +368,6 @@ FlyawayParams flyaway_params(const PathPofOptions& o, const RiskScene& scene, co
     p.max_range_m = v.cruise_speed_mps * left;
   }
   return p;
-}
-
-// Runs fn(i) for i in [0, n) on `threads` threads (the caller's included); the first exception
-// is rethrown after every thread has stopped. Results go to per-index slots, so the outcome does
-// not depend on the thread count.
-void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn) {
-  const unsigned count = static_cast<unsigned>(std::min<std::size_t>(std::max(1u, threads), n));
-  if (count <= 1) {
-    for (std::size_t i = 0; i < n; ++i)
-      fn(i);
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  const auto work = [&] {
-    for (std::size_t i = next++; i < n && !failed; i = next++) {
-      try {
-        fn(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error)
-          error = std::current_exception();
-        failed = true;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < count; ++t)
-    pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool)
-    t.join();
-  if (error)
-    std::rethrow_exception(error);
 }
 
 // Calls the progress callback from any thread, one call at a time.

@@ -1,18 +1,16 @@
 #include "riskplan/risk/risk_map.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/core/parallel.hpp"
 #include "riskplan/risk/ballistic.hpp"
 #include "riskplan/risk/descent.hpp"
 #include "riskplan/risk/fft_convolution.hpp"
@@ -474,34 +472,11 @@ void update_stats(MapStats& s, double v, std::size_t n) {
 }
 
 /// Runs job(0..n-1) on up to `threads` threads (0: one per core), the largest jobs first
-/// (flyaway, glide, parachute, ballistic: the order of their kernel sizes). Rethrows the first
-/// exception after all threads have stopped.
+/// (flyaway, glide, parachute, ballistic: the order of their kernel sizes), through the
+/// project's one parallel loop (core/parallel.hpp).
 void run_parallel(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& job) {
-  const std::size_t order[] = {3, 1, 2, 0};
-  unsigned t = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
-  t = static_cast<unsigned>(std::min<std::size_t>(t, n));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  const auto worker = [&] {
-    for (std::size_t i; (i = next++) < n;) {
-      try {
-        job(n == 4 ? order[i] : i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(error_mutex);
-        if (!error)
-          error = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (unsigned i = 1; i < t; ++i)
-    pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool)
-    th.join();
-  if (error)
-    std::rethrow_exception(error);
+  constexpr std::size_t kLargestFirst[] = {3, 1, 2, 0};
+  parallel_for(n, threads, [&](std::size_t i) { job(n == 4 ? kLargestFirst[i] : i); });
 }
 
 enum class Method { fft, direct };
@@ -535,8 +510,7 @@ std::optional<ImpactKernel> kernel_named(DescentEvent event, const Vehicle& v, c
 }
 
 unsigned parallel_events(unsigned threads) {
-  const unsigned t = threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency());
-  return std::min(t, 4u);
+  return std::min(resolve_threads(threads), 4u);
 }
 
 std::string cell_text(const RiskMapOptions& o, const GridGeometry& src) {

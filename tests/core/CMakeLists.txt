@@ -10,6 +10,7 @@ riskplan_add_test(core_tests
     wind_test.cpp
     geo_frame_test.cpp
     memory_budget_test.cpp
+    parallel_test.cpp
     physical_ranges_test.cpp
     file_io_test.cpp
     grid_test.cpp

@@ -77,6 +77,26 @@ TEST_F(PlanPipelineTest, ParetoSweepTradesRiskForTimeMonotonically) {
   EXPECT_GT(points.back().fatalities_per_mission, points.front().fatalities_per_mission);
 }
 
+// The sweep's points run in parallel (PlanOptions::threads), each into its own slot: any thread
+// count gives the same points, bit for bit.
+TEST_F(PlanPipelineTest, ParetoSweepIsTheSameForAnyThreadCount) {
+  const std::vector<double> lambdas = {0.0, 1e-9, 1e-8, 1e-7, 1e-6};
+  PlanOptions one;
+  one.threads = 1;
+  PlanOptions three = one;
+  three.threads = 3;
+  const auto a = pipeline.pareto(lambdas, one);
+  const auto b = pipeline.pareto(lambdas, three);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].status, b[i].status) << i;
+    EXPECT_EQ(a[i].lambda_per_s, b[i].lambda_per_s) << i;
+    EXPECT_EQ(a[i].fatalities_per_mission, b[i].fatalities_per_mission) << i;
+    EXPECT_EQ(a[i].exact_fatalities_per_mission, b[i].exact_fatalities_per_mission) << i;
+    EXPECT_EQ(a[i].duration_s, b[i].duration_s) << i;
+  }
+}
+
 TEST_F(PlanPipelineTest, ARiskBudgetIsMetAndATighterBudgetGivesASlowerRoute) {
   const auto ends = pipeline.pareto({0.0, 1e-6}, PlanOptions{});
   const double r0 = ends[0].fatalities_per_mission;

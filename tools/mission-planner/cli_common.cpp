@@ -8,10 +8,10 @@
 #include <new>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/core/parallel.hpp"
 #include "riskplan/missions/mission.hpp"
 
 namespace riskplan::cli {
@@ -93,9 +93,7 @@ void require_option_in(double value, const riskplan::PhysicalRange& range,
 }
 
 unsigned CommonOptions::thread_count() const {
-  if (threads > 0)
-    return threads;
-  return std::max(1u, std::thread::hardware_concurrency());
+  return riskplan::resolve_threads(threads);
 }
 
 std::vector<fs::path> inputs_of(const Mission& mission, const CommonOptions& options) {

@@ -392,6 +392,7 @@ int run_plan(PlanArgs& args) {
   options.lambda_per_s = args.lambda_per_s.value_or(mission.planning.lambda_per_s);
   options.nlp.max_iterations = args.nlp_iterations;
   options.nlp.time_limit_s = args.time_limit_s;
+  options.threads = args.common.thread_count();
   RiskBudget budget;
   budget.per_h = args.budget_per_h;
   budget.per_mission = args.budget_per_mission;

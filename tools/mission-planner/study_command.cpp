@@ -20,7 +20,6 @@
 // noise, and the results are identical on 1 or N threads.
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <deque>
 #include <exception>
@@ -29,12 +28,10 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "cli_common.hpp"
@@ -45,6 +42,7 @@
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/core/parallel.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/missions/mission_check.hpp"
 #include "riskplan/missions/vehicle_catalogue.hpp"
@@ -483,32 +481,13 @@ std::vector<Row> run_jobs(const Plan& plan, const StudyArgs& args) {
       jobs.push_back({s, g});
   std::vector<std::vector<Row>> slots(jobs.size());
   Progress bar("study", jobs.size(), args.common);
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < jobs.size();) {
-      try {
-        slots[i] = run_job(plan, args, jobs[i]);
-      } catch (...) {  // not a riskplan::Error (those are rows): stop and rethrow on the caller
-        std::lock_guard lock(failure_mutex);
-        if (!failure)
-          failure = std::current_exception();
-        next = jobs.size();
-      }
-      bar.advance();
-    }
-  };
-  const std::size_t n = std::min<std::size_t>(args.common.thread_count(), jobs.size());
-  std::vector<std::thread> pool;
-  for (std::size_t k = 1; k < n; ++k)
-    pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool)
-    t.join();
+  // A riskplan::Error is a row of its own (run_job); anything else stops the study and is
+  // rethrown here, the lowest failing combination's (core/parallel.hpp).
+  parallel_for(jobs.size(), args.common.thread_count(), [&](std::size_t i) {
+    slots[i] = run_job(plan, args, jobs[i]);
+    bar.advance();
+  });
   bar.finish();
-  if (failure)
-    std::rethrow_exception(failure);
   std::vector<Row> rows;
   for (auto& slot : slots)
     rows.insert(rows.end(), std::make_move_iterator(slot.begin()),

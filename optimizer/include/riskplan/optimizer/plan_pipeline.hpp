@@ -45,6 +45,9 @@ struct PlanOptions {
   /// sample, the form before issue 14, for benchmarks).
   bool smooth_min_clearance = true;
   std::size_t max_expansions = 20'000'000;  ///< lattice states expanded before giving up
+  /// Threads for the Pareto sweep's points (core/parallel.hpp; 0: one per core). The points
+  /// are independent, so the sweep's result is the same for any count.
+  unsigned threads = 1;
   /// Throws InputError naming the field.
   void validate() const;
 };
