@@ -64,7 +64,11 @@ Mission replan_mission(const Mission& mission, const ReplanState& from) {
 }
 
 PlanResult replan(const Mission& mission, const ReplanState& from, const PlanRequest& request) {
-  return plan(replan_mission(mission, from), request);
+  const Mission posed = replan_mission(mission, from);
+  PlanRequest warm = request;
+  if (!warm.warm_start)
+    warm.warm_start = posed.trajectories.front().trajectory;  // the rest of the old route
+  return plan(posed, warm);
 }
 
 }  // namespace riskplan::api

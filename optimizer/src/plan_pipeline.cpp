@@ -416,6 +416,20 @@ PlanResult PlanPipeline::plan(const PlanOptions& options) const {
   PlanResult result = lattice_route(options.lambda_per_s, options);
   refine(result, options);
   finish(result);
+  if (options.warm_start && options.solver != "none" && result.status == PlanStatus::planned) {
+    PlanResult warm = result;
+    warm.trajectory = *options.warm_start;
+    warm.from_warm_start = true;
+    refine(warm, options);
+    finish(warm);
+    const auto objective = [&](const PlanResult& r) {
+      return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
+    };
+    // Only a refined warm start passed the exact checks (no-fly, clearance, goal, limits).
+    if (warm.refinement && warm.refinement->improved && warm.feasible &&
+        objective(warm) < objective(result))
+      result = std::move(warm);
+  }
   return result;
 }
 

@@ -621,40 +621,55 @@ std::optional<LatticeConnector> PrimitiveLibrary::start_connector(double heading
   const double tmin = options_.limits.min_primitive_s;
   const double alt = options_.reference_alt_msl_m + layer_altitude_m(layer);
   std::optional<LatticeConnector> best;
+  // The nearest lattice heading on either side (an exact match needs no connector) is enough: a
+  // farther one only adds turning. The headings are those of lattice directions (atan2 of whole
+  // cell steps), so they are not evenly spaced: find the two, do not assume 2 pi / count.
+  double left = -kPi - 1.0;
+  double right = kPi + 1.0;
   for (unsigned k = 0; k < heading_count(); ++k) {
     const double dchi = wrap_pi(headings_rad_[k] - heading);
-    // The two nearest lattice headings on either side (and an exact match) are enough: a
-    // farther one only adds turning.
-    if (std::abs(dchi) > 2.0 * kPi / heading_count() + 1e-12 || !(w > 0.0))
+    if (dchi < 0.0)
+      left = std::max(left, dchi);
+    else
+      right = std::min(right, dchi);
+  }
+  for (unsigned k = 0; k < heading_count(); ++k) {
+    const double dchi = wrap_pi(headings_rad_[k] - heading);
+    if ((dchi != left && dchi != right) || !(w > 0.0))
       continue;
-    LatticeConnector c;
-    c.end_heading = k;
-    if (std::abs(dchi) > 1e-12) {
-      const double wm = std::min(w, std::abs(dchi) / tmin);
+    if (std::abs(dchi) <= 1e-12)
+      continue;  // already on a lattice heading: no connector needed
+    // The library's turn rate, or a gentler one: at the top airspeed a full-rate turn can need
+    // more than the power reserve allows at a lower layer than the one the band was set at.
+    const double w0 = std::min(w, std::abs(dchi) / tmin);
+    for (double wm : {w0, 0.5 * w0, 0.25 * w0}) {
       const Primitive arc{v, 0.0, std::copysign(wm, dchi), std::abs(dchi) / wm};
+      if (primitive_violation(arc, alt))
+        continue;
       const Vec3 d = primitive_displacement(arc, heading, arc.duration_s);
       const auto sol =
           solve_turn(d.head<2>(), heading, headings_rad_[k], spacing_m(), v * tmin, v * tmin);
       if (!sol)
         continue;
+      LatticeConnector c;
+      c.end_heading = k;
       if (sol->before_m > kMinPieceM)
         c.primitives.push_back({v, 0.0, 0.0, sol->before_m / v});
       c.primitives.push_back(arc);
       c.primitives.push_back({v, 0.0, 0.0, sol->after_m / v});
       c.d_north = sol->d_north;
       c.d_east = sol->d_east;
+      bool ok = true;
+      for (const Primitive& p : c.primitives)
+        ok = ok && !primitive_violation(p, alt);
+      if (!ok)
+        continue;
+      c.duration_s = sum_duration(c.primitives);
+      c.length_m = sum_ground(c.primitives);
+      if (!best || c.length_m < best->length_m - 1e-9)
+        best = std::move(c);
+      break;
     }
-    if (c.primitives.empty())
-      continue;  // already on a lattice heading: no connector needed
-    bool ok = true;
-    for (const Primitive& p : c.primitives)
-      ok = ok && !primitive_violation(p, alt);
-    if (!ok)
-      continue;
-    c.duration_s = sum_duration(c.primitives);
-    c.length_m = sum_ground(c.primitives);
-    if (!best || c.length_m < best->length_m - 1e-9)
-      best = std::move(c);
   }
   return best;
 }

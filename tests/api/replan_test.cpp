@@ -99,5 +99,31 @@ TEST(ApiReplan, AvoidsANoFlySquareThatAppearsAheadOnTheRoute) {
   EXPECT_THROW(api::replan_mission(m, {"no such route", 1.0}), InputError);
 }
 
+// With a solver, api::replan also refines the rest of the old route (the NLP's last solution)
+// and keeps the better answer: on the city crossing it is never worse, by the exact risk +
+// lambda T, than the new lattice route refined alone, and it starts at the state along the route.
+// (30 NLP iterations per round keep the test short; the comparison holds at any count.)
+TEST(ApiReplan, WithASolverIsNoWorseThanTheNewLatticeRouteRefinedAlone) {
+  Mission m = api::load(source_dir() / "missions/examples/city_crossing.yaml");
+  api::PlanRequest request;
+  request.solver = "nlopt";
+  request.nlp_iterations = 30;
+  const PlanResult first = api::plan(m, request);
+  ASSERT_EQ(first.status, PlanStatus::planned) << first.message;
+  m.trajectories.insert(m.trajectories.begin(),
+                        NamedTrajectory{"planned", first.trajectory, "primitives", {}, {}});
+  const api::ReplanState from{"planned", 0.5 * first.trajectory.duration_s()};
+  const PlanResult again = api::replan(m, from, request);
+  const PlanResult alone = api::plan(api::replan_mission(m, from), request);
+  ASSERT_EQ(again.status, PlanStatus::planned) << again.message;
+  ASSERT_EQ(alone.status, PlanStatus::planned) << alone.message;
+  EXPECT_FALSE(alone.from_warm_start);
+  const double lambda = m.planning.lambda_per_s;
+  EXPECT_LE(again.risk.fatalities_per_mission + lambda * again.trajectory.duration_s(),
+            alone.risk.fatalities_per_mission + lambda * alone.trajectory.duration_s());
+  EXPECT_EQ(again.trajectory.start().position_ned_m,
+            first.trajectory.state_at(from.time_s).position_ned_m);
+}
+
 }  // namespace
 }  // namespace riskplan::test

@@ -186,6 +186,24 @@ TEST(FlyableLattice, AnyStartHeadingAndAnOffLatticeGoalPose) {
   expect_flyable(s, p);
 }
 
+// A start heading just off a lattice heading needs a turn onto a neighbouring one; the lattice
+// headings are those of whole cell steps (atan2(1, 2) = 26.6 degrees next to 0 with 16), not
+// evenly spaced, so a connector must be found for every start heading, for 4, 8 and 16
+// headings and every airspeed (a search that assumed 2 pi / 16 between them found none 1.2
+// degrees off north: re-planning from a refined route's state failed).
+TEST(FlyableLattice, EveryStartHeadingHasAStartConnector) {
+  for (unsigned headings : {4u, 8u, 16u}) {
+    const PrimitiveLibrary lib(test::talon(), default_options(headings));
+    for (unsigned speed = 0; speed < lib.speed_count(); ++speed) {
+      for (int deg = 0; deg < 360; ++deg) {
+        const double heading = wrap_pi(deg * kPi / 180.0 + 0.021);
+        EXPECT_TRUE(lib.start_connector(heading, 0, speed).has_value())
+            << headings << " headings, speed " << speed << ", heading " << heading;
+      }
+    }
+  }
+}
+
 TEST(FlyableLattice, LostMassToleranceDecidesEdgesAlongTheBorder) {
   // West-bound moves that end near the west border: their tracks stay on the map, but the DLA
   // footprint lies ahead of the vehicle (the impact point, plus (sqrt 7 - 1) d beyond it) and

@@ -154,6 +154,9 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
            {"evaluations", r.refinement->summary.evaluations},
            {"rounds", r.refinement->rounds},
            {"improved", r.refinement->improved},
+           // "lattice", or "warm_start": the NLP's answer from the rest of the route being
+           // flown (--from-state) beat the one from the new lattice route.
+           {"started_from", r.from_warm_start ? "warm_start" : "lattice"},
            {"seconds", r.refinement->summary.seconds},
            {"improvement", nlp_improvement(r)},
            {"field_fatalities_per_mission",
@@ -393,6 +396,8 @@ int run_plan(PlanArgs& args) {
   options.nlp.max_iterations = args.nlp_iterations;
   options.nlp.time_limit_s = args.time_limit_s;
   options.threads = args.common.thread_count();
+  if (!args.from_state.empty())
+    options.warm_start = mission.trajectories.front().trajectory;  // replan_mission put it first
   RiskBudget budget;
   budget.per_h = args.budget_per_h;
   budget.per_mission = args.budget_per_mission;

@@ -23,6 +23,9 @@ struct PlanRequest {
   /// lambda_per_s is given.
   std::optional<RiskBudget> budget;
   std::size_t nlp_iterations = 300;  ///< iteration limit of the refinement
+  /// A route from the mission's start to its goal that the NLP also refines (PlanOptions::
+  /// warm_start); api::replan sets it to the rest of the route being flown.
+  std::optional<Trajectory> warm_start;
 };
 
 /// The planning problem of a mission: start, goal with its tolerances, the lattice of its

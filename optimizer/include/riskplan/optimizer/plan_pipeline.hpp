@@ -48,6 +48,11 @@ struct PlanOptions {
   /// Threads for the Pareto sweep's points (core/parallel.hpp; 0: one per core). The points
   /// are independent, so the sweep's result is the same for any count.
   unsigned threads = 1;
+  /// A route from the problem's start to its goal to refine as well (plan() only; e.g. the rest
+  /// of the route being flown, when re-planning): the NLP also solves from it, and its answer
+  /// replaces the lattice route's when it passes the exact checks and has the lower exact
+  /// risk + lambda T. Unused with solver "none" (an unrefined route is not checked here).
+  std::optional<Trajectory> warm_start;
   /// Throws InputError naming the field.
   void validate() const;
 };
@@ -80,6 +85,8 @@ struct PlanResult {
   double surrogate_fatalities_per_mission = 0.0;
   std::vector<PrimitiveFeasibility> feasibility;  ///< per primitive of `trajectory`
   bool feasible = false;                          ///< every primitive feasible (when planned)
+  /// The route is the refined PlanOptions::warm_start, not the refined lattice route.
+  bool from_warm_start = false;
 };
 
 /// Risk budget: exactly one of the two is set.
