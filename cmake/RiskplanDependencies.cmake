@@ -48,8 +48,8 @@ riskplan_require(IPOPT_FOUND "Ipopt" "coinor-libipopt-dev")
 pkg_check_modules(FFTW3 QUIET IMPORTED_TARGET fftw3)
 riskplan_require(FFTW3_FOUND "FFTW 3" "libfftw3-dev")
 
-find_package(PNG QUIET)
-riskplan_require(PNG_FOUND "libpng" "libpng-dev")
+pkg_check_modules(CAIRO QUIET IMPORTED_TARGET cairo cairo-svg cairo-pdf cairo-png)
+riskplan_require(CAIRO_FOUND "Cairo (PNG, SVG, PDF surfaces)" "libcairo2-dev")
 
 find_package(CLI11 QUIET CONFIG)
 riskplan_require(CLI11_FOUND "CLI11" "libcli11-dev")

@@ -15,7 +15,8 @@ packages=(
   libnlopt-cxx-dev         # optimizer: SLSQP / COBYLA
   coinor-libipopt-dev      # optimizer: interior-point NLP
   libfftw3-dev             # risk: FFT convolutions for risk maps
-  libpng-dev               # tools: PNG pictures
+  libcairo2-dev            # tools/plot: figures (PNG, SVG, PDF), antialiased
+  fonts-dejavu-core        # tools/plot: DejaVu Sans, the figures' font
   libcli11-dev             # tools: mission-planner command line
   nlohmann-json3-dev       # tools: JSON output
   libgtest-dev libgmock-dev  # tests

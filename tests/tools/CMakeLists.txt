@@ -17,15 +17,16 @@ target_compile_definitions(mission_planner_tests PRIVATE
   MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")
 add_dependencies(mission_planner_tests mission-planner)
 
-# The plotting module: figures, font, drawing and PNG output (read back with libpng).
+# The plotting module: maps, charts and their PNG, SVG and PDF output (PNGs read back with Cairo).
 riskplan_add_test(plot_tests
   SOURCES
     plot/png_writer_test.cpp
     plot/map_plot_test.cpp
-    plot/font_test.cpp
-    plot/draw_test.cpp
+    plot/canvas_test.cpp
+    plot/chart_support_test.cpp
     plot/figure_test.cpp
-  DEPS riskplan::plot PNG::PNG)
+    plot/chart_test.cpp
+  DEPS riskplan::plot)
 
 # The exchange library (exports and route importers).
 add_subdirectory(exchange)
@@ -44,3 +45,7 @@ target_sources(mission_planner_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/tools/mission-planner/cli_common.cpp)
 target_include_directories(mission_planner_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/mission-planner)
 target_link_libraries(mission_planner_tests PRIVATE riskplan::missions CLI11::CLI11)
+
+# The plot module's private helpers (canvas, ticks and legend) are tested through their headers.
+target_include_directories(plot_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/plot/src)
+target_link_libraries(plot_tests PRIVATE PkgConfig::CAIRO)

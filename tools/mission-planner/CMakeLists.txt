@@ -7,6 +7,7 @@ add_executable(mission-planner
   descent_command.cpp
   progress.cpp
   evaluate_command.cpp
+  figures.cpp
   evaluator_setup.cpp
   map_command.cpp
   plan_command.cpp

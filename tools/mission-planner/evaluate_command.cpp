@@ -16,12 +16,13 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
+#include "figures.hpp"
 #include "progress.hpp"
 #include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/missions/mission.hpp"
-#include "riskplan/plot/map_plot.hpp"
+#include "riskplan/plot/figure.hpp"
 #include "riskplan/risk/dla_corridor.hpp"
 #include "riskplan/risk/path_pof.hpp"
 #include "riskplan/risk/sif_corridor.hpp"
@@ -38,6 +39,7 @@ struct EvaluateArgs {
   std::string csv_file;
   std::string png_file;
   int png_pixels = 1000;
+  std::optional<std::string> format;  // --format: of the --png figures (default: by extension)
   std::optional<Limit> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   double lost_mass_tolerance = 1e-3;    // --lost-mass-tolerance: warn above (0.1%)
   std::optional<double> max_lost_mass;  // --max-lost-mass: exit code 1 above
@@ -47,6 +49,7 @@ struct EvaluateArgs {
 struct Evaluated {
   const NamedTrajectory* trajectory = nullptr;
   CorridorEvaluation evaluation;  // pieces only for the corridor methods
+  std::vector<PofSeries> pof_series;  // POF against time per event (pof only)
 };
 
 std::vector<const NamedTrajectory*> selected(const Mission& m, const EvaluateArgs& args) {
@@ -193,52 +196,56 @@ std::string csv_text(const std::string& method, const std::vector<Evaluated>& al
   return csv.str();
 }
 
-// 000 Fig. 16: population in grey, the corridors coloured by the risk per m^2 they put on the
-// people there (log scale over three decades), the ground tracks in blue.
-void write_png_figure(const fs::path& file, const Mission& m, const std::vector<Evaluated>& all,
-                      int pixels) {
-  const Layers& layers = m.layers;
-  const plot::MapView view(layers.geometry(), pixels);
-  plot::Image image(view.width(), view.height());
-  double rho_max = 0.0;
-  for (double v : layers.population_ppm2.values())
-    rho_max = std::max(rho_max, v);
-  plot::draw_raster(image, view, layers.population_ppm2, [rho_max](double v) {
-    return plot::grey_colour(rho_max > 0.0 ? std::sqrt(v / rho_max) : 0.0);
-  });
-  std::vector<double> risk(
-      static_cast<std::size_t>(view.width()) * static_cast<std::size_t>(view.height()), 0.0);
+// The route chart files beside the map: <stem>_route_<trajectory><ext>.
+fs::path route_chart_file(const fs::path& map_file, const std::string& trajectory,
+                          plot::Format format) {
+  std::string safe;
+  for (char c : trajectory)
+    safe += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+  return map_file.parent_path() /
+         (map_file.stem().string() + "_route_" + safe + figure_extension(format));
+}
+
+// The map: population under the trajectories coloured by their per-primitive risk, no-fly
+// zones, obstacles the routes could reach, start and goal.
+plot::MapFigure evaluate_map(const Mission& m, const std::string& method,
+                             const std::vector<Evaluated>& all, int pixels) {
+  plot::MapFigure fig(m.layers.geometry(), std::max(64, pixels));
+  fig.set_title(figure_title(m, method_title(method)));
+  // The population the routes fly over; the corridors of 000 are a few metres wide, thinner
+  // than the tracks at map scale, so the risk shows on the tracks themselves.
+  fig.set_subtitle("cells: population (people per m²); tracks: fatalities per flight hour of "
+                   "each primitive");
+  plot::ColourScale s = plot::scale_for(m.layers.population_ppm2.values(), "people per m²",
+                                        plot::ColourScale::Palette::grey);
+  fig.add_raster(m.layers.population_ppm2, s);
+  std::vector<double> track_values;
+  for (const Evaluated& e : all)
+    for (const PrimitiveRisk& p : e.evaluation.result.primitives)
+      track_values.push_back(p.fatalities_per_flight_hour);
+  plot::ColourScale track = plot::scale_for(track_values, "track: fatalities per flight hour",
+                                            plot::ColourScale::Palette::viridis);
+  track.marks.push_back({kTargetLevelPerHour, "TLS 1e-6"});
   for (const Evaluated& e : all) {
-    for (const CorridorPiece& piece : e.evaluation.pieces) {
-      plot::for_each_pixel_in(view, piece.polygon, view.width(), view.height(),
-                              [&](int x, int y, const Vec2& p) {
-                                const double rho = layers.population_ppm2.value_at(p).value_or(0.0);
-                                risk[static_cast<std::size_t>(y) * view.width() + x] +=
-                                    piece.fatalities_per_density_area * rho;
-                              });
-    }
+    std::vector<double> values;
+    for (const PrimitiveRisk& p : e.evaluation.result.primitives)
+      values.push_back(p.fatalities_per_flight_hour);
+    add_trajectory(fig, *e.trajectory, values, track, m.layers.geometry().cell_m);
   }
-  double risk_max = 0.0;
-  for (double v : risk)
-    risk_max = std::max(risk_max, v);
-  for (int y = 0; y < view.height(); ++y) {
-    for (int x = 0; x < view.width(); ++x) {
-      const double v = risk[static_cast<std::size_t>(y) * view.width() + x];
-      if (v > 0.0 && risk_max > 0.0)
-        image.blend(x, y, plot::heat_colour(1.0 + std::log10(v / risk_max) / 3.0), 0.85);
-    }
-  }
-  for (const Evaluated& e : all) {
-    const auto track = e.trajectory->trajectory.ground_track(view.metres_per_pixel());
-    plot::draw_polyline(image, view, track, {0, 70, 160}, 2);
-  }
-  plot::write_png(image, file);
+  // Obstacles that reach the lowest altitude flown (above the reference) are the ones that
+  // matter here; lower buildings would bury the map.
+  double lowest = INFINITY;
+  for (const Evaluated& e : all)
+    for (std::size_t k = 0; k <= e.trajectory->trajectory.size(); ++k)
+      lowest = std::min(lowest, -e.trajectory->trajectory.primitive_start(k).position_ned_m.z());
+  add_mission_context(fig, m, std::isfinite(lowest) ? std::optional(lowest) : std::nullopt);
+  return fig;
 }
 
 // The corridors are kept for the PNG; other evaluators give the result alone.
 // The path POF with a progress bar (drawn only on a terminal, after the first second).
-RiskResult evaluate_pof(const PathPofEvaluator& pof, const NamedTrajectory& t,
-                        const RiskScene& scene, const CommonOptions& common) {
+PathPofResult evaluate_pof(const PathPofEvaluator& pof, const NamedTrajectory& t,
+                           const RiskScene& scene, const CommonOptions& common) {
   std::optional<Progress> bar;
   std::size_t shown = 0;
   const PofProgress progress = [&](std::size_t done, std::size_t total) {
@@ -247,19 +254,21 @@ RiskResult evaluate_pof(const PathPofEvaluator& pof, const NamedTrajectory& t,
     bar->advance(done - shown);
     shown = done;
   };
-  return pof.evaluate_detailed(t.trajectory, scene, progress).result;
+  return pof.evaluate_detailed(t.trajectory, scene, progress);
 }
 
-CorridorEvaluation evaluate_one(const RiskEvaluator& evaluator, const NamedTrajectory& named,
-                                const RiskScene& scene, const CommonOptions& common) {
+Evaluated evaluate_one(const RiskEvaluator& evaluator, const NamedTrajectory& named,
+                       const RiskScene& scene, const CommonOptions& common) {
   const Trajectory& trajectory = named.trajectory;
-  if (const auto* pof = dynamic_cast<const PathPofEvaluator*>(&evaluator))
-    return CorridorEvaluation{evaluate_pof(*pof, named, scene, common), {}};
+  if (const auto* pof = dynamic_cast<const PathPofEvaluator*>(&evaluator)) {
+    PathPofResult r = evaluate_pof(*pof, named, scene, common);
+    return Evaluated{&named, CorridorEvaluation{std::move(r.result), {}}, std::move(r.series)};
+  }
   if (const auto* dla = dynamic_cast<const DlaCorridorEvaluator*>(&evaluator))
-    return dla->evaluate_with_corridors(trajectory, scene);
+    return Evaluated{&named, dla->evaluate_with_corridors(trajectory, scene), {}};
   if (const auto* sif = dynamic_cast<const SifCorridorEvaluator*>(&evaluator))
-    return sif->evaluate_with_corridors(trajectory, scene);
-  return CorridorEvaluation{evaluator.evaluate(trajectory, scene), {}};
+    return Evaluated{&named, sif->evaluate_with_corridors(trajectory, scene), {}};
+  return Evaluated{&named, CorridorEvaluation{evaluator.evaluate(trajectory, scene), {}}, {}};
 }
 
 // Both files or neither: staged, and committed only when both are written; never onto an input.
@@ -272,9 +281,15 @@ void write_outputs(const EvaluateArgs& args, const Mission& mission,
   if (!args.csv_file.empty())
     outputs.stage_text(args.csv_file, csv_text(args.evaluator.method, all));
   if (!args.png_file.empty()) {
-    outputs.stage_with(args.png_file, [&](const fs::path& temp) {
-      write_png_figure(temp, mission, all, args.png_pixels);
-    });
+    const plot::Format format = figure_format(args.png_file, args.format);
+    const plot::MapFigure map = evaluate_map(mission, args.evaluator.method, all, args.png_pixels);
+    outputs.stage_with(args.png_file, [&](const fs::path& temp) { map.save(temp, format); });
+    for (const Evaluated& e : all) {
+      const plot::LineChart chart = route_risk_chart(mission, args.evaluator.method, *e.trajectory,
+                                                     e.evaluation.result, e.pof_series);
+      outputs.stage_with(route_chart_file(args.png_file, e.trajectory->name, format),
+                         [&](const fs::path& temp) { chart.save(temp, format, 1000, 560); });
+    }
   }
   outputs.commit();
 }
@@ -285,6 +300,11 @@ void check_outputs(const EvaluateArgs& args, const Mission& mission) {
   for (const std::string& f : {args.csv_file, args.png_file}) {
     if (!f.empty())
       outputs.require_not_input(f);
+  }
+  if (!args.png_file.empty()) {
+    for (const NamedTrajectory* t : selected(mission, args))
+      outputs.require_not_input(
+          route_chart_file(args.png_file, t->name, figure_format(args.png_file, args.format)));
   }
 }
 
@@ -301,7 +321,7 @@ int run_evaluate(EvaluateArgs& args) {
     const std::string stage =
         "evaluating trajectory " + t->name + " (" + args.evaluator.method + ")";
     args.common.stage(stage);
-    all.push_back(Evaluated{t, evaluate_one(*evaluator, *t, scene, args.common)});
+    all.push_back(evaluate_one(*evaluator, *t, scene, args.common));
     const RiskResult& r = all.back().evaluation.result;
     require_finite_result(r.fatalities_per_flight_hour, "fatalities per flight hour", stage);
     require_finite_result(r.fatalities_per_mission, "fatalities per mission", stage);
@@ -383,7 +403,11 @@ void register_evaluate_command(CLI::App& app, int& exit_code) {
                   "Evaluate only this named trajectory (repeatable; default: all)");
   cmd->add_option("--csv", args->csv_file, "Also write per-primitive risk to this CSV file");
   cmd->add_option("--png", args->png_file,
-                  "Also draw population, corridors shaded by risk and ground tracks to this PNG");
+                  "Also draw the risk map of the trajectories (corridor risk per cell, or "
+                  "population, under the tracks coloured by per-primitive risk) to this file, "
+                  "and the risk along each route to <stem>_route_<trajectory> beside it (PNG, "
+                  "or SVG / PDF by extension or --format)");
+  add_format_option(*cmd, args->format);
   add_whole_option(*cmd, "--png-size", args->png_pixels, "Longer side of the PNG [pixels]", 16,
                    8000)
       ->capture_default_str();

@@ -17,6 +17,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
+#include "figures.hpp"
 #include "progress.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
@@ -36,6 +37,7 @@ struct MapArgs {
   std::optional<double> cell_m;
   bool no_png = false;
   int png_pixels = 1000;
+  std::optional<std::string> format;  // --format: png (default), svg or pdf
   CommonOptions common;
 };
 
@@ -55,37 +57,57 @@ std::vector<fs::path> write_rasters(const RiskMap& map, const Mission& m, const 
   return files;
 }
 
-/// Heat maps on one log colour scale, so the event maps and the final map compare by colour.
-std::vector<fs::path> write_pngs(const RiskMap& map, const Mission& m, const fs::path& dir,
-                                 int pixels, OutputSet& outputs) {
-  plot::ColourScale scale;
-  scale.log10 = true;
-  scale.label = "fatalities per flight hour";
-  scale.max = map.summary.final.max;
-  double smallest = map.summary.final.max;
-  for (const MapStats& s : map.summary.events) {
-    if (s.min > 0.0)
-      smallest = std::min(smallest, s.min);
+// Mean of a map layer along each primitive's ground track (blocked -1 cells and cells off the
+// map left out): how the track crosses that layer, primitive by primitive.
+std::vector<double> layer_along(const Grid<double>& grid, const std::vector<std::vector<Vec2>>& pieces) {
+  std::vector<double> out;
+  for (const auto& piece : pieces) {
+    double sum = 0.0;
+    int n = 0;
+    for (const Vec2& p : piece) {
+      if (const auto v = grid.value_at(p); v && *v >= 0.0) {
+        sum += *v;
+        ++n;
+      }
+    }
+    out.push_back(n > 0 ? sum / n : 0.0);
   }
-  scale.min = smallest;
+  return out;
+}
+
+/// One figure per event map and the final map, each on its own colour scale (log where the
+/// layer spans decades), the TLS marked on the bar, the mission's trajectories coloured by the
+/// layer's mean along each primitive, no-fly zones and obstacles hatched and named.
+std::vector<fs::path> write_figures(const RiskMap& map, const Mission& m, const fs::path& dir,
+                                    const MapArgs& args, OutputSet& outputs) {
+  const plot::Format format = figure_format(dir / "final.png", args.format);
+  const std::string ext = figure_extension(format);
   std::vector<fs::path> files;
-  const auto draw = [&](const Grid<double>& grid, const std::string& title,
+  const auto draw = [&](const Grid<double>& grid, const std::string& what,
                         const std::string& name) {
-    plot::MapFigure figure(map.geometry, pixels);
-    figure.set_title(title);
-    figure.add_raster(grid, scale, "no-fly or obstacle at flight altitude (-1)");
-    figure.add_marker(m.start.position_ned_m.head<2>(), {0, 160, 0}, "start");
-    if (m.goal)
-      figure.add_marker(m.goal->pose.position_ned_m.head<2>(), {0, 0, 200}, "goal");
-    files.push_back(dir / name);
+    plot::MapFigure fig(map.geometry, args.png_pixels);
+    plot::MapFigure* figure = &fig;
+    figure->set_title(figure_title(m, "risk map (001)"));
+    figure->set_subtitle(what + ", fatalities per flight hour at " +
+                         format_number(map.flight_altitude_m) + " m; tracks: the layer's mean "
+                         "along each primitive");
+    plot::ColourScale scale = plot::scale_for(grid.values(), "fatalities per flight hour");
+    scale.marks.push_back({kTargetLevelPerHour, "TLS 1e-6"});
+    figure->add_raster(grid, scale, "no-fly or obstacle at flight altitude (-1)");
+    for (const NamedTrajectory& t : m.trajectories) {
+      const auto pieces = primitive_tracks(t.trajectory, map.geometry.cell_m);
+      add_trajectory(*figure, t, layer_along(grid, pieces), std::nullopt, map.geometry.cell_m);
+    }
+    add_mission_context(*figure, m, map.flight_altitude_m);
+    files.push_back(dir / (name + ext));
     outputs.stage_with(files.back(),
-                       [&figure](const fs::path& temp) { plot::write_png(figure.render(), temp); });
+                       [&fig, format](const fs::path& temp) { fig.save(temp, format); });
   };
   for (const EventMap& e : map.events) {
     const std::string event(to_string(e.event));
-    draw(e.risk_per_h, m.vehicle.name + ": " + event + " (001)", event + ".png");
+    draw(e.risk_per_h, "event " + event, event);
   }
-  draw(map.final_per_h, m.vehicle.name + ": risk map (001 eqs 12-13)", "final.png");
+  draw(map.final_per_h, "final map (001 eqs 12-13)", "final");
   return files;
 }
 
@@ -170,7 +192,8 @@ void check_outputs(const MapArgs& args, const Mission& m, const fs::path& dir) {
   for (const std::string& stem : stems) {
     outputs.require_not_input(dir / (stem + ".tif"));
     if (!args.no_png)
-      outputs.require_not_input(dir / (stem + ".png"));
+      outputs.require_not_input(
+          dir / (stem + figure_extension(figure_format(dir / "final.png", args.format))));
   }
 }
 
@@ -198,7 +221,7 @@ int run_map(const MapArgs& args) {
   OutputSet outputs(inputs_of(m, args.common));
   std::vector<fs::path> files = write_rasters(map, m, dir, outputs);
   if (!args.no_png) {
-    for (fs::path& f : write_pngs(map, m, dir, args.png_pixels, outputs))
+    for (fs::path& f : write_figures(map, m, dir, args, outputs))
       files.push_back(std::move(f));
   }
   outputs.commit();
@@ -225,7 +248,8 @@ void register_map_command(CLI::App& app, int& exit_code) {
       "Map cell side [m] (default: risk_map.cell_m of the mission, else the population cell)",
       Domain::positive)
       ->check(in_range(ranges::cell_m));
-  cmd->add_flag("--no-png", args->no_png, "Write the GeoTIFFs only");
+  cmd->add_flag("--no-png", args->no_png, "Write the GeoTIFFs only (no figures)");
+  add_format_option(*cmd, args->format);
   add_whole_option(*cmd, "--png-size", args->png_pixels, "Longer side of the PNG maps [pixels]", 64,
                    8000)
       ->capture_default_str();

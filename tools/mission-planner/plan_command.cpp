@@ -252,36 +252,52 @@ plot::Image plan_map(const PlanArgs& args, const Mission& mission, const PlanRes
   fig.add_raster(mission.layers.population_ppm2, scale);
   if (mission.layers.no_fly)
     fig.add_mask(*mission.layers.no_fly, {0, 0, 255}, "no-fly");
-  std::size_t colour = 0;
+  std::size_t colour = 1;  // series colour 0 is the planned route's alone
   for (const auto* list : {&base.baselines, &base.other_routes}) {
     for (const Baseline& b : *list) {
       fig.add_track(b.trajectory.ground_track(mission.layers.geometry().cell_m),
-                    plot::series_colour(++colour), 2, b.name);
+                    plot::series_colour(colour++), 2, b.name);
     }
   }
-  fig.add_track(r.trajectory.ground_track(mission.layers.geometry().cell_m), {0, 160, 0}, 3,
-                "planned");
+  fig.add_track(r.trajectory.ground_track(mission.layers.geometry().cell_m),
+                plot::series_colour(0), 4, "planned");
   fig.add_marker(mission.start.position_ned_m.head<2>(), {0, 0, 0}, "start");
   fig.add_marker(mission.goal->pose.position_ned_m.head<2>(), {0, 0, 0}, "goal");
   return fig.render();
 }
 
-// The Pareto front's chart; nothing when no point was planned.
+// The Pareto front's chart; nothing when no point was planned. Points of the same route (same
+// flight time and risk to 1e-9 relative: several lambdas giving one route) are merged into
+// one point labelled with all their lambdas.
 std::optional<plot::Image> pareto_chart(const std::vector<ParetoPoint>& pareto) {
   plot::LineChart chart;
   chart.title = "risk against flight time";
   chart.x_label = "flight time [s]";
   chart.y_label = "fatalities per mission";
   chart.log_y = true;
-  plot::Series front{"Pareto front", {}, {}, std::nullopt};
+  plot::Series front{"Pareto front (λ in s⁻¹ per point)", {}, {}, std::nullopt};
+  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); };
   for (const ParetoPoint& p : pareto) {
-    if (p.status == PlanStatus::planned) {
+    if (p.status != PlanStatus::planned)
+      continue;
+    const std::string lambda = plot::format_tick(p.lambda_per_s);
+    bool merged = false;
+    for (std::size_t i = 0; i < front.x.size() && !merged; ++i) {
+      if (same(front.x[i], p.duration_s) && same(front.y[i], p.exact_fatalities_per_mission)) {
+        front.point_labels[i] += ", " + lambda;
+        merged = true;
+      }
+    }
+    if (!merged) {
       front.x.push_back(p.duration_s);
       front.y.push_back(p.exact_fatalities_per_mission);
+      front.point_labels.push_back("λ = " + lambda);
     }
   }
   if (front.x.empty())
     return std::nullopt;
+  if (front.x.size() == 1)
+    chart.notes.push_back("every λ of the sweep gave the same route");
   chart.series.push_back(front);
   return chart.render();
 }

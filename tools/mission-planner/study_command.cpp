@@ -40,6 +40,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
+#include "figures.hpp"
 #include "progress.hpp"
 #include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
@@ -73,6 +74,7 @@ struct StudyArgs {
   std::string out_dir;
   int png_width = 900;
   int png_height = 600;
+  std::optional<std::string> format;  // --format of the charts: png (default), svg or pdf
   EvaluatorArgs evaluator;
   CommonOptions common;
 };
@@ -544,38 +546,55 @@ std::string file_safe(const std::string& text) {
 }
 
 // One chart per method and event: risk per flight hour against the first axis, one line per
-// vehicle, trajectory and value of the second axis. Returns the files written.
+// vehicle, trajectory and value of the second axis; above six lines, small multiples (one
+// panel per vehicle and trajectory, the second axis' values as its lines). Infeasible points
+// are crossed and their reasons listed under the chart. Returns the files written.
 std::vector<fs::path> write_charts(const fs::path& dir, const Mission& mission, const Plan& plan,
                                    const std::vector<Row>& rows, const StudyArgs& args,
                                    OutputSet& outputs) {
   std::map<std::pair<std::string, std::string>, std::map<std::string, plot::Series>> charts;
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> reasons;
   // A line's name holds only what differs between the lines.
   const bool several_vehicles =
       plan.scenarios.front().vehicle_name != plan.scenarios.back().vehicle_name;
   const bool several_routes = plan.trajectories.size() > 1;
   const bool second_axis = plan.axes.size() == 2 && plan.axes[1].values.size() > 1;
   for (const Row& r : rows) {
-    std::string name;
-    auto add = [&name](const std::string& part) { name += (name.empty() ? "" : ", ") + part; };
+    std::string name, panel;
+    auto add = [](std::string& to, const std::string& part) {
+      to += (to.empty() ? "" : ", ") + part;
+    };
     if (several_vehicles)
-      add(r.vehicle);
+      add(panel, r.vehicle);
     if (several_routes)
-      add("trajectory " + r.trajectory);
+      add(panel, "trajectory " + r.trajectory);
+    name = panel;
     if (second_axis)
-      add(plan.axes[1].name + " " + plot::format_tick(r.parameters[1]));
+      add(name, plan.axes[1].name + " " + plot::format_tick(r.parameters[1]));
     if (name.empty())
       name = r.trajectory;
-    plot::Series& s = charts[{r.method, r.event}][name];
+    const auto key = std::make_pair(r.method, r.event);
+    plot::Series& s = charts[key][name];
     s.name = name;
+    // In small multiples the panel names the vehicle and trajectory, the line the second axis.
+    s.panel = second_axis ? panel : std::string();
     s.x.push_back(r.parameters[0]);
     s.y.push_back(r.fatalities_per_flight_hour);
+    s.flagged.push_back(!r.feasible && r.error.empty());
+    if (!r.feasible && r.error.empty() && !r.infeasible_reason.empty()) {
+      auto& list = reasons[key];
+      if (std::ranges::find(list, r.infeasible_reason) == list.end())
+        list.push_back(r.infeasible_reason);
+    }
   }
+  const plot::Format format = figure_format(dir / "x.png", args.format);
   std::vector<fs::path> files;
   for (auto& [key, series] : charts) {
     plot::LineChart chart;
     chart.title = mission.name + ": " + key.first + " risk, " + key.second;
     chart.x_label = plan.axes[0].name;
     chart.y_label = "fatalities per flight hour";
+    chart.flag_label = "infeasible (reasons below)";
     bool positive = false, finite = false;
     for (auto& [name, s] : series) {
       for (double y : s.y) {
@@ -583,6 +602,19 @@ std::vector<fs::path> write_charts(const fs::path& dir, const Mission& mission, 
         finite = finite || std::isfinite(y);
       }
       chart.series.push_back(std::move(s));
+    }
+    if (chart.small_multiples()) {
+      // Each panel's lines: the second axis' values, named without the panel's part.
+      for (plot::Series& s : chart.series)
+        if (!s.panel.empty() && s.name.size() > s.panel.size() + 2)
+          s.name = s.name.substr(s.panel.size() + 2);
+    }
+    for (const std::string& why : reasons[key])
+      chart.notes.push_back("infeasible: " + why);
+    if (chart.notes.size() > 4) {
+      const std::size_t more = chart.notes.size() - 3;
+      chart.notes.resize(3);
+      chart.notes.push_back("... and " + std::to_string(more) + " more reasons in study.csv");
     }
     if (!finite) {
       if (!args.common.quiet)
@@ -592,11 +624,12 @@ std::vector<fs::path> write_charts(const fs::path& dir, const Mission& mission, 
     }
     chart.log_y = positive;  // a log axis needs a positive value; all zero: linear
     if (positive)
-      chart.reference_lines.push_back({kTargetPerHour, "1e-6 per flight hour"});
-    const fs::path file =
-        dir / ("risk_" + file_safe(key.first) + "_" + file_safe(key.second) + ".png");
-    const plot::Image image = chart.render(args.png_width, args.png_height);
-    outputs.stage_with(file, [&image](const fs::path& temp) { plot::write_png(image, temp); });
+      chart.reference_lines.push_back({kTargetPerHour, "TLS 1e-6 per flight hour"});
+    const fs::path file = dir / ("risk_" + file_safe(key.first) + "_" + file_safe(key.second) +
+                                 figure_extension(format));
+    outputs.stage_with(file, [&](const fs::path& temp) {
+      chart.save(temp, format, args.png_width, args.png_height);
+    });
     files.push_back(file);
   }
   return files;
@@ -741,6 +774,7 @@ void register_study_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   add_whole_option(*cmd, "--png-height", args->png_height, "Chart height [pixels]", 150, 8000)
       ->capture_default_str();
+  add_format_option(*cmd, args->format);
   add_evaluator_options(*cmd, args->evaluator);
   // The study takes several methods at once, so it replaces the single --method.
   cmd->remove_option(cmd->get_option("--method"));

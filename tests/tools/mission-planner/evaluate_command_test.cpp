@@ -76,6 +76,32 @@ TEST(EvaluateCommand, WritesCsvAndPng) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 
+TEST(EvaluateCommand, FiguresFollowFormatAndExtensionWithARouteChartPerTrajectory) {
+  TempDir dir;
+  // --format svg overrides the .png name; a .pdf name gives PDF by itself.
+  const auto svg = run_planner(
+      "evaluate missions/examples/coastal_town.yaml --trajectory A "
+      "--trajectory B --png " +
+      shell_quote((dir / "m.png").string()) + " --format svg --quiet");
+  ASSERT_EQ(svg.exit_code, 0) << svg.stderr_text;
+  EXPECT_NE(read_text(dir / "m.png").find("<svg"), std::string::npos);
+  for (const char* t : {"A", "B"}) {
+    const std::string chart = read_text(dir / ("m_route_" + std::string(t) + ".svg"));
+    EXPECT_NE(chart.find("<svg"), std::string::npos) << t;
+  }
+  const auto pdf = run_planner(
+      "evaluate missions/examples/coastal_town.yaml --trajectory A "
+      "--method pof --png " +
+      shell_quote((dir / "p.pdf").string()) + " --quiet");
+  ASSERT_EQ(pdf.exit_code, 0) << pdf.stderr_text;
+  EXPECT_EQ(read_text(dir / "p.pdf").rfind("%PDF", 0), 0u);
+  EXPECT_EQ(read_text(dir / "p_route_A.pdf").rfind("%PDF", 0), 0u);
+  const auto bad = run_planner("evaluate missions/examples/coastal_town.yaml --png " +
+                               shell_quote((dir / "x.png").string()) + " --format gif");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.stderr_text.find("--format"), std::string::npos) << bad.stderr_text;
+}
+
 TEST(EvaluateCommand, UnknownTrajectoryIsBadInputNamingTheChoices) {
   const auto r = run_planner("evaluate missions/examples/coastal_town.yaml --trajectory Z");
   EXPECT_EQ(r.exit_code, 2);

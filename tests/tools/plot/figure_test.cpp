@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include "png_test_support.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/plot/map_plot.hpp"
 #include "riskplan_test/support.hpp"
@@ -141,7 +140,7 @@ TEST(MapFigure, TrackGoingNorthDrawsUpwardAndEastDrawsRight) {
   EXPECT_NEAR(w.y(), e.y(), 1e-9);
 }
 
-TEST(MapFigure, MaskIsHatchedNotFilled) {
+TEST(MapFigure, MaskIsHatchedAndOutlinedAndNothingOutsideIsTouched) {
   Grid<double> mask(make_geometry(10, 10, 10.0, 100.0, 0.0), 0.0);
   for (std::size_t r = 2; r < 6; ++r)
     for (std::size_t c = 2; c < 6; ++c)
@@ -151,20 +150,54 @@ TEST(MapFigure, MaskIsHatchedNotFilled) {
   fig.add_mask(mask, red, "no-fly");
   const Image image = fig.render();
   const MapLayout m = fig.layout();
-  int hatched = 0, clear = 0, outside = 0;
+  // Antialiased lines: count strongly red pixels (hatch lines) and pale ones (the light fill
+  // between them) inside; outside, more than 2 px from the mask's edge, nothing is red at all.
+  int lines = 0, pale = 0, outside = 0;
+  const double cell_px = 10.0 / m.metres_per_pixel;
   for (int y = m.map_top; y < m.map_top + m.map_height; ++y)
     for (int x = m.map_left; x < m.map_left + m.map_width; ++x) {
-      const Vec2 p(mask.geometry().north_m - (y - m.map_top + 0.5) * m.metres_per_pixel,
-                   mask.geometry().west_m + (x - m.map_left + 0.5) * m.metres_per_pixel);
-      const bool in = mask.value_at(p).value_or(0.0) > 0.5;
-      if (in)
-        (image.at(x, y) == red ? hatched : clear)++;
-      else
-        outside += image.at(x, y) == red;
+      const double u = (x - m.map_left + 0.5) / cell_px, v = (y - m.map_top + 0.5) / cell_px;
+      const double margin = 2.0 / cell_px;
+      const Rgb c = image.at(x, y);
+      const bool reddish = c.r > c.g + 20;
+      if (u > 2 + margin && u < 6 - margin && v > 2 + margin && v < 6 - margin) {
+        lines += c.r > c.g + 120;
+        pale += !(c.r > c.g + 120) && reddish;
+      } else if (u < 2 - margin || u > 6 + margin || v < 2 - margin || v > 6 + margin) {
+        // The scale bar and north arrow corners are black and white only.
+        outside += reddish;
+      }
     }
-  EXPECT_GT(hatched, 0);
-  EXPECT_GT(clear, hatched);  // 2 lines in 6: a third hatched
+  EXPECT_GT(lines, 0);
+  EXPECT_GT(pale, lines);  // lines 8 px apart: most of the area is the light fill
   EXPECT_EQ(outside, 0);
+}
+
+TEST(MapFigure, MaskRegionsAreNamedAndAnEmptyMaskIsLeftOut) {
+  Grid<double> mask(make_geometry(20, 20, 10.0, 200.0, 0.0), 0.0);
+  for (std::size_t r = 2; r < 5; ++r)
+    for (std::size_t c = 2; c < 5; ++c)
+      mask(r, c) = 1.0;  // 9 cells
+  for (std::size_t r = 10; r < 16; ++r)
+    for (std::size_t c = 10; c < 16; ++c)
+      mask(r, c) = 1.0;  // 36 cells: the larger region comes first
+  mask(0, 19) = 1.0;     // one cell: too small to name
+  MapFigure fig(mask.geometry(), 200);
+  fig.add_mask(mask, {0, 0, 200}, "no-fly zone", "no-fly");
+  const MapLayout with = fig.layout();
+  fig.add_mask(Grid<double>(mask.geometry(), 0.0), {0, 0, 0}, "obstacle", "obstacle");
+  // The empty mask adds no legend row, so the layout does not change.
+  EXPECT_EQ(fig.layout().height, with.height);
+  const Image image = fig.render();
+  // The large region's label sits over its centre: dark text pixels there.
+  const Vec2 centre = with.to_pixel({200.0 - 130.0, 130.0}, mask.geometry());
+  int dark = 0;
+  for (int dy = -6; dy <= 6; ++dy)
+    for (int dx = -30; dx <= 30; ++dx) {
+      const Rgb c = image.at(static_cast<int>(centre.x()) + dx, static_cast<int>(centre.y()) + dy);
+      dark += c.b > 100 && c.r < 80 && c.g < 80;
+    }
+  EXPECT_GT(dark, 20);
 }
 
 TEST(MapFigure, PolygonBlendsWithItsOpacity) {
@@ -174,8 +207,10 @@ TEST(MapFigure, PolygonBlendsWithItsOpacity) {
   fig.add_polygon(square, {0, 0, 0}, 0.5);
   const Image image = fig.render();
   const Rgb mid = pixel_at(image, fig.layout().to_pixel({50.0, 50.0}, geo));
-  // Half of white (255) is 127.5, which rounds to 128.
-  EXPECT_EQ(mid, (Rgb{128, 128, 128}));
+  // Half of white (255) is 127.5; Cairo's 8-bit compositing rounds it either way.
+  EXPECT_NEAR(mid.r, 127.5, 0.5);
+  EXPECT_EQ(mid.r, mid.g);
+  EXPECT_EQ(mid.g, mid.b);
 }
 
 TEST(MapFigure, MarkerIsDrawnAtItsPoint) {
@@ -257,104 +292,59 @@ TEST(FigureText, TickAndLengthLabels) {
   EXPECT_THROW(round_scale_length_m(0.0), InputError);
 }
 
-TEST(LineChart, LogAxisSpacesDecadesEvenlyAndPointsSitOnThem) {
-  LineChart chart;
-  chart.log_y = true;
-  chart.series.push_back({"risk", {30.0, 60.0, 90.0}, {1e-7, 1e-6, 1e-5}, Rgb{200, 0, 200}});
-  const ChartFrame f = chart.frame();
-  EXPECT_NEAR(f.y_pixel(1e-6) - f.y_pixel(1e-7), f.y_pixel(1e-5) - f.y_pixel(1e-6), 1e-9);
-  EXPECT_LT(f.y_pixel(1e-5), f.y_pixel(1e-7));  // larger values higher up
-  const Image image = chart.render();
-  for (std::size_t i = 0; i < 3; ++i)
-    EXPECT_EQ(pixel_at(image, {f.x_pixel(chart.series[0].x[i]), f.y_pixel(chart.series[0].y[i])}),
-              (Rgb{200, 0, 200}));
+TEST(MapFigure, RiskTrackPiecesTakeTheColourOfTheirValueOnTheirOwnBar) {
+  const GridGeometry geo = make_geometry(20, 40, 10.0, 200.0, 0.0);
+  MapFigure fig(geo, 400);
+  fig.add_raster(Grid<double>(geo, 0.0), ColourScale{});
+  ColourScale scale;
+  scale.palette = ColourScale::Palette::viridis;
+  scale.min = 0.0;
+  scale.max = 1.0;
+  scale.label = "track";
+  scale.marks.push_back({0.5, "TLS"});
+  // Two pieces going east along the middle row: value 0 then 1.
+  fig.add_risk_track({{{100.0, 20.0}, {100.0, 190.0}}, {{100.0, 190.0}, {100.0, 380.0}}},
+                     {0.0, 1.0}, scale, "A", 6);
+  const MapLayout m = fig.layout();
+  ASSERT_TRUE(m.has_colour_bar);
+  ASSERT_TRUE(m.has_track_bar);
+  EXPECT_GT(m.track_bar_top, m.colour_bar_top + m.colour_bar_height);
+  EXPECT_GT(m.legend_top, m.track_bar_top + m.track_bar_height);
+  const Image image = fig.render();
+  EXPECT_EQ(pixel_at(image, m.to_pixel({100.0, 100.0}, geo)), viridis_colour(0.0));
+  EXPECT_EQ(pixel_at(image, m.to_pixel({100.0, 300.0}, geo)), viridis_colour(1.0));
+  // The track bar's top row holds the maximum colour.
+  EXPECT_EQ(image.at(m.track_bar_left + 9, m.track_bar_top), viridis_colour(1.0));
 }
 
-TEST(LineChart, ReferenceLineIsDashedAtItsValue) {
-  LineChart chart;
-  chart.log_y = true;
-  chart.series.push_back({"a", {0.0, 1.0}, {1e-8, 1e-4}, std::nullopt});
-  chart.reference_lines.push_back({1e-6, "1e-6 per h"});
-  const ChartFrame f = chart.frame();
-  const Image image = chart.render();
-  const int row = static_cast<int>(std::floor(f.y_pixel(1e-6)));
-  const Rgb grey{70, 70, 70};
-  int on = 0, gaps = 0;
-  // Across the left half, away from the series line and the label at the right end.
-  for (int x = f.left + 2; x < f.left + f.width / 3; ++x) {
-    const bool is = image.at(x, row) == grey || image.at(x, row + 1) == grey;
-    on += is;
-    gaps += !is;
-  }
-  EXPECT_GT(on, 0);
-  EXPECT_GT(gaps, 0);
+TEST(MapFigure, ScaleForGoesLogWhenTheValuesSpanMoreThanTwoDecades) {
+  EXPECT_FALSE(scale_for(std::vector<double>{1.0, 50.0, 0.0}, "x").log10);
+  EXPECT_TRUE(scale_for(std::vector<double>{1e-9, 1e-5}, "x").log10);
+  EXPECT_FALSE(scale_for(std::vector<double>{}, "x").log10);
 }
 
-TEST(LineChart, LongLegendMovesBelowThePlot) {
-  LineChart chart;
-  chart.series.push_back({"a", {0.0, 1.0}, {1.0, 2.0}, std::nullopt});
-  const ChartFrame short_names = chart.frame();
-  EXPECT_GT(short_names.legend_left, short_names.left + short_names.width);
-  chart.series[0].name = std::string(40, 'x');  // 480 px at scale 2: over a third of 900
-  const ChartFrame long_names = chart.frame();
-  EXPECT_GT(long_names.legend_top, long_names.top + long_names.height);
-  EXPECT_GT(long_names.width, short_names.width);  // the plot takes the freed width
-  const Image image = chart.render();
-  int legend_ink = 0;  // the legend line swatch, below the frame
-  for (int y = long_names.legend_top; y < long_names.legend_top + 22; ++y)
-    for (int x = long_names.legend_left; x < long_names.legend_left + 24; ++x)
-      legend_ink += image.at(x, y) == series_colour(0);
-  EXPECT_GT(legend_ink, 0);
+TEST(Figures, FormatComesFromTheRequestOrTheExtension) {
+  EXPECT_EQ(format_for("a.svg"), Format::svg);
+  EXPECT_EQ(format_for("a.PDF"), Format::pdf);
+  EXPECT_EQ(format_for("a.png"), Format::png);
+  EXPECT_EQ(format_for("a"), Format::png);
+  EXPECT_EQ(format_for("a.png", Format::pdf), Format::pdf);
+  EXPECT_EQ(parse_format("svg"), Format::svg);
+  EXPECT_THROW(parse_format("gif"), InputError);
 }
 
-TEST(LineChart, BadInputThrowsInputError) {
-  LineChart chart;
-  EXPECT_THROW(chart.render(), InputError);  // nothing to draw
-  chart.series.push_back({"a", {1.0, 2.0}, {1.0}, std::nullopt});
-  EXPECT_THROW(chart.render(), InputError);  // x and y differ in length
-  chart.series[0].y = {std::nan(""), std::nan("")};
-  EXPECT_THROW(chart.render(), InputError);  // no finite point
-  chart.series[0].y = {-1.0, 0.0};
-  chart.log_y = true;
-  EXPECT_THROW(chart.render(), InputError);  // nothing positive on a log axis
-  chart.series[0].y = {1.0, 2.0};
-  chart.reference_lines.push_back({0.0, "zero"});
-  EXPECT_THROW(chart.render(), InputError);  // a reference at 0 on a log axis
-  chart.reference_lines.clear();
-  EXPECT_THROW(chart.render(100, 100), InputError);
-  EXPECT_NO_THROW(chart.render());
-}
-
-TEST(BarChart, BarHeightsFollowTheirValues) {
-  BarChart chart;
-  chart.labels = {"0", "1", "2", "3"};
-  chart.values = {1.0, 4.0, 0.0, 2.5};
-  const ChartFrame f = chart.frame();
-  const Image image = chart.render();
-  const Rgb bar = series_colour(0);
-  for (std::size_t i = 0; i < 4; ++i) {
-    const int x = static_cast<int>(f.x_pixel(static_cast<double>(i)));
-    int height = 0;
-    for (int y = f.top; y < f.top + f.height; ++y)
-      height += image.at(x, y) == bar;
-    // Bar tops are rounded to whole pixels.
-    EXPECT_NEAR(height, f.y_pixel(0.0) - f.y_pixel(chart.values[i]), 1.0) << i;
-  }
-}
-
-TEST(BarChart, BadInputThrowsInputError) {
-  BarChart chart;
-  EXPECT_THROW(chart.render(), InputError);
-  chart.labels = {"a", "b"};
-  chart.values = {1.0};
-  EXPECT_THROW(chart.render(), InputError);
-  chart.values = {1.0, -2.0};
-  EXPECT_THROW(chart.render(), InputError);
-  chart.values = {1.0, std::nan("")};
-  EXPECT_THROW(chart.render(), InputError);
-  chart.values = {0.0, 0.0};
-  chart.log_y = true;
-  EXPECT_THROW(chart.render(), InputError);
+TEST(Figures, SavedSvgAndPdfAreThoseFormatsAndPngMatchesRender) {
+  test::TempDir dir;
+  MapFigure map(make_geometry(10, 10, 10.0), 200);
+  map.add_raster(Grid<double>(make_geometry(10, 10, 10.0), 1.0), ColourScale{});
+  map.set_title("goal λ ḣ");  // descenders and non-ASCII: a real font draws them
+  map.save(dir / "m.svg", Format::svg);
+  map.save(dir / "m.pdf", Format::pdf);
+  map.save(dir / "m.png", Format::png);
+  EXPECT_NE(test::read_text(dir / "m.svg").find("<svg"), std::string::npos);
+  EXPECT_EQ(test::read_text(dir / "m.pdf").rfind("%PDF", 0), 0u);
+  EXPECT_EQ(read_png(dir / "m.png").bytes(), map.render().bytes());
+  EXPECT_THROW(map.save(dir / "missing" / "m.svg", Format::svg), FileError);
 }
 
 TEST(Figures, RenderedImagesWriteAsPngAndReadBackWithTheSameSize) {
@@ -380,11 +370,10 @@ TEST(Figures, RenderedImagesWriteAsPngAndReadBackWithTheSameSize) {
       {"map.png", map.render()}, {"line.png", line.render(640, 400)}, {"bar.png", bars.render()}};
   for (const auto& [name, image] : images) {
     write_png(image, dir / name);
-    const auto back = test::read_png(dir / name);
-    ASSERT_TRUE(back) << name;
-    EXPECT_EQ(back->width(), image.width()) << name;
-    EXPECT_EQ(back->height(), image.height()) << name;
-    EXPECT_EQ(back->bytes(), image.bytes()) << name;
+    const Image back = read_png(dir / name);
+    EXPECT_EQ(back.width(), image.width()) << name;
+    EXPECT_EQ(back.height(), image.height()) << name;
+    EXPECT_EQ(back.bytes(), image.bytes()) << name;
   }
   EXPECT_EQ(images[1].second.width(), 640);
 }

@@ -26,6 +26,9 @@ TEST(MapPlot, PalettesRunFromLightToDark) {
   EXPECT_EQ(heat_colour(1.0), (Rgb{128, 0, 38}));
   EXPECT_EQ(grey_colour(0.0), (Rgb{255, 255, 255}));
   EXPECT_EQ(grey_colour(2.0), grey_colour(1.0));  // outside [0, 1]: the nearest end
+  EXPECT_EQ(viridis_colour(0.0), (Rgb{68, 1, 84}));
+  EXPECT_EQ(viridis_colour(1.0), (Rgb{253, 231, 37}));
+  EXPECT_EQ(viridis_colour(-1.0), viridis_colour(0.0));
 }
 
 TEST(MapPlot, ViewRefusesTooFewPixels) {

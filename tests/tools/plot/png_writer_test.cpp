@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 
-#include "png_test_support.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan_test/support.hpp"
 
@@ -15,12 +14,30 @@ TEST(PngWriter, ImageRefusesEmptyOrHugeSides) {
   EXPECT_THROW(Image(20001, 10), InputError);
 }
 
-TEST(PngWriter, BlendMixesByOpacity) {
+TEST(PngWriter, SetOutsideTheImageIsIgnored) {
   Image image(2, 1, {0, 0, 0});
-  image.blend(0, 0, {200, 100, 50}, 0.5);
-  EXPECT_EQ(image.at(0, 0), (Rgb{100, 50, 25}));
-  image.blend(5, 5, {1, 2, 3}, 1.0);  // outside: ignored, no crash
-  EXPECT_EQ(image.at(1, 0), (Rgb{0, 0, 0}));
+  image.set(5, 5, {1, 2, 3});
+  image.set(1, 0, {200, 100, 50});
+  EXPECT_EQ(image.at(0, 0), (Rgb{0, 0, 0}));
+  EXPECT_EQ(image.at(1, 0), (Rgb{200, 100, 50}));
+}
+
+TEST(PngWriter, EncodedBytesAreAPngOfTheImage) {
+  test::TempDir dir;
+  Image image(5, 4, {1, 2, 3});
+  image.set(4, 3, {250, 0, 9});
+  const std::string bytes = encode_png(image);
+  ASSERT_GT(bytes.size(), 8u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");  // the signature \x89 P N G
+  test::write_text(dir / "b.png", bytes);
+  EXPECT_EQ(read_png(dir / "b.png").bytes(), image.bytes());
+}
+
+TEST(PngWriter, ReadingANonPngThrowsFileErrorNamingIt) {
+  test::TempDir dir;
+  test::write_text(dir / "x.png", "not a png");
+  EXPECT_THROW(read_png(dir / "x.png"), FileError);
+  EXPECT_THROW(read_png(dir / "missing.png"), FileError);
 }
 
 TEST(PngWriter, WrittenFileReadsBackWithTheSamePixels) {
@@ -28,9 +45,7 @@ TEST(PngWriter, WrittenFileReadsBackWithTheSamePixels) {
   Image image(7, 3, {10, 20, 30});
   image.set(6, 2, {255, 0, 128});
   write_png(image, dir / "a.png");
-  const auto back = test::read_png(dir / "a.png");
-  ASSERT_TRUE(back);
-  EXPECT_EQ(back->bytes(), image.bytes());
+  EXPECT_EQ(read_png(dir / "a.png").bytes(), image.bytes());
 }
 
 TEST(PngWriter, UnwritablePathThrowsFileErrorNamingIt) {

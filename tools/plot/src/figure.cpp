@@ -1,56 +1,30 @@
 #include "riskplan/plot/figure.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <string>
 
+#include "canvas.hpp"
+#include "chart_support.hpp"
 #include "riskplan/core/error.hpp"
-#include "riskplan/plot/draw.hpp"
-#include "riskplan/plot/font.hpp"
 #include "riskplan/plot/map_plot.hpp"
 
 namespace riskplan::plot {
 namespace {
 
-constexpr int kPad = 10;
-constexpr int kText = 2;  // font scale of every label
-constexpr Rgb kBlack{0, 0, 0};
-constexpr Rgb kWhite{255, 255, 255};
-constexpr Rgb kGridGrey{225, 225, 225};
-constexpr Rgb kReferenceGrey{70, 70, 70};
-
-// The smallest round step (1, 2, 5 x 10^k) giving at most `count` intervals over `span`.
-double nice_step(double span, int count) {
-  const double raw = span / count;
-  const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw * (1.0 - 1e-9))
-      return m * p;
-  return 10.0 * p;
-}
-
-std::vector<double> linear_ticks(double lo, double hi, int count) {
-  const double step = nice_step(hi - lo, count);
-  std::vector<double> out;
-  for (double k = std::ceil(lo / step - 1e-9); k * step <= hi + 1e-9 * step; k += 1.0)
-    out.push_back(std::abs(k) < 0.5 ? 0.0 : k * step);
-  return out;
-}
-
-// Decades 10^k inside [lo, hi], thinned to at most ~8.
-std::vector<double> decade_ticks(double lo, double hi) {
-  const int a = static_cast<int>(std::ceil(std::log10(lo) - 1e-9));
-  const int b = static_cast<int>(std::floor(std::log10(hi) + 1e-9));
-  const int every = std::max(1, (b - a) / 8 + 1);
-  std::vector<double> out;
-  for (int k = a; k <= b; k += every)
-    out.push_back(std::pow(10.0, k));
-  return out;
-}
-
 Rgb palette_colour(ColourScale::Palette p, double t) {
-  return p == ColourScale::Palette::heat ? heat_colour(t) : grey_colour(t);
+  switch (p) {
+    case ColourScale::Palette::heat:
+      return heat_colour(t);
+    case ColourScale::Palette::grey:
+      return grey_colour(t);
+    case ColourScale::Palette::viridis:
+      break;
+  }
+  return viridis_colour(t);
 }
 
 void require_finite_points(std::span<const Vec2> points, const std::string& what) {
@@ -65,12 +39,6 @@ void require_finite_grid(const Grid<double>& grid, const std::string& what) {
     if (std::isnan(v[i]))
       throw InputError(what + " cell (row " + std::to_string(i / grid.cols()) + ", column " +
                        std::to_string(i % grid.cols()) + ") is NaN");
-}
-
-void require_size(int width, int height, const std::string& what) {
-  if (width < 200 || height < 150 || width > 8000 || height > 8000)
-    throw InputError(what + " size " + std::to_string(width) + " x " + std::to_string(height) +
-                     " must be between 200 x 150 and 8000 x 8000 pixels");
 }
 
 }  // namespace
@@ -169,8 +137,218 @@ std::string format_length(double metres) {
   return metres < 1000.0 ? format_tick(metres) + " m" : format_tick(metres / 1000.0) + " km";
 }
 
+std::string_view to_string(Format format) {
+  switch (format) {
+    case Format::png:
+      return "png";
+    case Format::svg:
+      return "svg";
+    case Format::pdf:
+      break;
+  }
+  return "pdf";
+}
+
+Format parse_format(std::string_view name) {
+  for (Format f : {Format::png, Format::svg, Format::pdf})
+    if (name == to_string(f))
+      return f;
+  throw InputError("unknown figure format '" + std::string(name) + "': choose png, svg or pdf");
+}
+
+Format format_for(const std::filesystem::path& file, std::optional<Format> requested) {
+  if (requested)
+    return *requested;
+  std::string ext = file.extension().string();
+  for (char& c : ext)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".svg")
+    return Format::svg;
+  if (ext == ".pdf")
+    return Format::pdf;
+  return Format::png;
+}
+
+ColourScale scale_for(std::span<const double> values, std::string label,
+                      ColourScale::Palette palette) {
+  double lo = INFINITY, hi = 0.0;
+  for (double v : values) {
+    if (std::isfinite(v) && v > 0.0) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  ColourScale s;
+  s.palette = palette;
+  s.label = std::move(label);
+  s.log10 = hi > 0.0 && hi > 100.0 * lo;
+  return s;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Map figure
+
+namespace {
+
+constexpr int kBarWidth = 18;
+constexpr double kSmallSize = 11.0;
+constexpr Rgb kCasing{30, 30, 30};
+
+// Pixel point of a map point.
+Vec2 px_of(const MapLayout& m, const GridGeometry& extent, const Vec2& p) {
+  return m.to_pixel(p, extent);
+}
+
+// Connected regions (4-neighbours) of the cells > 0.5 of a mask: the map point of each region's
+// cell nearest its centroid, for regions of at least `min_cells` cells, largest first.
+std::vector<std::pair<Vec2, std::size_t>> mask_regions(const Grid<double>& mask,
+                                                       std::size_t min_cells) {
+  const std::size_t rows = mask.rows(), cols = mask.cols();
+  std::vector<int> seen(rows * cols, 0);
+  std::vector<std::pair<Vec2, std::size_t>> out;
+  for (std::size_t start = 0; start < rows * cols; ++start) {
+    if (seen[start] || !(mask.values()[start] > 0.5))
+      continue;
+    std::vector<std::size_t> cells;
+    std::deque<std::size_t> queue{start};
+    seen[start] = 1;
+    while (!queue.empty()) {
+      const std::size_t i = queue.front();
+      queue.pop_front();
+      cells.push_back(i);
+      const std::size_t r = i / cols, c = i % cols;
+      const auto visit = [&](std::size_t j) {
+        if (!seen[j] && mask.values()[j] > 0.5) {
+          seen[j] = 1;
+          queue.push_back(j);
+        }
+      };
+      if (r > 0)
+        visit(i - cols);
+      if (r + 1 < rows)
+        visit(i + cols);
+      if (c > 0)
+        visit(i - 1);
+      if (c + 1 < cols)
+        visit(i + 1);
+    }
+    if (cells.size() < min_cells)
+      continue;
+    Vec2 centroid = Vec2::Zero();
+    for (std::size_t i : cells)
+      centroid += mask.geometry().cell_center({i / cols, i % cols});
+    centroid /= static_cast<double>(cells.size());
+    Vec2 best = centroid;
+    double best_d = INFINITY;
+    for (std::size_t i : cells) {
+      const Vec2 p = mask.geometry().cell_center({i / cols, i % cols});
+      if ((p - centroid).squaredNorm() < best_d) {
+        best_d = (p - centroid).squaredNorm();
+        best = p;
+      }
+    }
+    out.push_back({best, cells.size()});
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
+  return out;
+}
+
+std::string format_degrees(double value, char positive, char negative) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.5f°%c", std::abs(value), value >= 0.0 ? positive : negative);
+  return buf;
+}
+
+// Ticks of a colour bar, its marks' widest label and the range line under it.
+struct BarText {
+  double tick_w = 0.0;
+  double mark_w = 0.0;
+  std::string range;
+};
+
+BarText bar_text(const ResolvedScale& s, const ColourScale& scale) {
+  const Measure m;
+  BarText t;
+  for (double v : s.ticks())
+    t.tick_w = std::max(t.tick_w, m.width(format_tick(v)));
+  for (const auto& mark : scale.marks)
+    t.mark_w = std::max(t.mark_w, m.width(mark.second, kFontSize, true));
+  t.range = "range " + format_tick(s.min()) + " to " + format_tick(s.max()) +
+            (s.log10() ? ", log scale" : ", linear");
+  return t;
+}
+
+int bar_panel_width(const ResolvedScale& s, const ColourScale& scale) {
+  const Measure m;
+  const BarText t = bar_text(s, scale);
+  const double w = std::max({m.width(scale.label), m.width(t.range, kSmallSize),
+                             kBarWidth + 8 + t.tick_w + (t.mark_w > 0 ? 10 + t.mark_w : 0.0)});
+  return static_cast<int>(std::ceil(w));
+}
+
+// A colour bar with its label above, ticks and marks to the right and the range below.
+void draw_colour_bar(cairo_t* cr, int left, int top, int height, const ResolvedScale& s,
+                     const ColourScale& scale) {
+  const BarText t = bar_text(s, scale);
+  set_font(cr, kFontSize);
+  set_colour(cr, kBlack);
+  draw_text(cr, left, top - 8, scale.label, HAlign::left, VAlign::baseline);
+  for (int r = 0; r < height; ++r) {
+    const double pos = 1.0 - static_cast<double>(r) / std::max(1, height - 1);
+    set_colour(cr, s.colour_at(pos));
+    cairo_rectangle(cr, left, top + r, kBarWidth, 1.0);
+    cairo_fill(cr);
+  }
+  set_colour(cr, kBlack);
+  cairo_set_line_width(cr, 1.0);
+  cairo_rectangle(cr, left - 0.5, top - 0.5, kBarWidth + 1, height + 1);
+  cairo_stroke(cr);
+  const auto row = [&](double value) {
+    return top + (1.0 - s.position(value).value_or(0.0)) * (height - 1) + 0.5;
+  };
+  for (double v : s.ticks()) {
+    const double y = row(v);
+    cairo_move_to(cr, left + kBarWidth, y);
+    cairo_line_to(cr, left + kBarWidth + 5, y);
+    cairo_stroke(cr);
+    draw_text(cr, left + kBarWidth + 8, y, format_tick(v), HAlign::left, VAlign::middle);
+  }
+  for (const auto& [value, label] : scale.marks) {
+    const double y = row(value);
+    cairo_save(cr);
+    cairo_set_line_width(cr, 2.5);
+    set_colour(cr, kWhite);
+    cairo_move_to(cr, left - 4, y);
+    cairo_line_to(cr, left + kBarWidth + 4, y);
+    cairo_stroke(cr);
+    set_colour(cr, kBlack);
+    cairo_set_line_width(cr, 1.5);
+    const double dashes[] = {3.0, 2.0};
+    cairo_set_dash(cr, dashes, 2, 0.0);
+    cairo_move_to(cr, left - 4, y);
+    cairo_line_to(cr, left + kBarWidth + 4, y);
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    // A triangle left of the bar points at the mark; outside the range it sits at the end.
+    cairo_move_to(cr, left - 4, y);
+    cairo_line_to(cr, left - 11, y - 5);
+    cairo_line_to(cr, left - 11, y + 5);
+    cairo_close_path(cr);
+    cairo_fill(cr);
+    set_font(cr, kFontSize, true);
+    const bool outside = !(value >= s.min() && value <= s.max());
+    draw_text(cr, left + kBarWidth + 8 + t.tick_w + 10, y,
+              outside ? label + (value > s.max() ? " (above)" : " (below)") : label, HAlign::left,
+              VAlign::middle);
+    set_font(cr, kFontSize);
+  }
+  set_font(cr, kSmallSize);
+  draw_text(cr, left, top + height + 6, t.range);
+  set_font(cr, kFontSize);
+}
+
+}  // namespace
 
 Vec2 MapLayout::to_pixel(const Vec2& p, const GridGeometry& extent) const {
   return {map_left + (p.y() - extent.west_m) / metres_per_pixel,
@@ -189,6 +367,14 @@ void MapFigure::set_title(std::string title) {
   title_ = std::move(title);
 }
 
+void MapFigure::set_subtitle(std::string subtitle) {
+  subtitle_ = std::move(subtitle);
+}
+
+void MapFigure::set_geo_frame(const GeoFrame& frame) {
+  frame_ = frame;
+}
+
 void MapFigure::add_raster(const Grid<double>& grid, const ColourScale& scale,
                            std::optional<std::string> negative_label, Rgb negative_colour) {
   require_finite_grid(grid, "map raster");
@@ -197,18 +383,35 @@ void MapFigure::add_raster(const Grid<double>& grid, const ColourScale& scale,
   l.grid = grid;
   l.scale = scale;
   l.resolved.emplace(scale, grid.values());
-  l.legend = std::move(negative_label);
+  // A legend entry for negative cells only where there are some.
+  if (std::ranges::any_of(grid.values(), [](double v) { return v < 0.0; }))
+    l.legend = std::move(negative_label);
   l.colour = negative_colour;
   layers_.push_back(std::move(l));
 }
 
-void MapFigure::add_mask(const Grid<double>& mask, Rgb colour, std::string legend) {
+void MapFigure::add_mask(const Grid<double>& mask, Rgb colour, std::string legend,
+                         std::string name) {
   require_finite_grid(mask, "map mask '" + legend + "'");
+  if (std::ranges::none_of(mask.values(), [](double v) { return v > 0.5; }))
+    return;
   Layer l;
   l.kind = Kind::mask;
   l.grid = mask;
   l.colour = colour;
   l.legend = std::move(legend);
+  if (!name.empty()) {
+    // Regions too small to hold a label on the map (under 20 x 20 pixels) are named by the
+    // legend alone, so a city of small buildings does not bury the map in labels.
+    const double cell_px =
+        mask.geometry().cell_m / MapView(extent_, max_pixels_).metres_per_pixel();
+    const auto min_cells =
+        static_cast<std::size_t>(std::max(4.0, std::ceil(400.0 / (cell_px * cell_px))));
+    const auto regions = mask_regions(mask, min_cells);
+    for (std::size_t k = 0; k < regions.size() && k < 12; ++k)
+      l.names.push_back(
+          {regions[k].first, regions.size() == 1 ? name : name + " " + std::to_string(k + 1)});
+  }
   layers_.push_back(std::move(l));
 }
 
@@ -244,6 +447,36 @@ void MapFigure::add_track(std::span<const Vec2> points, Rgb colour, int thicknes
   layers_.push_back(std::move(l));
 }
 
+void MapFigure::add_risk_track(std::vector<std::vector<Vec2>> pieces, std::vector<double> values,
+                               std::optional<ColourScale> scale, std::string name, int thickness) {
+  const std::string what = "map track '" + name + "'";
+  if (pieces.empty())
+    throw InputError(what + " has no pieces");
+  if (values.size() != pieces.size())
+    throw InputError(what + " has " + std::to_string(pieces.size()) + " pieces but " +
+                     std::to_string(values.size()) + " values");
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    if (pieces[k].size() < 2)
+      throw InputError(what + " piece " + std::to_string(k) + " has fewer than 2 points");
+    require_finite_points(pieces[k], what + " piece " + std::to_string(k));
+    if (std::isnan(values[k]))
+      throw InputError(what + " piece " + std::to_string(k) + " has a NaN value");
+  }
+  if (thickness < 1 || thickness > 20)
+    throw InputError(what + " thickness must be 1 to 20 pixels, got " + std::to_string(thickness));
+  Layer l;
+  l.kind = Kind::risk_track;
+  l.pieces = std::move(pieces);
+  l.values = std::move(values);
+  l.thickness = thickness;
+  l.legend = std::move(name);
+  if (scale) {
+    l.scale = *scale;
+    l.resolved.emplace(*scale, l.values);
+  }
+  layers_.push_back(std::move(l));
+}
+
 void MapFigure::add_marker(const Vec2& point, Rgb colour, std::string label) {
   require_finite_points(std::span<const Vec2>(&point, 1), "map marker '" + label + "'");
   Layer l;
@@ -261,63 +494,12 @@ const MapFigure::Layer* MapFigure::colour_bar_layer() const {
   return nullptr;
 }
 
-namespace {
-
-constexpr int kLegendRow = 22;
-constexpr int kSwatch = 24;
-
-int legend_width(const std::vector<LegendEntry>& entries) {
-  int w = 0;
-  for (const LegendEntry& e : entries)
-    w = std::max(w, kSwatch + 8 + text_width(e.text, kText));
-  return w;
+const MapFigure::Layer* MapFigure::track_bar_layer() const {
+  for (const Layer& l : layers_)
+    if (l.kind == Kind::risk_track && l.resolved)
+      return &l;
+  return nullptr;
 }
-
-void draw_legend(Image& img, int x, int y, const std::vector<LegendEntry>& entries) {
-  for (const LegendEntry& e : entries) {
-    const int sy = y + 3;
-    switch (e.swatch) {
-      case LegendEntry::Swatch::fill:
-        fill_rect(img, x, sy, kSwatch, 12, e.colour);
-        break;
-      case LegendEntry::Swatch::hatch:
-        for (int v = 0; v < 12; ++v)
-          for (int u = 0; u < kSwatch; ++u)
-            if ((u + v) % 6 < 2)
-              img.set(x + u, sy + v, e.colour);
-        break;
-      case LegendEntry::Swatch::line:
-        fill_rect(img, x, sy + 5, kSwatch, 3, e.colour);
-        break;
-      case LegendEntry::Swatch::marker:
-        fill_disc(img, x + kSwatch / 2.0, sy + 6.0, 5.0, e.colour);
-        break;
-    }
-    if (e.swatch != LegendEntry::Swatch::marker)
-      stroke_rect(img, x, sy, kSwatch, 12, {160, 160, 160});
-    draw_text(img, x + kSwatch + 8, y + 2, e.text, kBlack, kText);
-    y += kLegendRow;
-  }
-}
-
-// A marker's label right of it, or left when it would leave the map; a white halo keeps it
-// readable over any raster.
-void draw_marker_label(Image& img, const MapLayout& m, const Vec2& p, const std::string& text) {
-  if (!(p.x() >= 0.0 && p.y() >= 0.0 && p.x() <= img.width() && p.y() <= img.height()))
-    return;  // the marker is off the map: no label either
-  const int w = text_width(text, kText);
-  int x = static_cast<int>(p.x()) + 9;
-  if (x + w > m.map_left + m.map_width)
-    x = static_cast<int>(p.x()) - 9 - w;
-  const int y = static_cast<int>(p.y()) - text_height(kText) / 2;
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx)
-      if (dx != 0 || dy != 0)
-        draw_text(img, x + dx, y + dy, text, kWhite, kText);
-  draw_text(img, x, y, text, kBlack, kText);
-}
-
-}  // namespace
 
 std::vector<LegendEntry> MapFigure::legend() const {
   std::vector<LegendEntry> out;
@@ -337,20 +519,57 @@ std::vector<LegendEntry> MapFigure::legend() const {
         if (l.legend)
           out.push_back({LegendEntry::Swatch::line, l.colour, *l.legend});
         break;
+      case Kind::marker:
+        out.push_back({LegendEntry::Swatch::marker, l.colour, *l.legend});
+        break;
       case Kind::polygon:
-      case Kind::marker:  // labelled on the map itself
+      case Kind::risk_track:  // named on the map, coloured by the bar
         break;
     }
   }
   return out;
 }
 
+namespace {
+
+// Room left of and below the map for the axes (tick labels and titles) [px].
+struct AxisRoom {
+  int left = 0;
+  int bottom = 0;
+  std::vector<double> east_ticks;
+  std::vector<double> north_ticks;
+};
+
+AxisRoom axis_room(const GridGeometry& e) {
+  AxisRoom a;
+  a.east_ticks = linear_ticks(e.west_m, e.east_m(), 6);
+  a.north_ticks = linear_ticks(e.south_m(), e.north_m, 6);
+  const Measure m;
+  double w = 0;
+  for (double t : a.north_ticks)
+    w = std::max(w, m.width(format_tick(t)));
+  a.left = static_cast<int>(std::ceil(w)) + 8 + 20;
+  a.bottom = 20 + 20;
+  return a;
+}
+
+}  // namespace
+
 MapLayout MapFigure::layout() const {
   const MapView view(extent_, max_pixels_);
+  const AxisRoom axes = axis_room(extent_);
+  const Measure measure;
   MapLayout m;
   m.metres_per_pixel = view.metres_per_pixel();
-  m.map_left = kPad;
-  m.map_top = kPad + (title_.empty() ? 0 : text_height(kText) + kPad);
+  m.map_left = kPad + axes.left;
+  int top = kPad;
+  if (!title_.empty())
+    top += 24;
+  if (!subtitle_.empty())
+    top += 20;
+  if (frame_)
+    top += 18;  // corner coordinates above the map
+  m.map_top = top + 4;
   m.map_width = view.width();
   m.map_height = view.height();
   const int map_right = m.map_left + m.map_width;
@@ -360,380 +579,335 @@ MapLayout MapFigure::layout() const {
   m.scale_bar_m = round_scale_length_m(0.2 * m.map_width * m.metres_per_pixel);
   m.scale_bar_pixels = static_cast<int>(std::lround(m.scale_bar_m / m.metres_per_pixel));
   m.scale_bar_label = format_length(m.scale_bar_m);
-  m.scale_bar_left = m.map_left + 16;
+  m.scale_bar_left = m.map_left + 14;
   m.scale_bar_top = map_bottom - 14;
   // North arrow: tip near the top right corner of the map.
-  m.north_arrow_x = map_right - 22;
-  m.north_arrow_y = m.map_top + 12 + text_height(kText) + 4;
+  m.north_arrow_x = map_right - 24;
+  m.north_arrow_y = m.map_top + 28;
 
-  int panel_w = 0, panel_bottom = m.map_top;
-  if (const Layer* bar = colour_bar_layer()) {
+  const Layer* bar = colour_bar_layer();
+  const Layer* track_bar = track_bar_layer();
+  const int bars = (bar ? 1 : 0) + (track_bar ? 1 : 0);
+  const int bar_h = bars == 2 ? std::clamp((m.map_height - 160) / 2, 90, 260)
+                              : std::clamp(m.map_height - 120, 110, 360);
+  int panel_w = 0, y = m.map_top;
+  const int panel_left = map_right + 36;
+  if (bar) {
     m.has_colour_bar = true;
-    m.colour_bar_left = map_right + 20;
-    m.colour_bar_top = m.map_top + (bar->scale.label.empty() ? 0 : text_height(kText) + 8) + 8;
-    m.colour_bar_width = 20;
-    m.colour_bar_height = std::clamp(m.map_height - 40, 120, 400);
-    int tick_w = 0;
-    for (double t : bar->resolved->ticks())
-      tick_w = std::max(tick_w, text_width(format_tick(t), kText));
-    panel_w = std::max(text_width(bar->scale.label, kText), m.colour_bar_width + 8 + tick_w);
-    panel_bottom = m.colour_bar_top + m.colour_bar_height + 8 + 16;
+    m.colour_bar_left = panel_left;
+    m.colour_bar_top = y + 26;
+    m.colour_bar_width = kBarWidth;
+    m.colour_bar_height = bar_h;
+    panel_w = std::max(panel_w, bar_panel_width(*bar->resolved, bar->scale));
+    y = m.colour_bar_top + bar_h + 26;
+  }
+  if (track_bar) {
+    m.has_track_bar = true;
+    m.track_bar_left = panel_left;
+    m.track_bar_top = y + 26;
+    m.track_bar_height = bar_h;
+    panel_w = std::max(panel_w, bar_panel_width(*track_bar->resolved, track_bar->scale));
+    y = m.track_bar_top + bar_h + 26;
   }
   const std::vector<LegendEntry> entries = legend();
+  m.legend_left = panel_left;
+  m.legend_top = y + (bars > 0 ? 4 : 0);
   if (!entries.empty()) {
     panel_w = std::max(panel_w, legend_width(entries));
-    panel_bottom += static_cast<int>(entries.size()) * kLegendRow + 8;
+    y = m.legend_top + static_cast<int>(entries.size()) * kLegendRow;
   }
-  m.width = map_right + (panel_w > 0 ? 20 + panel_w : 0) + kPad;
-  m.width = std::max(m.width, 2 * kPad + text_width(title_, kText));
-  m.height = std::max(map_bottom, panel_bottom) + kPad;
+  m.width = map_right + (panel_w > 0 ? 36 + panel_w : 0) + kPad;
+  m.width = std::max(m.width, 2 * kPad + static_cast<int>(measure.width(title_, kTitleSize, true)));
+  m.width = std::max(m.width, 2 * kPad + static_cast<int>(measure.width(subtitle_)));
+  m.height = std::max(map_bottom + axes.bottom + (frame_ ? 18 : 0), y) + kPad;
   return m;
 }
 
-Image MapFigure::render() const {
+void MapFigure::draw(void* context) const {
+  auto* cr = static_cast<cairo_t*>(context);
   const MapLayout m = layout();
-  const MapView view(extent_, max_pixels_);
-  Image map(view.width(), view.height());
+  const AxisRoom axes = axis_room(extent_);
+  const auto px = [&](const Vec2& p) { return px_of(m, extent_, p); };
+
+  cairo_save(cr);
+  cairo_rectangle(cr, m.map_left, m.map_top, m.map_width, m.map_height);
+  cairo_clip(cr);
+  set_colour(cr, kWhite);
+  cairo_paint(cr);
+  const ResolvedScale* raster_scale = nullptr;
   for (const Layer& l : layers_) {
     switch (l.kind) {
       case Kind::raster: {
         const ResolvedScale& s = *l.resolved;
-        draw_raster(map, view, l.grid, [&](double v) { return v < 0.0 ? l.colour : s.colour(v); });
+        if (!raster_scale)
+          raster_scale = &s;
+        const GridGeometry& g = l.grid.geometry();
+        SurfacePtr img(cairo_image_surface_create(CAIRO_FORMAT_RGB24, static_cast<int>(g.cols),
+                                                  static_cast<int>(g.rows)));
+        cairo_surface_flush(img.get());
+        unsigned char* data = cairo_image_surface_get_data(img.get());
+        const int stride = cairo_image_surface_get_stride(img.get());
+        for (std::size_t r = 0; r < g.rows; ++r) {
+          auto* row =
+              reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(r) * stride);
+          for (std::size_t c = 0; c < g.cols; ++c) {
+            const double v = l.grid(r, c);
+            const Rgb k = v < 0.0 ? l.colour : s.colour(v);
+            row[c] = (std::uint32_t{k.r} << 16) | (std::uint32_t{k.g} << 8) | k.b;
+          }
+        }
+        cairo_surface_mark_dirty(img.get());
+        cairo_save(cr);
+        const Vec2 corner = px(Vec2(g.north_m, g.west_m));
+        cairo_translate(cr, corner.x(), corner.y());
+        cairo_scale(cr, g.cell_m / m.metres_per_pixel, g.cell_m / m.metres_per_pixel);
+        cairo_set_source_surface(cr, img.get(), 0, 0);
+        cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+        cairo_rectangle(cr, 0, 0, static_cast<double>(g.cols), static_cast<double>(g.rows));
+        cairo_fill(cr);
+        cairo_restore(cr);
         break;
       }
-      case Kind::mask:
-        for (int y = 0; y < map.height(); ++y)
-          for (int x = 0; x < map.width(); ++x)
-            if ((x + y) % 6 < 2 && l.grid.value_at(view.to_map(x, y)).value_or(0.0) > 0.5)
-              map.set(x, y, l.colour);
+      case Kind::mask: {
+        const GridGeometry& g = l.grid.geometry();
+        const auto set = [&](long r, long c) {
+          return r >= 0 && c >= 0 && r < static_cast<long>(g.rows) &&
+                 c < static_cast<long>(g.cols) &&
+                 l.grid(static_cast<std::size_t>(r), static_cast<std::size_t>(c)) > 0.5;
+        };
+        const double cell = g.cell_m / m.metres_per_pixel;
+        const Vec2 origin = px(Vec2(g.north_m, g.west_m));
+        // The cells, as runs along each row.
+        for (long r = 0; r < static_cast<long>(g.rows); ++r) {
+          for (long c = 0; c < static_cast<long>(g.cols);) {
+            if (!set(r, c)) {
+              ++c;
+              continue;
+            }
+            long e = c;
+            while (set(r, e))
+              ++e;
+            cairo_rectangle(cr, origin.x() + c * cell, origin.y() + r * cell, (e - c) * cell, cell);
+            c = e;
+          }
+        }
+        cairo_save(cr);
+        set_colour(cr, l.colour, 0.3);
+        cairo_fill_preserve(cr);
+        cairo_clip(cr);
+        set_colour(cr, l.colour, 0.9);
+        cairo_set_line_width(cr, 1.3);
+        for (double u = -m.map_height; u < m.map_width; u += 8.0) {
+          cairo_move_to(cr, m.map_left + u, m.map_top + m.map_height);
+          cairo_line_to(cr, m.map_left + u + m.map_height, m.map_top);
+        }
+        cairo_stroke(cr);
+        cairo_restore(cr);
+        // The outline: cell edges between a set cell and an unset one.
+        for (long r = 0; r < static_cast<long>(g.rows); ++r) {
+          for (long c = 0; c < static_cast<long>(g.cols); ++c) {
+            if (!set(r, c))
+              continue;
+            const double x0 = origin.x() + c * cell, y0 = origin.y() + r * cell;
+            const auto edge = [&](double ax, double ay, double bx, double by) {
+              cairo_move_to(cr, ax, ay);
+              cairo_line_to(cr, bx, by);
+            };
+            if (!set(r - 1, c))
+              edge(x0, y0, x0 + cell, y0);
+            if (!set(r + 1, c))
+              edge(x0, y0 + cell, x0 + cell, y0 + cell);
+            if (!set(r, c - 1))
+              edge(x0, y0, x0, y0 + cell);
+            if (!set(r, c + 1))
+              edge(x0 + cell, y0, x0 + cell, y0 + cell);
+          }
+        }
+        set_colour(cr, l.colour);
+        cairo_set_line_width(cr, 1.6);
+        cairo_stroke(cr);
         break;
+      }
       case Kind::polygon: {
-        std::vector<Vec2> px;
         for (const Vec2& p : l.points)
-          px.push_back(view.to_pixel(p));
-        fill_polygon(map, px, l.colour, l.alpha);
+          cairo_line_to(cr, px(p).x(), px(p).y());
+        cairo_close_path(cr);
+        cairo_set_fill_rule(cr, CAIRO_FILL_RULE_EVEN_ODD);
+        set_colour(cr, l.colour, l.alpha);
+        cairo_fill(cr);
         break;
       }
       case Kind::track: {
-        std::vector<Vec2> px;
         for (const Vec2& p : l.points)
-          px.push_back(view.to_pixel(p));
-        draw_path(map, px, l.colour, l.thickness);
+          cairo_line_to(cr, px(p).x(), px(p).y());
+        cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+        cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+        set_colour(cr, l.colour);
+        cairo_set_line_width(cr, l.thickness);
+        cairo_stroke(cr);
+        break;
+      }
+      case Kind::risk_track: {
+        cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+        cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+        for (const auto& piece : l.pieces)
+          for (const Vec2& p : piece)
+            cairo_line_to(cr, px(p).x(), px(p).y());
+        set_colour(cr, kCasing);
+        cairo_set_line_width(cr, l.thickness + 3.0);
+        cairo_stroke(cr);
+        const ResolvedScale* s = l.resolved ? &*l.resolved : raster_scale;
+        for (std::size_t k = 0; k < l.pieces.size(); ++k) {
+          for (const Vec2& p : l.pieces[k])
+            cairo_line_to(cr, px(p).x(), px(p).y());
+          set_colour(cr, s ? s->colour(l.values[k]) : Rgb{0, 70, 160});
+          cairo_set_line_width(cr, l.thickness);
+          cairo_stroke(cr);
+        }
         break;
       }
       case Kind::marker: {
-        const Vec2 p = view.to_pixel(l.points.front());
-        fill_disc(map, p.x(), p.y(), 6.0, kBlack);
-        fill_disc(map, p.x(), p.y(), 4.5, l.colour);
+        const Vec2 p = px(l.points.front());
+        cairo_arc(cr, p.x(), p.y(), 6.5, 0, 2 * M_PI);
+        set_colour(cr, l.colour);
+        cairo_fill_preserve(cr);
+        set_colour(cr, kWhite);
+        cairo_set_line_width(cr, 2.0);
+        cairo_stroke_preserve(cr);
+        set_colour(cr, kBlack);
+        cairo_set_line_width(cr, 0.8);
+        cairo_stroke(cr);
         break;
       }
     }
   }
-
-  Image img(m.width, m.height, kWhite);
-  blit(img, map, m.map_left, m.map_top);
-  stroke_rect(img, m.map_left - 1, m.map_top - 1, m.map_width + 2, m.map_height + 2, kBlack);
-  if (!title_.empty())
-    draw_text(img, kPad, kPad, title_, kBlack, kText);
-  for (const Layer& l : layers_)
-    if (l.kind == Kind::marker && !l.legend->empty())
-      draw_marker_label(img, m, m.to_pixel(l.points.front(), extent_), *l.legend);
+  // Names on the map, over every layer: zones, tracks (at their middle), markers.
+  set_font(cr, kFontSize, true);
+  for (const Layer& l : layers_) {
+    if (l.kind == Kind::mask) {
+      for (const auto& [p, name] : l.names) {
+        set_colour(cr, l.colour);
+        draw_text(cr, px(p).x(), px(p).y(), name, HAlign::centre, VAlign::middle, true);
+      }
+    } else if (l.kind == Kind::risk_track && l.legend && !l.legend->empty()) {
+      const auto& mid = l.pieces[l.pieces.size() / 2];
+      const Vec2 p = px(mid[mid.size() / 2]);
+      set_colour(cr, kBlack);
+      draw_text(cr, p.x() + 8, p.y() - 8, *l.legend, HAlign::left, VAlign::baseline, true);
+    } else if (l.kind == Kind::marker && !l.legend->empty()) {
+      const Vec2 p = px(l.points.front());
+      const bool right = p.x() + 10 + text_width(cr, *l.legend) < m.map_left + m.map_width;
+      set_colour(cr, kBlack);
+      draw_text(cr, right ? p.x() + 10 : p.x() - 10, p.y(), *l.legend,
+                right ? HAlign::left : HAlign::right, VAlign::middle, true);
+    }
+  }
+  set_font(cr, kFontSize);
 
   // Scale bar on a half-transparent white box, its label above it.
-  const int label_w = text_width(m.scale_bar_label, kText);
-  const int box_w = std::max(m.scale_bar_pixels, label_w) + 16;
-  const int box_top = m.scale_bar_top - text_height(kText) - 10;
-  for (int y = box_top; y < m.scale_bar_top + m.scale_bar_thickness + 6; ++y)
-    for (int x = m.scale_bar_left - 8; x < m.scale_bar_left - 8 + box_w; ++x)
-      img.blend(x, y, kWhite, 0.8);
-  fill_rect(img, m.scale_bar_left, m.scale_bar_top, m.scale_bar_pixels, m.scale_bar_thickness,
-            kBlack);
-  draw_text(img, m.scale_bar_left, box_top + 4, m.scale_bar_label, kBlack, kText);
+  const double label_w = text_width(cr, m.scale_bar_label);
+  const double box_w = std::max<double>(m.scale_bar_pixels, label_w) + 16;
+  const double box_top = m.scale_bar_top - 24;
+  cairo_rectangle(cr, m.scale_bar_left - 8, box_top, box_w, m.scale_bar_top + 10 - box_top);
+  set_colour(cr, kWhite, 0.8);
+  cairo_fill(cr);
+  set_colour(cr, kBlack);
+  cairo_rectangle(cr, m.scale_bar_left, m.scale_bar_top, m.scale_bar_pixels, m.scale_bar_thickness);
+  cairo_fill(cr);
+  draw_text(cr, m.scale_bar_left, m.scale_bar_top - 4, m.scale_bar_label, HAlign::left,
+            VAlign::baseline);
 
-  // North arrow: a filled triangle pointing up the image, "N" above it.
-  const int ax = m.north_arrow_x, ay = m.north_arrow_y;
-  fill_polygon(img, std::vector<Vec2>{{ax + 0.5, ay}, {ax + 9.5, ay + 24.0}, {ax - 8.5, ay + 24.0}},
-               kBlack, 1.0);
-  draw_text(img, ax - 4, ay - text_height(kText) - 2, "N", kBlack, kText);
+  // North arrow: a white disc, a black triangle pointing up the image, "N" below.
+  const double ax = m.north_arrow_x, ay = m.north_arrow_y;
+  cairo_arc(cr, ax, ay + 12, 19, 0, 2 * M_PI);
+  set_colour(cr, kWhite, 0.8);
+  cairo_fill(cr);
+  set_colour(cr, kBlack);
+  cairo_move_to(cr, ax, ay - 4);
+  cairo_line_to(cr, ax + 7, ay + 14);
+  cairo_line_to(cr, ax, ay + 9);
+  cairo_line_to(cr, ax - 7, ay + 14);
+  cairo_close_path(cr);
+  cairo_fill(cr);
+  set_font(cr, kFontSize, true);
+  draw_text(cr, ax, ay + 24, "N", HAlign::centre, VAlign::middle);
+  set_font(cr, kFontSize);
+  cairo_restore(cr);  // end of the map clip
 
-  if (m.has_colour_bar) {
-    const Layer& bar = *colour_bar_layer();
-    const ResolvedScale& s = *bar.resolved;
-    if (!bar.scale.label.empty())
-      draw_text(img, m.colour_bar_left, m.colour_bar_top - text_height(kText) - 8, bar.scale.label,
-                kBlack, kText);
-    for (int r = 0; r < m.colour_bar_height; ++r) {
-      const double t = 1.0 - static_cast<double>(r) / (m.colour_bar_height - 1);
-      fill_rect(img, m.colour_bar_left, m.colour_bar_top + r, m.colour_bar_width, 1,
-                s.colour_at(t));
-    }
-    stroke_rect(img, m.colour_bar_left - 1, m.colour_bar_top - 1, m.colour_bar_width + 2,
-                m.colour_bar_height + 2, kBlack);
-    for (double t : s.ticks()) {
-      const double pos = s.position(t).value_or(0.0);
-      const int y =
-          m.colour_bar_top + static_cast<int>(std::lround((1.0 - pos) * (m.colour_bar_height - 1)));
-      fill_rect(img, m.colour_bar_left + m.colour_bar_width, y, 5, 1, kBlack);
-      draw_text(img, m.colour_bar_left + m.colour_bar_width + 8, y - text_height(kText) / 2 + 1,
-                format_tick(t), kBlack, kText);
-    }
+  // Frame and axes in metres of the mission frame.
+  set_colour(cr, kBlack);
+  cairo_set_line_width(cr, 1.0);
+  cairo_rectangle(cr, m.map_left - 0.5, m.map_top - 0.5, m.map_width + 1, m.map_height + 1);
+  cairo_stroke(cr);
+  const int map_bottom = m.map_top + m.map_height;
+  for (double t : axes.east_ticks) {
+    const double x = px(Vec2(extent_.north_m, t)).x();
+    cairo_move_to(cr, x, map_bottom);
+    cairo_line_to(cr, x, map_bottom + 5);
+    cairo_stroke(cr);
+    draw_text(cr, x, map_bottom + 7, format_tick(t), HAlign::centre, VAlign::top);
   }
-  if (const auto legend = this->legend(); !legend.empty()) {
-    const int x = m.map_left + m.map_width + 20;
-    const int y = m.has_colour_bar ? m.colour_bar_top + m.colour_bar_height + 24 : m.map_top;
-    draw_legend(img, x, y, legend);
+  for (double t : axes.north_ticks) {
+    const double y = px(Vec2(t, extent_.west_m)).y();
+    cairo_move_to(cr, m.map_left, y);
+    cairo_line_to(cr, m.map_left - 5, y);
+    cairo_stroke(cr);
+    draw_text(cr, m.map_left - 8, y, format_tick(t), HAlign::right, VAlign::middle);
   }
-  return img;
-}
+  draw_text(cr, m.map_left + m.map_width / 2.0, map_bottom + 24, "east [m]", HAlign::centre,
+            VAlign::top);
+  draw_text_up(cr, kPad + 7, m.map_top + m.map_height / 2.0, "north [m]");
 
-// ---------------------------------------------------------------------------------------------
-// Charts
-
-double ChartFrame::x_pixel(double x) const {
-  return left + (x - x_min) / (x_max - x_min) * width;
-}
-
-double ChartFrame::y_pixel(double y) const {
-  if (log_y) {
-    if (y <= 0.0)
-      return top + height + 1e6;
-    return top + height * (1.0 - (std::log10(y) - std::log10(y_min)) /
-                                     (std::log10(y_max) - std::log10(y_min)));
+  int y = kPad;
+  if (!title_.empty()) {
+    set_font(cr, kTitleSize, true);
+    draw_text(cr, kPad, y, title_);
+    y += 24;
   }
-  return top + height * (1.0 - (y - y_min) / (y_max - y_min));
-}
-
-Rgb series_colour(std::size_t index) {
-  constexpr Rgb kPalette[] = {{31, 119, 180},  {255, 127, 14}, {44, 160, 44},   {214, 39, 40},
-                              {148, 103, 189}, {140, 86, 75},  {227, 119, 194}, {127, 127, 127},
-                              {188, 189, 34},  {23, 190, 207}};
-  return kPalette[index % std::size(kPalette)];
-}
-
-namespace {
-
-// A range [lo, hi] widened to round ticks, or to decades on a log axis.
-void fit_axis(double lo, double hi, bool log, double& out_lo, double& out_hi,
-              std::vector<double>& ticks) {
-  if (log) {
-    double a = std::floor(std::log10(lo) + 1e-9), b = std::ceil(std::log10(hi) - 1e-9);
-    if (b <= a)
-      b = a + 1.0;
-    out_lo = std::pow(10.0, a);
-    out_hi = std::pow(10.0, b);
-    ticks = decade_ticks(out_lo, out_hi);
-    return;
+  set_font(cr, kFontSize);
+  if (!subtitle_.empty()) {
+    draw_text(cr, kPad, y, subtitle_);
+    y += 20;
   }
-  if (hi <= lo) {
-    const double w = lo == 0.0 ? 1.0 : 0.5 * std::abs(lo);
-    lo -= w;
-    hi += w;
-  }
-  const double step = nice_step(hi - lo, 6);
-  out_lo = std::floor(lo / step + 1e-9) * step;
-  out_hi = std::ceil(hi / step - 1e-9) * step;
-  ticks = linear_ticks(out_lo, out_hi, 6);
-}
-
-// Margins around the plotting area for a chart's titles and tick labels.
-ChartFrame place_frame(int width, int height, const std::string& title, const std::string& x_label,
-                       const std::string& y_label, int legend_w, int legend_rows, ChartFrame f) {
-  int tick_w = 0;
-  for (double t : f.y_ticks)
-    tick_w = std::max(tick_w, text_width(format_tick(t), kText));
-  const int th = text_height(kText);
-  const int left = kPad + (y_label.empty() ? 0 : th + 8) + tick_w + 10;
-  const int top = kPad + (title.empty() ? 0 : th + kPad) + 6;
-  const bool below = legend_w > width / 3;
-  const int axis_bottom = 8 + th + 6 + (x_label.empty() ? 0 : th + 8);
-  const int bottom = axis_bottom + kPad + (below ? legend_rows * kLegendRow + 8 : 0);
-  const int right = kPad + 10 + (legend_w > 0 && !below ? legend_w + 16 : 0);
-  f.left = left;
-  f.top = top;
-  f.width = width - left - right;
-  f.height = height - top - bottom;
-  f.legend_left = below ? left : left + f.width + 16;
-  f.legend_top = below ? top + f.height + axis_bottom + 8 : top;
-  if (f.width < 60 || f.height < 60)
-    throw InputError("chart of " + std::to_string(width) + " x " + std::to_string(height) +
-                     " pixels leaves no room to plot; make it larger or the labels shorter");
-  return f;
-}
-
-// Axes, grid, tick labels and titles of a frame.
-void draw_axes(Image& img, const ChartFrame& f, const std::string& title,
-               const std::string& x_label, const std::string& y_label, bool x_ticks_labelled) {
-  const int th = text_height(kText);
-  for (double t : f.y_ticks) {
-    const int y = static_cast<int>(std::lround(f.y_pixel(t)));
-    fill_rect(img, f.left, y, f.width, 1, kGridGrey);
-    fill_rect(img, f.left - 5, y, 5, 1, kBlack);
-    const std::string s = format_tick(t);
-    draw_text(img, f.left - 8 - text_width(s, kText), y - th / 2 + 1, s, kBlack, kText);
-  }
-  if (x_ticks_labelled) {
-    for (double t : f.x_ticks) {
-      const int x = static_cast<int>(std::lround(f.x_pixel(t)));
-      fill_rect(img, x, f.top, 1, f.height, kGridGrey);
-      fill_rect(img, x, f.top + f.height, 1, 5, kBlack);
-      const std::string s = format_tick(t);
-      draw_text(img, x - text_width(s, kText) / 2, f.top + f.height + 8, s, kBlack, kText);
-    }
-  }
-  stroke_rect(img, f.left, f.top, f.width + 1, f.height + 1, kBlack);
-  if (!title.empty())
-    draw_text(img, f.left + (f.width - text_width(title, kText)) / 2, kPad, title, kBlack, kText);
-  if (!x_label.empty())
-    draw_text(img, f.left + (f.width - text_width(x_label, kText)) / 2,
-              f.top + f.height + 8 + th + 8, x_label, kBlack, kText);
-  if (!y_label.empty())
-    draw_text_up(img, kPad, f.top + (f.height - text_width(y_label, kText)) / 2, y_label, kBlack,
-                 kText);
-}
-
-bool plotted(double x, double y, bool log_y) {
-  return std::isfinite(x) && std::isfinite(y) && (!log_y || y > 0.0);
-}
-
-}  // namespace
-
-ChartFrame LineChart::frame(int width, int height) const {
-  require_size(width, height, "line chart '" + title + "'");
-  double x_lo = INFINITY, x_hi = -INFINITY, y_lo = INFINITY, y_hi = -INFINITY;
-  for (const Series& s : series) {
-    if (s.x.size() != s.y.size())
-      throw InputError("line chart '" + title + "': series '" + s.name + "' has " +
-                       std::to_string(s.x.size()) + " x values but " + std::to_string(s.y.size()) +
-                       " y values");
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!plotted(s.x[i], s.y[i], log_y))
-        continue;
-      x_lo = std::min(x_lo, s.x[i]);
-      x_hi = std::max(x_hi, s.x[i]);
-      y_lo = std::min(y_lo, s.y[i]);
-      y_hi = std::max(y_hi, s.y[i]);
-    }
-  }
-  if (!(x_lo <= x_hi))
-    throw InputError("line chart '" + title + "' has no finite point to draw" +
-                     (log_y ? " (a log axis needs y > 0)" : ""));
-  for (const auto& [value, label] : reference_lines) {
-    if (!std::isfinite(value) || (log_y && value <= 0.0))
-      throw InputError("line chart '" + title + "': reference line '" + label + "' at " +
-                       format_tick(value) + " cannot be drawn" + (log_y ? " on a log axis" : ""));
-    y_lo = std::min(y_lo, value);
-    y_hi = std::max(y_hi, value);
-  }
-  ChartFrame f;
-  f.log_y = log_y;
-  if (log_y) {
-    // Room around the ends, so a line on a decade (the 1e-6 target) is not hidden by the frame.
-    y_lo /= 1.5;
-    y_hi *= 1.5;
-  }
-  fit_axis(x_lo, x_hi, false, f.x_min, f.x_max, f.x_ticks);
-  fit_axis(y_lo, y_hi, log_y, f.y_min, f.y_max, f.y_ticks);
-  int legend_w = 0, legend_rows = 0;
-  for (const Series& s : series) {
-    legend_w = std::max(legend_w, s.name.empty() ? 0 : kSwatch + 8 + text_width(s.name, kText));
-    legend_rows += !s.name.empty();
-  }
-  return place_frame(width, height, title, x_label, y_label, legend_w, legend_rows, f);
-}
-
-Image LineChart::render(int width, int height) const {
-  const ChartFrame f = frame(width, height);
-  Image img(width, height, kWhite);
-  draw_axes(img, f, title, x_label, y_label, true);
-  const ClipRect clip{f.left, f.top, f.left + f.width, f.top + f.height};
-  for (const auto& [value, label] : reference_lines) {
-    const double y = f.y_pixel(value);
-    draw_dashed(img, {static_cast<double>(f.left), y}, {static_cast<double>(f.left + f.width), y},
-                kReferenceGrey, 2, clip);
-    draw_text(img, f.left + f.width - text_width(label, kText) - 4,
-              static_cast<int>(y) - text_height(kText) - 2, label, kReferenceGrey, kText);
-  }
-  std::vector<LegendEntry> legend;
-  for (std::size_t k = 0; k < series.size(); ++k) {
-    const Series& s = series[k];
-    const Rgb c = s.colour.value_or(series_colour(k));
-    std::vector<Vec2> run;
-    auto flush = [&] {
-      if (run.size() >= 2)
-        draw_path(img, run, c, 2, clip);
-      run.clear();
+  if (frame_) {
+    // The corners' WGS84 coordinates: north-west and north-east above, south-west and
+    // south-east below the axis title.
+    const auto corner = [&](double north, double east) {
+      const GeoPoint g = frame_->to_geo(Vec3(north, east, 0.0));
+      return format_degrees(g.lat_deg, 'N', 'S') + " " + format_degrees(g.lon_deg, 'E', 'W');
     };
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!plotted(s.x[i], s.y[i], log_y)) {
-        flush();
-        continue;
-      }
-      const Vec2 p(f.x_pixel(s.x[i]), f.y_pixel(s.y[i]));
-      fill_rect(img, static_cast<int>(p.x()) - 2, static_cast<int>(p.y()) - 2, 5, 5, c);
-      run.push_back(p);
-    }
-    flush();
-    if (!s.name.empty())
-      legend.push_back({LegendEntry::Swatch::line, c, s.name});
+    set_font(cr, kSmallSize);
+    set_colour(cr, {60, 60, 60});
+    const double top_y = m.map_top - 4, bottom_y = map_bottom + 42;
+    const double west = extent_.west_m, east = extent_.east_m();
+    draw_text(cr, m.map_left, top_y, corner(extent_.north_m, west), HAlign::left, VAlign::baseline);
+    draw_text(cr, m.map_left + m.map_width, top_y, corner(extent_.north_m, east), HAlign::right,
+              VAlign::baseline);
+    draw_text(cr, m.map_left, bottom_y, corner(extent_.south_m(), west), HAlign::left, VAlign::top);
+    draw_text(cr, m.map_left + m.map_width, bottom_y, corner(extent_.south_m(), east),
+              HAlign::right, VAlign::top);
+    set_font(cr, kFontSize);
+    set_colour(cr, kBlack);
   }
-  draw_legend(img, f.legend_left, f.legend_top, legend);
-  return img;
+
+  if (const Layer* bar = colour_bar_layer())
+    draw_colour_bar(cr, m.colour_bar_left, m.colour_bar_top, m.colour_bar_height, *bar->resolved,
+                    bar->scale);
+  if (const Layer* bar = track_bar_layer())
+    draw_colour_bar(cr, m.track_bar_left, m.track_bar_top, m.track_bar_height, *bar->resolved,
+                    bar->scale);
+  if (const auto entries = legend(); !entries.empty())
+    draw_legend(cr, m.legend_left, m.legend_top, entries);
 }
 
-ChartFrame BarChart::frame(int width, int height) const {
-  require_size(width, height, "bar chart '" + title + "'");
-  if (values.empty() || labels.size() != values.size())
-    throw InputError(
-        "bar chart '" + title + "' needs one label per value and at least one bar, got " +
-        std::to_string(labels.size()) + " labels and " + std::to_string(values.size()) + " values");
-  double lo = INFINITY, hi = 0.0;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (!std::isfinite(values[i]) || values[i] < 0.0)
-      throw InputError("bar chart '" + title + "': bar '" + labels[i] + "' has value " +
-                       format_tick(values[i]) + "; bars need finite values >= 0");
-    if (values[i] > 0.0)
-      lo = std::min(lo, values[i]);
-    hi = std::max(hi, values[i]);
-  }
-  if (log_y && hi <= 0.0)
-    throw InputError("bar chart '" + title + "' on a log axis needs a positive value");
-  ChartFrame f;
-  f.log_y = log_y;
-  f.x_min = -0.5;
-  f.x_max = static_cast<double>(values.size()) - 0.5;
-  fit_axis(log_y ? lo : 0.0, hi, log_y, f.y_min, f.y_max, f.y_ticks);
-  for (std::size_t i = 0; i < values.size(); ++i)
-    f.x_ticks.push_back(static_cast<double>(i));
-  return place_frame(width, height, title, "", y_label, 0, 0, f);
+Image MapFigure::render() const {
+  const MapLayout m = layout();
+  return render_figure(m.width, m.height, [this](cairo_t* cr) { draw(cr); });
 }
 
-Image BarChart::render(int width, int height) const {
-  const ChartFrame f = frame(width, height);
-  Image img(width, height, kWhite);
-  draw_axes(img, f, title, "", y_label, false);
-  const double pitch = static_cast<double>(f.width) / static_cast<double>(values.size());
-  int widest = 0;
-  for (const std::string& l : labels)
-    widest = std::max(widest, text_width(l, kText));
-  // Label every k-th bar so neighbouring labels never overlap.
-  const auto every = static_cast<std::size_t>(std::max(1.0, std::ceil((widest + 6) / pitch)));
-  const int base = f.top + f.height;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const double cx = f.x_pixel(static_cast<double>(i));
-    const int x0 = static_cast<int>(std::lround(cx - 0.35 * pitch));
-    const int x1 = std::max(x0 + 1, static_cast<int>(std::lround(cx + 0.35 * pitch)));
-    if (values[i] > 0.0 || !log_y) {
-      const int y0 = static_cast<int>(std::lround(std::max<double>(f.top, f.y_pixel(values[i]))));
-      fill_rect(img, x0, y0, x1 - x0, base - y0, series_colour(0));
-    }
-    if (i % every == 0) {
-      fill_rect(img, static_cast<int>(cx), base, 1, 5, kBlack);
-      draw_text(img, static_cast<int>(cx) - text_width(labels[i], kText) / 2, base + 8, labels[i],
-                kBlack, kText);
-    }
-  }
-  stroke_rect(img, f.left, f.top, f.width + 1, f.height + 1, kBlack);
-  return img;
+void MapFigure::save(const std::filesystem::path& file, Format format) const {
+  const MapLayout m = layout();
+  write_figure(file, format, m.width, m.height, [this](cairo_t* cr) { draw(cr); });
 }
 
 }  // namespace riskplan::plot

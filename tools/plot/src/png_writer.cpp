@@ -1,12 +1,12 @@
 #include "riskplan/plot/png_writer.hpp"
 
-#include <png.h>
+#include <cairo.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstring>
+#include <memory>
 #include <string>
 
+#include "canvas.hpp"
 #include "riskplan/core/error.hpp"
 
 namespace riskplan::plot {
@@ -42,31 +42,54 @@ void Image::set(int x, int y, Rgb c) {
   bytes_[i + 2] = c.b;
 }
 
-void Image::blend(int x, int y, Rgb c, double alpha) {
-  if (!contains(x, y))
-    return;
-  const double a = std::clamp(alpha, 0.0, 1.0);
-  const Rgb old = at(x, y);
-  auto mix = [a](std::uint8_t o, std::uint8_t n) {
-    return static_cast<std::uint8_t>(std::lround((1.0 - a) * o + a * n));
-  };
-  set(x, y, {mix(old.r, c.r), mix(old.g, c.g), mix(old.b, c.b)});
+namespace {
+
+// An RGB24 Cairo surface holding the image.
+SurfacePtr surface_of(const Image& image) {
+  SurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width(), image.height()));
+  cairo_surface_flush(s.get());
+  unsigned char* data = cairo_image_surface_get_data(s.get());
+  const int stride = cairo_image_surface_get_stride(s.get());
+  for (int y = 0; y < image.height(); ++y) {
+    auto* row = reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < image.width(); ++x) {
+      const Rgb c = image.at(x, y);
+      row[x] = (std::uint32_t{c.r} << 16) | (std::uint32_t{c.g} << 8) | c.b;
+    }
+  }
+  cairo_surface_mark_dirty(s.get());
+  return s;
 }
 
+cairo_status_t append(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+}  // namespace
+
 void write_png(const Image& image, const std::filesystem::path& file) {
-  png_image png;
-  std::memset(&png, 0, sizeof png);
-  png.version = PNG_IMAGE_VERSION;
-  png.width = static_cast<png_uint_32>(image.width());
-  png.height = static_cast<png_uint_32>(image.height());
-  png.format = PNG_FORMAT_RGB;
-  const int ok = png_image_write_to_file(&png, file.string().c_str(), 0, image.bytes().data(),
-                                         image.width() * 3, nullptr);
-  if (!ok) {
-    const std::string why = png.message;
-    png_image_free(&png);
-    throw FileError(file.string() + ": cannot write the PNG image (" + why + ")");
-  }
+  const SurfacePtr s = surface_of(image);
+  const cairo_status_t status = cairo_surface_write_to_png(s.get(), file.string().c_str());
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw FileError(file.string() + ": cannot write the PNG image (" +
+                    cairo_status_to_string(status) + ")");
+}
+
+std::string encode_png(const Image& image) {
+  const SurfacePtr s = surface_of(image);
+  std::string out;
+  if (cairo_surface_write_to_png_stream(s.get(), append, &out) != CAIRO_STATUS_SUCCESS)
+    throw Error("cannot encode a PNG image in memory");
+  return out;
+}
+
+Image read_png(const std::filesystem::path& file) {
+  SurfacePtr s(cairo_image_surface_create_from_png(file.string().c_str()));
+  if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
+    throw FileError(file.string() + ": cannot read the PNG image (" +
+                    cairo_status_to_string(cairo_surface_status(s.get())) + ")");
+  return image_of(s.get());
 }
 
 }  // namespace riskplan::plot

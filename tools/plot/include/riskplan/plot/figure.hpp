@@ -1,24 +1,40 @@
 #pragma once
 // Figures every mission-planner subcommand draws, so no command carries its own plotting code:
-// north-up maps with a colour bar, a scale bar and a north arrow; line charts (risk against a
-// varied parameter, POF against flight time as 004 Fig. 11, Pareto fronts); bar charts (risk per
-// primitive). Text uses a small built-in bitmap font (font.hpp), so no font files are needed.
+// north-up maps with colour bars, axes in metres, a scale bar and a north arrow; line charts (risk
+// against a varied parameter, POF against flight time as 004 Fig. 11, Pareto fronts, risk along a
+// route); bar charts (risk per primitive). Drawn with Cairo, antialiased, text in DejaVu Sans
+// (Debian fonts-dejavu-core), to PNG, SVG or PDF.
 
+#include <filesystem>
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
+#include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/grid.hpp"
 #include "riskplan/core/types.hpp"
 #include "riskplan/plot/png_writer.hpp"
 
 namespace riskplan::plot {
 
+/// File formats a figure is written in.
+enum class Format { png, svg, pdf };
+/// "png", "svg", "pdf".
+std::string_view to_string(Format format);
+/// The format named `name` ("png", "svg", "pdf"). Throws InputError naming the choices.
+Format parse_format(std::string_view name);
+/// `requested` when given, else the format of the file's extension (.png, .svg, .pdf, any case),
+/// else PNG.
+Format format_for(const std::filesystem::path& file, std::optional<Format> requested = {});
+
 /// How raster values become colours.
 struct ColourScale {
-  enum class Palette { heat, grey };
+  /// heat: white-yellow-red (risk); grey: white to dark grey (population); viridis: dark blue
+  /// to yellow (tracks over a heat map).
+  enum class Palette { heat, grey, viridis };
   Palette palette = Palette::heat;
   /// Value range mapped onto the palette; values outside take the nearest end. When min >= max
   /// the range is taken from the finite, non-negative values of the raster (positive ones with
@@ -28,7 +44,15 @@ struct ColourScale {
   bool log10 = false;  ///< colour by log10(value); values <= 0 get `zero_colour`
   Rgb zero_colour{255, 255, 255};
   std::string label;  ///< shown with the colour bar, e.g. "fatalities per flight hour"
+  /// Values marked across the colour bar with their labels, e.g. {1e-6, "TLS 1e-6 /h"}; marks
+  /// outside the range are drawn at the nearest end with an arrow.
+  std::vector<std::pair<double, std::string>> marks;
 };
+
+/// A scale for `values` labelled `label`: log10 when the positive finite values span more than
+/// two decades (max / min > 100), linear otherwise; the range from the data.
+ColourScale scale_for(std::span<const double> values, std::string label,
+                      ColourScale::Palette palette = ColourScale::Palette::heat);
 
 /// A ColourScale with its range fixed: where a value sits on the palette and its colour.
 class ResolvedScale {
@@ -53,6 +77,7 @@ class ResolvedScale {
   /// Tick values for the colour bar: round values (1, 2, 5 x 10^k) inside the range, or the
   /// decades inside it on a log scale (always at least the two ends).
   std::vector<double> ticks() const;
+  ColourScale::Palette palette() const { return palette_; }
 
  private:
   ColourScale::Palette palette_;
@@ -72,7 +97,7 @@ std::string format_length(double metres);
 
 /// One line of a figure's legend: a swatch and its text.
 struct LegendEntry {
-  enum class Swatch { fill, hatch, line, marker };
+  enum class Swatch { fill, hatch, line, marker, cross };
   Swatch swatch = Swatch::fill;
   Rgb colour;
   std::string text;
@@ -104,6 +129,14 @@ struct MapLayout {
   /// Tip of the north arrow.
   int north_arrow_x = 0;
   int north_arrow_y = 0;
+  /// Second colour bar (tracks coloured on their own scale), same conventions as the first.
+  bool has_track_bar = false;
+  int track_bar_left = 0;
+  int track_bar_top = 0;
+  int track_bar_height = 0;
+  /// Top-left corner of the legend (right of the map, below the colour bars).
+  int legend_left = 0;
+  int legend_top = 0;
 
   /// Image pixel (continuous, centres at +0.5) of a map point (north, east).
   Vec2 to_pixel(const Vec2& point_ne, const GridGeometry& extent) const;
@@ -116,8 +149,12 @@ class MapFigure {
   /// InputError for an invalid extent or size.
   explicit MapFigure(const GridGeometry& extent, int max_pixels = 1000);
 
-  /// Title drawn above the map.
+  /// Title drawn above the map (mission, vehicle, method).
   void set_title(std::string title);
+  /// A smaller second title line (what the colours show and their units).
+  void set_subtitle(std::string subtitle);
+  /// The mission frame: the map corners are labelled with their latitude and longitude.
+  void set_geo_frame(const GeoFrame& frame);
   /// A raster coloured by `scale`. Cells holding a negative value (the -1 of 001 eq 12) are
   /// drawn in `negative_colour` and listed in the legend as `negative_label` when given. The
   /// first raster added gets the colour bar. NaN cells throw InputError, as do the scale errors
@@ -125,9 +162,12 @@ class MapFigure {
   void add_raster(const Grid<double>& grid, const ColourScale& scale,
                   std::optional<std::string> negative_label = std::nullopt,
                   Rgb negative_colour = {70, 70, 200});
-  /// Cells with a value > 0.5 of a 0/1 mask, hatched in `colour` (e.g. no-fly), with a legend
-  /// entry. NaN cells throw InputError.
-  void add_mask(const Grid<double>& mask, Rgb colour, std::string legend);
+  /// Cells with a value > 0.5 of a 0/1 mask, hatched in `colour` (e.g. no-fly) and outlined,
+  /// with a legend entry. With a `name`, each connected region (4-neighbours) of at least 4
+  /// cells and 20 x 20 pixels is named on the map ("no-fly 1", "no-fly 2"; just the name for a
+  /// single region; at most 12). NaN
+  /// cells throw InputError; a mask with no cell set draws nothing and has no legend entry.
+  void add_mask(const Grid<double>& mask, Rgb colour, std::string legend, std::string name = {});
   /// A filled polygon (corridor footprint; even-odd rule, so any simple polygon) with opacity
   /// alpha in [0, 1]. Throws InputError for fewer than 3 points, a non-finite point or alpha
   /// outside [0, 1].
@@ -136,17 +176,27 @@ class MapFigure {
   /// points, a non-finite point or thickness outside 1..20.
   void add_track(std::span<const Vec2> points_ne, Rgb colour, int thickness = 2,
                  std::string legend = {});
+  /// A track in pieces (one per primitive, each at least 2 points), each piece coloured by its
+  /// value (e.g. the primitive's fatalities per flight hour) on `scale`, or on the first
+  /// raster's scale when none is given; drawn over a dark casing so it reads over any raster,
+  /// and named at its middle. The first track with its own scale gets the second colour bar.
+  /// Throws InputError for no pieces, a piece of fewer than 2 or non-finite points, one value
+  /// per piece missing, or a NaN value.
+  void add_risk_track(std::vector<std::vector<Vec2>> pieces_ne, std::vector<double> values,
+                      std::optional<ColourScale> scale, std::string name, int thickness = 4);
   /// A small labelled marker (start, goal). Throws InputError for a non-finite point.
   void add_marker(const Vec2& point_ne, Rgb colour, std::string label);
 
   /// Where render() puts the map, colour bar, scale bar and north arrow.
   MapLayout layout() const;
-  /// The image: title, map, colour bar with tick labels, scale bar in metres, north arrow and
-  /// legend.
+  /// The image: title, map with axes in metres (lat/lon at the corners with a geo frame), colour
+  /// bars with tick labels, range and marks, scale bar, north arrow and legend.
   Image render() const;
+  /// The same figure written to `file` in `format` (vector for SVG and PDF). Throws FileError.
+  void save(const std::filesystem::path& file, Format format) const;
 
  private:
-  enum class Kind { raster, mask, polygon, track, marker };
+  enum class Kind { raster, mask, polygon, track, risk_track, marker };
   struct Layer {
     Kind kind = Kind::raster;
     Grid<double> grid;
@@ -157,13 +207,20 @@ class MapFigure {
     double alpha = 1.0;
     int thickness = 2;
     std::vector<Vec2> points;
+    std::vector<std::vector<Vec2>> pieces;            // risk track
+    std::vector<double> values;                       // risk track: one per piece
+    std::vector<std::pair<Vec2, std::string>> names;  // mask: region labels
   };
   const Layer* colour_bar_layer() const;
+  const Layer* track_bar_layer() const;
   std::vector<LegendEntry> legend() const;
+  void draw(void* cairo_context) const;
 
   GridGeometry extent_;
   int max_pixels_;
   std::string title_;
+  std::string subtitle_;
+  std::optional<GeoFrame> frame_;
   std::vector<Layer> layers_;
 };
 
@@ -180,8 +237,8 @@ struct ChartFrame {
   bool log_y = false;
   std::vector<double> x_ticks;
   std::vector<double> y_ticks;
-  /// Top-left pixel of the legend: right of the plotting area, or below it when the names are
-  /// longer than a third of the image width.
+  /// Top-left pixel of the legend: right of the plotting area (outside it), or below it when the
+  /// names are longer than a third of the image width.
   int legend_left = 0;
   int legend_top = 0;
 
@@ -198,6 +255,15 @@ struct Series {
   std::vector<double> x;
   std::vector<double> y;      ///< same length as x; NaN points are left out of the line
   std::optional<Rgb> colour;  ///< default: the next colour of a fixed palette
+  /// Empty, or one per point: points marked with a red cross (e.g. infeasible); the chart's
+  /// flag_label explains the mark in the legend.
+  std::vector<bool> flagged = {};
+  /// Empty, or one per point: a text written next to the point (e.g. "λ = 1e3"); empty strings
+  /// write nothing.
+  std::vector<std::string> point_labels = {};
+  /// Small multiples: series with the same panel share one small chart, named by the panel.
+  std::string panel = {};
+  bool steps = false;  ///< draw as steps: y[i] holds from x[i] to x[i + 1] (per primitive)
 };
 
 /// The colour series `index` gets when it names none.
@@ -212,14 +278,25 @@ struct LineChart {
   std::vector<Series> series;
   /// Dashed horizontal reference lines (value, label), e.g. the 1e-6 per flight hour target.
   std::vector<std::pair<double, std::string>> reference_lines;
+  /// Legend text of the flagged-point mark (Series::flagged), e.g. "infeasible (see notes)".
+  std::string flag_label = "infeasible";
+  /// Lines written under the chart (explanations, e.g. why points are infeasible).
+  std::vector<std::string> notes;
 
-  /// Where render(width, height) puts the plotting area and which ranges it shows. Throws as
-  /// render().
+  /// Whether the chart is drawn as small multiples: more than six series. Each distinct
+  /// Series::panel is one small chart (each series its own panel when none is named), the
+  /// other panels' lines in light grey behind, axes shared.
+  bool small_multiples() const;
+  /// Where render(width, height) puts the plotting area and which ranges it shows (the first
+  /// panel with small multiples). Throws as render().
   ChartFrame frame(int width = 900, int height = 600) const;
-  /// Throws InputError when there is no finite point, a series' x and y differ in length, a
-  /// reference value is not finite (or not positive on a log axis), or the size is below
-  /// 200 x 150.
+  /// Throws InputError when there is no finite point, a series' x and y (or flagged or
+  /// point_labels) differ in length, a reference value is not finite (or not positive on a log
+  /// axis), or the size is below 200 x 150.
   Image render(int width = 900, int height = 600) const;
+  /// The same chart written to `file` in `format`. Throws as render() and FileError.
+  void save(const std::filesystem::path& file, Format format, int width = 900,
+            int height = 600) const;
 };
 
 /// A bar chart (one bar per label), e.g. risk per primitive.
@@ -235,6 +312,9 @@ struct BarChart {
   /// Throws InputError for no bars, mismatched lengths, a negative or non-finite value, a log
   /// axis without a positive value, or a size below 200 x 150.
   Image render(int width = 900, int height = 500) const;
+  /// The same chart written to `file` in `format`. Throws as render() and FileError.
+  void save(const std::filesystem::path& file, Format format, int width = 900,
+            int height = 500) const;
 };
 
 }  // namespace riskplan::plot

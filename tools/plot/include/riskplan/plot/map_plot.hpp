@@ -1,10 +1,5 @@
 #pragma once
-// Drawing in map coordinates: a view of a grid geometry onto an image, colour maps, rasters,
-// filled convex polygons and polylines.
-
-#include <functional>
-#include <span>
-#include <vector>
+// A view of a grid geometry onto image pixels (north up) and the colour palettes of the figures.
 
 #include "riskplan/core/grid.hpp"
 #include "riskplan/core/types.hpp"
@@ -39,17 +34,8 @@ class MapView {
 Rgb heat_colour(double t);
 /// Grey for t in [0, 1]: white (0) to dark grey (1), for population.
 Rgb grey_colour(double t);
-
-/// Fills every pixel with the colour of the grid cell under its centre, from `colour(value)`.
-void draw_raster(Image& image, const MapView& view, const Grid<double>& grid,
-                 const std::function<Rgb(double)>& colour);
-
-/// Calls visit(x, y, map point) for every pixel whose centre lies inside a convex polygon.
-void for_each_pixel_in(const MapView& view, std::span<const Vec2> polygon, int width, int height,
-                       const std::function<void(int, int, const Vec2&)>& visit);
-
-/// Draws a polyline `thickness` pixels wide.
-void draw_polyline(Image& image, const MapView& view, std::span<const Vec2> points, Rgb colour,
-                   int thickness = 2);
+/// Viridis for t in [0, 1] (dark blue, green, yellow; 5 stops of matplotlib's map, linear in
+/// between): tracks drawn over a heat map.
+Rgb viridis_colour(double t);
 
 }  // namespace riskplan::plot

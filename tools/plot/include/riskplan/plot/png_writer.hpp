@@ -1,8 +1,9 @@
 #pragma once
-// An 8-bit RGB raster image and its PNG writer (libpng's simplified API).
+// An 8-bit RGB raster image, its PNG encoding (Cairo's PNG writer) and reading a PNG back.
 
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace riskplan::plot {
@@ -26,10 +27,8 @@ class Image {
   bool contains(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
   /// The pixel at (x, y); must be inside.
   Rgb at(int x, int y) const;
-  /// Sets a pixel; pixels outside the image are ignored (drawing clips to the image).
+  /// Sets a pixel; pixels outside the image are ignored.
   void set(int x, int y, Rgb colour);
-  /// Mixes `colour` into a pixel with opacity alpha in [0, 1]; outside pixels are ignored.
-  void blend(int x, int y, Rgb colour, double alpha);
   /// Row-major RGB bytes.
   const std::vector<std::uint8_t>& bytes() const { return bytes_; }
 
@@ -39,8 +38,12 @@ class Image {
   std::vector<std::uint8_t> bytes_;
 };
 
-/// Writes the image as an 8-bit RGB PNG. Throws FileError naming the file when it cannot be
-/// written.
+/// Writes the image as a PNG. Throws FileError naming the file when it cannot be written.
 void write_png(const Image& image, const std::filesystem::path& file);
+/// The PNG file's bytes, for embedding (a data: URI in an HTML report).
+std::string encode_png(const Image& image);
+/// Reads a PNG file (any PNG Cairo reads; alpha is composited onto white). Throws FileError
+/// naming the file when it is missing or not a PNG.
+Image read_png(const std::filesystem::path& file);
 
 }  // namespace riskplan::plot
