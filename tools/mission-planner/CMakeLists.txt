@@ -8,6 +8,7 @@ add_executable(mission-planner
   progress.cpp
   evaluate_command.cpp
   figures.cpp
+  sora_section.cpp
   evaluator_setup.cpp
   map_command.cpp
   plan_command.cpp

@@ -26,6 +26,7 @@
 #include "riskplan/risk/dla_corridor.hpp"
 #include "riskplan/risk/path_pof.hpp"
 #include "riskplan/risk/sif_corridor.hpp"
+#include "sora_section.hpp"
 
 namespace riskplan::cli {
 namespace {
@@ -39,7 +40,7 @@ struct EvaluateArgs {
   std::string csv_file;
   std::string png_file;
   int png_pixels = 1000;
-  std::optional<std::string> format;  // --format: of the --png figures (default: by extension)
+  std::optional<std::string> format;    // --format: of the --png figures (default: by extension)
   std::optional<Limit> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   double lost_mass_tolerance = 1e-3;    // --lost-mass-tolerance: warn above (0.1%)
   std::optional<double> max_lost_mass;  // --max-lost-mass: exit code 1 above
@@ -48,7 +49,7 @@ struct EvaluateArgs {
 
 struct Evaluated {
   const NamedTrajectory* trajectory = nullptr;
-  CorridorEvaluation evaluation;  // pieces only for the corridor methods
+  CorridorEvaluation evaluation;      // pieces only for the corridor methods
   std::vector<PofSeries> pof_series;  // POF against time per event (pof only)
 };
 
@@ -214,8 +215,9 @@ plot::MapFigure evaluate_map(const Mission& m, const std::string& method,
   fig.set_title(figure_title(m, method_title(method)));
   // The population the routes fly over; the corridors of 000 are a few metres wide, thinner
   // than the tracks at map scale, so the risk shows on the tracks themselves.
-  fig.set_subtitle("cells: population (people per m²); tracks: fatalities per flight hour of "
-                   "each primitive");
+  fig.set_subtitle(
+      "cells: population (people per m²); tracks: fatalities per flight hour of "
+      "each primitive");
   plot::ColourScale s = plot::scale_for(m.layers.population_ppm2.values(), "people per m²",
                                         plot::ColourScale::Palette::grey);
   fig.add_raster(m.layers.population_ppm2, s);
@@ -350,6 +352,13 @@ int run_evaluate(EvaluateArgs& args) {
     nlohmann::json trajectories = nlohmann::json::array();
     for (const Evaluated& e : all) {
       trajectories.push_back(result_json(e));
+      // SORA 2.5 ground risk class of the trajectory; a vehicle the classification cannot
+      // handle gets the reason instead of failing the evaluation.
+      try {
+        trajectories.back()["sora"] = sora_json(assess_sora(mission, *e.trajectory));
+      } catch (const InputError& error) {
+        trajectories.back()["sora"] = {{"error", error.what()}};
+      }
       if (args.max_risk_per_h)
         trajectories.back()["within_max_risk"] = !above_limit(e);
       if (args.max_lost_mass)

@@ -4,7 +4,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "cli_test_support.hpp"
+#include "riskplan/risk/sora.hpp"
 
 namespace riskplan::test {
 namespace {
@@ -100,6 +103,36 @@ TEST(EvaluateCommand, FiguresFollowFormatAndExtensionWithARouteChartPerTrajector
                                shell_quote((dir / "x.png").string()) + " --format gif");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.stderr_text.find("--format"), std::string::npos) << bad.stderr_text;
+}
+
+TEST(EvaluateCommand, JsonHasTheSoraClassOfEachTrajectoryFromItsOwnInputs) {
+  const auto r = run_planner("evaluate missions/examples/city_center.yaml --json --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto json = nlohmann::json::parse(r.stdout_text);
+  for (const auto& t : json.at("trajectories")) {
+    const auto& s = t.at("sora");
+    // The city's Talon flies at 50 m: the 1:1 buffer is 50 m.
+    EXPECT_DOUBLE_EQ(s.at("ground_risk_buffer_m").get<double>(),
+                     s.at("max_height_agl_m").get<double>());
+    // The class is Table 2's cell of the reported column and row.
+    const int column = s.at("column").get<int>(), row = s.at("row").get<int>();
+    ASSERT_TRUE(sora_table_cell(column, row).has_value());
+    EXPECT_EQ(s.at("igrc").get<int>(), *sora_table_cell(column, row));
+    // The column holds the reported dimension and speed, the previous one does not.
+    const SoraColumn& c = kSoraColumns[static_cast<std::size_t>(column)];
+    const double dim = s.at("characteristic_dimension_m"), speed = s.at("max_speed_mps");
+    EXPECT_LE(dim, c.max_dimension_m);
+    EXPECT_LE(speed, c.max_speed_mps);
+    if (column > 0) {
+      const SoraColumn& prev = kSoraColumns[static_cast<std::size_t>(column - 1)];
+      EXPECT_TRUE(dim > prev.max_dimension_m || speed > prev.max_speed_mps);
+    }
+    // Annex F from the reported density and critical area.
+    const double d_ppm2 = s.at("max_population_density_ppkm2").get<double>() * 1e-6;
+    const double expected =
+        1.0 - std::log10(1e-6 / (d_ppm2 * s.at("critical_area_m2").get<double>()));
+    EXPECT_NEAR(s.at("raw_igrc").get<double>(), expected, 1e-9);
+  }
 }
 
 TEST(EvaluateCommand, UnknownTrajectoryIsBadInputNamingTheChoices) {
