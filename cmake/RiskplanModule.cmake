@@ -89,6 +89,8 @@ function(riskplan_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE riskplan_build_flags riskplan_test_support ${ARG_DEPS}
     GTest::gtest GTest::gtest_main)
+  # A GTEST_SKIP (e.g. the browser test without chromium) shows as skipped in CTest.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "RISKPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES ENVIRONMENT "RISKPLAN_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()

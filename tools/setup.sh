@@ -17,6 +17,8 @@ packages=(
   libfftw3-dev             # risk: FFT convolutions for risk maps
   libcairo2-dev            # tools/plot: figures (PNG, SVG, PDF), antialiased
   fonts-dejavu-core        # tools/plot: DejaVu Sans, the figures' font
+  libjs-leaflet            # report: Leaflet, inlined into the offline HTML report
+  chromium chromium-driver # tests: the report opened in headless Chromium (ReportBrowser)
   libcli11-dev             # tools: mission-planner command line
   nlohmann-json3-dev       # tools: JSON output
   libgtest-dev libgmock-dev  # tests

@@ -12,7 +12,8 @@ riskplan_add_test(mission_planner_tests
     mission-planner/examples_test.cpp
     mission-planner/hostile_input_test.cpp
     mission-planner/plan_methods_test.cpp
-  DEPS nlohmann_json::nlohmann_json GTest::gmock riskplan::missions riskplan::risk)
+    mission-planner/report_command_test.cpp
+  DEPS nlohmann_json::nlohmann_json GTest::gmock riskplan::missions riskplan::risk riskplan::plot)
 target_compile_definitions(mission_planner_tests PRIVATE
   MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")
 add_dependencies(mission_planner_tests mission-planner)

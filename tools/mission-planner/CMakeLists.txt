@@ -9,6 +9,7 @@ add_executable(mission-planner
   evaluate_command.cpp
   figures.cpp
   sora_section.cpp
+  report_command.cpp
   evaluator_setup.cpp
   map_command.cpp
   plan_command.cpp
@@ -23,3 +24,8 @@ target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::mis
 # export and import (issue 7): the file formats live in the exchange library.
 target_sources(mission-planner PRIVATE import_command.cpp)
 target_link_libraries(mission-planner PRIVATE riskplan::exchange riskplan::api)
+
+# report (issue 15): Leaflet from Debian's libjs-leaflet is inlined into the HTML.
+set(RISKPLAN_LEAFLET_DIR "/usr/share/javascript/leaflet" CACHE PATH
+  "Folder holding leaflet.js and leaflet.css (Debian libjs-leaflet)")
+target_compile_definitions(mission-planner PRIVATE RISKPLAN_LEAFLET_DIR="${RISKPLAN_LEAFLET_DIR}")

@@ -35,4 +35,7 @@ void register_export_command(CLI::App& app, int& exit_code);
 /// a waypoints trajectory.
 void register_import_command(CLI::App& app, int& exit_code);
 
+/// `report MISSION --out report.html [--json]`: the self-contained HTML risk report (issue 15).
+void register_report_command(CLI::App& app, int& exit_code);
+
 }  // namespace riskplan::cli

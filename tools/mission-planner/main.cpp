@@ -64,6 +64,7 @@ int run(int argc, char** argv) {
   riskplan::cli::register_study_command(app, exit_code);
   riskplan::cli::register_export_command(app, exit_code);
   riskplan::cli::register_import_command(app, exit_code);
+  riskplan::cli::register_report_command(app, exit_code);
   for (CLI::App* sub : app.get_subcommands({}))
     sub->footer([] { return std::string(riskplan::cli::exit_code_help()) + "\n"; });
   try {

@@ -141,6 +141,16 @@ TEST(LineChart, MoreThanSixSeriesBecomeSmallMultiplesByPanel) {
   EXPECT_NO_THROW(chart.render());
 }
 
+TEST(LineChart, SvgTextIsAnSvgDocumentOfTheRequestedSize) {
+  LineChart chart;
+  chart.series.push_back({"a", {0.0, 1.0}, {1.0, 2.0}, std::nullopt});
+  const std::string svg = chart.svg(640, 400);
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("width=\"640"), std::string::npos);
+  EXPECT_NE(svg.find("height=\"400"), std::string::npos);
+  EXPECT_THROW(LineChart{}.svg(), InputError);
+}
+
 TEST(LineChart, FlaggedPointsAreCrossedInRedAndLabelsWritten) {
   LineChart chart;
   Series s{"a", {0.0, 1.0, 2.0}, {1.0, 2.0, 3.0}, Rgb{0, 0, 200}};

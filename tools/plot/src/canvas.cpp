@@ -158,6 +158,31 @@ void write_figure(const std::filesystem::path& file, Format format, int width, i
                     cairo_status_to_string(status) + ")");
 }
 
+namespace {
+
+cairo_status_t append_text(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+}  // namespace
+
+std::string svg_figure(int width, int height, const std::function<void(cairo_t*)>& draw) {
+  std::string out;
+  {
+    SurfacePtr s(cairo_svg_surface_create_for_stream(append_text, &out, width, height));
+    {
+      ContextPtr cr(cairo_create(s.get()));
+      paint(cr.get(), draw);
+    }
+    cairo_surface_finish(s.get());
+    if (cairo_surface_status(s.get()) != CAIRO_STATUS_SUCCESS)
+      throw Error(std::string("cannot draw an SVG figure (") +
+                  cairo_status_to_string(cairo_surface_status(s.get())) + ")");
+  }
+  return out;
+}
+
 Image render_figure(int width, int height, const std::function<void(cairo_t*)>& draw) {
   SurfacePtr s(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
   {

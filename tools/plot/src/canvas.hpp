@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <string>
 #include <string_view>
 
 #include "riskplan/plot/png_writer.hpp"
@@ -66,6 +67,8 @@ class Measure {
 /// `format`. Throws FileError naming the file when Cairo cannot write it.
 void write_figure(const std::filesystem::path& file, Format format, int width, int height,
                   const std::function<void(cairo_t*)>& draw);
+/// The same figure as the text of an SVG document.
+std::string svg_figure(int width, int height, const std::function<void(cairo_t*)>& draw);
 /// The same figure as an image.
 Image render_figure(int width, int height, const std::function<void(cairo_t*)>& draw);
 

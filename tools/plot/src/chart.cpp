@@ -483,6 +483,11 @@ void LineChart::save(const std::filesystem::path& file, Format format, int width
                [&](cairo_t* cr) { draw_line_chart(cr, *this, width, height); });
 }
 
+std::string LineChart::svg(int width, int height) const {
+  frame(width, height);
+  return svg_figure(width, height, [&](cairo_t* cr) { draw_line_chart(cr, *this, width, height); });
+}
+
 ChartFrame BarChart::frame(int width, int height) const {
   require_size(width, height, "bar chart '" + title + "'");
   if (values.empty() || labels.size() != values.size())

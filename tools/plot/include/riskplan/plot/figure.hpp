@@ -297,6 +297,8 @@ struct LineChart {
   /// The same chart written to `file` in `format`. Throws as render() and FileError.
   void save(const std::filesystem::path& file, Format format, int width = 900,
             int height = 600) const;
+  /// The chart as the text of an SVG document (to inline in HTML). Throws as render().
+  std::string svg(int width = 900, int height = 600) const;
 };
 
 /// A bar chart (one bar per label), e.g. risk per primitive.
