@@ -26,6 +26,7 @@
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/optimizer/flight_margins.hpp"
 #include "riskplan/optimizer/plan_pipeline.hpp"
+#include "figures.hpp"
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/plot/png_writer.hpp"
 #include "riskplan/risk/map_evaluator.hpp"
@@ -245,13 +246,12 @@ std::string pareto_csv(const std::vector<ParetoPoint>& pareto) {
 plot::Image plan_map(const PlanArgs& args, const Mission& mission, const PlanResult& r,
                      const BaselineSet& base) {
   plot::MapFigure fig(mission.layers.geometry());
-  fig.set_title(mission.name + ": planned route (" + args.evaluator.method + ")");
-  plot::ColourScale scale;
-  scale.log10 = true;
-  scale.label = "people per m^2";
-  fig.add_raster(mission.layers.population_ppm2, scale);
-  if (mission.layers.no_fly)
-    fig.add_mask(*mission.layers.no_fly, {0, 0, 255}, "no-fly");
+  fig.set_title(figure_title(mission, args.evaluator.method) + " · planned route");
+  fig.set_subtitle("cells: population (people per m²); lines: the planned route and the "
+                   "mission's other routes");
+  fig.add_raster(mission.layers.population_ppm2,
+                 plot::scale_for(mission.layers.population_ppm2.values(), "people per m²",
+                                 plot::ColourScale::Palette::grey));
   std::size_t colour = 1;  // series colour 0 is the planned route's alone
   for (const auto* list : {&base.baselines, &base.other_routes}) {
     for (const Baseline& b : *list) {
@@ -261,8 +261,7 @@ plot::Image plan_map(const PlanArgs& args, const Mission& mission, const PlanRes
   }
   fig.add_track(r.trajectory.ground_track(mission.layers.geometry().cell_m),
                 plot::series_colour(0), 4, "planned");
-  fig.add_marker(mission.start.position_ned_m.head<2>(), {0, 0, 0}, "start");
-  fig.add_marker(mission.goal->pose.position_ned_m.head<2>(), {0, 0, 0}, "goal");
+  add_mission_context(fig, mission);
   return fig.render();
 }
 
