@@ -59,7 +59,8 @@ std::vector<fs::path> write_rasters(const RiskMap& map, const Mission& m, const 
 
 // Mean of a map layer along each primitive's ground track (blocked -1 cells and cells off the
 // map left out): how the track crosses that layer, primitive by primitive.
-std::vector<double> layer_along(const Grid<double>& grid, const std::vector<std::vector<Vec2>>& pieces) {
+std::vector<double> layer_along(const Grid<double>& grid,
+                                const std::vector<std::vector<Vec2>>& pieces) {
   std::vector<double> out;
   for (const auto& piece : pieces) {
     double sum = 0.0;
@@ -89,7 +90,8 @@ std::vector<fs::path> write_figures(const RiskMap& map, const Mission& m, const 
     plot::MapFigure* figure = &fig;
     figure->set_title(figure_title(m, "risk map (001)"));
     figure->set_subtitle(what + ", fatalities per flight hour at " +
-                         format_number(map.flight_altitude_m) + " m; tracks: the layer's mean "
+                         format_number(map.flight_altitude_m) +
+                         " m; tracks: the layer's mean "
                          "along each primitive");
     plot::ColourScale scale = plot::scale_for(grid.values(), "fatalities per flight hour");
     scale.marks.push_back({kTargetLevelPerHour, "TLS 1e-6"});

@@ -18,6 +18,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
+#include "figures.hpp"
 #include "plan_baselines.hpp"
 #include "riskplan/api/plan.hpp"
 #include "riskplan/core/csv_writer.hpp"
@@ -26,7 +27,6 @@
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/optimizer/flight_margins.hpp"
 #include "riskplan/optimizer/plan_pipeline.hpp"
-#include "figures.hpp"
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/plot/png_writer.hpp"
 #include "riskplan/risk/map_evaluator.hpp"
@@ -247,8 +247,9 @@ plot::Image plan_map(const PlanArgs& args, const Mission& mission, const PlanRes
                      const BaselineSet& base) {
   plot::MapFigure fig(mission.layers.geometry());
   fig.set_title(figure_title(mission, args.evaluator.method) + " · planned route");
-  fig.set_subtitle("cells: population (people per m²); lines: the planned route and the "
-                   "mission's other routes");
+  fig.set_subtitle(
+      "cells: population (people per m²); lines: the planned route and the "
+      "mission's other routes");
   fig.add_raster(mission.layers.population_ppm2,
                  plot::scale_for(mission.layers.population_ppm2.values(), "people per m²",
                                  plot::ColourScale::Palette::grey));
@@ -259,8 +260,8 @@ plot::Image plan_map(const PlanArgs& args, const Mission& mission, const PlanRes
                     plot::series_colour(colour++), 2, b.name);
     }
   }
-  fig.add_track(r.trajectory.ground_track(mission.layers.geometry().cell_m),
-                plot::series_colour(0), 4, "planned");
+  fig.add_track(r.trajectory.ground_track(mission.layers.geometry().cell_m), plot::series_colour(0),
+                4, "planned");
   add_mission_context(fig, mission);
   return fig.render();
 }
@@ -275,7 +276,9 @@ std::optional<plot::Image> pareto_chart(const std::vector<ParetoPoint>& pareto) 
   chart.y_label = "fatalities per mission";
   chart.log_y = true;
   plot::Series front{"Pareto front (λ in s⁻¹ per point)", {}, {}, std::nullopt};
-  const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); };
+  const auto same = [](double a, double b) {
+    return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+  };
   for (const ParetoPoint& p : pareto) {
     if (p.status != PlanStatus::planned)
       continue;

@@ -321,6 +321,11 @@ TEST(MapFigure, ScaleForGoesLogWhenTheValuesSpanMoreThanTwoDecades) {
   EXPECT_FALSE(scale_for(std::vector<double>{1.0, 50.0, 0.0}, "x").log10);
   EXPECT_TRUE(scale_for(std::vector<double>{1e-9, 1e-5}, "x").log10);
   EXPECT_FALSE(scale_for(std::vector<double>{}, "x").log10);
+  // The range is fixed from the values given, not from whatever a layer holds later.
+  const ColourScale s = scale_for(std::vector<double>{2.0, 6.0}, "x");
+  EXPECT_EQ(s.min, 2.0);
+  EXPECT_EQ(s.max, 6.0);
+  EXPECT_EQ(ResolvedScale(s, std::vector<double>{3.0, 4.0}).max(), 6.0);
 }
 
 TEST(Figures, FormatComesFromTheRequestOrTheExtension) {

@@ -182,6 +182,10 @@ ColourScale scale_for(std::span<const double> values, std::string label,
   s.palette = palette;
   s.label = std::move(label);
   s.log10 = hi > 0.0 && hi > 100.0 * lo;
+  // The range fixed here, so every layer drawn with this scale (several tracks) shares it.
+  const ResolvedScale resolved(s, values);
+  s.min = resolved.min();
+  s.max = resolved.max();
   return s;
 }
 
@@ -258,6 +262,12 @@ std::string format_degrees(double value, char positive, char negative) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.5f°%c", std::abs(value), value >= 0.0 ? positive : negative);
   return buf;
+}
+
+// Whether two corner labels ("57.12028°N 9.37612°E") overlap side by side on a map this wide.
+bool narrow_corners(int map_width_px) {
+  const Measure m;
+  return 2.0 * m.width("00.00000°N 000.00000°E", kSmallSize) + 16.0 > map_width_px;
 }
 
 // Ticks of a colour bar, its marks' widest label and the range line under it.
@@ -406,7 +416,7 @@ void MapFigure::add_mask(const Grid<double>& mask, Rgb colour, std::string legen
     const double cell_px =
         mask.geometry().cell_m / MapView(extent_, max_pixels_).metres_per_pixel();
     const auto min_cells =
-        static_cast<std::size_t>(std::max(4.0, std::ceil(400.0 / (cell_px * cell_px))));
+        static_cast<std::size_t>(std::max(1.0, std::ceil(400.0 / (cell_px * cell_px))));
     const auto regions = mask_regions(mask, min_cells);
     for (std::size_t k = 0; k < regions.size() && k < 12; ++k)
       l.names.push_back(
@@ -536,18 +546,25 @@ namespace {
 struct AxisRoom {
   int left = 0;
   int bottom = 0;
-  std::vector<double> east_ticks;
+  std::vector<double> east_ticks;  // [m]
   std::vector<double> north_ticks;
+  double unit_m = 1.0;  // tick labels in metres, or in km from a 20 km extent on
+  std::string unit = "m";
+  std::string label(double t) const { return format_tick(t / unit_m); }
 };
 
 AxisRoom axis_room(const GridGeometry& e) {
   AxisRoom a;
   a.east_ticks = linear_ticks(e.west_m, e.east_m(), 6);
   a.north_ticks = linear_ticks(e.south_m(), e.north_m, 6);
+  if (std::max(e.east_m() - e.west_m, e.north_m - e.south_m()) >= 20000.0) {
+    a.unit_m = 1000.0;
+    a.unit = "km";
+  }
   const Measure m;
   double w = 0;
   for (double t : a.north_ticks)
-    w = std::max(w, m.width(format_tick(t)));
+    w = std::max(w, m.width(a.label(t)));
   a.left = static_cast<int>(std::ceil(w)) + 8 + 20;
   a.bottom = 20 + 20;
   return a;
@@ -567,8 +584,9 @@ MapLayout MapFigure::layout() const {
     top += 24;
   if (!subtitle_.empty())
     top += 20;
+  const bool corner_rows = frame_ && narrow_corners(view.width());
   if (frame_)
-    top += 18;  // corner coordinates above the map
+    top += corner_rows ? 34 : 18;  // corner coordinates above the map
   m.map_top = top + 4;
   m.map_width = view.width();
   m.map_height = view.height();
@@ -619,7 +637,7 @@ MapLayout MapFigure::layout() const {
   m.width = map_right + (panel_w > 0 ? 36 + panel_w : 0) + kPad;
   m.width = std::max(m.width, 2 * kPad + static_cast<int>(measure.width(title_, kTitleSize, true)));
   m.width = std::max(m.width, 2 * kPad + static_cast<int>(measure.width(subtitle_)));
-  m.height = std::max(map_bottom + axes.bottom + (frame_ ? 18 : 0), y) + kPad;
+  m.height = std::max(map_bottom + axes.bottom + (frame_ ? (corner_rows ? 34 : 18) : 0), y) + kPad;
   return m;
 }
 
@@ -845,18 +863,18 @@ void MapFigure::draw(void* context) const {
     cairo_move_to(cr, x, map_bottom);
     cairo_line_to(cr, x, map_bottom + 5);
     cairo_stroke(cr);
-    draw_text(cr, x, map_bottom + 7, format_tick(t), HAlign::centre, VAlign::top);
+    draw_text(cr, x, map_bottom + 7, axes.label(t), HAlign::centre, VAlign::top);
   }
   for (double t : axes.north_ticks) {
     const double y = px(Vec2(t, extent_.west_m)).y();
     cairo_move_to(cr, m.map_left, y);
     cairo_line_to(cr, m.map_left - 5, y);
     cairo_stroke(cr);
-    draw_text(cr, m.map_left - 8, y, format_tick(t), HAlign::right, VAlign::middle);
+    draw_text(cr, m.map_left - 8, y, axes.label(t), HAlign::right, VAlign::middle);
   }
-  draw_text(cr, m.map_left + m.map_width / 2.0, map_bottom + 24, "east [m]", HAlign::centre,
-            VAlign::top);
-  draw_text_up(cr, kPad + 7, m.map_top + m.map_height / 2.0, "north [m]");
+  draw_text(cr, m.map_left + m.map_width / 2.0, map_bottom + 24, "east [" + axes.unit + "]",
+            HAlign::centre, VAlign::top);
+  draw_text_up(cr, kPad + 7, m.map_top + m.map_height / 2.0, "north [" + axes.unit + "]");
 
   int y = kPad;
   if (!title_.empty()) {
@@ -878,14 +896,17 @@ void MapFigure::draw(void* context) const {
     };
     set_font(cr, kSmallSize);
     set_colour(cr, {60, 60, 60});
+    // On a map too narrow for two labels side by side, the east corners take a row of their own.
+    const bool rows = narrow_corners(m.map_width);
     const double top_y = m.map_top - 4, bottom_y = map_bottom + 42;
     const double west = extent_.west_m, east = extent_.east_m();
-    draw_text(cr, m.map_left, top_y, corner(extent_.north_m, west), HAlign::left, VAlign::baseline);
+    draw_text(cr, m.map_left, top_y - (rows ? 16 : 0), corner(extent_.north_m, west), HAlign::left,
+              VAlign::baseline);
     draw_text(cr, m.map_left + m.map_width, top_y, corner(extent_.north_m, east), HAlign::right,
               VAlign::baseline);
     draw_text(cr, m.map_left, bottom_y, corner(extent_.south_m(), west), HAlign::left, VAlign::top);
-    draw_text(cr, m.map_left + m.map_width, bottom_y, corner(extent_.south_m(), east),
-              HAlign::right, VAlign::top);
+    draw_text(cr, m.map_left + m.map_width, bottom_y + (rows ? 16 : 0),
+              corner(extent_.south_m(), east), HAlign::right, VAlign::top);
     set_font(cr, kFontSize);
     set_colour(cr, kBlack);
   }

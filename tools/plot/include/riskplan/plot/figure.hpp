@@ -50,7 +50,8 @@ struct ColourScale {
 };
 
 /// A scale for `values` labelled `label`: log10 when the positive finite values span more than
-/// two decades (max / min > 100), linear otherwise; the range from the data.
+/// two decades (max / min > 100), linear otherwise; the range fixed from the data (as
+/// ResolvedScale finds it), so layers drawn with the scale share it.
 ColourScale scale_for(std::span<const double> values, std::string label,
                       ColourScale::Palette palette = ColourScale::Palette::heat);
 
@@ -163,8 +164,8 @@ class MapFigure {
                   std::optional<std::string> negative_label = std::nullopt,
                   Rgb negative_colour = {70, 70, 200});
   /// Cells with a value > 0.5 of a 0/1 mask, hatched in `colour` (e.g. no-fly) and outlined,
-  /// with a legend entry. With a `name`, each connected region (4-neighbours) of at least 4
-  /// cells and 20 x 20 pixels is named on the map ("no-fly 1", "no-fly 2"; just the name for a
+  /// with a legend entry. With a `name`, each connected region (4-neighbours) covering at least
+  /// 20 x 20 pixels is named on the map ("no-fly 1", "no-fly 2"; just the name for a
   /// single region; at most 12). NaN
   /// cells throw InputError; a mask with no cell set draws nothing and has no legend entry.
   void add_mask(const Grid<double>& mask, Rgb colour, std::string legend, std::string name = {});
