@@ -799,8 +799,9 @@ void MapFigure::draw(void* context) const {
       }
     }
   }
-  // Names on the map, over every layer: zones, tracks (at their middle), markers.
+  // Names on the map, over every layer: zones, tracks, markers.
   set_font(cr, kFontSize, true);
+  std::size_t track_index = 0;
   for (const Layer& l : layers_) {
     if (l.kind == Kind::mask) {
       for (const auto& [p, name] : l.names) {
@@ -808,8 +809,16 @@ void MapFigure::draw(void* context) const {
         draw_text(cr, px(p).x(), px(p).y(), name, HAlign::centre, VAlign::middle, true);
       }
     } else if (l.kind == Kind::risk_track && l.legend && !l.legend->empty()) {
-      const auto& mid = l.pieces[l.pieces.size() / 2];
-      const Vec2 p = px(mid[mid.size() / 2]);
+      // The j-th of n tracks is named at (j + 1) / (n + 1) of its length (in points), so routes
+      // that run side by side do not write their names over each other.
+      std::vector<Vec2> points;
+      for (const auto& piece : l.pieces)
+        points.insert(points.end(), piece.begin(), piece.end());
+      const std::size_t n = static_cast<std::size_t>(std::ranges::count_if(
+          layers_, [](const Layer& x) { return x.kind == Kind::risk_track; }));
+      const std::size_t at = (track_index + 1) * points.size() / (n + 1);
+      ++track_index;
+      const Vec2 p = px(points[std::min(at, points.size() - 1)]);
       set_colour(cr, kBlack);
       draw_text(cr, p.x() + 8, p.y() - 8, *l.legend, HAlign::left, VAlign::baseline, true);
     } else if (l.kind == Kind::marker && !l.legend->empty()) {
