@@ -15,7 +15,10 @@ packages=(
   libnlopt-cxx-dev         # optimizer: SLSQP / COBYLA
   coinor-libipopt-dev      # optimizer: interior-point NLP
   libfftw3-dev             # risk: FFT convolutions for risk maps
-  libpng-dev               # tools: PNG pictures
+  libcairo2-dev            # tools/plot: figures (PNG, SVG, PDF), antialiased
+  fonts-dejavu-core        # tools/plot: DejaVu Sans, the figures' font
+  libjs-leaflet            # report: Leaflet, inlined into the offline HTML report
+  chromium chromium-driver # tests: the report opened in headless Chromium (ReportBrowser)
   libcli11-dev             # tools: mission-planner command line
   nlohmann-json3-dev       # tools: JSON output
   libgtest-dev libgmock-dev  # tests
