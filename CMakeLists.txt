@@ -18,6 +18,7 @@ option(RISKPLAN_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang; too
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RiskplanDependencies)
 include(RiskplanModule)
+include(RiskplanPython)
 
 # The fuzz build is small: only the readers' modules and the targets (tests/fuzz/README.md).
 if(RISKPLAN_FUZZ)
@@ -41,6 +42,9 @@ add_subdirectory(optimizer)
 add_subdirectory(missions)
 add_subdirectory(api)
 add_subdirectory(tools)
+if(RISKPLAN_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(RISKPLAN_BUILD_TESTS)
   enable_testing()

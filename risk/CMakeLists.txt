@@ -5,6 +5,7 @@ riskplan_add_module(risk
     src/ode.cpp
     src/descent.cpp
     src/ballistic.cpp
+    src/ballistic_batch.cpp
     src/quadrature.cpp
     src/wind_model.cpp
     src/uncertainty.cpp

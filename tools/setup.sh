@@ -21,6 +21,9 @@ packages=(
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev         # tools/bench
   clang libfuzzer-14-dev   # tests/fuzz: libFuzzer targets (tools/run-fuzz.sh)
+  pybind11-dev python3-dev # python: the module riskplan (for Debian's /usr/bin/python3)
+  python3-numpy python3-pytest  # python: arrays in and out; tests/python
+  python3-matplotlib       # examples/python: figures
 )
 
 missing=()

@@ -3,6 +3,7 @@ riskplan_add_test(risk_tests
     ode_test.cpp
     descent_test.cpp
     ballistic_test.cpp
+    ballistic_batch_test.cpp
     uncertainty_test.cpp
     quadrature_test.cpp
     wind_model_test.cpp

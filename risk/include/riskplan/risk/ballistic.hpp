@@ -25,6 +25,9 @@
 
 namespace riskplan {
 
+struct BallisticBatchInput;
+struct BallisticBatchOutput;
+
 /// Vehicle and environment of a ballistic descent. The drag coefficient is per failure
 /// (DescentInput::drag_coef) because it is uncertain (003 Table I).
 struct BallisticParams {
@@ -87,6 +90,10 @@ class BallisticTable {
   const BallisticTableOptions& options() const { return options_; }
 
  private:
+  // The batched descent (ballistic_batch.hpp) repeats lookup() inline over arrays.
+  friend std::size_t ballistic_descent_batch(const BallisticBatchInput& input,
+                                             const BallisticBatchOutput& output,
+                                             const BallisticTable& table);
   std::size_t index(std::size_t i, std::size_t j, std::size_t k) const {
     return (i * options_.vy_nodes + j) * options_.height_nodes + k;
   }

@@ -1,0 +1,163 @@
+// evaluate(mission, method=...): one result per trajectory, as `mission-planner evaluate` computes
+// it, with the per-primitive figures as numpy arrays.
+
+#include <pybind11/stl.h>
+
+#include <algorithm>
+
+#include "bindings.hpp"
+#include "riskplan/api/api.hpp"
+#include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
+
+namespace riskplan::python {
+namespace {
+
+// The trajectories to evaluate: all (None), one name or a list, as evaluate --trajectory picks
+// them (same messages).
+std::vector<const NamedTrajectory*> selected(const Mission& m, const py::object& which) {
+  std::vector<std::string> names;
+  if (py::isinstance<py::str>(which))
+    names.push_back(which.cast<std::string>());
+  else if (!which.is_none())
+    names = which.cast<std::vector<std::string>>();
+  std::vector<const NamedTrajectory*> out;
+  if (names.empty()) {
+    for (const NamedTrajectory& t : m.trajectories)
+      out.push_back(&t);
+    if (out.empty())
+      throw InputError(m.file.string() + ": the mission has no named trajectories to evaluate");
+    return out;
+  }
+  for (const std::string& name : names) {
+    const NamedTrajectory* t = m.find_trajectory(name);
+    if (!t) {
+      std::string all;
+      for (const NamedTrajectory& n : m.trajectories)
+        all += (all.empty() ? "" : ", ") + n.name;
+      throw InputError(m.file.string() + ": no trajectory named '" + name +
+                       "' (the mission has: " + (all.empty() ? std::string("none") : all) + ")");
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
+template <typename F>
+py::array_t<double> per_primitive(const RiskResult& r, F field) {
+  std::vector<double> v;
+  v.reserve(r.primitives.size());
+  for (const PrimitiveRisk& p : r.primitives)
+    v.push_back(field(p));
+  return to_numpy(std::move(v));
+}
+
+double worst_lost_mass(const RiskResult& r) {
+  double worst = r.lost_mass;
+  for (const PrimitiveRisk& p : r.primitives)
+    worst = std::max(worst, p.lost_mass);
+  for (const auto& [name, value] : r.lost_mass_by_event)
+    worst = std::max(worst, value);
+  return worst;
+}
+
+}  // namespace
+
+void bind_evaluate(py::module_& m) {
+  py::class_<api::TrajectoryRisk>(
+      m, "RiskResult",
+      "Risk of one trajectory: totals, per descent event and per primitive (numpy arrays in "
+      "primitive order). The same numbers as mission-planner evaluate --json.")
+      .def_readonly("name", &api::TrajectoryRisk::trajectory, "trajectory name")
+      .def_property_readonly("method", [](const api::TrajectoryRisk& t) { return t.result.method; })
+      .def_property_readonly(
+          "fatalities_per_mission",
+          [](const api::TrajectoryRisk& t) { return t.result.fatalities_per_mission; },
+          "expected fatalities of one flight of the trajectory")
+      .def_property_readonly(
+          "fatalities_per_flight_hour",
+          [](const api::TrajectoryRisk& t) { return t.result.fatalities_per_flight_hour; },
+          "expected fatalities per flight hour")
+      .def_property_readonly("duration_s",
+                             [](const api::TrajectoryRisk& t) { return t.result.duration_s; })
+      .def_property_readonly(
+          "lost_mass", [](const api::TrajectoryRisk& t) { return t.result.lost_mass; },
+          "share of the impact probability that fell off the map (not counted as risk)")
+      .def_property_readonly(
+          "lost_mass_worst", [](const api::TrajectoryRisk& t) { return worst_lost_mass(t.result); },
+          "largest lost mass over the primitives and events (what --max-lost-mass limits)")
+      .def_property_readonly(
+          "lost_mass_by_event",
+          [](const api::TrajectoryRisk& t) { return t.result.lost_mass_by_event; })
+      .def_property_readonly(
+          "events_per_flight_hour",
+          [](const api::TrajectoryRisk& t) { return t.result.events_per_flight_hour; },
+          "fatalities per flight hour per descent event (pof, map; empty for the corridors)")
+      .def_property_readonly("report", [](const api::TrajectoryRisk& t) { return t.result.report; })
+      .def_property_readonly(
+          "primitive_fatalities_per_mission",
+          [](const api::TrajectoryRisk& t) {
+            return per_primitive(t.result,
+                                 [](const PrimitiveRisk& p) { return p.fatalities_per_mission; });
+          },
+          "numpy array: fatalities per mission of each primitive")
+      .def_property_readonly(
+          "primitive_fatalities_per_flight_hour",
+          [](const api::TrajectoryRisk& t) {
+            return per_primitive(
+                t.result, [](const PrimitiveRisk& p) { return p.fatalities_per_flight_hour; });
+          },
+          "numpy array: fatalities per flight hour of each primitive")
+      .def_property_readonly(
+          "primitive_duration_s",
+          [](const api::TrajectoryRisk& t) {
+            return per_primitive(t.result, [](const PrimitiveRisk& p) { return p.duration_s; });
+          },
+          "numpy array: duration of each primitive [s]")
+      .def_property_readonly(
+          "primitive_lost_mass",
+          [](const api::TrajectoryRisk& t) {
+            return per_primitive(t.result, [](const PrimitiveRisk& p) { return p.lost_mass; });
+          },
+          "numpy array: lost mass of each primitive")
+      .def("__repr__", [](const api::TrajectoryRisk& t) {
+        return "<riskplan.RiskResult trajectory '" + t.trajectory + "' (" + t.result.method +
+               "): " + short_number(t.result.fatalities_per_flight_hour) +
+               " fatalities per flight hour, " + short_number(t.result.fatalities_per_mission) +
+               " per mission, " + std::to_string(t.result.primitives.size()) + " primitives>";
+      });
+
+  m.def("methods", &api::methods, "The evaluation methods: dla, sif, pof, map.");
+
+  const std::string doc = std::string(
+                              "evaluate(mission, method=\"dla\", trajectory=None, *, seed=None, "
+                              "threads=0, **options) -> list of RiskResult\n\n"
+                              "Risk of the mission's named trajectories (all, one name or a "
+                              "list), in mission order, by the DLA or SIF corridor of 000, the "
+                              "path POF of 004 or the risk map of 001 (the same numbers as "
+                              "mission-planner evaluate). Raises InputError as the CLI does. "
+                              "The GIL is released while it computes.\n\n") +
+                          kEvaluatorKwargsDoc;
+  m.def(
+      "evaluate",
+      [](const Mission& mission, const std::string& method, const py::object& trajectory,
+         std::optional<std::uint64_t> seed, unsigned threads, const py::kwargs& kwargs) {
+        EvaluatorSettings s;
+        s.method = method;
+        s.seed = seed;
+        s.threads = threads;
+        read_evaluator_kwargs(kwargs, s);
+        const auto chosen = selected(mission, trajectory);
+        std::vector<api::TrajectoryRisk> out;
+        py::gil_scoped_release release;
+        const RiskScene scene = scene_for(mission, s);
+        const auto evaluator = make_evaluator(s, mission, scene);
+        for (const NamedTrajectory* t : chosen)
+          out.push_back({t->name, evaluator->evaluate(t->trajectory, scene)});
+        return out;
+      },
+      py::arg("mission"), py::arg("method") = "dla", py::arg("trajectory") = py::none(),
+      py::kw_only(), py::arg("seed") = py::none(), py::arg("threads") = 0, doc.c_str());
+}
+
+}  // namespace riskplan::python

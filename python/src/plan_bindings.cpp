@@ -1,0 +1,185 @@
+// plan(mission, ...): a minimum-risk route from the mission's start to its goal on the primitive
+// lattice, refined by an NLP, as `mission-planner plan` computes it (same defaults).
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "riskplan/api/api.hpp"
+#include "riskplan/api/plan.hpp"
+#include "riskplan/core/format.hpp"
+#include "riskplan/optimizer/plan_pipeline.hpp"
+
+namespace riskplan::python {
+namespace {
+
+/// A planning answer with the mission's planned copy.
+struct PlanAnswer {
+  PlanResult result;
+  std::string method;
+  std::string solver;
+  Mission planned_mission;  ///< the mission with the route inserted first as "planned"
+};
+
+py::array_t<double> primitives_array(const Trajectory& t) {
+  py::array_t<double> out({static_cast<py::ssize_t>(t.size()), py::ssize_t{4}});
+  auto a = out.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const Primitive& p = t.primitives()[k];
+    a(k, 0) = p.airspeed_mps;
+    a(k, 1) = p.climb_rate_mps;
+    a(k, 2) = p.turn_rate_radps;
+    a(k, 3) = p.duration_s;
+  }
+  return out;
+}
+
+}  // namespace
+
+void bind_plan(py::module_& m) {
+  py::class_<PlanAnswer>(m, "PlanResult",
+                         "A planned route (mission-planner plan --json's `planned`, `lattice` "
+                         "and `nlp`). `status` is planned, start_blocked, goal_blocked, no_path "
+                         "or over_budget; for over_budget the route is the lowest-risk one found.")
+      .def_property_readonly(
+          "status", [](const PlanAnswer& a) { return std::string(to_string(a.result.status)); })
+      .def_property_readonly(
+          "message", [](const PlanAnswer& a) { return a.result.message; },
+          "what blocks, for anything but planned")
+      .def_readonly("method", &PlanAnswer::method)
+      .def_readonly("solver", &PlanAnswer::solver)
+      .def_property_readonly(
+          "lambda_per_s", [](const PlanAnswer& a) { return a.result.lambda_per_s; },
+          "weight of flight time used [fatalities per second]")
+      .def_property_readonly(
+          "feasible", [](const PlanAnswer& a) { return a.result.feasible; },
+          "every primitive can be flown")
+      .def_property_readonly(
+          "primitives", [](const PlanAnswer& a) { return primitives_array(a.result.trajectory); },
+          "n x 4 array: airspeed_mps, climb_rate_mps, turn_rate_radps, duration_s")
+      .def_property_readonly("start",
+                             [](const PlanAnswer& a) {
+                               const Pose p = a.result.trajectory.start();
+                               return py::make_tuple(p.position_ned_m.x(), p.position_ned_m.y(),
+                                                     p.position_ned_m.z(), p.heading_rad);
+                             })
+      .def_property_readonly("duration_s",
+                             [](const PlanAnswer& a) { return a.result.trajectory.duration_s(); })
+      .def_property_readonly("length_m",
+                             [](const PlanAnswer& a) { return a.result.trajectory.length_m(); })
+      .def_property_readonly(
+          "fatalities_per_mission",
+          [](const PlanAnswer& a) { return a.result.risk.fatalities_per_mission; },
+          "the exact evaluator's risk of the route")
+      .def_property_readonly(
+          "fatalities_per_flight_hour",
+          [](const PlanAnswer& a) { return a.result.risk.fatalities_per_flight_hour; })
+      .def_property_readonly(
+          "surrogate_fatalities_per_mission",
+          [](const PlanAnswer& a) { return a.result.surrogate_fatalities_per_mission; },
+          "what the optimiser minimised, at the route")
+      .def_property_readonly(
+          "risk",
+          [](const PlanAnswer& a) {
+            return api::TrajectoryRisk{"planned", a.result.risk};
+          },
+          "the route's RiskResult (per primitive)")
+      .def_property_readonly("lattice",
+                             [](const PlanAnswer& a) {
+                               py::dict d;
+                               d["expanded"] = a.result.lattice.expanded;
+                               d["seconds"] = a.result.lattice.seconds;
+                               d["risk_per_mission"] = a.result.lattice.risk_per_mission;
+                               d["lower_bound"] = a.result.lattice.lower_bound;
+                               return d;
+                             })
+      .def_property_readonly("nlp",
+                             [](const PlanAnswer& a) {
+                               py::dict d;
+                               const auto& r = a.result.refinement;
+                               d["status"] = r ? r->summary.status : std::string("not_run");
+                               d["iterations"] = r ? r->summary.iterations : 0;
+                               d["evaluations"] = r ? r->summary.evaluations : 0;
+                               d["improved"] = r ? r->improved : false;
+                               d["improvement"] = r ? r->improvement() : 0.0;
+                               d["seconds"] = r ? r->summary.seconds : 0.0;
+                               return d;
+                             })
+      .def_readonly("mission", &PlanAnswer::planned_mission,
+                    "the mission with the route inserted first as trajectory \"planned\" (what "
+                    "plan --out writes to plan_mission.yaml)")
+      .def("__repr__", [](const PlanAnswer& a) {
+        const PlanResult& r = a.result;
+        return "<riskplan.PlanResult " + std::string(to_string(r.status)) + " (" + a.method +
+               ", solver " + a.solver + "): " + std::to_string(r.trajectory.size()) +
+               " primitives, " + short_number(r.trajectory.duration_s()) + " s, " +
+               short_number(r.risk.fatalities_per_mission) + " fatalities per mission>";
+      });
+
+  const std::string doc =
+      std::string(
+          "plan(mission, method=\"dla\", solver=\"nlopt\", *, lambda_per_s=None, "
+          "risk_budget_per_h=None, risk_budget_per_mission=None, nlp_iterations=100, "
+          "time_limit_s=None, seed=None, threads=0, **options) -> PlanResult\n\n"
+          "Plans a minimum-risk route from the start to the goal on the primitive lattice (A*) "
+          "and refines it with the NLP (solver nlopt | nlopt-cobyla | ipopt | none), minimising "
+          "risk + lambda_per_s x time [fatalities per second], or the fastest route under a "
+          "risk budget [fatalities per flight hour or per mission]; without either, the "
+          "mission's planning settings. The NLP stops on nlp_iterations per round, never on the "
+          "clock unless time_limit_s [s] is given. Same route as mission-planner plan. Raises "
+          "InputError for a mission without a goal or invalid options. Releases the GIL.\n\n") +
+      kEvaluatorKwargsDoc;
+  m.def(
+      "plan",
+      [](const Mission& mission, const std::string& method, const std::string& solver,
+         std::optional<double> lambda_per_s, std::optional<double> budget_per_h,
+         std::optional<double> budget_per_mission, std::size_t nlp_iterations,
+         std::optional<double> time_limit_s, std::optional<std::uint64_t> seed, unsigned threads,
+         const py::kwargs& kwargs) {
+        EvaluatorSettings s;
+        s.method = method;
+        s.seed = seed;
+        s.threads = threads;
+        s.keep_cells = true;  // the lattice's stencils are the evaluator's cells
+        read_evaluator_kwargs(kwargs, s);
+        if (lambda_per_s && (budget_per_h || budget_per_mission))
+          throw InputError(
+              "plan: lambda_per_s excludes risk_budget_per_h and "
+              "risk_budget_per_mission");
+        if (budget_per_h && budget_per_mission)
+          throw InputError("plan: give risk_budget_per_h or risk_budget_per_mission, not both");
+        py::gil_scoped_release release;
+        const RiskScene scene = scene_for(mission, s);
+        const auto evaluator = make_evaluator(s, mission, scene);
+        const PlanningProblem problem = api::planning_problem(mission);
+        const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
+        PlanOptions options;
+        options.solver = solver;
+        options.lambda_per_s = lambda_per_s.value_or(mission.planning.lambda_per_s);
+        options.nlp.max_iterations = nlp_iterations;
+        options.nlp.time_limit_s = time_limit_s;
+        RiskBudget budget;
+        budget.per_h = budget_per_h;
+        budget.per_mission = budget_per_mission;
+        if (!lambda_per_s && !budget.per_h && !budget.per_mission) {
+          budget.per_h = mission.planning.risk_budget_per_h;
+          budget.per_mission = mission.planning.risk_budget_per_mission;
+        }
+        const bool with_budget = budget.per_h || budget.per_mission;
+        PlanAnswer answer{with_budget ? pipeline.plan_within_budget(budget, options).plan
+                                      : pipeline.plan(options),
+                          method, solver, mission};
+        if (answer.result.status == PlanStatus::planned ||
+            answer.result.status == PlanStatus::over_budget)
+          answer.planned_mission.trajectories.insert(
+              answer.planned_mission.trajectories.begin(),
+              NamedTrajectory{"planned", answer.result.trajectory, "primitives", {}, {}});
+        return answer;
+      },
+      py::arg("mission"), py::arg("method") = "dla", py::arg("solver") = "nlopt", py::kw_only(),
+      py::arg("lambda_per_s") = py::none(), py::arg("risk_budget_per_h") = py::none(),
+      py::arg("risk_budget_per_mission") = py::none(), py::arg("nlp_iterations") = 100,
+      py::arg("time_limit_s") = py::none(), py::arg("seed") = py::none(), py::arg("threads") = 0,
+      doc.c_str());
+}
+
+}  // namespace riskplan::python

@@ -1,0 +1,73 @@
+"""riskplan.evaluate (python/src/evaluate_bindings.cpp): results equal mission-planner evaluate
+--json bit for bit, per trajectory and per primitive, for every method."""
+
+import numpy as np
+import pytest
+
+import riskplan
+
+COASTAL = "missions/examples/coastal_town.yaml"
+
+# Options that keep the SIF's Monte Carlo table small enough for a test (the same for both sides).
+SMALL_SIF = {"samples": 200}
+
+
+def cli_args(method, options):
+    args = ["evaluate", COASTAL, "--method", method, "--threads", "1", "--no-cache"]
+    if "samples" in options:
+        args += ["--samples", options["samples"]]
+    if "fall" in options:
+        args += ["--fall", options["fall"]]
+    return args
+
+
+@pytest.mark.parametrize("method,options", [("dla", {}), ("dla", {"fall": "ballistic"}),
+                                            ("sif", SMALL_SIF), ("pof", {}), ("map", {})])
+def test_results_equal_the_cli_json_bit_for_bit(coastal_town, cli, method, options):
+    expected = cli(*cli_args(method, options))["trajectories"]
+    results = riskplan.evaluate(coastal_town, method=method, threads=1, **options)
+    assert [r.name for r in results] == [t["name"] for t in expected]
+    for r, t in zip(results, expected):
+        assert r.method == method
+        assert r.fatalities_per_mission == t["fatalities_per_mission"]
+        assert r.fatalities_per_flight_hour == t["fatalities_per_flight_hour"]
+        assert r.duration_s == t["duration_s"]
+        assert r.lost_mass == t["lost_mass"]
+        assert r.lost_mass_worst == t["lost_mass_worst"]
+        per_mission = [p["fatalities_per_mission"] for p in t["primitives"]]
+        assert isinstance(r.primitive_fatalities_per_mission, np.ndarray)
+        assert r.primitive_fatalities_per_mission.tolist() == per_mission
+        assert r.primitive_fatalities_per_flight_hour.tolist() == [
+            p["fatalities_per_flight_hour"] for p in t["primitives"]]
+        assert r.events_per_flight_hour == t.get("events", {})
+
+
+def test_thread_count_does_not_change_the_result(coastal_town):
+    one = riskplan.evaluate(coastal_town, method="pof", threads=1)
+    two = riskplan.evaluate(coastal_town, method="pof", threads=2)
+    assert [r.fatalities_per_mission for r in one] == [r.fatalities_per_mission for r in two]
+
+
+def test_one_trajectory_by_name_and_the_primitives_sum_to_the_total(coastal_town):
+    (r,) = riskplan.evaluate(coastal_town, method="dla", trajectory="C")
+    assert r.name == "C"
+    assert r.primitive_fatalities_per_mission.sum() == pytest.approx(r.fatalities_per_mission,
+                                                                     rel=1e-12)  # summation order
+    assert "C" in repr(r) and "dla" in repr(r)
+
+
+def test_unknown_trajectory_names_the_ones_there_are(coastal_town):
+    with pytest.raises(riskplan.InputError) as caught:
+        riskplan.evaluate(coastal_town, trajectory="Z")
+    assert "no trajectory named 'Z'" in str(caught.value)
+    assert "A, B, C" in str(caught.value)
+
+
+def test_unknown_method_and_option_are_refused(coastal_town):
+    with pytest.raises(riskplan.InputError) as caught:
+        riskplan.evaluate(coastal_town, method="magic")
+    assert "magic" in str(caught.value) and "dla" in str(caught.value)
+    with pytest.raises(TypeError):
+        riskplan.evaluate(coastal_town, method="dla", not_an_option=1)
+    with pytest.raises(riskplan.InputError):
+        riskplan.evaluate(coastal_town, method="dla", fall="sideways")

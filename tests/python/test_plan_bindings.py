@@ -1,0 +1,44 @@
+"""riskplan.plan (python/src/plan_bindings.cpp): the route equals mission-planner plan --json's,
+with the CLI's defaults."""
+
+import pytest
+
+import riskplan
+
+
+@pytest.mark.parametrize("solver", ["nlopt", "none"])
+def test_planned_route_equals_the_cli(coastal_town, cli, solver):
+    expected = cli("plan", "missions/examples/coastal_town.yaml", "--solver", solver,
+                   "--threads", "1")
+    p = riskplan.plan(coastal_town, solver=solver, threads=1)
+    assert p.status == expected["status"] == "planned"
+    planned = expected["planned"]
+    assert p.fatalities_per_mission == planned["fatalities_per_mission"]
+    assert p.fatalities_per_flight_hour == planned["fatalities_per_flight_hour"]
+    assert p.duration_s == planned["duration_s"]
+    assert p.feasible == planned["feasible"]
+    rows = [[q["airspeed_mps"], q["climb_rate_mps"], q["turn_rate_radps"], q["duration_s"]]
+            for q in planned["primitives"]]
+    assert p.primitives.tolist() == rows
+    assert p.lattice["expanded"] == expected["lattice"]["expanded"]
+    assert p.nlp["status"] == expected["nlp"]["status"]
+
+
+def test_planned_mission_holds_the_route_and_scores_the_same(coastal_town):
+    p = riskplan.plan(coastal_town, solver="none")
+    assert p.mission.trajectory_names[0] == "planned"
+    (r,) = riskplan.evaluate(p.mission, trajectory="planned")
+    assert r.fatalities_per_mission == p.fatalities_per_mission
+    assert "planned" in repr(p)
+
+
+def test_mission_without_goal_and_conflicting_options_are_refused(coastal_town):
+    with pytest.raises(riskplan.InputError):
+        riskplan.plan(coastal_town, lambda_per_s=0.0, risk_budget_per_h=1e-4)
+    import numpy as np
+    m = riskplan.build_mission("nogoal", reference=(40.0, 18.0, 0.0), vehicle="Talon",
+                               population_ppm2=np.full((10, 10), 1e-3), cell_m=10.0,
+                               north_m=100.0, west_m=0.0, start=(50.0, 50.0, -50.0, 0.0))
+    with pytest.raises(riskplan.InputError) as caught:
+        riskplan.plan(m)
+    assert "goal" in str(caught.value)
