@@ -37,3 +37,9 @@ target_sources(riskplan_risk PRIVATE
   src/risk_map.cpp
   src/map_evaluator.cpp)
 target_link_libraries(riskplan_risk PRIVATE PkgConfig::FFTW3)
+
+# The batched ballistic descent vectorises only without errno from sqrt and with speculated
+# arithmetic on unused lanes; neither changes a result (the tests compare bit for bit with the
+# scalar model).
+set_source_files_properties(src/ballistic_batch.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -3,6 +3,8 @@
 
 #include <pybind11/stl.h>
 
+#include <chrono>
+
 #include "bindings.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/ballistic_batch.hpp"
@@ -76,9 +78,12 @@ void bind_descent(py::module_& m) {
           out.impact_vy_mps = ivy->mutable_data();
         }
         std::size_t integrated = 0;
+        double seconds = 0.0;
         {
           py::gil_scoped_release release;
+          const auto t0 = std::chrono::steady_clock::now();
           integrated = ballistic_descent_batch(in, out);
+          seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
         py::dict d;
         d["distance_m"] = distance;
@@ -89,6 +94,7 @@ void bind_descent(py::module_& m) {
           d["impact_vy_mps"] = *ivy;
         }
         d["integrated"] = integrated;
+        d["seconds"] = seconds;
         return d;
       },
       py::arg("mass_kg"), py::arg("frontal_area_m2"), py::arg("drag_coef"), py::arg("altitude_m"),
@@ -102,7 +108,8 @@ void bind_descent(py::module_& m) {
       "vy_mps [m/s] (vertical, down positive), air_density_kgpm3 > 0, gravity_mps2 > 0. "
       "Returns a dict of arrays of the broadcast shape: distance_m [m], time_s [s], "
       "impact_speed_mps [m/s] (and impact_vx_mps, impact_vy_mps with velocities=True), plus "
-      "`integrated`, the number of samples off the table. InputError names the quantity, index "
+      "`integrated`, the number of samples off the table, and `seconds`, the wall time of the C++ "
+      "batch (for overhead measurements). InputError names the quantity, index "
       "and value for an input outside its domain. Releases the GIL.");
 }
 

@@ -30,3 +30,8 @@ target_link_libraries(nlp_bench PRIVATE riskplan_build_flags riskplan::optimizer
 # (issue 14).
 add_executable(plan_bench plan_bench.cpp)
 target_link_libraries(plan_bench PRIVATE riskplan_build_flags riskplan::api)
+
+# Batched ballistic descent against the scalar model (issue 16); tools/bench/python_descent_bench.py
+# adds the Python call and CasEx when it is importable.
+add_executable(ballistic_batch_bench ballistic_batch_bench.cpp)
+target_link_libraries(ballistic_batch_bench PRIVATE riskplan_build_flags riskplan::risk)
