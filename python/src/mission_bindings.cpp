@@ -338,6 +338,52 @@ void bind_missions(py::module_& m) {
       .def("__repr__", &mission_repr);
 
   m.def(
+      "ground_track",
+      [](const std::vector<double>& start, const Primitives& primitives, double step_m) {
+        const Trajectory t(pose_from(start, "ground_track: start"),
+                           primitives_from(primitives, "ground_track"));
+        const std::vector<Vec2> track = t.ground_track(step_m);
+        py::array_t<double> out({static_cast<py::ssize_t>(track.size()), py::ssize_t{2}});
+        auto a = out.mutable_unchecked<2>();
+        for (std::size_t k = 0; k < track.size(); ++k) {
+          a(k, 0) = track[k].x();
+          a(k, 1) = track[k].y();
+        }
+        return out;
+      },
+      py::arg("start"), py::arg("primitives"), py::arg("step_m") = 5.0,
+      "Ground track (n x 2: north_m, east_m) of primitives (n x 4: airspeed_mps, climb_rate_mps, "
+      "turn_rate_radps, duration_s) flown from start (north_m, east_m, down_m, heading_rad): "
+      "points every step_m [m] and at every primitive end (the exact closed-form kinematics).");
+  m.def(
+      "sample_trajectory",
+      [](const std::vector<double>& start, const Primitives& primitives, double step_s) {
+        const Trajectory t(pose_from(start, "sample_trajectory: start"),
+                           primitives_from(primitives, "sample_trajectory"));
+        const std::vector<State> states = t.sample_by_time(step_s);
+        std::vector<double> time, north, east, down, heading, primitive;
+        for (const State& x : states) {
+          time.push_back(x.time_s);
+          north.push_back(x.position_ned_m.x());
+          east.push_back(x.position_ned_m.y());
+          down.push_back(x.position_ned_m.z());
+          heading.push_back(x.heading_rad);
+          primitive.push_back(static_cast<double>(x.primitive_index));
+        }
+        py::dict d;
+        d["time_s"] = to_numpy(std::move(time));
+        d["north_m"] = to_numpy(std::move(north));
+        d["east_m"] = to_numpy(std::move(east));
+        d["down_m"] = to_numpy(std::move(down));
+        d["heading_rad"] = to_numpy(std::move(heading));
+        d["primitive"] = to_numpy(std::move(primitive));
+        return d;
+      },
+      py::arg("start"), py::arg("primitives"), py::arg("step_s") = 1.0,
+      "States every step_s [s] (and at the end) of primitives flown from start: a dict of numpy "
+      "arrays time_s, north_m, east_m, down_m, heading_rad (clockwise from north) and primitive "
+      "(the index flown).");
+  m.def(
       "load_mission",
       [](const fs::path& file) {
         py::gil_scoped_release release;

@@ -17,3 +17,22 @@ foreach(file ${riskplan_python_tests})
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;RISKPLAN_CLI=$<TARGET_FILE:mission-planner>;PYTHONDONTWRITEBYTECODE=1"
     LABELS python)
 endforeach()
+
+# The examples of examples/python write their figures into <build>/examples/python (CI runs them
+# with the tests); they need matplotlib (python3-matplotlib).
+execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import matplotlib"
+  RESULT_VARIABLE riskplan_matplotlib_missing OUTPUT_QUIET ERROR_QUIET)
+if(riskplan_matplotlib_missing)
+  message(STATUS "riskplan: no matplotlib for ${Python3_EXECUTABLE} (python3-matplotlib): the "
+                 "Python examples are not run as tests")
+  return()
+endif()
+foreach(example risk_vs_altitude risk_map plan)
+  add_test(NAME python_example_${example}
+    COMMAND "${Python3_EXECUTABLE}" "${PROJECT_SOURCE_DIR}/examples/python/${example}.py"
+      "${PROJECT_BINARY_DIR}/examples/python"
+    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+  set_tests_properties(python_example_${example} PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1;MPLCONFIGDIR=${PROJECT_BINARY_DIR}/examples/mplconfig"
+    LABELS python)
+endforeach()

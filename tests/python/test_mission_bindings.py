@@ -88,3 +88,20 @@ def test_saved_mission_loads_again_with_the_same_risk(coastal_town, tmp_path):
 def test_save_refuses_to_overwrite_an_input(coastal_town):
     with pytest.raises(riskplan.InputError):
         riskplan.save_mission(coastal_town, coastal_town.file)
+
+
+def test_ground_track_and_samples_follow_the_closed_form(coastal_town):
+    t = coastal_town.trajectory("A")
+    track = riskplan.ground_track(t["start"], t["primitives"], step_m=10.0)
+    assert track.shape[1] == 2
+    steps = np.hypot(*np.diff(track, axis=0).T)
+    assert steps.sum() == pytest.approx(t["length_m"], rel=1e-3)  # chords of the arcs: shorter
+    states = riskplan.sample_trajectory(t["start"], t["primitives"], step_s=1.0)
+    assert states["time_s"][-1] == pytest.approx(t["duration_s"], abs=1e-9)
+    assert states["north_m"][0] == t["start"][0] and states["east_m"][0] == t["start"][1]
+    # A straight first primitive: 1 s covers airspeed x cos(gamma) metres.
+    v, climb = t["primitives"][0, 0], t["primitives"][0, 1]
+    moved = np.hypot(states["north_m"][1] - states["north_m"][0],
+                     states["east_m"][1] - states["east_m"][0])
+    if t["primitives"][0, 2] == 0.0:
+        assert moved == pytest.approx(np.sqrt(v * v - climb * climb), rel=1e-9)
