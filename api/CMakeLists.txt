@@ -5,5 +5,6 @@ riskplan_add_module(api
     src/mission_builder.cpp
     src/evaluate.cpp
     src/plan.cpp
+    src/study.cpp
   PUBLIC_DEPS riskplan::missions riskplan::optimizer riskplan::risk riskplan::primitives
     riskplan::core)

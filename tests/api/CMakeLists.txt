@@ -5,4 +5,5 @@ riskplan_add_test(api_tests
     evaluate_test.cpp
     mission_builder_test.cpp
     plan_test.cpp
+    study_test.cpp
   DEPS riskplan::api)

@@ -50,3 +50,43 @@ def test_bad_vary_is_refused_with_the_cli_message(coastal_town):
     assert "unknown parameter 'height'" in str(caught.value)
     with pytest.raises(riskplan.InputError):
         riskplan.study(coastal_town, {"altitude_m": [-5.0]})
+
+
+def test_progress_counts_up_and_an_exception_from_it_stops_the_study(coastal_town):
+    seen = []
+    riskplan.study(coastal_town, {"altitude_m": [30.0, 60.0, 90.0]}, vehicles=["Talon", "Disco"],
+                   trajectory="A", dataframe=False, progress=lambda d, t: seen.append((d, t)))
+    assert seen[-1] == (6, 6)
+    assert [d for d, _ in seen] == sorted(d for d, _ in seen)
+
+    calls = []
+
+    def interrupt(done, total):
+        calls.append(done)
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        riskplan.study(coastal_town, {"altitude_m": [30.0, 60.0, 90.0]}, trajectory="A",
+                       progress=interrupt)
+    assert len(calls) == 1  # no progress after the interrupt
+
+
+def test_ctrl_c_during_a_long_study_stops_it_early(coastal_town):
+    import _thread
+    import threading
+
+    seen = []
+    timer = threading.Timer(0.05, _thread.interrupt_main)  # what Ctrl-C does
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            riskplan.study(coastal_town, {"altitude_m": np.arange(30.0, 120.0, 1.0)},
+                           vehicles=riskplan.vehicle_names(), methods=["dla", "pof"], threads=1,
+                           dataframe=False, progress=lambda d, t: seen.append((d, t)))
+    finally:
+        timer.cancel()
+    total = 90 * len(riskplan.vehicle_names())
+    assert not seen or seen[-1][0] < total  # stopped before the end
+    # The module is usable again afterwards.
+    assert len(riskplan.study(coastal_town, {"altitude_m": [50.0]}, trajectory="A",
+                              dataframe=False)["event"]) > 0
