@@ -1,4 +1,5 @@
-# python: the pybind11 module `riskplan` over api/ and the batched descent models of risk/
+# python: the pybind11 module `riskplan` over api/, the exports of tools/exchange and the batched
+# descent models of risk/
 # (python/README.md). Built into <build>/python, so PYTHONPATH=build/python finds it; installed
 # by `cmake --install` into RISKPLAN_PYTHON_INSTALL_DIR.
 pybind11_add_module(riskplan_python MODULE
@@ -10,8 +11,9 @@ pybind11_add_module(riskplan_python MODULE
   src/map_bindings.cpp
   src/plan_bindings.cpp
   src/study_bindings.cpp
-  src/descent_bindings.cpp)
-target_link_libraries(riskplan_python PRIVATE riskplan_build_flags riskplan::api riskplan::missions
+  src/descent_bindings.cpp
+  src/export_bindings.cpp)
+target_link_libraries(riskplan_python PRIVATE riskplan_build_flags riskplan::api riskplan::exchange riskplan::missions
   riskplan::optimizer riskplan::risk riskplan::primitives riskplan::core)
 set_target_properties(riskplan_python PROPERTIES
   OUTPUT_NAME riskplan

@@ -22,6 +22,11 @@ namespace {
 
 constexpr std::size_t kMaxValuesPerParameter = 1000;
 
+// How messages name the mission: its file, as the CLI does, or its name when built in code.
+std::string where(const Mission& m) {
+  return m.file.empty() ? "mission '" + m.name + "'" : m.file.string();
+}
+
 double parse_value(const std::string& text, const std::string& whole) {
   std::size_t used = 0;
   double v = 0.0;
@@ -106,9 +111,9 @@ std::vector<const NamedTrajectory*> chosen_trajectories(const Mission& m,
       out.push_back(&t);
   for (const std::string& n : names)
     if (!m.find_trajectory(n))
-      throw InputError(m.file.string() + ": --trajectory: no trajectory named '" + n + "'");
+      throw InputError(where(m) + ": --trajectory: no trajectory named '" + n + "'");
   if (out.empty())
-    throw InputError(m.file.string() + ": the mission has no named trajectories to study");
+    throw InputError(where(m) + ": the mission has no named trajectories to study");
   return out;
 }
 

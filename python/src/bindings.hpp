@@ -31,6 +31,7 @@ void bind_maps(py::module_& m);
 void bind_plan(py::module_& m);
 void bind_study(py::module_& m);
 void bind_descent(py::module_& m);
+void bind_exports(py::module_& m);
 
 /// A number with 4 significant digits, for __repr__ ("6.661e-05").
 std::string short_number(double value);

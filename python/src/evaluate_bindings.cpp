@@ -13,6 +13,11 @@
 namespace riskplan::python {
 namespace {
 
+// How messages name the mission: its file, as the CLI does, or its name when built in code.
+std::string where(const Mission& m) {
+  return m.file.empty() ? "mission '" + m.name + "'" : m.file.string();
+}
+
 // The trajectories to evaluate: all (None), one name or a list, as evaluate --trajectory picks
 // them (same messages).
 std::vector<const NamedTrajectory*> selected(const Mission& m, const py::object& which) {
@@ -26,7 +31,7 @@ std::vector<const NamedTrajectory*> selected(const Mission& m, const py::object&
     for (const NamedTrajectory& t : m.trajectories)
       out.push_back(&t);
     if (out.empty())
-      throw InputError(m.file.string() + ": the mission has no named trajectories to evaluate");
+      throw InputError(where(m) + ": the mission has no named trajectories to evaluate");
     return out;
   }
   for (const std::string& name : names) {
@@ -35,7 +40,7 @@ std::vector<const NamedTrajectory*> selected(const Mission& m, const py::object&
       std::string all;
       for (const NamedTrajectory& n : m.trajectories)
         all += (all.empty() ? "" : ", ") + n.name;
-      throw InputError(m.file.string() + ": no trajectory named '" + name +
+      throw InputError(where(m) + ": no trajectory named '" + name +
                        "' (the mission has: " + (all.empty() ? std::string("none") : all) + ")");
     }
     out.push_back(t);

@@ -65,4 +65,5 @@ PYBIND11_MODULE(riskplan, m) {
   rp::bind_plan(m);
   rp::bind_study(m);
   rp::bind_descent(m);
+  rp::bind_exports(m);
 }

@@ -39,3 +39,19 @@ def riskplan_examples():
     import pathlib
 
     return pathlib.Path(__file__).resolve().parents[2] / "missions" / "examples"
+
+
+def test_messages_are_the_cli_messages(tmp_path):
+    import os
+    import subprocess
+
+    path = os.environ.get("RISKPLAN_CLI")
+    if not path:
+        pytest.skip("RISKPLAN_CLI is not set; CTest sets it")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("format: riskplan-mission/1\nname: x\n")
+    with pytest.raises(riskplan.Error) as caught:
+        riskplan.load_mission(str(bad))
+    done = subprocess.run([path, "evaluate", str(bad)], capture_output=True, text=True)
+    assert done.returncode == 2
+    assert str(caught.value) in done.stderr
