@@ -48,8 +48,17 @@ Grid<double> grid_from_numpy(
     const py::array_t<double, py::array::c_style | py::array::forcecast>& a,
     const GridGeometry& geometry, const std::string& what);
 
+/// A trajectory's primitives as an n x 4 array: airspeed_mps, climb_rate_mps, turn_rate_radps,
+/// duration_s.
+py::array_t<double> primitives_array(const Trajectory& t);
+
+/// A pose as (north_m, east_m, down_m, heading_rad clockwise from north).
+py::tuple pose_tuple(const Pose& p);
+
 /// The GDAL geotransform of a grid in the mission frame: (west_m, cell_m, 0, north_m, 0, -cell_m).
 py::tuple geotransform(const GridGeometry& g);
+
+class Tracker;  // interruptible.hpp
 
 /// The evaluator flags of mission-planner (evaluator_setup.hpp), as keyword arguments.
 struct EvaluatorSettings {
@@ -66,6 +75,8 @@ struct EvaluatorSettings {
   bool keep_cells = false;
   std::optional<std::uint64_t> seed;
   unsigned threads = 0;  ///< 0: one per core (as --threads 0)
+  /// Progress of the risk map ("map") is reported here, which may stop it; none: not reported.
+  Tracker* tracker = nullptr;
 };
 
 /// Reads the evaluator keyword arguments (fall, failure_rate, sheltering, sigma_h, sigma_v,

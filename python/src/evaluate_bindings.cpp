@@ -6,9 +6,11 @@
 #include <algorithm>
 
 #include "bindings.hpp"
+#include "interruptible.hpp"
 #include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/risk/path_pof.hpp"
 
 namespace riskplan::python {
 namespace {
@@ -141,28 +143,49 @@ void bind_evaluate(py::module_& m) {
                               "list), in mission order, by the DLA or SIF corridor of 000, the "
                               "path POF of 004 or the risk map of 001 (the same numbers as "
                               "mission-planner evaluate). Raises InputError as the CLI does. "
-                              "The GIL is released while it computes.\n\n") +
+                              "The GIL is released while it computes; progress(done, total) is "
+                              "called as work items finish (pof: kernels and path samples; "
+                              "map: event maps; corridors: trajectories), and Ctrl-C "
+                              "(KeyboardInterrupt) stops it at the next item.\n\n") +
                           kEvaluatorKwargsDoc;
   m.def(
       "evaluate",
       [](const Mission& mission, const std::string& method, const py::object& trajectory,
-         std::optional<std::uint64_t> seed, unsigned threads, const py::kwargs& kwargs) {
+         std::optional<std::uint64_t> seed, unsigned threads, const py::object& progress,
+         const py::kwargs& kwargs) {
         EvaluatorSettings s;
         s.method = method;
         s.seed = seed;
         s.threads = threads;
         read_evaluator_kwargs(kwargs, s);
         const auto chosen = selected(mission, trajectory);
-        std::vector<api::TrajectoryRisk> out;
-        py::gil_scoped_release release;
-        const RiskScene scene = scene_for(mission, s);
-        const auto evaluator = make_evaluator(s, mission, scene);
-        for (const NamedTrajectory* t : chosen)
-          out.push_back({t->name, evaluator->evaluate(t->trajectory, scene)});
-        return out;
+        return run_interruptible(
+            [&](Tracker& tracker) {
+              s.tracker = &tracker;
+              const RiskScene scene = scene_for(mission, s);
+              const auto evaluator = make_evaluator(s, mission, scene);
+              std::vector<api::TrajectoryRisk> out;
+              for (std::size_t k = 0; k < chosen.size(); ++k) {
+                const NamedTrajectory& t = *chosen[k];
+                if (const auto* pof = dynamic_cast<const PathPofEvaluator*>(evaluator.get())) {
+                  // As evaluate_command.cpp: the detailed evaluation, whose progress is shown.
+                  const PofProgress report = [&](std::size_t done, std::size_t total) {
+                    tracker.advance(done, total);
+                  };
+                  out.push_back(
+                      {t.name, pof->evaluate_detailed(t.trajectory, scene, report).result});
+                } else {
+                  out.push_back({t.name, evaluator->evaluate(t.trajectory, scene)});
+                  tracker.advance(k + 1, chosen.size());
+                }
+              }
+              return out;
+            },
+            progress);
       },
       py::arg("mission"), py::arg("method") = "dla", py::arg("trajectory") = py::none(),
-      py::kw_only(), py::arg("seed") = py::none(), py::arg("threads") = 0, doc.c_str());
+      py::kw_only(), py::arg("seed") = py::none(), py::arg("threads") = 0,
+      py::arg("progress") = py::none(), doc.c_str());
 }
 
 }  // namespace riskplan::python

@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "bindings.hpp"
+#include "interruptible.hpp"
 #include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/dla_corridor.hpp"

@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "interruptible.hpp"
 #include "riskplan/core/format.hpp"
 #include "riskplan/risk/impact_kernel.hpp"
 
@@ -113,19 +114,29 @@ void bind_maps(py::module_& m) {
 
   m.def(
       "risk_map",
-      [](const Mission& mission, std::optional<double> cell_m, unsigned threads) {
+      [](const Mission& mission, std::optional<double> cell_m, unsigned threads,
+         const py::object& progress) {
         EvaluatorSettings s;
         s.threads = threads;
-        py::gil_scoped_release release;
-        const RiskMapOptions options = risk_map_options(mission, cell_m, thread_count(s));
-        return MapResult{compute_risk_map(mission.layers, mission.vehicle, mission.wind,
-                                          mission.failure_rates, options),
-                         mission.frame.crs_wkt()};
+        return run_interruptible(
+            [&](Tracker& tracker) {
+              const RiskMapOptions options = risk_map_options(mission, cell_m, thread_count(s));
+              const RiskMapProgress report = [&](std::size_t done, std::size_t total) {
+                tracker.advance(done, total);
+              };
+              return MapResult{compute_risk_map(mission.layers, mission.vehicle, mission.wind,
+                                                mission.failure_rates, options, report),
+                               mission.frame.crs_wkt()};
+            },
+            progress);
       },
       py::arg("mission"), py::kw_only(), py::arg("cell_m") = py::none(), py::arg("threads") = 0,
+      py::arg("progress") = py::none(),
       "The risk map of 001 for the mission's vehicle, wind, rates and layers, at its risk_map "
       "settings (cell_m [m] overrides the cell, as map --cell-m). threads=0: one per core (the "
-      "result does not depend on it). Releases the GIL.");
+      "result does not depend on it). Releases the GIL; progress(done, total) is called as the "
+      "four event maps finish, and Ctrl-C (KeyboardInterrupt) stops it after the events in "
+      "flight.");
 }
 
 }  // namespace riskplan::python

@@ -81,11 +81,6 @@ py::dict vehicle_dict(const Vehicle& v) {
   return d;
 }
 
-py::tuple pose_tuple(const Pose& p) {
-  return py::make_tuple(p.position_ned_m.x(), p.position_ned_m.y(), p.position_ned_m.z(),
-                        p.heading_rad);
-}
-
 Pose pose_from(const std::vector<double>& v, const std::string& what) {
   if (v.size() != 4)
     throw InputError(what + ": give (north_m, east_m, down_m, heading_rad), got " +
@@ -96,20 +91,6 @@ Pose pose_from(const std::vector<double>& v, const std::string& what) {
   p.position_ned_m = Vec3(v[0], v[1], v[2]);
   p.heading_rad = v[3];
   return p;
-}
-
-// Primitives as an n x 4 array: airspeed_mps, climb_rate_mps, turn_rate_radps, duration_s.
-py::array_t<double> primitives_array(const Trajectory& t) {
-  py::array_t<double> out({static_cast<py::ssize_t>(t.size()), py::ssize_t{4}});
-  auto a = out.mutable_unchecked<2>();
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const Primitive& p = t.primitives()[k];
-    a(k, 0) = p.airspeed_mps;
-    a(k, 1) = p.climb_rate_mps;
-    a(k, 2) = p.turn_rate_radps;
-    a(k, 3) = p.duration_s;
-  }
-  return out;
 }
 
 std::vector<Primitive> primitives_from(const Primitives& a, const std::string& what) {

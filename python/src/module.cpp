@@ -44,6 +44,24 @@ Grid<double> grid_from_numpy(
   return Grid<double>(geometry, std::vector<double>(a.data(), a.data() + a.size()));
 }
 
+py::array_t<double> primitives_array(const Trajectory& t) {
+  py::array_t<double> out({static_cast<py::ssize_t>(t.size()), py::ssize_t{4}});
+  auto a = out.mutable_unchecked<2>();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const Primitive& p = t.primitives()[k];
+    a(k, 0) = p.airspeed_mps;
+    a(k, 1) = p.climb_rate_mps;
+    a(k, 2) = p.turn_rate_radps;
+    a(k, 3) = p.duration_s;
+  }
+  return out;
+}
+
+py::tuple pose_tuple(const Pose& p) {
+  return py::make_tuple(p.position_ned_m.x(), p.position_ned_m.y(), p.position_ned_m.z(),
+                        p.heading_rad);
+}
+
 py::tuple geotransform(const GridGeometry& g) {
   return py::make_tuple(g.west_m, g.cell_m, 0.0, g.north_m, 0.0, -g.cell_m);
 }

@@ -20,19 +20,6 @@ struct PlanAnswer {
   Mission planned_mission;  ///< the mission with the route inserted first as "planned"
 };
 
-py::array_t<double> primitives_array(const Trajectory& t) {
-  py::array_t<double> out({static_cast<py::ssize_t>(t.size()), py::ssize_t{4}});
-  auto a = out.mutable_unchecked<2>();
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const Primitive& p = t.primitives()[k];
-    a(k, 0) = p.airspeed_mps;
-    a(k, 1) = p.climb_rate_mps;
-    a(k, 2) = p.turn_rate_radps;
-    a(k, 3) = p.duration_s;
-  }
-  return out;
-}
-
 }  // namespace
 
 void bind_plan(py::module_& m) {
@@ -56,12 +43,8 @@ void bind_plan(py::module_& m) {
       .def_property_readonly(
           "primitives", [](const PlanAnswer& a) { return primitives_array(a.result.trajectory); },
           "n x 4 array: airspeed_mps, climb_rate_mps, turn_rate_radps, duration_s")
-      .def_property_readonly("start",
-                             [](const PlanAnswer& a) {
-                               const Pose p = a.result.trajectory.start();
-                               return py::make_tuple(p.position_ned_m.x(), p.position_ned_m.y(),
-                                                     p.position_ned_m.z(), p.heading_rad);
-                             })
+      .def_property_readonly(
+          "start", [](const PlanAnswer& a) { return pose_tuple(a.result.trajectory.start()); })
       .def_property_readonly("duration_s",
                              [](const PlanAnswer& a) { return a.result.trajectory.duration_s(); })
       .def_property_readonly("length_m",

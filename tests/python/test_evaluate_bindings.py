@@ -71,3 +71,35 @@ def test_unknown_method_and_option_are_refused(coastal_town):
         riskplan.evaluate(coastal_town, method="dla", not_an_option=1)
     with pytest.raises(riskplan.InputError):
         riskplan.evaluate(coastal_town, method="dla", fall="sideways")
+
+
+def test_progress_reaches_the_total_and_results_are_unchanged(coastal_town):
+    seen = []
+    with_progress = riskplan.evaluate(coastal_town, method="pof", trajectory="A", threads=1,
+                                      progress=lambda d, t: seen.append((d, t)))
+    plain = riskplan.evaluate(coastal_town, method="pof", trajectory="A", threads=1)
+    assert with_progress[0].fatalities_per_mission == plain[0].fatalities_per_mission
+    assert seen and seen[-1][0] == seen[-1][1]
+    assert all(d <= t for d, t in seen)
+
+
+def test_ctrl_c_stops_a_long_evaluation(coastal_town):
+    import _thread
+    import threading
+
+    # 004's 180 km flight: about 0.5 s of POF on one thread, far longer than the timer.
+    long_flight = riskplan.load_mission("missions/examples/kolding_aalborg.yaml")
+    seen = []
+    timer = threading.Timer(0.1, _thread.interrupt_main)  # what Ctrl-C does
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            riskplan.evaluate(long_flight, method="pof", threads=1,
+                              progress=lambda d, t: seen.append((d, t)))
+    finally:
+        timer.cancel()
+    # Stopped inside the call: had it run to the end, its last report would be (total, total).
+    assert not seen or seen[-1][0] < seen[-1][1]
+    # Usable again afterwards, with the same numbers.
+    (r,) = riskplan.evaluate(coastal_town, method="dla", trajectory="A")
+    assert r.fatalities_per_mission > 0

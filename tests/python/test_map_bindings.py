@@ -33,3 +33,10 @@ def test_map_arrays_are_georeferenced_and_blocked_cells_are_minus_one(coastal_to
     west, east, south, north = rm.extent
     assert east - west == rm.cell_m * final.shape[1]
     assert north - south == rm.cell_m * final.shape[0]
+
+
+def test_map_progress_counts_the_four_event_maps(coastal_town):
+    seen = []
+    rm = riskplan.risk_map(coastal_town, threads=1, progress=lambda d, t: seen.append((d, t)))
+    assert seen[-1] == (4, 4)
+    assert rm.final_per_h.shape == coastal_town.population_ppm2.shape
