@@ -127,6 +127,31 @@ void bind_evaluate(py::module_& m) {
             return per_primitive(t.result, [](const PrimitiveRisk& p) { return p.lost_mass; });
           },
           "numpy array: lost mass of each primitive")
+      .def_property_readonly(
+          "cells",
+          [](const api::TrajectoryRisk& t) {
+            std::vector<double> primitive, row, col, risk;
+            for (const PrimitiveRisk& p : t.result.primitives) {
+              for (const CellContribution& c : p.cells) {
+                primitive.push_back(static_cast<double>(p.index));
+                row.push_back(static_cast<double>(c.cell.row));
+                col.push_back(static_cast<double>(c.cell.col));
+                risk.push_back(c.fatalities_per_mission);
+              }
+            }
+            const auto as_int = [](std::vector<double> v) {
+              return to_numpy(std::move(v)).attr("astype")("int64");
+            };
+            py::dict d;
+            d["primitive"] = as_int(std::move(primitive));
+            d["row"] = as_int(std::move(row));
+            d["col"] = as_int(std::move(col));
+            d["fatalities_per_mission"] = to_numpy(std::move(risk));
+            return d;
+          },
+          "Where the risk comes from: a dict of numpy arrays primitive, row, col (cells of the "
+          "mission's layers; the POF's own population grid) and fatalities_per_mission, one entry "
+          "per (primitive, cell). Filled by dla and sif; empty for pof and map.")
       .def("__repr__", [](const api::TrajectoryRisk& t) {
         return "<riskplan.RiskResult trajectory '" + t.trajectory + "' (" + t.result.method +
                "): " + short_number(t.result.fatalities_per_flight_hour) +

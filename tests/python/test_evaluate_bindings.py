@@ -103,3 +103,16 @@ def test_ctrl_c_stops_a_long_evaluation(coastal_town):
     # Usable again afterwards, with the same numbers.
     (r,) = riskplan.evaluate(coastal_town, method="dla", trajectory="A")
     assert r.fatalities_per_mission > 0
+
+
+def test_cells_add_up_to_each_primitive(coastal_town):
+    (r,) = riskplan.evaluate(coastal_town, method="dla", trajectory="C")
+    cells = r.cells
+    assert len(cells["row"]) > 0
+    rows, cols = coastal_town.population_ppm2.shape
+    assert cells["row"].min() >= 0 and cells["row"].max() < rows
+    assert cells["col"].min() >= 0 and cells["col"].max() < cols
+    per_primitive = np.bincount(cells["primitive"], weights=cells["fatalities_per_mission"],
+                                minlength=len(r.primitive_fatalities_per_mission))
+    # The cells split each primitive's risk (summation order only).
+    np.testing.assert_allclose(per_primitive, r.primitive_fatalities_per_mission, rtol=1e-9)
