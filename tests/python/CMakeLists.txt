@@ -18,6 +18,14 @@ foreach(file ${riskplan_python_tests})
     LABELS python)
 endforeach()
 
+# The module as `cmake --install` lays it out, imported from outside both trees.
+add_test(NAME python_installed_module_imports_and_evaluates
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install -DINSTALL_DIR=${RISKPLAN_PYTHON_INSTALL_DIR}
+    -DPYTHON=${Python3_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/install_module_test.cmake)
+set_tests_properties(python_installed_module_imports_and_evaluates PROPERTIES
+  LABELS "python;install" RUN_SERIAL TRUE)
+
 # The examples of examples/python write their figures into <build>/examples/python (CI runs them
 # with the tests); they need matplotlib (python3-matplotlib).
 execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import matplotlib"
