@@ -16,6 +16,7 @@ namespace riskplan {
 struct DoubleView {
   const double* data = nullptr;
   std::ptrdiff_t stride = 1;  ///< in elements (not bytes)
+  /// Element i (no bounds check: i < the batch count).
   double operator[](std::size_t i) const { return data[static_cast<std::ptrdiff_t>(i) * stride]; }
 };
 
