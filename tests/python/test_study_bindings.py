@@ -90,3 +90,17 @@ def test_ctrl_c_during_a_long_study_stops_it_early(coastal_town):
     # The module is usable again afterwards.
     assert len(riskplan.study(coastal_town, {"altitude_m": [50.0]}, trajectory="A",
                               dataframe=False)["event"]) > 0
+
+
+def test_map_and_wind_study_equals_the_cli_on_other_thread_counts(coastal_town, cli):
+    expected = cli("study", "missions/examples/coastal_town.yaml", "--vary", "altitude_m=40,80",
+                   "--vary", "wind_speed_mps=0,6", "--method", "map,dla", "--trajectory", "B",
+                   "--threads", "2")["rows"]
+    cols = riskplan.study(coastal_town, ["altitude_m=40,80", "wind_speed_mps=0,6"],
+                          methods=["map", "dla"], trajectory="B", threads=1, dataframe=False)
+    assert len(cols["event"]) == len(expected)
+    for i, row in enumerate(expected):
+        assert (cols["method"][i], cols["event"][i]) == (row["method"], row["event"])
+        assert (cols["altitude_m"][i], cols["wind_speed_mps"][i]) == (row["altitude_m"],
+                                                                       row["wind_speed_mps"])
+        assert cols["fatalities_per_mission"][i] == row["fatalities_per_mission"]
