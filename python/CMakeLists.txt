@@ -2,7 +2,9 @@
 # descent models of risk/
 # (python/README.md). Built into <build>/python, so PYTHONPATH=build/python finds it; installed
 # by `cmake --install` into RISKPLAN_PYTHON_INSTALL_DIR.
-pybind11_add_module(riskplan_python MODULE
+# NO_EXTRAS: no link-time optimisation (the libraries it links are not LTO objects, so it only
+# slows the link) and no stripping; hidden visibility stays.
+pybind11_add_module(riskplan_python MODULE NO_EXTRAS
   src/module.cpp
   src/errors.cpp
   src/evaluator_settings.cpp

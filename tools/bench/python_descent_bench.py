@@ -36,14 +36,17 @@ def median(values):
 
 
 def riskplan_rate(x, n, repeats=9):
-    walls, cores = [], []
+    """Descents per CPU second of this thread (the C++ runs on it, the GIL released: the machine is
+    shared, so wall time would count other processes' time slices), and the share of the call's
+    wall time spent outside the C++ batch."""
+    cpus, shares = [], []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        c0, t0 = time.thread_time(), time.perf_counter()
         d = riskplan.ballistic_descent(**x)
-        walls.append(time.perf_counter() - t0)
-        cores.append(d["seconds"])
-    wall = median(walls)
-    return n / wall, 1.0 - median(cores) / wall
+        wall = time.perf_counter() - t0
+        cpus.append(time.thread_time() - c0)
+        shares.append(1.0 - d["seconds"] / wall)
+    return n / median(cpus), median(shares)
 
 
 def casex_rate(x, n, repeats=5):
@@ -79,7 +82,7 @@ def main():
     x = inputs(n)
     rate, overhead = riskplan_rate(x, n)
     line = (f"python_descent_bench: {n} descents: riskplan.ballistic_descent {rate / 1e6:.1f} M/s "
-            f"(Python overhead {100 * overhead:.1f}% of the call)")
+            f"(one core, CPU time, median; Python overhead {100 * overhead:.1f}% of the call)")
     try:
         cx = casex_rate(x, n)
     except Exception as e:  # CasEx's API as this script expects it (1.2) may have moved
