@@ -6,5 +6,6 @@ riskplan_add_module(api
     src/evaluate.cpp
     src/plan.cpp
     src/replan.cpp
+    src/study.cpp
   PUBLIC_DEPS riskplan::missions riskplan::optimizer riskplan::risk riskplan::primitives
     riskplan::core)

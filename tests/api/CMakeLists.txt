@@ -6,4 +6,5 @@ riskplan_add_test(api_tests
     mission_builder_test.cpp
     plan_test.cpp
     replan_test.cpp
+    study_test.cpp
   DEPS riskplan::api)

@@ -34,3 +34,8 @@ target_link_libraries(plan_bench PRIVATE riskplan_build_flags riskplan::api)
 # Re-planning from the midpoint of the city crossing after a new no-fly square (issue 14 part 5).
 add_executable(replan_bench replan_bench.cpp)
 target_link_libraries(replan_bench PRIVATE riskplan_build_flags riskplan::api)
+
+# Batched ballistic descent against the scalar model (issue 16); tools/bench/python_descent_bench.py
+# adds the Python call and CasEx when it is importable.
+add_executable(ballistic_batch_bench ballistic_batch_bench.cpp)
+target_link_libraries(ballistic_batch_bench PRIVATE riskplan_build_flags riskplan::risk)
