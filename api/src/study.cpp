@@ -1,19 +1,15 @@
 #include "riskplan/api/study.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <exception>
-#include <mutex>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/core/parallel.hpp"
 #include "riskplan/missions/mission_check.hpp"
 #include "riskplan/missions/vehicle_catalogue.hpp"
 
@@ -314,72 +310,25 @@ std::vector<StudyRow> run_jobs(const Layout& l, const Progress& progress) {
     for (std::size_t g = 0; g < l.grid_points; ++g)
       jobs.push_back({s, g});
   std::vector<std::vector<StudyRow>> slots(jobs.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex mutex;
-  std::condition_variable changed;
-  std::size_t done = 0;
-  std::exception_ptr failure;
-  auto work = [&] {
-    for (std::size_t i; !stop && (i = next.fetch_add(1)) < jobs.size();) {
-      try {
-        slots[i] = run_job(l, jobs[i].first, jobs[i].second);
-      } catch (...) {  // not a riskplan::Error (those are rows): stop and rethrow on the caller
-        std::lock_guard lock(mutex);
-        if (!failure)
-          failure = std::current_exception();
-        stop = true;
-      }
-      {
-        std::lock_guard lock(mutex);
-        ++done;
-      }
-      changed.notify_all();
-    }
-  };
   // A request to stop before anything started stops it before any job.
   if (progress.cancel_requested && progress.cancel_requested())
     throw Cancelled("study cancelled before it started (0 of " + std::to_string(jobs.size()) +
                     " combinations)");
-  const std::size_t n =
-      std::max<std::size_t>(1, std::min<std::size_t>(l.request->threads, jobs.size()));
-  std::vector<std::thread> pool;
-  for (std::size_t k = 0; k < n; ++k)
-    pool.emplace_back(work);
-  bool cancelled = false;
-  std::exception_ptr hook_failure;
   std::size_t reported = 0;
-  const auto interval = std::chrono::duration<double>(progress.poll_interval_s);
-  while (true) {
-    std::size_t now = 0;
-    {
-      std::unique_lock lock(mutex);
-      changed.wait_for(lock, interval, [&] { return done != reported || done == jobs.size(); });
-      now = done;
-    }
-    if (!cancelled && !hook_failure) {
-      try {
-        if (progress.report && now != reported)
-          progress.report(now, jobs.size());
-        if (progress.cancel_requested && progress.cancel_requested())
-          cancelled = true;
-      } catch (...) {
-        hook_failure = std::current_exception();
-      }
-      if (cancelled || hook_failure)
-        stop = true;
-    }
-    reported = now;
-    if (now == jobs.size() || stop)
-      break;  // the join below waits for the jobs in flight
-  }
-  for (std::thread& t : pool)
-    t.join();
-  if (failure)
-    std::rethrow_exception(failure);
-  if (hook_failure)
-    std::rethrow_exception(hook_failure);
-  if (cancelled)
+  ParallelWatch watch;
+  watch.interval_s = progress.poll_interval_s;
+  watch.poll = [&](std::size_t done, std::size_t total) {
+    if (progress.report && done != reported)
+      progress.report(done, total);
+    reported = done;
+    return !(progress.cancel_requested && progress.cancel_requested());
+  };
+  // A riskplan::Error is a row of its own (run_job); anything else, or what a hook throws,
+  // stops the study and is rethrown here.
+  const bool completed = parallel_for(
+      jobs.size(), l.request->threads,
+      [&](std::size_t i) { slots[i] = run_job(l, jobs[i].first, jobs[i].second); }, watch);
+  if (!completed)
     throw Cancelled("study cancelled after " + std::to_string(reported) + " of " +
                     std::to_string(jobs.size()) + " combinations");
   std::vector<StudyRow> rows;

@@ -20,4 +20,21 @@ unsigned resolve_threads(unsigned threads);
 /// thread count or on timing.
 void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& task);
 
+/// Watching a parallel loop from the calling thread (progress bars, cancellation, callbacks
+/// that must run on the caller, such as Python's).
+struct ParallelWatch {
+  /// Called on the calling thread with the tasks finished so far and n, about every interval_s
+  /// and whenever a task finishes, and once more after the last; false stops the loop (no task
+  /// starts after it; the started ones finish).
+  std::function<bool(std::size_t done, std::size_t total)> poll;
+  double interval_s = 0.1;  ///< [s], > 0
+};
+
+/// parallel_for with every task on worker threads (up to resolve_threads(threads), at least one)
+/// while the calling thread runs watch.poll. Returns false when poll stopped the loop, true when
+/// every task ran. A task's exception is rethrown as by parallel_for; an exception thrown by
+/// poll stops the loop and is rethrown after the tasks in flight finished (a task's first).
+bool parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& task,
+                  const ParallelWatch& watch);
+
 }  // namespace riskplan
