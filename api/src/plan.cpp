@@ -80,6 +80,7 @@ PlanResult plan(const Mission& mission, const PlanRequest& request) {
   options.lambda_per_s = request.lambda_per_s.value_or(mission.planning.lambda_per_s);
   options.nlp.max_iterations = request.nlp_iterations;
   options.warm_start = request.warm_start;
+  options.checkpoint = request.checkpoint;
   std::optional<RiskBudget> budget = request.budget;
   if (!budget && !request.lambda_per_s &&
       (mission.planning.risk_budget_per_h || mission.planning.risk_budget_per_mission))

@@ -300,6 +300,7 @@ struct Visitor : boost::default_astar_visitor {
   Vertex* goal_source;
   LastRelaxed* last;
   const Heuristic* heuristic;
+  const std::function<void()>* checkpoint = nullptr;
   double incumbent = kInf;  // anytime search: cost of the best plan so far
 
   void examine_vertex(Vertex u, const SearchGraph&) const {
@@ -315,6 +316,8 @@ struct Visitor : boost::default_astar_visitor {
     }
     n.expanded = true;
     ++*expanded;
+    if (*checkpoint && *expanded % LatticePlannerOptions::kCheckpointExpansions == 0)
+      (*checkpoint)();
     if (connectors->enabled) {
       if (u == connectors->goal_vertex)
         throw FoundGoal{u};
@@ -920,6 +923,7 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     vis.goal_source = &goal_source;
     vis.last = &last_relaxed;
     vis.heuristic = &h;
+    vis.checkpoint = &options_.checkpoint;
     vis.incumbent = incumbent;
     std::optional<Vertex> reached;
     try {

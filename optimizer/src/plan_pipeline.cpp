@@ -203,6 +203,7 @@ PlanResult PlanPipeline::lattice_route(double lambda_per_s, const PlanOptions& o
   LatticePlannerOptions lo;
   lo.lambda_per_s = lambda_per_s;
   lo.max_expansions = options.max_expansions;
+  lo.checkpoint = options.checkpoint;
   const LatticePlanner planner(*lattice_, *constraints_, *cost_, lo, heuristic_);
   LatticeGoal goal;
   goal.pose = Pose{problem_.goal.position_ned_m, problem_.goal.heading_rad};
@@ -318,6 +319,8 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
   Trajectory current = start;
   double tighten = 1.0;
   for (std::size_t round = 0; round < max_rounds; ++round) {
+    if (options.checkpoint)
+      options.checkpoint();
     po.risk_correction_per_mission.clear();
     po.risk_factor_per_primitive.clear();
     const TrajectoryProblem plain(*field_, scene_, current, problem_.goal, po);

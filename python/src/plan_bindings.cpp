@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "interruptible.hpp"
 #include "riskplan/api/api.hpp"
 #include "riskplan/api/plan.hpp"
 #include "riskplan/core/format.hpp"
@@ -130,33 +131,39 @@ void bind_plan(py::module_& m) {
               "risk_budget_per_mission");
         if (budget_per_h && budget_per_mission)
           throw InputError("plan: give risk_budget_per_h or risk_budget_per_mission, not both");
-        py::gil_scoped_release release;
-        const RiskScene scene = scene_for(mission, s);
-        const auto evaluator = make_evaluator(s, mission, scene);
-        const PlanningProblem problem = api::planning_problem(mission);
-        const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
-        PlanOptions options;
-        options.solver = solver;
-        options.lambda_per_s = lambda_per_s.value_or(mission.planning.lambda_per_s);
-        options.nlp.max_iterations = nlp_iterations;
-        options.nlp.time_limit_s = time_limit_s;
-        RiskBudget budget;
-        budget.per_h = budget_per_h;
-        budget.per_mission = budget_per_mission;
-        if (!lambda_per_s && !budget.per_h && !budget.per_mission) {
-          budget.per_h = mission.planning.risk_budget_per_h;
-          budget.per_mission = mission.planning.risk_budget_per_mission;
-        }
-        const bool with_budget = budget.per_h || budget.per_mission;
-        PlanAnswer answer{with_budget ? pipeline.plan_within_budget(budget, options).plan
-                                      : pipeline.plan(options),
-                          method, solver, mission};
-        if (answer.result.status == PlanStatus::planned ||
-            answer.result.status == PlanStatus::over_budget)
-          answer.planned_mission.trajectories.insert(
-              answer.planned_mission.trajectories.begin(),
-              NamedTrajectory{"planned", answer.result.trajectory, "primitives", {}, {}});
-        return answer;
+        // On a worker thread, so that Ctrl-C stops it: the planner calls the checkpoint every
+        // few thousand lattice expansions and before each NLP round.
+        return run_interruptible(
+            [&](Tracker& tracker) {
+              const RiskScene scene = scene_for(mission, s);
+              const auto evaluator = make_evaluator(s, mission, scene);
+              const PlanningProblem problem = api::planning_problem(mission);
+              const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
+              PlanOptions options;
+              options.solver = solver;
+              options.lambda_per_s = lambda_per_s.value_or(mission.planning.lambda_per_s);
+              options.nlp.max_iterations = nlp_iterations;
+              options.nlp.time_limit_s = time_limit_s;
+              options.checkpoint = [&tracker] { tracker.check(); };
+              RiskBudget budget;
+              budget.per_h = budget_per_h;
+              budget.per_mission = budget_per_mission;
+              if (!lambda_per_s && !budget.per_h && !budget.per_mission) {
+                budget.per_h = mission.planning.risk_budget_per_h;
+                budget.per_mission = mission.planning.risk_budget_per_mission;
+              }
+              const bool with_budget = budget.per_h || budget.per_mission;
+              PlanAnswer answer{with_budget ? pipeline.plan_within_budget(budget, options).plan
+                                            : pipeline.plan(options),
+                                method, solver, mission};
+              if (answer.result.status == PlanStatus::planned ||
+                  answer.result.status == PlanStatus::over_budget)
+                answer.planned_mission.trajectories.insert(
+                    answer.planned_mission.trajectories.begin(),
+                    NamedTrajectory{"planned", answer.result.trajectory, "primitives", {}, {}});
+              return answer;
+            },
+            py::none());
       },
       py::arg("mission"), py::arg("method") = "dla", py::arg("solver") = "nlopt", py::kw_only(),
       py::arg("lambda_per_s") = py::none(), py::arg("risk_budget_per_h") = py::none(),

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "nlp_test_scene.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/dla_corridor.hpp"
@@ -95,6 +97,29 @@ TEST_F(PlanPipelineTest, ParetoSweepIsTheSameForAnyThreadCount) {
     EXPECT_EQ(a[i].exact_fatalities_per_mission, b[i].exact_fatalities_per_mission) << i;
     EXPECT_EQ(a[i].duration_s, b[i].duration_s) << i;
   }
+}
+
+// PlanOptions::checkpoint is called while planning and may stop it by throwing: the exception
+// leaves plan() as it is; a checkpoint that does not throw leaves the route unchanged.
+TEST_F(PlanPipelineTest, ACheckpointThatThrowsStopsPlanningAndOneThatDoesNotChangesNothing) {
+  PlanOptions o;
+  o.solver = "nlopt";
+  o.nlp.max_iterations = 20;  // short; the checkpoint is called before each round
+  const PlanResult plain = pipeline.plan(o);
+  std::size_t calls = 0;
+  o.checkpoint = [&calls] { ++calls; };
+  const PlanResult watched = pipeline.plan(o);
+  EXPECT_GT(calls, 0u);
+  EXPECT_EQ(watched.risk.fatalities_per_mission, plain.risk.fatalities_per_mission);
+  EXPECT_EQ(watched.trajectory.size(), plain.trajectory.size());
+  o.checkpoint = [] { throw std::runtime_error("cancelled by the test"); };
+  EXPECT_THROW((void)pipeline.plan(o), std::runtime_error);
+  // The lattice search calls it too, every kCheckpointExpansions expansions.
+  PlanOptions lattice_only;
+  std::size_t lattice_calls = 0;
+  lattice_only.checkpoint = [&lattice_calls] { ++lattice_calls; };
+  const PlanResult r = pipeline.plan(lattice_only);
+  EXPECT_EQ(lattice_calls, r.lattice.expanded / LatticePlannerOptions::kCheckpointExpansions);
 }
 
 TEST_F(PlanPipelineTest, ARiskBudgetIsMetAndATighterBudgetGivesASlowerRoute) {

@@ -42,3 +42,25 @@ def test_mission_without_goal_and_conflicting_options_are_refused(coastal_town):
     with pytest.raises(riskplan.InputError) as caught:
         riskplan.plan(m)
     assert "goal" in str(caught.value)
+
+
+
+def test_ctrl_c_stops_a_plan_and_the_module_plans_again(coastal_town):
+    # The city crossing's plan with the NLP takes seconds; Ctrl-C 0.3 s in raises
+    # KeyboardInterrupt (the planner stops at its next checkpoint: every 4096 lattice expansions
+    # and before each NLP round, tests/optimizer/plan_pipeline_test.cpp), and the module works
+    # afterwards.
+    import _thread
+    import pathlib
+    import threading
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    city = riskplan.load_mission(str(root / "missions/examples/city_crossing.yaml"))
+    timer = threading.Timer(0.3, _thread.interrupt_main)  # what Ctrl-C does
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            riskplan.plan(city, solver="nlopt", threads=1)
+    finally:
+        timer.cancel()
+    assert riskplan.plan(coastal_town, solver="none").status == "planned"

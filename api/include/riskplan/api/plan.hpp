@@ -4,6 +4,7 @@
 // any evaluation method of api.hpp. Safe to call from several threads on different missions.
 
 #include <cstddef>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -26,6 +27,9 @@ struct PlanRequest {
   /// A route from the mission's start to its goal that the NLP also refines (PlanOptions::
   /// warm_start); api::replan sets it to the rest of the route being flown.
   std::optional<Trajectory> warm_start;
+  /// PlanOptions::checkpoint: called often while planning; may throw (e.g. api::Cancelled) to
+  /// stop it.
+  std::function<void()> checkpoint;
 };
 
 /// The planning problem of a mission: start, goal with its tolerances, the lattice of its

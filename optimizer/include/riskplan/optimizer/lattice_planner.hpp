@@ -24,6 +24,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -72,6 +73,11 @@ struct LatticePlannerOptions {
   /// heuristic_weight is then unused. A last weight of 1 makes the final plan optimal when the
   /// budget allows it.
   std::vector<double> anytime_weights;
+  /// Called every kCheckpointExpansions expansions of the search (empty: never). It may throw
+  /// to stop planning (a ground station's or Python's cancel): the exception leaves plan() as
+  /// it is, nothing is returned.
+  std::function<void()> checkpoint;
+  static constexpr std::size_t kCheckpointExpansions = 4096;
   void validate() const;  ///< Throws InputError naming the field.
 };
 

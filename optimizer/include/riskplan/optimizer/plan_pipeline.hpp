@@ -5,6 +5,7 @@
 // and the risk-against-time Pareto sweep over a list of lambda values.
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -53,6 +54,10 @@ struct PlanOptions {
   /// replaces the lattice route's when it passes the exact checks and has the lower exact
   /// risk + lambda T. Unused with solver "none" (an unrefined route is not checked here).
   std::optional<Trajectory> warm_start;
+  /// Called often while planning (every LatticePlannerOptions::kCheckpointExpansions lattice
+  /// expansions, before each NLP round); it may throw to stop planning, and the exception
+  /// leaves the pipeline's calls as it is (empty: never called).
+  std::function<void()> checkpoint;
   /// Throws InputError naming the field.
   void validate() const;
 };
