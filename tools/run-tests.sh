@@ -13,6 +13,8 @@ if [ "${1:-}" = "--sanitize" ]; then
   extra=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRISKPLAN_SANITIZE=ON -DRISKPLAN_BUILD_TESTS=ON
          -DRISKPLAN_BUILD_BENCHMARKS=OFF)
   export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
+  # Fontconfig's and Cairo's process-lifetime caches (tools/lsan.supp says which and why).
+  export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 fi
 
