@@ -27,3 +27,15 @@ TEST(FormatExact, NonFiniteValuesAreNamed) {
 
 }  // namespace
 }  // namespace riskplan
+
+namespace riskplan {
+namespace {
+
+TEST(EscapeMarkup, ReplacesTheFourMarkupCharactersAndKeepsTheRest) {
+  EXPECT_EQ(escape_markup(R"(a<b & "c">d)"), "a&lt;b &amp; &quot;c&quot;&gt;d");
+  EXPECT_EQ(escape_markup("no-fly 1 \xc2\xb0"), "no-fly 1 \xc2\xb0");  // UTF-8 passes through
+  EXPECT_EQ(escape_markup(""), "");
+}
+
+}  // namespace
+}  // namespace riskplan

@@ -23,6 +23,7 @@
 #include "figures.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/primitives/feasibility.hpp"
@@ -94,29 +95,6 @@ const MethodInfo* method_info(const std::string& name) {
     if (name == m.name)
       return &m;
   return nullptr;
-}
-
-std::string html_escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 std::string base64(const std::string& bytes) {
@@ -223,7 +201,7 @@ std::string colour_bar_svg(const plot::ResolvedScale& s, const std::string& labe
   for (int k = 0; k <= 10; ++k)
     o << "<stop offset=\"" << k / 10.0 << "\" stop-color=\"" << hex(s.colour_at(k / 10.0))
       << "\"/>";
-  o << "</linearGradient></defs><text x=\"0\" y=\"14\" font-size=\"13\">" << html_escape(label)
+  o << "</linearGradient></defs><text x=\"0\" y=\"14\" font-size=\"13\">" << escape_markup(label)
     << "</text><rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << w << "\" height=\"" << h
     << "\" fill=\"url(#" << id << ")\" stroke=\"black\"/>";
   const auto row = [&](double v) { return top + (1.0 - s.position(v).value_or(0.0)) * h; };
@@ -347,7 +325,7 @@ nlohmann::json page_data(const Mission& m, const std::vector<TrajectoryReport>& 
     for (std::size_t k = 0; k < parts.size(); ++k) {
       const Primitive& p = traj.primitives()[k];
       std::ostringstream pop;
-      pop << "<b>" << html_escape(t.trajectory->name) << ", primitive " << k << "</b><br>V "
+      pop << "<b>" << escape_markup(t.trajectory->name) << ", primitive " << k << "</b><br>V "
           << format_number(p.airspeed_mps) << " m/s, ḣ " << format_number(p.climb_rate_mps)
           << " m/s, χ̇ " << format_number(p.turn_rate_radps) << " rad/s, Δt "
           << format_number(p.duration_s) << " s";
@@ -367,7 +345,7 @@ nlohmann::json page_data(const Mission& m, const std::vector<TrajectoryReport>& 
         if (f.airspeed_margin_mps)
           pop << ", airspeed " << format_number(*f.airspeed_margin_mps) << " m/s";
         if (!f.feasible)
-          pop << "<br><b>infeasible:</b> " << html_escape(f.reason);
+          pop << "<br><b>infeasible:</b> " << escape_markup(f.reason);
       }
       nlohmann::json pts = nlohmann::json::array();
       for (const Vec2& q : parts[k])
@@ -412,7 +390,7 @@ std::string report_html(const Mission& m, const ReportArgs& args,
 
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Risk report: "
-    << html_escape(m.name) << "</title>\n<style>\n"
+    << escape_markup(m.name) << "</title>\n<style>\n"
     << read_leaflet("leaflet.css")
     << "\nbody{font-family:'DejaVu Sans',sans-serif;margin:20px;color:#111}"
        "#map{height:560px;width:100%;border:1px solid #333;background:#fff}"
@@ -420,8 +398,8 @@ std::string report_html(const Mission& m, const ReportArgs& args,
        "table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #999;padding:3px "
        "8px;text-align:right}th{background:#eee}td.l,th.l{text-align:left}.bad{color:#b00;"
        "font-weight:bold}.ok{color:#070}\n</style></head><body>\n";
-  h << "<h1>Ground risk report: " << html_escape(m.name) << "</h1>\n<p>Vehicle <b>"
-    << html_escape(m.vehicle.name) << "</b> (" << format_number(m.vehicle.mass_kg)
+  h << "<h1>Ground risk report: " << escape_markup(m.name) << "</h1>\n<p>Vehicle <b>"
+    << escape_markup(m.vehicle.name) << "</b> (" << format_number(m.vehicle.mass_kg)
     << " kg). Methods: ";
   for (std::size_t i = 0; i < args.methods.size(); ++i)
     h << (i ? ", " : "") << args.methods[i];
@@ -445,7 +423,7 @@ std::string report_html(const Mission& m, const ReportArgs& args,
       for (const auto& [name, v] : r.result.events_per_flight_hour)
         events += (events.empty() ? "" : ", ") + name + " " + table_number(v);
       const bool ok = r.result.fatalities_per_flight_hour <= args.tls_per_h;
-      h << "<tr><td class=\"l\">" << html_escape(t.trajectory->name) << "</td><td class=\"l\">"
+      h << "<tr><td class=\"l\">" << escape_markup(t.trajectory->name) << "</td><td class=\"l\">"
         << r.method << "</td><td>" << table_number(r.result.fatalities_per_mission) << "</td><td>"
         << table_number(r.result.fatalities_per_flight_hour) << "</td><td class=\"l\">"
         << (events.empty() ? "–" : events) << "</td><td class=\"" << (ok ? "ok" : "bad") << "\">"
@@ -477,7 +455,7 @@ std::string report_html(const Mission& m, const ReportArgs& args,
     const auto cell = [&](const char* key) {
       return j.at(key).is_null() ? std::string("–") : format_number(j.at(key).get<double>());
     };
-    h << "<tr><td class=\"l\">" << html_escape(t.trajectory->name) << "</td><td>"
+    h << "<tr><td class=\"l\">" << escape_markup(t.trajectory->name) << "</td><td>"
       << j.at("infeasible_primitives").get<std::size_t>() << "</td><td>"
       << cell("min_power_margin_w") << "</td><td>" << cell("min_load_factor_margin") << "</td><td>"
       << cell("min_lift_coefficient_margin") << "</td><td>" << cell("min_airspeed_margin_mps")
@@ -496,17 +474,17 @@ std::string report_html(const Mission& m, const ReportArgs& args,
        "[m²]</th><th>raw iGRC (Annex F)</th></tr>\n";
   for (const TrajectoryReport& t : all) {
     if (!t.sora) {
-      h << "<tr><td class=\"l\">" << html_escape(t.trajectory->name)
-        << "</td><td class=\"l\" colspan=\"8\">" << html_escape(t.sora_error) << "</td></tr>\n";
+      h << "<tr><td class=\"l\">" << escape_markup(t.trajectory->name)
+        << "</td><td class=\"l\" colspan=\"8\">" << escape_markup(t.sora_error) << "</td></tr>\n";
       continue;
     }
     const SoraAssessment& s = *t.sora;
-    h << "<tr><td class=\"l\">" << html_escape(t.trajectory->name) << "</td><td>"
+    h << "<tr><td class=\"l\">" << escape_markup(t.trajectory->name) << "</td><td>"
       << format_number(s.inputs.characteristic_dimension_m) << "</td><td>"
       << format_number(s.inputs.max_speed_mps, 3) << "</td><td>"
       << format_number(s.ground_risk_buffer_m) << "</td><td>"
       << format_number(s.inputs.max_population_density_ppkm2) << "</td><td class=\"l\">"
-      << html_escape(s.igrc.describe()) << "</td><td>"
+      << escape_markup(s.igrc.describe()) << "</td><td>"
       << (s.igrc.igrc ? std::to_string(*s.igrc.igrc) : std::string("–")) << "</td><td>"
       << format_number(s.critical_area_m2, 3) << "</td><td>"
       << (s.raw_igrc ? format_number(*s.raw_igrc, 3) : std::string("–")) << "</td></tr>\n";
@@ -522,8 +500,8 @@ std::string report_html(const Mission& m, const ReportArgs& args,
   }
   h << "</table>\n<table><tr><th class=\"l\">parameter</th><th class=\"l\">value</th></tr>\n";
   const auto param = [&](const std::string& name, const std::string& value) {
-    h << "<tr><td class=\"l\">" << html_escape(name) << "</td><td class=\"l\">"
-      << html_escape(value) << "</td></tr>\n";
+    h << "<tr><td class=\"l\">" << escape_markup(name) << "</td><td class=\"l\">"
+      << escape_markup(value) << "</td></tr>\n";
   };
   const Vehicle& v = m.vehicle;
   param("vehicle",

@@ -9,29 +9,6 @@
 namespace riskplan::exchange {
 namespace {
 
-std::string escape_xml(const std::string& text) {
-  std::string out;
-  for (char ch : text) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
 // KML's altitudeMode absolute is above mean sea level: the ellipsoidal height minus N.
 std::string coordinates(const GeoPoint& p, const Geoid& geoid) {
   return format_exact(p.lon_deg) + "," + format_exact(p.lat_deg) + "," +
@@ -77,7 +54,8 @@ using Values = std::vector<std::pair<std::string, std::string>>;
 void schema_data(std::ostringstream& out, const char* id, const Values& values) {
   out << "      <ExtendedData><SchemaData schemaUrl=\"#" << id << "\">\n";
   for (const auto& [name, value] : values)
-    out << "        <SimpleData name=\"" << name << "\">" << escape_xml(value) << "</SimpleData>\n";
+    out << "        <SimpleData name=\"" << name << "\">" << escape_markup(value)
+        << "</SimpleData>\n";
   out << "      </SchemaData></ExtendedData>\n";
 }
 
@@ -107,7 +85,7 @@ void point_placemark(std::ostringstream& out, const TrackExport& t, const RouteP
 void polygon_placemark(std::ostringstream& out, const std::string& name, const char* style,
                        const std::vector<Vec2>& ring, const GeoFrame& frame, const char* id,
                        const Values& values) {
-  out << "    <Placemark>\n      <name>" << escape_xml(name) << "</name>\n      <styleUrl>#"
+  out << "    <Placemark>\n      <name>" << escape_markup(name) << "</name>\n      <styleUrl>#"
       << style << "</styleUrl>\n";
   schema_data(out, id, values);
   out << "      <Polygon><altitudeMode>clampToGround</altitudeMode><outerBoundaryIs><LinearRing>"
@@ -140,7 +118,7 @@ void header(std::ostringstream& out, const TrackExport& track) {
                                 : track.mission_name + ": " + track.trajectory_name;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n  <Document>\n    <name>"
-      << escape_xml(title) << "</name>\n"
+      << escape_markup(title) << "</name>\n"
       << "    <Style id=\"track\"><LineStyle><color>ffb04600</color><width>3</width></LineStyle>"
          "</Style>\n"
       << "    <Style id=\"waypoint\"><IconStyle><scale>0.6</scale></IconStyle></Style>\n"
@@ -162,13 +140,13 @@ std::string to_kml(const TrackExport& track) {
   const ExportRoute route = route_of(track);
   std::ostringstream out;
   header(out, track);
-  out << "    <Placemark>\n      <name>" << escape_xml(track.trajectory_name) << "</name>\n";
+  out << "    <Placemark>\n      <name>" << escape_markup(track.trajectory_name) << "</name>\n";
   Values v{{"mission", track.mission_name},
            {"duration_s", format_exact(track.trajectory.duration_s())},
            {"tolerance_m", format_exact(track.tolerance_m)},
            {"max_deviation_m", format_exact(route.max_deviation_m)}};
   if (track.risk) {
-    out << "      <description>" << escape_xml(track.risk->method) << ": "
+    out << "      <description>" << escape_markup(track.risk->method) << ": "
         << format_exact(track.risk->fatalities_per_flight_hour) << " fatalities per flight hour, "
         << format_exact(track.risk->fatalities_per_mission) << " per mission</description>\n";
     v.emplace_back("method", track.risk->method);

@@ -10,4 +10,8 @@ namespace riskplan {
 /// that the value a user sees is exactly the value that was refused.
 std::string format_exact(double value);
 
+/// `text` with &, <, > and " replaced by their entities, for XML and HTML text and attribute
+/// values (KML export, the HTML report).
+std::string escape_markup(const std::string& text);
+
 }  // namespace riskplan
