@@ -24,16 +24,10 @@ std::string where(const Mission& m) {
 }
 
 double parse_value(const std::string& text, const std::string& whole) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v))
+  const auto v = parse_finite_number(text);
+  if (!v)
     throw InputError("--vary '" + whole + "': '" + text + "' is not a finite number");
-  return v;
+  return *v;
 }
 
 void check_name(const std::string& name, const std::string& whole) {

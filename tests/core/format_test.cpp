@@ -39,3 +39,16 @@ TEST(EscapeMarkup, ReplacesTheFourMarkupCharactersAndKeepsTheRest) {
 
 }  // namespace
 }  // namespace riskplan
+
+namespace riskplan {
+namespace {
+
+TEST(ParseFiniteNumber, TakesWholeFiniteNumbersOnly) {
+  EXPECT_EQ(parse_finite_number("1e-6"), 1e-6);
+  EXPECT_EQ(parse_finite_number("-0.5"), -0.5);
+  for (const char* bad : {"", "1e-6x", "5 m", "nan", "inf", "-inf", "1e999", "x", "0x"})
+    EXPECT_FALSE(parse_finite_number(bad).has_value()) << bad;
+}
+
+}  // namespace
+}  // namespace riskplan

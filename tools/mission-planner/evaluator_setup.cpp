@@ -12,6 +12,7 @@
 #include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/risk/map_evaluator.hpp"
 #include "riskplan/risk/path_pof.hpp"
 #include "riskplan/risk/risk_map.hpp"
@@ -132,16 +133,10 @@ void apply_event_values(const std::vector<std::string>& items, const std::string
     }
     const DescentEvent event = parse_descent_event(item.substr(0, eq));
     const std::string text = item.substr(eq + 1);
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(value) || value <= 0.0)
+    const auto value = parse_finite_number(text);
+    if (!value || *value <= 0.0)
       throw InputError(flag + ": '" + item + "': the value must be a number > 0");
-    o.event(event).*field = value;
+    o.event(event).*field = *value;
   }
 }
 

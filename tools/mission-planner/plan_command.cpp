@@ -25,6 +25,7 @@
 #include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/optimizer/flight_margins.hpp"
 #include "riskplan/optimizer/plan_pipeline.hpp"
@@ -63,16 +64,10 @@ api::ReplanState parse_from_state(const std::string& text) {
                      "the time along it)");
   }
   const std::string time = text.substr(at + 1);
-  std::size_t used = 0;
-  double t = 0.0;
-  try {
-    t = std::stod(time, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != time.size() || !std::isfinite(t) || t < 0.0)
+  const auto t = parse_finite_number(time);
+  if (!t || *t < 0.0)
     throw InputError("--from-state '" + text + "': '" + time + "' is not a time >= 0 [s]");
-  return {text.substr(0, at), t};
+  return {text.substr(0, at), *t};
 }
 
 std::vector<double> parse_lambdas(const std::string& text) {
@@ -80,17 +75,11 @@ std::vector<double> parse_lambdas(const std::string& text) {
   std::stringstream ss(text);
   std::string item;
   while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double v = 0.0;
-    try {
-      v = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != item.size() || !std::isfinite(v) || v < 0.0)
+    const auto v = parse_finite_number(item);
+    if (!v || *v < 0.0)
       throw InputError("--pareto: '" + item + "' is not a lambda >= 0 [fatalities per second]");
-    require_option_in(v, ranges::lambda_per_s, "--pareto");
-    out.push_back(v);
+    require_option_in(*v, ranges::lambda_per_s, "--pareto");
+    out.push_back(*v);
   }
   if (out.empty())
     throw InputError("--pareto: give a comma-separated list of lambda values");

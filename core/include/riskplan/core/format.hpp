@@ -1,6 +1,7 @@
 #pragma once
 // Number formatting for messages and text files.
 
+#include <optional>
 #include <string>
 
 namespace riskplan {
@@ -13,5 +14,10 @@ std::string format_exact(double value);
 /// `text` with &, <, > and " replaced by their entities, for XML and HTML text and attribute
 /// values (KML export, the HTML report).
 std::string escape_markup(const std::string& text);
+
+/// The finite number `text` spells in full (std::stod's syntax: "1e-6", "0.5"; nothing may follow
+/// it), or std::nullopt for anything else: empty, trailing characters, "nan", "inf", out of range.
+/// For option values that name their own error.
+std::optional<double> parse_finite_number(const std::string& text);
 
 }  // namespace riskplan
