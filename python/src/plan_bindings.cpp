@@ -7,6 +7,7 @@
 #include "interruptible.hpp"
 #include "riskplan/api/api.hpp"
 #include "riskplan/api/plan.hpp"
+#include "riskplan/api/replan.hpp"
 #include "riskplan/core/format.hpp"
 #include "riskplan/optimizer/plan_pipeline.hpp"
 
@@ -20,6 +21,68 @@ struct PlanAnswer {
   std::string solver;
   Mission planned_mission;  ///< the mission with the route inserted first as "planned"
 };
+
+/// The keyword arguments of plan() and replan() besides the evaluator's.
+struct PlanKwargs {
+  std::string method;
+  std::string solver;
+  std::optional<double> lambda_per_s;
+  std::optional<double> budget_per_h;
+  std::optional<double> budget_per_mission;
+  std::size_t nlp_iterations = 100;
+  std::optional<double> time_limit_s;
+  std::optional<std::uint64_t> seed;
+  unsigned threads = 0;
+};
+
+// Plans `mission` as mission-planner plan does (with `warm_start` as PlanOptions::warm_start),
+// on a worker thread so that Ctrl-C stops it: the planner calls the checkpoint every few thousand
+// lattice expansions and before each NLP round. Must be called with the GIL held.
+PlanAnswer run_plan(const Mission& mission, const PlanKwargs& a, const py::kwargs& kwargs,
+                    const std::optional<Trajectory>& warm_start) {
+  EvaluatorSettings s;
+  s.method = a.method;
+  s.seed = a.seed;
+  s.threads = a.threads;
+  s.keep_cells = true;  // the lattice's stencils are the evaluator's cells
+  read_evaluator_kwargs(kwargs, s);
+  if (a.lambda_per_s && (a.budget_per_h || a.budget_per_mission))
+    throw InputError("plan: lambda_per_s excludes risk_budget_per_h and risk_budget_per_mission");
+  if (a.budget_per_h && a.budget_per_mission)
+    throw InputError("plan: give risk_budget_per_h or risk_budget_per_mission, not both");
+  return run_interruptible(
+      [&](Tracker& tracker) {
+        const RiskScene scene = scene_for(mission, s);
+        const auto evaluator = make_evaluator(s, mission, scene);
+        const PlanningProblem problem = api::planning_problem(mission);
+        const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
+        PlanOptions options;
+        options.solver = a.solver;
+        options.lambda_per_s = a.lambda_per_s.value_or(mission.planning.lambda_per_s);
+        options.nlp.max_iterations = a.nlp_iterations;
+        options.nlp.time_limit_s = a.time_limit_s;
+        options.warm_start = warm_start;
+        options.checkpoint = [&tracker] { tracker.check(); };
+        RiskBudget budget;
+        budget.per_h = a.budget_per_h;
+        budget.per_mission = a.budget_per_mission;
+        if (!a.lambda_per_s && !budget.per_h && !budget.per_mission) {
+          budget.per_h = mission.planning.risk_budget_per_h;
+          budget.per_mission = mission.planning.risk_budget_per_mission;
+        }
+        const bool with_budget = budget.per_h || budget.per_mission;
+        PlanAnswer answer{with_budget ? pipeline.plan_within_budget(budget, options).plan
+                                      : pipeline.plan(options),
+                          a.method, a.solver, mission};
+        if (answer.result.status == PlanStatus::planned ||
+            answer.result.status == PlanStatus::over_budget)
+          answer.planned_mission.trajectories.insert(
+              answer.planned_mission.trajectories.begin(),
+              NamedTrajectory{"planned", answer.result.trajectory, "primitives", {}, {}});
+        return answer;
+      },
+      py::none());
+}
 
 }  // namespace
 
@@ -119,57 +182,42 @@ void bind_plan(py::module_& m) {
          std::optional<double> budget_per_mission, std::size_t nlp_iterations,
          std::optional<double> time_limit_s, std::optional<std::uint64_t> seed, unsigned threads,
          const py::kwargs& kwargs) {
-        EvaluatorSettings s;
-        s.method = method;
-        s.seed = seed;
-        s.threads = threads;
-        s.keep_cells = true;  // the lattice's stencils are the evaluator's cells
-        read_evaluator_kwargs(kwargs, s);
-        if (lambda_per_s && (budget_per_h || budget_per_mission))
-          throw InputError(
-              "plan: lambda_per_s excludes risk_budget_per_h and "
-              "risk_budget_per_mission");
-        if (budget_per_h && budget_per_mission)
-          throw InputError("plan: give risk_budget_per_h or risk_budget_per_mission, not both");
-        // On a worker thread, so that Ctrl-C stops it: the planner calls the checkpoint every
-        // few thousand lattice expansions and before each NLP round.
-        return run_interruptible(
-            [&](Tracker& tracker) {
-              const RiskScene scene = scene_for(mission, s);
-              const auto evaluator = make_evaluator(s, mission, scene);
-              const PlanningProblem problem = api::planning_problem(mission);
-              const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
-              PlanOptions options;
-              options.solver = solver;
-              options.lambda_per_s = lambda_per_s.value_or(mission.planning.lambda_per_s);
-              options.nlp.max_iterations = nlp_iterations;
-              options.nlp.time_limit_s = time_limit_s;
-              options.checkpoint = [&tracker] { tracker.check(); };
-              RiskBudget budget;
-              budget.per_h = budget_per_h;
-              budget.per_mission = budget_per_mission;
-              if (!lambda_per_s && !budget.per_h && !budget.per_mission) {
-                budget.per_h = mission.planning.risk_budget_per_h;
-                budget.per_mission = mission.planning.risk_budget_per_mission;
-              }
-              const bool with_budget = budget.per_h || budget.per_mission;
-              PlanAnswer answer{with_budget ? pipeline.plan_within_budget(budget, options).plan
-                                            : pipeline.plan(options),
-                                method, solver, mission};
-              if (answer.result.status == PlanStatus::planned ||
-                  answer.result.status == PlanStatus::over_budget)
-                answer.planned_mission.trajectories.insert(
-                    answer.planned_mission.trajectories.begin(),
-                    NamedTrajectory{"planned", answer.result.trajectory, "primitives", {}, {}});
-              return answer;
-            },
-            py::none());
+        return run_plan(mission,
+                        {method, solver, lambda_per_s, budget_per_h, budget_per_mission,
+                         nlp_iterations, time_limit_s, seed, threads},
+                        kwargs, std::nullopt);
       },
       py::arg("mission"), py::arg("method") = "dla", py::arg("solver") = "nlopt", py::kw_only(),
       py::arg("lambda_per_s") = py::none(), py::arg("risk_budget_per_h") = py::none(),
       py::arg("risk_budget_per_mission") = py::none(), py::arg("nlp_iterations") = 100,
       py::arg("time_limit_s") = py::none(), py::arg("seed") = py::none(), py::arg("threads") = 0,
       doc.c_str());
+
+  m.def(
+      "replan",
+      [](const Mission& mission, const std::string& trajectory, double time_s,
+         const std::string& method, const std::string& solver, std::optional<double> lambda_per_s,
+         std::optional<double> budget_per_h, std::optional<double> budget_per_mission,
+         std::size_t nlp_iterations, std::optional<double> time_limit_s,
+         std::optional<std::uint64_t> seed, unsigned threads, const py::kwargs& kwargs) {
+        const Mission posed = api::replan_mission(mission, {trajectory, time_s});
+        return run_plan(posed,
+                        {method, solver, lambda_per_s, budget_per_h, budget_per_mission,
+                         nlp_iterations, time_limit_s, seed, threads},
+                        kwargs, posed.trajectories.front().trajectory);
+      },
+      py::arg("mission"), py::arg("trajectory"), py::arg("time_s"), py::arg("method") = "dla",
+      py::arg("solver") = "nlopt", py::kw_only(), py::arg("lambda_per_s") = py::none(),
+      py::arg("risk_budget_per_h") = py::none(), py::arg("risk_budget_per_mission") = py::none(),
+      py::arg("nlp_iterations") = 100, py::arg("time_limit_s") = py::none(),
+      py::arg("seed") = py::none(), py::arg("threads") = 0,
+      "replan(mission, trajectory, time_s, method=\"dla\", solver=\"nlopt\", **like plan) -> "
+      "PlanResult\n\nRe-plans from the state time_s [s] along the mission's trajectory (e.g. "
+      "\"planned\" of plan(...).mission), to the same goal, as mission-planner plan "
+      "--from-state TRAJECTORY@SECONDS: the rest of that route warm-starts the NLP and is kept in "
+      "the result's .mission as \"<name> from <t> s\", after the new \"planned\". Edit the "
+      "mission first (a new no-fly zone, other wind). Raises InputError for an unknown "
+      "trajectory or a time outside it. Releases the GIL; Ctrl-C stops it.");
 }
 
 }  // namespace riskplan::python

@@ -64,3 +64,27 @@ def test_ctrl_c_stops_a_plan_and_the_module_plans_again(coastal_town):
     finally:
         timer.cancel()
     assert riskplan.plan(coastal_town, solver="none").status == "planned"
+
+
+def test_replan_equals_the_cli_from_state(cli, tmp_path):
+    # Plan the city crossing, save the planned mission, and re-plan 60 s along the route: the
+    # module and `mission-planner plan --from-state planned@60` give the same route, bit for bit.
+    import pathlib
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    city = riskplan.load_mission(str(root / "missions/examples/city_crossing.yaml"))
+    first = riskplan.plan(city, solver="none", threads=1)
+    saved = tmp_path / "planned.yaml"
+    riskplan.save_mission(first.mission, str(saved))
+    # The CLI reads the saved file, so the module re-plans the same file's mission.
+    again = riskplan.replan(riskplan.load_mission(str(saved)), "planned", 60.0, solver="none",
+                            threads=1)
+    expected = cli("plan", str(saved), "--solver", "none", "--threads", "1",
+                   "--from-state", "planned@60")
+    assert again.status == expected["status"] == "planned"
+    assert again.fatalities_per_mission == expected["planned"]["fatalities_per_mission"]
+    assert again.duration_s == expected["planned"]["duration_s"]
+    assert again.start[0] == expected["from_state"]["north_m"]
+    assert "planned from 60 s" in again.mission.trajectory_names
+    with pytest.raises(riskplan.InputError, match="no trajectory named"):
+        riskplan.replan(first.mission, "nope", 1.0, solver="none")
