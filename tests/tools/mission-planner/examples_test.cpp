@@ -114,6 +114,26 @@ TEST_P(ExampleMission, ExportWritesGeoJsonThatParses) {
   EXPECT_EQ(geojson.value("type", std::string()), "FeatureCollection");
 }
 
+// `report` on every example (issue 15 "Must show"): one HTML file that loads nothing from
+// elsewhere (no <script src> or <link>: Leaflet and the charts are inlined) and names every
+// trajectory the JSON reports.
+TEST_P(ExampleMission, ReportWritesOneSelfContainedHtmlFileNamingEveryTrajectory) {
+  const test::TempDir out;
+  const auto html_file = out / "report.html";
+  const auto json =
+      run_json("report " + file() + " --method dla --out " + test::shell_quote(html_file.string()));
+  ASSERT_TRUE(json.contains("trajectories")) << json.dump();
+  const std::string html = test::read_text(html_file);
+  EXPECT_NE(html.find("<html"), std::string::npos);
+  EXPECT_EQ(html.find("<script src="), std::string::npos);
+  EXPECT_EQ(html.find("<link "), std::string::npos);
+  ASSERT_FALSE(json["trajectories"].empty());
+  for (const auto& t : json["trajectories"]) {
+    const std::string name = t.value("name", std::string());
+    EXPECT_NE(html.find(name), std::string::npos) << name;
+  }
+}
+
 // The EPSG:4326 population example against its twin written in the local frame (issue 12: the
 // same risk to 1 %), and `check` saying how many people of the GeoTIFF fall outside the map.
 TEST(Wgs84Example, GivesTheSameRiskAsTheSamePopulationInTheLocalFrame) {
