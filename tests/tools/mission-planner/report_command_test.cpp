@@ -8,8 +8,8 @@
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "cli_test_support.hpp"
@@ -119,11 +119,26 @@ BrowserRun open_in_chromium(const std::string& chromium, const std::filesystem::
   return run;
 }
 
+// Elements whose class attribute holds `name` as one of its classes (the attribute only, not
+// the script text that names the class). No <regex>: GCC 12 warns falsely inside it under ASan.
 std::size_t count_class(const std::string& dom, const std::string& name) {
-  // Elements only: the class attribute, not the script text that names the class.
-  const std::regex re("class=\"[^\"]*\\b" + name + "\\b");
-  return static_cast<std::size_t>(
-      std::distance(std::sregex_iterator(dom.begin(), dom.end(), re), std::sregex_iterator()));
+  const std::string attribute = "class=\"";
+  std::size_t count = 0;
+  for (std::size_t at = dom.find(attribute); at != std::string::npos;
+       at = dom.find(attribute, at + 1)) {
+    const std::size_t begin = at + attribute.size();
+    const std::size_t end = dom.find('"', begin);
+    if (end == std::string::npos)
+      break;
+    std::istringstream classes(dom.substr(begin, end - begin));
+    for (std::string c; classes >> c;) {
+      if (c == name) {
+        ++count;
+        break;
+      }
+    }
+  }
+  return count;
 }
 
 TEST(ReportBrowser, OpensOfflineWithoutErrorsOrRequestsAndDrawsTheMap) {
