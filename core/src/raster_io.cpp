@@ -208,6 +208,25 @@ void require_cells(const MemoryBudget& budget, const Path& path, double cols, do
 
 DatasetPtr open_raster(const Path& path);  // defined with the CRS helpers below
 
+// Refuses, before GDAL decodes anything, a file whose blocks (tiles or strips) need more memory
+// than the budget. GDAL decodes band 1 a whole block at a time, and a pixel-interleaved file's
+// block holds every band: a 10 x 10 raster that declares 24577 samples per pixel in 256 x 256
+// tiles asks GDAL for 6.4 GB at once.
+void require_block_memory(const MemoryBudget& budget, const Path& path, GDALDataset& dataset) {
+  GDALRasterBand* band = dataset.GetRasterBand(1);
+  int block_x = 0, block_y = 0;
+  band->GetBlockSize(&block_x, &block_y);
+  const char* interleave = dataset.GetMetadataItem("INTERLEAVE", "IMAGE_STRUCTURE");
+  const bool pixel_interleaved = interleave && std::string_view(interleave) == "PIXEL";
+  const double bands = pixel_interleaved ? dataset.GetRasterCount() : 1.0;
+  const double sample_bytes = std::max(1, GDALGetDataTypeSizeBytes(band->GetRasterDataType()));
+  const double block_cells = static_cast<double>(block_x) * block_y;
+  budget.require(bytes_for(block_cells * bands, sample_bytes), "raster " + path.string(),
+                 "blocks of " + std::to_string(block_x) + " x " + std::to_string(block_y) +
+                     " cells" +
+                     (bands > 1.0 ? " x " + format_exact(bands) + " interleaved bands" : ""));
+}
+
 Grid<double> read_geotiff(const Path& path, const RasterReadOptions& options,
                           const MemoryBudget& budget) {
   CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
@@ -220,6 +239,7 @@ Grid<double> read_geotiff(const Path& path, const RasterReadOptions& options,
   const int y_size = dataset->GetRasterYSize();
   const GridGeometry geometry = geometry_from_transform(path, gt, x_size, y_size);
   require_cells(budget, path, x_size, y_size);
+  require_block_memory(budget, path, *dataset);
 
   GDALRasterBand* band = dataset->GetRasterBand(1);
   int has_nodata = 0;
@@ -969,6 +989,7 @@ ReprojectedRaster read_raster_onto(const std::filesystem::path& path, const GeoF
   SourceRaster source = open_source(path);
   // The source values, their MEM copy (and cell areas), and the target with its coverage.
   require_cells(budget, path, source.cols, source.rows, 3.0);
+  require_block_memory(budget, path, *source.dataset);
   require_cells(budget, path, static_cast<double>(target.cols), static_cast<double>(target.rows),
                 2.5);
   std::vector<double> values = source_values(path, source, options);

@@ -340,6 +340,37 @@ TEST(RasterIo, HeaderSizesAreCheckedAgainstTheMemoryBudgetBeforeAllocating) {
   EXPECT_EQ(read_raster(dir / "small.tif", {}, MemoryBudget{32}).size(), 4u);
 }
 
+TEST(RasterIo, AGeoTiffWhoseBlocksHoldManyInterleavedBandsIsRefusedBeforeDecoding) {
+  // GDAL decodes a pixel-interleaved block with all its bands at once: 300 Float32 bands in
+  // 256 x 256 tiles are 78.6 MB per block for a 4 x 4 raster (found by fuzzing: 24577 bands asked
+  // GDAL for 6.4 GB). The same bands stored band by band decode 262 kB at a time.
+  TempDir dir;
+  GDALAllRegister();
+  GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
+  ASSERT_NE(driver, nullptr);
+  for (const char* interleave : {"PIXEL", "BAND"}) {
+    const auto path = dir / (std::string(interleave) + ".tif");
+    const std::string option = std::string("INTERLEAVE=") + interleave;
+    const char* options[] = {"TILED=YES", "BLOCKXSIZE=256", "BLOCKYSIZE=256", option.c_str(),
+                             nullptr};
+    GDALDataset* dataset =
+        driver->Create(path.c_str(), 4, 4, 300, GDT_Float32, const_cast<char**>(options));
+    ASSERT_NE(dataset, nullptr);
+    std::array<double, 6> transform{0.0, 10.0, 0.0, 40.0, 0.0, -10.0};
+    dataset->SetGeoTransform(transform.data());
+    GDALClose(GDALDataset::ToHandle(dataset));
+  }
+  const MemoryBudget budget = MemoryBudget::from_gb(0.01);
+  try {
+    read_raster(dir / "PIXEL.tif", {.nodata_fill = 0.0}, budget);
+    ADD_FAILURE() << "no ResourceError";
+  } catch (const ResourceError& e) {
+    EXPECT_NE(std::string(e.what()).find("300 interleaved bands"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("PIXEL.tif"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read_raster(dir / "BAND.tif", {.nodata_fill = 0.0}, budget).size(), 16u);
+}
+
 // ---- risk-map GeoTIFFs
 
 struct DatasetCloser {

@@ -5,7 +5,9 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto path = riskplan::fuzz::scratch_file(data, size, ".asc");
-  riskplan::fuzz::run_refusing([&] { riskplan::read_raster(path); });
-  return riskplan::fuzz::run_refusing(
-      [&] { riskplan::read_raster(path, riskplan::RasterReadOptions{0.0}); });
+  riskplan::fuzz::run_refusing(
+      [&] { riskplan::read_raster(path, {}, riskplan::fuzz::fuzz_budget()); });
+  return riskplan::fuzz::run_refusing([&] {
+    riskplan::read_raster(path, riskplan::RasterReadOptions{0.0}, riskplan::fuzz::fuzz_budget());
+  });
 }

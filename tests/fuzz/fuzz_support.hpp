@@ -14,6 +14,7 @@
 #include <string_view>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/memory_budget.hpp"
 
 namespace riskplan::fuzz {
 
@@ -26,6 +27,13 @@ inline std::filesystem::path scratch_file(const std::uint8_t* data, std::size_t 
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return path;
+}
+
+/// The memory budget the raster targets read with: 0.4 GB, below the fuzzers' -malloc_limit_mb
+/// of 1024 (tools/run-fuzz.sh). Every allocation a reader's budget checks let through then fits
+/// under the limit, so an allocation the checks do not bound shows up as a crash.
+inline riskplan::MemoryBudget fuzz_budget() {
+  return riskplan::MemoryBudget::from_gb(0.4);
 }
 
 /// The input as text.
