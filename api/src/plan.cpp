@@ -81,6 +81,7 @@ PlanResult plan(const Mission& mission, const PlanRequest& request) {
   options.nlp.max_iterations = request.nlp_iterations;
   options.warm_start = request.warm_start;
   options.checkpoint = request.checkpoint;
+  options.threads = request.threads;
   std::optional<RiskBudget> budget = request.budget;
   if (!budget && !request.lambda_per_s &&
       (mission.planning.risk_budget_per_h || mission.planning.risk_budget_per_mission))

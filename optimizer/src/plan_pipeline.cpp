@@ -417,14 +417,19 @@ void PlanPipeline::finish(PlanResult& result) const {
 PlanResult PlanPipeline::plan(const PlanOptions& options) const {
   options.validate();
   PlanResult result = lattice_route(options.lambda_per_s, options);
-  refine(result, options);
-  finish(result);
-  if (options.warm_start && options.solver != "none" && result.status == PlanStatus::planned) {
+  if (!options.warm_start || options.solver == "none" || result.status != PlanStatus::planned) {
+    refine(result, options);
+    finish(result);
+  } else {
     PlanResult warm = result;
     warm.trajectory = *options.warm_start;
     warm.from_warm_start = true;
-    refine(warm, options);
-    finish(warm);
+    // Two independent solves, each into its own result.
+    parallel_for(2, options.threads, [&](std::size_t i) {
+      PlanResult& r = i == 0 ? result : warm;
+      refine(r, options);
+      finish(r);
+    });
     const auto objective = [&](const PlanResult& r) {
       return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
     };
@@ -453,19 +458,28 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     // budget as a constraint, and verify the answer with the exact evaluator.
     PlanOptions min_risk = options;
     min_risk.lambda_per_s = 0.0;
+    // When the constrained solve finds nothing within the budget, the unconstrained
+    // minimum-risk refinement may still (it starts without the budget's pull), and otherwise
+    // gives the lowest exact risk to report. With threads to spare it is solved alongside.
     const PlanResult lattice_min_risk = best;
-    refine(best, min_risk, budget);
-    finish(best);
+    std::optional<PlanResult> unconstrained;
+    const bool alongside = options.solver != "none" && resolve_threads(options.threads) > 1;
+    if (alongside)
+      unconstrained = lattice_min_risk;
+    parallel_for(alongside ? 2 : 1, options.threads, [&](std::size_t i) {
+      PlanResult& r = i == 0 ? best : *unconstrained;
+      refine(r, min_risk, i == 0 ? std::optional<RiskBudget>(budget) : std::nullopt);
+      finish(r);
+    });
     if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) &&
         options.solver != "none") {
-      // The constrained solve found nothing within the budget: the unconstrained minimum-risk
-      // refinement may still (it starts without the budget's pull) and otherwise gives the
-      // lowest exact risk to report.
-      PlanResult unconstrained = lattice_min_risk;
-      refine(unconstrained, min_risk);
-      finish(unconstrained);
-      if (unconstrained.risk.fatalities_per_mission < best.risk.fatalities_per_mission)
-        best = std::move(unconstrained);
+      if (!unconstrained) {
+        unconstrained = lattice_min_risk;
+        refine(*unconstrained, min_risk);
+        finish(*unconstrained);
+      }
+      if (unconstrained->risk.fatalities_per_mission < best.risk.fatalities_per_mission)
+        best = std::move(*unconstrained);
     }
     if (budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) &&
         options.solver != "none") {

@@ -156,6 +156,41 @@ TEST_F(PlanPipelineTest, ABudgetBelowTheMinimumRiskIsReportedOverBudget) {
   EXPECT_THROW(pipeline.plan_within_budget(both, PlanOptions{}), InputError);
 }
 
+// The NLP solves that run side by side on threads (a warm start beside the lattice route, the
+// unconstrained minimum-risk refinement beside the constrained one) give the route of one thread.
+TEST_F(PlanPipelineTest, SolvesSideBySideGiveTheRouteOfOneThread) {
+  PlanOptions one;
+  one.solver = "nlopt";
+  one.nlp.max_iterations = 30;  // short: only the equality of the answers matters
+  one.threads = 1;
+  PlanOptions two = one;
+  two.threads = 2;
+  const auto same = [](const PlanResult& a, const PlanResult& b) {
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.from_warm_start, b.from_warm_start);
+    EXPECT_EQ(a.risk.fatalities_per_mission, b.risk.fatalities_per_mission);
+    ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+    for (std::size_t k = 0; k < a.trajectory.size(); ++k)
+      EXPECT_EQ(a.trajectory.primitives()[k], b.trajectory.primitives()[k]) << k;
+  };
+  // A warm start: the lattice route of another time weight.
+  PlanOptions fast;
+  fast.lambda_per_s = 1e-6;
+  one.warm_start = pipeline.plan(fast).trajectory;
+  two.warm_start = one.warm_start;
+  same(pipeline.plan(one), pipeline.plan(two));
+  one.warm_start.reset();
+  two.warm_start.reset();
+  // Over budget: both minimum-risk refinements run, and the lower is reported.
+  const auto min_risk = pipeline.pareto({0.0}, PlanOptions{});
+  RiskBudget budget;
+  budget.per_mission = 1e-3 * min_risk[0].fatalities_per_mission;  // beyond any refinement
+  const BudgetResult a = pipeline.plan_within_budget(budget, one);
+  const BudgetResult b = pipeline.plan_within_budget(budget, two);
+  EXPECT_EQ(a.plan.status, PlanStatus::over_budget);
+  same(a.plan, b.plan);
+}
+
 TEST(PlanPipeline, AGoalInsideANoFlyZoneIsGoalBlocked) {
   test::BlobScene blob;
   const DlaCorridorEvaluator dla;

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "riskplan/api/api.hpp"
@@ -60,21 +61,34 @@ int main(int argc, char** argv) {
     add_no_fly_square(m.layers, first.trajectory.state_at(half + 60.0).position_ne());
     m.trajectories.insert(m.trajectories.begin(),
                           NamedTrajectory{"planned", first.trajectory, "primitives", {}, {}});
-    t0 = std::chrono::steady_clock::now();
-    const PlanResult again = api::replan(m, {"planned", half}, request);
-    const double replan_s = seconds_since(t0);
     const Mission posed = api::replan_mission(m, {"planned", half});
     const double flying_on =
         api::evaluate(posed, posed.trajectories.front().trajectory).fatalities_per_mission;
-    std::printf(
-        "replan_bench: %s solver %-5s first plan %.3f s | re-plan from %.1f s after a new no-fly "
-        "square: %.3f s wall, status %s, exact risk %.4g over %.1f s (flying on through the "
-        "square: %.4g) | goal < 0.5 s\n",
-        file.c_str(), solver, first_s, half, replan_s,
-        (std::string(to_string(again.status)) +
-         (again.message.empty() ? "" : " (" + again.message + ")"))
-            .c_str(),
-        again.risk.fatalities_per_mission, again.trajectory.duration_s(), flying_on);
+    // With a solver, the lattice route's and the old route's refinements are independent: once
+    // on one thread, once side by side on two (the same route, checked).
+    std::optional<PlanResult> one_thread;
+    for (const unsigned threads : {1u, 2u}) {
+      if (threads > 1 && std::string(solver) == "none")
+        break;
+      request.threads = threads;
+      t0 = std::chrono::steady_clock::now();
+      const PlanResult again = api::replan(m, {"planned", half}, request);
+      const double replan_s = seconds_since(t0);
+      const bool same =
+          !one_thread || (one_thread->trajectory.primitives() == again.trajectory.primitives());
+      std::printf(
+          "replan_bench: %s solver %-5s threads %u first plan %.3f s | re-plan from %.1f s after "
+          "a new no-fly square: %.3f s wall, status %s, exact risk %.4g over %.1f s (flying on "
+          "through the square: %.4g)%s | goal < 0.5 s\n",
+          file.c_str(), solver, threads, first_s, half, replan_s,
+          (std::string(to_string(again.status)) +
+           (again.message.empty() ? "" : " (" + again.message + ")"))
+              .c_str(),
+          again.risk.fatalities_per_mission, again.trajectory.duration_s(), flying_on,
+          one_thread ? (same ? ", same route as 1 thread" : ", ROUTE DIFFERS FROM 1 THREAD") : "");
+      if (!one_thread)
+        one_thread = again;
+    }
   }
   return 0;
 }

@@ -30,6 +30,9 @@ struct PlanRequest {
   /// PlanOptions::checkpoint: called often while planning; may throw (e.g. api::Cancelled) to
   /// stop it.
   std::function<void()> checkpoint;
+  /// PlanOptions::threads (0: one per core): independent NLP solves side by side; the route is
+  /// the same for any count.
+  unsigned threads = 1;
 };
 
 /// The planning problem of a mission: start, goal with its tolerances, the lattice of its

@@ -46,8 +46,11 @@ struct PlanOptions {
   /// sample, the form before issue 14, for benchmarks).
   bool smooth_min_clearance = true;
   std::size_t max_expansions = 20'000'000;  ///< lattice states expanded before giving up
-  /// Threads for the Pareto sweep's points (core/parallel.hpp; 0: one per core). The points
-  /// are independent, so the sweep's result is the same for any count.
+  /// Threads (core/parallel.hpp; 0: one per core) for the Pareto sweep's points, and for NLP
+  /// solves whose results do not depend on each other: the lattice route's and the warm start's
+  /// refinement in plan(), and the constrained and unconstrained minimum-risk refinements of
+  /// plan_within_budget() (the second is solved alongside the first only when threads allow, and
+  /// used under the same condition as when solved after it). The result is the same for any count.
   unsigned threads = 1;
   /// A route from the problem's start to its goal to refine as well (plan() only; e.g. the rest
   /// of the route being flown, when re-planning): the NLP also solves from it, and its answer
