@@ -396,17 +396,21 @@ void set_options(Ipopt::IpoptApplication& app, const NlpOptions& options) {
 // The sparse form: an acceptable point must be as feasible as a converged one (Ipopt's default
 // acceptable violation is 1e-2, far above what the exact checks allow, so such a point would be
 // thrown away). With the L-BFGS Hessian the continuity rows' curvature (the kinematics) has to be
-// learnt from gradients: 30 pairs instead of Ipopt's 6 (measured: on the NLP tests' blob scene
-// 6 and 20 pairs found no feasible improvement in 150 iterations, 30 converged in 56; on the
-// city crossing 12, 20 and 30 gave the same risk within 0.5%). With the exact Hessian Ipopt
-// takes Newton steps.
+// learnt from gradients: 8 pairs, against Ipopt's 6. Each pair costs two more back-solves of the
+// KKT system per iteration, which is where Ipopt spends its time. Measured on the examples
+// (`plan --solver ipopt`, dla, sif and map; and pof on the coastal town; 2026-12-23):
+// - 8 pairs against 30 ran 1.3-4x faster (city crossing dla 6.1 s against 13.6 s);
+// - the objective (exact risk + lambda T) was 2.3% lower to 1.7% higher (city crossing dla and sif)
+//   and otherwise within 0.4%;
+// - 12 pairs was in between.
+// With the exact Hessian Ipopt takes Newton steps.
 void set_sparse_options(Ipopt::IpoptApplication& app, const NlpOptions& options,
                         IpoptHessian hessian) {
   app.Options()->SetNumericValue("acceptable_constr_viol_tol", options.constraint_tolerance);
   if (hessian == IpoptHessian::exact) {
     app.Options()->SetStringValue("hessian_approximation", "exact");
   } else {
-    app.Options()->SetIntegerValue("limited_memory_max_history", 30);
+    app.Options()->SetIntegerValue("limited_memory_max_history", 8);
   }
 }
 

@@ -62,6 +62,7 @@ PlanAnswer run_plan(const Mission& mission, const PlanKwargs& a, const py::kwarg
         options.nlp.max_iterations = a.nlp_iterations;
         options.nlp.time_limit_s = a.time_limit_s;
         options.warm_start = warm_start;
+        options.threads = a.threads;
         options.checkpoint = [&tracker] { tracker.check(); };
         RiskBudget budget;
         budget.per_h = a.budget_per_h;

@@ -19,8 +19,8 @@ enum class IpoptForm {
 
 /// The Hessian of the Lagrangian Ipopt uses in the sparse form (the dense form has L-BFGS only).
 enum class IpoptHessian {
-  /// Ipopt's L-BFGS approximation (30 pairs), the default: it reaches a lower risk. On the city
-  /// crossing, 2 rounds of 100 iterations: exact risk 2.79e-5 against the lattice's 3.88e-5.
+  /// Ipopt's L-BFGS approximation (8 pairs), the default: it reaches a lower risk. On the city
+  /// crossing: exact risk 2.74e-5 against the lattice's 3.88e-5.
   limited_memory,
   /// SparseTrajectoryProblem::hessian (exact second derivatives). Its Newton steps wander where
   /// the C1 field's second derivatives jump on cell lines: on the city crossing 100 iterations
