@@ -441,6 +441,88 @@ PlanResult PlanPipeline::plan(const PlanOptions& options) const {
   return result;
 }
 
+namespace {
+
+// The budget per mission for a route of `duration_s` [fatalities per mission].
+double budget_per_mission(const RiskBudget& budget, double duration_s) {
+  return budget.per_mission ? *budget.per_mission : *budget.per_h * duration_s / 3600.0;
+}
+
+}  // namespace
+
+// A second of flight is worth the budget's share of one second of the minimum-risk route: the
+// lattice route at that weight flies faster (fewer primitives, so a faster NLP) than the
+// minimum-risk one, and the NLP's risk reduction (a third on the city crossing) often brings it
+// under the budget. Kept only when its exact risk meets the budget.
+std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(const RiskBudget& budget,
+                                                                   const PlanResult& slowest,
+                                                                   const PlanOptions& options,
+                                                                   BudgetResult& out) const {
+  const double duration = std::max(slowest.trajectory.duration_s(), 1e-9);
+  PlanOptions valued = options;
+  valued.lambda_per_s = budget_per_mission(budget, duration) / duration;
+  PlanResult route = lattice_route(valued.lambda_per_s, valued);
+  ++out.lattice_runs;
+  if (route.status != PlanStatus::planned)
+    return std::nullopt;
+  refine(route, valued, budget);
+  finish(route);
+  if (route.status != PlanStatus::planned ||
+      !budget.met_by(route.risk.fatalities_per_mission, route.trajectory.duration_s()))
+    return std::nullopt;
+  return route;
+}
+
+// The minimum risk the NLP finds from the minimum-risk lattice route `slowest`, with the budget
+// as a constraint; when that finds nothing within the budget, the unconstrained minimum-risk
+// refinement may still (it starts without the budget's pull), and otherwise gives the lowest
+// exact risk to report. With threads to spare the second is solved alongside the first.
+PlanResult PlanPipeline::min_risk_under_budget(const RiskBudget& budget, const PlanResult& slowest,
+                                               const PlanOptions& options) const {
+  PlanOptions min_risk = options;
+  min_risk.lambda_per_s = 0.0;
+  PlanResult best = slowest;
+  std::optional<PlanResult> unconstrained;
+  const bool alongside = options.solver != "none" && resolve_threads(options.threads) > 1;
+  if (alongside)
+    unconstrained = slowest;
+  parallel_for(alongside ? 2 : 1, options.threads, [&](std::size_t i) {
+    PlanResult& r = i == 0 ? best : *unconstrained;
+    refine(r, min_risk, i == 0 ? std::optional<RiskBudget>(budget) : std::nullopt);
+    finish(r);
+  });
+  if (budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) ||
+      options.solver == "none")
+    return best;
+  if (!unconstrained) {
+    unconstrained = slowest;
+    refine(*unconstrained, min_risk);
+    finish(*unconstrained);
+  }
+  return unconstrained->risk.fatalities_per_mission < best.risk.fatalities_per_mission
+             ? std::move(*unconstrained)
+             : best;
+}
+
+// Within the budget with risk to spare: trade it for time (the budget asks for the fastest route
+// under it). The time weight makes a second of flight cost the budget's share of one second of
+// this route, so time dominates until the budget constraint holds the NLP. One solve (the route
+// is already refined); kept only when the exact risk stays within the budget and it is faster.
+void PlanPipeline::spend_slack_on_time(const RiskBudget& budget, PlanResult& best,
+                                       const PlanOptions& options) const {
+  const double duration = std::max(best.trajectory.duration_s(), 1e-9);
+  PlanOptions fast = options;
+  fast.lambda_per_s = budget_per_mission(budget, duration) / duration;
+  PlanResult faster = best;
+  faster.lambda_per_s = fast.lambda_per_s;
+  refine(faster, fast, budget, 1);
+  finish(faster);
+  if (faster.status == PlanStatus::planned &&
+      budget.met_by(faster.risk.fatalities_per_mission, faster.trajectory.duration_s()) &&
+      faster.trajectory.duration_s() < best.trajectory.duration_s())
+    best = std::move(faster);
+}
+
 BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const PlanOptions& options,
                                               const BudgetSearchOptions& search) const {
   budget.validate();
@@ -454,54 +536,14 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
   PlanResult best = lattice_route(0.0, options);
   ++out.lattice_runs;
   if (best.status == PlanStatus::planned && !meets(best)) {
-    // The minimum-risk lattice route breaks the budget: minimise the risk in the NLP with the
-    // budget as a constraint, and verify the answer with the exact evaluator.
-    PlanOptions min_risk = options;
-    min_risk.lambda_per_s = 0.0;
-    // When the constrained solve finds nothing within the budget, the unconstrained
-    // minimum-risk refinement may still (it starts without the budget's pull), and otherwise
-    // gives the lowest exact risk to report. With threads to spare it is solved alongside.
-    const PlanResult lattice_min_risk = best;
-    std::optional<PlanResult> unconstrained;
-    const bool alongside = options.solver != "none" && resolve_threads(options.threads) > 1;
-    if (alongside)
-      unconstrained = lattice_min_risk;
-    parallel_for(alongside ? 2 : 1, options.threads, [&](std::size_t i) {
-      PlanResult& r = i == 0 ? best : *unconstrained;
-      refine(r, min_risk, i == 0 ? std::optional<RiskBudget>(budget) : std::nullopt);
-      finish(r);
-    });
-    if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) &&
-        options.solver != "none") {
-      if (!unconstrained) {
-        unconstrained = lattice_min_risk;
-        refine(*unconstrained, min_risk);
-        finish(*unconstrained);
-      }
-      if (unconstrained->risk.fatalities_per_mission < best.risk.fatalities_per_mission)
-        best = std::move(*unconstrained);
-    }
+    // The minimum-risk lattice route breaks the budget: only the NLP can lower the risk enough.
+    std::optional<PlanResult> quick;
+    if (options.solver != "none")
+      quick = route_at_budget_time_value(budget, best, options, out);
+    best = quick ? std::move(*quick) : min_risk_under_budget(budget, best, options);
     if (budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) &&
-        options.solver != "none") {
-      // Within the budget with risk to spare: trade it for time (the budget asks for the
-      // fastest route under it). The time weight makes a second of flight cost the budget's
-      // share of one second of this route, so time dominates until the budget constraint
-      // holds the NLP; kept only when the exact risk stays within the budget.
-      const double limit = budget.per_mission
-                               ? *budget.per_mission
-                               : *budget.per_h * best.trajectory.duration_s() / 3600.0;
-      PlanOptions fast = options;
-      fast.lambda_per_s = limit / std::max(best.trajectory.duration_s(), 1e-9);
-      PlanResult faster = best;
-      faster.lambda_per_s = fast.lambda_per_s;
-      // One solve: the route is already refined; this only spends the budget's slack.
-      refine(faster, fast, budget, 1);
-      finish(faster);
-      if (faster.status == PlanStatus::planned &&
-          budget.met_by(faster.risk.fatalities_per_mission, faster.trajectory.duration_s()) &&
-          faster.trajectory.duration_s() < best.trajectory.duration_s())
-        best = std::move(faster);
-    }
+        options.solver != "none")
+      spend_slack_on_time(budget, best, options);
     if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s())) {
       best.status = PlanStatus::over_budget;
       best.message = "the lowest exact risk found (" +

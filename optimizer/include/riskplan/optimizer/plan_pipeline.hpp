@@ -188,6 +188,18 @@ class PlanPipeline {
                                  std::size_t max_rounds) const;
   static constexpr std::size_t kMaxRefineRounds = 6;
   void finish(PlanResult& result) const;
+  /// When the minimum-risk lattice route (`slowest`) breaks the budget: the lattice route at the
+  /// budget's worth of a second, refined under the budget; empty when it does not meet it.
+  std::optional<PlanResult> route_at_budget_time_value(const RiskBudget& budget,
+                                                       const PlanResult& slowest,
+                                                       const PlanOptions& options,
+                                                       BudgetResult& out) const;
+  /// The lowest exact risk the NLP finds from `slowest`, with and without the budget.
+  PlanResult min_risk_under_budget(const RiskBudget& budget, const PlanResult& slowest,
+                                   const PlanOptions& options) const;
+  /// Trades the budget's slack of `best` (within it) for time, in one more solve.
+  void spend_slack_on_time(const RiskBudget& budget, PlanResult& best,
+                           const PlanOptions& options) const;
 
   const RiskEvaluator& evaluator_;
   const RiskScene& scene_;
