@@ -75,13 +75,23 @@ PlanResult plan(const Mission& mission, const PlanRequest& request) {
   const RiskScene scene = scene_of(mission, request.evaluation.seed);
   const PlanPipeline pipeline(*evaluator, scene, planning_problem(mission),
                               planner_map(*evaluator));
+  return plan(pipeline, mission, request);
+}
+
+PlanOptions plan_options(const Mission& mission, const PlanRequest& request) {
   PlanOptions options;
   options.solver = request.solver;
   options.lambda_per_s = request.lambda_per_s.value_or(mission.planning.lambda_per_s);
   options.nlp.max_iterations = request.nlp_iterations;
+  options.nlp.time_limit_s = request.time_limit_s;
   options.warm_start = request.warm_start;
   options.checkpoint = request.checkpoint;
   options.threads = request.threads;
+  return options;
+}
+
+PlanResult plan(const PlanPipeline& pipeline, const Mission& mission, const PlanRequest& request) {
+  const PlanOptions options = plan_options(mission, request);
   std::optional<RiskBudget> budget = request.budget;
   if (!budget && !request.lambda_per_s &&
       (mission.planning.risk_budget_per_h || mission.planning.risk_budget_per_mission))

@@ -56,25 +56,17 @@ PlanAnswer run_plan(const Mission& mission, const PlanKwargs& a, const py::kwarg
         const auto evaluator = make_evaluator(s, mission, scene);
         const PlanningProblem problem = api::planning_problem(mission);
         const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
-        PlanOptions options;
-        options.solver = a.solver;
-        options.lambda_per_s = a.lambda_per_s.value_or(mission.planning.lambda_per_s);
-        options.nlp.max_iterations = a.nlp_iterations;
-        options.nlp.time_limit_s = a.time_limit_s;
-        options.warm_start = warm_start;
-        options.threads = a.threads;
-        options.checkpoint = [&tracker] { tracker.check(); };
-        RiskBudget budget;
-        budget.per_h = a.budget_per_h;
-        budget.per_mission = a.budget_per_mission;
-        if (!a.lambda_per_s && !budget.per_h && !budget.per_mission) {
-          budget.per_h = mission.planning.risk_budget_per_h;
-          budget.per_mission = mission.planning.risk_budget_per_mission;
-        }
-        const bool with_budget = budget.per_h || budget.per_mission;
-        PlanAnswer answer{with_budget ? pipeline.plan_within_budget(budget, options).plan
-                                      : pipeline.plan(options),
-                          a.method, a.solver, mission};
+        api::PlanRequest request;
+        request.solver = a.solver;
+        request.lambda_per_s = a.lambda_per_s;
+        request.nlp_iterations = a.nlp_iterations;
+        request.time_limit_s = a.time_limit_s;
+        request.threads = a.threads;
+        request.warm_start = warm_start;
+        request.checkpoint = [&tracker] { tracker.check(); };
+        if (a.budget_per_h || a.budget_per_mission)
+          request.budget = RiskBudget{a.budget_per_mission, a.budget_per_h};
+        PlanAnswer answer{api::plan(pipeline, mission, request), a.method, a.solver, mission};
         if (answer.result.status == PlanStatus::planned ||
             answer.result.status == PlanStatus::over_budget)
           answer.planned_mission.trajectories.insert(

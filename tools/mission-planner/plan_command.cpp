@@ -397,24 +397,17 @@ int run_plan(PlanArgs& args) {
   args.common.stage("planning the route");
   const PlanningProblem problem = api::planning_problem(mission);
   const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
-  PlanOptions options;
-  options.solver = args.solver;
-  options.lambda_per_s = args.lambda_per_s.value_or(mission.planning.lambda_per_s);
-  options.nlp.max_iterations = args.nlp_iterations;
-  options.nlp.time_limit_s = args.time_limit_s;
-  options.threads = args.common.thread_count();
+  api::PlanRequest request;
+  request.solver = args.solver;
+  request.lambda_per_s = args.lambda_per_s;
+  request.nlp_iterations = args.nlp_iterations;
+  request.time_limit_s = args.time_limit_s;
+  request.threads = args.common.thread_count();
   if (!args.from_state.empty())
-    options.warm_start = mission.trajectories.front().trajectory;  // replan_mission put it first
-  RiskBudget budget;
-  budget.per_h = args.budget_per_h;
-  budget.per_mission = args.budget_per_mission;
-  if (!args.lambda_per_s && !budget.per_h && !budget.per_mission) {
-    budget.per_h = mission.planning.risk_budget_per_h;
-    budget.per_mission = mission.planning.risk_budget_per_mission;
-  }
-  const bool with_budget = budget.per_h || budget.per_mission;
-  const PlanResult result =
-      with_budget ? pipeline.plan_within_budget(budget, options).plan : pipeline.plan(options);
+    request.warm_start = mission.trajectories.front().trajectory;  // replan_mission put it first
+  if (args.budget_per_h || args.budget_per_mission)
+    request.budget = RiskBudget{args.budget_per_mission, args.budget_per_h};
+  const PlanResult result = api::plan(pipeline, mission, request);
   if (result.status == PlanStatus::over_budget) {
     // Exit 3, but show the lowest exact risk found and its route (issue 11 part 2).
     std::cerr << mission.file.string() << ": no route within the risk budget: " << result.message
@@ -443,7 +436,7 @@ int run_plan(PlanArgs& args) {
   std::vector<ParetoPoint> pareto;
   if (!args.pareto.empty()) {
     args.common.stage("sweeping the Pareto front (--pareto)");
-    pareto = pipeline.pareto(parse_lambdas(args.pareto), options);
+    pareto = pipeline.pareto(parse_lambdas(args.pareto), api::plan_options(mission, request));
   }
   if (!args.out_dir.empty())
     write_outputs(args, mission, result, base, pareto);

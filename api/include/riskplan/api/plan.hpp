@@ -24,6 +24,9 @@ struct PlanRequest {
   /// lambda_per_s is given.
   std::optional<RiskBudget> budget;
   std::size_t nlp_iterations = 300;  ///< iteration limit of the refinement
+  /// NlpOptions::time_limit_s: wall-clock limit of each NLP solve [s]; absent: none, so that
+  /// the route depends only on the inputs.
+  std::optional<double> time_limit_s;
   /// A route from the mission's start to its goal that the NLP also refines (PlanOptions::
   /// warm_start); api::replan sets it to the rest of the route being flown.
   std::optional<Trajectory> warm_start;
@@ -52,5 +55,16 @@ std::optional<Grid<double>> planner_map(const RiskEvaluator& evaluator);
 /// every primitive can be flown. Throws InputError for a mission without a goal or invalid
 /// options (naming them).
 PlanResult plan(const Mission& mission, const PlanRequest& request = {});
+
+/// The planner's options for a request on a mission: the request's solver, limits, warm start,
+/// checkpoint and threads, and its lambda_per_s or else the mission's.
+PlanOptions plan_options(const Mission& mission, const PlanRequest& request);
+
+/// plan() on a pipeline the caller built (and keeps, e.g. for a Pareto sweep on it) from the
+/// mission's planning problem and an evaluator of its own; `request.evaluation` is not used. The
+/// one place that turns a request and the mission's `planning:` defaults into the planner's
+/// options: lambda_per_s, else the mission's budget (unless lambda_per_s is given), else the
+/// mission's lambda_per_s. Throws InputError for invalid options (naming them).
+PlanResult plan(const PlanPipeline& pipeline, const Mission& mission, const PlanRequest& request);
 
 }  // namespace riskplan::api
