@@ -4,6 +4,7 @@ riskplan_add_module(api
   SOURCES
     src/mission_builder.cpp
     src/evaluate.cpp
+    src/evaluator_settings.cpp
     src/plan.cpp
     src/replan.cpp
     src/study.cpp

@@ -7,6 +7,7 @@
 #include "bindings.hpp"
 #include "interruptible.hpp"
 #include "riskplan/api/api.hpp"
+#include "riskplan/api/evaluator_settings.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/dla_corridor.hpp"
 #include "riskplan/risk/map_evaluator.hpp"
@@ -41,46 +42,28 @@ std::map<std::string, double> event_values(const py::handle& value, const std::s
   return out;
 }
 
-PofSheltering pof_sheltering(const std::string& text) {
-  if (text == "none")
-    return PofSheltering::event_factor;
-  if (text == "linear")
-    return PofSheltering::layer;
-  throw InputError("--sheltering " + text +
-                   ": the path POF takes none (004 Table 4's exposure factors) or linear (1 - S/10 "
-                   "from the sheltering layer)");
-}
-
-void apply_event_values(const std::map<std::string, double>& items, const std::string& flag,
-                        PathPofOptions& o, double PofEventOptions::*field) {
-  for (const auto& [name, value] : items) {
-    const DescentEvent event = parse_descent_event(name);
-    if (!std::isfinite(value) || value <= 0.0)
-      throw InputError(flag + ": '" + name + "=" + std::to_string(value) +
-                       "': the value must be a number > 0");
-    o.event(event).*field = value;
-  }
-}
-
-CorridorOptions corridor_options(const EvaluatorSettings& s) {
-  CorridorOptions o;
-  o.fall_model = parse_fall_model(s.fall);
-  o.failure_rate = parse_failure_rate_source(s.failure_rate);
-  o.sheltering = parse_sheltering_model(s.sheltering);
-  return o;
-}
-
-PathPofOptions pof_options(const EvaluatorSettings& s) {
-  PathPofOptions o;
-  apply_event_values(s.pof_spacing, "--pof-spacing", o, &PofEventOptions::sample_spacing_m);
-  apply_event_values(s.pof_cell, "--pof-cell", o, &PofEventOptions::kernel_cell_m);
-  apply_event_values(s.pof_population_cell, "--pof-population-cell", o,
-                     &PofEventOptions::population_cell_m);
-  o.sheltering = pof_sheltering(s.sheltering);
-  o.keep_cells = s.keep_cells;
-  o.threads = thread_count(s);
-  o.validate();
-  return o;
+// The settings by name as the api's (python's pof_* dicts as api::PofEventValue).
+api::EvaluatorSettings api_settings(const EvaluatorSettings& s) {
+  const auto values = [](const std::map<std::string, double>& items) {
+    std::vector<api::PofEventValue> out;
+    for (const auto& [name, value] : items)
+      out.push_back({name, value, name + "=" + std::to_string(value)});
+    return out;
+  };
+  api::EvaluatorSettings a;
+  a.method = s.method;
+  a.fall = s.fall;
+  a.failure_rate = s.failure_rate;
+  a.sheltering = s.sheltering;
+  a.sif = s.sif;
+  a.tail = s.tail;
+  a.weighting = s.weighting;
+  a.pof_spacing = values(s.pof_spacing);
+  a.pof_kernel_cell = values(s.pof_cell);
+  a.pof_population_cell = values(s.pof_population_cell);
+  a.keep_cells = s.keep_cells;
+  a.threads = thread_count(s);
+  return a;
 }
 
 }  // namespace
@@ -126,15 +109,7 @@ void read_evaluator_kwargs(const py::kwargs& kwargs, EvaluatorSettings& s) {
 
 RiskMapOptions risk_map_options(const Mission& mission, std::optional<double> cell_m,
                                 unsigned threads) {
-  RiskMapOptions o = api::risk_map_options(mission);
-  o.cell_m = cell_m.value_or(o.cell_m);
-  o.threads = threads;
-  o.memory = mission.max_memory_gb ? MemoryBudget::from_gb(*mission.max_memory_gb, "memory.max_gb")
-                                   : MemoryBudget::machine_default();
-  o.cell_m_source = cell_m                        ? "cell_m"
-                    : mission.risk_map.cell_m > 0 ? "risk_map.cell_m"
-                                                  : "the map cell (risk_map.cell_m absent)";
-  return o;
+  return api::risk_map_options(mission, cell_m, "cell_m", threads, api::memory_budget(mission));
 }
 
 unsigned thread_count(const EvaluatorSettings& s) {
@@ -150,18 +125,14 @@ RiskScene scene_for(const Mission& mission, const EvaluatorSettings& s) {
 std::unique_ptr<RiskEvaluator> make_evaluator(const EvaluatorSettings& s, const Mission& mission,
                                               const RiskScene& scene) {
   if (s.method == "dla")
-    return std::make_unique<DlaCorridorEvaluator>(corridor_options(s));
+    return std::make_unique<DlaCorridorEvaluator>(api::corridor_options(api_settings(s)));
   if (s.method == "sif") {
-    SifOptions o = s.sif;
-    o.corridor = corridor_options(s);
-    o.tail_mass = parse_sif_tail_mass(s.tail);
-    o.weighting = parse_sif_weighting(s.weighting);
-    o.validate();
+    const SifOptions o = api::sif_options(api_settings(s));
     auto table = std::make_shared<const SifTable>(SifTable::build(sif_table_spec(o, scene)));
     return std::make_unique<SifCorridorEvaluator>(o, std::move(table));
   }
   if (s.method == "pof")
-    return std::make_unique<PathPofEvaluator>(pof_options(s));
+    return std::make_unique<PathPofEvaluator>(api::pof_options(api_settings(s)));
   if (s.method == "map") {
     const RiskMap map =
         compute_risk_map(scene.layers, scene.vehicle, scene.wind, scene.failure_rates,

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "riskplan/api/api.hpp"
+#include "riskplan/api/evaluator_settings.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/core/format.hpp"
@@ -112,69 +113,56 @@ std::shared_ptr<const SifTable> sif_table_for(const SifOptions& options, const R
   return table;
 }
 
-std::unique_ptr<RiskEvaluator> make_sif(const EvaluatorArgs& args, const Mission& mission,
-                                        const RiskScene& scene, const CommonOptions& common) {
-  SifOptions o = args.sif;
-  o.corridor = corridor_options(args);
-  o.tail_mass = parse_sif_tail_mass(args.tail);
-  o.weighting = parse_sif_weighting(args.weighting);
-  o.validate();
-  return std::make_unique<SifCorridorEvaluator>(o, sif_table_for(o, scene, args, mission, common));
-}
-
-// "EVENT=VALUE" flags of the path POF, applied to the options' field for that event.
-void apply_event_values(const std::vector<std::string>& items, const std::string& flag,
-                        PathPofOptions& o, double PofEventOptions::*field) {
+// "EVENT=VALUE" flags of the path POF as api::PofEventValue (a value that is no number is NaN,
+// which api::pof_options refuses naming the flag and the words given).
+std::vector<api::PofEventValue> event_values(const std::vector<std::string>& items,
+                                             const std::string& flag) {
+  std::vector<api::PofEventValue> out;
   for (const std::string& item : items) {
     const auto eq = item.find('=');
     if (eq == std::string::npos) {
       throw InputError(flag + ": '" + item +
                        "' is not EVENT=VALUE (EVENT: ballistic, glide, parachute, flyaway)");
     }
-    const DescentEvent event = parse_descent_event(item.substr(0, eq));
-    const std::string text = item.substr(eq + 1);
-    const auto value = parse_finite_number(text);
-    if (!value || *value <= 0.0)
-      throw InputError(flag + ": '" + item + "': the value must be a number > 0");
-    o.event(event).*field = *value;
+    const auto value = parse_finite_number(item.substr(eq + 1));
+    out.push_back({item.substr(0, eq), value.value_or(std::nan("")), item});
   }
+  return out;
 }
 
-PofSheltering pof_sheltering(const std::string& text) {
-  if (text == "none")
-    return PofSheltering::event_factor;
-  if (text == "linear")
-    return PofSheltering::layer;
-  throw InputError("--sheltering " + text +
-                   ": the path POF takes none (004 Table 4's exposure factors) or linear (1 - S/10 "
-                   "from the sheltering layer)");
+// The flags as the api's settings by name.
+api::EvaluatorSettings settings_of(const EvaluatorArgs& args, const CommonOptions& common) {
+  api::EvaluatorSettings s;
+  s.method = args.method;
+  s.fall = args.fall;
+  s.failure_rate = args.failure_rate;
+  s.sheltering = args.sheltering;
+  s.sif = args.sif;
+  s.tail = args.tail;
+  s.weighting = args.weighting;
+  s.pof_spacing = event_values(args.pof_spacing, "--pof-spacing");
+  s.pof_kernel_cell = event_values(args.pof_kernel_cell, "--pof-cell");
+  s.pof_population_cell = event_values(args.pof_population_cell, "--pof-population-cell");
+  s.keep_cells = args.keep_cells;
+  s.threads = common.thread_count();
+  return s;
+}
+
+std::unique_ptr<RiskEvaluator> make_sif(const EvaluatorArgs& args, const Mission& mission,
+                                        const RiskScene& scene, const CommonOptions& common) {
+  const SifOptions o = api::sif_options(settings_of(args, common));
+  return std::make_unique<SifCorridorEvaluator>(o, sif_table_for(o, scene, args, mission, common));
 }
 
 }  // namespace
 
 PathPofOptions pof_options(const EvaluatorArgs& args, const CommonOptions& common) {
-  PathPofOptions o;
-  apply_event_values(args.pof_spacing, "--pof-spacing", o, &PofEventOptions::sample_spacing_m);
-  apply_event_values(args.pof_kernel_cell, "--pof-cell", o, &PofEventOptions::kernel_cell_m);
-  apply_event_values(args.pof_population_cell, "--pof-population-cell", o,
-                     &PofEventOptions::population_cell_m);
-  o.sheltering = pof_sheltering(args.sheltering);
-  o.keep_cells = args.keep_cells;
-  o.threads = common.thread_count();
-  o.validate();
-  return o;
+  return api::pof_options(settings_of(args, common));
 }
 
 RiskMapOptions risk_map_options(const Mission& m, const CommonOptions& common,
                                 std::optional<double> cell_m) {
-  RiskMapOptions o = api::risk_map_options(m);
-  o.cell_m = cell_m.value_or(o.cell_m);
-  o.threads = common.thread_count();
-  o.memory = common.budget(&m);
-  o.cell_m_source = cell_m                  ? "--cell-m"
-                    : m.risk_map.cell_m > 0 ? "risk_map.cell_m"
-                                            : "the map cell (risk_map.cell_m absent)";
-  return o;
+  return api::risk_map_options(m, cell_m, "--cell-m", common.thread_count(), common.budget(&m));
 }
 
 std::vector<std::string> evaluator_methods() {
@@ -252,11 +240,11 @@ RiskScene scene_for(const Mission& mission, const CommonOptions& common) {
 }
 
 CorridorOptions corridor_options(const EvaluatorArgs& args) {
-  CorridorOptions o;
-  o.fall_model = parse_fall_model(args.fall);
-  o.failure_rate = parse_failure_rate_source(args.failure_rate);
-  o.sheltering = parse_sheltering_model(args.sheltering);
-  return o;
+  api::EvaluatorSettings s;
+  s.fall = args.fall;
+  s.failure_rate = args.failure_rate;
+  s.sheltering = args.sheltering;
+  return api::corridor_options(s);
 }
 
 std::unique_ptr<RiskEvaluator> make_evaluator(const EvaluatorArgs& args, const Mission& mission,
