@@ -1,5 +1,6 @@
 #include "riskplan/risk/fft_convolution.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <mutex>
@@ -114,6 +115,51 @@ std::size_t fft_friendly_size(std::size_t n) {
   }
 }
 
+namespace {
+
+/// The kernel cells along one axis that reach a layer cell from some layer cell: [first, last)
+/// of the K kernel cells with offset o on N layer cells (|o + a| < N).
+struct AxisReach {
+  long first = 0, last = 0;  // kernel indices; empty when first >= last
+  bool empty() const { return first >= last; }
+};
+
+AxisReach axis_reach(long n, long o, long k) {
+  AxisReach r;
+  r.first = std::clamp(-n + 1 - o, 0L, k);
+  r.last = std::clamp(n - o, 0L, k);
+  return r;
+}
+
+/// Smallest circular size along one axis on which nothing wraps onto the layer (fft_size_for).
+std::size_t axis_size(long n, long o, long k) {
+  const AxisReach r = axis_reach(n, o, k);
+  if (r.empty())
+    return static_cast<std::size_t>(n);
+  const long first = o + r.first, count = r.last - r.first;
+  return static_cast<std::size_t>(std::max({n, n - first, n + first + count - 1}));
+}
+
+std::size_t even_friendly_size(std::size_t n) {
+  std::size_t m = fft_friendly_size(n);
+  while (m % 2 != 0)
+    m = fft_friendly_size(m + 1);
+  return m;
+}
+
+}  // namespace
+
+FftSize fft_size_for(const GridGeometry& layer, const GridGeometry& kernel) {
+  layer.validate();
+  const KernelOffsets o = kernel_offsets(kernel, layer.cell_m);
+  FftSize s;
+  s.rows = fft_friendly_size(
+      axis_size(static_cast<long>(layer.rows), o.first_row, static_cast<long>(kernel.rows)));
+  s.cols = even_friendly_size(
+      axis_size(static_cast<long>(layer.cols), o.first_col, static_cast<long>(kernel.cols)));
+  return s;
+}
+
 struct FftCorrelator::Plans {
   fftw_plan forward = nullptr;
   fftw_plan inverse = nullptr;
@@ -127,11 +173,30 @@ struct FftCorrelator::Plans {
 };
 
 FftCorrelator::FftCorrelator(const GridGeometry& layer, const GridGeometry& kernel)
-    : layer_(layer), kernel_rows_(kernel.rows), kernel_cols_(kernel.cols) {
+    : layer_(layer) {
   layer.validate();
   kernel_offsets(kernel, layer.cell_m);
   padded_rows_ = fft_friendly_size(layer.rows + kernel.rows - 1);
   padded_cols_ = fft_friendly_size(layer.cols + kernel.cols - 1);
+  plan();
+}
+
+FftCorrelator::FftCorrelator(const GridGeometry& layer, const FftSize& size) : layer_(layer) {
+  layer.validate();
+  if (size.rows < layer.rows || size.cols < layer.cols) {
+    throw InputError("FFT correlation of " + layer.describe() + " on a " +
+                     std::to_string(size.rows) + " x " + std::to_string(size.cols) +
+                     " transform: smaller than the layer");
+  }
+  padded_rows_ = size.rows;
+  padded_cols_ = size.cols;
+  plan();
+}
+
+void FftCorrelator::plan() {
+  constexpr std::size_t kMaxInt = 2147483647;
+  if (padded_rows_ > kMaxInt || padded_cols_ > kMaxInt)
+    throw InputError("FFT correlation of " + layer_.describe() + ": transform too large");
   const std::size_t n = padded_rows_ * padded_cols_;
   const std::size_t half = padded_rows_ * (padded_cols_ / 2 + 1);
   RealBuffer real = real_buffer(n, false);
@@ -171,18 +236,28 @@ FftCorrelator::Spectrum FftCorrelator::layer_spectrum(const Grid<double>& layer)
 }
 
 FftCorrelator::Spectrum FftCorrelator::kernel_spectrum(const Grid<double>& kernel) const {
-  if (kernel.rows() != kernel_rows_ || kernel.cols() != kernel_cols_) {
-    throw InputError("FFT correlation planned for kernels of " + std::to_string(kernel_rows_) +
-                     " x " + std::to_string(kernel_cols_) + " cells, got " +
-                     kernel.geometry().describe());
-  }
   const KernelOffsets offsets = kernel_offsets(kernel.geometry(), layer_.cell_m);
+  const long kr = static_cast<long>(kernel.rows()), kc = static_cast<long>(kernel.cols());
+  const FftSize need{axis_size(static_cast<long>(layer_.rows), offsets.first_row, kr),
+                     axis_size(static_cast<long>(layer_.cols), offsets.first_col, kc)};
+  if (need.rows > padded_rows_ || need.cols > padded_cols_) {
+    throw InputError("FFT correlation planned on " + std::to_string(padded_rows_) + " x " +
+                     std::to_string(padded_cols_) + " cells cannot hold the kernel " +
+                     kernel.geometry().describe() + " (needs " + std::to_string(need.rows) + " x " +
+                     std::to_string(need.cols) + ")");
+  }
   require_finite_values(kernel, "kernel");
-  // The flipped kernel turns the correlation into a linear convolution.
+  const AxisReach rows = axis_reach(static_cast<long>(layer_.rows), offsets.first_row, kr);
+  const AxisReach cols = axis_reach(static_cast<long>(layer_.cols), offsets.first_col, kc);
+  // The flipped kernel F(b) = K(n - 1 - b) turns the correlation into a convolution; its cells
+  // go to b mod P (the circular transform), the cells that reach no layer cell are left out.
   RealBuffer in = real_buffer(padded_rows_ * padded_cols_);
-  for (std::size_t a = 0; a < kernel_rows_; ++a) {
-    for (std::size_t b = 0; b < kernel_cols_; ++b) {
-      in[(kernel_rows_ - 1 - a) * padded_cols_ + (kernel_cols_ - 1 - b)] = kernel(a, b);
+  const long pr = static_cast<long>(padded_rows_), pc = static_cast<long>(padded_cols_);
+  for (long a = rows.first; a < rows.last; ++a) {
+    const std::size_t r = static_cast<std::size_t>((kr - 1 - a) % pr);
+    for (long b = cols.first; b < cols.last; ++b) {
+      const std::size_t c = static_cast<std::size_t>((kc - 1 - b) % pc);
+      in[r * padded_cols_ + c] += kernel(static_cast<std::size_t>(a), static_cast<std::size_t>(b));
     }
   }
   const std::size_t half = padded_rows_ * (padded_cols_ / 2 + 1);
@@ -192,6 +267,8 @@ FftCorrelator::Spectrum FftCorrelator::kernel_spectrum(const Grid<double>& kerne
   s.values.resize(half);
   std::memcpy(static_cast<void*>(s.values.data()), out.get(), sizeof(fftw_complex) * half);
   s.offsets = offsets;
+  s.kernel_rows = kernel.rows();
+  s.kernel_cols = kernel.cols();
   return s;
 }
 
@@ -202,36 +279,48 @@ Grid<double> FftCorrelator::correlate(const Spectrum& layer, const Spectrum& ker
   ComplexBuffer product = complex_buffer(half);
   const double scale = 1.0 / static_cast<double>(padded_rows_ * padded_cols_);
   for (std::size_t i = 0; i < half; ++i) {
-    const std::complex<double> p = layer.values[i] * kernel.values[i] * scale;
-    product[i][0] = p.real();
-    product[i][1] = p.imag();
+    // The complex product written out: std::complex's operator* checks for infinities and NaNs
+    // (C99 Annex G), which finite spectra never hold; the arithmetic is the same.
+    const double ar = layer.values[i].real(), ai = layer.values[i].imag();
+    const double br = kernel.values[i].real(), bi = kernel.values[i].imag();
+    product[i][0] = (ar * br - ai * bi) * scale;
+    product[i][1] = (ar * bi + ai * br) * scale;
   }
   RealBuffer full = real_buffer(padded_rows_ * padded_cols_, false);
   fftw_execute_dft_c2r(plans_->inverse, product.get(), full.get());
-  // With the flipped kernel F(b) = K(n - 1 - b), out(i) = sum_a K(a) L(i + o + a) is the full
-  // convolution (L * F) at index i + o + n - 1; indices outside [0, rows + n - 1) have no
-  // overlap and are exactly zero.
+  // out(i) = sum_a K(a) L(i + o + a) is the circular convolution (L * F) at index
+  // (i + o + n - 1) mod P. Rows and columns that no kernel cell reaches are exactly zero.
   Grid<double> out(layer_, 0.0);
-  const long full_rows = static_cast<long>(layer_.rows + kernel_rows_ - 1);
-  const long full_cols = static_cast<long>(layer_.cols + kernel_cols_ - 1);
-  const long shift_r = kernel.offsets.first_row + static_cast<long>(kernel_rows_) - 1;
-  const long shift_c = kernel.offsets.first_col + static_cast<long>(kernel_cols_) - 1;
-  for (std::size_t i = 0; i < layer_.rows; ++i) {
-    const long m = static_cast<long>(i) + shift_r;
-    if (m < 0 || m >= full_rows)
+  const long kr = static_cast<long>(kernel.kernel_rows), kc = static_cast<long>(kernel.kernel_cols);
+  const long n_rows = static_cast<long>(layer_.rows), n_cols = static_cast<long>(layer_.cols);
+  const AxisReach rows = axis_reach(n_rows, kernel.offsets.first_row, kr);
+  const AxisReach cols = axis_reach(n_cols, kernel.offsets.first_col, kc);
+  if (rows.empty() || cols.empty())
+    return out;
+  const long pr = static_cast<long>(padded_rows_), pc = static_cast<long>(padded_cols_);
+  const long shift_r = kernel.offsets.first_row + kr - 1;
+  const long shift_c = kernel.offsets.first_col + kc - 1;
+  const auto wrap = [](long v, long p) { return static_cast<std::size_t>(((v % p) + p) % p); };
+  for (long i = 0; i < n_rows; ++i) {
+    // Row i reaches layer rows i + o + [first, last): none of them on the layer -> zero.
+    if (i + kernel.offsets.first_row + rows.first > n_rows - 1 ||
+        i + kernel.offsets.first_row + rows.last - 1 < 0)
       continue;
-    for (std::size_t j = 0; j < layer_.cols; ++j) {
-      const long n = static_cast<long>(j) + shift_c;
-      if (n >= 0 && n < full_cols) {
-        out(i, j) = full[static_cast<std::size_t>(m) * padded_cols_ + static_cast<std::size_t>(n)];
-      }
+    const std::size_t m = wrap(i + shift_r, pr);
+    for (long j = 0; j < n_cols; ++j) {
+      if (j + kernel.offsets.first_col + cols.first > n_cols - 1 ||
+          j + kernel.offsets.first_col + cols.last - 1 < 0)
+        continue;
+      out(static_cast<std::size_t>(i), static_cast<std::size_t>(j)) =
+          full[m * padded_cols_ + wrap(j + shift_c, pc)];
     }
   }
   return out;
 }
 
 Grid<double> correlate_fft(const Grid<double>& layer, const Grid<double>& kernel) {
-  const FftCorrelator correlator(layer.geometry(), kernel.geometry());
+  const FftCorrelator correlator(layer.geometry(),
+                                 fft_size_for(layer.geometry(), kernel.geometry()));
   return correlator.correlate(correlator.layer_spectrum(layer), correlator.kernel_spectrum(kernel));
 }
 

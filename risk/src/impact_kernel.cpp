@@ -492,12 +492,18 @@ DescentAtoms descent_atoms(const DescentModel& model, const DescentUncertainty& 
   DescentAtoms out;
   out.rejected = 1.0 - kept_by_nodes * accepted / (accepted + unphysical);
   out.atoms.reserve(evaluated.size() * headings.size());
+  // track_offset_ne's rotation with each heading's cosine and sine computed once, not once per
+  // (evaluation, heading) pair: the same arithmetic, so the same atoms.
+  std::vector<std::pair<double, double>> turn;
+  for (const auto& h : headings)
+    turn.emplace_back(std::cos(h.value), std::sin(h.value));
   for (const auto& e : evaluated) {
-    for (const auto& h : headings) {
-      const DescentResult& r = e.result;
-      const Vec2 v_h = track_offset_ne(r.impact_vx_mps, 0.0, h.value);
-      out.atoms.push_back({track_offset_ne(r.distance_m, r.cross_m, h.value), r.time_s,
-                           e.weight / accepted * h.weight, r.impact_energy_j,
+    const DescentResult& r = e.result;
+    for (std::size_t i = 0; i < headings.size(); ++i) {
+      const auto [c, s] = turn[i];
+      const Vec2 v_h(r.impact_vx_mps * c - 0.0 * s, r.impact_vx_mps * s + 0.0 * c);
+      out.atoms.push_back({Vec2(r.distance_m * c - r.cross_m * s, r.distance_m * s + r.cross_m * c),
+                           r.time_s, e.weight / accepted * headings[i].weight, r.impact_energy_j,
                            Vec3(v_h.x(), v_h.y(), r.impact_vy_mps)});
     }
   }
@@ -652,6 +658,14 @@ ImpactKernel build_kernel(const DescentModel& model, const DescentUncertainty& u
         const Fields& n = a.at(ax, ay);
         if (n[0] == 0.0)
           continue;
+        // The wind cells of a row that land inside the box are one contiguous run [i0, i1)
+        // of it; the others are lost mass (the same sums in the same order as testing every
+        // cell).
+        const long width = static_cast<long>(wp.box.width());
+        const long x_first = ax + wp.box.x0;
+        const std::size_t i0 = static_cast<std::size_t>(std::clamp(box.x0 - x_first, 0L, width));
+        const std::size_t i1 = static_cast<std::size_t>(
+            std::clamp(box.x1 - x_first + 1, static_cast<long>(i0), width));
         for (long wy = wp.box.y1; wy >= wp.box.y0; --wy) {
           const long y = ay + wy;
           const auto* q_row = &wp.cells[static_cast<std::size_t>(wp.box.y1 - wy) * wp.box.width()];
@@ -660,16 +674,14 @@ ImpactKernel build_kernel(const DescentModel& model, const DescentUncertainty& u
               lost += n[0] * q_row[i][0];
             continue;
           }
-          for (std::size_t i = 0; i < wp.box.width(); ++i) {
+          for (std::size_t i = 0; i < i0; ++i)
+            lost += n[0] * q_row[i][0];
+          Fields* f_row = i1 > i0 ? &acc.at(x_first + static_cast<long>(i0), y) : nullptr;
+          for (std::size_t i = i0; i < i1; ++i) {
             const auto& q = q_row[i];
             if (q[0] == 0.0)
               continue;
-            const long x = ax + wp.box.x0 + static_cast<long>(i);
-            if (x < box.x0 || x > box.x1) {
-              lost += n[0] * q[0];
-              continue;
-            }
-            Fields& f = acc.at(x, y);
+            Fields& f = f_row[i - i0];
             f[0] += n[0] * q[0];
             f[1] += n[1] * q[0];
             f[2] += n[2] * q[0];
@@ -681,6 +693,8 @@ ImpactKernel build_kernel(const DescentModel& model, const DescentUncertainty& u
               f[3] += n[0] * q[2];
             }
           }
+          for (std::size_t i = i1; i < wp.box.width(); ++i)
+            lost += n[0] * q_row[i][0];
         }
       }
     }

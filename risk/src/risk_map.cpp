@@ -238,26 +238,50 @@ ImpactKernel flyaway_kernel(const Vehicle& v, const Wind& wind, const RiskMapOpt
   const std::size_t s = o.flyaway_subsamples;
   const double sub = cell / static_cast<double>(s);
   const double e = 0.5 * p.mass_kg * p.impact_speed_mps * p.impact_speed_mps;
+  // The near part is a product of a north and an east Gaussian, so its sum over a cell's s x s
+  // sub-cells is the product of two sums of s terms: the same midpoint rule as evaluating
+  // density() at every sub-cell (equal up to the rounding of exp(a) exp(b) against exp(a + b),
+  // ~1e-16 relative), without an exp per sub-cell. The sub-cell north of row r, i and east of
+  // column c, j are the row's and column's coordinate sums (cell_center's arithmetic).
+  const double s2 = p.sigma_va_m * p.sigma_va_m;
+  const auto gauss = [&](double x) { return std::exp(-0.5 * x * x / s2); };
+  std::vector<double> north(g.rows * s), east(g.cols * s), near_row(g.rows), near_col(g.cols);
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    const double centre = g.cell_center({r, 0}).x();
+    near_row[r] = 0.0;
+    for (std::size_t i = 0; i < s; ++i) {
+      north[r * s + i] = centre + 0.5 * cell - (static_cast<double>(i) + 0.5) * sub;
+      near_row[r] += gauss(north[r * s + i]);
+    }
+  }
+  for (std::size_t c = 0; c < g.cols; ++c) {
+    const double centre = g.cell_center({0, c}).y();
+    near_col[c] = 0.0;
+    for (std::size_t j = 0; j < s; ++j) {
+      east[c * s + j] = centre - 0.5 * cell + (static_cast<double>(j) + 0.5) * sub;
+      near_col[c] += gauss(east[c * s + j]);
+    }
+  }
+  const double linear_scale = (1.0 - p.beta) / density.linear_part_integral();
+  const double near_scale = p.beta / (2.0 * kPi * s2);
+  const double horizontal_mps = p.impact_speed_mps * std::cos(p.impact_angle_rad);
+  const double vertical_mps = p.impact_speed_mps * std::sin(p.impact_angle_rad);
   double total = 0.0;
   for (std::size_t r = 0; r < g.rows; ++r) {
     for (std::size_t c = 0; c < g.cols; ++c) {
-      const Vec2 centre = g.cell_center({r, c});
-      double sum = 0.0;
+      double linear = 0.0;
       for (std::size_t i = 0; i < s; ++i) {
-        for (std::size_t j = 0; j < s; ++j) {
-          const Vec2 q(centre.x() + 0.5 * cell - (static_cast<double>(i) + 0.5) * sub,
-                       centre.y() - 0.5 * cell + (static_cast<double>(j) + 0.5) * sub);
-          sum += density.density(q);
-        }
+        for (std::size_t j = 0; j < s; ++j)
+          linear += density.linear_part(Vec2(north[r * s + i], east[c * s + j]));
       }
-      const double m = sum * sub * sub;
+      const double m = (linear_scale * linear + near_scale * near_row[r] * near_col[c]) * sub * sub;
       if (!(m > 0.0))
         continue;
       prob(r, c) = m;
       energy(r, c) = e;
       angle(r, c) = p.impact_angle_rad;
-      horizontal(r, c) = p.impact_speed_mps * std::cos(p.impact_angle_rad);
-      vertical(r, c) = p.impact_speed_mps * std::sin(p.impact_angle_rad);
+      horizontal(r, c) = horizontal_mps;
+      vertical(r, c) = vertical_mps;
       total += m;
     }
   }
@@ -389,16 +413,61 @@ std::pair<std::size_t, std::size_t> on_map_range(long i, long o, long kernel_n, 
   return {static_cast<std::size_t>(first), static_cast<std::size_t>(std::max(first, last))};
 }
 
+/// The layer spectra of one transform size, shared by the events whose kernels need that size
+/// (fft_size_for): the density and sheltering layers are transformed once per size, not once per
+/// event. Computed by the first event that asks, under `once`; const afterwards.
+struct SharedSpectra {
+  FftSize size;
+  std::once_flag once;
+  std::unique_ptr<FftCorrelator> correlator;
+  FftCorrelator::Spectrum density;
+  std::optional<FftCorrelator::Spectrum> sheltering;
+};
+
+/// SharedSpectra by transform size, handed out under a lock.
+class SpectraCache {
+ public:
+  explicit SpectraCache(const Layers& layers) : layers_(layers) {}
+  const SharedSpectra& get(const FftSize& size) {
+    SharedSpectra* entry = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      for (const auto& e : entries_) {
+        if (e->size.rows == size.rows && e->size.cols == size.cols)
+          entry = e.get();
+      }
+      if (!entry) {
+        entries_.push_back(std::make_unique<SharedSpectra>());
+        entry = entries_.back().get();
+        entry->size = size;
+      }
+    }
+    std::call_once(entry->once, [&] {
+      entry->correlator = std::make_unique<FftCorrelator>(layers_.geometry(), size);
+      entry->density = entry->correlator->layer_spectrum(layers_.population_ppm2);
+      if (layers_.sheltering)
+        entry->sheltering = entry->correlator->layer_spectrum(*layers_.sheltering);
+    });
+    return *entry;
+  }
+
+ private:
+  const Layers& layers_;
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<SharedSpectra>> entries_;
+};
+
 void fft_event(EventMap& m, const ImpactKernel& k, const Layers& layers,
-               const ExposedAreaModel& area, const FatalityModel& fatality,
-               const RiskMapOptions& o) {
+               const ExposedAreaModel& area, const FatalityModel& fatality, const RiskMapOptions& o,
+               SpectraCache& cache) {
   const GridGeometry& g = layers.geometry();
-  const FftCorrelator corr(g, k.geometry());
+  const SharedSpectra& shared = cache.get(fft_size_for(g, k.geometry()));
+  const FftCorrelator& corr = *shared.correlator;
   const Grid<double>& p = k.probability();
   const auto& pv = p.values();
   const auto angle_const = constant_field(k, k.mean_angle_rad());
   const auto spectrum_p = corr.kernel_spectrum(p);
-  const auto density = corr.layer_spectrum(layers.population_ppm2);
+  const auto& density = shared.density;
   // eq 7: sum PDF D A_exp(theta); a constant angle factors out.
   Grid<double> p_impact(g, 0.0);
   double area_factor = 1.0;
@@ -415,8 +484,8 @@ void fft_event(EventMap& m, const ImpactKernel& k, const Layers& layers,
   }
   // eq 10 numerator: sum PDF S over the map.
   std::optional<Grid<double>> shelter;
-  if (layers.sheltering)
-    shelter = corr.correlate(corr.layer_spectrum(*layers.sheltering), spectrum_p);
+  if (shared.sheltering)
+    shelter = corr.correlate(*shared.sheltering, spectrum_p);
   // On-map mass and eq 9's numerator as rectangle sums of the kernel.
   const KernelRectangleSums mass_sums(p, [&](std::size_t i) { return pv[i]; });
   const KernelRectangleSums energy_sums(
@@ -576,6 +645,7 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
     if (progress)
       progress(done, total);
   };
+  SpectraCache spectra(map.layers);
   const auto run_event = [&](std::size_t e) {
     const DescentEvent event = kMapEvents[e];
     EventMap& m = map.events[e];
@@ -592,7 +662,7 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
     m.kernel_rows = kernel->geometry().rows;
     m.kernel_cols = kernel->geometry().cols;
     if (method == Method::fft) {
-      fft_event(m, *kernel, map.layers, area, fatality, o);
+      fft_event(m, *kernel, map.layers, area, fatality, o, spectra);
       advance(1);
     } else {
       direct_event(m, *kernel, map.layers, area, fatality, o, cells, [&] { advance(1); });

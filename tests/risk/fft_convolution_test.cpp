@@ -122,11 +122,49 @@ TEST(FftConvolutionTest, CorrelatorReusesSpectraAcrossThreads) {
       ASSERT_NEAR(out[j].values()[i], expected[j].values()[i], 1e-12 * max_abs(expected[j]));
     }
   }
-  // Spectra of another shape are refused.
-  EXPECT_THROW(correlator.kernel_spectrum(Grid<double>(kernel_geometry(3, 3, 2.0, 0, 0), 1.0)),
+  // A kernel too large for the planned transform is refused; a smaller one is accepted.
+  EXPECT_THROW(correlator.kernel_spectrum(Grid<double>(kernel_geometry(61, 5, 2.0, -30, 0), 1.0)),
                InputError);
+  EXPECT_NO_THROW(correlator.kernel_spectrum(Grid<double>(kernel_geometry(3, 3, 2.0, 0, 0), 1.0)));
   EXPECT_THROW(correlator.layer_spectrum(Grid<double>(test::make_geometry(5, 5, 2.0), 1.0)),
                InputError);
+}
+
+TEST(FftConvolutionTest, CircularSizeIsHalfTheKernelBeyondTheLayerForACentredKernel) {
+  const GridGeometry g = test::make_geometry(40, 30, 1.0);
+  // Centred 11 x 11 kernel: 40 + 5 rows (45, a product of 3 and 5), 30 + 5 columns rounded up to
+  // an even fast size (36).
+  const FftSize centred = fft_size_for(g, kernel_geometry(11, 11, 1.0, -5, -5));
+  EXPECT_EQ(centred.rows, 45u);
+  EXPECT_EQ(centred.cols, 36u);
+  // A kernel wholly east of the event point needs its whole reach: 30 + 3 + 7 - 1 = 39 -> 40.
+  EXPECT_EQ(fft_size_for(g, kernel_geometry(1, 7, 1.0, 0, 3)).cols, 40u);
+  // A kernel much larger than the layer needs at most 2N - 1 per axis (its far cells are left
+  // out): 79 rows -> 80, 59 columns -> 60.
+  const FftSize huge = fft_size_for(g, kernel_geometry(301, 301, 1.0, -150, -150));
+  EXPECT_EQ(huge.rows, 80u);
+  EXPECT_EQ(huge.cols, 60u);
+}
+
+TEST(FftConvolutionTest, CircularCorrelationEqualsDirectSumForManyKernelPositions) {
+  const Grid<double> layer = random_grid(test::make_geometry(13, 17, 1.0), 21);
+  std::uint64_t seed = 30;
+  for (long first_row : {-40L, -12L, -6L, -3L, 0L, 5L, 12L}) {
+    for (long first_col : {-40L, -16L, -4L, 0L, 9L, 16L}) {
+      for (std::size_t rows : {1u, 7u, 30u}) {
+        const Grid<double> kernel =
+            random_grid(kernel_geometry(rows, 9, 1.0, first_row, first_col), ++seed);
+        const Grid<double> direct = correlate_direct(layer, kernel);
+        const Grid<double> fft = correlate_fft(layer, kernel);
+        for (std::size_t i = 0; i < direct.size(); ++i) {
+          // Sums of up to 270 terms in [0, 1]: FFT round-off ~1e-15 x 270; 1e-12 x (1 + max)
+          // is far below the ~0.1 a wrapped term would add.
+          ASSERT_NEAR(fft.values()[i], direct.values()[i], 1e-12 * (1.0 + max_abs(direct)))
+              << first_row << " " << first_col << " " << rows << " cell " << i;
+        }
+      }
+    }
+  }
 }
 
 TEST(FftConvolutionTest, FriendlySizesHaveOnlySmallPrimeFactors) {

@@ -4,8 +4,13 @@
 // timed on an evenly spread sample of cells and extrapolated (the kernels, built once for both
 // methods, are timed separately and not extrapolated); the output says so.
 //
-// Usage: map_bench [mission.yaml] [repeats] [direct sample cells]   (defaults: the city example,
-// 3, 48)
+// Usage: map_bench [mission.yaml] [repeats] [direct sample cells] [write.tif] [compare.tif]
+// (defaults: the city example, 3, 48). write.tif receives the total map (eq 13) as a Float64
+// GeoTIFF, bitwise; compare.tif is such a map from another build (e.g. main before a speed-up),
+// and the largest relative difference of the two maps is printed.
+//
+// Measured on main before issue 17's speed-ups (b7cb6f7, same machine, same mission):
+// fft 0.485 s median of 5, kernels 0.158 s (glide 0.089 s, flyaway 0.037 s).
 
 #include <algorithm>
 #include <chrono>
@@ -18,6 +23,7 @@
 #include <thread>
 #include <vector>
 
+#include "riskplan/core/raster_io.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/risk/risk_map.hpp"
 
@@ -122,5 +128,21 @@ int main(int argc, char** argv) {
       g.cols, g.rows, g.cell_m, fft_s, repeats, fft_cpu_s, std::thread::hardware_concurrency(),
       kernel_s, direct_s, cells.size(), 1e3 * per_cell_s, direct_s / fft_s, worst,
       sink > 0.0 ? "" : " (empty map?)");
+  if (argc > 4)
+    write_raster(argv[4], map.total_per_h);
+  if (argc > 5) {
+    const Grid<double> other = read_raster(argv[5]);
+    double largest = 0.0, peak = 0.0;
+    for (std::size_t i = 0; i < other.size(); ++i)
+      peak = std::max(peak, std::abs(other.values()[i]));
+    for (std::size_t i = 0; i < other.size(); ++i) {
+      const double a = map.total_per_h.values()[i], b = other.values()[i];
+      // Cells far below the map's peak carry FFT round-off of the peak's size (absolute ~1e-15
+      // of it), so the relative difference is taken against max(|b|, 1e-9 x peak).
+      largest = std::max(largest, std::abs(a - b) / std::max(std::abs(b), 1e-9 * peak));
+    }
+    std::printf("map_bench total map against %s: largest relative difference %.2e\n", argv[5],
+                largest);
+  }
   return 0;
 }
