@@ -1157,4 +1157,205 @@ void write_raster(const std::filesystem::path& path, const Grid<double>& grid) {
   }
 }
 
+// ---------------------------------------------------------------- windows and tiles
+
+namespace {
+
+struct OpenGeoTiff {
+  DatasetPtr dataset;
+  GridGeometry geometry;
+};
+
+OpenGeoTiff open_geotiff(const Path& path) {
+  if (format_of(path) != Format::geotiff)
+    fail(path, "windowed reading needs a GeoTIFF (.tif / .tiff)");
+  OpenGeoTiff o;
+  o.dataset = open_raster(path);
+  std::array<double, 6> gt{};
+  if (o.dataset->GetGeoTransform(gt.data()) != CE_None)
+    fail(path, "has no geotransform (georeference)");
+  o.geometry =
+      geometry_from_transform(path, gt, o.dataset->GetRasterXSize(), o.dataset->GetRasterYSize());
+  return o;
+}
+
+/// The window's geometry on the lattice of `g`.
+GridGeometry window_geometry(const GridGeometry& g, const RasterWindow& w) {
+  GridGeometry out = g;
+  out.north_m = g.north_m - static_cast<double>(w.row) * g.cell_m;
+  out.west_m = g.west_m + static_cast<double>(w.col) * g.cell_m;
+  out.rows = w.rows;
+  out.cols = w.cols;
+  return out;
+}
+
+}  // namespace
+
+GridGeometry read_raster_geometry(const std::filesystem::path& path) {
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  return open_geotiff(path).geometry;
+}
+
+Grid<double> read_raster_window(const std::filesystem::path& path, const RasterWindow& window,
+                                const RasterReadOptions& options, const MemoryBudget& budget) {
+  if (options.nodata_fill && !std::isfinite(*options.nodata_fill)) {
+    throw InputError("nodata fill must be finite, got " + format_exact(*options.nodata_fill));
+  }
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  const OpenGeoTiff tiff = open_geotiff(path);
+  const GridGeometry& g = tiff.geometry;
+  if (window.rows == 0 || window.cols == 0 || window.row >= g.rows || window.col >= g.cols ||
+      window.rows > g.rows - window.row || window.cols > g.cols - window.col) {
+    fail(path, "window of " + std::to_string(window.rows) + " x " + std::to_string(window.cols) +
+                   " cells at " + cell_name(window.row, window.col) + " is empty or outside its " +
+                   std::to_string(g.rows) + " x " + std::to_string(g.cols) + " cells");
+  }
+  require_cells(budget, path, static_cast<double>(window.cols), static_cast<double>(window.rows));
+  GDALRasterBand* band = tiff.dataset->GetRasterBand(1);
+  int has_nodata = 0;
+  const double nodata_value = band->GetNoDataValue(&has_nodata);
+  const Nodata nodata{has_nodata != 0, nodata_value};
+  std::vector<double> values(window.rows * window.cols);
+  const int x = static_cast<int>(window.col), y = static_cast<int>(window.row);
+  const int w = static_cast<int>(window.cols), h = static_cast<int>(window.rows);
+  if (band->RasterIO(GF_Read, x, y, w, h, values.data(), w, h, GDT_Float64, 0, 0, nullptr) !=
+      CE_None) {
+    fail(path, "cannot read band 1" + gdal_reason());
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    values[i] = resolve_cell(path, values[i], nodata, options,
+                             cell_name(window.row + i / window.cols, window.col + i % window.cols));
+  }
+  return Grid<double>(window_geometry(g, window), std::move(values));
+}
+
+struct MapGeoTiffTileWriter::State {
+  Path path, tiles;
+  GridGeometry map;
+  MapGeoTiffOptions options;
+  DatasetPtr dataset;
+  ~State() {
+    dataset.reset();
+    std::error_code ec;
+    std::filesystem::remove(tiles, ec);
+  }
+};
+
+MapGeoTiffTileWriter::MapGeoTiffTileWriter(const std::filesystem::path& path,
+                                           const GridGeometry& map,
+                                           const MapGeoTiffOptions& options)
+    : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.path = path;
+  s.tiles = path.parent_path() / ("." + path.filename().string() + ".tiles.tif");
+  s.map = map;
+  s.options = options;
+  try {
+    map.validate();
+  } catch (const InputError& e) {
+    fail(path, std::string("cannot write grid: ") + e.what());
+  }
+  constexpr auto kMaxSide = static_cast<std::size_t>(std::numeric_limits<int>::max());
+  if (map.rows > kMaxSide || map.cols > kMaxSide)
+    fail(path, "grid too large for GeoTIFF");
+  register_gdal_drivers();
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  CPLErrorReset();
+  SrsPtr srs;
+  try {
+    srs = srs_from(options.crs_wkt);
+  } catch (const InputError& e) {
+    fail(path, e.what());
+  }
+  CPLStringList creation;
+  creation.SetNameValue("TILED", "YES");
+  creation.SetNameValue("BLOCKXSIZE", "256");
+  creation.SetNameValue("BLOCKYSIZE", "256");
+  creation.SetNameValue("COMPRESS", "DEFLATE");
+  creation.SetNameValue("BIGTIFF", "IF_SAFER");
+  s.dataset.reset(driver_named(path, "GTiff")
+                      ->Create(s.tiles.c_str(), static_cast<int>(map.cols),
+                               static_cast<int>(map.rows), 1, GDT_Float32, creation.List()));
+  if (!s.dataset)
+    fail(path, "cannot create the tiled GeoTIFF" + gdal_reason());
+  std::array<double, 6> gt = transform_of(map);
+  s.dataset->SetGeoTransform(gt.data());
+  s.dataset->SetSpatialRef(srs.get());
+  if (options.nodata)
+    s.dataset->GetRasterBand(1)->SetNoDataValue(*options.nodata);
+}
+
+MapGeoTiffTileWriter::~MapGeoTiffTileWriter() = default;
+
+void MapGeoTiffTileWriter::write(const Grid<double>& tile) {
+  State& s = *state_;
+  if (!s.dataset)
+    fail(s.path, "tile written after finish()");
+  const GridGeometry& t = tile.geometry();
+  const double row = (s.map.north_m - t.north_m) / s.map.cell_m;
+  const double col = (t.west_m - s.map.west_m) / s.map.cell_m;
+  const double r = std::round(row), c = std::round(col);
+  if (!(std::abs(t.cell_m - s.map.cell_m) <= 1e-9 * s.map.cell_m) || !(std::abs(row - r) <= 1e-6) ||
+      !(std::abs(col - c) <= 1e-6) || r < 0.0 || c < 0.0 ||
+      r + static_cast<double>(t.rows) > static_cast<double>(s.map.rows) ||
+      c + static_cast<double>(t.cols) > static_cast<double>(s.map.cols)) {
+    fail(s.path, "tile " + t.describe() + " is not on the lattice of the map " + s.map.describe() +
+                     " or reaches outside it");
+  }
+  const auto r0 = static_cast<std::size_t>(r), c0 = static_cast<std::size_t>(c);
+  for (std::size_t i = 0; i < tile.size(); ++i) {
+    const double v = tile.values()[i];
+    if (!std::isfinite(v) || std::abs(v) > std::numeric_limits<float>::max()) {
+      fail(s.path, "value " + format_exact(v) + " at " +
+                       cell_name(r0 + i / t.cols, c0 + i % t.cols) +
+                       " is not finite or beyond Float32");
+    }
+  }
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  std::vector<double> values = tile.values();  // RasterIO takes a non-const buffer
+  if (s.dataset->GetRasterBand(1)->RasterIO(
+          GF_Write, static_cast<int>(c0), static_cast<int>(r0), static_cast<int>(t.cols),
+          static_cast<int>(t.rows), values.data(), static_cast<int>(t.cols),
+          static_cast<int>(t.rows), GDT_Float64, 0, 0, nullptr) != CE_None) {
+    fail(s.path, "cannot write a tile" + gdal_reason());
+  }
+}
+
+void MapGeoTiffTileWriter::finish() {
+  State& s = *state_;
+  if (!s.dataset)
+    fail(s.path, "finish() called twice");
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  CPLErrorReset();
+  s.dataset.reset();  // flushes the tiles
+  if (CPLGetLastErrorType() >= CE_Failure)
+    fail(s.path, "cannot finish the tiled GeoTIFF" + gdal_reason());
+  DatasetPtr source(GDALDataset::FromHandle(GDALOpen(s.tiles.c_str(), GA_ReadOnly)));
+  if (!source)
+    fail(s.path, "cannot reopen the tiled GeoTIFF" + gdal_reason());
+  // The creation options of write_map_geotiff.
+  const std::size_t side = std::max(s.map.rows, s.map.cols);
+  std::size_t block = 512;
+  while (block > 16 && block * 2 > side)
+    block /= 2;
+  CPLStringList creation;
+  creation.SetNameValue("COMPRESS", "DEFLATE");
+  creation.SetNameValue("OVERVIEWS", "AUTO");
+  creation.SetNameValue("OVERVIEW_RESAMPLING", "AVERAGE");
+  creation.SetNameValue("BLOCKSIZE", std::to_string(block).c_str());
+  creation.SetNameValue("BIGTIFF", "IF_SAFER");
+  CPLErrorReset();
+  DatasetPtr written(
+      driver_named(s.path, "COG")
+          ->CreateCopy(s.path.c_str(), source.get(), FALSE, creation.List(), nullptr, nullptr));
+  if (!written)
+    fail(s.path, "cannot write the GeoTIFF" + gdal_reason());
+  written.reset();
+  source.reset();
+  if (CPLGetLastErrorType() >= CE_Failure)
+    fail(s.path, "cannot finish writing" + gdal_reason());
+  std::error_code ec;
+  std::filesystem::remove(s.tiles, ec);
+}
+
 }  // namespace riskplan

@@ -649,5 +649,89 @@ TEST(RasterIo, ARasterWithoutCrsIsRefusedForReprojectionNamingTheFile) {
   EXPECT_FALSE(raster_crs_wkt(dir / "grid.csv").has_value());
 }
 
+// ---------------------------------------------------------------- windows and tiles
+
+TEST(RasterIoWindow, WindowedReadEqualsTheSliceOfAWholeRead) {
+  TempDir dir;
+  const GridGeometry g = make_geometry(37, 23, 12.5, 1500.0, -2000.0);
+  const Grid<double> grid = awkward_grid(g, 5);
+  write_raster(dir / "grid.tif", grid);
+  EXPECT_EQ(read_raster_geometry(dir / "grid.tif"), g);
+  const Grid<double> whole = read_raster(dir / "grid.tif");
+  for (const RasterWindow w : {RasterWindow{0, 0, 37, 23}, RasterWindow{5, 7, 11, 3},
+                               RasterWindow{36, 22, 1, 1}, RasterWindow{10, 0, 27, 23}}) {
+    const Grid<double> part = read_raster_window(dir / "grid.tif", w);
+    ASSERT_EQ(part.rows(), w.rows);
+    ASSERT_EQ(part.cols(), w.cols);
+    EXPECT_EQ(part.geometry().cell_m, g.cell_m);
+    // The window's corner is the whole raster's cell corner (bitwise: the same arithmetic).
+    const Vec2 centre = part.geometry().cell_center({0, 0});
+    const Vec2 expected = g.cell_center({w.row, w.col});
+    EXPECT_NEAR(centre.x(), expected.x(), 1e-9);
+    EXPECT_NEAR(centre.y(), expected.y(), 1e-9);
+    for (std::size_t r = 0; r < w.rows; ++r) {
+      for (std::size_t c = 0; c < w.cols; ++c)
+        ASSERT_EQ(part(r, c), whole(w.row + r, w.col + c)) << r << ", " << c;
+    }
+  }
+}
+
+TEST(RasterIoWindow, WindowsOutsideTheRasterAndNodataAreErrorsNamingTheCell) {
+  TempDir dir;
+  write_tiff_with_gdal(dir / "n.tif", {0.0, 10.0, 0.0, 100.0, 0.0, -10.0},
+                       {1.0, 2.0, -9.0, 4.0, 5.0, 6.0}, 3, 2, -9.0);
+  expect_file_error([&] { read_raster_window(dir / "n.tif", {1, 0, 2, 3}); }, {"outside"});
+  expect_file_error([&] { read_raster_window(dir / "n.tif", {0, 0, 0, 3}); }, {"empty"});
+  expect_file_error([&] { read_raster_window(dir / "n.tif", {0, 1, 1, 2}); }, {"row 0, col 2"});
+  const Grid<double> filled = read_raster_window(dir / "n.tif", {0, 1, 2, 2}, {0.0});
+  EXPECT_EQ(filled(0, 1), 0.0);
+  EXPECT_EQ(filled(1, 1), 6.0);
+  write_text(dir / "g.asc", "ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n5\n");
+  expect_file_error([&] { read_raster_window(dir / "g.asc", {0, 0, 1, 1}); }, {"GeoTIFF"});
+}
+
+TEST(RasterIoWindow, TileWriterWritesTheSameCogAsAWholeWrite) {
+  TempDir dir;
+  const GridGeometry g = make_geometry(70, 45, 10.0, 5000.0, -3000.0);
+  Grid<double> grid(g, 0.0);
+  Rng rng(9);
+  for (double& v : grid.values())
+    v = rng.uniform() < 0.1 ? -1.0 : rng.uniform(0.0, 1e-5);
+  write_map_geotiff(dir / "whole.tif", grid, {kFarFrame.crs_wkt(), -1.0});
+  {
+    MapGeoTiffTileWriter writer(dir / "tiled.tif", g, {kFarFrame.crs_wkt(), -1.0});
+    // Tiles of 16 x 13 cells (not dividing the map), written in an arbitrary order.
+    for (std::size_t r0 = 0; r0 < g.rows; r0 += 16) {
+      for (std::size_t c0 = 0; c0 < g.cols; c0 += 13) {
+        const std::size_t rows = std::min<std::size_t>(16, g.rows - r0);
+        const std::size_t cols = std::min<std::size_t>(13, g.cols - c0);
+        GridGeometry t = g;
+        t.north_m = g.north_m - static_cast<double>(r0) * g.cell_m;
+        t.west_m = g.west_m + static_cast<double>(c0) * g.cell_m;
+        t.rows = rows;
+        t.cols = cols;
+        Grid<double> tile(t, 0.0);
+        for (std::size_t r = 0; r < rows; ++r)
+          for (std::size_t c = 0; c < cols; ++c)
+            tile(r, c) = grid(r0 + r, c0 + c);
+        writer.write(tile);
+      }
+    }
+    // A tile off the map is refused.
+    GridGeometry off = g;
+    off.rows = 2;
+    off.north_m = g.north_m - 69.0 * g.cell_m;
+    expect_file_error([&] { writer.write(Grid<double>(off, 0.0)); }, {"outside"});
+    writer.finish();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / ".tiled.tif.tiles.tif"));
+  const Grid<double> a = read_raster(dir / "whole.tif", {-1.0});
+  const Grid<double> b = read_raster(dir / "tiled.tif", {-1.0});
+  ASSERT_EQ(a.geometry(), b.geometry());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    ASSERT_EQ(a.values()[i], b.values()[i]) << "cell " << i;
+  EXPECT_TRUE(same_crs(*raster_crs_wkt(dir / "tiled.tif"), *raster_crs_wkt(dir / "whole.tif")));
+}
+
 }  // namespace
 }  // namespace riskplan

@@ -16,7 +16,9 @@
 // exactly when that sum can hold it (e.g. whole-metre corners) and otherwise within one ulp of
 // the span; CSV re-derives cell and corner from the centres (exact for binary-exact centres).
 
+#include <cstddef>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -119,5 +121,55 @@ struct MapGeoTiffOptions {
 /// its cell), a CRS GDAL cannot read, or a failed write (`path` keeps its previous content).
 void write_map_geotiff(const std::filesystem::path& path, const Grid<double>& grid,
                        const MapGeoTiffOptions& options);
+
+/// A window of a raster's cells: rows [row, row + rows) and columns [col, col + cols), row 0 the
+/// northernmost.
+struct RasterWindow {
+  std::size_t row = 0;
+  std::size_t col = 0;
+  std::size_t rows = 0;
+  std::size_t cols = 0;
+};
+
+/// The geometry of a GeoTIFF (band 1) without reading its cells. Throws FileError naming the path
+/// for another format or the header errors of read_raster.
+GridGeometry read_raster_geometry(const std::filesystem::path& path);
+
+/// Reads one window of a GeoTIFF's band 1 through GDAL (only that window is read and held),
+/// on the window's geometry (the file's lattice). Equals the same cells of read_raster, NODATA
+/// handled alike (an error names the cell's row and column in the whole raster). Throws
+/// FileError naming the path for another format, the header errors of read_raster or a window
+/// that is empty or reaches outside the raster; ResourceError before allocating beyond `budget`.
+Grid<double> read_raster_window(const std::filesystem::path& path, const RasterWindow& window,
+                                const RasterReadOptions& options = {},
+                                const MemoryBudget& budget = MemoryBudget::machine_default());
+
+/// Writes a map GeoTIFF one tile at a time, so that no whole-map grid is held: tiles go to a
+/// tiled, DEFLATE-compressed Float32 GeoTIFF beside `path` (hidden, removed afterwards), and
+/// finish() turns it into the Cloud Optimized GeoTIFF of write_map_geotiff at `path` (GDAL's COG
+/// driver reads the tiled file block by block). `path` is written directly: give it a staged
+/// temporary (OutputSet::stage) for an atomic output.
+class MapGeoTiffTileWriter {
+ public:
+  /// Creates the tiled file for a map of `map` geometry. Throws FileError naming `path` as
+  /// write_map_geotiff.
+  MapGeoTiffTileWriter(const std::filesystem::path& path, const GridGeometry& map,
+                       const MapGeoTiffOptions& options);
+  ~MapGeoTiffTileWriter();
+  MapGeoTiffTileWriter(const MapGeoTiffTileWriter&) = delete;
+  MapGeoTiffTileWriter& operator=(const MapGeoTiffTileWriter&) = delete;
+
+  /// Writes a tile: a grid on the map's lattice inside the map. Throws FileError naming the path
+  /// for a tile off the lattice or outside the map, a non-finite value or one beyond Float32
+  /// (naming its cell in the map), or a failed write.
+  void write(const Grid<double>& tile);
+  /// Writes the Cloud Optimized GeoTIFF at `path` from the tiles (cells never written hold 0).
+  /// Throws FileError naming the path on failure.
+  void finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace riskplan
