@@ -413,10 +413,12 @@ std::pair<std::size_t, std::size_t> on_map_range(long i, long o, long kernel_n, 
   return {static_cast<std::size_t>(first), static_cast<std::size_t>(std::max(first, last))};
 }
 
-/// The layer spectra of one transform size, shared by the events whose kernels need that size
-/// (fft_size_for): the density and sheltering layers are transformed once per size, not once per
-/// event. Computed by the first event that asks, under `once`; const afterwards.
+/// The layer spectra of one layer window and transform size, shared by the events whose
+/// kernels need that size (fft_size_for): the density and sheltering layers are transformed once
+/// per size, not once per event. Computed by the first event that asks, under `once`; const
+/// afterwards.
 struct SharedSpectra {
+  GridGeometry geometry;
   FftSize size;
   std::once_flag once;
   std::unique_ptr<FftCorrelator> correlator;
@@ -424,44 +426,65 @@ struct SharedSpectra {
   std::optional<FftCorrelator::Spectrum> sheltering;
 };
 
-/// SharedSpectra by transform size, handed out under a lock.
+/// SharedSpectra by layer geometry and transform size, handed out under a lock.
 class SpectraCache {
  public:
-  explicit SpectraCache(const Layers& layers) : layers_(layers) {}
-  const SharedSpectra& get(const FftSize& size) {
+  const SharedSpectra& get(const Layers& layers, const FftSize& size) {
     SharedSpectra* entry = nullptr;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       for (const auto& e : entries_) {
-        if (e->size.rows == size.rows && e->size.cols == size.cols)
+        if (e->size.rows == size.rows && e->size.cols == size.cols &&
+            e->geometry.same_as(layers.geometry()))
           entry = e.get();
       }
       if (!entry) {
         entries_.push_back(std::make_unique<SharedSpectra>());
         entry = entries_.back().get();
+        entry->geometry = layers.geometry();
         entry->size = size;
       }
     }
     std::call_once(entry->once, [&] {
-      entry->correlator = std::make_unique<FftCorrelator>(layers_.geometry(), size);
-      entry->density = entry->correlator->layer_spectrum(layers_.population_ppm2);
-      if (layers_.sheltering)
-        entry->sheltering = entry->correlator->layer_spectrum(*layers_.sheltering);
+      entry->correlator = std::make_unique<FftCorrelator>(layers.geometry(), size);
+      entry->density = entry->correlator->layer_spectrum(layers.population_ppm2);
+      if (layers.sheltering)
+        entry->sheltering = entry->correlator->layer_spectrum(*layers.sheltering);
     });
     return *entry;
   }
 
  private:
-  const Layers& layers_;
   std::mutex mutex_;
   std::vector<std::unique_ptr<SharedSpectra>> entries_;
 };
 
-void fft_event(EventMap& m, const ImpactKernel& k, const Layers& layers,
-               const ExposedAreaModel& area, const FatalityModel& fatality, const RiskMapOptions& o,
-               SpectraCache& cache) {
-  const GridGeometry& g = layers.geometry();
-  const SharedSpectra& shared = cache.get(fft_size_for(g, k.geometry()));
+/// A window of map cells: rows [row, row + rows), columns [col, col + cols).
+struct Window {
+  std::size_t row = 0, col = 0, rows = 0, cols = 0;
+};
+
+/// The geometry of a window of `g`.
+GridGeometry window_geometry(const GridGeometry& g, const Window& w) {
+  GridGeometry out = g;
+  out.north_m = g.north_m - static_cast<double>(w.row) * g.cell_m;
+  out.west_m = g.west_m + static_cast<double>(w.col) * g.cell_m;
+  out.rows = w.rows;
+  out.cols = w.cols;
+  return out;
+}
+
+/// One event's maps on the output window `out` of a map of `map` geometry, from `local`: the
+/// layers on a window `at` of the map that holds `out` and every map cell the kernel reaches from
+/// it (its halo). The correlations run on the local window (its cells beyond are zero, as the
+/// map's are beyond the map); the on-map masses are rectangle sums over the whole map. With the
+/// whole map as both windows this is the untiled map; any other choice gives the same sums up to
+/// FFT round-off (overlap-save).
+void fft_event(EventMap& m, const ImpactKernel& k, const Layers& local, const Window& at,
+               const Window& out, const GridGeometry& map, const ExposedAreaModel& area,
+               const FatalityModel& fatality, const RiskMapOptions& o, SpectraCache& cache) {
+  const GridGeometry& g = local.geometry();
+  const SharedSpectra& shared = cache.get(local, fft_size_for(g, k.geometry()));
   const FftCorrelator& corr = *shared.correlator;
   const Grid<double>& p = k.probability();
   const auto& pv = p.values();
@@ -493,19 +516,21 @@ void fft_event(EventMap& m, const ImpactKernel& k, const Layers& layers,
   const KernelOffsets off = kernel_offsets(k.geometry(), g.cell_m);
   const long kr = static_cast<long>(p.rows()), kc = static_cast<long>(p.cols());
   const double mass = k.mass();
-  for (std::size_t r = 0; r < g.rows; ++r) {
+  for (std::size_t r = 0; r < out.rows; ++r) {
+    const std::size_t map_r = out.row + r;
     const auto [a0, a1] =
-        on_map_range(static_cast<long>(r), off.first_row, kr, static_cast<long>(g.rows));
-    for (std::size_t c = 0; c < g.cols; ++c) {
+        on_map_range(static_cast<long>(map_r), off.first_row, kr, static_cast<long>(map.rows));
+    for (std::size_t c = 0; c < out.cols; ++c) {
+      const std::size_t map_c = out.col + c;
       const auto [b0, b1] =
-          on_map_range(static_cast<long>(c), off.first_col, kc, static_cast<long>(g.cols));
-      const std::size_t i = r * g.cols + c;
+          on_map_range(static_cast<long>(map_c), off.first_col, kc, static_cast<long>(map.cols));
+      const std::size_t local_i = (map_r - at.row) * g.cols + (map_c - at.col);
       CellSums s;
-      s.p_impact = area_factor * p_impact.values()[i];
+      s.p_impact = area_factor * p_impact.values()[local_i];
       s.on_map = mass_sums.sum(a0, a1, b0, b1);
       s.energy = energy_sums.sum(a0, a1, b0, b1);
-      s.sheltering = shelter ? shelter->values()[i] : o.sheltering_without_layer * s.on_map;
-      finish_cell(m, i, s, mass, k.lost_mass(), fatality);
+      s.sheltering = shelter ? shelter->values()[local_i] : o.sheltering_without_layer * s.on_map;
+      finish_cell(m, r * out.cols + c, s, mass, k.lost_mass(), fatality);
     }
   }
 }
@@ -645,7 +670,7 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
     if (progress)
       progress(done, total);
   };
-  SpectraCache spectra(map.layers);
+  SpectraCache spectra;
   const auto run_event = [&](std::size_t e) {
     const DescentEvent event = kMapEvents[e];
     EventMap& m = map.events[e];
@@ -662,7 +687,8 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
     m.kernel_rows = kernel->geometry().rows;
     m.kernel_cols = kernel->geometry().cols;
     if (method == Method::fft) {
-      fft_event(m, *kernel, map.layers, area, fatality, o, spectra);
+      const Window whole{0, 0, g.rows, g.cols};
+      fft_event(m, *kernel, map.layers, whole, whole, g, area, fatality, o, spectra);
       advance(1);
     } else {
       direct_event(m, *kernel, map.layers, area, fatality, o, cells, [&] { advance(1); });
@@ -686,7 +712,285 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
   return map;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Tiled maps.
+
+/// The map cells a kernel reaches from a window, with the window itself, clipped to the map.
+Window reach_window(const Window& out, const KernelOffsets& o, std::size_t kr, std::size_t kc,
+                    const GridGeometry& map) {
+  const auto axis = [](std::size_t first, std::size_t count, long offset, std::size_t k,
+                       std::size_t n, std::size_t& lo, std::size_t& len) {
+    const long a = std::min(static_cast<long>(first), static_cast<long>(first) + offset);
+    const long b =
+        std::max(static_cast<long>(first + count) - 1,
+                 static_cast<long>(first + count) - 1 + offset + static_cast<long>(k) - 1);
+    const long l = std::clamp(a, 0L, static_cast<long>(n) - 1);
+    const long h = std::clamp(b, 0L, static_cast<long>(n) - 1);
+    lo = static_cast<std::size_t>(l);
+    len = static_cast<std::size_t>(h - l + 1);
+  };
+  Window w;
+  axis(out.row, out.rows, o.first_row, kr, map.rows, w.row, w.rows);
+  axis(out.col, out.cols, o.first_col, kc, map.cols, w.col, w.cols);
+  return w;
+}
+
+Window union_window(const Window& a, const Window& b) {
+  Window w;
+  w.row = std::min(a.row, b.row);
+  w.col = std::min(a.col, b.col);
+  w.rows = std::max(a.row + a.rows, b.row + b.rows) - w.row;
+  w.cols = std::max(a.col + a.cols, b.col + b.cols) - w.col;
+  return w;
+}
+
+Grid<double> slice(const Grid<double>& g, const Window& at, const Window& w) {
+  Grid<double> out(window_geometry(g.geometry(), {w.row - at.row, w.col - at.col, w.rows, w.cols}),
+                   0.0);
+  for (std::size_t r = 0; r < w.rows; ++r) {
+    const double* src = &g.values()[(w.row - at.row + r) * g.cols() + (w.col - at.col)];
+    std::copy(src, src + w.cols, &out.values()[r * w.cols]);
+  }
+  return out;
+}
+
+/// The layers of window `w` from those of window `at` that holds it.
+Layers slice_layers(const Layers& l, const Window& at, const Window& w) {
+  Layers out;
+  out.population_ppm2 = slice(l.population_ppm2, at, w);
+  if (l.sheltering)
+    out.sheltering = slice(*l.sheltering, at, w);
+  if (l.obstacle_height_m)
+    out.obstacle_height_m = slice(*l.obstacle_height_m, at, w);
+  if (l.terrain_height_m)
+    out.terrain_height_m = slice(*l.terrain_height_m, at, w);
+  if (l.no_fly)
+    out.no_fly = slice(*l.no_fly, at, w);
+  return out;
+}
+
+/// summarize_risk_map accumulated cell by cell, for maps that are never whole.
+class SummaryAccumulator {
+ public:
+  explicit SummaryAccumulator(double threshold) { s_.threshold_per_h = threshold; }
+  void add(bool blocked, bool no_fly, const std::array<double, 4>& risk,
+           const std::array<double, 4>& lost, double total) {
+    ++s_.cells;
+    if (blocked) {
+      if (no_fly)
+        ++s_.no_fly_cells;
+      else
+        ++s_.obstacle_cells;
+      return;
+    }
+    for (std::size_t e = 0; e < 4; ++e) {
+      update_stats(s_.events[e], risk[e], s_.flyable_cells);
+      s_.mean_lost_mass[e] += lost[e];
+    }
+    update_stats(s_.final, total, s_.flyable_cells);
+    if (total < s_.threshold_per_h)
+      ++below_;
+    ++s_.flyable_cells;
+  }
+  RiskMapSummary finish() const {
+    RiskMapSummary s = s_;
+    if (s.flyable_cells > 0) {
+      const double n = static_cast<double>(s.flyable_cells);
+      for (std::size_t e = 0; e < 4; ++e) {
+        s.events[e].mean /= n;
+        s.mean_lost_mass[e] /= n;
+      }
+      s.final.mean /= n;
+      s.share_below_threshold = static_cast<double>(below_) / n;
+    }
+    return s;
+  }
+
+ private:
+  RiskMapSummary s_;
+  std::size_t below_ = 0;
+};
+
 }  // namespace
+
+void RiskMapLayerSource::validate() const {
+  geometry.validate();
+  if (!read)
+    throw InputError("tiled risk map: the layer source has no reader");
+}
+
+double tiled_risk_map_bytes(std::size_t tile_cells, const std::array<std::size_t, 4>& halo,
+                            unsigned parallel) {
+  const double t = static_cast<double>(tile_cells);
+  const double h_max = static_cast<double>(*std::max_element(halo.begin(), halo.end()));
+  // The layer window read: 5 layers (population, sheltering, obstacles, terrain, no-fly).
+  const double window = (t + 2.0 * h_max) * (t + 2.0 * h_max) * 5.0 * 8.0;
+  // Per event in flight: its layer slice (2 layers) and two local correlations on (t + 2h)^2,
+  // the FFT buffers on the circular size (at most t + 3h per axis), 7 output grids on t^2.
+  std::vector<double> per_event;
+  for (std::size_t e = 0; e < 4; ++e) {
+    const double h = static_cast<double>(halo[e]);
+    const double local = (t + 2.0 * h) * (t + 2.0 * h);
+    per_event.push_back(local * 4.0 * 8.0 + (t + 3.0 * h) * (t + 3.0 * h) * kFftBytesPerPaddedCell +
+                        t * t * 7.0 * 8.0);
+  }
+  std::sort(per_event.rbegin(), per_event.rend());
+  double events = 0.0;
+  for (std::size_t e = 0; e < std::clamp(parallel, 1u, 4u); ++e)
+    events += per_event[e];
+  // The tile handed to the sink (4 events, total, final) and its blocked mask.
+  return window + events + t * t * 7.0 * 8.0;
+}
+
+TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehicle& v,
+                                    const Wind& wind, const FailureRates& rates,
+                                    const RiskMapOptions& o, std::size_t tile_cells,
+                                    const RiskMapTileSink& sink,
+                                    const std::string& tile_cells_source,
+                                    const RiskMapProgress& progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  o.validate();
+  v.validate();
+  wind.validate();
+  validate_rates(rates);
+  source.validate();
+  const GridGeometry& g = source.geometry;
+  if (o.cell_m > 0.0 && !(std::abs(o.cell_m - g.cell_m) <= 1e-9 * g.cell_m)) {
+    throw InputError(o.cell_m_source + " = " + format_exact(o.cell_m) +
+                     ": a tiled map is computed on the layers' cell of " + format_exact(g.cell_m) +
+                     " m (resample the layers first)");
+  }
+  TiledRiskMap result;
+  result.geometry = g;
+  result.flight_altitude_m = o.altitude_m.mean();
+  const double h = result.flight_altitude_m;
+  // Kernels once for the whole map (the flyaway kernel's box follows the whole map).
+  std::array<std::optional<ImpactKernel>, 4> kernels;
+  std::array<KernelOffsets, 4> offsets{};
+  run_parallel(kMapEvents.size(), o.threads,
+               [&](std::size_t e) { kernels[e] = kernel_named(kMapEvents[e], v, wind, o, g); });
+  for (std::size_t e = 0; e < 4; ++e) {
+    result.modelled[e] = kernels[e].has_value();
+    if (!kernels[e])
+      continue;
+    const GridGeometry& k = kernels[e]->geometry();
+    offsets[e] = kernel_offsets(k, g.cell_m);
+    result.kernel_rows[e] = k.rows;
+    result.kernel_cols[e] = k.cols;
+    const long far_r = std::max(std::abs(offsets[e].first_row),
+                                std::abs(offsets[e].first_row + static_cast<long>(k.rows) - 1));
+    const long far_c = std::max(std::abs(offsets[e].first_col),
+                                std::abs(offsets[e].first_col + static_cast<long>(k.cols) - 1));
+    result.halo_cells[e] = static_cast<std::size_t>(std::max(far_r, far_c));
+  }
+  const unsigned parallel = parallel_events(o.threads);
+  const std::size_t whole_side = std::max(g.rows, g.cols);
+  if (tile_cells == 0) {
+    tile_cells = whole_side;
+    while (tiled_risk_map_bytes(tile_cells, result.halo_cells, parallel) >
+               static_cast<double>(o.memory.bytes) &&
+           tile_cells > 256) {
+      tile_cells = tile_cells > 512 ? (tile_cells - 1) / 256 * 256 : 256;
+      if (tile_cells == whole_side)
+        tile_cells -= 256;
+    }
+  }
+  tile_cells = std::min(tile_cells, whole_side);
+  result.tile_cells = tile_cells;
+  result.estimated_bytes = tiled_risk_map_bytes(tile_cells, result.halo_cells, parallel);
+  o.memory.require(
+      result.estimated_bytes,
+      tile_cells_source + " (tiles with halos of up to " +
+          std::to_string(*std::max_element(result.halo_cells.begin(), result.halo_cells.end())) +
+          " cells for the kernels)",
+      std::to_string(tile_cells));
+  const ExposedArea001 area(v.descent.characteristic_radius_m, o.person);
+  const Fatality001 fatality(o.fatality);
+  const std::size_t tile_rows = (g.rows + tile_cells - 1) / tile_cells;
+  const std::size_t tile_cols = (g.cols + tile_cells - 1) / tile_cells;
+  result.tiles = tile_rows * tile_cols;
+  SummaryAccumulator summary(o.threshold_per_h);
+  std::size_t done = 0;
+  for (std::size_t tr = 0; tr < tile_rows; ++tr) {
+    for (std::size_t tc = 0; tc < tile_cols; ++tc) {
+      Window out;
+      out.row = tr * tile_cells;
+      out.col = tc * tile_cells;
+      out.rows = std::min(tile_cells, g.rows - out.row);
+      out.cols = std::min(tile_cells, g.cols - out.col);
+      // Each event's halo window, and their union, read once.
+      std::array<Window, 4> at;
+      Window all = out;
+      for (std::size_t e = 0; e < 4; ++e) {
+        if (!kernels[e])
+          continue;
+        at[e] = reach_window(out, offsets[e], kernels[e]->geometry().rows,
+                             kernels[e]->geometry().cols, g);
+        all = union_window(all, at[e]);
+      }
+      const Layers read = source.read({all.row, all.col, all.rows, all.cols});
+      if (!read.geometry().same_as(window_geometry(g, all))) {
+        throw InputError("tiled risk map: the layer source returned " + read.geometry().describe() +
+                         " for the window " + window_geometry(g, all).describe());
+      }
+      read.validate();
+      const GridGeometry tile_geometry = window_geometry(g, out);
+      std::array<EventMap, 4> maps;
+      SpectraCache spectra;
+      run_parallel(kMapEvents.size(), o.threads, [&](std::size_t e) {
+        const DescentEvent event = kMapEvents[e];
+        maps[e] = empty_event(event, failure_rate_per_h(rates, event), tile_geometry);
+        if (!kernels[e]) {
+          maps[e].modelled = false;
+          return;
+        }
+        const bool same = at[e].row == all.row && at[e].col == all.col && at[e].rows == all.rows &&
+                          at[e].cols == all.cols;
+        const Layers local = same ? Layers() : slice_layers(read, all, at[e]);
+        fft_event(maps[e], *kernels[e], same ? read : local, at[e], out, g, area, fatality, o,
+                  spectra);
+      });
+      RiskMapTile tile;
+      tile.window = {out.row, out.col, out.rows, out.cols};
+      tile.total_per_h = Grid<double>(tile_geometry, 0.0);
+      tile.final_per_h = Grid<double>(tile_geometry, 0.0);
+      for (std::size_t r = 0; r < out.rows; ++r) {
+        for (std::size_t c = 0; c < out.cols; ++c) {
+          const std::size_t i = r * out.cols + c;
+          const std::size_t j = (out.row + r - all.row) * all.cols + (out.col + c - all.col);
+          std::array<double, 4> risk{}, lost{};
+          double sum = 0.0;
+          for (std::size_t e = 0; e < 4; ++e) {
+            risk[e] = maps[e].risk_per_h.values()[i];
+            lost[e] = maps[e].lost_mass.values()[i];
+            sum += risk[e];  // eq 13
+          }
+          // Eq 12 on the map cells (map_layers with the layers on the map cell).
+          const bool no_fly = read.no_fly && read.no_fly->values()[j] > 0.5;
+          const double top = (read.obstacle_height_m ? read.obstacle_height_m->values()[j] : 0.0) +
+                             (read.terrain_height_m ? read.terrain_height_m->values()[j] : 0.0);
+          const bool obstacle = read.obstacle_height_m && top >= h;
+          const bool blocked = no_fly || obstacle;
+          tile.total_per_h.values()[i] = sum;
+          tile.final_per_h.values()[i] = blocked ? -1.0 : sum;
+          summary.add(blocked, no_fly, risk, lost, sum);
+        }
+      }
+      for (std::size_t e = 0; e < 4; ++e)
+        tile.risk_per_h[e] = std::move(maps[e].risk_per_h);
+      if (sink)
+        sink(tile);
+      ++done;
+      if (progress)
+        progress(done, result.tiles);
+    }
+  }
+  result.summary = summary.finish();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+namespace {}  // namespace
 
 double risk_map_bytes(const GridGeometry& layers, double cell_m, unsigned parallel) {
   const double cell = cell_m > 0.0 ? cell_m : layers.cell_m;

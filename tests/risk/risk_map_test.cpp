@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <string>
 
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/random.hpp"
@@ -384,6 +385,121 @@ TEST(RiskMapCityTest, HalvingTheCellSizeChangesTheMeanByLessThanTenPercent) {
     const double a = coarse.summary.events[e].mean, b = fine.summary.events[e].mean;
     EXPECT_LT(std::abs(b / a - 1.0), 0.1) << to_string(kMapEvents[e]);
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tiled maps.
+
+/// A layer source that slices whole layers, counting the cells it hands out.
+RiskMapLayerSource slicing_source(const Layers& whole, std::size_t& cells_read) {
+  RiskMapLayerSource s;
+  s.geometry = whole.geometry();
+  s.read = [&whole, &cells_read](const MapWindow& w) {
+    const auto part = [&](const Grid<double>& g) {
+      GridGeometry geo = g.geometry();
+      geo.north_m -= static_cast<double>(w.row) * geo.cell_m;
+      geo.west_m += static_cast<double>(w.col) * geo.cell_m;
+      geo.rows = w.rows;
+      geo.cols = w.cols;
+      Grid<double> out(geo, 0.0);
+      for (std::size_t r = 0; r < w.rows; ++r)
+        for (std::size_t c = 0; c < w.cols; ++c)
+          out(r, c) = g(w.row + r, w.col + c);
+      return out;
+    };
+    Layers l;
+    l.population_ppm2 = part(whole.population_ppm2);
+    if (whole.sheltering)
+      l.sheltering = part(*whole.sheltering);
+    if (whole.obstacle_height_m)
+      l.obstacle_height_m = part(*whole.obstacle_height_m);
+    if (whole.no_fly)
+      l.no_fly = part(*whole.no_fly);
+    cells_read += w.rows * w.cols;
+    return l;
+  };
+  return s;
+}
+
+TEST(RiskMapTiledTest, TiledMapEqualsTheUntiledMapForTileSizesThatDoNotDivideTheMap) {
+  // 61 x 47 cells of 10 m with a 600 m flyaway box and a glide kernel of ~1 km: every tile's
+  // halo matters, and the tile sizes (7, 16, 25, 47 and the whole map) leave partial tiles.
+  const GridGeometry g = test::make_geometry(61, 47, 10.0, 650.0, 0.0);
+  const Layers layers = rich_layers(g);
+  RiskMapOptions o = small_options(10.0);
+  o.flyaway_max_range_m = 150.0;
+  o.flyaway_sigma_va_m = 20.0;
+  const RiskMap whole = compute_risk_map(layers, test::talon(), breeze(), kTable3, o);
+  for (std::size_t tile : {7u, 16u, 25u, 47u, 0u}) {
+    std::size_t cells_read = 0, tiles_seen = 0, cells_seen = 0;
+    double worst = 0.0;
+    const TiledRiskMap tiled = compute_risk_map_tiled(
+        slicing_source(layers, cells_read), test::talon(), breeze(), kTable3, o, tile,
+        [&](const RiskMapTile& t) {
+          ++tiles_seen;
+          for (std::size_t r = 0; r < t.window.rows; ++r) {
+            for (std::size_t c = 0; c < t.window.cols; ++c) {
+              ++cells_seen;
+              const std::size_t i = (t.window.row + r) * g.cols + t.window.col + c;
+              for (std::size_t e = 0; e < 4; ++e) {
+                const double a = t.risk_per_h[e](r, c);
+                const double b = whole.events[e].risk_per_h.values()[i];
+                const double big = max_of(whole.events[e].risk_per_h);
+                // 1e-9 relative; below 1e-3 of the event's largest value the FFTs' absolute
+                // round-off (~1e-15 of the largest sums, differing between transform sizes)
+                // dominates, and 1e-12 of the largest is a thousand times that round-off.
+                const double tol = b >= 1e-3 * big ? 1e-9 * b : 1e-12 * big;
+                ASSERT_NEAR(a, b, tol) << "tile " << tile << " event " << e << " cell " << i;
+                if (b >= 1e-3 * big)
+                  worst = std::max(worst, std::abs(a - b) / b);
+              }
+              ASSERT_EQ(t.final_per_h(r, c) < 0.0, whole.final_per_h.values()[i] < 0.0);
+              ASSERT_NEAR(t.total_per_h(r, c), whole.total_per_h.values()[i],
+                          1e-9 * max_of(whole.total_per_h));
+            }
+          }
+        });
+    std::printf("tile %zu: %zu tiles, worst relative difference %.1e, %zu cells read\n",
+                tiled.tile_cells, tiled.tiles, worst, cells_read);
+    EXPECT_EQ(tiles_seen, tiled.tiles);
+    EXPECT_EQ(cells_seen, g.size());
+    const std::size_t side = tile == 0 ? 61 : tile;
+    EXPECT_EQ(tiled.tiles, ((61 + side - 1) / side) * ((47 + side - 1) / side));
+    // The summary is the untiled one (means summed in another order: 1e-12 relative).
+    EXPECT_EQ(tiled.summary.flyable_cells, whole.summary.flyable_cells);
+    EXPECT_EQ(tiled.summary.no_fly_cells, whole.summary.no_fly_cells);
+    EXPECT_EQ(tiled.summary.obstacle_cells, whole.summary.obstacle_cells);
+    EXPECT_NEAR(tiled.summary.final.mean, whole.summary.final.mean,
+                1e-12 * whole.summary.final.mean);
+    EXPECT_NEAR(tiled.summary.final.max, whole.summary.final.max, 1e-9 * whole.summary.final.max);
+    EXPECT_DOUBLE_EQ(tiled.summary.share_below_threshold, whole.summary.share_below_threshold);
+  }
+}
+
+TEST(RiskMapTiledTest, TileSideFollowsTheMemoryBudgetAndTooSmallABudgetIsRefused) {
+  const GridGeometry g = test::make_geometry(40, 30, 10.0, 400.0, 0.0);
+  const Layers layers = rich_layers(g);
+  RiskMapOptions o = small_options(10.0);
+  std::size_t cells_read = 0;
+  // The whole map fits the default budget: one tile.
+  const TiledRiskMap one = compute_risk_map_tiled(slicing_source(layers, cells_read), test::talon(),
+                                                  breeze(), kTable3, o, 0, {});
+  EXPECT_EQ(one.tiles, 1u);
+  EXPECT_LE(one.estimated_bytes, static_cast<double>(o.memory.bytes));
+  // A budget below the smallest tile is refused naming the option.
+  o.memory.bytes = 1000;
+  try {
+    compute_risk_map_tiled(slicing_source(layers, cells_read), test::talon(), breeze(), kTable3, o,
+                           0, {});
+    ADD_FAILURE() << "no ResourceError";
+  } catch (const ResourceError& e) {
+    EXPECT_NE(std::string(e.what()).find("--tile-cells"), std::string::npos) << e.what();
+  }
+  // Another map cell than the layers' is refused.
+  o = small_options(20.0);
+  EXPECT_THROW(compute_risk_map_tiled(slicing_source(layers, cells_read), test::talon(), breeze(),
+                                      kTable3, o, 8, {}),
+               InputError);
 }
 
 }  // namespace

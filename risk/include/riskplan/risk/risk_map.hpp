@@ -175,4 +175,74 @@ std::optional<ImpactKernel> risk_map_kernel(DescentEvent event, const Vehicle& v
 /// The summary of 001 Table 4 from event maps, the blocked mask and a threshold.
 RiskMapSummary summarize_risk_map(const RiskMap& map, double threshold_per_h);
 
+// ---------------------------------------------------------------------------------------------
+// Tiled maps: regions whose grids and FFTs do not fit in memory at once.
+
+/// A window of map cells: rows [row, row + rows) and columns [col, col + cols), row 0 the
+/// northernmost.
+struct MapWindow {
+  std::size_t row = 0;
+  std::size_t col = 0;
+  std::size_t rows = 0;
+  std::size_t cols = 0;
+};
+
+/// The layers of a tiled map, read by window (the risk module reads no files: `read` is the
+/// caller's, e.g. core's read_raster_window). The layers are on the map cell: no resampling.
+struct RiskMapLayerSource {
+  GridGeometry geometry;  ///< the whole map; its cell is the map cell
+  /// Layers of the map on `window` (their geometry must be the window's, with the same optional
+  /// layers present for every window). May throw; what it throws propagates.
+  std::function<Layers(const MapWindow& window)> read;
+
+  /// Throws InputError for an invalid geometry or a missing reader.
+  void validate() const;
+};
+
+/// One computed tile: the output window's maps (geometry: the window's).
+struct RiskMapTile {
+  MapWindow window;
+  std::array<Grid<double>, 4> risk_per_h;  ///< per event, kMapEvents order (001 eq 2)
+  Grid<double> total_per_h;                ///< eq 13
+  Grid<double> final_per_h;                ///< eq 12: -1 where blocked
+};
+
+/// Receives each tile as it is computed, in row-major tile order, from the calling thread.
+using RiskMapTileSink = std::function<void(const RiskMapTile& tile)>;
+
+/// What a tiled map computed, besides its tiles.
+struct TiledRiskMap {
+  GridGeometry geometry;
+  double flight_altitude_m = 0.0;
+  RiskMapSummary summary;
+  std::size_t tile_cells = 0;  ///< tile side [cells]
+  std::size_t tiles = 0;
+  /// Per event (kMapEvents order): kernel size and the halo the tiles read around them [cells].
+  std::array<std::size_t, 4> kernel_rows{}, kernel_cols{}, halo_cells{};
+  std::array<bool, 4> modelled{};
+  double estimated_bytes = 0.0;  ///< the memory estimate the tile side was held to
+  double seconds = 0.0;
+};
+
+/// Memory one tile of `tile_cells` per side needs with these kernels' halos [bytes]: the layer
+/// window read (tile + largest halo), each event's FFTs on its own window, the tile's grids.
+double tiled_risk_map_bytes(std::size_t tile_cells, const std::array<std::size_t, 4>& halo_cells,
+                            unsigned parallel_events);
+
+/// The risk map of compute_risk_map computed tile by tile (overlap-save): each tile's layer
+/// window reaches as far beyond the tile as the kernels do (every map cell an event's kernel
+/// reaches from the tile), so each tile's values equal the untiled map's up to FFT round-off
+/// (~1e-15 of the map's largest values), whatever the tile size. Kernels are built once for the
+/// whole map. `tile_cells` is the tile side; 0 chooses the largest multiple of 256 (or the whole
+/// map) whose tiled_risk_map_bytes fits options.memory. options.cell_m must be 0 or the source's
+/// cell. Throws as compute_risk_map, InputError for a source whose windows come back on another
+/// geometry, ResourceError (naming `tile_cells_source`) when even the smallest tile exceeds the
+/// budget. Results do not depend on options.threads.
+TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehicle& vehicle,
+                                    const Wind& wind, const FailureRates& rates,
+                                    const RiskMapOptions& options, std::size_t tile_cells,
+                                    const RiskMapTileSink& sink,
+                                    const std::string& tile_cells_source = "--tile-cells",
+                                    const RiskMapProgress& progress = {});
+
 }  // namespace riskplan
