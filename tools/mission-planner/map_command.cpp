@@ -1,9 +1,16 @@
-// `mission-planner map MISSION --out DIR [--cell-m X] [--json]`: the ground risk map of 001 for the
-// mission's vehicle, wind, failure rates and layers. Writes one GeoTIFF per event and the final
-// map (-1 where 001 eq 12 forbids flight) in DIR, a PNG heat map of each, and prints the summary
-// of 001 Table 4 (min, max, mean over the flyable cells; -1 cells excluded and counted) with the
-// share of flyable cells under the mission's threshold.
+// `mission-planner map MISSION --out DIR [--cell-m X] [--tile-cells N] [--json]`: the ground risk
+// map of 001 for the mission's vehicle, wind, failure rates and layers. Writes one GeoTIFF per
+// event and the final map (-1 where 001 eq 12 forbids flight) in DIR, a PNG heat map of each, and
+// prints the summary of 001 Table 4 (min, max, mean over the flyable cells; -1 cells excluded and
+// counted) with the share of flyable cells under the mission's threshold.
+//
+// With --tile-cells, or when the whole map would exceed the memory budget, the map is computed in
+// tiles with halos (compute_risk_map_tiled) and the GeoTIFFs are written tile by tile; the PNGs,
+// which need the whole map, are then not drawn. The mission's layers are loaded whole by the
+// mission loader and handed to the tiles by window.
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -12,6 +19,7 @@
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "cli_common.hpp"
@@ -35,6 +43,7 @@ struct MapArgs {
   std::string mission_file;
   std::string out_dir;
   std::optional<double> cell_m;
+  std::optional<std::size_t> tile_cells;
   bool no_png = false;
   int png_pixels = 1000;
   std::optional<std::string> format;  // --format: png (default), svg or pdf
@@ -199,6 +208,98 @@ void check_outputs(const MapArgs& args, const Mission& m, const fs::path& dir) {
   }
 }
 
+/// The mission's layers handed out by window.
+RiskMapLayerSource window_source(const Layers& whole) {
+  RiskMapLayerSource source;
+  source.geometry = whole.geometry();
+  source.read = [&whole](const MapWindow& w) {
+    const auto part = [&w](const Grid<double>& g) {
+      GridGeometry geo = g.geometry();
+      geo.north_m -= static_cast<double>(w.row) * geo.cell_m;
+      geo.west_m += static_cast<double>(w.col) * geo.cell_m;
+      geo.rows = w.rows;
+      geo.cols = w.cols;
+      Grid<double> out(geo, 0.0);
+      for (std::size_t r = 0; r < w.rows; ++r) {
+        const double* row = &g.values()[(w.row + r) * g.cols() + w.col];
+        std::copy(row, row + w.cols, &out.values()[r * w.cols]);
+      }
+      return out;
+    };
+    Layers l;
+    l.population_ppm2 = part(whole.population_ppm2);
+    for (auto [from, to] : {std::pair{&whole.sheltering, &l.sheltering},
+                            std::pair{&whole.obstacle_height_m, &l.obstacle_height_m},
+                            std::pair{&whole.terrain_height_m, &l.terrain_height_m},
+                            std::pair{&whole.no_fly, &l.no_fly}}) {
+      if (*from)
+        *to = part(**from);
+    }
+    return l;
+  };
+  return source;
+}
+
+/// True when the map is computed in tiles: asked for, or the whole map does not fit the budget
+/// while the layers are on the map cell (tiles do not resample).
+bool use_tiles(const MapArgs& args, const Mission& m, const RiskMapOptions& o) {
+  if (args.tile_cells)
+    return true;
+  const GridGeometry& g = m.layers.geometry();
+  const bool same_cell = o.cell_m <= 0.0 || std::abs(o.cell_m - g.cell_m) <= 1e-9 * g.cell_m;
+  return same_cell && risk_map_bytes(g, o.cell_m, 4) > static_cast<double>(o.memory.bytes);
+}
+
+int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& options,
+                  const fs::path& dir) {
+  args.common.stage("computing the risk map in tiles");
+  OutputSet outputs(inputs_of(m, args.common));
+  const MapGeoTiffOptions tiff{m.frame.crs_wkt(), -1.0};
+  std::vector<fs::path> files;
+  std::vector<std::unique_ptr<MapGeoTiffTileWriter>> writers;
+  for (DescentEvent e : kMapEvents)
+    files.push_back(dir / (std::string(to_string(e)) + ".tif"));
+  files.push_back(dir / "final.tif");
+  for (const fs::path& f : files)
+    writers.push_back(
+        std::make_unique<MapGeoTiffTileWriter>(outputs.stage(f), m.layers.geometry(), tiff));
+  TiledRiskMap tiled;
+  {
+    Progress bar("risk map tiles", 1, args.common);
+    tiled = compute_risk_map_tiled(
+        window_source(m.layers), m.vehicle, m.wind, m.failure_rates, options,
+        args.tile_cells.value_or(0),
+        [&](const RiskMapTile& t) {
+          for (std::size_t e = 0; e < 4; ++e)
+            writers[e]->write(t.risk_per_h[e]);
+          writers[4]->write(t.final_per_h);
+        },
+        "--tile-cells", [&bar](std::size_t, std::size_t) { bar.advance(); });
+  }
+  args.common.stage("writing the maps");
+  for (auto& w : writers)
+    w->finish();
+  writers.clear();
+  RiskMap shell;  // the summary's fields, for the whole-map printers
+  shell.geometry = tiled.geometry;
+  shell.flight_altitude_m = tiled.flight_altitude_m;
+  shell.summary = tiled.summary;
+  shell.seconds = tiled.seconds;
+  nlohmann::json json = summary_json(shell, m, files);
+  json["tile_cells"] = tiled.tile_cells;
+  json["tiles"] = tiled.tiles;
+  require_finite_json(json, "the risk map summary");
+  outputs.commit();
+  if (args.common.json) {
+    print_json(json);
+  } else if (!args.common.quiet) {
+    print_table(shell, m, files);
+    std::cout << "computed in " << tiled.tiles << " tiles of " << tiled.tile_cells << " x "
+              << tiled.tile_cells << " cells (no PNG maps: they need the whole map)\n";
+  }
+  return kOk;
+}
+
 int run_map(const MapArgs& args) {
   args.common.stage("loading the mission");
   const Mission m = load_mission(args.mission_file);
@@ -211,6 +312,8 @@ int run_map(const MapArgs& args) {
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir))
     throw FileError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+  if (use_tiles(args, m, options))
+    return run_tiled_map(args, m, options, dir);
   RiskMap map;
   {
     args.common.stage("computing the risk map");
@@ -250,6 +353,11 @@ void register_map_command(CLI::App& app, int& exit_code) {
       "Map cell side [m] (default: risk_map.cell_m of the mission, else the population cell)",
       Domain::positive)
       ->check(in_range(ranges::cell_m));
+  add_whole_option(*cmd, "--tile-cells", args->tile_cells,
+                   "Compute the map in tiles of N x N cells with halos as wide as the kernels "
+                   "(default: whole, or tiles sized to the memory budget when the map does not "
+                   "fit); the GeoTIFFs are written by tile and no PNG is drawn",
+                   1, 1'000'000);
   cmd->add_flag("--no-png", args->no_png, "Write the GeoTIFFs only (no figures)");
   add_format_option(*cmd, args->format);
   add_whole_option(*cmd, "--png-size", args->png_pixels, "Longer side of the PNG maps [pixels]", 64,

@@ -124,5 +124,36 @@ TEST(MapCommand, BadInputExitsWithTwoAndSaysWhy) {
   EXPECT_NE(r.stderr_text.find("no_such_city.yaml"), std::string::npos) << r.stderr_text;
 }
 
+TEST(MapCommand, TiledMapWritesTheSameGeoTiffValuesAsTheWholeMap) {
+  TempDir whole, tiled;
+  const auto a = map_json(whole, "--no-png");
+  // Tiles of 150 cells: 3 x 3 tiles over 405 x 352 cells, the last ones partial.
+  const auto b = map_json(tiled, "--tile-cells 150");
+  EXPECT_EQ(b.at("tiles").get<std::size_t>(), 9u);
+  EXPECT_EQ(b.at("cells"), a.at("cells"));
+  EXPECT_EQ(b.at("flyable_cells"), a.at("flyable_cells"));
+  // Summary means summed in another order: rounding only.
+  const double ma = a.at("final").at("mean").get<double>();
+  EXPECT_NEAR(b.at("final").at("mean").get<double>(), ma, 1e-12 * ma);
+  RasterReadOptions keep_nodata;
+  keep_nodata.nodata_fill = -1.0;
+  for (const char* name : {"ballistic", "glide", "parachute", "flyaway", "final"}) {
+    const Grid<double> x = read_raster(whole / (std::string(name) + ".tif"), keep_nodata);
+    const Grid<double> y = read_raster(tiled / (std::string(name) + ".tif"), keep_nodata);
+    ASSERT_EQ(x.geometry(), y.geometry()) << name;
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      // Float32 files: the tiles' FFT round-off (~1e-15 of the largest value) can move a value
+      // by at most one float step (6e-8 relative), and rarely does.
+      const double tol = 6e-8 * std::abs(x.values()[i]);
+      ASSERT_NEAR(y.values()[i], x.values()[i], tol) << name << " cell " << i;
+      differ += x.values()[i] != y.values()[i] ? 1 : 0;
+    }
+    EXPECT_LT(differ, x.size() / 100) << name;
+    // No PNG in tiled mode (it would need the whole map).
+    EXPECT_FALSE(std::filesystem::exists(tiled / (std::string(name) + ".png"))) << name;
+  }
+}
+
 }  // namespace
 }  // namespace riskplan::test
