@@ -39,3 +39,10 @@ target_link_libraries(replan_bench PRIVATE riskplan_build_flags riskplan::api)
 # adds the Python call and CasEx when it is importable.
 add_executable(ballistic_batch_bench ballistic_batch_bench.cpp)
 target_link_libraries(ballistic_batch_bench PRIVATE riskplan_build_flags riskplan::risk)
+
+# Tiled risk maps of whole regions (issue 17): a synthetic regional population GeoTIFF and the
+# tiled map over it (tools/bench/region_bench.sh runs both).
+add_executable(make_region_population make_region_population.cpp)
+target_link_libraries(make_region_population PRIVATE riskplan_build_flags riskplan::core)
+add_executable(region_bench region_bench.cpp)
+target_link_libraries(region_bench PRIVATE riskplan_build_flags riskplan::risk riskplan::missions)
