@@ -14,6 +14,7 @@ option(RISKPLAN_BUILD_BENCHMARKS "Build the programs under tools/bench" ON)
 option(RISKPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RISKPLAN_WERROR "Treat compiler warnings as errors" ON)
 option(RISKPLAN_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang; tools/run-fuzz.sh)" OFF)
+option(RISKPLAN_MPI "Build mission-planner with MPI: mpirun -np N mission-planner map distributes tiles (Debian libopenmpi-dev)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RiskplanDependencies)

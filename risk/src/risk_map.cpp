@@ -769,49 +769,48 @@ Layers slice_layers(const Layers& l, const Window& at, const Window& w) {
   return out;
 }
 
-/// summarize_risk_map accumulated cell by cell, for maps that are never whole.
-class SummaryAccumulator {
- public:
-  explicit SummaryAccumulator(double threshold) { s_.threshold_per_h = threshold; }
-  void add(bool blocked, bool no_fly, const std::array<double, 4>& risk,
-           const std::array<double, 4>& lost, double total) {
+}  // namespace
+
+RiskMapSummaryAccumulator::RiskMapSummaryAccumulator(double threshold) {
+  require_positive(threshold, "risk map threshold_per_h");
+  s_.threshold_per_h = threshold;
+}
+
+void RiskMapSummaryAccumulator::add(const RiskMapTile& t) {
+  for (std::size_t i = 0; i < t.final_per_h.size(); ++i) {
     ++s_.cells;
-    if (blocked) {
-      if (no_fly)
+    if (t.final_per_h.values()[i] < 0.0) {  // eq 12's -1
+      if (t.no_fly.values()[i] > 0.5)
         ++s_.no_fly_cells;
       else
         ++s_.obstacle_cells;
-      return;
+      continue;
     }
     for (std::size_t e = 0; e < 4; ++e) {
-      update_stats(s_.events[e], risk[e], s_.flyable_cells);
-      s_.mean_lost_mass[e] += lost[e];
+      update_stats(s_.events[e], t.risk_per_h[e].values()[i], s_.flyable_cells);
+      s_.mean_lost_mass[e] += t.lost_mass[e].values()[i];
     }
+    const double total = t.total_per_h.values()[i];
     update_stats(s_.final, total, s_.flyable_cells);
     if (total < s_.threshold_per_h)
       ++below_;
     ++s_.flyable_cells;
   }
-  RiskMapSummary finish() const {
-    RiskMapSummary s = s_;
-    if (s.flyable_cells > 0) {
-      const double n = static_cast<double>(s.flyable_cells);
-      for (std::size_t e = 0; e < 4; ++e) {
-        s.events[e].mean /= n;
-        s.mean_lost_mass[e] /= n;
-      }
-      s.final.mean /= n;
-      s.share_below_threshold = static_cast<double>(below_) / n;
+}
+
+RiskMapSummary RiskMapSummaryAccumulator::summary() const {
+  RiskMapSummary s = s_;
+  if (s.flyable_cells > 0) {
+    const double n = static_cast<double>(s.flyable_cells);
+    for (std::size_t e = 0; e < 4; ++e) {
+      s.events[e].mean /= n;
+      s.mean_lost_mass[e] /= n;
     }
-    return s;
+    s.final.mean /= n;
+    s.share_below_threshold = static_cast<double>(below_) / n;
   }
-
- private:
-  RiskMapSummary s_;
-  std::size_t below_ = 0;
-};
-
-}  // namespace
+  return s;
+}
 
 void RiskMapLayerSource::validate() const {
   geometry.validate();
@@ -847,7 +846,8 @@ TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehi
                                     const RiskMapOptions& o, std::size_t tile_cells,
                                     const RiskMapTileSink& sink,
                                     const std::string& tile_cells_source,
-                                    const RiskMapProgress& progress) {
+                                    const RiskMapProgress& progress,
+                                    const RiskMapTileFilter& filter) {
   const auto t0 = std::chrono::steady_clock::now();
   o.validate();
   v.validate();
@@ -909,10 +909,12 @@ TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehi
   const std::size_t tile_rows = (g.rows + tile_cells - 1) / tile_cells;
   const std::size_t tile_cols = (g.cols + tile_cells - 1) / tile_cells;
   result.tiles = tile_rows * tile_cols;
-  SummaryAccumulator summary(o.threshold_per_h);
+  RiskMapSummaryAccumulator summary(o.threshold_per_h);
   std::size_t done = 0;
   for (std::size_t tr = 0; tr < tile_rows; ++tr) {
     for (std::size_t tc = 0; tc < tile_cols; ++tc) {
+      if (filter && !filter(tr * tile_cols + tc))
+        continue;
       Window out;
       out.row = tr * tile_cells;
       out.col = tc * tile_cells;
@@ -954,17 +956,14 @@ TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehi
       tile.window = {out.row, out.col, out.rows, out.cols};
       tile.total_per_h = Grid<double>(tile_geometry, 0.0);
       tile.final_per_h = Grid<double>(tile_geometry, 0.0);
+      tile.no_fly = Grid<double>(tile_geometry, 0.0);
       for (std::size_t r = 0; r < out.rows; ++r) {
         for (std::size_t c = 0; c < out.cols; ++c) {
           const std::size_t i = r * out.cols + c;
           const std::size_t j = (out.row + r - all.row) * all.cols + (out.col + c - all.col);
-          std::array<double, 4> risk{}, lost{};
           double sum = 0.0;
-          for (std::size_t e = 0; e < 4; ++e) {
-            risk[e] = maps[e].risk_per_h.values()[i];
-            lost[e] = maps[e].lost_mass.values()[i];
-            sum += risk[e];  // eq 13
-          }
+          for (std::size_t e = 0; e < 4; ++e)
+            sum += maps[e].risk_per_h.values()[i];  // eq 13
           // Eq 12 on the map cells (map_layers with the layers on the map cell).
           const bool no_fly = read.no_fly && read.no_fly->values()[j] > 0.5;
           const double top = (read.obstacle_height_m ? read.obstacle_height_m->values()[j] : 0.0) +
@@ -973,11 +972,14 @@ TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehi
           const bool blocked = no_fly || obstacle;
           tile.total_per_h.values()[i] = sum;
           tile.final_per_h.values()[i] = blocked ? -1.0 : sum;
-          summary.add(blocked, no_fly, risk, lost, sum);
+          tile.no_fly.values()[i] = no_fly ? 1.0 : 0.0;
         }
       }
-      for (std::size_t e = 0; e < 4; ++e)
+      for (std::size_t e = 0; e < 4; ++e) {
         tile.risk_per_h[e] = std::move(maps[e].risk_per_h);
+        tile.lost_mass[e] = std::move(maps[e].lost_mass);
+      }
+      summary.add(tile);
       if (sink)
         sink(tile);
       ++done;
@@ -985,7 +987,7 @@ TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehi
         progress(done, result.tiles);
     }
   }
-  result.summary = summary.finish();
+  result.summary = summary.summary();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

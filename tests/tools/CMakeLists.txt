@@ -50,3 +50,13 @@ target_link_libraries(mission_planner_tests PRIVATE riskplan::missions CLI11::CL
 # The plot module's private helpers (canvas, ticks and legend) are tested through their headers.
 target_include_directories(plot_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/plot/src)
 target_link_libraries(plot_tests PRIVATE PkgConfig::CAIRO)
+
+# mpirun -np 2 mission-planner map (issue 17), only in an MPI build (-DRISKPLAN_MPI=ON).
+if(RISKPLAN_MPI)
+  riskplan_add_test(mission_planner_mpi_tests
+    SOURCES mission-planner/mpi_map_test.cpp
+    DEPS nlohmann_json::nlohmann_json)
+  target_compile_definitions(mission_planner_mpi_tests PRIVATE
+    MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")
+  add_dependencies(mission_planner_mpi_tests mission-planner)
+endif()

@@ -16,7 +16,8 @@ add_executable(mission-planner
   study_command.cpp
   export_command.cpp
   route_json.cpp
-  plan_baselines.cpp)
+  plan_baselines.cpp
+  mpi_session.cpp)
 target_compile_definitions(mission-planner PRIVATE RISKPLAN_VERSION="${PROJECT_VERSION}")
 target_link_libraries(mission-planner PRIVATE riskplan_build_flags riskplan::missions riskplan::optimizer riskplan::risk riskplan::plot
   riskplan::primitives riskplan::core CLI11::CLI11 nlohmann_json::nlohmann_json)
@@ -29,3 +30,11 @@ target_link_libraries(mission-planner PRIVATE riskplan::exchange riskplan::api)
 set(RISKPLAN_LEAFLET_DIR "/usr/share/javascript/leaflet" CACHE PATH
   "Folder holding leaflet.js and leaflet.css (Debian libjs-leaflet)")
 target_compile_definitions(mission-planner PRIVATE RISKPLAN_LEAFLET_DIR="${RISKPLAN_LEAFLET_DIR}")
+
+# MPI (issue 17): `mpirun -np N mission-planner map ...` distributes the map's tiles. Optional:
+# -DRISKPLAN_MPI=ON (Debian libopenmpi-dev); without it mission-planner is one process.
+if(RISKPLAN_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_compile_definitions(mission-planner PRIVATE RISKPLAN_HAVE_MPI=1)
+  target_link_libraries(mission-planner PRIVATE MPI::MPI_CXX)
+endif()

@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "mpi_session.hpp"
 
 namespace {
 
@@ -73,6 +74,9 @@ int run(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? riskplan::cli::kOk : riskplan::cli::kBadInput;
   }
+  // Under mpirun, a rank that failed would leave the others waiting for its tiles.
+  if (exit_code != riskplan::cli::kOk)
+    riskplan::cli::mpi::abort_all(exit_code);
   return exit_code;
 }
 
@@ -80,6 +84,7 @@ int run(int argc, char** argv) {
 
 int main(int argc, char** argv) {
   std::set_terminate(on_terminate);
+  const riskplan::cli::mpi::Session mpi(argc, argv);  // MPI_Init when built with MPI
   try {
     return run(argc, argv);
   } catch (const std::bad_alloc&) {

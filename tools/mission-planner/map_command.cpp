@@ -26,6 +26,7 @@
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
 #include "figures.hpp"
+#include "mpi_session.hpp"
 #include "progress.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
@@ -243,7 +244,7 @@ RiskMapLayerSource window_source(const Layers& whole) {
 /// True when the map is computed in tiles: asked for, or the whole map does not fit the budget
 /// while the layers are on the map cell (tiles do not resample).
 bool use_tiles(const MapArgs& args, const Mission& m, const RiskMapOptions& o) {
-  if (args.tile_cells)
+  if (args.tile_cells || mpi::size() > 1)
     return true;
   const GridGeometry& g = m.layers.geometry();
   const bool same_cell = o.cell_m <= 0.0 || std::abs(o.cell_m - g.cell_m) <= 1e-9 * g.cell_m;
@@ -252,6 +253,21 @@ bool use_tiles(const MapArgs& args, const Mission& m, const RiskMapOptions& o) {
 
 int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& options,
                   const fs::path& dir) {
+  // Under mpirun, rank r computes the tiles t with t mod N = r and sends them to rank 0, which
+  // takes them in tile order (its own when their turn comes), writes the one set of GeoTIFFs and
+  // summarises: the files and the summary are those of one process for any number of ranks.
+  const int rank = mpi::rank(), ranks = mpi::size();
+  const auto filter = [rank, ranks](std::size_t t) {
+    return static_cast<int>(t % static_cast<std::size_t>(ranks)) == rank;
+  };
+  const GridGeometry& g = m.layers.geometry();
+  if (rank != 0) {
+    compute_risk_map_tiled(
+        window_source(m.layers), m.vehicle, m.wind, m.failure_rates, options,
+        args.tile_cells.value_or(0), [](const RiskMapTile& t) { mpi::send_tile(t, 0); },
+        "--tile-cells", {}, filter);
+    return kOk;
+  }
   args.common.stage("computing the risk map in tiles");
   OutputSet outputs(inputs_of(m, args.common));
   const MapGeoTiffOptions tiff{m.frame.crs_wkt(), -1.0};
@@ -261,20 +277,38 @@ int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& o
     files.push_back(dir / (std::string(to_string(e)) + ".tif"));
   files.push_back(dir / "final.tif");
   for (const fs::path& f : files)
-    writers.push_back(
-        std::make_unique<MapGeoTiffTileWriter>(outputs.stage(f), m.layers.geometry(), tiff));
+    writers.push_back(std::make_unique<MapGeoTiffTileWriter>(outputs.stage(f), g, tiff));
+  RiskMapSummaryAccumulator summary(options.threshold_per_h);
+  std::size_t next = 0;  // the next tile to write, in row-major order
+  const auto take = [&](const RiskMapTile& t) {
+    for (std::size_t e = 0; e < 4; ++e)
+      writers[e]->write(t.risk_per_h[e]);
+    writers[4]->write(t.final_per_h);
+    summary.add(t);
+    ++next;
+  };
+  // Tiles of other ranks up to (not including) tile `upto`.
+  const auto receive_until = [&](std::size_t upto) {
+    while (next < upto) {
+      const int from = static_cast<int>(next % static_cast<std::size_t>(ranks));
+      take(mpi::receive_tile(from, g));
+    }
+  };
   TiledRiskMap tiled;
   {
     Progress bar("risk map tiles", 1, args.common);
+    std::size_t own = 0;
     tiled = compute_risk_map_tiled(
         window_source(m.layers), m.vehicle, m.wind, m.failure_rates, options,
         args.tile_cells.value_or(0),
         [&](const RiskMapTile& t) {
-          for (std::size_t e = 0; e < 4; ++e)
-            writers[e]->write(t.risk_per_h[e]);
-          writers[4]->write(t.final_per_h);
+          // Rank 0's k-th tile is tile k * ranks.
+          receive_until(own * static_cast<std::size_t>(ranks));
+          take(t);
+          ++own;
         },
-        "--tile-cells", [&bar](std::size_t, std::size_t) { bar.advance(); });
+        "--tile-cells", [&bar](std::size_t, std::size_t) { bar.advance(); }, filter);
+    receive_until(tiled.tiles);
   }
   args.common.stage("writing the maps");
   for (auto& w : writers)
@@ -283,11 +317,12 @@ int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& o
   RiskMap shell;  // the summary's fields, for the whole-map printers
   shell.geometry = tiled.geometry;
   shell.flight_altitude_m = tiled.flight_altitude_m;
-  shell.summary = tiled.summary;
+  shell.summary = summary.summary();
   shell.seconds = tiled.seconds;
   nlohmann::json json = summary_json(shell, m, files);
   json["tile_cells"] = tiled.tile_cells;
   json["tiles"] = tiled.tiles;
+  json["ranks"] = ranks;
   require_finite_json(json, "the risk map summary");
   outputs.commit();
   if (args.common.json) {
@@ -295,7 +330,8 @@ int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& o
   } else if (!args.common.quiet) {
     print_table(shell, m, files);
     std::cout << "computed in " << tiled.tiles << " tiles of " << tiled.tile_cells << " x "
-              << tiled.tile_cells << " cells (no PNG maps: they need the whole map)\n";
+              << tiled.tile_cells << " cells on " << ranks << (ranks == 1 ? " rank" : " ranks")
+              << " (no PNG maps: they need the whole map)\n";
   }
   return kOk;
 }

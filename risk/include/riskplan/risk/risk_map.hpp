@@ -205,10 +205,31 @@ struct RiskMapTile {
   std::array<Grid<double>, 4> risk_per_h;  ///< per event, kMapEvents order (001 eq 2)
   Grid<double> total_per_h;                ///< eq 13
   Grid<double> final_per_h;                ///< eq 12: -1 where blocked
+  std::array<Grid<double>, 4> lost_mass;   ///< per event: impact probability off the map [-]
+  Grid<double> no_fly;                     ///< 1 on no-fly cells (blocked cells that are not
+                                           ///< no-fly are obstacle cells), else 0
+};
+
+/// The summary of 001 Table 4 (summarize_risk_map) accumulated tile by tile: the same counts,
+/// extremes and means (summed in the order the tiles are added) without a whole map.
+class RiskMapSummaryAccumulator {
+ public:
+  /// Throws InputError for a threshold that is not > 0.
+  explicit RiskMapSummaryAccumulator(double threshold_per_h);
+  /// Adds every cell of a tile.
+  void add(const RiskMapTile& tile);
+  /// The summary of the cells added so far.
+  RiskMapSummary summary() const;
+
+ private:
+  RiskMapSummary s_;
+  std::size_t below_ = 0;
 };
 
 /// Receives each tile as it is computed, in row-major tile order, from the calling thread.
 using RiskMapTileSink = std::function<void(const RiskMapTile& tile)>;
+/// Chooses the tiles to compute by their row-major index (e.g. one MPI rank's share).
+using RiskMapTileFilter = std::function<bool(std::size_t tile_index)>;
 
 /// What a tiled map computed, besides its tiles.
 struct TiledRiskMap {
@@ -237,12 +258,16 @@ double tiled_risk_map_bytes(std::size_t tile_cells, const std::array<std::size_t
 /// map) whose tiled_risk_map_bytes fits options.memory. options.cell_m must be 0 or the source's
 /// cell. Throws as compute_risk_map, InputError for a source whose windows come back on another
 /// geometry, ResourceError (naming `tile_cells_source`) when even the smallest tile exceeds the
-/// budget. Results do not depend on options.threads.
+/// budget. Results do not depend on options.threads. With `filter`, only the tiles it accepts
+/// are computed, handed to the sink and summarised (a tile's values do not depend on which
+/// others are computed, so shares computed apart and summarised in tile order give the
+/// single-process result bit for bit).
 TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehicle& vehicle,
                                     const Wind& wind, const FailureRates& rates,
                                     const RiskMapOptions& options, std::size_t tile_cells,
                                     const RiskMapTileSink& sink,
                                     const std::string& tile_cells_source = "--tile-cells",
-                                    const RiskMapProgress& progress = {});
+                                    const RiskMapProgress& progress = {},
+                                    const RiskMapTileFilter& filter = {});
 
 }  // namespace riskplan

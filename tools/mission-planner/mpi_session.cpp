@@ -1,0 +1,126 @@
+#include "mpi_session.hpp"
+
+#include <string>
+#include <vector>
+
+#include "riskplan/core/error.hpp"
+
+#ifdef RISKPLAN_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace riskplan::cli::mpi {
+
+#ifdef RISKPLAN_HAVE_MPI
+
+// The calls go to the PMPI_ entry points, which every MPI library has under the same semantics:
+// Ipopt links Debian's sequential MUMPS, whose libdmumps_seq defines dummy C functions MPI_Init,
+// MPI_Comm_rank and MPI_Finalize, and the dynamic linker may bind those names to it instead of
+// to Open MPI.
+namespace {
+constexpr int kTileTag = 17;
+constexpr std::size_t kGridsPerTile = 11;  // 4 risk, 4 lost mass, total, final, no-fly
+
+std::vector<Grid<double>*> grids_of(RiskMapTile& t) {
+  std::vector<Grid<double>*> g;
+  for (auto& r : t.risk_per_h)
+    g.push_back(&r);
+  for (auto& l : t.lost_mass)
+    g.push_back(&l);
+  g.push_back(&t.total_per_h);
+  g.push_back(&t.final_per_h);
+  g.push_back(&t.no_fly);
+  return g;
+}
+}  // namespace
+
+Session::Session(int& argc, char**& argv) {
+  PMPI_Init(&argc, &argv);
+}
+Session::~Session() {
+  PMPI_Finalize();
+}
+
+int rank() {
+  int r = 0;
+  PMPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+int size() {
+  int n = 1;
+  PMPI_Comm_size(MPI_COMM_WORLD, &n);
+  return n;
+}
+
+void send_tile(const RiskMapTile& tile, int to) {
+  RiskMapTile copy = tile;  // grids_of takes non-const grids; the copy is sent as it is
+  const std::size_t cells = tile.window.rows * tile.window.cols;
+  std::vector<double> buffer{
+      static_cast<double>(tile.window.row), static_cast<double>(tile.window.col),
+      static_cast<double>(tile.window.rows), static_cast<double>(tile.window.cols)};
+  buffer.reserve(4 + kGridsPerTile * cells);
+  for (Grid<double>* g : grids_of(copy))
+    buffer.insert(buffer.end(), g->values().begin(), g->values().end());
+  if (PMPI_Send(buffer.data(), static_cast<int>(buffer.size()), MPI_DOUBLE, to, kTileTag,
+               MPI_COMM_WORLD) != MPI_SUCCESS)
+    throw Error("MPI: cannot send a risk map tile to rank " + std::to_string(to));
+}
+
+RiskMapTile receive_tile(int from, const GridGeometry& map) {
+  MPI_Status status;
+  if (PMPI_Probe(from, kTileTag, MPI_COMM_WORLD, &status) != MPI_SUCCESS)
+    throw Error("MPI: no risk map tile from rank " + std::to_string(from));
+  int count = 0;
+  PMPI_Get_count(&status, MPI_DOUBLE, &count);
+  std::vector<double> buffer(static_cast<std::size_t>(count));
+  if (PMPI_Recv(buffer.data(), count, MPI_DOUBLE, from, kTileTag, MPI_COMM_WORLD,
+               MPI_STATUS_IGNORE) != MPI_SUCCESS ||
+      buffer.size() < 4)
+    throw Error("MPI: cannot receive a risk map tile from rank " + std::to_string(from));
+  RiskMapTile t;
+  t.window = {static_cast<std::size_t>(buffer[0]), static_cast<std::size_t>(buffer[1]),
+              static_cast<std::size_t>(buffer[2]), static_cast<std::size_t>(buffer[3])};
+  const std::size_t cells = t.window.rows * t.window.cols;
+  if (buffer.size() != 4 + kGridsPerTile * cells)
+    throw Error("MPI: malformed risk map tile from rank " + std::to_string(from));
+  GridGeometry g = map;
+  g.north_m = map.north_m - static_cast<double>(t.window.row) * map.cell_m;
+  g.west_m = map.west_m + static_cast<double>(t.window.col) * map.cell_m;
+  g.rows = t.window.rows;
+  g.cols = t.window.cols;
+  std::size_t at = 4;
+  for (Grid<double>* grid : grids_of(t)) {
+    *grid = Grid<double>(g, std::vector<double>(buffer.begin() + static_cast<long>(at),
+                                                buffer.begin() + static_cast<long>(at + cells)));
+    at += cells;
+  }
+  return t;
+}
+
+void abort_all(int code) {
+  if (size() > 1)
+    PMPI_Abort(MPI_COMM_WORLD, code);
+}
+
+#else
+
+Session::Session(int&, char**&) {}
+Session::~Session() = default;
+int rank() {
+  return 0;
+}
+int size() {
+  return 1;
+}
+void send_tile(const RiskMapTile&, int to) {
+  throw Error("MPI: built without MPI, cannot send to rank " + std::to_string(to));
+}
+RiskMapTile receive_tile(int from, const GridGeometry&) {
+  throw Error("MPI: built without MPI, cannot receive from rank " + std::to_string(from));
+}
+void abort_all(int) {}
+
+#endif
+
+}  // namespace riskplan::cli::mpi

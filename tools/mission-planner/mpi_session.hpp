@@ -1,0 +1,36 @@
+#pragma once
+// MPI for mission-planner (issue 17 part 3), compiled only when riskplan is configured with
+// -DRISKPLAN_MPI=ON (Debian libopenmpi-dev). Without it, or under one rank, every function here
+// behaves as a single process: rank 0 of 1.
+
+#include <cstddef>
+
+#include "riskplan/core/grid.hpp"
+#include "riskplan/risk/risk_map.hpp"
+
+namespace riskplan::cli::mpi {
+
+/// Initialises MPI for the process's lifetime (MPI_Init / MPI_Finalize); a no-op without MPI.
+class Session {
+ public:
+  Session(int& argc, char**& argv);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+};
+
+/// This process's rank and the number of ranks (0 and 1 without MPI).
+int rank();
+int size();
+
+/// Sends a tile to rank `to` (blocking). Throws Error on an MPI failure.
+void send_tile(const RiskMapTile& tile, int to);
+/// Receives the next tile rank `from` sends, on the lattice of `map`. Throws Error on an MPI
+/// failure or a malformed message.
+RiskMapTile receive_tile(int from, const GridGeometry& map);
+
+/// Ends every rank with `code` after an error on one of them (MPI_Abort), so that no rank waits
+/// for a tile that will never come; a no-op under one rank.
+void abort_all(int code);
+
+}  // namespace riskplan::cli::mpi
