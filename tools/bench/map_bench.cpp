@@ -9,8 +9,10 @@
 // GeoTIFF, bitwise; compare.tif is such a map from another build (e.g. main before a speed-up),
 // and the largest relative difference of the two maps is printed.
 //
-// Measured on main before issue 17's speed-ups (b7cb6f7, same machine, same mission):
-// fft 0.485 s median of 5, kernels 0.158 s (glide 0.089 s, flyaway 0.037 s).
+// Measured on main before issue 17's speed-ups (b7cb6f7, same machine, same mission), printed as
+// the "before" figure: fft 0.306 s median of 5 on a quiet machine (0.485 s while another build
+// ran), kernels 0.154 s (glide 0.089 s, flyaway 0.037 s). Run main's map_bench with write.tif
+// and this one with compare.tif for the same-run comparison of the maps.
 
 #include <algorithm>
 #include <chrono>
@@ -128,6 +130,10 @@ int main(int argc, char** argv) {
       g.cols, g.rows, g.cell_m, fft_s, repeats, fft_cpu_s, std::thread::hardware_concurrency(),
       kernel_s, direct_s, cells.size(), 1e3 * per_cell_s, direct_s / fft_s, worst,
       sink > 0.0 ? "" : " (empty map?)");
+  std::printf(
+      "map_bench before/after (issue 17): main b7cb6f7 0.306 s quiet / 0.485 s loaded, kernels "
+      "0.154 s -> this build %.3f s, kernels %.3f s | goal < 0.3 s\n",
+      fft_s, kernel_s);
   if (argc > 4)
     write_raster(argv[4], map.total_per_h);
   if (argc > 5) {
