@@ -279,13 +279,22 @@ int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& o
   for (const fs::path& f : files)
     writers.push_back(std::make_unique<MapGeoTiffTileWriter>(outputs.stage(f), g, tiff));
   RiskMapSummaryAccumulator summary(options.threshold_per_h);
-  std::size_t next = 0;  // the next tile to write, in row-major order
+  // The bar counts the tiles written; it starts when the first progress report gives the total.
+  std::optional<Progress> bar;
+  std::size_t next = 0, shown = 0;  // the next tile to write (row-major), the tiles on the bar
+  const auto show = [&] {
+    if (bar) {
+      bar->advance(next - shown);
+      shown = next;
+    }
+  };
   const auto take = [&](const RiskMapTile& t) {
     for (std::size_t e = 0; e < 4; ++e)
       writers[e]->write(t.risk_per_h[e]);
     writers[4]->write(t.final_per_h);
     summary.add(t);
     ++next;
+    show();
   };
   // Tiles of other ranks up to (not including) tile `upto`.
   const auto receive_until = [&](std::size_t upto) {
@@ -294,22 +303,25 @@ int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& o
       take(mpi::receive_tile(from, g));
     }
   };
-  TiledRiskMap tiled;
-  {
-    Progress bar("risk map tiles", 1, args.common);
-    std::size_t own = 0;
-    tiled = compute_risk_map_tiled(
-        window_source(m.layers), m.vehicle, m.wind, m.failure_rates, options,
-        args.tile_cells.value_or(0),
-        [&](const RiskMapTile& t) {
-          // Rank 0's k-th tile is tile k * ranks.
-          receive_until(own * static_cast<std::size_t>(ranks));
-          take(t);
-          ++own;
-        },
-        "--tile-cells", [&bar](std::size_t, std::size_t) { bar.advance(); }, filter);
-    receive_until(tiled.tiles);
-  }
+  std::size_t own = 0;
+  const TiledRiskMap tiled = compute_risk_map_tiled(
+      window_source(m.layers), m.vehicle, m.wind, m.failure_rates, options,
+      args.tile_cells.value_or(0),
+      [&](const RiskMapTile& t) {
+        // Rank 0's k-th tile is tile k * ranks.
+        receive_until(own * static_cast<std::size_t>(ranks));
+        take(t);
+        ++own;
+      },
+      "--tile-cells",
+      [&](std::size_t, std::size_t total) {
+        if (!bar)
+          bar.emplace("risk map tiles", total, args.common);
+        show();
+      },
+      filter);
+  receive_until(tiled.tiles);
+  bar.reset();
   args.common.stage("writing the maps");
   for (auto& w : writers)
     w->finish();
