@@ -14,7 +14,16 @@ option(RISKPLAN_BUILD_BENCHMARKS "Build the programs under tools/bench" ON)
 option(RISKPLAN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RISKPLAN_WERROR "Treat compiler warnings as errors" ON)
 option(RISKPLAN_FUZZ "Build only the libFuzzer targets of tests/fuzz (clang; tools/run-fuzz.sh)" OFF)
-option(RISKPLAN_MPI "Build mission-planner with MPI: mpirun -np N mission-planner map distributes tiles (Debian libopenmpi-dev)" OFF)
+# MPI (issue 17): on by default when Open MPI's development files are found (tools/setup.sh
+# installs them), off under the sanitizers, whose leak checker reports Open MPI's own allocations.
+set(riskplan_mpi_default OFF)
+if(NOT DEFINED RISKPLAN_MPI AND NOT RISKPLAN_SANITIZE AND NOT RISKPLAN_FUZZ)
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(riskplan_mpi_default ON)
+  endif()
+endif()
+option(RISKPLAN_MPI "Build mission-planner with MPI: mpirun -np N mission-planner map distributes tiles (Debian libopenmpi-dev)" ${riskplan_mpi_default})
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(RiskplanDependencies)

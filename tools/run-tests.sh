@@ -1,9 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds riskplan with its tests and runs the whole suite with CTest.
-# Usage: bash tools/run-tests.sh [--sanitize | --mpi]
+# Usage: bash tools/run-tests.sh [--sanitize]
 #   --sanitize  build in build-asan with AddressSanitizer + UndefinedBehaviorSanitizer
-#   --mpi       build mission-planner with MPI in build-mpi and run the mpirun tests only
-#               (issue 17: mpirun -np 2 mission-planner map against the single-process files)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
@@ -18,14 +16,6 @@ if [ "${1:-}" = "--sanitize" ]; then
   # Fontconfig's and Cairo's process-lifetime caches (tools/lsan.supp says which and why).
   export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-fi
-
-if [ "${1:-}" = "--mpi" ]; then
-  cmake -S . -B build-mpi -G Ninja -DCMAKE_BUILD_TYPE=Release -DRISKPLAN_MPI=ON \
-    -DRISKPLAN_BUILD_TESTS=ON -DRISKPLAN_BUILD_BENCHMARKS=OFF > /dev/null
-  cmake --build build-mpi -j "$(nproc)" --target mission-planner mission_planner_mpi_tests
-  ctest --test-dir build-mpi --output-on-failure -R '^MpiMap' --timeout 900
-  exit 0
 fi
 
 cmake -S . -B "$build_dir" -G Ninja "${extra[@]}" > /dev/null

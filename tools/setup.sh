@@ -15,7 +15,7 @@ packages=(
   libnlopt-cxx-dev         # optimizer: SLSQP / COBYLA
   coinor-libipopt-dev      # optimizer: interior-point NLP
   libfftw3-dev             # risk: FFT convolutions for risk maps
-  libopenmpi-dev openmpi-bin  # optional MPI build (-DRISKPLAN_MPI=ON): mpirun mission-planner map
+  libopenmpi-dev openmpi-bin  # MPI (RISKPLAN_MPI, on when found): mpirun mission-planner map
   libcairo2-dev            # tools/plot: figures (PNG, SVG, PDF), antialiased
   fonts-dejavu-core        # tools/plot: DejaVu Sans, the figures' font
   libjs-leaflet            # report: Leaflet, inlined into the offline HTML report

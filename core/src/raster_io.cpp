@@ -1232,6 +1232,7 @@ Grid<double> read_raster_window(const std::filesystem::path& path, const RasterW
                    std::to_string(g.rows) + " x " + std::to_string(g.cols) + " cells");
   }
   require_cells(budget, path, static_cast<double>(window.cols), static_cast<double>(window.rows));
+  require_block_memory(budget, path, *tiff.dataset);
   GDALRasterBand* band = tiff.dataset->GetRasterBand(1);
   int has_nodata = 0;
   const double nodata_value = band->GetNoDataValue(&has_nodata);

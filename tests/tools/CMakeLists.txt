@@ -51,7 +51,7 @@ target_link_libraries(mission_planner_tests PRIVATE riskplan::missions CLI11::CL
 target_include_directories(plot_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/plot/src)
 target_link_libraries(plot_tests PRIVATE PkgConfig::CAIRO)
 
-# mpirun -np 2 mission-planner map (issue 17), only in an MPI build (-DRISKPLAN_MPI=ON).
+# mpirun -np 2 mission-planner map (issue 17), in a build with MPI (RISKPLAN_MPI).
 if(RISKPLAN_MPI)
   riskplan_add_test(mission_planner_mpi_tests
     SOURCES mission-planner/mpi_map_test.cpp

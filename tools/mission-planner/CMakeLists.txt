@@ -32,7 +32,7 @@ set(RISKPLAN_LEAFLET_DIR "/usr/share/javascript/leaflet" CACHE PATH
 target_compile_definitions(mission-planner PRIVATE RISKPLAN_LEAFLET_DIR="${RISKPLAN_LEAFLET_DIR}")
 
 # MPI (issue 17): `mpirun -np N mission-planner map ...` distributes the map's tiles. Optional:
-# -DRISKPLAN_MPI=ON (Debian libopenmpi-dev); without it mission-planner is one process.
+# RISKPLAN_MPI (on when Debian libopenmpi-dev is found); without it mission-planner is one process.
 if(RISKPLAN_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   target_compile_definitions(mission-planner PRIVATE RISKPLAN_HAVE_MPI=1)

@@ -1,5 +1,6 @@
 #include "mpi_session.hpp"
 
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -34,22 +35,46 @@ std::vector<Grid<double>*> grids_of(RiskMapTile& t) {
 }
 }  // namespace
 
+// Whether a launcher started this process as one rank of a job: Open MPI's mpirun sets
+// OMPI_COMM_WORLD_SIZE, PMIx launchers PMIX_RANK, MPICH's and Slurm's PMI launchers PMI_RANK.
+// Started by hand, mission-planner stays one process and does not initialise MPI (a singleton
+// MPI_Init would cost a few tenths of a second on every call and start Open MPI's daemons).
+bool launched_as_rank() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK"}) {
+    if (std::getenv(name))
+      return true;
+  }
+  return false;
+}
+
+bool initialised() {
+  int flag = 0;
+  PMPI_Initialized(&flag);
+  int finalised = 0;
+  PMPI_Finalized(&finalised);
+  return flag != 0 && finalised == 0;
+}
+
 Session::Session(int& argc, char**& argv) {
-  PMPI_Init(&argc, &argv);
+  if (launched_as_rank())
+    PMPI_Init(&argc, &argv);
 }
 Session::~Session() {
-  PMPI_Finalize();
+  if (initialised())
+    PMPI_Finalize();
 }
 
 int rank() {
   int r = 0;
-  PMPI_Comm_rank(MPI_COMM_WORLD, &r);
+  if (initialised())
+    PMPI_Comm_rank(MPI_COMM_WORLD, &r);
   return r;
 }
 
 int size() {
   int n = 1;
-  PMPI_Comm_size(MPI_COMM_WORLD, &n);
+  if (initialised())
+    PMPI_Comm_size(MPI_COMM_WORLD, &n);
   return n;
 }
 

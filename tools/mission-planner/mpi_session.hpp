@@ -1,7 +1,8 @@
 #pragma once
-// MPI for mission-planner (issue 17 part 3), compiled only when riskplan is configured with
-// -DRISKPLAN_MPI=ON (Debian libopenmpi-dev). Without it, or under one rank, every function here
-// behaves as a single process: rank 0 of 1.
+// MPI for mission-planner (issue 17 part 3), compiled when riskplan is configured with
+// RISKPLAN_MPI (on by default when Debian's libopenmpi-dev is found). Without it, under one rank,
+// or when started by hand rather than by an MPI launcher, every function here behaves as a single
+// process: rank 0 of 1.
 
 #include <cstddef>
 
@@ -10,7 +11,8 @@
 
 namespace riskplan::cli::mpi {
 
-/// Initialises MPI for the process's lifetime (MPI_Init / MPI_Finalize); a no-op without MPI.
+/// Initialises MPI for the process's lifetime (MPI_Init / MPI_Finalize) when an MPI launcher
+/// (mpirun, srun) started the process; a no-op otherwise and without MPI.
 class Session {
  public:
   Session(int& argc, char**& argv);

@@ -1,4 +1,4 @@
-// `mpirun -np N mission-planner map` (issue 17 part 3): built and run only with -DRISKPLAN_MPI=ON.
+// `mpirun -np N mission-planner map` (issue 17 part 3): built and run when MPI is (RISKPLAN_MPI).
 // The tiles are computed on N ranks and rank 0 writes the GeoTIFFs; they must be the
 // single-process files byte for byte, and the summary the same numbers.
 
