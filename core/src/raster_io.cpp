@@ -117,17 +117,20 @@ struct Nodata {
   double value = 0.0;
 };
 
+// `where()` names the cell for a message; it is called only on an error, since formatting a name
+// for every cell of a large raster costs more than reading it.
+template <class Where>
 double resolve_cell(const Path& path, double value, Nodata nodata, const RasterReadOptions& options,
-                    const std::string& where) {
+                    const Where& where) {
   const bool missing = std::isnan(value) || (nodata.present && value == nodata.value);
   if (missing) {
     if (options.nodata_fill)
       return *options.nodata_fill;
-    fail(path, "NODATA value " + format_exact(value) + " at " + where +
+    fail(path, "NODATA value " + format_exact(value) + " at " + where() +
                    " (give a nodata fill to replace NODATA cells)");
   }
   if (!std::isfinite(value))
-    fail(path, "value " + format_exact(value) + " at " + where);
+    fail(path, "value " + format_exact(value) + " at " + where());
   return value;
 }
 
@@ -252,7 +255,7 @@ Grid<double> read_geotiff(const Path& path, const RasterReadOptions& options,
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
     values[i] = resolve_cell(path, values[i], nodata, options,
-                             cell_name(i / geometry.cols, i % geometry.cols));
+                             [&] { return cell_name(i / geometry.cols, i % geometry.cols); });
   }
   return Grid<double>(geometry, std::move(values));
 }
@@ -403,9 +406,10 @@ std::vector<double> read_asc_values(const Path& path, const std::vector<std::str
       if (!value)
         fail_at(path, line_number, "'" + token + "' is not a number");
       const std::size_t i = values.size();
-      values.push_back(resolve_cell(
-          path, *value, nodata, options,
-          "line " + std::to_string(line_number) + " (" + cell_name(i / g.cols, i % g.cols) + ")"));
+      values.push_back(resolve_cell(path, *value, nodata, options, [&] {
+        return "line " + std::to_string(line_number) + " (" + cell_name(i / g.cols, i % g.cols) +
+               ")";
+      }));
     }
   }
   if (values.size() < g.size()) {
@@ -525,8 +529,8 @@ std::vector<CsvRow> parse_csv_rows(const Path& path, const std::vector<std::stri
         fields[2].empty() ? std::optional<double>(std::nan("")) : parse_double(fields[2]);
     if (!value)
       fail_at(path, line_number, "'" + std::string(fields[2]) + "' is not a number");
-    const double resolved =
-        resolve_cell(path, *value, Nodata{}, options, "line " + std::to_string(line_number));
+    const double resolved = resolve_cell(path, *value, Nodata{}, options,
+                                         [&] { return "line " + std::to_string(line_number); });
     rows.push_back({*east, *north, resolved, line_number});
   }
   if (rows.empty())
@@ -830,7 +834,7 @@ std::vector<double> source_values(const Path& path, const SourceRaster& s,
   const RasterReadOptions fill{options.nodata_fill};
   for (std::size_t i = 0; i < values.size(); ++i) {
     values[i] = resolve_cell(path, values[i], Nodata{has_nodata != 0, nodata_value}, fill,
-                             cell_name(i / s.cols, i % s.cols));
+                             [&] { return cell_name(i / s.cols, i % s.cols); });
   }
   if (options.quantity == RasterQuantity::people_density) {
     const std::vector<double> areas = source_cell_areas(path, s);
@@ -1245,8 +1249,9 @@ Grid<double> read_raster_window(const std::filesystem::path& path, const RasterW
     fail(path, "cannot read band 1" + gdal_reason());
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
-    values[i] = resolve_cell(path, values[i], nodata, options,
-                             cell_name(window.row + i / window.cols, window.col + i % window.cols));
+    values[i] = resolve_cell(path, values[i], nodata, options, [&] {
+      return cell_name(window.row + i / window.cols, window.col + i % window.cols);
+    });
   }
   return Grid<double>(window_geometry(g, window), std::move(values));
 }
