@@ -155,14 +155,25 @@ bool depends_on_flight_conditions(const std::string& method) {
 
 // Built on the calling thread, one scenario at a time; a method that cannot be built for a
 // vehicle is reported in that scenario's rows.
+// Whether this share of the study (StudyRequest::rank) evaluates a combination of scenario `s`.
+bool has_own_combination(const Layout& l, std::size_t s) {
+  for (std::size_t g = 0; g < l.grid_points; ++g) {
+    if ((s * l.grid_points + g) % l.request->ranks == l.request->rank)
+      return true;
+  }
+  return false;
+}
+
 void build_evaluators(Layout& l) {
-  for (Scenario& s : l.scenarios) {
+  for (std::size_t k = 0; k < l.scenarios.size(); ++k) {
+    Scenario& s = l.scenarios[k];
     const RiskScene scene = scene_of(*s.mission, l.request->seed);
+    const bool own = has_own_combination(l, k);
     for (const std::string& method : l.request->methods) {
       s.evaluators.push_back(nullptr);
       s.evaluator_errors.emplace_back();
-      if (depends_on_flight_conditions(method))
-        continue;  // built per grid point, in the job
+      if (depends_on_flight_conditions(method) || !own)
+        continue;  // built per grid point, in the job; or never used by this share
       try {
         s.evaluators.back() = (*l.factory)(method, *s.mission, scene);
       } catch (const Error& err) {
@@ -299,10 +310,17 @@ std::vector<StudyRow> run_job(const Layout& l, std::size_t scenario, std::size_t
 // thread count). The calling thread only watches: it reports progress and polls for
 // cancellation, so both stay responsive however long a job takes.
 std::vector<StudyRow> run_jobs(const Layout& l, const Progress& progress) {
-  std::vector<std::pair<std::size_t, std::size_t>> jobs;
-  for (std::size_t s = 0; s < l.scenarios.size(); ++s)
-    for (std::size_t g = 0; g < l.grid_points; ++g)
-      jobs.push_back({s, g});
+  // This share's combinations: (index in study order, scenario, grid point).
+  struct Job {
+    std::size_t combination, scenario, grid_point;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t s = 0, c = 0; s < l.scenarios.size(); ++s) {
+    for (std::size_t g = 0; g < l.grid_points; ++g, ++c) {
+      if (c % l.request->ranks == l.request->rank)
+        jobs.push_back({c, s, g});
+    }
+  }
   std::vector<std::vector<StudyRow>> slots(jobs.size());
   // A request to stop before anything started stops it before any job.
   if (progress.cancel_requested && progress.cancel_requested())
@@ -321,7 +339,12 @@ std::vector<StudyRow> run_jobs(const Layout& l, const Progress& progress) {
   // stops the study and is rethrown here.
   const bool completed = parallel_for(
       jobs.size(), l.request->threads,
-      [&](std::size_t i) { slots[i] = run_job(l, jobs[i].first, jobs[i].second); }, watch);
+      [&](std::size_t i) {
+        slots[i] = run_job(l, jobs[i].scenario, jobs[i].grid_point);
+        for (StudyRow& row : slots[i])
+          row.combination = jobs[i].combination;
+      },
+      watch);
   if (!completed)
     throw Cancelled("study cancelled after " + std::to_string(reported) + " of " +
                     std::to_string(jobs.size()) + " combinations");
@@ -408,6 +431,9 @@ void StudyRequest::validate() const {
     throw InputError("--method: give at least one evaluator");
   if (threads < 1)
     throw InputError("study threads must be >= 1, got 0");
+  if (ranks < 1 || rank >= ranks)
+    throw InputError("study rank " + std::to_string(rank) + " of " + std::to_string(ranks) +
+                     ": needs ranks >= 1 and rank < ranks");
 }
 
 EvaluatorFactory default_evaluator_factory() {

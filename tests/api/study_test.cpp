@@ -58,6 +58,39 @@ TEST(ApiStudy, RowsDoNotDependOnTheThreadCount) {
   }
 }
 
+// A study shared out over 3 ranks (of which one gets 2 of the 6 combinations, as every one
+// here): the shares' rows, sorted stably by combination, are the whole study's bit for bit.
+TEST(ApiStudy, SharesOfAStudySortedByCombinationAreTheWholeStudy) {
+  const Mission m = coastal();
+  const auto whole = api::study(m, altitude_request());
+  std::vector<api::StudyRow> shared;
+  for (std::size_t rank = 0; rank < 3; ++rank) {
+    api::StudyRequest r = altitude_request();
+    r.rank = rank;
+    r.ranks = 3;
+    const auto part = api::study(m, r);
+    EXPECT_EQ(part.size(), whole.size() / 3) << rank;
+    for (const api::StudyRow& row : part)
+      EXPECT_EQ(row.combination % 3, rank);
+    shared.insert(shared.end(), part.begin(), part.end());
+  }
+  std::stable_sort(shared.begin(), shared.end(),
+                   [](const auto& a, const auto& b) { return a.combination < b.combination; });
+  ASSERT_EQ(shared.size(), whole.size());
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    EXPECT_EQ(shared[i].combination, whole[i].combination) << i;
+    EXPECT_EQ(shared[i].vehicle, whole[i].vehicle) << i;
+    EXPECT_EQ(shared[i].trajectory, whole[i].trajectory) << i;
+    EXPECT_EQ(shared[i].event, whole[i].event) << i;
+    EXPECT_EQ(shared[i].parameters, whole[i].parameters) << i;
+    EXPECT_EQ(shared[i].fatalities_per_mission, whole[i].fatalities_per_mission) << i;
+  }
+  api::StudyRequest bad = altitude_request();
+  bad.rank = 3;
+  bad.ranks = 3;
+  EXPECT_THROW(api::study(m, bad), InputError);
+}
+
 TEST(ApiStudy, ProgressCountsUpToTheTotalAndCancellationStopsEarly) {
   const Mission m = coastal();
   api::StudyRequest r = altitude_request();

@@ -75,7 +75,8 @@ int run(int argc, char** argv) {
     return code == 0 ? riskplan::cli::kOk : riskplan::cli::kBadInput;
   }
   // Under mpirun, a rank that failed would leave the others waiting for its tiles.
-  if (exit_code != riskplan::cli::kOk)
+  // (kOutsideLimits is a finished run: every rank has done its part.)
+  if (exit_code != riskplan::cli::kOk && exit_code != riskplan::cli::kOutsideLimits)
     riskplan::cli::mpi::abort_all(exit_code);
   return exit_code;
 }

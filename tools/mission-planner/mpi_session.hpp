@@ -6,6 +6,9 @@
 
 #include <cstddef>
 
+#include <vector>
+
+#include "riskplan/api/study.hpp"
 #include "riskplan/core/grid.hpp"
 #include "riskplan/risk/risk_map.hpp"
 
@@ -30,6 +33,11 @@ void send_tile(const RiskMapTile& tile, int to);
 /// Receives the next tile rank `from` sends, on the lattice of `map`. Throws Error on an MPI
 /// failure or a malformed message.
 RiskMapTile receive_tile(int from, const GridGeometry& map);
+
+/// The rows of a distributed study (api::StudyRequest::rank/ranks) on rank 0: every rank's rows,
+/// in study order (stably by combination), bit for bit as computed; the other ranks send theirs
+/// to rank 0 and get none back. Under one rank, `own` as it is. Throws Error on an MPI failure.
+std::vector<api::StudyRow> gather_study_rows(std::vector<api::StudyRow> own);
 
 /// Ends every rank with `code` after an error on one of them (MPI_Abort), so that no rank waits
 /// for a tile that will never come; a no-op under one rank.

@@ -37,6 +37,7 @@
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
 #include "figures.hpp"
+#include "mpi_session.hpp"
 #include "progress.hpp"
 #include "riskplan/api/study.hpp"
 #include "riskplan/core/csv_writer.hpp"
@@ -130,7 +131,14 @@ api::EvaluatorFactory cli_factory(const StudyArgs& args) {
 // the CSV, null in the JSON), not the api's zeros.
 std::vector<Row> run_rows(const Mission& mission, const api::StudyRequest& request,
                           const Plan& plan, const StudyArgs& args) {
-  Progress bar("study", plan.combinations, args.common);
+  // This process's share of the combinations (all of them but under mpirun); only rank 0 shows
+  // its bar.
+  std::size_t own = 0;
+  for (std::size_t c = 0; c < plan.combinations; ++c)
+    own += c % request.ranks == request.rank ? 1 : 0;
+  CommonOptions common = args.common;
+  common.quiet = common.quiet || request.rank != 0;
+  Progress bar("study", own, common);
   std::size_t shown = 0;
   api::Progress progress;
   progress.report = [&](std::size_t done, std::size_t) {
@@ -331,10 +339,16 @@ int run_study(StudyArgs& args) {
   if (!args.out_dir.empty())
     OutputSet(inputs_of(mission, args.common))
         .require_not_input(fs::path(args.out_dir) / "study.csv");
-  const api::StudyRequest request = request_of(args);
+  api::StudyRequest request = request_of(args);
+  // Under mpirun, rank r evaluates the combinations c with c mod N = r, and rank 0 gathers the
+  // rows in study order, writes and prints: the same outputs as one process, for any N.
+  request.rank = static_cast<std::size_t>(mpi::rank());
+  request.ranks = static_cast<std::size_t>(mpi::size());
   const Plan plan = plan_of(mission, request);
   args.common.stage("evaluating the study's combinations");
-  const std::vector<Row> rows = run_rows(mission, request, plan, args);
+  const std::vector<Row> rows = mpi::gather_study_rows(run_rows(mission, request, plan, args));
+  if (request.rank != 0)
+    return kOk;
   std::vector<fs::path> files;
   if (!args.out_dir.empty())
     files = write_outputs(args, mission, plan, rows);

@@ -15,6 +15,7 @@
 // (rotorcraft). Every combination uses the same seed (common random numbers), and rows come out
 // in the same order with the same values whatever the thread count.
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -50,14 +51,22 @@ struct StudyRequest {
   std::vector<std::string> trajectories;    ///< names; empty: all of the mission's
   std::optional<std::uint64_t> seed;        ///< overrides the mission's seed
   unsigned threads = 1;                     ///< worker threads, >= 1 (results do not depend on it)
+  /// A share of a distributed study (e.g. one MPI rank of `ranks`): only the combinations c with
+  /// c mod ranks == rank are evaluated, and only their rows returned (StudyRow::combination says
+  /// where each belongs). ranks >= 1, rank < ranks; 0 of 1 (the default) is the whole study.
+  std::size_t rank = 0;
+  std::size_t ranks = 1;
 
-  /// Throws InputError naming the field (axes, methods, threads).
+  /// Throws InputError naming the field (axes, methods, threads, rank).
   void validate() const;
 };
 
 /// One output row: a combination, a trajectory, a method and an event ("total" or a descent
 /// event the evaluator splits into).
 struct StudyRow {
+  /// The combination (vehicle, wind, grid point) in study order, from 0: rows sorted stably by it
+  /// are the whole study's rows in order, whichever shares computed them.
+  std::size_t combination = 0;
   std::string vehicle;             ///< catalogue name, or the mission's ("mission vehicle")
   std::vector<double> parameters;  ///< in the order of the axes
   std::string trajectory;
