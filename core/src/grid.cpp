@@ -60,6 +60,23 @@ std::vector<std::vector<Overlap>> axis_overlaps(std::size_t source_count, double
 
 }  // namespace
 
+GridGeometry window_geometry(const GridGeometry& grid, const GridWindow& window) {
+  const GridWindow& w = window;
+  if (w.rows == 0 || w.cols == 0 || w.row >= grid.rows || w.col >= grid.cols ||
+      w.rows > grid.rows - w.row || w.cols > grid.cols - w.col) {
+    throw InputError("window of " + std::to_string(w.rows) + " x " + std::to_string(w.cols) +
+                     " cells at row " + std::to_string(w.row) + ", col " + std::to_string(w.col) +
+                     " is empty or outside its grid of " + std::to_string(grid.rows) + " x " +
+                     std::to_string(grid.cols) + " cells");
+  }
+  GridGeometry out = grid;
+  out.north_m = grid.north_m - static_cast<double>(w.row) * grid.cell_m;
+  out.west_m = grid.west_m + static_cast<double>(w.col) * grid.cell_m;
+  out.rows = w.rows;
+  out.cols = w.cols;
+  return out;
+}
+
 void GridGeometry::validate() const {
   if (!std::isfinite(north_m) || !std::isfinite(west_m)) {
     throw InputError("grid corner must be finite, got north " + format_exact(north_m) +
@@ -112,9 +129,8 @@ bool GridGeometry::same_as(const GridGeometry& other) const {
 }
 
 std::string GridGeometry::describe() const {
-  return std::to_string(rows) + " x " + std::to_string(cols) + " cells of " +
-         format_exact(cell_m) + " m, north " + format_exact(north_m) + " m, west " +
-         format_exact(west_m) + " m";
+  return std::to_string(rows) + " x " + std::to_string(cols) + " cells of " + format_exact(cell_m) +
+         " m, north " + format_exact(north_m) + " m, west " + format_exact(west_m) + " m";
 }
 
 std::optional<double> sample_bilinear(const Grid<double>& grid, const Vec2& point_ne) {

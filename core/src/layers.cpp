@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <string>
+#include <utility>
 
 #include "riskplan/core/format.hpp"
 
@@ -80,6 +81,19 @@ bool Layers::is_no_fly(const Vec2& point_ne) const {
     return false;
   const auto value = no_fly->value_at(point_ne);
   return value && *value == 1.0;
+}
+
+Layers slice(const Layers& layers, const GridWindow& window) {
+  Layers out;
+  out.population_ppm2 = slice(layers.population_ppm2, window);
+  for (auto [from, to] : {std::pair{&layers.sheltering, &out.sheltering},
+                          std::pair{&layers.obstacle_height_m, &out.obstacle_height_m},
+                          std::pair{&layers.terrain_height_m, &out.terrain_height_m},
+                          std::pair{&layers.no_fly, &out.no_fly}}) {
+    if (*from)
+      *to = slice(**from, window);
+  }
+  return out;
 }
 
 Grid<double> people_per_cell_to_density(const Grid<double>& people_per_cell) {

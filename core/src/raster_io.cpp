@@ -1204,16 +1204,6 @@ OpenGeoTiff open_geotiff(const Path& path) {
   return o;
 }
 
-/// The window's geometry on the lattice of `g`.
-GridGeometry window_geometry(const GridGeometry& g, const RasterWindow& w) {
-  GridGeometry out = g;
-  out.north_m = g.north_m - static_cast<double>(w.row) * g.cell_m;
-  out.west_m = g.west_m + static_cast<double>(w.col) * g.cell_m;
-  out.rows = w.rows;
-  out.cols = w.cols;
-  return out;
-}
-
 }  // namespace
 
 GridGeometry read_raster_geometry(const std::filesystem::path& path) {
@@ -1228,12 +1218,11 @@ Grid<double> read_raster_window(const std::filesystem::path& path, const RasterW
   }
   CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
   const OpenGeoTiff tiff = open_geotiff(path);
-  const GridGeometry& g = tiff.geometry;
-  if (window.rows == 0 || window.cols == 0 || window.row >= g.rows || window.col >= g.cols ||
-      window.rows > g.rows - window.row || window.cols > g.cols - window.col) {
-    fail(path, "window of " + std::to_string(window.rows) + " x " + std::to_string(window.cols) +
-                   " cells at " + cell_name(window.row, window.col) + " is empty or outside its " +
-                   std::to_string(g.rows) + " x " + std::to_string(g.cols) + " cells");
+  GridGeometry geometry;
+  try {
+    geometry = window_geometry(tiff.geometry, window);
+  } catch (const InputError& e) {
+    fail(path, e.what());
   }
   require_cells(budget, path, static_cast<double>(window.cols), static_cast<double>(window.rows));
   require_block_memory(budget, path, *tiff.dataset);
@@ -1253,7 +1242,7 @@ Grid<double> read_raster_window(const std::filesystem::path& path, const RasterW
       return cell_name(window.row + i / window.cols, window.col + i % window.cols);
     });
   }
-  return Grid<double>(window_geometry(g, window), std::move(values));
+  return Grid<double>(geometry, std::move(values));
 }
 
 struct MapGeoTiffTileWriter::State {

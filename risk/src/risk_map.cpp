@@ -459,29 +459,14 @@ class SpectraCache {
   std::vector<std::unique_ptr<SharedSpectra>> entries_;
 };
 
-/// A window of map cells: rows [row, row + rows), columns [col, col + cols).
-struct Window {
-  std::size_t row = 0, col = 0, rows = 0, cols = 0;
-};
-
-/// The geometry of a window of `g`.
-GridGeometry window_geometry(const GridGeometry& g, const Window& w) {
-  GridGeometry out = g;
-  out.north_m = g.north_m - static_cast<double>(w.row) * g.cell_m;
-  out.west_m = g.west_m + static_cast<double>(w.col) * g.cell_m;
-  out.rows = w.rows;
-  out.cols = w.cols;
-  return out;
-}
-
 /// One event's maps on the output window `out` of a map of `map` geometry, from `local`: the
 /// layers on a window `at` of the map that holds `out` and every map cell the kernel reaches from
 /// it (its halo). The correlations run on the local window (its cells beyond are zero, as the
 /// map's are beyond the map); the on-map masses are rectangle sums over the whole map. With the
 /// whole map as both windows this is the untiled map; any other choice gives the same sums up to
 /// FFT round-off (overlap-save).
-void fft_event(EventMap& m, const ImpactKernel& k, const Layers& local, const Window& at,
-               const Window& out, const GridGeometry& map, const ExposedAreaModel& area,
+void fft_event(EventMap& m, const ImpactKernel& k, const Layers& local, const GridWindow& at,
+               const GridWindow& out, const GridGeometry& map, const ExposedAreaModel& area,
                const FatalityModel& fatality, const RiskMapOptions& o, SpectraCache& cache) {
   const GridGeometry& g = local.geometry();
   const SharedSpectra& shared = cache.get(local, fft_size_for(g, k.geometry()));
@@ -687,7 +672,7 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
     m.kernel_rows = kernel->geometry().rows;
     m.kernel_cols = kernel->geometry().cols;
     if (method == Method::fft) {
-      const Window whole{0, 0, g.rows, g.cols};
+      const GridWindow whole{0, 0, g.rows, g.cols};
       fft_event(m, *kernel, map.layers, whole, whole, g, area, fatality, o, spectra);
       advance(1);
     } else {
@@ -716,8 +701,8 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
 // Tiled maps.
 
 /// The map cells a kernel reaches from a window, with the window itself, clipped to the map.
-Window reach_window(const Window& out, const KernelOffsets& o, std::size_t kr, std::size_t kc,
-                    const GridGeometry& map) {
+GridWindow reach_window(const GridWindow& out, const KernelOffsets& o, std::size_t kr,
+                        std::size_t kc, const GridGeometry& map) {
   const auto axis = [](std::size_t first, std::size_t count, long offset, std::size_t k,
                        std::size_t n, std::size_t& lo, std::size_t& len) {
     const long a = std::min(static_cast<long>(first), static_cast<long>(first) + offset);
@@ -729,44 +714,19 @@ Window reach_window(const Window& out, const KernelOffsets& o, std::size_t kr, s
     lo = static_cast<std::size_t>(l);
     len = static_cast<std::size_t>(h - l + 1);
   };
-  Window w;
+  GridWindow w;
   axis(out.row, out.rows, o.first_row, kr, map.rows, w.row, w.rows);
   axis(out.col, out.cols, o.first_col, kc, map.cols, w.col, w.cols);
   return w;
 }
 
-Window union_window(const Window& a, const Window& b) {
-  Window w;
+GridWindow union_window(const GridWindow& a, const GridWindow& b) {
+  GridWindow w;
   w.row = std::min(a.row, b.row);
   w.col = std::min(a.col, b.col);
   w.rows = std::max(a.row + a.rows, b.row + b.rows) - w.row;
   w.cols = std::max(a.col + a.cols, b.col + b.cols) - w.col;
   return w;
-}
-
-Grid<double> slice(const Grid<double>& g, const Window& at, const Window& w) {
-  Grid<double> out(window_geometry(g.geometry(), {w.row - at.row, w.col - at.col, w.rows, w.cols}),
-                   0.0);
-  for (std::size_t r = 0; r < w.rows; ++r) {
-    const double* src = &g.values()[(w.row - at.row + r) * g.cols() + (w.col - at.col)];
-    std::copy(src, src + w.cols, &out.values()[r * w.cols]);
-  }
-  return out;
-}
-
-/// The layers of window `w` from those of window `at` that holds it.
-Layers slice_layers(const Layers& l, const Window& at, const Window& w) {
-  Layers out;
-  out.population_ppm2 = slice(l.population_ppm2, at, w);
-  if (l.sheltering)
-    out.sheltering = slice(*l.sheltering, at, w);
-  if (l.obstacle_height_m)
-    out.obstacle_height_m = slice(*l.obstacle_height_m, at, w);
-  if (l.terrain_height_m)
-    out.terrain_height_m = slice(*l.terrain_height_m, at, w);
-  if (l.no_fly)
-    out.no_fly = slice(*l.no_fly, at, w);
-  return out;
 }
 
 }  // namespace
@@ -915,14 +875,14 @@ TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehi
     for (std::size_t tc = 0; tc < tile_cols; ++tc) {
       if (filter && !filter(tr * tile_cols + tc))
         continue;
-      Window out;
+      GridWindow out;
       out.row = tr * tile_cells;
       out.col = tc * tile_cells;
       out.rows = std::min(tile_cells, g.rows - out.row);
       out.cols = std::min(tile_cells, g.cols - out.col);
       // Each event's halo window, and their union, read once.
-      std::array<Window, 4> at;
-      Window all = out;
+      std::array<GridWindow, 4> at;
+      GridWindow all = out;
       for (std::size_t e = 0; e < 4; ++e) {
         if (!kernels[e])
           continue;
@@ -930,7 +890,7 @@ TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehi
                              kernels[e]->geometry().cols, g);
         all = union_window(all, at[e]);
       }
-      const Layers read = source.read({all.row, all.col, all.rows, all.cols});
+      const Layers read = source.read(all);
       if (!read.geometry().same_as(window_geometry(g, all))) {
         throw InputError("tiled risk map: the layer source returned " + read.geometry().describe() +
                          " for the window " + window_geometry(g, all).describe());
@@ -946,14 +906,15 @@ TiledRiskMap compute_risk_map_tiled(const RiskMapLayerSource& source, const Vehi
           maps[e].modelled = false;
           return;
         }
-        const bool same = at[e].row == all.row && at[e].col == all.col && at[e].rows == all.rows &&
-                          at[e].cols == all.cols;
-        const Layers local = same ? Layers() : slice_layers(read, all, at[e]);
+        const bool same = at[e] == all;
+        // at[e] lies inside `all`: its window of the cells read.
+        const GridWindow in_read{at[e].row - all.row, at[e].col - all.col, at[e].rows, at[e].cols};
+        const Layers local = same ? Layers() : slice(read, in_read);
         fft_event(maps[e], *kernels[e], same ? read : local, at[e], out, g, area, fatality, o,
                   spectra);
       });
       RiskMapTile tile;
-      tile.window = {out.row, out.col, out.rows, out.cols};
+      tile.window = out;
       tile.total_per_h = Grid<double>(tile_geometry, 0.0);
       tile.final_per_h = Grid<double>(tile_geometry, 0.0);
       tile.no_fly = Grid<double>(tile_geometry, 0.0);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "riskplan/core/random.hpp"
 #include "riskplan_test/support.hpp"
@@ -116,6 +117,57 @@ TEST(Grid, ConstructorRefusesAValueCountThatDoesNotMatchTheShape) {
   EXPECT_EQ(grid(1, 0), 4.0);
   EXPECT_EQ(grid.value_at({-1.5, 2.5}), 6.0);
   EXPECT_FALSE(grid.value_at({-2.0, 0.5}));
+}
+
+TEST(WindowGeometry, MovesTheCornerByWholeCellsOnTheGridsLattice) {
+  const GridGeometry g = make_geometry(37, 23, 12.5, 1500.0, -2000.0);
+  const GridGeometry w = window_geometry(g, {5, 7, 11, 3});
+  EXPECT_EQ(w.rows, 11u);
+  EXPECT_EQ(w.cols, 3u);
+  EXPECT_EQ(w.cell_m, g.cell_m);
+  // 12.5 m cells are exact in binary: the corner is exact too.
+  EXPECT_EQ(w.north_m, 1500.0 - 5 * 12.5);
+  EXPECT_EQ(w.west_m, -2000.0 + 7 * 12.5);
+  // Every cell of the window is the grid's cell (same centre), up to the last one.
+  EXPECT_EQ(w.cell_center({10, 2}), g.cell_center({15, 9}));
+  EXPECT_EQ(window_geometry(g, {0, 0, 37, 23}), g);
+  EXPECT_EQ(window_geometry(g, {36, 22, 1, 1}).cell_center({0, 0}), g.cell_center({36, 22}));
+}
+
+TEST(WindowGeometry, RefusesEmptyWindowsAndWindowsReachingOutsideTheGrid) {
+  const GridGeometry g = make_geometry(3, 2, 10.0);
+  for (const GridWindow w : {GridWindow{0, 0, 0, 2}, GridWindow{0, 0, 3, 0}, GridWindow{1, 0, 3, 2},
+                             GridWindow{0, 1, 3, 2}, GridWindow{3, 0, 1, 1}, GridWindow{0, 2, 1, 1},
+                             // rows + row wraps around: still outside.
+                             GridWindow{1, 0, std::numeric_limits<std::size_t>::max(), 1}}) {
+    try {
+      window_geometry(g, w);
+      ADD_FAILURE() << "no InputError for " << w.row << ", " << w.col << ", " << w.rows << ", "
+                    << w.cols;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("at row " + std::to_string(w.row) + ", col " + std::to_string(w.col)),
+                std::string::npos)
+          << what;
+      EXPECT_NE(what.find("3 x 2 cells"), std::string::npos) << what;
+    }
+  }
+}
+
+TEST(Slice, HoldsTheWindowsCellsOnItsGeometry) {
+  const GridGeometry g = make_geometry(6, 5, 10.0, 100.0, -30.0);
+  Grid<double> grid(g, 0.0);
+  for (std::size_t i = 0; i < grid.size(); ++i)
+    grid.values()[i] = static_cast<double>(i);
+  const GridWindow w{2, 1, 3, 4};
+  const Grid<double> part = slice(grid, w);
+  EXPECT_EQ(part.geometry(), window_geometry(g, w));
+  for (std::size_t r = 0; r < w.rows; ++r) {
+    for (std::size_t c = 0; c < w.cols; ++c)
+      EXPECT_EQ(part(r, c), grid(w.row + r, w.col + c)) << r << ", " << c;
+  }
+  EXPECT_EQ(slice(grid, {0, 0, 6, 5}), grid);
+  EXPECT_THROW(slice(grid, {4, 0, 3, 5}), InputError);
 }
 
 TEST(SampleBilinear, IsExactOnALinearField) {

@@ -117,6 +117,26 @@ TEST(Layers, NoFlyIsTrueOnlyInMarkedCellsOnTheMap) {
   EXPECT_FALSE(layers.is_no_fly({51.0, -29.0}));
 }
 
+TEST(Layers, SliceCutsEveryPresentLayerToTheWindow) {
+  Layers layers = full_layers();
+  layers.population_ppm2(3, 2) = 0.5;
+  layers.terrain_height_m->values()[0] = 7.0;
+  const GridWindow w{1, 2, 3, 4};
+  const Layers part = slice(layers, w);
+  EXPECT_EQ(part.geometry(), window_geometry(kGeometry, w));
+  EXPECT_NO_THROW(part.validate());
+  EXPECT_EQ(part.population_ppm2(2, 0), 0.5);
+  ASSERT_TRUE(part.sheltering && part.obstacle_height_m && part.terrain_height_m && part.no_fly);
+  EXPECT_EQ(*part.terrain_height_m, slice(*layers.terrain_height_m, w));
+  EXPECT_EQ(part.terrain_height_m->values()[0], -12.0);  // the corner cell is outside the window
+  Layers alone;
+  alone.population_ppm2 = layers.population_ppm2;
+  const Layers alone_part = slice(alone, w);
+  EXPECT_FALSE(alone_part.sheltering || alone_part.obstacle_height_m ||
+               alone_part.terrain_height_m || alone_part.no_fly);
+  EXPECT_THROW(slice(layers, {3, 0, 3, 6}), InputError);
+}
+
 TEST(Layers, PeoplePerCellBecomesDensityThatIntegratesToThePeople) {
   Rng rng(5);
   Grid<double> people(make_geometry(8, 9, 30.0), 0.0);

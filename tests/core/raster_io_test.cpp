@@ -736,16 +736,7 @@ TEST(RasterIoWindow, TileWriterWritesTheSameCogAsAWholeWrite) {
       for (std::size_t c0 = 0; c0 < g.cols; c0 += 13) {
         const std::size_t rows = std::min<std::size_t>(16, g.rows - r0);
         const std::size_t cols = std::min<std::size_t>(13, g.cols - c0);
-        GridGeometry t = g;
-        t.north_m = g.north_m - static_cast<double>(r0) * g.cell_m;
-        t.west_m = g.west_m + static_cast<double>(c0) * g.cell_m;
-        t.rows = rows;
-        t.cols = cols;
-        Grid<double> tile(t, 0.0);
-        for (std::size_t r = 0; r < rows; ++r)
-          for (std::size_t c = 0; c < cols; ++c)
-            tile(r, c) = grid(r0 + r, c0 + c);
-        writer.write(tile);
+        writer.write(slice(grid, {r0, c0, rows, cols}));
       }
     }
     // A tile off the map is refused.

@@ -395,26 +395,7 @@ RiskMapLayerSource slicing_source(const Layers& whole, std::size_t& cells_read) 
   RiskMapLayerSource s;
   s.geometry = whole.geometry();
   s.read = [&whole, &cells_read](const MapWindow& w) {
-    const auto part = [&](const Grid<double>& g) {
-      GridGeometry geo = g.geometry();
-      geo.north_m -= static_cast<double>(w.row) * geo.cell_m;
-      geo.west_m += static_cast<double>(w.col) * geo.cell_m;
-      geo.rows = w.rows;
-      geo.cols = w.cols;
-      Grid<double> out(geo, 0.0);
-      for (std::size_t r = 0; r < w.rows; ++r)
-        for (std::size_t c = 0; c < w.cols; ++c)
-          out(r, c) = g(w.row + r, w.col + c);
-      return out;
-    };
-    Layers l;
-    l.population_ppm2 = part(whole.population_ppm2);
-    if (whole.sheltering)
-      l.sheltering = part(*whole.sheltering);
-    if (whole.obstacle_height_m)
-      l.obstacle_height_m = part(*whole.obstacle_height_m);
-    if (whole.no_fly)
-      l.no_fly = part(*whole.no_fly);
+    const Layers l = slice(whole, w);
     cells_read += w.rows * w.cols;
     return l;
   };

@@ -120,11 +120,8 @@ int main(int argc, char** argv) {
     const std::size_t tile = 1024;
     for (std::size_t r0 = 0; r0 < g.rows; r0 += tile) {
       for (std::size_t c0 = 0; c0 < g.cols; c0 += tile) {
-        GridGeometry t = g;
-        t.rows = std::min(tile, g.rows - r0);
-        t.cols = std::min(tile, g.cols - c0);
-        t.north_m = g.north_m - static_cast<double>(r0) * cell;
-        t.west_m = g.west_m + static_cast<double>(c0) * cell;
+        const GridGeometry t =
+            window_geometry(g, {r0, c0, std::min(tile, g.rows - r0), std::min(tile, g.cols - c0)});
         const double n_hi = t.north_m, n_lo = t.north_m - static_cast<double>(t.rows) * cell;
         const double e_lo = t.west_m, e_hi = t.west_m + static_cast<double>(t.cols) * cell;
         std::vector<const Town*> near_towns;

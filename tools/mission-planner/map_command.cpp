@@ -213,31 +213,7 @@ void check_outputs(const MapArgs& args, const Mission& m, const fs::path& dir) {
 RiskMapLayerSource window_source(const Layers& whole) {
   RiskMapLayerSource source;
   source.geometry = whole.geometry();
-  source.read = [&whole](const MapWindow& w) {
-    const auto part = [&w](const Grid<double>& g) {
-      GridGeometry geo = g.geometry();
-      geo.north_m -= static_cast<double>(w.row) * geo.cell_m;
-      geo.west_m += static_cast<double>(w.col) * geo.cell_m;
-      geo.rows = w.rows;
-      geo.cols = w.cols;
-      Grid<double> out(geo, 0.0);
-      for (std::size_t r = 0; r < w.rows; ++r) {
-        const double* row = &g.values()[(w.row + r) * g.cols() + w.col];
-        std::copy(row, row + w.cols, &out.values()[r * w.cols]);
-      }
-      return out;
-    };
-    Layers l;
-    l.population_ppm2 = part(whole.population_ppm2);
-    for (auto [from, to] : {std::pair{&whole.sheltering, &l.sheltering},
-                            std::pair{&whole.obstacle_height_m, &l.obstacle_height_m},
-                            std::pair{&whole.terrain_height_m, &l.terrain_height_m},
-                            std::pair{&whole.no_fly, &l.no_fly}}) {
-      if (*from)
-        *to = part(**from);
-    }
-    return l;
-  };
+  source.read = [&whole](const MapWindow& w) { return slice(whole, w); };
   return source;
 }
 

@@ -110,13 +110,14 @@ RiskMapTile receive_tile(int from, const GridGeometry& map) {
   t.window = {static_cast<std::size_t>(buffer[0]), static_cast<std::size_t>(buffer[1]),
               static_cast<std::size_t>(buffer[2]), static_cast<std::size_t>(buffer[3])};
   const std::size_t cells = t.window.rows * t.window.cols;
+  GridGeometry g;
+  try {
+    g = window_geometry(map, t.window);
+  } catch (const InputError& e) {
+    throw Error("MPI: risk map tile from rank " + std::to_string(from) + ": " + e.what());
+  }
   if (buffer.size() != 4 + kGridsPerTile * cells)
     throw Error("MPI: malformed risk map tile from rank " + std::to_string(from));
-  GridGeometry g = map;
-  g.north_m = map.north_m - static_cast<double>(t.window.row) * map.cell_m;
-  g.west_m = map.west_m + static_cast<double>(t.window.col) * map.cell_m;
-  g.rows = t.window.rows;
-  g.cols = t.window.cols;
   std::size_t at = 4;
   for (Grid<double>* grid : grids_of(t)) {
     *grid = Grid<double>(g, std::vector<double>(buffer.begin() + static_cast<long>(at),

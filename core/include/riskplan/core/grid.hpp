@@ -2,6 +2,7 @@
 // A north-up georeferenced raster in the local horizontal frame (north_m, east_m). Row 0 is the
 // northernmost row, column 0 the westernmost; cells are square. Values are stored row-major.
 
+#include <algorithm>
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -100,6 +101,35 @@ class Grid {
   GridGeometry geometry_;
   std::vector<T> data_;
 };
+
+/// A window of a grid's cells: rows [row, row + rows) and columns [col, col + cols), row 0 the
+/// northernmost.
+struct GridWindow {
+  std::size_t row = 0;
+  std::size_t col = 0;
+  std::size_t rows = 0;
+  std::size_t cols = 0;
+  bool operator==(const GridWindow&) const = default;
+};
+
+/// The geometry of a window's cells on the lattice of `grid`: the corner moved `row` cells south
+/// and `col` cells east (north_m - row * cell_m, west_m + col * cell_m: the same arithmetic
+/// everywhere, so windows of one grid agree bit for bit), `rows` x `cols` cells. Throws
+/// InputError when the window is empty or reaches outside the grid (naming both).
+GridGeometry window_geometry(const GridGeometry& grid, const GridWindow& window);
+
+/// The cells of `window` of a grid, on window_geometry. Throws as window_geometry.
+template <typename T>
+Grid<T> slice(const Grid<T>& grid, const GridWindow& window) {
+  Grid<T> out(window_geometry(grid.geometry(), window));
+  for (std::size_t r = 0; r < window.rows; ++r) {
+    const auto from = grid.values().begin() +
+                      static_cast<std::ptrdiff_t>((window.row + r) * grid.cols() + window.col);
+    std::copy(from, from + static_cast<std::ptrdiff_t>(window.cols),
+              out.values().begin() + static_cast<std::ptrdiff_t>(r * window.cols));
+  }
+  return out;
+}
 
 /// Bilinear interpolation between cell centres [same unit as the grid]. Within half a cell of the
 /// border the nearest edge values are used (no extrapolation); std::nullopt outside the grid.

@@ -28,6 +28,10 @@ struct Layers {
   bool is_no_fly(const Vec2& point_ne) const;
 };
 
+/// The layers on a window of their grid: every present layer sliced (grid.hpp's slice). Throws
+/// InputError as window_geometry.
+Layers slice(const Layers& layers, const GridWindow& window);
+
 /// Converts a raster of people per cell (as WorldPop/GHSL publish it) to density [people/m^2].
 /// Throws InputError naming the cell for a negative or non-finite count.
 Grid<double> people_per_cell_to_density(const Grid<double>& people_per_cell);

@@ -122,14 +122,8 @@ struct MapGeoTiffOptions {
 void write_map_geotiff(const std::filesystem::path& path, const Grid<double>& grid,
                        const MapGeoTiffOptions& options);
 
-/// A window of a raster's cells: rows [row, row + rows) and columns [col, col + cols), row 0 the
-/// northernmost.
-struct RasterWindow {
-  std::size_t row = 0;
-  std::size_t col = 0;
-  std::size_t rows = 0;
-  std::size_t cols = 0;
-};
+/// A window of a raster's cells (grid.hpp's GridWindow).
+using RasterWindow = GridWindow;
 
 /// The geometry of a GeoTIFF (band 1) without reading its cells. Throws FileError naming the path
 /// for another format or the header errors of read_raster.

@@ -178,14 +178,8 @@ RiskMapSummary summarize_risk_map(const RiskMap& map, double threshold_per_h);
 // ---------------------------------------------------------------------------------------------
 // Tiled maps: regions whose grids and FFTs do not fit in memory at once.
 
-/// A window of map cells: rows [row, row + rows) and columns [col, col + cols), row 0 the
-/// northernmost.
-struct MapWindow {
-  std::size_t row = 0;
-  std::size_t col = 0;
-  std::size_t rows = 0;
-  std::size_t cols = 0;
-};
+/// A window of map cells (grid.hpp's GridWindow; window_geometry gives its geometry).
+using MapWindow = GridWindow;
 
 /// The layers of a tiled map, read by window (the risk module reads no files: `read` is the
 /// caller's, e.g. core's read_raster_window). The layers are on the map cell: no resampling.
