@@ -736,25 +736,50 @@ RiskMapSummaryAccumulator::RiskMapSummaryAccumulator(double threshold) {
   s_.threshold_per_h = threshold;
 }
 
+void RiskMapSummaryAccumulator::add_cell(bool blocked, bool no_fly,
+                                         const std::array<double, 4>& risk_per_h,
+                                         const std::array<double, 4>& lost_mass,
+                                         double total_per_h) {
+  ++s_.cells;
+  if (blocked) {
+    if (no_fly)
+      ++s_.no_fly_cells;
+    else
+      ++s_.obstacle_cells;
+    return;
+  }
+  for (std::size_t e = 0; e < 4; ++e) {
+    update_stats(s_.events[e], risk_per_h[e], s_.flyable_cells);
+    s_.mean_lost_mass[e] += lost_mass[e];
+  }
+  update_stats(s_.final, total_per_h, s_.flyable_cells);
+  if (total_per_h < s_.threshold_per_h)
+    ++below_;
+  ++s_.flyable_cells;
+}
+
 void RiskMapSummaryAccumulator::add(const RiskMapTile& t) {
   for (std::size_t i = 0; i < t.final_per_h.size(); ++i) {
-    ++s_.cells;
-    if (t.final_per_h.values()[i] < 0.0) {  // eq 12's -1
-      if (t.no_fly.values()[i] > 0.5)
-        ++s_.no_fly_cells;
-      else
-        ++s_.obstacle_cells;
-      continue;
-    }
+    std::array<double, 4> risk{}, lost{};
     for (std::size_t e = 0; e < 4; ++e) {
-      update_stats(s_.events[e], t.risk_per_h[e].values()[i], s_.flyable_cells);
-      s_.mean_lost_mass[e] += t.lost_mass[e].values()[i];
+      risk[e] = t.risk_per_h[e].values()[i];
+      lost[e] = t.lost_mass[e].values()[i];
     }
-    const double total = t.total_per_h.values()[i];
-    update_stats(s_.final, total, s_.flyable_cells);
-    if (total < s_.threshold_per_h)
-      ++below_;
-    ++s_.flyable_cells;
+    const bool blocked = t.final_per_h.values()[i] < 0.0;  // eq 12's -1
+    add_cell(blocked, t.no_fly.values()[i] > 0.5, risk, lost, t.total_per_h.values()[i]);
+  }
+}
+
+void RiskMapSummaryAccumulator::add(const RiskMap& map) {
+  for (std::size_t i = 0; i < map.geometry.size(); ++i) {
+    std::array<double, 4> risk{}, lost{};
+    for (std::size_t e = 0; e < 4; ++e) {
+      risk[e] = map.events[e].risk_per_h.values()[i];
+      lost[e] = map.events[e].lost_mass.values()[i];
+    }
+    add_cell(map.blocked.values()[i] > 0.5,
+             map.layers.no_fly && map.layers.no_fly->values()[i] > 0.5, risk, lost,
+             map.total_per_h.values()[i]);
   }
 }
 
@@ -976,39 +1001,9 @@ std::optional<ImpactKernel> risk_map_kernel(DescentEvent event, const Vehicle& v
 }
 
 RiskMapSummary summarize_risk_map(const RiskMap& map, double threshold_per_h) {
-  require_positive(threshold_per_h, "risk map threshold_per_h");
-  RiskMapSummary s;
-  s.cells = map.geometry.size();
-  s.threshold_per_h = threshold_per_h;
-  std::size_t below = 0;
-  for (std::size_t i = 0; i < s.cells; ++i) {
-    if (map.blocked.values()[i] > 0.5) {
-      if (map.layers.no_fly && map.layers.no_fly->values()[i] > 0.5)
-        ++s.no_fly_cells;
-      else
-        ++s.obstacle_cells;
-      continue;
-    }
-    for (std::size_t e = 0; e < 4; ++e) {
-      update_stats(s.events[e], map.events[e].risk_per_h.values()[i], s.flyable_cells);
-      s.mean_lost_mass[e] += map.events[e].lost_mass.values()[i];
-    }
-    const double v = map.total_per_h.values()[i];
-    update_stats(s.final, v, s.flyable_cells);
-    if (v < threshold_per_h)
-      ++below;
-    ++s.flyable_cells;
-  }
-  if (s.flyable_cells > 0) {
-    const double n = static_cast<double>(s.flyable_cells);
-    for (std::size_t e = 0; e < 4; ++e) {
-      s.events[e].mean /= n;
-      s.mean_lost_mass[e] /= n;
-    }
-    s.final.mean /= n;
-    s.share_below_threshold = static_cast<double>(below) / n;
-  }
-  return s;
+  RiskMapSummaryAccumulator summary(threshold_per_h);
+  summary.add(map);
+  return summary.summary();
 }
 
 RiskMap compute_risk_map(const Layers& layers, const Vehicle& vehicle, const Wind& wind,

@@ -172,7 +172,8 @@ std::optional<ImpactKernel> risk_map_kernel(DescentEvent event, const Vehicle& v
                                             const Wind& wind, const RiskMapOptions& options,
                                             const GridGeometry& map);
 
-/// The summary of 001 Table 4 from event maps, the blocked mask and a threshold.
+/// The summary of 001 Table 4 from event maps, the blocked mask and a threshold
+/// (RiskMapSummaryAccumulator over the whole map). Throws InputError for a threshold not > 0.
 RiskMapSummary summarize_risk_map(const RiskMap& map, double threshold_per_h);
 
 // ---------------------------------------------------------------------------------------------
@@ -204,18 +205,26 @@ struct RiskMapTile {
                                            ///< no-fly are obstacle cells), else 0
 };
 
-/// The summary of 001 Table 4 (summarize_risk_map) accumulated tile by tile: the same counts,
-/// extremes and means (summed in the order the tiles are added) without a whole map.
+/// The summary of 001 Table 4 accumulated tile by tile: the counts, extremes and means (summed
+/// in the order the cells are added) without a whole map. summarize_risk_map is this over the
+/// whole map's cells in row-major order.
 class RiskMapSummaryAccumulator {
  public:
   /// Throws InputError for a threshold that is not > 0.
   explicit RiskMapSummaryAccumulator(double threshold_per_h);
-  /// Adds every cell of a tile.
+  /// Adds every cell of a tile (row-major).
   void add(const RiskMapTile& tile);
+  /// Adds every cell of a whole map (row-major; its blocked mask marks eq 12's cells).
+  void add(const RiskMap& map);
   /// The summary of the cells added so far.
   RiskMapSummary summary() const;
 
  private:
+  /// Adds one cell: blocked by eq 12 (no-fly or obstacle), else its events' risk and lost mass
+  /// (kMapEvents order) and its eq 13 total.
+  void add_cell(bool blocked, bool no_fly, const std::array<double, 4>& risk_per_h,
+                const std::array<double, 4>& lost_mass, double total_per_h);
+
   RiskMapSummary s_;
   std::size_t below_ = 0;
 };
