@@ -1101,49 +1101,82 @@ GridGeometry footprint_grid(const std::filesystem::path& path, const GeoFrame& f
   return g;
 }
 
+namespace {
+
+/// What both map writers (write_map_geotiff, MapGeoTiffTileWriter) set up before writing.
+struct MapGeoTiffSetup {
+  SrsPtr srs;                    ///< the options' CRS
+  std::optional<double> nodata;  ///< the options' NoData marker
+  /// The creation options of the Cloud Optimized GeoTIFF (GDAL's COG driver).
+  CPLStringList cog_options;
+
+  /// Marks band 1's NoData value, if any.
+  void mark_nodata(GDALDataset& dataset) const {
+    if (nodata)
+      dataset.GetRasterBand(1)->SetNoDataValue(*nodata);
+  }
+  /// Georeferences `dataset` as `map` in the CRS and marks its NoData value.
+  void georeference(GDALDataset& dataset, const GridGeometry& map) const {
+    std::array<double, 6> gt = transform_of(map);
+    dataset.SetGeoTransform(gt.data());
+    dataset.SetSpatialRef(srs.get());
+    mark_nodata(dataset);
+  }
+};
+
+/// Checks the map's sides against GDAL's int sizes, parses the CRS of `options` and chooses the
+/// COG's tiles for `map`. Throws FileError naming `path`.
+MapGeoTiffSetup map_geotiff_setup(const Path& path, const GridGeometry& map,
+                                  const MapGeoTiffOptions& options) {
+  constexpr auto kMaxSide = static_cast<std::size_t>(std::numeric_limits<int>::max());
+  if (map.rows > kMaxSide || map.cols > kMaxSide)
+    fail(path, "grid too large for GeoTIFF");
+  register_gdal_drivers();
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  CPLErrorReset();
+  MapGeoTiffSetup setup;
+  setup.nodata = options.nodata;
+  try {
+    setup.srs = srs_from(options.crs_wkt);
+  } catch (const InputError& e) {
+    fail(path, e.what());
+  }
+  // Tiles of 512 pixels, or smaller (down to 16) so that a small map still gets overviews: the
+  // COG driver adds them while the map is larger than one tile.
+  const std::size_t side = std::max(map.rows, map.cols);
+  std::size_t block = 512;
+  while (block > 16 && block * 2 > side)
+    block /= 2;
+  setup.cog_options.SetNameValue("COMPRESS", "DEFLATE");
+  setup.cog_options.SetNameValue("OVERVIEWS", "AUTO");
+  setup.cog_options.SetNameValue("OVERVIEW_RESAMPLING", "AVERAGE");
+  setup.cog_options.SetNameValue("BLOCKSIZE", std::to_string(block).c_str());
+  return setup;
+}
+
+}  // namespace
+
 void write_map_geotiff(const std::filesystem::path& path, const Grid<double>& grid,
                        const MapGeoTiffOptions& options) {
   require_finite_values(path, grid);
   const GridGeometry& g = grid.geometry();
-  constexpr auto kMaxSide = static_cast<std::size_t>(std::numeric_limits<int>::max());
-  if (g.rows > kMaxSide || g.cols > kMaxSide)
-    fail(path, "grid too large for GeoTIFF");
   for (std::size_t i = 0; i < grid.size(); ++i) {
     if (std::abs(grid.values()[i]) > std::numeric_limits<float>::max()) {
       fail(path, "value " + format_exact(grid.values()[i]) + " at " +
                      cell_name(i / g.cols, i % g.cols) + " is beyond Float32");
     }
   }
-  register_gdal_drivers();
+  const MapGeoTiffSetup setup = map_geotiff_setup(path, g, options);
   CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
-  CPLErrorReset();
-  SrsPtr srs;
-  try {
-    srs = srs_from(options.crs_wkt);
-  } catch (const InputError& e) {
-    fail(path, e.what());
-  }
   std::vector<double> values = grid.values();
   const DatasetPtr mem = mem_dataset(path, static_cast<int>(g.cols), static_cast<int>(g.rows),
-                                     transform_of(g), *srs, values.data(), GDT_Float32);
-  if (options.nodata)
-    mem->GetRasterBand(1)->SetNoDataValue(*options.nodata);
-  // Tiles of 512 pixels, or smaller (down to 16) so that a small map still gets overviews: the
-  // COG driver adds them while the map is larger than one tile.
-  const std::size_t side = std::max(g.rows, g.cols);
-  std::size_t block = 512;
-  while (block > 16 && block * 2 > side)
-    block /= 2;
-  CPLStringList creation;
-  creation.SetNameValue("COMPRESS", "DEFLATE");
-  creation.SetNameValue("OVERVIEWS", "AUTO");
-  creation.SetNameValue("OVERVIEW_RESAMPLING", "AVERAGE");
-  creation.SetNameValue("BLOCKSIZE", std::to_string(block).c_str());
+                                     transform_of(g), *setup.srs, values.data(), GDT_Float32);
+  setup.mark_nodata(*mem);
   OutputSet outputs;
   const Path temp = outputs.stage(path);
   DatasetPtr written(
       driver_named(path, "COG")
-          ->CreateCopy(temp.c_str(), mem.get(), FALSE, creation.List(), nullptr, nullptr));
+          ->CreateCopy(temp.c_str(), mem.get(), FALSE, setup.cog_options.List(), nullptr, nullptr));
   if (!written) {
     std::filesystem::remove(temp);
     fail(path, "cannot write the GeoTIFF" + gdal_reason());
@@ -1248,7 +1281,7 @@ Grid<double> read_raster_window(const std::filesystem::path& path, const RasterW
 struct MapGeoTiffTileWriter::State {
   Path path, tiles;
   GridGeometry map;
-  MapGeoTiffOptions options;
+  MapGeoTiffSetup setup;
   DatasetPtr dataset;
   ~State() {
     dataset.reset();
@@ -1265,24 +1298,13 @@ MapGeoTiffTileWriter::MapGeoTiffTileWriter(const std::filesystem::path& path,
   s.path = path;
   s.tiles = path.parent_path() / ("." + path.filename().string() + ".tiles.tif");
   s.map = map;
-  s.options = options;
   try {
     map.validate();
   } catch (const InputError& e) {
     fail(path, std::string("cannot write grid: ") + e.what());
   }
-  constexpr auto kMaxSide = static_cast<std::size_t>(std::numeric_limits<int>::max());
-  if (map.rows > kMaxSide || map.cols > kMaxSide)
-    fail(path, "grid too large for GeoTIFF");
-  register_gdal_drivers();
+  s.setup = map_geotiff_setup(path, map, options);
   CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
-  CPLErrorReset();
-  SrsPtr srs;
-  try {
-    srs = srs_from(options.crs_wkt);
-  } catch (const InputError& e) {
-    fail(path, e.what());
-  }
   CPLStringList creation;
   creation.SetNameValue("TILED", "YES");
   creation.SetNameValue("BLOCKXSIZE", "256");
@@ -1294,11 +1316,7 @@ MapGeoTiffTileWriter::MapGeoTiffTileWriter(const std::filesystem::path& path,
                                static_cast<int>(map.rows), 1, GDT_Float32, creation.List()));
   if (!s.dataset)
     fail(path, "cannot create the tiled GeoTIFF" + gdal_reason());
-  std::array<double, 6> gt = transform_of(map);
-  s.dataset->SetGeoTransform(gt.data());
-  s.dataset->SetSpatialRef(srs.get());
-  if (options.nodata)
-    s.dataset->GetRasterBand(1)->SetNoDataValue(*options.nodata);
+  s.setup.georeference(*s.dataset, map);
 }
 
 MapGeoTiffTileWriter::~MapGeoTiffTileWriter() = default;
@@ -1349,16 +1367,8 @@ void MapGeoTiffTileWriter::finish() {
   DatasetPtr source(GDALDataset::FromHandle(GDALOpen(s.tiles.c_str(), GA_ReadOnly)));
   if (!source)
     fail(s.path, "cannot reopen the tiled GeoTIFF" + gdal_reason());
-  // The creation options of write_map_geotiff.
-  const std::size_t side = std::max(s.map.rows, s.map.cols);
-  std::size_t block = 512;
-  while (block > 16 && block * 2 > side)
-    block /= 2;
-  CPLStringList creation;
-  creation.SetNameValue("COMPRESS", "DEFLATE");
-  creation.SetNameValue("OVERVIEWS", "AUTO");
-  creation.SetNameValue("OVERVIEW_RESAMPLING", "AVERAGE");
-  creation.SetNameValue("BLOCKSIZE", std::to_string(block).c_str());
+  // The creation options of write_map_geotiff; a tiled map may be beyond classic TIFF's 4 GiB.
+  CPLStringList creation(s.setup.cog_options);
   creation.SetNameValue("BIGTIFF", "IF_SAFER");
   CPLErrorReset();
   DatasetPtr written(
