@@ -89,6 +89,10 @@ std::string shell_quote(const std::string& text) {
   return quoted + "'";
 }
 
+std::string mpirun_prefix(int ranks) {
+  return "mpirun --oversubscribe --allow-run-as-root -np " + std::to_string(ranks) + " ";
+}
+
 CommandResult run_command(const std::string& command_line) {
   TempDir scratch;
   const auto err_file = scratch / "stderr.txt";

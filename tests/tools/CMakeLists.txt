@@ -51,10 +51,12 @@ target_link_libraries(mission_planner_tests PRIVATE riskplan::missions CLI11::CL
 target_include_directories(plot_tests PRIVATE ${PROJECT_SOURCE_DIR}/tools/plot/src)
 target_link_libraries(plot_tests PRIVATE PkgConfig::CAIRO)
 
-# mpirun -np 2 mission-planner map (issue 17), in a build with MPI (RISKPLAN_MPI).
+# mpirun -np 2 mission-planner map and study (issue 17), in a build with MPI (RISKPLAN_MPI).
 if(RISKPLAN_MPI)
   riskplan_add_test(mission_planner_mpi_tests
-    SOURCES mission-planner/mpi_map_test.cpp
+    SOURCES
+      mission-planner/mpi_map_test.cpp
+      mission-planner/mpi_study_test.cpp
     DEPS nlohmann_json::nlohmann_json)
   target_compile_definitions(mission_planner_mpi_tests PRIVATE
     MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")

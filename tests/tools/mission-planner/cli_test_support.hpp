@@ -8,9 +8,10 @@
 
 namespace riskplan::test {
 
-/// Runs `mission-planner ARGS` from the repository's top folder.
-inline CommandResult run_planner(const std::string& args) {
-  return run_command("cd " + shell_quote(source_dir().string()) + " && " +
+/// Runs `mission-planner ARGS` from the repository's top folder, after `launcher` (a command
+/// prefix such as mpirun_prefix(2), or none).
+inline CommandResult run_planner(const std::string& args, const std::string& launcher = "") {
+  return run_command("cd " + shell_quote(source_dir().string()) + " && " + launcher +
                      shell_quote(MISSION_PLANNER_EXE) + " " + args);
 }
 

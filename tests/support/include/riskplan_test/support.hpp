@@ -52,6 +52,10 @@ CommandResult run_command(const std::string& command_line);
 /// Quotes a path or argument for the shell.
 std::string shell_quote(const std::string& text);
 
+/// The launcher prefix that runs a command on `ranks` MPI processes ("mpirun ... -np N "), with
+/// the flags CI needs: it runs as root in a container with two cores.
+std::string mpirun_prefix(int ranks);
+
 /// A grid geometry with the north-west corner at (north_m, west_m).
 GridGeometry make_geometry(std::size_t rows, std::size_t cols, double cell_m, double north_m = 0.0,
                            double west_m = 0.0);
