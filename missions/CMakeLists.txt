@@ -24,6 +24,8 @@ riskplan_add_module(missions
     src/mission_load.cpp
     src/mission_save.cpp
     src/mission_check.cpp
+    src/layer_cells.cpp
+    src/layer_windows.cpp
     src/route_check.cpp
     "${CMAKE_CURRENT_BINARY_DIR}/generated/vehicle_catalogue_data.cpp"
   PUBLIC_DEPS riskplan::core riskplan::primitives

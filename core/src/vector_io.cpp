@@ -485,16 +485,79 @@ class RowScanner {
   std::vector<std::size_t> passed_;
 };
 
-// Calls fn(row, col) once for every cell the polygon touches (the same test as
-// polygon_touches_cell), visiting only the rows and columns of its bounding box.
+// Calls fn(row, col) once for every cell of `cells` the polygon touches (the same test as
+// polygon_touches_cell), visiting only the rows and columns of its bounding box. Each cell is
+// decided on the lattice of `g` whatever `cells` is, so a window's cells match the whole map's.
 template <typename CellFn>
-void for_each_touched_cell(const LocalPolygon& polygon, const GridGeometry& g, CellFn&& fn) {
-  const auto range = candidate_cells(polygon, g);
+void for_each_touched_cell(const LocalPolygon& polygon, const GridGeometry& g,
+                           const CellRange& cells, CellFn&& fn) {
+  auto range = candidate_cells(polygon, g);
   if (!range)
+    return;
+  range->r0 = std::max(range->r0, cells.r0);
+  range->r1 = std::min(range->r1, cells.r1);
+  range->c0 = std::max(range->c0, cells.c0);
+  range->c1 = std::min(range->c1, cells.c1);
+  if (range->r0 > range->r1 || range->c0 > range->c1)
     return;
   RowScanner scanner(polygon, g, *range);
   for (std::size_t row = range->r0; row <= range->r1; ++row)
     scanner.scan(row, fn);
+}
+
+CellRange all_cells(const GridGeometry& g) {
+  return {0, g.rows - 1, 0, g.cols - 1};
+}
+
+// The window as a cell range of `g`; refuses an empty window or one reaching outside it.
+CellRange window_cells(const GridGeometry& g, const RasterWindow& w) {
+  if (w.rows == 0 || w.cols == 0 || w.row + w.rows > g.rows || w.col + w.cols > g.cols) {
+    throw InputError("rasterising polygons: the window of " + std::to_string(w.rows) + " x " +
+                     std::to_string(w.cols) + " cells at row " + std::to_string(w.row) + ", col " +
+                     std::to_string(w.col) + " is empty or reaches outside the grid (" +
+                     g.describe() + ")");
+  }
+  return {w.row, w.row + w.rows - 1, w.col, w.col + w.cols - 1};
+}
+
+GridGeometry window_geometry(const GridGeometry& g, const RasterWindow& w) {
+  GridGeometry out = g;
+  out.north_m = g.north_m - static_cast<double>(w.row) * g.cell_m;
+  out.west_m = g.west_m + static_cast<double>(w.col) * g.cell_m;
+  out.rows = w.rows;
+  out.cols = w.cols;
+  return out;
+}
+
+// rasterize_mask over the cells of `w` of the grid `g`, on the window's grid.
+Grid<double> mask_over(const std::vector<LocalPolygon>& polygons, const GridGeometry& g,
+                       const RasterWindow& w, const CellRange& cells, const GridGeometry& out_g) {
+  Grid<double> mask(out_g, 0.0);
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    validate_polygon(polygons[i], i);
+    for_each_touched_cell(polygons[i], g, cells, [&](std::size_t row, std::size_t col) {
+      mask(row - w.row, col - w.col) = 1.0;
+    });
+  }
+  return mask;
+}
+
+// rasterize_max_value over the cells of `w` of the grid `g`, on the window's grid.
+Grid<double> max_value_over(const std::vector<LocalPolygon>& polygons, const GridGeometry& g,
+                            const RasterWindow& w, const CellRange& cells,
+                            const GridGeometry& out_g) {
+  Grid<double> result(out_g, 0.0);
+  Grid<char> touched(out_g, 0);
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    validate_polygon(polygons[i], i);
+    for_each_touched_cell(polygons[i], g, cells, [&](std::size_t row, std::size_t col) {
+      const std::size_t r = row - w.row, c = col - w.col;
+      const double value = polygons[i].value;
+      result(r, c) = touched(r, c) ? std::max(result(r, c), value) : value;
+      touched(r, c) = 1;
+    });
+  }
+  return result;
 }
 
 }  // namespace
@@ -544,7 +607,8 @@ std::size_t touched_cell_count(const LocalPolygon& polygon, const GridGeometry& 
   geometry.validate();
   validate_polygon(polygon, 0);
   std::size_t count = 0;
-  for_each_touched_cell(polygon, geometry, [&](std::size_t, std::size_t) { ++count; });
+  for_each_touched_cell(polygon, geometry, all_cells(geometry),
+                        [&](std::size_t, std::size_t) { ++count; });
   return count;
 }
 
@@ -577,28 +641,26 @@ bool polygon_touches_cell(const LocalPolygon& polygon, const GridGeometry& geome
 
 Grid<double> rasterize_mask(const std::vector<LocalPolygon>& polygons,
                             const GridGeometry& geometry) {
-  Grid<double> mask(geometry, 0.0);
-  for (std::size_t i = 0; i < polygons.size(); ++i) {
-    validate_polygon(polygons[i], i);
-    for_each_touched_cell(polygons[i], geometry,
-                          [&](std::size_t row, std::size_t col) { mask(row, col) = 1.0; });
-  }
-  return mask;
+  return mask_over(polygons, geometry, {0, 0, geometry.rows, geometry.cols}, all_cells(geometry),
+                   geometry);
 }
 
 Grid<double> rasterize_max_value(const std::vector<LocalPolygon>& polygons,
                                  const GridGeometry& geometry) {
-  Grid<double> result(geometry, 0.0);
-  Grid<char> touched(geometry, 0);
-  for (std::size_t i = 0; i < polygons.size(); ++i) {
-    validate_polygon(polygons[i], i);
-    for_each_touched_cell(polygons[i], geometry, [&](std::size_t row, std::size_t col) {
-      const double value = polygons[i].value;
-      result(row, col) = touched(row, col) ? std::max(result(row, col), value) : value;
-      touched(row, col) = 1;
-    });
-  }
-  return result;
+  return max_value_over(polygons, geometry, {0, 0, geometry.rows, geometry.cols},
+                        all_cells(geometry), geometry);
+}
+
+Grid<double> rasterize_mask(const std::vector<LocalPolygon>& polygons, const GridGeometry& geometry,
+                            const RasterWindow& window) {
+  const CellRange cells = window_cells(geometry, window);
+  return mask_over(polygons, geometry, window, cells, window_geometry(geometry, window));
+}
+
+Grid<double> rasterize_max_value(const std::vector<LocalPolygon>& polygons,
+                                 const GridGeometry& geometry, const RasterWindow& window) {
+  const CellRange cells = window_cells(geometry, window);
+  return max_value_over(polygons, geometry, window, cells, window_geometry(geometry, window));
 }
 
 }  // namespace riskplan

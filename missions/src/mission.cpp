@@ -7,6 +7,15 @@
 
 namespace riskplan {
 
+const GridGeometry& Mission::map_geometry() const {
+  return unread_map_geometry ? *unread_map_geometry : layers.geometry();
+}
+
+bool Mission::has_unread_layers() const {
+  return std::any_of(layer_sources.begin(), layer_sources.end(),
+                     [](const LayerSource& s) { return s.by_window; });
+}
+
 const NamedTrajectory* Mission::find_trajectory(const std::string& name) const {
   const auto it = std::find_if(trajectories.begin(), trajectories.end(),
                                [&](const NamedTrajectory& t) { return t.name == name; });

@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 
+#include "layer_cells.hpp"
 #include "mission_format.hpp"
 #include "mission_settings.hpp"
 #include "riskplan/core/error.hpp"
@@ -127,54 +129,17 @@ std::vector<LocalPolygon> read_layer_vector(const YamlValue& file_value, const f
   }
 }
 
-Grid<double> to_density(const Grid<double>& grid, const std::string& units) {
-  if (units == "people_per_m2")
-    return grid;
-  if (units == "people_per_cell")
-    return people_per_cell_to_density(grid);
-  std::vector<double> values = grid.values();
-  for (double& v : values)
-    v /= 1e4;  // one hectare is 10^4 m^2
-  return Grid<double>(grid.geometry(), std::move(values));
-}
-
 struct LayerRead {
-  Grid<double> grid;
+  Grid<double> grid;      // empty when the cells are left unread (source.by_window)
+  GridGeometry geometry;  // the layer's grid, read or not
   LayerSource source;
 };
-
-// The documented range of a layer's values, when it has one beyond Layers::validate's.
-std::optional<PhysicalRange> layer_range(const std::string& layer) {
-  if (layer == "population")
-    return ranges::population_ppm2;
-  if (layer == "obstacles")
-    return PhysicalRange{0.0, ranges::height_m.hi, "m"};
-  if (layer == "terrain")
-    return ranges::height_m;
-  if (layer == "sheltering")
-    return PhysicalRange{0.0, 10.0, ""};  // 001 eq 8: S in [0, 10]
-  return std::nullopt;
-}
 
 // Refuses the first cell outside the layer's range (so sums over the map stay finite), naming
 // the file, the cell and its value.
 void check_layer_values(const YamlValue& file_value, const LayerRead& layer) {
-  const auto range = layer_range(layer.source.layer);
-  if (!range)
-    return;
-  const Grid<double>& g = layer.grid;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    const double value = g.values()[i];
-    if (range->contains(value))
-      continue;
-    file_value.fail_file(
-        "layer file '" + file_value.text() + "': cell (row " + std::to_string(i / g.cols()) +
-        ", col " + std::to_string(i % g.cols()) + ") holds " + num(value) +
-        (layer.source.layer == "population"   ? " people/m^2 after unit conversion"
-         : layer.source.layer == "sheltering" ? ""
-                                              : " m") +
-        ", outside the accepted range " + range->describe() + " for layers." + layer.source.layer);
-  }
+  if (auto message = missions_detail::first_cell_outside_range(layer.source.layer, layer.grid))
+    file_value.fail_file("layer file '" + file_value.text() + "': " + *message);
 }
 
 // What every layer entry needs to know about the others.
@@ -185,6 +150,7 @@ struct LayerContext {
   std::optional<YamlValue> grid;         // layers.grid, for a reprojected population
   const GridGeometry* target = nullptr;  // the population grid; null while reading it
   std::vector<std::string>* warnings = nullptr;
+  bool by_window = false;  // LayerLoading::by_window
 };
 
 // Runs `action`; a riskplan::Error it throws is re-thrown as a FileError at the file entry.
@@ -275,6 +241,7 @@ void read_reprojected(const YamlValue& file_value, const std::string& layer,
   });
   out.source.reprojected = true;
   out.grid = r.grid;
+  out.geometry = r.grid.geometry();
   if (layer == "population") {
     out.grid = wrapped(file_value, "", [&] { return people_per_cell_to_density(r.grid); });
     out.source.source_people = r.source_people;
@@ -345,6 +312,11 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     const auto polygons =
         read_layer_vector(file_value, path, ctx.frame, out.source.value_field, *ctx.target);
     warn_about_coverage(layer, file_value.text(), polygons, *ctx.target, *ctx.warnings);
+    out.geometry = *ctx.target;
+    if (ctx.by_window) {
+      out.source.by_window = true;  // rasterised window by window (LayerWindowReader)
+      return out;
+    }
     out.grid = obstacles ? rasterize_max_value(polygons, *ctx.target)
                          : rasterize_mask(polygons, *ctx.target);
     return out;
@@ -365,25 +337,37 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     check_layer_values(file_value, out);
     return out;
   }
+  if (ctx.by_window && missions_detail::readable_by_window(path)) {
+    out.geometry = on_file(file_value, [&] { return read_raster_geometry(path); });
+    out.source.by_window = true;  // cells read and checked window by window (LayerWindowReader)
+    return out;
+  }
   out.grid = read_layer_raster(file_value, path, out.source.nodata_fill);
   if (population)
-    out.grid = to_density(out.grid, out.source.units);
+    out.grid = missions_detail::to_density(out.grid, out.source.units);
+  out.geometry = out.grid.geometry();
   check_layer_values(file_value, out);
   return out;
 }
 
 void check_same_grid(const YamlValue& v, const LayerRead& layer, const LayerRead& population) {
-  if (layer.grid.geometry().same_as(population.grid.geometry()))
+  if (layer.geometry.same_as(population.geometry))
     return;
   v.fail("the grid of layers." + layer.source.layer + " (" + layer.source.file.string() + ": " +
-         layer.grid.geometry().describe() + ") does not match the grid of layers.population (" +
-         population.source.file.string() + ": " + population.grid.geometry().describe() +
+         layer.geometry.describe() + ") does not match the grid of layers.population (" +
+         population.source.file.string() + ": " + population.geometry.describe() +
          "); every raster layer must be on the population grid");
 }
 
-void read_layers(const YamlValue& v, const fs::path& base_dir, Mission& m) {
+void read_layers(const YamlValue& v, const fs::path& base_dir, LayerLoading loading, Mission& m) {
   v.expect_map({"crs", "grid", "population", "sheltering", "obstacles", "terrain", "no_fly"});
-  LayerContext ctx{base_dir, m.frame, false, std::nullopt, nullptr, &m.warnings};
+  LayerContext ctx{base_dir,
+                   m.frame,
+                   false,
+                   std::nullopt,
+                   nullptr,
+                   &m.warnings,
+                   loading == LayerLoading::by_window};
   ctx.crs_local = false;
   if (auto crs = v.find("crs")) {
     if (crs->text() != "local") {
@@ -402,8 +386,10 @@ void read_layers(const YamlValue& v, const fs::path& base_dir, Mission& m) {
         "other than the mission frame); a local population raster is the grid");
   }
   m.layers.population_ppm2 = population.grid;
+  if (population.source.by_window)
+    m.unread_map_geometry = population.geometry;
   m.layer_sources = {population.source};
-  const GridGeometry& geometry = population.grid.geometry();
+  const GridGeometry& geometry = population.geometry;
   ctx.target = &geometry;
   for (const std::string_view name : missions_detail::kLayerNames) {
     const auto entry = v.find(name);
@@ -411,6 +397,10 @@ void read_layers(const YamlValue& v, const fs::path& base_dir, Mission& m) {
       continue;
     LayerRead layer = read_layer(*entry, std::string(name), ctx);
     check_same_grid(*entry, layer, population);
+    if (layer.source.by_window) {
+      m.layer_sources.push_back(std::move(layer.source));
+      continue;
+    }
     if (name == "sheltering")
       m.layers.sheltering = std::move(layer.grid);
     if (name == "obstacles")
@@ -421,7 +411,9 @@ void read_layers(const YamlValue& v, const fs::path& base_dir, Mission& m) {
       m.layers.no_fly = std::move(layer.grid);
     m.layer_sources.push_back(std::move(layer.source));
   }
-  wrapped(v, "", [&] { m.layers.validate(); });
+  // Unread layers are validated window by window (LayerWindowReader::read).
+  if (!m.has_unread_layers())
+    wrapped(v, "", [&] { m.layers.validate(); });
 }
 
 // ---- wind, rates, poses, limits --------------------------------------------------------------
@@ -511,19 +503,58 @@ AltitudeLimits read_altitude_limits(const YamlValue& v) {
 
 // ---- checks of positions and trajectories against the map ------------------------------------
 
-std::string map_text(const Layers& layers) {
-  const GridGeometry& g = layers.geometry();
+std::string map_text(const Mission& m) {
+  const GridGeometry& g = m.map_geometry();
   return "the map covers north " + num(g.south_m()) + ".." + num(g.north_m) + " m, east " +
          num(g.west_m) + ".." + num(g.east_m()) + " m";
 }
 
+// Terrain heights for the checks of positions against the altitude limits: the terrain layer's
+// cells as loaded, or, when they were left unread (LayerLoading::by_window), blocks of
+// kBlockCells x kBlockCells cells read as the checks reach them, so that a route across a region
+// reads the blocks along it rather than the whole layer.
+class TerrainLookup {
+ public:
+  explicit TerrainLookup(const Mission& m) : m_(m) {
+    for (const LayerSource& s : m.layer_sources) {
+      if (s.layer == "terrain" && s.by_window)
+        unread_ = &s;
+    }
+  }
+
+  // As Layers::terrain_at: std::nullopt outside the map, 0 without a terrain layer.
+  std::optional<double> at(const Vec2& ne) {
+    if (!unread_)
+      return m_.layers.terrain_at(ne);
+    const GridGeometry& g = m_.map_geometry();
+    const auto cell = g.cell_of(ne);
+    if (!cell)
+      return std::nullopt;
+    const std::pair key{cell->row / kBlockCells, cell->col / kBlockCells};
+    auto it = blocks_.find(key);
+    if (it == blocks_.end()) {
+      const RasterWindow w{key.first * kBlockCells, key.second * kBlockCells,
+                           std::min(kBlockCells, g.rows - key.first * kBlockCells),
+                           std::min(kBlockCells, g.cols - key.second * kBlockCells)};
+      it = blocks_.emplace(key, missions_detail::read_layer_window(*unread_, w)).first;
+    }
+    return it->second(cell->row % kBlockCells, cell->col % kBlockCells);
+  }
+
+ private:
+  static constexpr std::size_t kBlockCells = 256;
+  const Mission& m_;
+  const LayerSource* unread_ = nullptr;
+  std::map<std::pair<std::size_t, std::size_t>, Grid<double>> blocks_;
+};
+
 // Refuses a point outside the map or outside the altitude limits above its terrain.
 void check_point(const YamlValue& v, const Mission& m, const Vec3& ned, const std::string& what) {
   const Vec2 ne = ned.head<2>();
-  if (!m.layers.geometry().contains(ne)) {
-    v.fail(what + " (" + point_text(ne) + ") is outside the map; " + map_text(m.layers));
+  if (!m.map_geometry().contains(ne)) {
+    v.fail(what + " (" + point_text(ne) + ") is outside the map; " + map_text(m));
   }
-  const double agl = -ned.z() - m.layers.terrain_at(ne).value_or(0.0);
+  const double agl = -ned.z() - TerrainLookup(m).at(ne).value_or(0.0);
   if (agl < m.altitude_limits.min_agl_m || agl > m.altitude_limits.max_agl_m) {
     v.fail(what + " is " + num(agl) + " m above ground (" + point_text(ne) +
            "), outside altitude_limits [" + num(m.altitude_limits.min_agl_m) + ", " +
@@ -561,12 +592,13 @@ const YamlValue& primitive_node(const YamlValue& trajectory_node,
 void check_trajectory(const YamlValue& v, const std::vector<YamlValue>& primitive_nodes,
                       const Mission& m, const NamedTrajectory& named, bool require_feasible) {
   const Trajectory& t = named.trajectory;
-  const GridGeometry& g = m.layers.geometry();
+  const GridGeometry& g = m.map_geometry();
   const AltitudeLimits& limits = m.altitude_limits;
+  TerrainLookup terrain(m);
   const std::string label = "trajectory '" + named.name + "'";
   const auto on_map = [&](const State& s) { return g.contains(s.position_ne()); };
   const auto agl = [&](const State& s) {
-    return s.altitude_m() - m.layers.terrain_at(s.position_ne()).value_or(0.0);
+    return s.altitude_m() - terrain.at(s.position_ne()).value_or(0.0);
   };
   const auto in_limits = [&](const State& s) {
     return on_map(s) && agl(s) >= limits.min_agl_m && agl(s) <= limits.max_agl_m;
@@ -589,12 +621,12 @@ void check_trajectory(const YamlValue& v, const std::vector<YamlValue>& primitiv
   for (const State& s : states) {
     if (!on_map(s) && s.time_s == 0.0) {
       v.fail(label + " starts outside the map (" + point_text(s.position_ne()) + "); " +
-             map_text(m.layers));
+             map_text(m));
     }
     if (!on_map(s)) {
       const State at = t.state_at(crossing_time(t, last_ok_s, s.time_s, on_map));
       primitive_node(v, primitive_nodes, at.primitive_index)
-          .fail(label + " leaves the map" + where(at) + "; " + map_text(m.layers));
+          .fail(label + " leaves the map" + where(at) + "; " + map_text(m));
     }
     if (require_feasible && !in_limits(s)) {
       const State at =
@@ -713,7 +745,7 @@ void read_document(const YamlValue& doc, const fs::path& base_dir,
   m.reference = read_reference(doc.at("reference"));
   m.frame = GeoFrame(m.reference);
   read_vehicle_spec(doc.at("vehicle"), m);
-  read_layers(doc.at("layers"), base_dir, m);
+  read_layers(doc.at("layers"), base_dir, options.layers, m);
   m.wind = read_wind(doc.at("wind"));
   m.failure_rates = read_failure_rates(doc.at("failure_rates_per_h"));
   if (auto limits = doc.find("altitude_limits"))

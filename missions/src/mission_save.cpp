@@ -56,7 +56,11 @@ void write_vehicle_spec(YAML::Emitter& out, const Mission& m) {
   }
 }
 
-bool layer_present(const Layers& layers, std::string_view name) {
+bool layer_present(const Mission& m, std::string_view name) {
+  const Layers& layers = m.layers;
+  const auto unread = [&](const LayerSource& s) { return s.layer == name && s.by_window; };
+  if (std::any_of(m.layer_sources.begin(), m.layer_sources.end(), unread))
+    return true;  // its cells are read window by window
   if (name == "population")
     return !layers.population_ppm2.empty();
   if (name == "sheltering")
@@ -78,7 +82,7 @@ const LayerSource* source_of(const Mission& m, std::string_view name) {
 
 void check_sources(const Mission& m) {
   for (const std::string_view name : missions_detail::kLayerNames) {
-    const bool present = layer_present(m.layers, name);
+    const bool present = layer_present(m, name);
     const bool sourced = source_of(m, name) != nullptr;
     if (present != sourced) {
       throw InputError("cannot write mission '" + m.name + "': layer '" + std::string(name) +
@@ -103,7 +107,7 @@ void write_layers(YAML::Emitter& out, const Mission& m, const fs::path& base) {
   if (const LayerSource* population = source_of(m, "population");
       population && population->reprojected) {
     // The grid the population was reprojected onto, so that loading again gives the same map.
-    const GridGeometry& g = m.layers.geometry();
+    const GridGeometry& g = m.map_geometry();
     out << YAML::Key << "grid" << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "cell_m" << YAML::Value << g.cell_m;
     out << YAML::Key << "west_m" << YAML::Value << g.west_m;

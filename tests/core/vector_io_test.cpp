@@ -53,8 +53,11 @@ std::string geojson_ring(const Ring& ring) {
 
 std::string geojson_polygon(const std::vector<Ring>& rings) {
   std::string text = "[";
-  for (std::size_t i = 0; i < rings.size(); ++i)
-    text += (i ? "," : "") + geojson_ring(rings[i]);
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on `(i ? "," : "") + string`.
+  for (std::size_t i = 0; i < rings.size(); ++i) {
+    text += i ? "," : "";
+    text += geojson_ring(rings[i]);
+  }
   return text + "]";
 }
 
@@ -64,8 +67,10 @@ std::string geojson_feature(const std::string& geometry, const std::string& prop
 
 std::string geojson_collection(const std::vector<std::string>& features) {
   std::string text = "{\"type\":\"FeatureCollection\",\"features\":[";
-  for (std::size_t i = 0; i < features.size(); ++i)
-    text += (i ? "," : "") + features[i];
+  for (std::size_t i = 0; i < features.size(); ++i) {
+    text += i ? "," : "";
+    text += features[i];
+  }
   return text + "]}";
 }
 
@@ -506,6 +511,47 @@ TEST(Rasterize, MaskEqualsCellsWithPositiveOverlapAreaOnRandomPolygons) {
       }
     }
   }
+}
+
+TEST(Rasterize, AWindowGetsTheSameCellsAsTheWholeMap) {
+  const GridGeometry g = make_geometry(24, 30, 10.0, 120.0, -150.0);
+  Rng rng(77);
+  std::vector<LocalPolygon> zones;
+  for (int i = 0; i < 6; ++i) {
+    const Vec2 center(rng.uniform(-60.0, 80.0), rng.uniform(-120.0, 120.0));
+    LocalPolygon zone = polygon({random_star(rng, center, 10.0, 60.0, 13)});
+    zone.value = rng.uniform(5.0, 50.0);
+    zones.push_back(zone);
+  }
+  // Edges exactly on cell lines (contact of zero area counts) in windows that start on them.
+  zones.push_back(polygon({{{50.0, -100.0}, {50.0, -60.0}, {10.0, -60.0}, {10.0, -100.0}}}));
+  const Grid<double> mask = rasterize_mask(zones, g);
+  const Grid<double> heights = rasterize_max_value(zones, g);
+  std::size_t masked = 0;
+  for (std::size_t row = 0; row < g.rows; row += 7) {
+    for (std::size_t col = 0; col < g.cols; col += 8) {
+      const RasterWindow w{row, col, std::min<std::size_t>(7, g.rows - row),
+                           std::min<std::size_t>(8, g.cols - col)};
+      const Grid<double> m = rasterize_mask(zones, g, w);
+      const Grid<double> h = rasterize_max_value(zones, g, w);
+      ASSERT_EQ(m.rows(), w.rows);
+      ASSERT_EQ(m.cols(), w.cols);
+      EXPECT_EQ(m.geometry().north_m, g.north_m - static_cast<double>(row) * g.cell_m);
+      EXPECT_EQ(m.geometry().west_m, g.west_m + static_cast<double>(col) * g.cell_m);
+      for (std::size_t r = 0; r < w.rows; ++r) {
+        for (std::size_t c = 0; c < w.cols; ++c) {
+          EXPECT_EQ(m(r, c), mask(row + r, col + c)) << row + r << "," << col + c;
+          EXPECT_EQ(h(r, c), heights(row + r, col + c)) << row + r << "," << col + c;
+          masked += m(r, c) == 1.0 ? 1 : 0;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(masked,
+            static_cast<std::size_t>(std::count(mask.values().begin(), mask.values().end(), 1.0)));
+  EXPECT_GT(masked, 0u);
+  EXPECT_THROW(rasterize_mask(zones, g, {20, 0, 5, 30}), InputError);  // rows 20..24 of 24
+  EXPECT_THROW(rasterize_max_value(zones, g, {0, 0, 3, 0}), InputError);
 }
 
 TEST(Rasterize, EveryFineSamplePointInsideThePolygonLiesInAMaskedCell) {

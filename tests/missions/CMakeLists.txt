@@ -12,5 +12,6 @@ riskplan_add_test(missions_tests
     mission_check_test.cpp
     route_check_test.cpp
     mission_settings_test.cpp
+    layer_windows_test.cpp
   DEPS riskplan::missions yaml-cpp GTest::gmock)
 target_include_directories(missions_tests PRIVATE "${PROJECT_SOURCE_DIR}/missions/src")

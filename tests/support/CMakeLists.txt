@@ -1,5 +1,6 @@
 # Shared test fixtures and helpers (never copied between test files).
-add_library(riskplan_test_support STATIC support.cpp vehicles.cpp hostile.cpp flyability.cpp)
+add_library(riskplan_test_support STATIC support.cpp vehicles.cpp hostile.cpp flyability.cpp
+  geotiff_missions.cpp)
 target_include_directories(riskplan_test_support PUBLIC include)
 target_link_libraries(riskplan_test_support PUBLIC riskplan::core riskplan::primitives GTest::gtest
   PRIVATE riskplan_build_flags)

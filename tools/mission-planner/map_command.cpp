@@ -6,8 +6,9 @@
 //
 // With --tile-cells, or when the whole map would exceed the memory budget, the map is computed in
 // tiles with halos (compute_risk_map_tiled) and the GeoTIFFs are written tile by tile; the PNGs,
-// which need the whole map, are then not drawn. The mission's layers are loaded whole by the
-// mission loader and handed to the tiles by window.
+// which need the whole map, are then not drawn. The mission's GeoTIFF and vector layers are not
+// read by the mission loader (LayerLoading::by_window): each tile reads its window of them
+// through GDAL (LayerWindowReader), so no whole layer is held.
 
 #include <algorithm>
 #include <cmath>
@@ -31,6 +32,7 @@
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/core/raster_io.hpp"
+#include "riskplan/missions/layer_windows.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/risk/risk_map.hpp"
@@ -209,34 +211,12 @@ void check_outputs(const MapArgs& args, const Mission& m, const fs::path& dir) {
   }
 }
 
-/// The mission's layers handed out by window.
-RiskMapLayerSource window_source(const Layers& whole) {
+/// The mission's layers handed out by window (GDAL window reads of the unread layers).
+RiskMapLayerSource window_source(const LayerWindowReader& reader) {
   RiskMapLayerSource source;
-  source.geometry = whole.geometry();
-  source.read = [&whole](const MapWindow& w) {
-    const auto part = [&w](const Grid<double>& g) {
-      GridGeometry geo = g.geometry();
-      geo.north_m -= static_cast<double>(w.row) * geo.cell_m;
-      geo.west_m += static_cast<double>(w.col) * geo.cell_m;
-      geo.rows = w.rows;
-      geo.cols = w.cols;
-      Grid<double> out(geo, 0.0);
-      for (std::size_t r = 0; r < w.rows; ++r) {
-        const double* row = &g.values()[(w.row + r) * g.cols() + w.col];
-        std::copy(row, row + w.cols, &out.values()[r * w.cols]);
-      }
-      return out;
-    };
-    Layers l;
-    l.population_ppm2 = part(whole.population_ppm2);
-    for (auto [from, to] : {std::pair{&whole.sheltering, &l.sheltering},
-                            std::pair{&whole.obstacle_height_m, &l.obstacle_height_m},
-                            std::pair{&whole.terrain_height_m, &l.terrain_height_m},
-                            std::pair{&whole.no_fly, &l.no_fly}}) {
-      if (*from)
-        *to = part(**from);
-    }
-    return l;
+  source.geometry = reader.geometry();
+  source.read = [&reader](const MapWindow& w) {
+    return reader.read({w.row, w.col, w.rows, w.cols});
   };
   return source;
 }
@@ -246,7 +226,7 @@ RiskMapLayerSource window_source(const Layers& whole) {
 bool use_tiles(const MapArgs& args, const Mission& m, const RiskMapOptions& o) {
   if (args.tile_cells || mpi::size() > 1)
     return true;
-  const GridGeometry& g = m.layers.geometry();
+  const GridGeometry& g = m.map_geometry();
   const bool same_cell = o.cell_m <= 0.0 || std::abs(o.cell_m - g.cell_m) <= 1e-9 * g.cell_m;
   return same_cell && risk_map_bytes(g, o.cell_m, 4) > static_cast<double>(o.memory.bytes);
 }
@@ -260,10 +240,11 @@ int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& o
   const auto filter = [rank, ranks](std::size_t t) {
     return static_cast<int>(t % static_cast<std::size_t>(ranks)) == rank;
   };
-  const GridGeometry& g = m.layers.geometry();
+  const GridGeometry& g = m.map_geometry();
+  const LayerWindowReader reader(m, options.memory);
   if (rank != 0) {
     compute_risk_map_tiled(
-        window_source(m.layers), m.vehicle, m.wind, m.failure_rates, options,
+        window_source(reader), m.vehicle, m.wind, m.failure_rates, options,
         args.tile_cells.value_or(0), [](const RiskMapTile& t) { mpi::send_tile(t, 0); },
         "--tile-cells", {}, filter);
     return kOk;
@@ -305,7 +286,7 @@ int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& o
   };
   std::size_t own = 0;
   const TiledRiskMap tiled = compute_risk_map_tiled(
-      window_source(m.layers), m.vehicle, m.wind, m.failure_rates, options,
+      window_source(reader), m.vehicle, m.wind, m.failure_rates, options,
       args.tile_cells.value_or(0),
       [&](const RiskMapTile& t) {
         // Rank 0's k-th tile is tile k * ranks.
@@ -350,7 +331,10 @@ int run_tiled_map(const MapArgs& args, const Mission& m, const RiskMapOptions& o
 
 int run_map(const MapArgs& args) {
   args.common.stage("loading the mission");
-  const Mission m = load_mission(args.mission_file);
+  // GeoTIFF and vector layers stay on disk until the map reads them, tile by tile or whole.
+  MissionLoadOptions load;
+  load.layers = LayerLoading::by_window;
+  const Mission m = load_mission(args.mission_file, load);
   for (const std::string& w : m.warnings)
     std::cerr << "warning: " << w << "\n";
   const RiskMapOptions options = risk_map_options(m, args.common, args.cell_m);
@@ -366,7 +350,11 @@ int run_map(const MapArgs& args) {
   {
     args.common.stage("computing the risk map");
     Progress bar("risk map", kMapEvents.size(), args.common);
-    map = compute_risk_map(m.layers, m.vehicle, m.wind, m.failure_rates, options,
+    const GridGeometry& g = m.map_geometry();
+    const Layers layers = m.has_unread_layers()
+                              ? LayerWindowReader(m, options.memory).read({0, 0, g.rows, g.cols})
+                              : m.layers;
+    map = compute_risk_map(layers, m.vehicle, m.wind, m.failure_rates, options,
                            [&bar](std::size_t, std::size_t) { bar.advance(); });
   }
   require_finite_json(summary_json(map, m, {}), "the risk map summary");

@@ -11,6 +11,7 @@
 #include "cli_test_support.hpp"
 #include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/raster_io.hpp"
+#include "riskplan_test/geotiff_missions.hpp"
 
 namespace riskplan::test {
 namespace {
@@ -18,11 +19,11 @@ namespace {
 const char* const kCity = "missions/examples/city_center.yaml";
 const char* const kEvents[] = {"ballistic", "glide", "parachute", "flyaway"};
 
+nlohmann::json map_json_of(const std::string& mission, const TempDir& out,
+                           const std::string& extra);
+
 nlohmann::json map_json(const TempDir& out, const std::string& extra) {
-  const auto r = run_planner(std::string("map ") + kCity + " --out " +
-                             shell_quote(out.path().string()) + " --json " + extra);
-  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
-  return nlohmann::json::parse(r.stdout_text);  // stdout holds only the JSON
+  return map_json_of(kCity, out, extra);
 }
 
 TEST(MapCommand, JsonHasTheIssueKeysAndTheMapsAreWritten) {
@@ -124,6 +125,43 @@ TEST(MapCommand, BadInputExitsWithTwoAndSaysWhy) {
   EXPECT_NE(r.stderr_text.find("no_such_city.yaml"), std::string::npos) << r.stderr_text;
 }
 
+nlohmann::json map_json_of(const std::string& mission, const TempDir& out,
+                           const std::string& extra) {
+  const auto r = run_planner("map " + shell_quote(mission) + " --out " +
+                             shell_quote(out.path().string()) + " --json " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+  return nlohmann::json::parse(r.stdout_text);  // stdout holds only the JSON
+}
+
+// Checks that the five GeoTIFFs in `a` and `b` hold the same values to `relative` and returns
+// how many cells differ at all.
+std::size_t expect_same_maps(const TempDir& a, const TempDir& b, double relative) {
+  RasterReadOptions keep_nodata;
+  keep_nodata.nodata_fill = -1.0;
+  std::size_t differ = 0;
+  for (const char* name : {"ballistic", "glide", "parachute", "flyaway", "final"}) {
+    const Grid<double> x = read_raster(a / (std::string(name) + ".tif"), keep_nodata);
+    const Grid<double> y = read_raster(b / (std::string(name) + ".tif"), keep_nodata);
+    EXPECT_EQ(x.geometry(), y.geometry()) << name;
+    if (x.geometry() != y.geometry())
+      return x.size();
+    std::size_t differ_here = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      EXPECT_NEAR(y.values()[i], x.values()[i], relative * std::abs(x.values()[i]))
+          << name << " cell " << i;
+      differ_here += x.values()[i] != y.values()[i] ? 1 : 0;
+    }
+    // Tiles' round-off rarely moves a Float32 value at all.
+    EXPECT_LT(differ_here, x.size() / 100) << name;
+    differ += differ_here;
+  }
+  return differ;
+}
+
+// Float32 files: the tiles' FFT round-off (~1e-15 of the largest value) can move a value by at
+// most one float step (6e-8 relative), and rarely does.
+constexpr double kFloatStep = 6e-8;
+
 TEST(MapCommand, TiledMapWritesTheSameGeoTiffValuesAsTheWholeMap) {
   TempDir whole, tiled;
   const auto a = map_json(whole, "--no-png");
@@ -135,24 +173,25 @@ TEST(MapCommand, TiledMapWritesTheSameGeoTiffValuesAsTheWholeMap) {
   // Summary means summed in another order: rounding only.
   const double ma = a.at("final").at("mean").get<double>();
   EXPECT_NEAR(b.at("final").at("mean").get<double>(), ma, 1e-12 * ma);
-  RasterReadOptions keep_nodata;
-  keep_nodata.nodata_fill = -1.0;
-  for (const char* name : {"ballistic", "glide", "parachute", "flyaway", "final"}) {
-    const Grid<double> x = read_raster(whole / (std::string(name) + ".tif"), keep_nodata);
-    const Grid<double> y = read_raster(tiled / (std::string(name) + ".tif"), keep_nodata);
-    ASSERT_EQ(x.geometry(), y.geometry()) << name;
-    std::size_t differ = 0;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      // Float32 files: the tiles' FFT round-off (~1e-15 of the largest value) can move a value
-      // by at most one float step (6e-8 relative), and rarely does.
-      const double tol = 6e-8 * std::abs(x.values()[i]);
-      ASSERT_NEAR(y.values()[i], x.values()[i], tol) << name << " cell " << i;
-      differ += x.values()[i] != y.values()[i] ? 1 : 0;
-    }
-    EXPECT_LT(differ, x.size() / 100) << name;
-    // No PNG in tiled mode (it would need the whole map).
+  expect_same_maps(whole, tiled, kFloatStep);
+  // No PNG in tiled mode (it would need the whole map).
+  for (const char* name : {"ballistic", "glide", "parachute", "flyaway", "final"})
     EXPECT_FALSE(std::filesystem::exists(tiled / (std::string(name) + ".png"))) << name;
-  }
+}
+
+TEST(MapCommand, GeoTiffLayersReadByWindowGiveTheMapOfTheSameCellsReadWhole) {
+  // The city with its four layers as GeoTIFFs, which `map` reads by window (the ASCII
+  // original's layers are read whole by the loader).
+  TempDir data, ascii, whole, tiled;
+  const auto tif_mission = write_geotiff_example("city_center.yaml", data.path()).string();
+  const auto a = map_json(ascii, "--no-png");
+  const auto b = map_json_of(tif_mission, whole, "--no-png");
+  EXPECT_EQ(b.at("final"), a.at("final"));  // min, max, mean: the same cells, the same sums
+  EXPECT_EQ(expect_same_maps(ascii, whole, 0.0), 0u);
+  const auto c = map_json_of(tif_mission, tiled, "--tile-cells 150");
+  EXPECT_EQ(c.at("tiles").get<std::size_t>(), 9u);
+  EXPECT_EQ(c.at("flyable_cells"), a.at("flyable_cells"));
+  expect_same_maps(ascii, tiled, kFloatStep);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/grid.hpp"
+#include "riskplan/core/raster_io.hpp"
 
 namespace riskplan {
 
@@ -66,5 +67,17 @@ Grid<double> rasterize_mask(const std::vector<LocalPolygon>& polygons,
 /// Same touching rule and errors as rasterize_mask.
 Grid<double> rasterize_max_value(const std::vector<LocalPolygon>& polygons,
                                  const GridGeometry& geometry);
+
+/// The cells of `window` of rasterize_mask(polygons, geometry), on the window's geometry, without
+/// rasterising the rest of the map: every cell is decided on the whole map's lattice, so the
+/// values equal the same cells of the whole rasterisation exactly (tiled risk maps rely on it).
+/// Throws InputError for an empty window or one reaching outside the grid, and as rasterize_mask.
+Grid<double> rasterize_mask(const std::vector<LocalPolygon>& polygons, const GridGeometry& geometry,
+                            const RasterWindow& window);
+
+/// The cells of `window` of rasterize_max_value(polygons, geometry); as the windowed
+/// rasterize_mask.
+Grid<double> rasterize_max_value(const std::vector<LocalPolygon>& polygons,
+                                 const GridGeometry& geometry, const RasterWindow& window);
 
 }  // namespace riskplan

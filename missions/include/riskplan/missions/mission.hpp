@@ -33,6 +33,9 @@ struct LayerSource {
   /// outside the map (source minus the people the map holds).
   std::optional<double> source_people;
   std::optional<double> people_outside_map;
+  /// True when loading left the cells unread (LayerLoading::by_window): LayerWindowReader
+  /// (layer_windows.hpp) reads them window by window.
+  bool by_window = false;
   bool operator==(const LayerSource&) const = default;
 };
 
@@ -116,8 +119,13 @@ struct Mission {
   GeoFrame frame;
   std::string vehicle_source;  ///< catalogue name when taken from the catalogue, else empty
   Vehicle vehicle;
+  /// The layers' cells; with LayerLoading::by_window only those of the layers read whole (see
+  /// LayerLoading), the rest through LayerWindowReader.
   Layers layers;
   std::vector<LayerSource> layer_sources;
+  /// The map grid when loading left the population's cells unread (LayerLoading::by_window);
+  /// unset when `layers.population_ppm2` holds them. map_geometry() gives the grid either way.
+  std::optional<GridGeometry> unread_map_geometry;
   /// `layers.crs: local` was given: rasters without a CRS are metres east/north of the reference.
   bool layers_crs_local = true;
   /// What loading found suspicious but not wrong (e.g. a no-fly polygon covering no cell); the
@@ -136,6 +144,10 @@ struct Mission {
   /// default (MemoryBudget::machine_default). --max-memory-gb overrides it.
   std::optional<double> max_memory_gb;
 
+  /// The map grid, the population layer's (001 section 4), whether its cells were read or not.
+  const GridGeometry& map_geometry() const;
+  /// True when some layer's cells were left unread at load (LayerLoading::by_window).
+  bool has_unread_layers() const;
   /// Trajectory by name; nullptr when absent (non-owning view into this mission).
   const NamedTrajectory* find_trajectory(const std::string& name) const;
   /// Every file loading it read: `file` (when set) and each layer file, with a shapefile's
@@ -144,12 +156,23 @@ struct Mission {
   std::vector<std::filesystem::path> input_files() const;
 };
 
-/// How strict loading is.
+/// How load_mission reads the layers' cells.
+enum class LayerLoading {
+  whole,  ///< every layer into Mission::layers
+  /// GeoTIFF layers in the mission frame and vector layers are checked (header, grid,
+  /// features) but their cells are left for LayerWindowReader, so a region's map never holds
+  /// a whole layer; other layers (ASCII grids, CSV, rasters reprojected with GDAL) are read whole
+  /// as with `whole`. Their cells' ranges are then checked window by window as they are read.
+  by_window,
+};
+
+/// How strict loading is, and how it reads the layers.
 struct MissionLoadOptions {
   /// Also refuse, as bad input, trajectories that the vehicle cannot fly or that leave the
   /// altitude limits. Off by default: `check_mission` (mission_check.hpp) reports those as a
   /// verdict, which is what `mission-planner check` prints and turns into exit code 1.
   bool require_feasible = false;
+  LayerLoading layers = LayerLoading::whole;
 };
 
 /// The largest mission file load_mission reads [bytes]: far above any real mission (the examples
