@@ -49,7 +49,8 @@ double segment_distance(const Road& r, double n, double e) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
+  // An option such as --help is not a file name (it would get a 0.5 GB GeoTIFF of that name).
+  if (argc < 2 || argv[1][0] == '-') {
     std::fprintf(stderr, "usage: make_region_population OUT.tif [side_km] [cell_m] [seed]\n");
     return 2;
   }
