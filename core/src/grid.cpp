@@ -60,14 +60,14 @@ std::vector<std::vector<Overlap>> axis_overlaps(std::size_t source_count, double
 
 }  // namespace
 
-GridGeometry window_geometry(const GridGeometry& grid, const GridWindow& window) {
+GridGeometry window_geometry(const GridGeometry& grid, const GridWindow& window,
+                             const std::string& grid_name) {
   const GridWindow& w = window;
   if (w.rows == 0 || w.cols == 0 || w.row >= grid.rows || w.col >= grid.cols ||
       w.rows > grid.rows - w.row || w.cols > grid.cols - w.col) {
     throw InputError("window of " + std::to_string(w.rows) + " x " + std::to_string(w.cols) +
                      " cells at row " + std::to_string(w.row) + ", col " + std::to_string(w.col) +
-                     " is empty or outside its grid of " + std::to_string(grid.rows) + " x " +
-                     std::to_string(grid.cols) + " cells");
+                     " is empty or reaches outside " + grid_name + " (" + grid.describe() + ")");
   }
   GridGeometry out = grid;
   out.north_m = grid.north_m - static_cast<double>(w.row) * grid.cell_m;

@@ -85,7 +85,8 @@ bool Layers::is_no_fly(const Vec2& point_ne) const {
 
 Layers slice(const Layers& layers, const GridWindow& window) {
   Layers out;
-  out.population_ppm2 = slice(layers.population_ppm2, window);
+  if (!layers.population_ppm2.empty())
+    out.population_ppm2 = slice(layers.population_ppm2, window);
   for (auto [from, to] : {std::pair{&layers.sheltering, &out.sheltering},
                           std::pair{&layers.obstacle_height_m, &out.obstacle_height_m},
                           std::pair{&layers.terrain_height_m, &out.terrain_height_m},

@@ -1253,7 +1253,7 @@ Grid<double> read_raster_window(const std::filesystem::path& path, const RasterW
   const OpenGeoTiff tiff = open_geotiff(path);
   GridGeometry geometry;
   try {
-    geometry = window_geometry(tiff.geometry, window);
+    geometry = window_geometry(tiff.geometry, window, "the raster");
   } catch (const InputError& e) {
     fail(path, e.what());
   }

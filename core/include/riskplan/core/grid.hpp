@@ -115,8 +115,10 @@ struct GridWindow {
 /// The geometry of a window's cells on the lattice of `grid`: the corner moved `row` cells south
 /// and `col` cells east (north_m - row * cell_m, west_m + col * cell_m: the same arithmetic
 /// everywhere, so windows of one grid agree bit for bit), `rows` x `cols` cells. Throws
-/// InputError when the window is empty or reaches outside the grid (naming both).
-GridGeometry window_geometry(const GridGeometry& grid, const GridWindow& window);
+/// InputError when the window is empty or reaches outside the grid, naming the window, the grid
+/// as `grid_name` (e.g. "the map") and its geometry.
+GridGeometry window_geometry(const GridGeometry& grid, const GridWindow& window,
+                             const std::string& grid_name = "the grid");
 
 /// The cells of `window` of a grid, on window_geometry. Throws as window_geometry.
 template <typename T>

@@ -28,7 +28,8 @@ struct Layers {
   bool is_no_fly(const Vec2& point_ne) const;
 };
 
-/// The layers on a window of their grid: every present layer sliced (grid.hpp's slice). Throws
+/// The layers on a window of their grid: every present layer sliced (grid.hpp's slice); an empty
+/// population layer (not read yet, as in a mission loaded by window) stays empty. Throws
 /// InputError as window_geometry.
 Layers slice(const Layers& layers, const GridWindow& window);
 

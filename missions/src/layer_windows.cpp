@@ -1,0 +1,69 @@
+#include "riskplan/missions/layer_windows.hpp"
+
+#include <algorithm>
+#include <optional>
+#include <utility>
+
+#include "layer_cells.hpp"
+#include "mission_format.hpp"
+#include "riskplan/core/error.hpp"
+
+namespace riskplan {
+namespace {
+
+// The layer of `layers` a layer key names.
+std::optional<Grid<double>>& slot(Layers& layers, const std::string& name) {
+  if (name == "sheltering")
+    return layers.sheltering;
+  if (name == "obstacles")
+    return layers.obstacle_height_m;
+  if (name == "terrain")
+    return layers.terrain_height_m;
+  return layers.no_fly;
+}
+
+}  // namespace
+
+LayerWindowReader::LayerWindowReader(const Mission& mission, const MemoryBudget& budget)
+    : mission_(mission), budget_(budget) {
+  for (const LayerSource& s : mission.layer_sources) {
+    if (!s.by_window || !missions_detail::is_vector_file(s.file))
+      continue;
+    try {
+      vectors_.push_back(
+          {s.layer, read_polygons(s.file, mission.frame, s.value_field, mission.map_geometry())});
+    } catch (const Error& e) {
+      throw FileError("cannot read layer file " + s.file.string() + " (layers." + s.layer +
+                      "): " + e.what());
+    }
+  }
+}
+
+Grid<double> LayerWindowReader::layer_window(const LayerSource& source,
+                                             const RasterWindow& window) const {
+  if (!missions_detail::is_vector_file(source.file))
+    return missions_detail::read_layer_window(source, window, budget_);
+  const auto it = std::find_if(vectors_.begin(), vectors_.end(),
+                               [&](const UnreadVector& v) { return v.layer == source.layer; });
+  return source.layer == "obstacles" ? rasterize_max_value(it->polygons, geometry(), window)
+                                     : rasterize_mask(it->polygons, geometry(), window);
+}
+
+Layers LayerWindowReader::read(const RasterWindow& window) const {
+  window_geometry(geometry(), window, "the map");  // refuses a window outside the map
+  // The held (read whole) layers on the window's cells, then the unread ones read.
+  Layers layers = slice(mission_.layers, window);
+  for (const LayerSource& source : mission_.layer_sources) {
+    if (!source.by_window)
+      continue;
+    Grid<double> grid = layer_window(source, window);
+    if (source.layer == "population")
+      layers.population_ppm2 = std::move(grid);
+    else
+      slot(layers, source.layer) = std::move(grid);
+  }
+  layers.validate();
+  return layers;
+}
+
+}  // namespace riskplan
