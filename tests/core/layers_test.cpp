@@ -134,6 +134,13 @@ TEST(Layers, SliceCutsEveryPresentLayerToTheWindow) {
   const Layers alone_part = slice(alone, w);
   EXPECT_FALSE(alone_part.sheltering || alone_part.obstacle_height_m ||
                alone_part.terrain_height_m || alone_part.no_fly);
+  // A population not read yet (a mission loaded by window) stays empty; the others are cut.
+  Layers unread = full_layers();
+  unread.population_ppm2 = Grid<double>();
+  const Layers unread_part = slice(unread, w);
+  EXPECT_TRUE(unread_part.population_ppm2.empty());
+  ASSERT_TRUE(unread_part.sheltering);
+  EXPECT_EQ(unread_part.sheltering->geometry(), window_geometry(kGeometry, w));
   EXPECT_THROW(slice(layers, {3, 0, 3, 6}), InputError);
 }
 
