@@ -16,9 +16,9 @@
 
 #include "riskplan/core/grid.hpp"
 #include "riskplan/missions/mission.hpp"
-#include "riskplan/risk/evaluator.hpp"
-#include "riskplan/risk/risk_map.hpp"
-#include "riskplan/risk/sif_corridor.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
+#include "riskplan/risk/evaluators/sif_corridor.hpp"
 
 namespace riskplan::python {
 

@@ -1,5 +1,5 @@
-// ballistic_descent(...): the batched ballistic model of risk/ballistic_batch.hpp over numpy
-// arrays that broadcast like numpy's; inputs are read in place (strided views), not copied.
+// ballistic_descent(...): the batched ballistic model of risk/descent/ballistic_batch.hpp over
+// numpy arrays that broadcast like numpy's; inputs are read in place (strided views), not copied.
 
 #include <pybind11/stl.h>
 
@@ -7,7 +7,7 @@
 
 #include "bindings.hpp"
 #include "riskplan/core/error.hpp"
-#include "riskplan/risk/ballistic_batch.hpp"
+#include "riskplan/risk/descent/ballistic_batch.hpp"
 
 namespace riskplan::python {
 namespace {

@@ -10,7 +10,7 @@
 #include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
-#include "riskplan/risk/path_pof.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
 
 namespace riskplan::python {
 namespace {

@@ -9,11 +9,11 @@
 #include "riskplan/api/api.hpp"
 #include "riskplan/api/evaluator_settings.hpp"
 #include "riskplan/core/error.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
-#include "riskplan/risk/map_evaluator.hpp"
-#include "riskplan/risk/path_pof.hpp"
-#include "riskplan/risk/risk_map.hpp"
-#include "riskplan/risk/sif_table.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/map_evaluator.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
+#include "riskplan/risk/evaluators/sif_table.hpp"
 
 namespace riskplan::python {
 

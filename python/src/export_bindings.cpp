@@ -10,8 +10,8 @@
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/exchange/export.hpp"
 #include "riskplan/exchange/route_geometry.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
-#include "riskplan/risk/sif_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/sif_corridor.hpp"
 
 namespace riskplan::python {
 namespace {

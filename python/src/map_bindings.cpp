@@ -6,7 +6,7 @@
 #include "bindings.hpp"
 #include "interruptible.hpp"
 #include "riskplan/core/format.hpp"
-#include "riskplan/risk/impact_kernel.hpp"
+#include "riskplan/risk/harm/impact_kernel.hpp"
 
 namespace riskplan::python {
 namespace {

@@ -12,9 +12,9 @@
 
 #include "lattice_test_support.hpp"
 #include "riskplan/core/error.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
-#include "riskplan/risk/path_pof.hpp"
-#include "riskplan/risk/sif_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
+#include "riskplan/risk/evaluators/sif_corridor.hpp"
 
 namespace riskplan {
 namespace {

@@ -12,7 +12,7 @@
 #include "riskplan/optimizer/flight_margins.hpp"
 #include "riskplan/optimizer/lattice_planner.hpp"
 #include "riskplan/primitives/feasibility.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
 #include "riskplan_test/flyability.hpp"
 
 namespace riskplan {

@@ -14,7 +14,7 @@
 #include "lattice_test_support.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/optimizer/lattice_planner.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
 
 namespace riskplan {
 namespace {

@@ -14,7 +14,7 @@
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/types.hpp"
 #include "riskplan/primitives/feasibility.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
 
 namespace riskplan {
 namespace {

@@ -11,7 +11,7 @@
 #include "riskplan/optimizer/edge_cost.hpp"
 #include "riskplan/optimizer/lattice.hpp"
 #include "riskplan/optimizer/primitive_library.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 #include "riskplan_test/support.hpp"
 #include "riskplan_test/vehicles.hpp"
 

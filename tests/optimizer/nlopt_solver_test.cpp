@@ -4,7 +4,7 @@
 
 #include "nlp_test_scene.hpp"
 #include "riskplan/primitives/feasibility.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
 
 namespace riskplan {
 namespace {

@@ -10,8 +10,8 @@
 #include "riskplan/optimizer/risk_field.hpp"
 #include "riskplan/optimizer/trajectory_problem.hpp"
 #include "riskplan/primitives/trajectory.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 #include "riskplan_test/support.hpp"
 #include "riskplan_test/vehicles.hpp"
 

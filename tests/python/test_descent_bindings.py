@@ -1,4 +1,4 @@
-"""riskplan.ballistic_descent (python/src/descent_bindings.cpp over risk/ballistic_batch.hpp):
+"""riskplan.ballistic_descent (python/src/descent_bindings.cpp over risk/descent/ballistic_batch.hpp):
 broadcasting, agreement with the scalar model (the CLI's descent ballistic) and refusals."""
 
 import numpy as np

@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "riskplan/core/random.hpp"
-#include "riskplan/risk/ballistic_batch.hpp"
+#include "riskplan/risk/descent/ballistic_batch.hpp"
 
 namespace {
 

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "riskplan/core/random.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
-#include "riskplan/risk/sif_corridor.hpp"
-#include "riskplan/risk/sif_table.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/sif_corridor.hpp"
+#include "riskplan/risk/evaluators/sif_table.hpp"
 
 namespace {
 

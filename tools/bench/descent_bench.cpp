@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "riskplan/core/random.hpp"
-#include "riskplan/risk/ballistic.hpp"
+#include "riskplan/risk/descent/ballistic.hpp"
 
 namespace {
 

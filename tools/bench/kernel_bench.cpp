@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "riskplan/core/wind.hpp"
-#include "riskplan/risk/ballistic.hpp"
-#include "riskplan/risk/impact_kernel.hpp"
+#include "riskplan/risk/descent/ballistic.hpp"
+#include "riskplan/risk/harm/impact_kernel.hpp"
 
 namespace {
 

@@ -28,7 +28,7 @@
 #include "riskplan/optimizer/lattice.hpp"
 #include "riskplan/optimizer/lattice_planner.hpp"
 #include "riskplan/optimizer/primitive_library.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
 
 namespace {
 

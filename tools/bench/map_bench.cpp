@@ -27,7 +27,7 @@
 
 #include "riskplan/core/raster_io.hpp"
 #include "riskplan/missions/mission.hpp"
-#include "riskplan/risk/risk_map.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
 
 namespace {
 

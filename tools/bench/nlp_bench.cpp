@@ -20,7 +20,7 @@
 #include "riskplan/optimizer/nlp_solver.hpp"
 #include "riskplan/optimizer/risk_field.hpp"
 #include "riskplan/optimizer/trajectory_problem.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
 
 namespace {
 

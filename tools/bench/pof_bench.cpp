@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "riskplan/missions/mission.hpp"
-#include "riskplan/risk/path_pof.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
 
 namespace {
 

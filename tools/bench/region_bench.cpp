@@ -22,7 +22,7 @@
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/core/raster_io.hpp"
 #include "riskplan/missions/mission.hpp"
-#include "riskplan/risk/risk_map.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // `mission-planner descent MODEL`: one descent at the mean inputs, or a seeded Monte Carlo
-// summary with --samples. The models and their numbers live in risk/descent_api.hpp; this file
-// only maps options to a DescentRequest and prints.
+// summary with --samples. The models and their numbers live in risk/descent/descent_api.hpp; this
+// file only maps options to a DescentRequest and prints.
 
 #include <cmath>
 #include <cstdlib>
@@ -12,7 +12,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "riskplan/missions/vehicle_catalogue.hpp"
-#include "riskplan/risk/descent_api.hpp"
+#include "riskplan/risk/descent/descent_api.hpp"
 
 namespace riskplan::cli {
 namespace {

@@ -23,9 +23,9 @@
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/plot/figure.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
-#include "riskplan/risk/path_pof.hpp"
-#include "riskplan/risk/sif_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
+#include "riskplan/risk/evaluators/sif_corridor.hpp"
 #include "sora_section.hpp"
 
 namespace riskplan::cli {

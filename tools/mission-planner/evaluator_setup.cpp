@@ -14,10 +14,10 @@
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/core/format.hpp"
-#include "riskplan/risk/map_evaluator.hpp"
-#include "riskplan/risk/path_pof.hpp"
-#include "riskplan/risk/risk_map.hpp"
-#include "riskplan/risk/sif_table.hpp"
+#include "riskplan/risk/evaluators/map_evaluator.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
+#include "riskplan/risk/evaluators/sif_table.hpp"
 
 namespace riskplan::cli {
 namespace {

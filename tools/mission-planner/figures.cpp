@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "riskplan/core/error.hpp"
-#include "riskplan/risk/impact_kernel.hpp"
+#include "riskplan/risk/harm/impact_kernel.hpp"
 
 namespace riskplan::cli {
 

@@ -12,8 +12,8 @@
 
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/plot/figure.hpp"
-#include "riskplan/risk/evaluator.hpp"
-#include "riskplan/risk/path_pof.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
 
 namespace riskplan::cli {
 

@@ -35,7 +35,7 @@
 #include "riskplan/missions/layer_windows.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/plot/figure.hpp"
-#include "riskplan/risk/risk_map.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
 
 namespace riskplan::cli {
 namespace {

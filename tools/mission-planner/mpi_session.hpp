@@ -10,7 +10,7 @@
 
 #include "riskplan/api/study.hpp"
 #include "riskplan/core/grid.hpp"
-#include "riskplan/risk/risk_map.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
 
 namespace riskplan::cli::mpi {
 

@@ -13,7 +13,7 @@
 
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/missions/route_check.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 
 namespace riskplan::cli {
 

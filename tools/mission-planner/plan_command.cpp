@@ -31,7 +31,7 @@
 #include "riskplan/optimizer/plan_pipeline.hpp"
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/plot/png_writer.hpp"
-#include "riskplan/risk/map_evaluator.hpp"
+#include "riskplan/risk/evaluators/map_evaluator.hpp"
 
 namespace riskplan::cli {
 namespace {

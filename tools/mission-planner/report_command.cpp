@@ -27,8 +27,8 @@
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/primitives/feasibility.hpp"
-#include "riskplan/risk/path_pof.hpp"
-#include "riskplan/risk/risk_map.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
 #include "sora_section.hpp"
 
 #ifndef RISKPLAN_LEAFLET_DIR

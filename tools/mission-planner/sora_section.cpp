@@ -7,7 +7,7 @@
 #include "cli_common.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/optimizer/primitive_library.hpp"
-#include "riskplan/risk/lethal_area.hpp"
+#include "riskplan/risk/harm/lethal_area.hpp"
 
 namespace riskplan::cli {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "riskplan/missions/mission.hpp"
-#include "riskplan/risk/sora.hpp"
+#include "riskplan/risk/evaluators/sora.hpp"
 
 namespace riskplan::cli {
 

@@ -24,8 +24,8 @@
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/plot/figure.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
-#include "riskplan/risk/sif_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/sif_corridor.hpp"
 
 namespace {
 

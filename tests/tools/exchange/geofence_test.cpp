@@ -4,7 +4,7 @@
 
 #include "exchange_fixture.hpp"
 #include "riskplan/core/random.hpp"
-#include "riskplan/risk/corridor_geometry.hpp"
+#include "riskplan/risk/evaluators/corridor_geometry.hpp"
 
 namespace riskplan::test {
 namespace {

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "cli_test_support.hpp"
-#include "riskplan/risk/sora.hpp"
+#include "riskplan/risk/evaluators/sora.hpp"
 
 namespace riskplan::test {
 namespace {

@@ -28,13 +28,13 @@
 #include "riskplan/core/wind.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/primitives/trajectory.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
-#include "riskplan/risk/evaluator.hpp"
-#include "riskplan/risk/map_evaluator.hpp"
-#include "riskplan/risk/path_pof.hpp"
-#include "riskplan/risk/risk_map.hpp"
-#include "riskplan/risk/sif_corridor.hpp"
-#include "riskplan/risk/sif_table.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
+#include "riskplan/risk/evaluators/map_evaluator.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
+#include "riskplan/risk/evaluators/sif_corridor.hpp"
+#include "riskplan/risk/evaluators/sif_table.hpp"
 
 namespace riskplan::api {
 

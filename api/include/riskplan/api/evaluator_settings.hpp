@@ -9,10 +9,10 @@
 
 #include "riskplan/core/memory_budget.hpp"
 #include "riskplan/missions/mission.hpp"
-#include "riskplan/risk/dla_corridor.hpp"
-#include "riskplan/risk/path_pof.hpp"
-#include "riskplan/risk/risk_map.hpp"
-#include "riskplan/risk/sif_corridor.hpp"
+#include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan/risk/evaluators/path_pof.hpp"
+#include "riskplan/risk/evaluators/risk_map.hpp"
+#include "riskplan/risk/evaluators/sif_corridor.hpp"
 
 namespace riskplan::api {
 

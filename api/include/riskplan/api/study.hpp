@@ -25,7 +25,7 @@
 
 #include "riskplan/api/progress.hpp"
 #include "riskplan/missions/mission.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 
 namespace riskplan::api {
 

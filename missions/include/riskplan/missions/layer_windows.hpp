@@ -1,6 +1,7 @@
 #pragma once
 // A mission's layers one window at a time, so that the risk map of a region (001 section 4,
-// computed in tiles: risk/risk_map.hpp compute_risk_map_tiled) never holds a whole layer.
+// computed in tiles: risk/evaluators/risk_map.hpp compute_risk_map_tiled) never holds a whole
+// layer.
 
 #include <string>
 #include <vector>

@@ -38,8 +38,8 @@
 #include "riskplan/core/grid.hpp"
 #include "riskplan/core/layers.hpp"
 #include "riskplan/optimizer/lattice.hpp"
-#include "riskplan/risk/corridor_geometry.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/corridor_geometry.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 
 namespace riskplan {
 

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "riskplan/optimizer/trajectory_problem.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 
 namespace riskplan {
 

@@ -21,7 +21,7 @@
 #include "riskplan/optimizer/risk_field.hpp"
 #include "riskplan/optimizer/trajectory_problem.hpp"
 #include "riskplan/primitives/feasibility.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 
 namespace riskplan {
 

@@ -10,8 +10,8 @@
 #include <optional>
 
 #include "riskplan/core/grid.hpp"
-#include "riskplan/risk/corridor_geometry.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/corridor_geometry.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 
 namespace riskplan {
 
@@ -74,12 +74,13 @@ class RiskField {
   /// and at 1.5 x the altitude, to get c = risk rate per unit density [fatalities per flight
   /// hour per person/m^2] (000: p_F A_l for the DLA) and its power-law dependence on speed and
   /// altitude (scaling()); the field is c x the effective density rho (1 - p_S) of the
-  /// evaluator's sheltering_model() (fatality_001 is refused), smoothed with the footprint's cross-track spread (at least one cell); the
-  /// footprint's centre offset ahead of the vehicle and its reach come from the per-cell
-  /// contributions of the first flight. The exact evaluator still scores every result (and the
-  /// NLP corrects this surrogate with it, see TrajectoryProblemOptions::risk_correction).
-  /// Blocked cells: the scene's no-fly layer. Throws InputError when the map is too small for the
-  /// calibration flight (the message says so), for an invalid scene, flight or options.
+  /// evaluator's sheltering_model() (fatality_001 is refused), smoothed with the footprint's
+  /// cross-track spread (at least one cell); the footprint's centre offset ahead of the vehicle and
+  /// its reach come from the per-cell contributions of the first flight. The exact evaluator still
+  /// scores every result (and the NLP corrects this surrogate with it, see
+  /// TrajectoryProblemOptions::risk_correction). Blocked cells: the scene's no-fly layer. Throws
+  /// InputError when the map is too small for the calibration flight (the message says so), for an
+  /// invalid scene, flight or options.
   static RiskField for_linear_evaluator(const RiskEvaluator& evaluator, const RiskScene& scene,
                                         const CalibrationFlight& flight,
                                         const RiskFieldOptions& options = {});

@@ -42,7 +42,7 @@
 #include "riskplan/optimizer/risk_field.hpp"
 #include "riskplan/primitives/feasibility.hpp"
 #include "riskplan/primitives/trajectory.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 
 namespace riskplan {
 

@@ -35,8 +35,8 @@
 #include "riskplan/exchange/route_geometry.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/primitives/trajectory.hpp"
-#include "riskplan/risk/corridor_geometry.hpp"
-#include "riskplan/risk/evaluator.hpp"
+#include "riskplan/risk/evaluators/corridor_geometry.hpp"
+#include "riskplan/risk/evaluators/evaluator.hpp"
 
 namespace riskplan::exchange {
 
