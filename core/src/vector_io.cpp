@@ -505,8 +505,8 @@ void for_each_touched_cell(const LocalPolygon& polygon, const GridGeometry& g,
     scanner.scan(row, fn);
 }
 
-CellRange all_cells(const GridGeometry& g) {
-  return {0, g.rows - 1, 0, g.cols - 1};
+RasterWindow whole_window(const GridGeometry& g) {
+  return {0, 0, g.rows, g.cols};
 }
 
 // The window as a cell range (of a grid window_geometry has checked it lies inside).
@@ -516,11 +516,11 @@ CellRange window_cells(const RasterWindow& w) {
 
 // rasterize_mask over the cells of `w` of the grid `g`, on the window's grid.
 Grid<double> mask_over(const std::vector<LocalPolygon>& polygons, const GridGeometry& g,
-                       const RasterWindow& w, const CellRange& cells, const GridGeometry& out_g) {
+                       const RasterWindow& w, const GridGeometry& out_g) {
   Grid<double> mask(out_g, 0.0);
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     validate_polygon(polygons[i], i);
-    for_each_touched_cell(polygons[i], g, cells, [&](std::size_t row, std::size_t col) {
+    for_each_touched_cell(polygons[i], g, window_cells(w), [&](std::size_t row, std::size_t col) {
       mask(row - w.row, col - w.col) = 1.0;
     });
   }
@@ -529,13 +529,12 @@ Grid<double> mask_over(const std::vector<LocalPolygon>& polygons, const GridGeom
 
 // rasterize_max_value over the cells of `w` of the grid `g`, on the window's grid.
 Grid<double> max_value_over(const std::vector<LocalPolygon>& polygons, const GridGeometry& g,
-                            const RasterWindow& w, const CellRange& cells,
-                            const GridGeometry& out_g) {
+                            const RasterWindow& w, const GridGeometry& out_g) {
   Grid<double> result(out_g, 0.0);
   Grid<char> touched(out_g, 0);
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     validate_polygon(polygons[i], i);
-    for_each_touched_cell(polygons[i], g, cells, [&](std::size_t row, std::size_t col) {
+    for_each_touched_cell(polygons[i], g, window_cells(w), [&](std::size_t row, std::size_t col) {
       const std::size_t r = row - w.row, c = col - w.col;
       const double value = polygons[i].value;
       result(r, c) = touched(r, c) ? std::max(result(r, c), value) : value;
@@ -592,7 +591,7 @@ std::size_t touched_cell_count(const LocalPolygon& polygon, const GridGeometry& 
   geometry.validate();
   validate_polygon(polygon, 0);
   std::size_t count = 0;
-  for_each_touched_cell(polygon, geometry, all_cells(geometry),
+  for_each_touched_cell(polygon, geometry, window_cells(whole_window(geometry)),
                         [&](std::size_t, std::size_t) { ++count; });
   return count;
 }
@@ -626,26 +625,24 @@ bool polygon_touches_cell(const LocalPolygon& polygon, const GridGeometry& geome
 
 Grid<double> rasterize_mask(const std::vector<LocalPolygon>& polygons,
                             const GridGeometry& geometry) {
-  return mask_over(polygons, geometry, {0, 0, geometry.rows, geometry.cols}, all_cells(geometry),
-                   geometry);
+  return mask_over(polygons, geometry, whole_window(geometry), geometry);
 }
 
 Grid<double> rasterize_max_value(const std::vector<LocalPolygon>& polygons,
                                  const GridGeometry& geometry) {
-  return max_value_over(polygons, geometry, {0, 0, geometry.rows, geometry.cols},
-                        all_cells(geometry), geometry);
+  return max_value_over(polygons, geometry, whole_window(geometry), geometry);
 }
 
 Grid<double> rasterize_mask(const std::vector<LocalPolygon>& polygons, const GridGeometry& geometry,
                             const RasterWindow& window) {
   const GridGeometry out = window_geometry(geometry, window, "the rasterised grid");
-  return mask_over(polygons, geometry, window, window_cells(window), out);
+  return mask_over(polygons, geometry, window, out);
 }
 
 Grid<double> rasterize_max_value(const std::vector<LocalPolygon>& polygons,
                                  const GridGeometry& geometry, const RasterWindow& window) {
   const GridGeometry out = window_geometry(geometry, window, "the rasterised grid");
-  return max_value_over(polygons, geometry, window, window_cells(window), out);
+  return max_value_over(polygons, geometry, window, out);
 }
 
 }  // namespace riskplan

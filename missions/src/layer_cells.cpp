@@ -43,6 +43,16 @@ std::optional<std::string> first_cell_outside_range(const std::string& layer,
          ", outside the accepted range " + range->describe() + " for layers." + layer;
 }
 
+std::optional<Grid<double>>& layer_slot(Layers& layers, const std::string& layer) {
+  if (layer == "sheltering")
+    return layers.sheltering;
+  if (layer == "obstacles")
+    return layers.obstacle_height_m;
+  if (layer == "terrain")
+    return layers.terrain_height_m;
+  return layers.no_fly;
+}
+
 Grid<double> to_density(const Grid<double>& grid, const std::string& units) {
   if (units == "people_per_m2")
     return grid;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "riskplan/core/grid.hpp"
+#include "riskplan/core/layers.hpp"
 #include "riskplan/core/physical_ranges.hpp"
 #include "riskplan/core/raster_io.hpp"
 #include "riskplan/missions/mission.hpp"
@@ -24,6 +25,10 @@ std::optional<PhysicalRange> layer_range(const std::string& layer);
 std::optional<std::string> first_cell_outside_range(const std::string& layer,
                                                     const Grid<double>& grid, std::size_t row0 = 0,
                                                     std::size_t col0 = 0);
+
+/// The optional layer of `layers` a layer key other than "population" names (sheltering,
+/// obstacles, terrain, no_fly).
+std::optional<Grid<double>>& layer_slot(Layers& layers, const std::string& layer);
 
 /// A population raster in people_per_m2 / people_per_hectare / people_per_cell as density
 /// [people/m^2]. Throws InputError naming the cell for a negative or non-finite count.

@@ -9,21 +9,6 @@
 #include "riskplan/core/error.hpp"
 
 namespace riskplan {
-namespace {
-
-// The layer of `layers` a layer key names.
-std::optional<Grid<double>>& slot(Layers& layers, const std::string& name) {
-  if (name == "sheltering")
-    return layers.sheltering;
-  if (name == "obstacles")
-    return layers.obstacle_height_m;
-  if (name == "terrain")
-    return layers.terrain_height_m;
-  return layers.no_fly;
-}
-
-}  // namespace
-
 LayerWindowReader::LayerWindowReader(const Mission& mission, const MemoryBudget& budget)
     : mission_(mission), budget_(budget) {
   for (const LayerSource& s : mission.layer_sources) {
@@ -60,7 +45,7 @@ Layers LayerWindowReader::read(const RasterWindow& window) const {
     if (source.layer == "population")
       layers.population_ppm2 = std::move(grid);
     else
-      slot(layers, source.layer) = std::move(grid);
+      missions_detail::layer_slot(layers, source.layer) = std::move(grid);
   }
   layers.validate();
   return layers;

@@ -397,18 +397,8 @@ void read_layers(const YamlValue& v, const fs::path& base_dir, LayerLoading load
       continue;
     LayerRead layer = read_layer(*entry, std::string(name), ctx);
     check_same_grid(*entry, layer, population);
-    if (layer.source.by_window) {
-      m.layer_sources.push_back(std::move(layer.source));
-      continue;
-    }
-    if (name == "sheltering")
-      m.layers.sheltering = std::move(layer.grid);
-    if (name == "obstacles")
-      m.layers.obstacle_height_m = std::move(layer.grid);
-    if (name == "terrain")
-      m.layers.terrain_height_m = std::move(layer.grid);
-    if (name == "no_fly")
-      m.layers.no_fly = std::move(layer.grid);
+    if (!layer.source.by_window)  // unread layers are read by LayerWindowReader
+      missions_detail::layer_slot(m.layers, layer.source.layer) = std::move(layer.grid);
     m.layer_sources.push_back(std::move(layer.source));
   }
   // Unread layers are validated window by window (LayerWindowReader::read).

@@ -348,10 +348,12 @@ int run_map(const MapArgs& args) {
   {
     args.common.stage("computing the risk map");
     Progress bar("risk map", kMapEvents.size(), args.common);
+    // The mission's layers as loaded, unless some were left on disk: then one window, the map.
     const GridGeometry& g = m.map_geometry();
-    const Layers layers = m.has_unread_layers()
-                              ? LayerWindowReader(m, options.memory).read({0, 0, g.rows, g.cols})
-                              : m.layers;
+    std::optional<Layers> read;
+    if (m.has_unread_layers())
+      read = LayerWindowReader(m, options.memory).read({0, 0, g.rows, g.cols});
+    const Layers& layers = read ? *read : m.layers;
     map = compute_risk_map(layers, m.vehicle, m.wind, m.failure_rates, options,
                            [&bar](std::size_t, std::size_t) { bar.advance(); });
   }
