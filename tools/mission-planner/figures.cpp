@@ -42,12 +42,17 @@ std::vector<std::vector<Vec2>> primitive_tracks(const Trajectory& trajectory, do
 
 void add_mission_context(plot::MapFigure& figure, const Mission& m,
                          std::optional<double> flight_altitude_m) {
+  add_mission_context(figure, m, m.layers, flight_altitude_m);
+}
+
+void add_mission_context(plot::MapFigure& figure, const Mission& m, const Layers& layers,
+                         std::optional<double> flight_altitude_m) {
   figure.set_geo_frame(m.frame);
-  if (m.layers.no_fly)
-    figure.add_mask(*m.layers.no_fly, {20, 60, 200}, "no-fly zone (hatched)", "no-fly");
-  if (m.layers.obstacle_height_m) {
-    Grid<double> tall(m.layers.obstacle_height_m->geometry(), 0.0);
-    const auto& h = m.layers.obstacle_height_m->values();
+  if (layers.no_fly)
+    figure.add_mask(*layers.no_fly, {20, 60, 200}, "no-fly zone (hatched)", "no-fly");
+  if (layers.obstacle_height_m) {
+    Grid<double> tall(layers.obstacle_height_m->geometry(), 0.0);
+    const auto& h = layers.obstacle_height_m->values();
     for (std::size_t i = 0; i < h.size(); ++i)
       tall.values()[i] = h[i] > flight_altitude_m.value_or(0.0) ? 1.0 : 0.0;
     figure.add_mask(tall, {60, 60, 60},

@@ -38,6 +38,10 @@ std::vector<std::vector<Vec2>> primitive_tracks(const Trajectory& trajectory, do
 /// the rasters and tracks, so the markers sit on top.
 void add_mission_context(plot::MapFigure& figure, const Mission& mission,
                          std::optional<double> flight_altitude_m = std::nullopt);
+/// As above with the no-fly and obstacle masks taken from `layers` (on the mission's grid), for a
+/// mission whose layers were left unread at load (LayerLoading::by_window) and read since.
+void add_mission_context(plot::MapFigure& figure, const Mission& mission, const Layers& layers,
+                         std::optional<double> flight_altitude_m = std::nullopt);
 /// Adds every trajectory of `mission` as a risk track coloured by `values[k]` per primitive
 /// (empty values: the track in one colour).
 void add_trajectory(plot::MapFigure& figure, const NamedTrajectory& trajectory,

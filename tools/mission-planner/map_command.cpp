@@ -91,8 +91,9 @@ std::vector<double> layer_along(const Grid<double>& grid,
 /// One figure per event map and the final map, each on its own colour scale (log where the
 /// layer spans decades), the TLS marked on the bar, the mission's trajectories coloured by the
 /// layer's mean along each primitive, no-fly zones and obstacles hatched and named.
-std::vector<fs::path> write_figures(const RiskMap& map, const Mission& m, const fs::path& dir,
-                                    const MapArgs& args, OutputSet& outputs) {
+/// `layers`: the mission's layers as the map read them (its no-fly and obstacle masks are drawn).
+std::vector<fs::path> write_figures(const RiskMap& map, const Mission& m, const Layers& layers,
+                                    const fs::path& dir, const MapArgs& args, OutputSet& outputs) {
   const plot::Format format = figure_format(dir / "final.png", args.format);
   const std::string ext = figure_extension(format);
   std::vector<fs::path> files;
@@ -112,7 +113,7 @@ std::vector<fs::path> write_figures(const RiskMap& map, const Mission& m, const 
       const auto pieces = primitive_tracks(t.trajectory, map.geometry.cell_m);
       add_trajectory(*figure, t, layer_along(grid, pieces), std::nullopt, map.geometry.cell_m);
     }
-    add_mission_context(*figure, m, map.flight_altitude_m);
+    add_mission_context(*figure, m, layers, map.flight_altitude_m);
     files.push_back(dir / (name + ext));
     outputs.stage_with(files.back(),
                        [&fig, format](const fs::path& temp) { fig.save(temp, format); });
@@ -344,16 +345,16 @@ int run_map(const MapArgs& args) {
     throw FileError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
   if (use_tiles(args, m, options))
     return run_tiled_map(args, m, options, dir);
+  // The mission's layers as loaded, unless some were left on disk: then one window, the map.
+  const GridGeometry& g = m.map_geometry();
+  std::optional<Layers> read;
+  if (m.has_unread_layers())
+    read = LayerWindowReader(m, options.memory).read({0, 0, g.rows, g.cols});
+  const Layers& layers = read ? *read : m.layers;
   RiskMap map;
   {
     args.common.stage("computing the risk map");
     Progress bar("risk map", kMapEvents.size(), args.common);
-    // The mission's layers as loaded, unless some were left on disk: then one window, the map.
-    const GridGeometry& g = m.map_geometry();
-    std::optional<Layers> read;
-    if (m.has_unread_layers())
-      read = LayerWindowReader(m, options.memory).read({0, 0, g.rows, g.cols});
-    const Layers& layers = read ? *read : m.layers;
     map = compute_risk_map(layers, m.vehicle, m.wind, m.failure_rates, options,
                            [&bar](std::size_t, std::size_t) { bar.advance(); });
   }
@@ -362,7 +363,7 @@ int run_map(const MapArgs& args) {
   OutputSet outputs(inputs_of(m, args.common));
   std::vector<fs::path> files = write_rasters(map, m, dir, outputs);
   if (!args.no_png) {
-    for (fs::path& f : write_figures(map, m, dir, args, outputs))
+    for (fs::path& f : write_figures(map, m, layers, dir, args, outputs))
       files.push_back(std::move(f));
   }
   outputs.commit();
