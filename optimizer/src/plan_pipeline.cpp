@@ -305,7 +305,12 @@ void correct_field(const std::vector<double>& field_risks, const RiskResult& exa
 // doubled, at most kMaxWidenings times; one that the exact risk finds worse (the surrogate,
 // corrected at the round's start, misled the solver far from it) is retried with the trust
 // region halved, down to kMinTrust. Stops when the corrected surrogate is within 1% of the
-// exact risk at a round's answer, when a round is rejected otherwise, or after max_rounds.
+// exact risk at a round's answer, when a round is rejected otherwise, or after max_rounds; and
+// (issue 14) when an accepted round lowered the exact objective by less than kWorthAnotherRound,
+// or a round is rejected after one was accepted: on the city crossing every round after those
+// was rejected, at the full iteration limit each, through the three trust-region halvings (a
+// budget run at 3e-5 spent 300 of its 677 iterations so, a re-plan 400 of 600). The trust
+// region is halved only to find a first improvement on a route the surrogate misleads.
 RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, TrajectoryProblemOptions po,
                                              const PlanOptions& options,
                                              const std::optional<RiskBudget>& budget,
@@ -313,6 +318,9 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
   constexpr std::size_t kMaxWidenings = 2;
   constexpr double kMinTrust = 0.125;
   constexpr double kCloseEnough = 0.01;
+  // Twice the surrogate's error that kCloseEnough accepts: a round gaining less has reached
+  // what the corrected surrogate can tell apart.
+  constexpr double kWorthAnotherRound = 0.02;
   std::size_t widenings = 0;
   const auto solver = make_nlp_solver(options.solver);
   RefinementResult out;
@@ -332,6 +340,17 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
       po.risk_budget_per_h = *budget->per_h * tighten;
     const TrajectoryProblem problem(*field_, scene_, current, problem_.goal, po);
     RefinementResult r = refine_trajectory(problem, *solver, evaluator_, options.nlp);
+    const bool within_budget =
+        !budget || budget->met_by(r.final_fatalities_per_mission, r.trajectory.duration_s());
+    RefinementRound logged;
+    logged.iterations = r.summary.iterations;
+    logged.status = r.summary.status;
+    logged.accepted = r.improved && within_budget;
+    logged.start_objective = r.start_objective;
+    logged.final_objective = logged.accepted ? r.final_objective : r.start_objective;
+    logged.start_violations = r.start_violations.size();
+    logged.trust_fraction = po.trust_fraction;
+    logged.clearance_m = po.clearance_m;
     if (round == 0) {
       out = r;
       out.improved = false;
@@ -346,11 +365,11 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
       out.summary.converged = r.summary.converged;
     }
     out.rounds = round + 1;
+    out.round_log.push_back(logged);
     if (r.summary.status == "time_limit") {
       out.summary.status = "time_limit";
     }
-    if (r.improved && budget &&
-        !budget->met_by(r.final_fatalities_per_mission, r.trajectory.duration_s())) {
+    if (r.improved && !within_budget) {
       const double limit = budget->per_mission
                                ? *budget->per_mission
                                : *budget->per_h * r.trajectory.duration_s() / 3600.0;
@@ -370,7 +389,7 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
         out.reason = r.reason + " (retried with " + format_exact(po.clearance_m) + " m clearance)";
       continue;
     }
-    if (!r.improved && !r.broke_constraints && po.trust_fraction > kMinTrust &&
+    if (!r.improved && !out.improved && !r.broke_constraints && po.trust_fraction > kMinTrust &&
         r.summary.status != "time_limit" && r.summary.status != "EVALUATION_ERROR") {
       po.trust_fraction *= 0.5;
       if (!out.improved)
@@ -395,6 +414,9 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
         TrajectoryProblem(*field_, scene_, r.trajectory, problem_.goal, po)
             .surrogate_risk_per_mission(r.trajectory);
     current = r.trajectory;
+    if (r.start_violations.empty() &&
+        r.final_objective > (1.0 - kWorthAnotherRound) * r.start_objective)
+      break;
     const double error =
         std::abs(out.surrogate_fatalities_per_mission - out.final_fatalities_per_mission) /
         std::max(out.final_fatalities_per_mission, 1e-300);

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "nlp_test_scene.hpp"
+#include "riskplan_test/refinement_rounds.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/evaluators/dla_corridor.hpp"
 
@@ -189,6 +190,37 @@ TEST_F(PlanPipelineTest, SolvesSideBySideGiveTheRouteOfOneThread) {
   const BudgetResult b = pipeline.plan_within_budget(budget, two);
   EXPECT_EQ(a.plan.status, PlanStatus::over_budget);
   same(a.plan, b.plan);
+}
+
+// The stopping rules of the sequential correction on the blob scene's refinements: minimum risk,
+// with a time weight, under a budget, and from a warm start that crosses the blob. (These stop on
+// their own before the rules bite; tests/api/plan_test.cpp has routes where they do.)
+TEST_F(PlanPipelineTest, RefinementRoundsFollowTheStoppingRules) {
+  PlanOptions o;
+  o.solver = "nlopt";
+  o.nlp.max_iterations = 30;  // keeps the test short; the rules hold at any iteration count
+  std::size_t checked = 0;
+  for (double lambda : {0.0, 1e-9}) {
+    o.lambda_per_s = lambda;
+    const PlanResult p = pipeline.plan(o);
+    ASSERT_TRUE(p.refinement.has_value());
+    test::expect_rounds_follow_the_stopping_rules(*p.refinement, lambda == 0.0 ? "min risk" : "1e-9");
+    ++checked;
+    // Re-planned with the straight line through the blob as the warm start.
+    PlanOptions warm = o;
+    warm.warm_start = test::BlobScene::straight();
+    const PlanResult w = pipeline.plan(warm);
+    ASSERT_TRUE(w.refinement.has_value());
+    test::expect_rounds_follow_the_stopping_rules(*w.refinement, "warm start");
+    ++checked;
+  }
+  const PlanResult lattice = pipeline.plan(PlanOptions{});
+  RiskBudget budget;
+  budget.per_mission = 0.8 * lattice.risk.fatalities_per_mission;
+  const BudgetResult b = pipeline.plan_within_budget(budget, o);
+  ASSERT_TRUE(b.plan.refinement.has_value());
+  test::expect_rounds_follow_the_stopping_rules(*b.plan.refinement, "budget");
+  EXPECT_EQ(checked, 4u);
 }
 
 TEST(PlanPipeline, AGoalInsideANoFlyZoneIsGoalBlocked) {

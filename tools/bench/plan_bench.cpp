@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::vector<std::string> solvers = {"nlopt", "ipopt"};
   std::size_t iterations = 100;  // the CLI's --nlp-iterations default
+  double tolerance = NlpOptions{}.relative_tolerance;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--exact-only") == 0) {
       exact_only = true;
@@ -53,6 +54,8 @@ int main(int argc, char** argv) {
       before_ipopt = true;
     } else if (std::strcmp(argv[i], "--solver") == 0 && i + 1 < argc) {
       solvers = {argv[++i]};
+    } else if (std::strcmp(argv[i], "--nlp-tolerance") == 0 && i + 1 < argc) {
+      tolerance = std::atof(argv[++i]);
     } else if (std::strcmp(argv[i], "--nlp-iterations") == 0 && i + 1 < argc) {
       iterations = static_cast<std::size_t>(std::max(1, std::atoi(argv[++i])));
     } else {
@@ -88,6 +91,7 @@ int main(int argc, char** argv) {
         options.solver = solver;
         options.lambda_per_s = mission.planning.lambda_per_s;
         options.nlp.max_iterations = iterations;
+        options.nlp.relative_tolerance = tolerance;
         options.nlp.derivatives = mode;
         options.smooth_min_clearance = mode == NlpDerivatives::exact;
         const std::clock_t cpu0 = std::clock();

@@ -139,10 +139,21 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
   nlohmann::json nlp = {
       {"status", "not_run"}, {"iterations", 0}, {"seconds", 0.0}, {"improvement", 0.0}};
   if (r.refinement) {
+    nlohmann::json round_log = nlohmann::json::array();
+    for (const RefinementRound& round : r.refinement->round_log) {
+      round_log.push_back({{"iterations", round.iterations},
+                           {"status", round.status},
+                           {"accepted", round.accepted},
+                           {"start_objective", number_or_null(round.start_objective)},
+                           {"final_objective", number_or_null(round.final_objective)},
+                           {"trust_fraction", round.trust_fraction},
+                           {"clearance_m", round.clearance_m}});
+    }
     nlp = {{"status", r.refinement->summary.status},
            {"iterations", r.refinement->summary.iterations},
            {"evaluations", r.refinement->summary.evaluations},
            {"rounds", r.refinement->rounds},
+           {"round_log", round_log},
            {"improved", r.refinement->improved},
            // "lattice", or "warm_start": the NLP's answer from the rest of the route being
            // flown (--from-state) beat the one from the new lattice route.

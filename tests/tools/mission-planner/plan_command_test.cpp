@@ -90,6 +90,17 @@ TEST(PlanCommand, JsonHasTheIssueKeysAndTheRouteBeatsTheStraightLine) {
   for (const char* key : {"status", "iterations", "seconds", "improvement"})
     EXPECT_TRUE(j.at("nlp").contains(key)) << key;
   EXPECT_GE(j.at("nlp").at("improvement").get<double>(), 0.0);  // never worse than the lattice
+  // One entry per round, their iterations adding up to the NLP's.
+  const auto& round_log = j.at("nlp").at("round_log");
+  ASSERT_EQ(round_log.size(), j.at("nlp").at("rounds").get<std::size_t>());
+  std::size_t iterations = 0;
+  for (const auto& round : round_log) {
+    for (const char* key : {"status", "accepted", "start_objective", "final_objective",
+                            "trust_fraction", "clearance_m"})
+      EXPECT_TRUE(round.contains(key)) << key;
+    iterations += round.at("iterations").get<std::size_t>();
+  }
+  EXPECT_EQ(iterations, j.at("nlp").at("iterations").get<std::size_t>());
   // Baselines: the mission's trajectory and the straight line, both through the blob.
   const auto& baselines = j.at("baselines");
   ASSERT_EQ(baselines.size(), 2u);

@@ -71,6 +71,23 @@ class NlpSolver {
                            const NlpOptions& options) const = 0;
 };
 
+/// One round of PlanPipeline's sequential correction: what its solve did and whether its answer
+/// replaced the route.
+struct RefinementRound {
+  std::size_t iterations = 0;
+  std::string status;     ///< the backend's status name
+  bool accepted = false;  ///< the answer passed the exact checks, was no worse and met the budget
+  /// Exact objective (risk per mission + lambda * duration) at the round's start and answer
+  /// (the answer's only when accepted, else the start's).
+  double start_objective = 0.0;
+  double final_objective = 0.0;
+  /// Exact checks (problem.violations()) the round's start broke; such a start may be left for a
+  /// worse objective.
+  std::size_t start_violations = 0;
+  double trust_fraction = 1.0;  ///< TrajectoryProblemOptions::trust_fraction of the round
+  double clearance_m = 0.0;     ///< TrajectoryProblemOptions::clearance_m of the round [m]
+};
+
 /// Result of a safe refinement.
 struct RefinementResult {
   Trajectory trajectory;  ///< the refined trajectory, or the start when it was kept
@@ -95,9 +112,11 @@ struct RefinementResult {
   double surrogate_fatalities_per_mission = 0.0;
   double field_fatalities_per_mission = 0.0;
   /// Solves made: each re-corrects the surrogate with the exact per-primitive risks of the
-  /// current route and solves again from it (PlanPipeline), until the surrogate is within 1% of
-  /// the exact risk at the solve's answer or a round gains nothing.
+  /// current route and solves again from it (PlanPipeline::refine_rounds, which says when the
+  /// rounds stop).
   std::size_t rounds = 0;
+  /// The rounds in order (rounds entries; empty for a single refine_trajectory call).
+  std::vector<RefinementRound> round_log;
   /// Relative improvement of the exact objective, (start - final) / start (0 when kept).
   double improvement() const;
 };
