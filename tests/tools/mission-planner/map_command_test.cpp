@@ -11,6 +11,7 @@
 #include "cli_test_support.hpp"
 #include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/raster_io.hpp"
+#include "riskplan/plot/png_writer.hpp"
 #include "riskplan_test/geotiff_missions.hpp"
 
 namespace riskplan::test {
@@ -192,6 +193,29 @@ TEST(MapCommand, GeoTiffLayersReadByWindowGiveTheMapOfTheSameCellsReadWhole) {
   EXPECT_EQ(c.at("tiles").get<std::size_t>(), 9u);
   EXPECT_EQ(c.at("flyable_cells"), a.at("flyable_cells"));
   expect_same_maps(ascii, tiled, kFloatStep);
+}
+
+// The coastal town's no-fly zone is a GeoJSON polygon, which `map` reads by window, not at load:
+// the figures must draw it from the layers the map read (they once drew Mission::layers, empty
+// in that mode, and lost the hatching). Pixels of the no-fly colour (20, 60, 200) in final.png:
+// the hatched zone and its legend swatch; nothing else on the map is drawn in that blue.
+TEST(MapCommand, FiguresHatchANoFlyZoneReadByWindow) {
+  TempDir out;
+  const auto r = run_planner("map missions/examples/coastal_town.yaml --out " +
+                             shell_quote(out.path().string()));
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const plot::Image image = plot::read_png(out.path() / "final.png");
+  std::size_t blue = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const plot::Rgb c = image.at(x, y);
+      // Within 12 levels per channel: anti-aliased edges blend the colour with its background.
+      if (std::abs(c.r - 20) <= 12 && std::abs(c.g - 60) <= 12 && std::abs(c.b - 200) <= 12)
+        ++blue;
+    }
+  }
+  // Measured 3092 such pixels; 0 when the figures were given Mission::layers.
+  EXPECT_GT(blue, 1000u) << blue;
 }
 
 }  // namespace
