@@ -142,6 +142,22 @@ void bind_plan(py::module_& m) {
                                d["improved"] = r ? r->improved : false;
                                d["improvement"] = r ? r->improvement() : 0.0;
                                d["seconds"] = r ? r->summary.seconds : 0.0;
+                               d["rounds"] = r ? r->rounds : 0;
+                               py::list log;
+                               if (r) {
+                                 for (const RefinementRound& round : r->round_log) {
+                                   py::dict e;
+                                   e["iterations"] = round.iterations;
+                                   e["status"] = round.status;
+                                   e["accepted"] = round.accepted;
+                                   e["start_objective"] = round.start_objective;
+                                   e["final_objective"] = round.final_objective;
+                                   e["trust_fraction"] = round.trust_fraction;
+                                   e["clearance_m"] = round.clearance_m;
+                                   log.append(e);
+                                 }
+                               }
+                               d["round_log"] = log;
                                return d;
                              })
       .def_readonly("mission", &PlanAnswer::planned_mission,

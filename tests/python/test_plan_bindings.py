@@ -22,6 +22,9 @@ def test_planned_route_equals_the_cli(coastal_town, cli, solver):
     assert p.primitives.tolist() == rows
     assert p.lattice["expanded"] == expected["lattice"]["expanded"]
     assert p.nlp["status"] == expected["nlp"]["status"]
+    if solver != "none":
+        assert p.nlp["rounds"] == expected["nlp"]["rounds"]
+        assert p.nlp["round_log"] == expected["nlp"]["round_log"]
 
 
 def test_planned_mission_holds_the_route_and_scores_the_same(coastal_town):
