@@ -392,9 +392,8 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
     if (!r.improved && !out.improved && !r.broke_constraints && po.trust_fraction > kMinTrust &&
         r.summary.status != "time_limit" && r.summary.status != "EVALUATION_ERROR") {
       po.trust_fraction *= 0.5;
-      if (!out.improved)
-        out.reason =
-            r.reason + " (retried with trust region " + format_exact(po.trust_fraction) + ")";
+      out.reason =
+          r.reason + " (retried with trust region " + format_exact(po.trust_fraction) + ")";
       continue;
     }
     if (!r.improved) {

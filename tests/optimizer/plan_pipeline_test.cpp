@@ -5,9 +5,9 @@
 #include <stdexcept>
 
 #include "nlp_test_scene.hpp"
-#include "riskplan_test/refinement_rounds.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/risk/evaluators/dla_corridor.hpp"
+#include "riskplan_test/refinement_rounds.hpp"
 
 namespace riskplan {
 namespace {
@@ -204,7 +204,8 @@ TEST_F(PlanPipelineTest, RefinementRoundsFollowTheStoppingRules) {
     o.lambda_per_s = lambda;
     const PlanResult p = pipeline.plan(o);
     ASSERT_TRUE(p.refinement.has_value());
-    test::expect_rounds_follow_the_stopping_rules(*p.refinement, lambda == 0.0 ? "min risk" : "1e-9");
+    test::expect_rounds_follow_the_stopping_rules(*p.refinement,
+                                                  lambda == 0.0 ? "min risk" : "1e-9");
     ++checked;
     // Re-planned with the straight line through the blob as the warm start.
     PlanOptions warm = o;
