@@ -505,10 +505,6 @@ void for_each_touched_cell(const LocalPolygon& polygon, const GridGeometry& g,
     scanner.scan(row, fn);
 }
 
-RasterWindow whole_window(const GridGeometry& g) {
-  return {0, 0, g.rows, g.cols};
-}
-
 // The window as a cell range (of a grid window_geometry has checked it lies inside).
 CellRange window_cells(const RasterWindow& w) {
   return {w.row, w.row + w.rows - 1, w.col, w.col + w.cols - 1};

@@ -131,6 +131,7 @@ TEST(WindowGeometry, MovesTheCornerByWholeCellsOnTheGridsLattice) {
   // Every cell of the window is the grid's cell (same centre), up to the last one.
   EXPECT_EQ(w.cell_center({10, 2}), g.cell_center({15, 9}));
   EXPECT_EQ(window_geometry(g, {0, 0, 37, 23}), g);
+  EXPECT_EQ(whole_window(g), (GridWindow{0, 0, 37, 23}));
   EXPECT_EQ(window_geometry(g, {36, 22, 1, 1}).cell_center({0, 0}), g.cell_center({36, 22}));
 }
 

@@ -346,10 +346,9 @@ int run_map(const MapArgs& args) {
   if (use_tiles(args, m, options))
     return run_tiled_map(args, m, options, dir);
   // The mission's layers as loaded, unless some were left on disk: then one window, the map.
-  const GridGeometry& g = m.map_geometry();
   std::optional<Layers> read;
   if (m.has_unread_layers())
-    read = LayerWindowReader(m, options.memory).read({0, 0, g.rows, g.cols});
+    read = LayerWindowReader(m, options.memory).read(whole_window(m.map_geometry()));
   const Layers& layers = read ? *read : m.layers;
   RiskMap map;
   {

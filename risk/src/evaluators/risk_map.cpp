@@ -672,7 +672,7 @@ RiskMap compute(const Layers& in, const Vehicle& v, const Wind& wind, const Fail
     m.kernel_rows = kernel->geometry().rows;
     m.kernel_cols = kernel->geometry().cols;
     if (method == Method::fft) {
-      const GridWindow whole{0, 0, g.rows, g.cols};
+      const GridWindow whole = whole_window(g);
       fft_event(m, *kernel, map.layers, whole, whole, g, area, fatality, o, spectra);
       advance(1);
     } else {

@@ -112,6 +112,11 @@ struct GridWindow {
   bool operator==(const GridWindow&) const = default;
 };
 
+/// The window of every cell of a grid of `geometry`.
+inline GridWindow whole_window(const GridGeometry& geometry) {
+  return {0, 0, geometry.rows, geometry.cols};
+}
+
 /// The geometry of a window's cells on the lattice of `grid`: the corner moved `row` cells south
 /// and `col` cells east (north_m - row * cell_m, west_m + col * cell_m: the same arithmetic
 /// everywhere, so windows of one grid agree bit for bit), `rows` x `cols` cells. Throws
