@@ -469,28 +469,58 @@ double budget_per_mission(const RiskBudget& budget, double duration_s) {
   return budget.per_mission ? *budget.per_mission : *budget.per_h * duration_s / 3600.0;
 }
 
+// The weight of time the budget's NLP solves take, as a multiple of the budget's share of one
+// second of the route: at 1 the time term only equals the risk, so the refined route stayed up to
+// 10% under the budget with time left to gain (city crossing, 3e-5); at 3 time dominates until
+// the budget constraint holds the NLP. Measured on the examples (2026-12-24): every route that
+// met a budget got as fast or faster, and the budget runs as fast or faster.
+constexpr double kBudgetTimeWeight = 3.0;
+
 }  // namespace
 
 // A second of flight is worth the budget's share of one second of the minimum-risk route: the
 // lattice route at that weight flies faster (fewer primitives, so a faster NLP) than the
 // minimum-risk one, and the NLP's risk reduction (a third on the city crossing) often brings it
-// under the budget. Kept only when its exact risk meets the budget.
+// under the budget. The NLP first trades time at kBudgetTimeWeight times that weight with the
+// budget as a constraint. The lattice route breaks the budget, so that solve starts infeasible,
+// and SLSQP can wander off the goal before it finds the budget (city crossing, 2.8e-5: four
+// rounds, none accepted). The second try refines the route at that weight without the budget,
+// as `plan` would, and when its exact risk meets the budget spends the slack on time from there
+// (feasible start). Before it, the city crossing at 2.8e-5 fell back on the minimum-risk route:
+// 225 s of flight and 27 s of planning, against 176 s and 8 s. Kept only when the exact risk
+// meets the budget.
 std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(const RiskBudget& budget,
                                                                    const PlanResult& slowest,
                                                                    const PlanOptions& options,
                                                                    BudgetResult& out) const {
   const double duration = std::max(slowest.trajectory.duration_s(), 1e-9);
-  PlanOptions valued = options;
-  valued.lambda_per_s = budget_per_mission(budget, duration) / duration;
-  PlanResult route = lattice_route(valued.lambda_per_s, valued);
+  const double lambda = budget_per_mission(budget, duration) / duration;
+  PlanResult route = lattice_route(lambda, options);
   ++out.lattice_runs;
   if (route.status != PlanStatus::planned)
     return std::nullopt;
+  const auto meets = [&](const PlanResult& r) {
+    return r.status == PlanStatus::planned &&
+           budget.met_by(r.risk.fatalities_per_mission, r.trajectory.duration_s());
+  };
+  const PlanResult lattice = route;
+  PlanOptions valued = options;
+  valued.lambda_per_s = kBudgetTimeWeight * lambda;
+  route.lambda_per_s = valued.lambda_per_s;
   refine(route, valued, budget);
   finish(route);
-  if (route.status != PlanStatus::planned ||
-      !budget.met_by(route.risk.fatalities_per_mission, route.trajectory.duration_s()))
+  if (meets(route))
+    return route;
+  // Not solved alongside the first try with threads to spare: it takes longer than the first
+  // (4.5 s against 2.5 s of CPU on the city crossing at 3e-5), so a budget the first try meets
+  // would wait for it (5.4 s against 3.3 s).
+  route = lattice;
+  valued.lambda_per_s = lambda;
+  refine(route, valued);
+  finish(route);
+  if (!meets(route))
     return std::nullopt;
+  spend_slack_on_time(budget, route, options);
   return route;
 }
 
@@ -533,7 +563,7 @@ void PlanPipeline::spend_slack_on_time(const RiskBudget& budget, PlanResult& bes
                                        const PlanOptions& options) const {
   const double duration = std::max(best.trajectory.duration_s(), 1e-9);
   PlanOptions fast = options;
-  fast.lambda_per_s = budget_per_mission(budget, duration) / duration;
+  fast.lambda_per_s = kBudgetTimeWeight * budget_per_mission(budget, duration) / duration;
   PlanResult faster = best;
   faster.lambda_per_s = fast.lambda_per_s;
   refine(faster, fast, budget, 1);
@@ -561,8 +591,9 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     std::optional<PlanResult> quick;
     if (options.solver != "none")
       quick = route_at_budget_time_value(budget, best, options, out);
+    const bool traded = quick.has_value();  // a quick route has traded its slack for time
     best = quick ? std::move(*quick) : min_risk_under_budget(budget, best, options);
-    if (budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) &&
+    if (!traded && budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) &&
         options.solver != "none")
       spend_slack_on_time(budget, best, options);
     if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s())) {

@@ -39,6 +39,37 @@ TEST(ApiPlan, RefinementRoundsStopOnceOneGainsLittleOrIsRejectedAfterAnImproveme
   }
 }
 
+// "Fastest route under the budget": on the coastal town (minimum-risk lattice route 1.02e-6
+// per mission, refined 8.6e-7) no route planned with a weight of time that meets the budget is
+// faster than the budget's route. Before the budget's NLP weighed time at three times the
+// budget's worth of a second, the 9e-7 route took 37.08 s, slower than the 36.84 s route at
+// lambda 5e-8 (risk 8.79e-7).
+TEST(ApiPlan, NoWeightedRouteWithinTheBudgetIsFasterThanTheBudgetsRoute) {
+  const Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
+  api::PlanRequest request;
+  request.solver = "nlopt";
+  request.nlp_iterations = 100;  // the CLI's default, with which the routes above were seen
+  for (const double budget : {9.0e-7, 9.6e-7}) {
+    api::PlanRequest within = request;
+    within.budget = RiskBudget{budget, std::nullopt};
+    const PlanResult fastest = api::plan(m, within);
+    ASSERT_EQ(fastest.status, PlanStatus::planned) << budget << ": " << fastest.message;
+    EXPECT_LE(fastest.risk.fatalities_per_mission, budget);
+    std::size_t compared = 0;
+    for (const double lambda : {1e-8, 3e-8, 5e-8, 1e-7}) {
+      api::PlanRequest weighted = request;
+      weighted.lambda_per_s = lambda;
+      const PlanResult r = api::plan(m, weighted);
+      if (r.status != PlanStatus::planned || r.risk.fatalities_per_mission > budget)
+        continue;
+      ++compared;
+      EXPECT_LE(fastest.trajectory.duration_s(), r.trajectory.duration_s())
+          << "budget " << budget << ", lambda " << lambda;
+    }
+    EXPECT_GE(compared, 2u) << budget;  // the comparison must have routes to compare with
+  }
+}
+
 TEST(ApiPlan, MissionWithoutAGoalIsRefused) {
   Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
   m.goal.reset();

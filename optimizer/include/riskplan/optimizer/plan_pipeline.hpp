@@ -155,11 +155,15 @@ class PlanPipeline {
   /// blocked or unreachable goal (the status says so); throws InputError for invalid options.
   PlanResult plan(const PlanOptions& options) const;
   /// The fastest route whose EXACT risk meets the budget: lambda = 0 first; when that lattice
-  /// route breaks the budget, the NLP (if a solver is named) minimises its risk with the budget
-  /// as a constraint, and if the exact risk of the result still breaks it: over_budget, with the
-  /// lowest-risk route found. Otherwise x10 steps to bracket and bisection on log lambda over
-  /// lattice routes judged by their exact risk, keeping the fastest that meets it; the
-  /// refinement of that route carries the budget as an NLP constraint and is kept only when the
+  /// route breaks the budget, the NLP (if a solver is named) refines the lattice route at the
+  /// budget's worth of a second with the budget as a constraint and a weight of time three times
+  /// that worth; failing that, it refines that lattice route at that worth without the budget
+  /// and, when the result meets it, trades the slack for time under it; failing both, it
+  /// minimises the risk of the lambda = 0 route under the budget and then trades the slack for
+  /// time; if the exact risk of the result still breaks it:
+  /// over_budget, with the lowest-risk route found. Otherwise x10 steps to bracket and bisection on
+  /// log lambda over lattice routes judged by their exact risk, keeping the fastest that meets it;
+  /// the refinement of that route carries the budget as an NLP constraint and is kept only when the
   /// exact evaluator confirms the budget and the objective improves.
   BudgetResult plan_within_budget(const RiskBudget& budget, const PlanOptions& options,
                                   const BudgetSearchOptions& search = {}) const;
@@ -189,7 +193,9 @@ class PlanPipeline {
   static constexpr std::size_t kMaxRefineRounds = 6;
   void finish(PlanResult& result) const;
   /// When the minimum-risk lattice route (`slowest`) breaks the budget: the lattice route at the
-  /// budget's worth of a second, refined under the budget; empty when it does not meet it.
+  /// budget's worth of a second, refined under the budget at kBudgetTimeWeight times that worth
+  /// (plan_pipeline.cpp), else refined at that worth without it and then under it; empty when
+  /// neither meets it.
   std::optional<PlanResult> route_at_budget_time_value(const RiskBudget& budget,
                                                        const PlanResult& slowest,
                                                        const PlanOptions& options,
