@@ -17,6 +17,8 @@
 #include "riskplan/risk/evaluators/sif_corridor.hpp"
 #include "riskplan/risk/evaluators/sif_table.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -86,7 +88,7 @@ void report(const char* what, double ms, std::size_t primitives, const char* goa
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 30;
   const Layers layers = bench_layers();
   const Vehicle vehicle = bench_vehicle();
@@ -149,4 +151,8 @@ int main(int argc, char** argv) {
               dla.evaluate(trajectory, scene).fatalities_per_mission,
               sif.evaluate(trajectory, scene).fatalities_per_mission, sink);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("corridor_bench", [&] { return run(argc, argv); });
 }

@@ -30,6 +30,8 @@
 #include "riskplan/optimizer/primitive_library.hpp"
 #include "riskplan/risk/evaluators/dla_corridor.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -80,7 +82,7 @@ Layers bench_layers() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   // "relaxed" or "distance" plans with that heuristic only (for profilers); default: both.
   const std::string only = argc > 2 ? argv[2] : "";
@@ -191,4 +193,8 @@ int main(int argc, char** argv) {
       std::abs(new_run.plan.cost - old_run.plan.cost) / old_run.plan.cost,
       new_run.plan.moves == old_run.plan.moves ? "yes" : "no");
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("lattice_bench", [&] { return run(argc, argv); });
 }

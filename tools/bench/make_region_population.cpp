@@ -27,6 +27,8 @@
 #include "riskplan/core/random.hpp"
 #include "riskplan/core/raster_io.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -48,7 +50,7 @@ double segment_distance(const Road& r, double n, double e) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   // An option such as --help is not a file name (it would get a 0.5 GB GeoTIFF of that name).
   if (argc < 2 || argv[1][0] == '-') {
     std::fprintf(stderr, "usage: make_region_population OUT.tif [side_km] [cell_m] [seed]\n");
@@ -170,4 +172,8 @@ int main(int argc, char** argv) {
       out.string().c_str(), g.cols, g.rows, cell, side_km, side_km, towns.size(), people,
       roads.size());
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("make_region_population", [&] { return run(argc, argv); });
 }

@@ -29,6 +29,8 @@
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/risk/evaluators/risk_map.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -59,7 +61,7 @@ RiskMapOptions options_of(const Mission& m) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   const std::filesystem::path file = argc > 1 ? std::filesystem::path(argv[1])
                                               : std::filesystem::path(__FILE__).parent_path() /
                                                     "../../missions/examples/city_center.yaml";
@@ -151,4 +153,8 @@ int main(int argc, char** argv) {
                 largest);
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("map_bench", [&] { return run(argc, argv); });
 }

@@ -22,6 +22,8 @@
 #include "riskplan/optimizer/trajectory_problem.hpp"
 #include "riskplan/risk/evaluators/dla_corridor.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -61,7 +63,7 @@ Trajectory bench_path() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
   const Layers layers = bench_layers();
   const Vehicle vehicle = catalogue_vehicle("Talon");
@@ -117,4 +119,8 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("nlp_bench", [&] { return run(argc, argv); });
 }

@@ -30,6 +30,8 @@
 #include "riskplan/api/plan.hpp"
 #include "riskplan/optimizer/plan_pipeline.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -40,7 +42,7 @@ const char* mode_name(NlpDerivatives d) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   bool exact_only = false;
   bool before_ipopt = false;
   std::vector<std::string> files;
@@ -116,4 +118,8 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("plan_bench", [&] { return run(argc, argv); });
 }

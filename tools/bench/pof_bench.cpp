@@ -19,6 +19,8 @@
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/risk/evaluators/path_pof.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -50,7 +52,7 @@ double median_ms(int repeats, const std::function<void()>& run, bool cpu = true)
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   const int repeats = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
   const std::string file =
       argc > 2 ? argv[2] : std::string("missions/examples/kolding_aalborg.yaml");
@@ -96,4 +98,8 @@ int main(int argc, char** argv) {
                 kernels[e]);
   std::printf("; joint POF %.3g per flight hour\n", all.fatalities_per_flight_hour + 0.0 * sink);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("pof_bench", [&] { return run(argc, argv); });
 }

@@ -24,6 +24,8 @@
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/risk/evaluators/risk_map.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -36,7 +38,7 @@ double peak_rss_gb() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   if (argc < 2) {
     std::fprintf(stderr, "usage: region_bench POPULATION.tif [tile_cells] [final.tif] [mission]\n");
     return 2;
@@ -105,4 +107,8 @@ int main(int argc, char** argv) {
       g.cell_m * static_cast<double>(g.rows) / 1000.0, cells, wall, read_s, write_s, cells / wall,
       peak_rss_gb(), map.estimated_bytes / 1e9, map.tiles, map.tile_cells, map.summary.final.mean);
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("region_bench", [&] { return run(argc, argv); });
 }

@@ -19,6 +19,8 @@
 #include "riskplan/api/plan.hpp"
 #include "riskplan/api/replan.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -43,7 +45,7 @@ void add_no_fly_square(Layers& layers, const Vec2& centre) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   const std::string file = argc > 1 ? argv[1] : "missions/examples/city_crossing.yaml";
   for (const char* solver : {"none", "nlopt"}) {
     Mission m = api::load(file);
@@ -91,4 +93,8 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("replan_bench", [&] { return run(argc, argv); });
 }

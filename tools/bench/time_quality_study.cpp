@@ -24,6 +24,8 @@
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/risk/evaluators/path_pof.hpp"
 
+#include "bench_main.hpp"
+
 namespace {
 
 using namespace riskplan;
@@ -71,7 +73,7 @@ struct Variant {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
   const std::string file = argc > 1 ? argv[1] : "missions/examples/kolding_aalborg.yaml";
   const std::string name = argc > 2 ? argv[2] : "original";
   const double from = argc > 3 ? std::atof(argv[3]) : 0.45;
@@ -166,4 +168,8 @@ int main(int argc, char** argv) {
     }
   }
   return 0;
+}
+
+int main(int argc, char** argv) {
+  return riskplan::bench::guarded_main("time_quality_study", [&] { return run(argc, argv); });
 }
