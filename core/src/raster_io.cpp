@@ -1151,6 +1151,9 @@ MapGeoTiffSetup map_geotiff_setup(const Path& path, const GridGeometry& map,
   setup.cog_options.SetNameValue("OVERVIEWS", "AUTO");
   setup.cog_options.SetNameValue("OVERVIEW_RESAMPLING", "AVERAGE");
   setup.cog_options.SetNameValue("BLOCKSIZE", std::to_string(block).c_str());
+  // A map may compress to under 4 GiB and still need BigTIFF offsets while it is written
+  // (IF_NEEDED judges by the uncompressed size only for uncompressed files).
+  setup.cog_options.SetNameValue("BIGTIFF", "IF_SAFER");
   return setup;
 }
 
@@ -1367,9 +1370,8 @@ void MapGeoTiffTileWriter::finish() {
   DatasetPtr source(GDALDataset::FromHandle(GDALOpen(s.tiles.c_str(), GA_ReadOnly)));
   if (!source)
     fail(s.path, "cannot reopen the tiled GeoTIFF" + gdal_reason());
-  // The creation options of write_map_geotiff; a tiled map may be beyond classic TIFF's 4 GiB.
-  CPLStringList creation(s.setup.cog_options);
-  creation.SetNameValue("BIGTIFF", "IF_SAFER");
+  // The creation options of write_map_geotiff (BigTIFF when it may be beyond classic TIFF).
+  const CPLStringList creation(s.setup.cog_options);
   CPLErrorReset();
   DatasetPtr written(
       driver_named(s.path, "COG")
