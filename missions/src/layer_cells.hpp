@@ -31,7 +31,9 @@ std::optional<std::string> first_cell_outside_range(const std::string& layer,
 std::optional<Grid<double>>& layer_slot(Layers& layers, const std::string& layer);
 
 /// A population raster in people_per_m2 / people_per_hectare / people_per_cell as density
-/// [people/m^2]. Throws InputError naming the cell for a negative or non-finite count.
+/// [people/m^2]. Only people_per_cell checks its counts (InputError naming the cell for a
+/// negative or non-finite one); the caller checks the densities of every unit against the
+/// layer's range (first_cell_outside_range), as read_layer_window does.
 Grid<double> to_density(const Grid<double>& grid, const std::string& units);
 
 /// True for the rasters LayerLoading::by_window leaves unread: GeoTIFFs (.tif, .tiff).
