@@ -31,6 +31,10 @@ target_link_libraries(nlp_bench PRIVATE riskplan_build_flags riskplan::optimizer
 add_executable(plan_bench plan_bench.cpp)
 target_link_libraries(plan_bench PRIVATE riskplan_build_flags riskplan::api)
 
+# Risk-budget runs of the city crossing (issue 14: under 5 s).
+add_executable(budget_bench budget_bench.cpp)
+target_link_libraries(budget_bench PRIVATE riskplan_build_flags riskplan::api)
+
 # Re-planning from the midpoint of the city crossing after a new no-fly square (issue 14 part 5).
 add_executable(replan_bench replan_bench.cpp)
 target_link_libraries(replan_bench PRIVATE riskplan_build_flags riskplan::api)
