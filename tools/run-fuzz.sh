@@ -21,6 +21,12 @@ cmake --build "$build_dir" -j "$(nproc)" --target fuzz_all
 built=$(date +%s)
 echo "fuzz: built in $((built - start)) s"
 
+# The targets' scratch files (one per process, tests/fuzz/fuzz_support.hpp) go to a folder of
+# this run's, removed at the end, not to /tmp.
+export TMPDIR="$PWD/$build_dir/tmp"
+rm -rf "$TMPDIR"
+mkdir -p "$TMPDIR"
+trap 'rm -rf "$TMPDIR"' EXIT
 export ASAN_OPTIONS="detect_leaks=0:allocator_may_return_null=0:abort_on_error=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 targets=(mission_yaml asc_raster csv_raster geotiff_raster geojson_vector kml_vector

@@ -10,6 +10,8 @@
 #include <iterator>
 #include <vector>
 
+#include "fuzz_support.hpp"
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
 
 namespace {
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
       ++count;
     }
   }
+  riskplan::fuzz::remove_scratch_files();
   std::printf("replayed %zu inputs\n", count);
   return count > 0 ? 0 : 1;
 }
