@@ -152,6 +152,7 @@ void bind_plan(py::module_& m) {
                                    e["accepted"] = round.accepted;
                                    e["start_objective"] = round.start_objective;
                                    e["final_objective"] = round.final_objective;
+                                   e["start_violations"] = round.start_violations;
                                    e["trust_fraction"] = round.trust_fraction;
                                    e["clearance_m"] = round.clearance_m;
                                    log.append(e);

@@ -146,6 +146,7 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
                            {"accepted", round.accepted},
                            {"start_objective", number_or_null(round.start_objective)},
                            {"final_objective", number_or_null(round.final_objective)},
+                           {"start_violations", round.start_violations},
                            {"trust_fraction", round.trust_fraction},
                            {"clearance_m", round.clearance_m}});
     }

@@ -96,8 +96,9 @@ TEST(PlanCommand, JsonHasTheIssueKeysAndTheRouteBeatsTheStraightLine) {
   std::size_t iterations = 0;
   for (const auto& round : round_log) {
     for (const char* key : {"status", "accepted", "start_objective", "final_objective",
-                            "trust_fraction", "clearance_m"})
+                            "start_violations", "trust_fraction", "clearance_m"})
       EXPECT_TRUE(round.contains(key)) << key;
+    EXPECT_TRUE(round.at("start_violations").is_number_unsigned());
     iterations += round.at("iterations").get<std::size_t>();
   }
   EXPECT_EQ(iterations, j.at("nlp").at("iterations").get<std::size_t>());
