@@ -472,8 +472,8 @@ double budget_per_mission(const RiskBudget& budget, double duration_s) {
 // The weight of time the budget's NLP solves take, as a multiple of the budget's share of one
 // second of the route: at 1 the time term only equals the risk, so the refined route stayed up to
 // 10% under the budget with time left to gain (city crossing, 3e-5); at 3 time dominates until
-// the budget constraint holds the NLP. Measured on the examples (2026-12-24): every route that
-// met a budget got as fast or faster, and the budget runs as fast or faster.
+// the budget constraint holds the NLP. Measured on the examples (2026-12-24; the budgets of
+// issue 14's closing note): every route that met its budget got as fast or faster.
 constexpr double kBudgetTimeWeight = 3.0;
 
 }  // namespace
