@@ -323,6 +323,7 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
   constexpr double kWorthAnotherRound = 0.02;
   std::size_t widenings = 0;
   const auto solver = make_nlp_solver(options.solver);
+  po.one_row_per_band = solver->wants_one_row_per_band();
   RefinementResult out;
   Trajectory current = start;
   double tighten = 1.0;

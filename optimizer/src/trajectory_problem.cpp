@@ -418,6 +418,15 @@ struct ProblemKernel {
       out.flight_primitive.push_back(k);
       out.flight_mask.push_back(mask);
     };
+    // The two sides of a band (TrajectoryProblemOptions::one_row_per_band).
+    auto push_band = [&](const S& one_side, const S& other_side, Mask mask) {
+      if (o.one_row_per_band) {
+        push(smaller(one_side, other_side), mask);
+      } else {
+        push(one_side, mask);
+        push(other_side, mask);
+      }
+    };
     // Feasibility (000 eqs 5-7) at the density of the primitive's highest point, as
     // check_feasibility(trajectory) takes it.
     const S top = problem.scene_.reference_alt_msl_m + smaller(s0.down, s1.down) * -1.0;
@@ -454,18 +463,18 @@ struct ProblemKernel {
       push((v.rotorcraft.max_speed_mps - p.airspeed) / v.rotorcraft.max_speed_mps - kLimitInset,
            kV);
     }
-    push((p.raw_airspeed - p.raw_climb) / v.cruise_speed_mps, kV | kClimb);
-    push((p.raw_airspeed + p.raw_climb) / v.cruise_speed_mps, kV | kClimb);
+    push_band((p.raw_airspeed - p.raw_climb) / v.cruise_speed_mps,
+              (p.raw_airspeed + p.raw_climb) / v.cruise_speed_mps, kV | kClimb);
     const S h = s1.down * -1.0;
-    push((h - o.min_altitude_m) / hscale - kLimitInset, kDown | kClimb | kT);
-    push((o.max_altitude_m - h) / hscale - kLimitInset, kDown | kClimb | kT);
+    push_band((h - o.min_altitude_m) / hscale - kLimitInset,
+              (o.max_altitude_m - h) / hscale - kLimitInset, kDown | kClimb | kT);
     const FlightLimits& lim = o.limits;
     if (fixed) {
       const double g = o.gravity_mps2;
       const double tan_max = std::tan(lim.max_bank_deg * kPi / 180.0);
       const S lateral = p.airspeed * p.turn / g;
-      push((tan_max - lateral) / tan_max - kLimitInset, kV | kTurn);
-      push((tan_max + lateral) / tan_max - kLimitInset, kV | kTurn);
+      push_band((tan_max - lateral) / tan_max - kLimitInset,
+                (tan_max + lateral) / tan_max - kLimitInset, kV | kTurn);
       // Roll from the previous primitive's bank (wings level before the first) within the
       // transition time (FlightLimits::max_roll_rate_deg_s, roll_transition_s).
       const S bank_before = before ? atan(before->airspeed * before->turn / g) : S(0.0);
@@ -475,15 +484,15 @@ struct ProblemKernel {
       const S step = atan(p.airspeed * p.turn / g) - bank_before;
       const double roll_scale = lim.max_roll_rate_deg_s * kPi / 180.0;
       const Mask roll = kV | kTurn | kT | kPrevV | kPrevTurn | kPrevT;
-      push((allowed - step) / roll_scale - kLimitInset, roll);
-      push((allowed + step) / roll_scale - kLimitInset, roll);
+      push_band((allowed - step) / roll_scale - kLimitInset,
+                (allowed + step) / roll_scale - kLimitInset, roll);
     }
     if (before) {
       const S allowed = lim.max_accel_mps2 * smaller(before->duration, p.duration);
       const S step = p.airspeed - before->airspeed;
       const Mask accel = kV | kT | kPrevV | kPrevT;
-      push((allowed - step) / lim.max_accel_mps2 - kLimitInset, accel);
-      push((allowed + step) / lim.max_accel_mps2 - kLimitInset, accel);
+      push_band((allowed - step) / lim.max_accel_mps2 - kLimitInset,
+                (allowed + step) / lim.max_accel_mps2 - kLimitInset, accel);
     }
 
     // Surrogate risk: the field at the footprint's centre (offset ahead along the heading),
@@ -1224,20 +1233,23 @@ void TrajectoryProblem::add_constraint_names() {
     constraint_names_.push_back(p + "power margin");
     if (!fixed)
       constraint_names_.push_back(p + "airspeed margin");
-    constraint_names_.push_back(p + "airspeed above climb rate");
-    constraint_names_.push_back(p + "airspeed above sink rate");
-    constraint_names_.push_back(p + "end above min altitude");
-    constraint_names_.push_back(p + "end below max altitude");
+    const auto band = [&](const char* one_side, const char* other_side, const char* both) {
+      if (options_.one_row_per_band) {
+        constraint_names_.push_back(p + both);
+      } else {
+        constraint_names_.push_back(p + one_side);
+        constraint_names_.push_back(p + other_side);
+      }
+    };
+    band("airspeed above climb rate", "airspeed above sink rate",
+         "airspeed above climb and sink rate");
+    band("end above min altitude", "end below max altitude", "end within the altitude band");
     if (fixed) {
-      constraint_names_.push_back(p + "bank (right)");
-      constraint_names_.push_back(p + "bank (left)");
-      constraint_names_.push_back(p + "roll rate (right)");
-      constraint_names_.push_back(p + "roll rate (left)");
+      band("bank (right)", "bank (left)", "bank (right and left)");
+      band("roll rate (right)", "roll rate (left)", "roll rate (right and left)");
     }
-    if (k > 0) {
-      constraint_names_.push_back(p + "acceleration");
-      constraint_names_.push_back(p + "deceleration");
-    }
+    if (k > 0)
+      band("acceleration", "deceleration", "acceleration and deceleration");
   }
 
   for (const char* name :

@@ -406,6 +406,65 @@ TEST_F(TrajectoryProblemTest, SmoothMinimumClearanceRowsNeverExceedTheirClosestS
   EXPECT_EQ(checked, 2 * start.size());  // clearance and footprint rows (no terrain layer)
 }
 
+// one_row_per_band: each two-sided limit becomes one row equal to the smaller of its two
+// sides, every other row is unchanged, and the objective is the same; at points on both sides
+// of the limits (the start, and steps towards the bounds that break some of them).
+TEST_F(TrajectoryProblemTest, OneRowPerBandIsTheSmallerOfItsTwoSides) {
+  const Trajectory start = climbing_detour();
+  TrajectoryProblemOptions banded = every_row_options();
+  banded.one_row_per_band = true;
+  const TrajectoryProblem a(field, blob.scene(), start, heading_goal(start), every_row_options());
+  const TrajectoryProblem b(field, blob.scene(), start, heading_goal(start), banded);
+  ASSERT_EQ(blob.scene().vehicle.type, VehicleType::fixed_wing);
+  // Climb/sink, altitude, bank, roll per primitive; acceleration after the first.
+  EXPECT_EQ(a.constraint_count() - b.constraint_count(), 5 * start.size() - 1);
+  const std::vector<std::pair<std::string, std::pair<std::string, std::string>>> bands = {
+      {"airspeed above climb and sink rate",
+       {"airspeed above climb rate", "airspeed above sink rate"}},
+      {"end within the altitude band", {"end above min altitude", "end below max altitude"}},
+      {"bank (right and left)", {"bank (right)", "bank (left)"}},
+      {"roll rate (right and left)", {"roll rate (right)", "roll rate (left)"}},
+      {"acceleration and deceleration", {"acceleration", "deceleration"}}};
+  const auto row_of = [](const TrajectoryProblem& p, const std::string& name) {
+    for (std::size_t i = 0; i < p.constraint_count(); ++i)
+      if (p.constraint_name(i) == name)
+        return i;
+    ADD_FAILURE() << "no row " << name;
+    return std::size_t{0};
+  };
+  std::vector<double> x = a.start_point();
+  std::size_t broken = 0;
+  for (double towards_bound : {0.0, 0.5, 0.9}) {
+    for (std::size_t j = 0; j < x.size(); ++j) {
+      const double bound = j % 3 == 0 ? a.lower_bounds()[j] : a.upper_bounds()[j];
+      x[j] += towards_bound * (bound - x[j]);
+    }
+    const ProblemValues va = a.evaluate(x);
+    const ProblemValues vb = b.evaluate(x);
+    EXPECT_EQ(va.objective, vb.objective);
+    std::size_t banded_rows = 0;
+    for (std::size_t i = 0; i < b.constraint_count(); ++i) {
+      const std::string& name = b.constraint_name(i);
+      std::optional<double> expected;
+      for (const auto& [both, sides] : bands) {
+        const auto at = name.find(both);
+        if (at == std::string::npos || at + both.size() != name.size())
+          continue;
+        const std::string prefix = name.substr(0, at);
+        expected = std::min(va.constraints[row_of(a, prefix + sides.first)],
+                            va.constraints[row_of(a, prefix + sides.second)]);
+        ++banded_rows;
+      }
+      if (!expected)
+        expected = va.constraints[row_of(a, name)];
+      EXPECT_EQ(vb.constraints[i], *expected) << name << " at step " << towards_bound;
+      broken += vb.constraints[i] < 0.0 ? 1 : 0;
+    }
+    EXPECT_EQ(banded_rows, 5 * start.size() - 1);
+  }
+  EXPECT_GT(broken, 0u);  // the steps reached the infeasible side of some limit
+}
+
 TEST(SparseTrajectoryProblem, StartsOnTheSingleShootingStartWithContinuityHolding) {
   SmoothScene smooth(test::talon());
   const Trajectory start = climbing_detour();

@@ -26,6 +26,9 @@ class NloptSolver final : public NlpSolver {
  public:
   explicit NloptSolver(NloptAlgorithm algorithm = NloptAlgorithm::slsqp) : algorithm_(algorithm) {}
   std::string name() const override;
+  /// SLSQP: its dense subproblem's cost grows with the rows, and it solves the same route with
+  /// fewer (city crossing dla: 2.63 s -> 2.22 s). Not COBYLA (not measured).
+  bool wants_one_row_per_band() const override { return algorithm_ == NloptAlgorithm::slsqp; }
   /// See NlpSolver. Iterations are gradient evaluations for SLSQP (one per SQP step and line
   /// search trial), objective evaluations for COBYLA. Status is the nlopt_result name, e.g.
   /// "FTOL_REACHED", "MAXEVAL_REACHED", "ROUNDOFF_LIMITED".

@@ -63,6 +63,9 @@ class NlpSolver {
   virtual ~NlpSolver() = default;
   /// "nlopt-slsqp", "nlopt-cobyla", "ipopt".
   virtual std::string name() const = 0;
+  /// Whether this backend should get its problem with TrajectoryProblemOptions::one_row_per_band
+  /// (fewer rows, a kink where a band is slack): true for a dense active-set method.
+  virtual bool wants_one_row_per_band() const { return false; }
   /// Minimises the problem from `x` (scaled variables) in place and reports. Backends do not
   /// throw for a failed solve (the status says so); an exception from the problem's evaluation
   /// ends the solve with status "EVALUATION_ERROR" and the message, x unchanged. Throws InputError

@@ -115,7 +115,6 @@ struct LatticeMove {
   double min_power_margin_w = 0.0;
 };
 
-
 /// A connection between an exact pose and the lattice (or the goal): its primitives, flown from
 /// `from`, and where it ends.
 struct LatticeConnector {

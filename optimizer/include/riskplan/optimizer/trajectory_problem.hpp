@@ -91,6 +91,14 @@ struct TrajectoryProblemOptions {
   /// sample needs): 3 rows per primitive instead of 3 per sample, which makes the dense SLSQP
   /// subproblem many times cheaper (issue 14). false: one row per sample (the form before).
   bool smooth_min_clearance = true;
+  /// Each two-sided limit (airspeed above climb and sink rate, the altitude band, bank, roll
+  /// rate, acceleration and deceleration) as one row, the smaller of its two margins, instead of
+  /// one row per side: the same feasible set with 5 rows fewer per fixed-wing primitive (3 for a
+  /// rotorcraft), and where a side binds, that side's slope. The row has a kink where both
+  /// sides are slack. For the dense SLSQP subproblem, whose cost grows with its rows (issue 14,
+  /// city crossing dla: plan 2.63 s -> 2.22 s, the same route); an interior-point solver's
+  /// barrier sees the kink (Ipopt there: exact risk 3.52e-5 against 2.74e-5), so false for it.
+  bool one_row_per_band = false;
   /// Trust region, in (0, 1]: each primitive's airspeed, climb rate, turn rate and duration
   /// stay within this share of their bound range of the start's values (1: the bounds alone).
   /// The sequential correction shrinks it when the corrected surrogate misled a solve.
