@@ -465,6 +465,11 @@ PlanResult PlanPipeline::plan(const PlanOptions& options) const {
 
 namespace {
 
+// Whether a finished route's exact risk (finish() set it) meets the budget.
+bool meets_budget(const RiskBudget& budget, const PlanResult& route) {
+  return budget.met_by(route.risk.fatalities_per_mission, route.trajectory.duration_s());
+}
+
 // The budget per mission for a route of `duration_s` [fatalities per mission].
 double budget_per_mission(const RiskBudget& budget, double duration_s) {
   return budget.per_mission ? *budget.per_mission : *budget.per_h * duration_s / 3600.0;
@@ -501,8 +506,7 @@ std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(const RiskBud
   if (route.status != PlanStatus::planned)
     return std::nullopt;
   const auto meets = [&](const PlanResult& r) {
-    return r.status == PlanStatus::planned &&
-           budget.met_by(r.risk.fatalities_per_mission, r.trajectory.duration_s());
+    return r.status == PlanStatus::planned && meets_budget(budget, r);
   };
   const PlanResult lattice = route;
   PlanOptions valued = options;
@@ -543,8 +547,7 @@ PlanResult PlanPipeline::min_risk_under_budget(const RiskBudget& budget, const P
     refine(r, min_risk, i == 0 ? std::optional<RiskBudget>(budget) : std::nullopt);
     finish(r);
   });
-  if (budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) ||
-      options.solver == "none")
+  if (meets_budget(budget, best) || options.solver == "none")
     return best;
   if (!unconstrained) {
     unconstrained = slowest;
@@ -569,8 +572,7 @@ void PlanPipeline::spend_slack_on_time(const RiskBudget& budget, PlanResult& bes
   faster.lambda_per_s = fast.lambda_per_s;
   refine(faster, fast, budget, 1);
   finish(faster);
-  if (faster.status == PlanStatus::planned &&
-      budget.met_by(faster.risk.fatalities_per_mission, faster.trajectory.duration_s()) &&
+  if (faster.status == PlanStatus::planned && meets_budget(budget, faster) &&
       faster.trajectory.duration_s() < best.trajectory.duration_s())
     best = std::move(faster);
 }
@@ -592,12 +594,14 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     std::optional<PlanResult> quick;
     if (options.solver != "none")
       quick = route_at_budget_time_value(budget, best, options, out);
-    const bool traded = quick.has_value();  // a quick route has traded its slack for time
-    best = quick ? std::move(*quick) : min_risk_under_budget(budget, best, options);
-    if (!traded && budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()) &&
-        options.solver != "none")
-      spend_slack_on_time(budget, best, options);
-    if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s())) {
+    if (quick) {  // it has traded its slack for time
+      best = std::move(*quick);
+    } else {
+      best = min_risk_under_budget(budget, best, options);
+      if (meets_budget(budget, best) && options.solver != "none")
+        spend_slack_on_time(budget, best, options);
+    }
+    if (!meets_budget(budget, best)) {
       best.status = PlanStatus::over_budget;
       best.message = "the lowest exact risk found (" +
                      format_exact(best.risk.fatalities_per_mission) + " fatalities per mission, " +
@@ -657,7 +661,7 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
   best.lambda_per_s = at_lambda.lambda_per_s;
   refine(best, at_lambda, budget);
   finish(best);
-  if (!budget.met_by(best.risk.fatalities_per_mission, best.trajectory.duration_s()))
+  if (!meets_budget(budget, best))
     throw std::logic_error("plan_within_budget: a route above the budget survived");
   out.plan = std::move(best);
   return out;
