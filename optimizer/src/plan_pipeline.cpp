@@ -470,6 +470,14 @@ bool meets_budget(const RiskBudget& budget, const PlanResult& route) {
   return budget.met_by(route.risk.fatalities_per_mission, route.trajectory.duration_s());
 }
 
+// Keeps in `lowest` the finished, planned route of lowest exact risk seen (for the over-budget
+// report).
+void keep_lowest(std::optional<PlanResult>& lowest, const PlanResult& route) {
+  if (route.status == PlanStatus::planned &&
+      (!lowest || route.risk.fatalities_per_mission < lowest->risk.fatalities_per_mission))
+    lowest = route;
+}
+
 // The budget per mission for a route of `duration_s` [fatalities per mission].
 double budget_per_mission(const RiskBudget& budget, double duration_s) {
   return budget.per_mission ? *budget.per_mission : *budget.per_h * duration_s / 3600.0;
@@ -495,10 +503,9 @@ constexpr double kBudgetTimeWeight = 3.0;
 // (feasible start). Before it, the city crossing at 2.8e-5 fell back on the minimum-risk route:
 // 225 s of flight and 27 s of planning, against 176 s and 8 s. Kept only when the exact risk
 // meets the budget.
-std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(const RiskBudget& budget,
-                                                                   const PlanResult& slowest,
-                                                                   const PlanOptions& options,
-                                                                   BudgetResult& out) const {
+std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(
+    const RiskBudget& budget, const PlanResult& slowest, const PlanOptions& options,
+    BudgetResult& out, std::optional<PlanResult>& lowest) const {
   const double duration = std::max(slowest.trajectory.duration_s(), 1e-9);
   const double lambda = budget_per_mission(budget, duration) / duration;
   PlanResult route = lattice_route(lambda, options);
@@ -516,6 +523,7 @@ std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(const RiskBud
   finish(route);
   if (meets(route))
     return route;
+  keep_lowest(lowest, route);
   // Not solved alongside the first try with threads to spare: it takes longer than the first
   // (4.5 s against 2.5 s of CPU on the city crossing at 3e-5), so a budget the first try meets
   // would wait for it (5.4 s against 3.3 s).
@@ -523,8 +531,10 @@ std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(const RiskBud
   valued.lambda_per_s = lambda;
   refine(route, valued);
   finish(route);
-  if (!meets(route))
+  if (!meets(route)) {
+    keep_lowest(lowest, route);
     return std::nullopt;
+  }
   spend_slack_on_time(budget, route, options);
   return route;
 }
@@ -592,8 +602,9 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
   if (best.status == PlanStatus::planned && !meets(best)) {
     // The minimum-risk lattice route breaks the budget: only the NLP can lower the risk enough.
     std::optional<PlanResult> quick;
+    std::optional<PlanResult> lowest;  // of the routes that broke the budget
     if (options.solver != "none")
-      quick = route_at_budget_time_value(budget, best, options, out);
+      quick = route_at_budget_time_value(budget, best, options, out, lowest);
     if (quick) {  // it has traded its slack for time
       best = std::move(*quick);
     } else {
@@ -602,6 +613,11 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
         spend_slack_on_time(budget, best, options);
     }
     if (!meets_budget(budget, best)) {
+      // The quick tries can find a lower risk than the minimum-risk refinements (city crossing,
+      // 2e-5: 2.72e-5 over 180 s against 2.75e-5 over 240 s): report the lowest of all.
+      keep_lowest(lowest, best);
+      if (lowest)
+        best = std::move(*lowest);
       best.status = PlanStatus::over_budget;
       best.message = "the lowest exact risk found (" +
                      format_exact(best.risk.fatalities_per_mission) + " fatalities per mission, " +

@@ -70,6 +70,34 @@ TEST(ApiPlan, NoWeightedRouteWithinTheBudgetIsFasterThanTheBudgetsRoute) {
   }
 }
 
+// A budget no route meets reports the lowest exact risk among the routes the search refined:
+// no higher than `plan`'s at lambda 0 (the minimum-risk refinement) or at the budget's worth of
+// a second (the budget search's own second try). Before, the report came from the minimum-risk
+// refinements only: on the city crossing at 2e-5 (40 iterations per round, to keep the test
+// short) 3.19e-5 over 321 s, while `plan` at that weight found 3.10e-5 over 209 s.
+TEST(ApiPlan, AnOverBudgetReportGivesTheLowestRiskTheSearchFound) {
+  const Mission m = api::load(source_dir() / "missions/examples/city_crossing.yaml");
+  api::PlanRequest request;
+  request.solver = "nlopt";
+  request.nlp_iterations = 40;
+  const double budget = 2e-5;  // the refined routes of the crossing stay above 2.6e-5
+  api::PlanRequest within = request;
+  within.budget = RiskBudget{budget, std::nullopt};
+  const PlanResult report = api::plan(m, within);
+  ASSERT_EQ(report.status, PlanStatus::over_budget) << report.message;
+  api::PlanRequest lattice_only = request;
+  lattice_only.solver = "none";
+  lattice_only.lambda_per_s = 0.0;
+  const double slowest_s = api::plan(m, lattice_only).trajectory.duration_s();
+  for (const double lambda : {0.0, budget / slowest_s}) {
+    api::PlanRequest weighted = request;
+    weighted.lambda_per_s = lambda;
+    const PlanResult r = api::plan(m, weighted);
+    ASSERT_EQ(r.status, PlanStatus::planned) << lambda;
+    EXPECT_LE(report.risk.fatalities_per_mission, r.risk.fatalities_per_mission) << lambda;
+  }
+}
+
 TEST(ApiPlan, MissionWithoutAGoalIsRefused) {
   Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
   m.goal.reset();

@@ -70,8 +70,8 @@ enum class PlanStatus {
   start_blocked,  ///< the start is not a lattice pose or violates a hard constraint
   goal_blocked,   ///< every lattice state in the goal region violates a hard constraint
   no_path,        ///< no route within the limits
-  /// Even the lowest exact risk found (the refined minimum-risk route) exceeds the risk budget;
-  /// the result holds that route and its exact risk.
+  /// Even the lowest exact risk found (among the budget search's refined routes) exceeds the
+  /// risk budget; the result holds that route and its exact risk.
   over_budget,
 };
 
@@ -161,10 +161,11 @@ class PlanPipeline {
   /// and, when the result meets it, trades the slack for time under it; failing both, it
   /// minimises the risk of the lambda = 0 route under the budget and then trades the slack for
   /// time; if the exact risk of the result still breaks it:
-  /// over_budget, with the lowest-risk route found. Otherwise x10 steps to bracket and bisection on
-  /// log lambda over lattice routes judged by their exact risk, keeping the fastest that meets it;
-  /// the refinement of that route carries the budget as an NLP constraint and is kept only when the
-  /// exact evaluator confirms the budget and the objective improves.
+  /// over_budget, with the lowest exact risk among every refined route it tried. Otherwise x10
+  /// steps to bracket and bisection on log lambda over lattice routes judged by their exact risk,
+  /// keeping the fastest that meets it; the refinement of that route carries the budget as an NLP
+  /// constraint and is kept only when the exact evaluator confirms the budget and the objective
+  /// improves.
   BudgetResult plan_within_budget(const RiskBudget& budget, const PlanOptions& options,
                                   const BudgetSearchOptions& search = {}) const;
   /// Lattice routes (no refinement) for each lambda, in the order given.
@@ -195,11 +196,13 @@ class PlanPipeline {
   /// When the minimum-risk lattice route (`slowest`) breaks the budget: the lattice route at the
   /// budget's worth of a second, refined under the budget at kBudgetTimeWeight times that worth
   /// (plan_pipeline.cpp), else refined at that worth without it and then under it; empty when
-  /// neither meets it.
+  /// neither meets it (each refined route that broke the budget goes through keep_lowest into
+  /// `lowest`).
   std::optional<PlanResult> route_at_budget_time_value(const RiskBudget& budget,
                                                        const PlanResult& slowest,
                                                        const PlanOptions& options,
-                                                       BudgetResult& out) const;
+                                                       BudgetResult& out,
+                                                       std::optional<PlanResult>& lowest) const;
   /// The lowest exact risk the NLP finds from `slowest`, with and without the budget.
   PlanResult min_risk_under_budget(const RiskBudget& budget, const PlanResult& slowest,
                                    const PlanOptions& options) const;
