@@ -505,7 +505,7 @@ constexpr double kBudgetTimeWeight = 3.0;
 // meets the budget.
 std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(
     const RiskBudget& budget, const PlanResult& slowest, const PlanOptions& options,
-    BudgetResult& out, std::optional<PlanResult>& lowest) const {
+    BudgetResult& out, std::optional<PlanResult>& lowest, bool beside_bracket) const {
   const double duration = std::max(slowest.trajectory.duration_s(), 1e-9);
   const double lambda = budget_per_mission(budget, duration) / duration;
   PlanResult route = lattice_route(lambda, options);
@@ -519,11 +519,13 @@ std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(
   PlanOptions valued = options;
   valued.lambda_per_s = kBudgetTimeWeight * lambda;
   route.lambda_per_s = valued.lambda_per_s;
-  refine(route, valued, budget);
+  refine(route, valued, budget, beside_bracket ? kBesideBracketRounds : kMaxRefineRounds);
   finish(route);
   if (meets(route))
     return route;
   keep_lowest(lowest, route);
+  if (beside_bracket)
+    return std::nullopt;
   // Not solved alongside the first try with threads to spare: it takes longer than the first
   // (4.5 s against 2.5 s of CPU on the city crossing at 3e-5), so a budget the first try meets
   // would wait for it (5.4 s against 3.3 s).
@@ -604,7 +606,7 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     std::optional<PlanResult> quick;
     std::optional<PlanResult> lowest;  // of the routes that broke the budget
     if (options.solver != "none")
-      quick = route_at_budget_time_value(budget, best, options, out, lowest);
+      quick = route_at_budget_time_value(budget, best, options, out, lowest, false);
     if (quick) {  // it has traded its slack for time
       best = std::move(*quick);
     } else {
@@ -633,7 +635,36 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     out.plan = std::move(best);
     return out;
   }
-  // Bracket: raise lambda x10 until the route breaks the budget (or stops changing).
+  // The bracket's route and, with a solver, the quick route beside it (threads allowing): the
+  // bracket's NLP starts from the lattice route its bisection picked and can stop at a local
+  // optimum that a tighter budget's search passes (city crossing, per flight hour: 6e-4 gave a
+  // 226 s route, 5.6e-4 a 190 s one; the quick route flies 173 s at 6e-4). Both are always
+  // solved, so the result does not depend on the thread count.
+  const bool with_quick = options.solver != "none";
+  BudgetResult quick_runs;
+  std::optional<PlanResult> quick;
+  std::optional<PlanResult> unused;  // the lowest-risk route matters only over the budget
+  parallel_for(with_quick ? 2 : 1, options.threads, [&](std::size_t i) {
+    if (i == 0)
+      bracketed_route(budget, best, options, search, out);
+    else
+      quick = route_at_budget_time_value(budget, best, options, quick_runs, unused, true);
+  });
+  out.lattice_runs += quick_runs.lattice_runs;
+  if (quick && quick->trajectory.duration_s() < out.plan.trajectory.duration_s())
+    out.plan = std::move(*quick);
+  return out;
+}
+
+// Bracket: raise lambda x10 until the route breaks the budget (or stops changing), then bisect
+// log lambda over lattice routes judged by their exact risk; the NLP refines the fastest that
+// met the budget. `best` is the minimum-risk lattice route, within the budget.
+void PlanPipeline::bracketed_route(const RiskBudget& budget, PlanResult best,
+                                   const PlanOptions& options, const BudgetSearchOptions& search,
+                                   BudgetResult& out) const {
+  auto meets = [&](const PlanResult& p) {
+    return budget.met_by(exact_risk(p.trajectory), p.trajectory.duration_s());
+  };
   double lo = 0.0;
   double hi = search.first_lambda_per_s > 0.0 ? search.first_lambda_per_s
                                               : std::max(best.lattice.risk_per_mission, 1e-300) /
@@ -680,7 +711,6 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
   if (!meets_budget(budget, best))
     throw std::logic_error("plan_within_budget: a route above the budget survived");
   out.plan = std::move(best);
-  return out;
 }
 
 std::vector<ParetoPoint> PlanPipeline::pareto(const std::vector<double>& lambdas_per_s,

@@ -10,6 +10,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -256,23 +257,40 @@ TEST(PlanCommand, ABudgetBoundsTheExactRiskOrExitsThreeWithTheLowestRiskFound) {
   EXPECT_FALSE(jo.at("planned").at("primitives").empty());
 }
 
+// Plans `mission` under each budget of `flag`, loosest last: each route's exact risk is within
+// its budget and no looser budget gives a slower route.
+void expect_looser_budgets_never_slower(const std::string& mission, const std::string& flag,
+                                        const std::vector<std::string>& budgets) {
+  double previous_s = std::numeric_limits<double>::infinity();
+  for (const std::string& budget : budgets) {
+    const auto r = run_planner("plan " + mission + " --json " + flag + " " + budget);
+    ASSERT_EQ(r.exit_code, 0) << budget << ": " << r.stderr_text;
+    const auto planned = nlohmann::json::parse(r.stdout_text).at("planned");
+    const std::string risk_key =
+        flag == "--risk-budget" ? "fatalities_per_flight_hour" : "fatalities_per_mission";
+    EXPECT_LE(planned.at(risk_key).get<double>(), std::stod(budget)) << budget;
+    const double duration_s = planned.at("duration_s").get<double>();
+    EXPECT_LE(duration_s, previous_s) << budget;
+    previous_s = duration_s;
+  }
+}
+
 // "Fastest route under this risk": on the coastal town a looser budget never gives a slower
 // route, and each route's exact risk is within its budget. Before the budget's slack was traded
 // for time, 1e-6 returned a slower route than 8.68e-7 (the minimum-risk route, 40.9 s against
 // 39.6 s).
 TEST(PlanCommand, ALooserBudgetNeverGivesASlowerRoute) {
-  double previous_s = std::numeric_limits<double>::infinity();
-  for (const char* budget : {"8.68e-7", "1e-6", "1.365e-6"}) {
-    const auto r = run_planner(
-        std::string("plan missions/examples/coastal_town.yaml --json --risk-budget-per-mission ") +
-        budget);
-    ASSERT_EQ(r.exit_code, 0) << budget << ": " << r.stderr_text;
-    const auto planned = nlohmann::json::parse(r.stdout_text).at("planned");
-    EXPECT_LE(planned.at("fatalities_per_mission").get<double>(), std::stod(budget)) << budget;
-    const double duration_s = planned.at("duration_s").get<double>();
-    EXPECT_LE(duration_s, previous_s) << budget;
-    previous_s = duration_s;
-  }
+  expect_looser_budgets_never_slower("missions/examples/coastal_town.yaml",
+                                     "--risk-budget-per-mission", {"8.68e-7", "1e-6", "1.365e-6"});
+}
+
+// The same per flight hour on the city crossing, where the minimum-risk lattice route meets both
+// budgets: before the quick route was solved beside the bracket, 6e-4 gave a 226.4 s route and
+// the tighter 5.6e-4 a 190.3 s one (the bracket's NLP stopped at a local optimum); now 177.1 s
+// and 187.2 s.
+TEST(PlanCommand, ALooserPerHourBudgetNeverGivesASlowerRoute) {
+  expect_looser_budgets_never_slower("missions/examples/city_crossing.yaml", "--risk-budget",
+                                     {"5.6e-4", "6e-4"});
 }
 
 // Issue 14 part 5: `plan --from-state NAME@T` re-plans from the state T seconds along a mission

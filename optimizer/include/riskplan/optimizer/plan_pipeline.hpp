@@ -165,7 +165,8 @@ class PlanPipeline {
   /// steps to bracket and bisection on log lambda over lattice routes judged by their exact risk,
   /// keeping the fastest that meets it; the refinement of that route carries the budget as an NLP
   /// constraint and is kept only when the exact evaluator confirms the budget and the objective
-  /// improves.
+  /// improves. With a solver, the quick route above is solved beside the bracket (in parallel
+  /// when threads allow) and returned instead when it meets the budget and flies faster.
   BudgetResult plan_within_budget(const RiskBudget& budget, const PlanOptions& options,
                                   const BudgetSearchOptions& search = {}) const;
   /// Lattice routes (no refinement) for each lambda, in the order given.
@@ -192,17 +193,21 @@ class PlanPipeline {
                                  const std::optional<RiskBudget>& budget,
                                  std::size_t max_rounds) const;
   static constexpr std::size_t kMaxRefineRounds = 6;
+  static constexpr std::size_t kBesideBracketRounds = 2;
   void finish(PlanResult& result) const;
   /// When the minimum-risk lattice route (`slowest`) breaks the budget: the lattice route at the
   /// budget's worth of a second, refined under the budget at kBudgetTimeWeight times that worth
   /// (plan_pipeline.cpp), else refined at that worth without it and then under it; empty when
   /// neither meets it (each refined route that broke the budget goes through keep_lowest into
-  /// `lowest`).
-  std::optional<PlanResult> route_at_budget_time_value(const RiskBudget& budget,
-                                                       const PlanResult& slowest,
-                                                       const PlanOptions& options,
-                                                       BudgetResult& out,
-                                                       std::optional<PlanResult>& lowest) const;
+  /// `lowest`). `beside_bracket`: an alternative to the bracket's route (the minimum-risk lattice
+  /// route meets the budget), so the first try only, in at most kBesideBracketRounds rounds.
+  std::optional<PlanResult> route_at_budget_time_value(
+      const RiskBudget& budget, const PlanResult& slowest, const PlanOptions& options,
+      BudgetResult& out, std::optional<PlanResult>& lowest, bool beside_bracket) const;
+  /// The budget search's bracket (plan_within_budget) from the minimum-risk lattice route
+  /// `best`, which meets the budget; sets out.plan and the lambdas, and counts its lattice runs.
+  void bracketed_route(const RiskBudget& budget, PlanResult best, const PlanOptions& options,
+                       const BudgetSearchOptions& search, BudgetResult& out) const;
   /// The lowest exact risk the NLP finds from `slowest`, with and without the budget.
   PlanResult min_risk_under_budget(const RiskBudget& budget, const PlanResult& slowest,
                                    const PlanOptions& options) const;
