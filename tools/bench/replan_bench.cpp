@@ -3,8 +3,9 @@
 // solver), marks a 200 m no-fly square centred on the route 60 s past its midpoint, and times
 // api::replan from the midpoint. Prints per solver: the first plan's wall time, the re-plan's wall
 // time, its exact risk and duration, and the exact risk of flying on along the old route (which
-// crosses the new square, so it is not legal). Nothing of the first plan is reused yet, so the
-// re-plan costs about as much as a plan.
+// crosses the new square, so it is not legal), and which start the returned route came from:
+// the NLP refines the new lattice route and the rest of the old route (the first plan's NLP
+// solution) side by side and keeps the better.
 //
 // Usage: replan_bench [mission.yaml] (default missions/examples/city_crossing.yaml, run from the
 // repository root)
@@ -81,12 +82,14 @@ static int run(int argc, char** argv) {
       std::printf(
           "replan_bench: %s solver %-5s threads %u first plan %.3f s | re-plan from %.1f s after "
           "a new no-fly square: %.3f s wall, status %s, exact risk %.4g over %.1f s (flying on "
-          "through the square: %.4g)%s | goal < 0.5 s\n",
+          "through the square: %.4g), from the %s (%zu NLP iterations)%s | goal < 0.5 s\n",
           file.c_str(), solver, threads, first_s, half, replan_s,
           (std::string(to_string(again.status)) +
            (again.message.empty() ? "" : " (" + again.message + ")"))
               .c_str(),
           again.risk.fatalities_per_mission, again.trajectory.duration_s(), flying_on,
+          again.from_warm_start ? "old route" : "lattice route",
+          again.refinement ? again.refinement->summary.iterations : std::size_t{0},
           one_thread ? (same ? ", same route as 1 thread" : ", ROUTE DIFFERS FROM 1 THREAD") : "");
       if (!one_thread)
         one_thread = again;
