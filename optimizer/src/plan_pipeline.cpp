@@ -616,7 +616,7 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     }
     if (!meets_budget(budget, best)) {
       // The quick tries can find a lower risk than the minimum-risk refinements (city crossing,
-      // 2e-5: 2.72e-5 over 180 s against 2.75e-5 over 240 s): report the lowest of all.
+      // 2e-5: 2.733e-5 over 180 s against 2.745e-5 over 240 s): report the lowest of all.
       keep_lowest(lowest, best);
       if (lowest)
         best = std::move(*lowest);

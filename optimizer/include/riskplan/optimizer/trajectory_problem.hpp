@@ -14,7 +14,8 @@
 // 99% of the tolerances, and every flight margin must keep 0.1% of its limit: a point within a
 // solver's constraint tolerance (<= 1e-4 scaled) then still passes the exact checks. The track
 // samples' clearance constraints enter as one smooth minimum per primitive and kind (by default,
-// TrajectoryProblemOptions::smooth_min_clearance). This single-shooting form, with a dense
+// TrajectoryProblemOptions::smooth_min_clearance), and for SLSQP each two-sided limit as one
+// row (one_row_per_band). This single-shooting form, with a dense
 // Jacobian, is what SLSQP solves; SparseTrajectoryProblem below is the multiple-shooting form
 // (sparse Jacobian, exact Hessian) Ipopt solves.
 //
