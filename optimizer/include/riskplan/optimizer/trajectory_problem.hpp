@@ -15,9 +15,9 @@
 // solver's constraint tolerance (<= 1e-4 scaled) then still passes the exact checks. The track
 // samples' clearance constraints enter as one smooth minimum per primitive and kind (by default,
 // TrajectoryProblemOptions::smooth_min_clearance), and for SLSQP each two-sided limit as one
-// row (one_row_per_band). This single-shooting form, with a dense
-// Jacobian, is what SLSQP solves; SparseTrajectoryProblem below is the multiple-shooting form
-// (sparse Jacobian, exact Hessian) Ipopt solves.
+// row (one_row_per_band). This single-shooting form, with a dense Jacobian, is what SLSQP
+// solves; SparseTrajectoryProblem below is the multiple-shooting form (sparse Jacobian, exact
+// Hessian) Ipopt solves.
 //
 // Derivatives (issue 14 part 1): exact_derivatives() differentiates every function exactly (to
 // rounding) by forward-mode automatic differentiation: each primitive's constraints, risk and
