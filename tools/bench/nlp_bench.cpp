@@ -4,7 +4,8 @@
 // form (median wall time of repeated solves, with the iterations, evaluations and exact risk of
 // the last): before issue 14 (central-difference derivatives, one clearance row per track
 // sample, Ipopt on the dense single-shooting form) and after it (exact derivatives, a smooth
-// minimum per primitive, Ipopt on the sparse multiple-shooting form), on the same problem and run.
+// minimum per primitive, Ipopt on the sparse multiple-shooting form), on the same problem and run;
+// and "banded", SLSQP on the form PlanPipeline gives it (one row per two-sided limit).
 //
 // Usage: nlp_bench [repeats]   (default 3)
 
@@ -79,7 +80,10 @@ static int run(int argc, char** argv) {
   o.max_altitude_m = 120.0;
   TrajectoryProblemOptions per_sample = o;
   per_sample.smooth_min_clearance = false;
+  TrajectoryProblemOptions banded = o;
+  banded.one_row_per_band = true;  // as PlanPipeline poses it for SLSQP
   const TrajectoryProblem after(field, scene, bench_path(), goal, o);
+  const TrajectoryProblem after_banded(field, scene, bench_path(), goal, banded);
   const TrajectoryProblem before(field, scene, bench_path(), goal, per_sample);
   struct Run {
     const char* form;
@@ -90,6 +94,7 @@ static int run(int argc, char** argv) {
   const Run runs[] = {
       {"before", "nlopt", NlpDerivatives::central_differences, &before},
       {"after", "nlopt", NlpDerivatives::exact, &after},
+      {"banded", "nlopt", NlpDerivatives::exact, &after_banded},
       {"before", "ipopt-dense", NlpDerivatives::central_differences, &before},
       {"after", "ipopt", NlpDerivatives::exact, &after},
   };
