@@ -219,8 +219,10 @@ PlanResult PlanPipeline::lattice_route(double lambda_per_s, const PlanOptions& o
   return out;
 }
 
-double PlanPipeline::exact_risk(const Trajectory& trajectory) const {
-  return evaluator_.evaluate(trajectory, scene_).fatalities_per_mission;
+// Budgets bound the exact risk (issue 11 part 2), never the lattice's edge-cost estimate.
+bool PlanPipeline::exact_risk_meets(const RiskBudget& budget, const PlanResult& route) const {
+  return budget.met_by(evaluator_.evaluate(route.trajectory, scene_).fatalities_per_mission,
+                       route.trajectory.duration_s());
 }
 
 void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
@@ -595,13 +597,9 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
   options.validate();
   search.validate();
   BudgetResult out;
-  // Budgets bound the exact risk (issue 11 part 2), never the lattice's edge-cost estimate.
-  auto meets = [&](const PlanResult& p) {
-    return budget.met_by(exact_risk(p.trajectory), p.trajectory.duration_s());
-  };
   PlanResult best = lattice_route(0.0, options);
   ++out.lattice_runs;
-  if (best.status == PlanStatus::planned && !meets(best)) {
+  if (best.status == PlanStatus::planned && !exact_risk_meets(budget, best)) {
     // The minimum-risk lattice route breaks the budget: only the NLP can lower the risk enough.
     std::optional<PlanResult> quick;
     std::optional<PlanResult> lowest;  // of the routes that broke the budget
@@ -662,9 +660,6 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
 void PlanPipeline::bracketed_route(const RiskBudget& budget, PlanResult best,
                                    const PlanOptions& options, const BudgetSearchOptions& search,
                                    BudgetResult& out) const {
-  auto meets = [&](const PlanResult& p) {
-    return budget.met_by(exact_risk(p.trajectory), p.trajectory.duration_s());
-  };
   double lo = 0.0;
   double hi = search.first_lambda_per_s > 0.0 ? search.first_lambda_per_s
                                               : std::max(best.lattice.risk_per_mission, 1e-300) /
@@ -675,7 +670,7 @@ void PlanPipeline::bracketed_route(const RiskBudget& budget, PlanResult best,
     ++out.lattice_runs;
     if (p.status != PlanStatus::planned)
       break;
-    if (!meets(p)) {
+    if (!exact_risk_meets(budget, p)) {
       breaking = hi;
       break;
     }
@@ -688,7 +683,7 @@ void PlanPipeline::bracketed_route(const RiskBudget& budget, PlanResult best,
       const double mid = lo > 0.0 ? std::sqrt(lo * upper) : upper / 10.0;
       PlanResult p = lattice_route(mid, options);
       ++out.lattice_runs;
-      if (p.status == PlanStatus::planned && meets(p)) {
+      if (p.status == PlanStatus::planned && exact_risk_meets(budget, p)) {
         lo = mid;
         if (p.trajectory.duration_s() <= best.trajectory.duration_s())
           best = std::move(p);

@@ -187,7 +187,8 @@ class PlanPipeline {
   void refine(PlanResult& result, const PlanOptions& options,
               const std::optional<RiskBudget>& budget = std::nullopt,
               std::size_t max_rounds = kMaxRefineRounds) const;
-  double exact_risk(const Trajectory& trajectory) const;
+  /// Whether the exact risk of `route` (a lattice route, not yet finished) meets the budget.
+  bool exact_risk_meets(const RiskBudget& budget, const PlanResult& route) const;
   RefinementResult refine_rounds(const Trajectory& start, TrajectoryProblemOptions po,
                                  const PlanOptions& options,
                                  const std::optional<RiskBudget>& budget,
