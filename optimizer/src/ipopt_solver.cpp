@@ -4,8 +4,10 @@
 #include <IpTNLP.hpp>
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <limits>
 #include <optional>
+#include <string>
 #include <utility>
 
 #include "nlp_cache.hpp"
@@ -18,18 +20,33 @@ namespace {
 using Ipopt::Index;
 using Ipopt::Number;
 
+// When a solve ends early: the wall-clock limit (this Ipopt has only a CPU-time one) or the
+// caller's NlpOptions::stop_requested, asked after each iteration.
+struct StopRule {
+  using Clock = std::chrono::steady_clock;
+  std::optional<Clock::time_point> deadline;
+  const std::function<bool()>* requested = nullptr;
+  bool timed_out = false;
+  bool stopped = false;
+
+  // Whether to stop now; remembers why.
+  bool now() {
+    timed_out = timed_out || (deadline && Clock::now() > *deadline);
+    stopped = stopped || (requested && *requested && (*requested)());
+    return timed_out || stopped;
+  }
+};
+
 // The single-shooting problem as an Ipopt TNLP: dense Jacobian, no Hessian (limited-memory
 // approximation).
 class TrajectoryTnlp final : public Ipopt::TNLP {
  public:
-  using Clock = std::chrono::steady_clock;
   TrajectoryTnlp(const TrajectoryProblem& problem, const std::vector<double>& start,
-                 double constraint_tolerance, NlpDerivatives derivatives,
-                 std::optional<Clock::time_point> deadline)
+                 double constraint_tolerance, NlpDerivatives derivatives, StopRule stop)
       : problem_(problem),
         start_(start),
         cache_(problem, constraint_tolerance, derivatives),
-        deadline_(deadline) {}
+        stop_(stop) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -105,16 +122,14 @@ class TrajectoryTnlp final : public Ipopt::TNLP {
                              const Ipopt::IpoptData* /*ip_data*/,
                              Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
     iterations_ = static_cast<std::size_t>(std::max<Index>(iter, 0));
-    // The wall-clock limit (this Ipopt has only a CPU-time one): stop only when asked for.
-    timed_out_ = deadline_ && Clock::now() > *deadline_;
-    return !timed_out_;
+    return !stop_.now();
   }
 
   detail::NlpCache& cache() { return cache_; }
   const std::vector<double>& final_x() const { return final_x_; }
   std::size_t iterations() const { return iterations_; }
   const std::string& error() const { return error_; }
-  bool timed_out() const { return timed_out_; }
+  const StopRule& stop() const { return stop_; }
 
  private:
   // Ipopt must not see an exception: a failed evaluation returns false and is remembered.
@@ -136,8 +151,7 @@ class TrajectoryTnlp final : public Ipopt::TNLP {
   std::vector<double> final_x_;
   std::size_t iterations_ = 0;
   std::string error_;
-  std::optional<Clock::time_point> deadline_;
-  bool timed_out_ = false;
+  StopRule stop_;
 };
 
 // The multiple-shooting form (SparseTrajectoryProblem) as an Ipopt TNLP: exact sparse Jacobian,
@@ -145,10 +159,8 @@ class TrajectoryTnlp final : public Ipopt::TNLP {
 // (continuity included), as NlpCache does for the dense form.
 class SparseTnlp final : public Ipopt::TNLP {
  public:
-  using Clock = std::chrono::steady_clock;
-  SparseTnlp(const SparseTrajectoryProblem& problem, double constraint_tolerance,
-             std::optional<Clock::time_point> deadline)
-      : problem_(problem), tolerance_(constraint_tolerance), deadline_(deadline) {}
+  SparseTnlp(const SparseTrajectoryProblem& problem, double constraint_tolerance, StopRule stop)
+      : problem_(problem), tolerance_(constraint_tolerance), stop_(stop) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
                     IndexStyleEnum& index_style) override {
@@ -244,8 +256,7 @@ class SparseTnlp final : public Ipopt::TNLP {
                              const Ipopt::IpoptData* /*ip_data*/,
                              Ipopt::IpoptCalculatedQuantities* /*ip_cq*/) override {
     iterations_ = static_cast<std::size_t>(std::max<Index>(iter, 0));
-    timed_out_ = deadline_ && Clock::now() > *deadline_;
-    return !timed_out_;
+    return !stop_.now();
   }
 
   std::size_t hessians() const { return hessians_; }
@@ -255,7 +266,7 @@ class SparseTnlp final : public Ipopt::TNLP {
   std::size_t iterations() const { return iterations_; }
   std::size_t evaluations() const { return evaluations_; }
   const std::string& error() const { return error_; }
-  bool timed_out() const { return timed_out_; }
+  const StopRule& stop() const { return stop_; }
 
  private:
   template <typename F>
@@ -307,7 +318,7 @@ class SparseTnlp final : public Ipopt::TNLP {
 
   const SparseTrajectoryProblem& problem_;
   double tolerance_;
-  std::optional<Clock::time_point> deadline_;
+  StopRule stop_;
   std::vector<double> start_;
   std::vector<double> values_x_;
   std::optional<ProblemValues> values_;
@@ -320,7 +331,6 @@ class SparseTnlp final : public Ipopt::TNLP {
   std::vector<double> final_x_;
   std::size_t iterations_ = 0;
   std::string error_;
-  bool timed_out_ = false;
 };
 
 std::string status_name(Ipopt::ApplicationReturnStatus s) {
@@ -407,6 +417,13 @@ void set_options(Ipopt::IpoptApplication& app, const NlpOptions& options) {
 void set_sparse_options(Ipopt::IpoptApplication& app, const NlpOptions& options,
                         IpoptHessian hessian) {
   app.Options()->SetNumericValue("acceptable_constr_viol_tol", options.constraint_tolerance);
+  // MUMPS orders the KKT system by approximate minimum degree (AMD) rather than by the order
+  // its automatic choice takes here (AMF). Measured with `plan --solver ipopt` on the three
+  // examples (dla, sif, map; pof on the coastal town; 2026-12-24): the exact risk was lower or
+  // equal on all ten, and nine ran faster (city crossing dla 2.68 s -> 2.17 s, 2.744e-5 ->
+  // 2.719e-5; the tenth took a third round, 2.77 s -> 3.08 s, to a lower risk). SCOTCH (3) was as
+  // fast but gave different routes from run to run, so it would break determinism.
+  app.Options()->SetIntegerValue("mumps_pivot_order", 0);
   if (hessian == IpoptHessian::exact) {
     app.Options()->SetStringValue("hessian_approximation", "exact");
   } else {
@@ -422,7 +439,9 @@ Ipopt::ApplicationReturnStatus run_ipopt(const Ipopt::SmartPtr<Tnlp>& tnlp,
   set_options(*app, options);
   if (sparse)
     set_sparse_options(*app, options, *sparse);
-  Ipopt::ApplicationReturnStatus status = app->Initialize();
+  // No options file: Ipopt would otherwise read ./ipopt.opt, so a file lying in the working
+  // directory would change the route without being named anywhere.
+  Ipopt::ApplicationReturnStatus status = app->Initialize(std::string());
   if (status == Ipopt::Solve_Succeeded)
     status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
   return status;
@@ -435,16 +454,17 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
   options.validate();
   detail::require_size(problem, x);
   const auto t0 = std::chrono::steady_clock::now();
-  std::optional<TrajectoryTnlp::Clock::time_point> deadline;
+  StopRule stop_rule;
+  stop_rule.requested = &options.stop_requested;
   if (options.time_limit_s) {
-    deadline = t0 + std::chrono::duration_cast<TrajectoryTnlp::Clock::duration>(
-                        std::chrono::duration<double>(*options.time_limit_s));
+    stop_rule.deadline = t0 + std::chrono::duration_cast<StopRule::Clock::duration>(
+                                  std::chrono::duration<double>(*options.time_limit_s));
   }
   NlpSummary summary;
   summary.solver = name();
   Ipopt::ApplicationReturnStatus status = Ipopt::Internal_Error;
   std::string error;
-  bool timed_out = false;
+  StopRule ended;  // why the solve ended early, if it did
   // The sparse form has exact derivatives only: central differences run the dense form.
   if (form_ == IpoptForm::sparse && options.derivatives == NlpDerivatives::exact) {
     const SparseTrajectoryProblem form(problem);
@@ -452,7 +472,8 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
     summary.constraints = form.constraint_count();
     detail::NlpCache cache(problem, options.constraint_tolerance, options.derivatives);
     summary.start_objective = cache.values(x.data()).objective;
-    Ipopt::SmartPtr<SparseTnlp> tnlp = new SparseTnlp(form, options.constraint_tolerance, deadline);
+    Ipopt::SmartPtr<SparseTnlp> tnlp =
+        new SparseTnlp(form, options.constraint_tolerance, stop_rule);
     // Warm start: the given point and the states it flies through (continuity holds).
     tnlp->set_start(form.point_of(x));
     status = run_ipopt(tnlp, options, hessian_);
@@ -467,12 +488,12 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
     summary.evaluations = tnlp->evaluations() + cache.evaluations();
     summary.iterations = tnlp->iterations();
     error = tnlp->error();
-    timed_out = tnlp->timed_out();
+    ended = tnlp->stop();
   } else {
     summary.variables = problem.variable_count();
     summary.constraints = problem.constraint_count();
-    Ipopt::SmartPtr<TrajectoryTnlp> tnlp =
-        new TrajectoryTnlp(problem, x, options.constraint_tolerance, options.derivatives, deadline);
+    Ipopt::SmartPtr<TrajectoryTnlp> tnlp = new TrajectoryTnlp(
+        problem, x, options.constraint_tolerance, options.derivatives, stop_rule);
     summary.start_objective = tnlp->cache().values(x.data()).objective;
     status = run_ipopt(tnlp, options, std::nullopt);
     const std::vector<double> final_x = tnlp->final_x().size() == x.size() ? tnlp->final_x() : x;
@@ -481,9 +502,9 @@ NlpSummary IpoptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
     summary.evaluations = tnlp->cache().evaluations();
     summary.iterations = tnlp->iterations();
     error = tnlp->error();
-    timed_out = tnlp->timed_out();
+    ended = tnlp->stop();
   }
-  summary.status = timed_out ? "time_limit" : status_name(status);
+  summary.status = ended.timed_out ? "time_limit" : ended.stopped ? "stopped" : status_name(status);
   summary.converged =
       status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   // Ipopt backtracks from a point whose evaluation failed, so an error need not end the solve.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <nlopt.hpp>
 #include <stdexcept>
 
@@ -16,7 +17,18 @@ struct Context {
   detail::NlpCache cache;
   nlopt::opt* opt = nullptr;
   std::string error;  // first exception from an evaluation
+  const std::function<bool()>* stop_requested = nullptr;
+  bool stopped = false;  // stop_requested said so
 };
+
+// Whether the caller asked to stop: NLopt then ends the solve after this evaluation.
+bool stop_asked(Context& c) {
+  if (c.stopped || !*c.stop_requested || !(*c.stop_requested)())
+    return c.stopped;
+  c.stopped = true;
+  c.opt->force_stop();
+  return true;
+}
 
 void stop_with(Context& c, const std::exception& e) {
   if (c.error.empty())
@@ -26,6 +38,8 @@ void stop_with(Context& c, const std::exception& e) {
 
 double objective(unsigned n, const double* x, double* grad, void* data) {
   auto& c = *static_cast<Context*>(data);
+  if (stop_asked(c))
+    return HUGE_VAL;
   try {
     if (grad != nullptr) {
       const ProblemDerivatives& d = c.cache.derivatives(x);
@@ -43,6 +57,10 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
 void constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
                  void* data) {
   auto& c = *static_cast<Context*>(data);
+  if (stop_asked(c)) {
+    std::fill(result, result + m, HUGE_VAL);
+    return;
+  }
   try {
     if (grad != nullptr) {
       const ProblemDerivatives& d = c.cache.derivatives(x);
@@ -78,8 +96,10 @@ NlpSummary NloptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
   const auto t0 = std::chrono::steady_clock::now();
   const auto n = static_cast<unsigned>(problem.variable_count());
   nlopt::opt opt(algorithm_ == NloptAlgorithm::slsqp ? nlopt::LD_SLSQP : nlopt::LN_COBYLA, n);
-  Context context{
-      detail::NlpCache(problem, options.constraint_tolerance, options.derivatives), &opt, {}};
+  Context context{detail::NlpCache(problem, options.constraint_tolerance, options.derivatives),
+                  &opt,
+                  {},
+                  &options.stop_requested};
   NlpSummary summary;
   summary.solver = name();
   summary.variables = problem.variable_count();
@@ -114,7 +134,9 @@ NlpSummary NloptSolver::solve(const TrajectoryProblem& problem, std::vector<doub
     summary.status = "ROUNDOFF_LIMITED";
     summary.message = "nlopt stopped: roundoff limited the progress";
   } catch (const nlopt::forced_stop&) {
-    summary.status = context.error.empty() ? "FORCED_STOP" : "EVALUATION_ERROR";
+    summary.status = context.stopped         ? "stopped"
+                     : context.error.empty() ? "FORCED_STOP"
+                                             : "EVALUATION_ERROR";
     summary.message = context.error;
   } catch (const std::exception& e) {
     summary.status = "FAILURE";

@@ -1,6 +1,7 @@
 #include "riskplan/optimizer/plan_pipeline.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -343,6 +344,8 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
       po.risk_budget_per_h = *budget->per_h * tighten;
     const TrajectoryProblem problem(*field_, scene_, current, problem_.goal, po);
     RefinementResult r = refine_trajectory(problem, *solver, evaluator_, options.nlp);
+    // A time limit or the caller's stop: no retry, no further round.
+    const bool ended_early = r.summary.status == "time_limit" || r.summary.status == "stopped";
     const bool within_budget =
         !budget || budget->met_by(r.final_fatalities_per_mission, r.trajectory.duration_s());
     RefinementRound logged;
@@ -369,9 +372,8 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
     }
     out.rounds = round + 1;
     out.round_log.push_back(logged);
-    if (r.summary.status == "time_limit") {
-      out.summary.status = "time_limit";
-    }
+    if (ended_early)
+      out.summary.status = r.summary.status;
     if (r.improved && !within_budget) {
       const double limit = budget->per_mission
                                ? *budget->per_mission
@@ -380,12 +382,11 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
       out.reason = "a refined route broke the risk budget by the exact evaluator (" +
                    format_exact(r.final_fatalities_per_mission) +
                    "); retried with the NLP's budget " + "tightened";
-      if (r.summary.status == "time_limit")
+      if (ended_early)
         break;
       continue;
     }
-    if (!r.improved && r.broke_constraints && widenings < kMaxWidenings &&
-        r.summary.status != "time_limit") {
+    if (!r.improved && r.broke_constraints && widenings < kMaxWidenings && !ended_early) {
       ++widenings;
       po.clearance_m *= 2.0;
       if (!out.improved)
@@ -393,7 +394,7 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
       continue;
     }
     if (!r.improved && !out.improved && !r.broke_constraints && po.trust_fraction > kMinTrust &&
-        r.summary.status != "time_limit" && r.summary.status != "EVALUATION_ERROR") {
+        !ended_early && r.summary.status != "EVALUATION_ERROR") {
       po.trust_fraction *= 0.5;
       out.reason =
           r.reason + " (retried with trust region " + format_exact(po.trust_fraction) + ")";
@@ -422,7 +423,7 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
     const double error =
         std::abs(out.surrogate_fatalities_per_mission - out.final_fatalities_per_mission) /
         std::max(out.final_fatalities_per_mission, 1e-300);
-    if (error < kCloseEnough || r.summary.status == "time_limit")
+    if (error < kCloseEnough || ended_early)
       break;
   }
   return out;
@@ -517,28 +518,57 @@ std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(
   const auto meets = [&](const PlanResult& r) {
     return r.status == PlanStatus::planned && meets_budget(budget, r);
   };
-  const PlanResult lattice = route;
-  PlanOptions valued = options;
-  valued.lambda_per_s = kBudgetTimeWeight * lambda;
-  route.lambda_per_s = valued.lambda_per_s;
-  refine(route, valued, budget, beside_bracket ? kBesideBracketRounds : kMaxRefineRounds);
-  finish(route);
-  if (meets(route))
-    return route;
-  keep_lowest(lowest, route);
+  // The first try trades time against the budget as a constraint; the second (`plan` at the
+  // budget's weight, no budget) runs only when the first misses. With threads to spare the
+  // second starts beside the first and is stopped (NlpOptions::stop_requested) once the first
+  // meets the budget: its answer is then never used, and when the first misses it has run to
+  // its end untouched, so the result is the same for any thread count.
+  PlanOptions first_options = options;
+  first_options.lambda_per_s = kBudgetTimeWeight * lambda;
+  PlanResult first = route;
+  first.lambda_per_s = first_options.lambda_per_s;
+  const auto first_try = [&] {
+    refine(first, first_options, budget, beside_bracket ? kBesideBracketRounds : kMaxRefineRounds);
+    finish(first);
+  };
+  PlanOptions second_options = options;
+  second_options.lambda_per_s = lambda;
+  PlanResult second = route;
+  const auto second_try = [&] {
+    refine(second, second_options);
+    finish(second);
+  };
+  if (beside_bracket || resolve_threads(options.threads) < 2) {
+    first_try();
+    if (!meets(first) && !beside_bracket)
+      second_try();
+  } else {
+    std::atomic<bool> second_unneeded{false};  // the first met the budget, or threw
+    second_options.nlp.stop_requested = [&second_unneeded] { return second_unneeded.load(); };
+    parallel_for(2, options.threads, [&](std::size_t i) {
+      if (i == 1) {
+        second_try();
+        return;
+      }
+      try {
+        first_try();
+      } catch (...) {
+        second_unneeded = true;
+        throw;
+      }
+      second_unneeded = meets(first);
+    });
+  }
+  if (meets(first))
+    return first;
+  keep_lowest(lowest, first);
   if (beside_bracket)
     return std::nullopt;
-  // Not solved alongside the first try with threads to spare: it takes longer than the first
-  // (4.5 s against 2.5 s of CPU on the city crossing at 3e-5), so a budget the first try meets
-  // would wait for it (5.4 s against 3.3 s).
-  route = lattice;
-  valued.lambda_per_s = lambda;
-  refine(route, valued);
-  finish(route);
-  if (!meets(route)) {
-    keep_lowest(lowest, route);
+  if (!meets(second)) {
+    keep_lowest(lowest, second);
     return std::nullopt;
   }
+  route = std::move(second);
   spend_slack_on_time(budget, route, options);
   return route;
 }

@@ -81,5 +81,26 @@ TEST_F(NloptSolverTest, AStartOffTheGoalIsMovedOntoItEvenWhenTheSolverStopsAtOnc
   EXPECT_FALSE(c.improved);
 }
 
+// The budget search stops a try it no longer needs through NlpOptions::stop_requested.
+TEST_F(NloptSolverTest, AStopRequestEndsTheSolveAtTheNextEvaluation) {
+  const TrajectoryProblem p(field, blob.scene(), test::BlobScene::detour(250.0, 2),
+                            test::BlobScene::goal(), test::BlobScene::options(3e-8));
+  NlpOptions o;
+  o.max_iterations = 50;
+  std::vector<double> free_x = p.start_point();
+  const NlpSummary free_run = NloptSolver{}.solve(p, free_x, o);
+  ASSERT_GT(free_run.iterations, 10u);  // so that a stop after 5 asks shows
+  std::size_t asked = 0;
+  o.stop_requested = [&asked] { return ++asked > 5; };
+  std::vector<double> x = p.start_point();
+  const NlpSummary stopped = NloptSolver{}.solve(p, x, o);
+  EXPECT_EQ(stopped.status, "stopped");
+  EXPECT_FALSE(stopped.converged);
+  EXPECT_LE(stopped.iterations, 5u);
+  // SLSQP evaluates f and g together: one ask each, and none after the stop.
+  EXPECT_LE(asked, 2 * 5 + 2);
+  EXPECT_EQ(x.size(), p.variable_count());
+}
+
 }  // namespace
 }  // namespace riskplan

@@ -158,7 +158,8 @@ TEST_F(PlanPipelineTest, ABudgetBelowTheMinimumRiskIsReportedOverBudget) {
 }
 
 // The NLP solves that run side by side on threads (a warm start beside the lattice route, the
-// unconstrained minimum-risk refinement beside the constrained one) give the route of one thread.
+// unconstrained minimum-risk refinement beside the constrained one, the budget's second try beside
+// its first, stopped once the first meets the budget) give the route of one thread.
 TEST_F(PlanPipelineTest, SolvesSideBySideGiveTheRouteOfOneThread) {
   PlanOptions one;
   one.solver = "nlopt";
@@ -190,6 +191,14 @@ TEST_F(PlanPipelineTest, SolvesSideBySideGiveTheRouteOfOneThread) {
   const BudgetResult b = pipeline.plan_within_budget(budget, two);
   EXPECT_EQ(a.plan.status, PlanStatus::over_budget);
   same(a.plan, b.plan);
+  // Below the lattice's minimum risk, within the first try's reach (measured: its route 2.57e-8
+  // against the budget's 2.59e-8; with 2 threads the second try was stopped part way).
+  budget.per_mission = 0.36 * min_risk[0].fatalities_per_mission;
+  const BudgetResult c = pipeline.plan_within_budget(budget, one);
+  const BudgetResult d = pipeline.plan_within_budget(budget, two);
+  EXPECT_EQ(c.plan.status, PlanStatus::planned);
+  EXPECT_LT(c.plan.risk.fatalities_per_mission, min_risk[0].fatalities_per_mission);
+  same(c.plan, d.plan);
 }
 
 // The stopping rules of the sequential correction on the blob scene's refinements: minimum risk,

@@ -5,6 +5,7 @@
 // (issue 6 part 3).
 
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -29,6 +30,12 @@ struct NlpOptions {
   /// Wall-clock limit [s], > 0; absent (the default): none, so that the result depends only on
   /// the inputs (issue 11 part 4). A solve it stops reports status "time_limit".
   std::optional<double> time_limit_s;
+  /// Asked before each evaluation (SLSQP, COBYLA) or after each iteration (Ipopt); once it
+  /// returns true the solve ends with status "stopped" (its point chosen as for any other end).
+  /// For a caller that no longer needs the answer (the budget search ends a try once a rival has
+  /// met the budget); it is not a time limit, and a stopped solve's answer depends on when it
+  /// stopped, so it must not reach a result. Called on the solving thread; empty: never stops.
+  std::function<bool()> stop_requested;
   double relative_tolerance = 1e-6;  ///< on the objective (and x for NLopt), > 0
   /// On the scaled constraints, > 0 and <= 1e-4 (the problem keeps 1e-3 of every limit and 1% of
   /// every goal tolerance in reserve, so a point this close to feasible passes the exact checks).
@@ -44,7 +51,7 @@ struct NlpOptions {
 struct NlpSummary {
   std::string solver;  ///< "nlopt-slsqp", "nlopt-cobyla", "ipopt"
   /// The backend's status name, e.g. "FTOL_REACHED", "Solve_Succeeded"; "time_limit" when the
-  /// wall-clock limit stopped it.
+  /// wall-clock limit stopped it, "stopped" when NlpOptions::stop_requested did.
   std::string status;
   bool converged = false;       ///< the backend reports success
   std::size_t iterations = 0;   ///< solver iterations
