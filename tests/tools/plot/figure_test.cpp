@@ -42,13 +42,34 @@ TEST(MapFigure, RasterCellsHaveThePaletteColourOfTheirValue) {
   EXPECT_EQ(image.width(), m.width);
   for (std::size_t r = 0; r < 4; ++r)
     for (std::size_t c = 0; c < 4; ++c) {
-      // Cell centres sit 25 px from the scale bar and arrow corners only for the middle cells;
-      // the corner cells are partly covered, so check the ones that are not.
-      if (r == 3 || (r == 0 && c == 3))
+      // The scale bar covers part of the bottom row; the north arrow sits in the panel beside
+      // the colour bar, so the top right cell shows its colour too.
+      if (r == 3)
         continue;
       const Vec2 px = m.to_pixel(g.geometry().cell_center({r, c}), g.geometry());
       EXPECT_EQ(pixel_at(image, px), heat_colour(g(r, c) / 15.0)) << r << "," << c;
     }
+}
+
+// The arrow goes right of the map whenever there is a panel (colour bar or legend) and fits in
+// the image; without one it stays inside the map's top right corner.
+TEST(MapFigure, TheNorthArrowHidesNoMapDataWhenThereIsAPanel) {
+  const Grid<double> g = ramp();
+  MapFigure with_bar(g.geometry(), 200);
+  with_bar.add_raster(g, ColourScale{});
+  const MapLayout m = with_bar.layout();
+  constexpr int kDisc = 19;  // the disc's radius, centred 12 px below the anchor
+  EXPECT_GT(m.north_arrow_x - kDisc, m.map_left + m.map_width);
+  EXPECT_LE(m.north_arrow_x + kDisc, m.width);
+  EXPECT_GT(m.north_arrow_y - 4, m.colour_bar_top + m.colour_bar_height);
+  EXPECT_LE(m.north_arrow_y + 12 + kDisc, m.height);
+  const Image image = with_bar.render();
+  EXPECT_EQ(image.at(m.north_arrow_x, m.north_arrow_y + 4), (Rgb{0, 0, 0}));  // the arrow
+  const MapFigure bare(g.geometry(), 200);
+  const MapLayout b = bare.layout();
+  EXPECT_LT(b.north_arrow_x + kDisc, b.map_left + b.map_width + 1);
+  EXPECT_GT(b.north_arrow_x - kDisc, b.map_left);
+  EXPECT_GT(b.north_arrow_y + 12 - kDisc, b.map_top);
 }
 
 TEST(MapFigure, NegativeCellsGetTheirOwnColourAndALegendEntry) {

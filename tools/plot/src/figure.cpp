@@ -599,9 +599,6 @@ MapLayout MapFigure::layout() const {
   m.scale_bar_label = format_length(m.scale_bar_m);
   m.scale_bar_left = m.map_left + 14;
   m.scale_bar_top = map_bottom - 14;
-  // North arrow: tip near the top right corner of the map.
-  m.north_arrow_x = map_right - 24;
-  m.north_arrow_y = m.map_top + 28;
 
   const Layer* bar = colour_bar_layer();
   const Layer* track_bar = track_bar_layer();
@@ -633,6 +630,18 @@ MapLayout MapFigure::layout() const {
   if (!entries.empty()) {
     panel_w = std::max(panel_w, legend_width(entries));
     y = m.legend_top + static_cast<int>(entries.size()) * kLegendRow;
+  }
+  // North arrow: in the panel below the bars and legend, where it hides nothing of the map (in
+  // the map's top right corner it covered Aalborg's risk on the Kolding-Aalborg map); in that
+  // corner only when the figure has no panel.
+  if (panel_w > 0) {
+    m.north_arrow_x = panel_left + 20;
+    m.north_arrow_y = y + 16;
+    y = m.north_arrow_y + 36;
+    panel_w = std::max(panel_w, 40);
+  } else {
+    m.north_arrow_x = map_right - 24;
+    m.north_arrow_y = m.map_top + 28;
   }
   m.width = map_right + (panel_w > 0 ? 36 + panel_w : 0) + kPad;
   m.width = std::max(m.width, 2 * kPad + static_cast<int>(measure.width(title_, kTitleSize, true)));
@@ -844,6 +853,8 @@ void MapFigure::draw(void* context) const {
   draw_text(cr, m.scale_bar_left, m.scale_bar_top - 4, m.scale_bar_label, HAlign::left,
             VAlign::baseline);
 
+  cairo_restore(cr);  // end of the map clip
+
   // North arrow: a white disc, a black triangle pointing up the image, "N" below.
   const double ax = m.north_arrow_x, ay = m.north_arrow_y;
   cairo_arc(cr, ax, ay + 12, 19, 0, 2 * M_PI);
@@ -859,7 +870,6 @@ void MapFigure::draw(void* context) const {
   set_font(cr, kFontSize, true);
   draw_text(cr, ax, ay + 24, "N", HAlign::centre, VAlign::middle);
   set_font(cr, kFontSize);
-  cairo_restore(cr);  // end of the map clip
 
   // Frame and axes in metres of the mission frame.
   set_colour(cr, kBlack);

@@ -127,7 +127,9 @@ struct MapLayout {
   int scale_bar_pixels = 0;
   double scale_bar_m = 0.0;
   std::string scale_bar_label;
-  /// Tip of the north arrow.
+  /// The north arrow's anchor (its tip 4 px above, its disc and "N" below, 19 px around
+  /// (x, y + 12)): in the panel right of the map, below the bars and legend, where it hides no
+  /// map data; in the map's top right corner when the figure has no panel.
   int north_arrow_x = 0;
   int north_arrow_y = 0;
   /// Second colour bar (tracks coloured on their own scale), same conventions as the first.
