@@ -573,19 +573,41 @@ std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(
   return route;
 }
 
-// The minimum risk the NLP finds from the minimum-risk lattice route `slowest`, with the budget
+// Before the minimum-risk refinements of the slow minimum-risk lattice route (65 primitives on
+// the city crossing, 12 s): `plan` with the same options, so that a budget search never reports
+// over budget where `plan` finds a route within it (city crossing at 2.7e-5: `plan` gives 2.693e-5
+// over 178 s; the search reported over budget with 2.745e-5 after 15 s). At lambda 0 that is
+// min_risk_under_budget's unconstrained refinement, left to it. The route trades its slack for
+// time; one that breaks the budget goes to `lowest`.
+std::optional<PlanResult> PlanPipeline::route_as_plan(const RiskBudget& budget,
+                                                      const PlanOptions& options,
+                                                      std::optional<PlanResult>& lowest) const {
+  if (!(options.lambda_per_s > 0.0))
+    return std::nullopt;
+  PlanResult route = plan(options);
+  if (route.status != PlanStatus::planned)
+    return std::nullopt;
+  if (!meets_budget(budget, route)) {
+    keep_lowest(lowest, route);
+    return std::nullopt;
+  }
+  spend_slack_on_time(budget, route, options);
+  return route;
+}
+
+// The minimum risk the NLP finds from `start` (the minimum-risk lattice route), with the budget
 // as a constraint; when that finds nothing within the budget, the unconstrained minimum-risk
 // refinement may still (it starts without the budget's pull), and otherwise gives the lowest
 // exact risk to report. With threads to spare the second is solved alongside the first.
-PlanResult PlanPipeline::min_risk_under_budget(const RiskBudget& budget, const PlanResult& slowest,
+PlanResult PlanPipeline::min_risk_under_budget(const RiskBudget& budget, const PlanResult& start,
                                                const PlanOptions& options) const {
   PlanOptions min_risk = options;
   min_risk.lambda_per_s = 0.0;
-  PlanResult best = slowest;
+  PlanResult best = start;
   std::optional<PlanResult> unconstrained;
   const bool alongside = options.solver != "none" && resolve_threads(options.threads) > 1;
   if (alongside)
-    unconstrained = slowest;
+    unconstrained = start;
   parallel_for(alongside ? 2 : 1, options.threads, [&](std::size_t i) {
     PlanResult& r = i == 0 ? best : *unconstrained;
     refine(r, min_risk, i == 0 ? std::optional<RiskBudget>(budget) : std::nullopt);
@@ -594,7 +616,7 @@ PlanResult PlanPipeline::min_risk_under_budget(const RiskBudget& budget, const P
   if (meets_budget(budget, best) || options.solver == "none")
     return best;
   if (!unconstrained) {
-    unconstrained = slowest;
+    unconstrained = start;
     refine(*unconstrained, min_risk);
     finish(*unconstrained);
   }
@@ -635,6 +657,8 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     std::optional<PlanResult> lowest;  // of the routes that broke the budget
     if (options.solver != "none")
       quick = route_at_budget_time_value(budget, best, options, out, lowest, false);
+    if (!quick && options.solver != "none")
+      quick = route_as_plan(budget, options, lowest);
     if (quick) {  // it has traded its slack for time
       best = std::move(*quick);
     } else {

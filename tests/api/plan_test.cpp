@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <optional>
+
 #include "riskplan_test/refinement_rounds.hpp"
 #include "riskplan_test/support.hpp"
 
@@ -89,13 +91,36 @@ TEST(ApiPlan, AnOverBudgetReportGivesTheLowestRiskTheSearchFound) {
   lattice_only.solver = "none";
   lattice_only.lambda_per_s = 0.0;
   const double slowest_s = api::plan(m, lattice_only).trajectory.duration_s();
-  for (const double lambda : {0.0, budget / slowest_s}) {
+  // nullopt: the mission's own weight of time, as `plan` without a budget.
+  for (const std::optional<double> lambda :
+       {std::optional<double>(0.0), std::optional<double>(budget / slowest_s),
+        std::optional<double>()}) {
     api::PlanRequest weighted = request;
     weighted.lambda_per_s = lambda;
     const PlanResult r = api::plan(m, weighted);
-    ASSERT_EQ(r.status, PlanStatus::planned) << lambda;
-    EXPECT_LE(report.risk.fatalities_per_mission, r.risk.fatalities_per_mission) << lambda;
+    ASSERT_EQ(r.status, PlanStatus::planned) << lambda.value_or(-1.0);
+    EXPECT_LE(report.risk.fatalities_per_mission, r.risk.fatalities_per_mission)
+        << lambda.value_or(-1.0);
   }
+}
+
+// A budget that `plan`'s own route meets is met: the search must not report over budget where
+// `plan` with the same options finds a route within it. Before it tried that route, the city
+// crossing at 2.7e-5 (CLI defaults) reported over budget with 2.745e-5, while `plan` gave
+// 2.693e-5; here a budget 0.1% above `plan`'s risk at 40 iterations per round.
+TEST(ApiPlan, ABudgetThatPlansOwnRouteMeetsIsNeverReportedOverBudget) {
+  const Mission m = api::load(source_dir() / "missions/examples/city_crossing.yaml");
+  api::PlanRequest request;
+  request.solver = "nlopt";
+  request.nlp_iterations = 40;
+  const PlanResult planned = api::plan(m, request);
+  ASSERT_EQ(planned.status, PlanStatus::planned) << planned.message;
+  const double budget = 1.001 * planned.risk.fatalities_per_mission;
+  api::PlanRequest within = request;
+  within.budget = RiskBudget{budget, std::nullopt};
+  const PlanResult r = api::plan(m, within);
+  ASSERT_EQ(r.status, PlanStatus::planned) << r.message;
+  EXPECT_LE(r.risk.fatalities_per_mission, budget);
 }
 
 TEST(ApiPlan, MissionWithoutAGoalIsRefused) {

@@ -76,6 +76,7 @@ static int run(int argc, char** argv) {
   options.solver = "nlopt";
   options.nlp.max_iterations = 100;  // the CLI's --nlp-iterations default
   options.threads = threads;
+  options.lambda_per_s = mission.planning.lambda_per_s;  // as the CLI: `plan`'s weight of time
   for (const Case& c : cases) {
     const auto t0 = std::chrono::steady_clock::now();
     const BudgetResult r = pipeline.plan_within_budget(c.budget, options);

@@ -209,8 +209,13 @@ class PlanPipeline {
   /// `best`, which meets the budget; sets out.plan and the lambdas, and counts its lattice runs.
   void bracketed_route(const RiskBudget& budget, PlanResult best, const PlanOptions& options,
                        const BudgetSearchOptions& search, BudgetResult& out) const;
-  /// The lowest exact risk the NLP finds from `slowest`, with and without the budget.
-  PlanResult min_risk_under_budget(const RiskBudget& budget, const PlanResult& slowest,
+  /// When both quick tries broke the budget and options.lambda_per_s > 0: plan(options), with its
+  /// slack traded for time when it meets the budget, else empty (a planned route that breaks the
+  /// budget goes through keep_lowest into `lowest`).
+  std::optional<PlanResult> route_as_plan(const RiskBudget& budget, const PlanOptions& options,
+                                          std::optional<PlanResult>& lowest) const;
+  /// The lowest exact risk the NLP finds from `start`, with and without the budget.
+  PlanResult min_risk_under_budget(const RiskBudget& budget, const PlanResult& start,
                                    const PlanOptions& options) const;
   /// Trades the budget's slack of `best` (within it) for time, in one more solve.
   void spend_slack_on_time(const RiskBudget& budget, PlanResult& best,
