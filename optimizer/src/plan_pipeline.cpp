@@ -580,11 +580,12 @@ std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(
 // min_risk_under_budget's unconstrained refinement, left to it. The route trades its slack for
 // time; one that breaks the budget goes to `lowest`.
 std::optional<PlanResult> PlanPipeline::route_as_plan(const RiskBudget& budget,
-                                                      const PlanOptions& options,
+                                                      const PlanOptions& options, BudgetResult& out,
                                                       std::optional<PlanResult>& lowest) const {
   if (!(options.lambda_per_s > 0.0))
     return std::nullopt;
   PlanResult route = plan(options);
+  ++out.lattice_runs;
   if (route.status != PlanStatus::planned)
     return std::nullopt;
   if (!meets_budget(budget, route)) {
@@ -658,7 +659,7 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     if (options.solver != "none")
       quick = route_at_budget_time_value(budget, best, options, out, lowest, false);
     if (!quick && options.solver != "none")
-      quick = route_as_plan(budget, options, lowest);
+      quick = route_as_plan(budget, options, out, lowest);
     if (quick) {  // it has traded its slack for time
       best = std::move(*quick);
     } else {

@@ -213,6 +213,7 @@ class PlanPipeline {
   /// slack traded for time when it meets the budget, else empty (a planned route that breaks the
   /// budget goes through keep_lowest into `lowest`).
   std::optional<PlanResult> route_as_plan(const RiskBudget& budget, const PlanOptions& options,
+                                          BudgetResult& out,
                                           std::optional<PlanResult>& lowest) const;
   /// The lowest exact risk the NLP finds from `start`, with and without the budget.
   PlanResult min_risk_under_budget(const RiskBudget& budget, const PlanResult& start,
