@@ -158,9 +158,11 @@ class PlanPipeline {
   /// route breaks the budget, the NLP (if a solver is named) refines the lattice route at the
   /// budget's worth of a second with the budget as a constraint and a weight of time three times
   /// that worth; failing that, it refines that lattice route at that worth without the budget
-  /// and, when the result meets it, trades the slack for time under it; failing both, it
-  /// minimises the risk of the lambda = 0 route under the budget and then trades the slack for
-  /// time; if the exact risk of the result still breaks it:
+  /// and, when the result meets it, trades the slack for time under it; failing both, it tries
+  /// plan(options) (when options.lambda_per_s > 0), so that a budget `plan`'s own route meets is
+  /// never reported unmet, and trades its slack; failing that too, it minimises the risk of the
+  /// lambda = 0 route under the budget and then trades the slack for time; if the exact risk of
+  /// the result still breaks it:
   /// over_budget, with the lowest exact risk among every refined route it tried. Otherwise x10
   /// steps to bracket and bisection on log lambda over lattice routes judged by their exact risk,
   /// keeping the fastest that meets it; the refinement of that route carries the budget as an NLP
