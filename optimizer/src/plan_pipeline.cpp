@@ -564,13 +564,7 @@ std::optional<PlanResult> PlanPipeline::route_at_budget_time_value(
   keep_lowest(lowest, first);
   if (beside_bracket)
     return std::nullopt;
-  if (!meets(second)) {
-    keep_lowest(lowest, second);
-    return std::nullopt;
-  }
-  route = std::move(second);
-  spend_slack_on_time(budget, route, options);
-  return route;
+  return traded_if_within(budget, std::move(second), options, lowest);
 }
 
 // Before the minimum-risk refinements of the slow minimum-risk lattice route (65 primitives on
@@ -584,11 +578,14 @@ std::optional<PlanResult> PlanPipeline::route_as_plan(const RiskBudget& budget,
                                                       std::optional<PlanResult>& lowest) const {
   if (!(options.lambda_per_s > 0.0))
     return std::nullopt;
-  PlanResult route = plan(options);
   ++out.lattice_runs;
-  if (route.status != PlanStatus::planned)
-    return std::nullopt;
-  if (!meets_budget(budget, route)) {
+  return traded_if_within(budget, plan(options), options, lowest);
+}
+
+std::optional<PlanResult> PlanPipeline::traded_if_within(const RiskBudget& budget, PlanResult route,
+                                                         const PlanOptions& options,
+                                                         std::optional<PlanResult>& lowest) const {
+  if (route.status != PlanStatus::planned || !meets_budget(budget, route)) {
     keep_lowest(lowest, route);
     return std::nullopt;
   }
@@ -656,10 +653,11 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
     // The minimum-risk lattice route breaks the budget: only the NLP can lower the risk enough.
     std::optional<PlanResult> quick;
     std::optional<PlanResult> lowest;  // of the routes that broke the budget
-    if (options.solver != "none")
+    if (options.solver != "none") {
       quick = route_at_budget_time_value(budget, best, options, out, lowest, false);
-    if (!quick && options.solver != "none")
-      quick = route_as_plan(budget, options, out, lowest);
+      if (!quick)
+        quick = route_as_plan(budget, options, out, lowest);
+    }
     if (quick) {  // it has traded its slack for time
       best = std::move(*quick);
     } else {

@@ -217,6 +217,11 @@ class PlanPipeline {
   std::optional<PlanResult> route_as_plan(const RiskBudget& budget, const PlanOptions& options,
                                           BudgetResult& out,
                                           std::optional<PlanResult>& lowest) const;
+  /// A finished `route` within the budget, with its slack traded for time; else empty, and the
+  /// route (when planned) goes through keep_lowest into `lowest`.
+  std::optional<PlanResult> traded_if_within(const RiskBudget& budget, PlanResult route,
+                                             const PlanOptions& options,
+                                             std::optional<PlanResult>& lowest) const;
   /// The lowest exact risk the NLP finds from `start`, with and without the budget.
   PlanResult min_risk_under_budget(const RiskBudget& budget, const PlanResult& start,
                                    const PlanOptions& options) const;
