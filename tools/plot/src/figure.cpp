@@ -196,6 +196,9 @@ namespace {
 
 constexpr int kBarWidth = 18;
 constexpr double kSmallSize = 11.0;
+// The north arrow's disc: its radius, and how far its centre lies below the layout's anchor.
+constexpr int kArrowDiscRadius = 19;
+constexpr int kArrowDiscDrop = 12;
 constexpr Rgb kCasing{30, 30, 30};
 
 // Pixel point of a map point.
@@ -635,10 +638,10 @@ MapLayout MapFigure::layout() const {
   // the map's top right corner it covered Aalborg's risk on the Kolding-Aalborg map); in that
   // corner only when the figure has no panel.
   if (panel_w > 0) {
-    m.north_arrow_x = panel_left + 20;
+    m.north_arrow_x = panel_left + kArrowDiscRadius + 1;
     m.north_arrow_y = y + 16;
-    y = m.north_arrow_y + 36;
-    panel_w = std::max(panel_w, 40);
+    y = m.north_arrow_y + kArrowDiscDrop + kArrowDiscRadius + 5;
+    panel_w = std::max(panel_w, 2 * kArrowDiscRadius + 2);
   } else {
     m.north_arrow_x = map_right - 24;
     m.north_arrow_y = m.map_top + 28;
@@ -857,7 +860,7 @@ void MapFigure::draw(void* context) const {
 
   // North arrow: a white disc, a black triangle pointing up the image, "N" below.
   const double ax = m.north_arrow_x, ay = m.north_arrow_y;
-  cairo_arc(cr, ax, ay + 12, 19, 0, 2 * M_PI);
+  cairo_arc(cr, ax, ay + kArrowDiscDrop, kArrowDiscRadius, 0, 2 * M_PI);
   set_colour(cr, kWhite, 0.8);
   cairo_fill(cr);
   set_colour(cr, kBlack);
