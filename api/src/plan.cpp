@@ -85,6 +85,7 @@ PlanOptions plan_options(const Mission& mission, const PlanRequest& request) {
   options.nlp.max_iterations = request.nlp_iterations;
   options.nlp.time_limit_s = request.time_limit_s;
   options.warm_start = request.warm_start;
+  options.repair_first = request.repair_first;
   options.checkpoint = request.checkpoint;
   options.threads = request.threads;
   return options;
@@ -97,6 +98,11 @@ PlanResult plan(const PlanPipeline& pipeline, const Mission& mission, const Plan
       (mission.planning.risk_budget_per_h || mission.planning.risk_budget_per_mission))
     budget =
         RiskBudget{mission.planning.risk_budget_per_mission, mission.planning.risk_budget_per_h};
+  if (request.repair_first && (!request.warm_start || request.solver == "none" || budget)) {
+    throw InputError(
+        "plan request repair_first needs a warm start (a re-plan) and an NLP solver, and does not "
+        "apply to a risk budget search (which refines new lattice routes only)");
+  }
   if (budget)
     return pipeline.plan_within_budget(*budget, options).plan;
   return pipeline.plan(options);

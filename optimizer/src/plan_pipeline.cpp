@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 #include "riskplan/core/error.hpp"
@@ -188,24 +189,38 @@ PlanPipeline::PlanPipeline(const RiskEvaluator& evaluator, const RiskScene& scen
     field_ = std::make_unique<RiskField>(RiskField::for_linear_evaluator(
         evaluator_, scene_, {altitude, library_->airspeeds_mps().front()}, fo));
   }
-  // The relaxed heuristic's table does not depend on lambda: one for all the searches.
-  if (cost_->linear_form() &&
-      LatticeHeuristic::table_entries(*lattice_) <= LatticeHeuristic::kDefaultMaxEntries) {
+}
+
+PlanPipeline::~PlanPipeline() = default;
+
+// The relaxed heuristic's table does not depend on lambda: one for all the searches. It is built
+// by the first search, not the constructor, so that a re-plan's repair (PlanOptions::
+// repair_first), which needs no lattice, starts without waiting for it (city crossing: 0.085 s
+// of the 0.13 s set-up).
+std::shared_ptr<const LatticeHeuristic> PlanPipeline::heuristic() const {
+  std::call_once(heuristic_once_, [this] {
+    if (!cost_->linear_form() ||
+        LatticeHeuristic::table_entries(*lattice_) > LatticeHeuristic::kDefaultMaxEntries)
+      return;
     const auto t0 = std::chrono::steady_clock::now();
     heuristic_ = std::make_shared<const LatticeHeuristic>(*lattice_, *constraints_, *cost_);
     heuristic_setup_s_ =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  }
+  });
+  return heuristic_;
 }
 
-PlanPipeline::~PlanPipeline() = default;
+double PlanPipeline::heuristic_setup_seconds() const {
+  (void)heuristic();
+  return heuristic_setup_s_;
+}
 
 PlanResult PlanPipeline::lattice_route(double lambda_per_s, const PlanOptions& options) const {
   LatticePlannerOptions lo;
   lo.lambda_per_s = lambda_per_s;
   lo.max_expansions = options.max_expansions;
   lo.checkpoint = options.checkpoint;
-  const LatticePlanner planner(*lattice_, *constraints_, *cost_, lo, heuristic_);
+  const LatticePlanner planner(*lattice_, *constraints_, *cost_, lo, heuristic());
   LatticeGoal goal;
   goal.pose = Pose{problem_.goal.position_ned_m, problem_.goal.heading_rad};
   goal.position_tolerance_m = problem_.goal.position_tolerance_m;
@@ -217,6 +232,7 @@ PlanResult PlanPipeline::lattice_route(double lambda_per_s, const PlanOptions& o
   out.status = status_of(out.lattice.status);
   out.message = out.lattice.message;
   out.trajectory = merge_equal_primitives(out.lattice.trajectory);
+  out.surrogate_fatalities_per_mission = out.lattice.risk_per_mission;
   return out;
 }
 
@@ -274,6 +290,7 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
     result.surrogate_fatalities_per_mission = r.surrogate_fatalities_per_mission;
   }
   result.refinement = std::move(r);
+  result.lattice_route_refined = result.lattice_route_refined || !result.from_warm_start;
 }
 
 namespace {
@@ -441,27 +458,63 @@ void PlanPipeline::finish(PlanResult& result) const {
 
 PlanResult PlanPipeline::plan(const PlanOptions& options) const {
   options.validate();
+  if (options.warm_start && options.solver != "none")
+    return plan_from_warm_start(options);
   PlanResult result = lattice_route(options.lambda_per_s, options);
-  if (!options.warm_start || options.solver == "none" || result.status != PlanStatus::planned) {
+  refine(result, options);
+  finish(result);
+  return result;
+}
+
+// Each solve writes only its own result, so the side-by-side runs give the answer of one thread;
+// which answer is kept depends only on their exact objectives.
+PlanResult PlanPipeline::plan_from_warm_start(const PlanOptions& options) const {
+  PlanResult result;  // the lattice route
+  PlanResult warm;
+  warm.status = PlanStatus::planned;
+  warm.lambda_per_s = options.lambda_per_s;
+  warm.trajectory = *options.warm_start;
+  warm.from_warm_start = true;
+  const auto refine_lattice_route = [&] {
     refine(result, options);
     finish(result);
-  } else {
-    PlanResult warm = result;
-    warm.trajectory = *options.warm_start;
-    warm.from_warm_start = true;
-    // Two independent solves, each into its own result.
+  };
+  const auto repair = [&] {
+    refine(warm, options);
+    finish(warm);
+  };
+  const auto objective = [&](const PlanResult& r) {
+    return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
+  };
+  // Only a refined warm start passed the exact checks (no-fly, clearance, goal, limits).
+  const auto warm_wins = [&] {
+    return warm.refinement && warm.refinement->improved && warm.feasible &&
+           objective(warm) < objective(result);
+  };
+  if (options.repair_first) {
     parallel_for(2, options.threads, [&](std::size_t i) {
-      PlanResult& r = i == 0 ? result : warm;
-      refine(r, options);
-      finish(r);
+      if (i == 1) {
+        repair();
+        return;
+      }
+      result = lattice_route(options.lambda_per_s, options);
+      finish(result);
     });
-    const auto objective = [&](const PlanResult& r) {
-      return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
-    };
-    // Only a refined warm start passed the exact checks (no-fly, clearance, goal, limits).
-    if (warm.refinement && warm.refinement->improved && warm.feasible &&
-        objective(warm) < objective(result))
-      result = std::move(warm);
+    if (result.status != PlanStatus::planned)
+      return result;
+    if (!warm_wins())
+      refine_lattice_route();
+  } else {
+    result = lattice_route(options.lambda_per_s, options);
+    if (result.status != PlanStatus::planned)
+      return result;
+    parallel_for(2, options.threads,
+                 [&](std::size_t i) { i == 0 ? refine_lattice_route() : repair(); });
+  }
+  if (warm_wins()) {
+    warm.lattice = std::move(result.lattice);
+    warm.lattice_route_refined = result.lattice_route_refined;
+    result = std::move(warm);
   }
   return result;
 }

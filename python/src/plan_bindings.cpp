@@ -33,6 +33,7 @@ struct PlanKwargs {
   std::optional<double> time_limit_s;
   std::optional<std::uint64_t> seed;
   unsigned threads = 0;
+  bool repair_first = false;  // replan() only: PlanRequest::repair_first
 };
 
 // Plans `mission` as mission-planner plan does (with `warm_start` as PlanOptions::warm_start),
@@ -63,6 +64,7 @@ PlanAnswer run_plan(const Mission& mission, const PlanKwargs& a, const py::kwarg
         request.time_limit_s = a.time_limit_s;
         request.threads = a.threads;
         request.warm_start = warm_start;
+        request.repair_first = a.repair_first;
         request.checkpoint = [&tracker] { tracker.check(); };
         if (a.budget_per_h || a.budget_per_mission)
           request.budget = RiskBudget{a.budget_per_mission, a.budget_per_h};
@@ -143,6 +145,9 @@ void bind_plan(py::module_& m) {
                                d["improvement"] = r ? r->improvement() : 0.0;
                                d["seconds"] = r ? r->summary.seconds : 0.0;
                                d["rounds"] = r ? r->rounds : 0;
+                               d["started_from"] =
+                                   a.result.from_warm_start ? "warm_start" : "lattice";
+                               d["lattice_route_refined"] = a.result.lattice_route_refined;
                                py::list log;
                                if (r) {
                                  for (const RefinementRound& round : r->round_log) {
@@ -209,25 +214,30 @@ void bind_plan(py::module_& m) {
          const std::string& method, const std::string& solver, std::optional<double> lambda_per_s,
          std::optional<double> budget_per_h, std::optional<double> budget_per_mission,
          std::size_t nlp_iterations, std::optional<double> time_limit_s,
-         std::optional<std::uint64_t> seed, unsigned threads, const py::kwargs& kwargs) {
+         std::optional<std::uint64_t> seed, unsigned threads, bool repair_first,
+         const py::kwargs& kwargs) {
         const Mission posed = api::replan_mission(mission, {trajectory, time_s});
         return run_plan(posed,
                         {method, solver, lambda_per_s, budget_per_h, budget_per_mission,
-                         nlp_iterations, time_limit_s, seed, threads},
+                         nlp_iterations, time_limit_s, seed, threads, repair_first},
                         kwargs, posed.trajectories.front().trajectory);
       },
       py::arg("mission"), py::arg("trajectory"), py::arg("time_s"), py::arg("method") = "dla",
       py::arg("solver") = "nlopt", py::kw_only(), py::arg("lambda_per_s") = py::none(),
       py::arg("risk_budget_per_h") = py::none(), py::arg("risk_budget_per_mission") = py::none(),
       py::arg("nlp_iterations") = 100, py::arg("time_limit_s") = py::none(),
-      py::arg("seed") = py::none(), py::arg("threads") = 0,
-      "replan(mission, trajectory, time_s, method=\"dla\", solver=\"nlopt\", **like plan) -> "
+      py::arg("seed") = py::none(), py::arg("threads") = 0, py::arg("repair_first") = false,
+      "replan(mission, trajectory, time_s, method=\"dla\", solver=\"nlopt\", *, "
+      "repair_first=False, **like plan) -> "
       "PlanResult\n\nRe-plans from the state time_s [s] along the mission's trajectory (e.g. "
       "\"planned\" of plan(...).mission), to the same goal, as mission-planner plan "
       "--from-state TRAJECTORY@SECONDS: the rest of that route warm-starts the NLP and is kept in "
       "the result's .mission as \"<name> from <t> s\", after the new \"planned\". Edit the "
-      "mission first (a new no-fly zone, other wind). Raises InputError for an unknown "
-      "trajectory or a time outside it. Releases the GIL; Ctrl-C stops it.");
+      "mission first (a new no-fly zone, other wind). The NLP refines both the rest of the "
+      "route and the new lattice route and keeps the better; repair_first=True (as --repair-first)"
+      " keeps the refined rest alone when it beats the new lattice route unrefined, which is "
+      "faster. Raises InputError for an unknown trajectory, a time outside it, and repair_first "
+      "without a solver or with a risk budget. Releases the GIL; Ctrl-C stops it.");
 }
 
 }  // namespace riskplan::python

@@ -11,6 +11,26 @@
 namespace riskplan::test {
 namespace {
 
+// Marks the mission's no-fly cells within 100 m (north and east) of the route's point 60 s after
+// `time_s`: a 200 m square ahead on the route. Returns the number of cells marked.
+std::size_t mark_no_fly_square_ahead(Mission& m, const Trajectory& route, double time_s) {
+  const Vec2 ahead = route.state_at(time_s + 60.0).position_ne();
+  if (!m.layers.no_fly)
+    m.layers.no_fly = Grid<double>(m.layers.geometry(), 0.0);
+  Grid<double>& no_fly = *m.layers.no_fly;
+  std::size_t marked = 0;
+  for (std::size_t r = 0; r < no_fly.rows(); ++r) {
+    for (std::size_t c = 0; c < no_fly.cols(); ++c) {
+      const Vec2 centre = no_fly.geometry().cell_center({r, c});
+      if (std::abs(centre.x() - ahead.x()) < 100.0 && std::abs(centre.y() - ahead.y()) < 100.0) {
+        no_fly[{r, c}] = 1.0;
+        ++marked;
+      }
+    }
+  }
+  return marked;
+}
+
 // A level straight, a turn and a climb: the remainder from inside the turn.
 Trajectory three_primitives() {
   return Trajectory(Pose{Vec3(10.0, -20.0, -60.0), 0.3},
@@ -67,21 +87,7 @@ TEST(ApiReplan, AvoidsANoFlySquareThatAppearsAheadOnTheRoute) {
   m.trajectories.insert(m.trajectories.begin(),
                         NamedTrajectory{"planned", first.trajectory, "primitives", {}, {}});
   const double half = 0.5 * first.trajectory.duration_s();
-  // A 200 m square centred on the route 60 s after the midpoint.
-  const Vec2 ahead = first.trajectory.state_at(half + 60.0).position_ne();
-  ASSERT_TRUE(m.layers.no_fly.has_value());
-  Grid<double>& no_fly = *m.layers.no_fly;
-  std::size_t marked = 0;
-  for (std::size_t r = 0; r < no_fly.rows(); ++r) {
-    for (std::size_t c = 0; c < no_fly.cols(); ++c) {
-      const Vec2 centre = no_fly.geometry().cell_center({r, c});
-      if (std::abs(centre.x() - ahead.x()) < 100.0 && std::abs(centre.y() - ahead.y()) < 100.0) {
-        no_fly[{r, c}] = 1.0;
-        ++marked;
-      }
-    }
-  }
-  ASSERT_GT(marked, 300u);  // 20 x 20 cells of 10 m
+  ASSERT_GT(mark_no_fly_square_ahead(m, first.trajectory, half), 300u);  // 20 x 20 cells of 10 m
   const PlanResult again = api::replan(m, {"planned", half}, request);
   ASSERT_EQ(again.status, PlanStatus::planned) << again.message;
   const State from = first.trajectory.state_at(half);
@@ -123,6 +129,42 @@ TEST(ApiReplan, WithASolverIsNoWorseThanTheNewLatticeRouteRefinedAlone) {
             alone.risk.fatalities_per_mission + lambda * alone.trajectory.duration_s());
   EXPECT_EQ(again.trajectory.start().position_ned_m,
             first.trajectory.state_at(from.time_s).position_ned_m);
+}
+
+// PlanRequest::repair_first after a no-fly square appears ahead (replan_bench's case): the
+// refined rest of the old route goes around the square and beats the new lattice route
+// unrefined, so it comes back without that route refined; refining both is never worse. (At 30
+// iterations per round, as here, refining both keeps the refined lattice route; at the CLI's
+// 100, replan_bench, it keeps the old route too and the two answers are the same.)
+TEST(ApiReplan, RepairFirstKeepsTheRepairedOldRouteAroundANewNoFlySquare) {
+  Mission m = api::load(source_dir() / "missions/examples/city_crossing.yaml");
+  api::PlanRequest request;
+  request.solver = "nlopt";
+  request.nlp_iterations = 30;  // keeps the test short
+  const PlanResult first = api::plan(m, request);
+  ASSERT_EQ(first.status, PlanStatus::planned) << first.message;
+  m.trajectories.insert(m.trajectories.begin(),
+                        NamedTrajectory{"planned", first.trajectory, "primitives", {}, {}});
+  const api::ReplanState from{"planned", 0.5 * first.trajectory.duration_s()};
+  ASSERT_GT(mark_no_fly_square_ahead(m, first.trajectory, from.time_s), 300u);
+  const PlanResult both = api::replan(m, from, request);
+  request.repair_first = true;
+  const PlanResult repaired = api::replan(m, from, request);
+  const PlanResult lattice = api::plan(api::replan_mission(m, from));  // no solver
+  ASSERT_EQ(repaired.status, PlanStatus::planned) << repaired.message;
+  ASSERT_EQ(both.status, PlanStatus::planned) << both.message;
+  EXPECT_TRUE(repaired.from_warm_start);
+  EXPECT_FALSE(repaired.lattice_route_refined);
+  EXPECT_TRUE(both.lattice_route_refined);
+  EXPECT_TRUE(repaired.feasible);
+  for (const State& s : repaired.trajectory.sample_by_distance(2.0))
+    ASSERT_FALSE(m.layers.is_no_fly(s.position_ne())) << "t = " << s.time_s;
+  const double lambda = m.planning.lambda_per_s;
+  const auto objective = [&](const PlanResult& r) {
+    return r.risk.fatalities_per_mission + lambda * r.trajectory.duration_s();
+  };
+  EXPECT_LT(objective(repaired), objective(lattice));
+  EXPECT_LE(objective(both), objective(repaired));
 }
 
 }  // namespace

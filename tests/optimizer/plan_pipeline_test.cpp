@@ -27,6 +27,16 @@ PlanningProblem blob_problem() {
   return p;
 }
 
+// The same status, start and route, bit for bit.
+void expect_same_route(const PlanResult& a, const PlanResult& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.from_warm_start, b.from_warm_start);
+  EXPECT_EQ(a.risk.fatalities_per_mission, b.risk.fatalities_per_mission);
+  ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
+  for (std::size_t k = 0; k < a.trajectory.size(); ++k)
+    EXPECT_EQ(a.trajectory.primitives()[k], b.trajectory.primitives()[k]) << k;
+}
+
 class PlanPipelineTest : public ::testing::Test {
  protected:
   test::BlobScene blob;
@@ -167,20 +177,12 @@ TEST_F(PlanPipelineTest, SolvesSideBySideGiveTheRouteOfOneThread) {
   one.threads = 1;
   PlanOptions two = one;
   two.threads = 2;
-  const auto same = [](const PlanResult& a, const PlanResult& b) {
-    EXPECT_EQ(a.status, b.status);
-    EXPECT_EQ(a.from_warm_start, b.from_warm_start);
-    EXPECT_EQ(a.risk.fatalities_per_mission, b.risk.fatalities_per_mission);
-    ASSERT_EQ(a.trajectory.size(), b.trajectory.size());
-    for (std::size_t k = 0; k < a.trajectory.size(); ++k)
-      EXPECT_EQ(a.trajectory.primitives()[k], b.trajectory.primitives()[k]) << k;
-  };
   // A warm start: the lattice route of another time weight.
   PlanOptions fast;
   fast.lambda_per_s = 1e-6;
   one.warm_start = pipeline.plan(fast).trajectory;
   two.warm_start = one.warm_start;
-  same(pipeline.plan(one), pipeline.plan(two));
+  expect_same_route(pipeline.plan(one), pipeline.plan(two));
   one.warm_start.reset();
   two.warm_start.reset();
   // Over budget: both minimum-risk refinements run, and the lower is reported.
@@ -190,7 +192,7 @@ TEST_F(PlanPipelineTest, SolvesSideBySideGiveTheRouteOfOneThread) {
   const BudgetResult a = pipeline.plan_within_budget(budget, one);
   const BudgetResult b = pipeline.plan_within_budget(budget, two);
   EXPECT_EQ(a.plan.status, PlanStatus::over_budget);
-  same(a.plan, b.plan);
+  expect_same_route(a.plan, b.plan);
   // Below the lattice's minimum risk, within the first try's reach (measured: its route 2.57e-8
   // against the budget's 2.59e-8; with 2 threads the second try was stopped part way).
   budget.per_mission = 0.36 * min_risk[0].fatalities_per_mission;
@@ -198,7 +200,40 @@ TEST_F(PlanPipelineTest, SolvesSideBySideGiveTheRouteOfOneThread) {
   const BudgetResult d = pipeline.plan_within_budget(budget, two);
   EXPECT_EQ(c.plan.status, PlanStatus::planned);
   EXPECT_LT(c.plan.risk.fatalities_per_mission, min_risk[0].fatalities_per_mission);
-  same(c.plan, d.plan);
+  expect_same_route(c.plan, d.plan);
+}
+
+// PlanOptions::repair_first: a warm start whose refinement beats the lattice route unrefined
+// comes back without the lattice route refined, else the lattice route is refined too and the
+// answer is that of refining both (PlanOptions::repair_first false); whenever refining both keeps
+// the warm start, so does repair-first, with the same route. The same for 1 and 2 threads.
+TEST_F(PlanPipelineTest, RepairFirstRefinesTheLatticeRouteOnlyWhenTheRepairLosesToIt) {
+  PlanOptions both;
+  both.solver = "nlopt";
+  both.nlp.max_iterations = 30;  // short: the rule holds at any iteration count
+  const double unrefined = pipeline.plan(PlanOptions{}).risk.fatalities_per_mission;  // lambda 0
+  // Warm starts: the refined lattice route (its repair beats the lattice route, measured: 2.48e-8
+  // against 7.18e-8 unrefined), and the straight line through the blob (1.44e-6; its repair
+  // loses to the lattice route unrefined).
+  const Trajectory refined = pipeline.plan(both).trajectory;
+  for (const bool good : {true, false}) {
+    both.warm_start = good ? refined : test::BlobScene::straight();
+    const PlanResult b = pipeline.plan(both);
+    PlanOptions repair = both;
+    repair.repair_first = true;
+    const PlanResult one = pipeline.plan(repair);
+    repair.threads = 2;
+    expect_same_route(one, pipeline.plan(repair));
+    EXPECT_EQ(one.from_warm_start, good);
+    EXPECT_EQ(one.lattice_route_refined, !good);
+    EXPECT_TRUE(b.lattice_route_refined);
+    if (one.from_warm_start) {
+      EXPECT_LT(one.risk.fatalities_per_mission, unrefined);
+      EXPECT_TRUE(one.feasible);
+    }
+    if (b.from_warm_start || one.lattice_route_refined)
+      expect_same_route(one, b);
+  }
 }
 
 // The stopping rules of the sequential correction on the blob scene's refinements: minimum risk,

@@ -91,3 +91,14 @@ def test_replan_equals_the_cli_from_state(cli, tmp_path):
     assert "planned from 60 s" in again.mission.trajectory_names
     with pytest.raises(riskplan.InputError, match="no trajectory named"):
         riskplan.replan(first.mission, "nope", 1.0, solver="none")
+    # repair_first=True is --repair-first: the same route, and the NLP block says which start won
+    # and whether the new lattice route was refined; without a solver it is refused.
+    quick = riskplan.replan(riskplan.load_mission(str(saved)), "planned", 60.0, solver="nlopt",
+                            nlp_iterations=20, threads=1, repair_first=True)
+    expected = cli("plan", str(saved), "--solver", "nlopt", "--nlp-iterations", "20",
+                   "--threads", "1", "--from-state", "planned@60", "--repair-first")
+    assert quick.fatalities_per_mission == expected["planned"]["fatalities_per_mission"]
+    assert quick.nlp["started_from"] == expected["nlp"]["started_from"]
+    assert quick.nlp["lattice_route_refined"] == expected["nlp"]["lattice_route_refined"]
+    with pytest.raises(riskplan.InputError, match="repair_first"):
+        riskplan.replan(first.mission, "planned", 60.0, solver="none", repair_first=True)

@@ -5,7 +5,8 @@
 // time, its exact risk and duration, and the exact risk of flying on along the old route (which
 // crosses the new square, so it is not legal), and which start the returned route came from:
 // the NLP refines the new lattice route and the rest of the old route (the first plan's NLP
-// solution) side by side and keeps the better.
+// solution) side by side and keeps the better; then with PlanRequest::repair_first, which keeps
+// the refined old route without refining the lattice route when it beats that route unrefined.
 //
 // Usage: replan_bench [mission.yaml] (default missions/examples/city_crossing.yaml, run from the
 // repository root)
@@ -69,30 +70,49 @@ static int run(int argc, char** argv) {
         api::evaluate(posed, posed.trajectories.front().trajectory).fatalities_per_mission;
     // With a solver, the lattice route's and the old route's refinements are independent: once
     // on one thread, once side by side on two (the same route, checked).
-    std::optional<PlanResult> one_thread;
-    for (const unsigned threads : {1u, 2u}) {
-      if (threads > 1 && std::string(solver) == "none")
+    // Then with repair_first: the refined old route alone when it beats the new lattice route
+    // unrefined (the same route as refining both when that route wins).
+    std::optional<PlanResult> full;
+    for (const bool repair_first : {false, true}) {
+      if (repair_first && std::string(solver) == "none")
         break;
-      request.threads = threads;
-      t0 = std::chrono::steady_clock::now();
-      const PlanResult again = api::replan(m, {"planned", half}, request);
-      const double replan_s = seconds_since(t0);
-      const bool same =
-          !one_thread || (one_thread->trajectory.primitives() == again.trajectory.primitives());
-      std::printf(
-          "replan_bench: %s solver %-5s threads %u first plan %.3f s | re-plan from %.1f s after "
-          "a new no-fly square: %.3f s wall, status %s, exact risk %.4g over %.1f s (flying on "
-          "through the square: %.4g), from the %s (%zu NLP iterations)%s | goal < 0.5 s\n",
-          file.c_str(), solver, threads, first_s, half, replan_s,
-          (std::string(to_string(again.status)) +
-           (again.message.empty() ? "" : " (" + again.message + ")"))
-              .c_str(),
-          again.risk.fatalities_per_mission, again.trajectory.duration_s(), flying_on,
-          again.from_warm_start ? "old route" : "lattice route",
-          again.refinement ? again.refinement->summary.iterations : std::size_t{0},
-          one_thread ? (same ? ", same route as 1 thread" : ", ROUTE DIFFERS FROM 1 THREAD") : "");
-      if (!one_thread)
-        one_thread = again;
+      request.repair_first = repair_first;
+      std::optional<PlanResult> one_thread;
+      for (const unsigned threads : {1u, 2u}) {
+        if (threads > 1 && std::string(solver) == "none")
+          break;
+        request.threads = threads;
+        t0 = std::chrono::steady_clock::now();
+        const PlanResult again = api::replan(m, {"planned", half}, request);
+        const double replan_s = seconds_since(t0);
+        const bool same =
+            !one_thread || (one_thread->trajectory.primitives() == again.trajectory.primitives());
+        std::printf(
+            "replan_bench: %s solver %-5s%s threads %u first plan %.3f s | re-plan from %.1f s "
+            "after a new no-fly square: %.3f s wall, status %s, exact risk %.4g over %.1f s "
+            "(flying "
+            "on through the square: %.4g), from the %s (%zu NLP iterations%s)%s%s | goal < 0.5 s\n",
+            file.c_str(), solver, repair_first ? " repair-first" : "", threads, first_s, half,
+            replan_s,
+            (std::string(to_string(again.status)) +
+             (again.message.empty() ? "" : " (" + again.message + ")"))
+                .c_str(),
+            again.risk.fatalities_per_mission, again.trajectory.duration_s(), flying_on,
+            again.from_warm_start ? "old route" : "lattice route",
+            again.refinement ? again.refinement->summary.iterations : std::size_t{0},
+            again.lattice_route_refined || std::string(solver) == "none"
+                ? ""
+                : ", lattice route not refined",
+            one_thread ? (same ? ", same route as 1 thread" : ", ROUTE DIFFERS FROM 1 THREAD") : "",
+            repair_first && full ? (full->trajectory.primitives() == again.trajectory.primitives()
+                                        ? ", same route as refining both"
+                                        : ", not the route of refining both")
+                                 : "");
+        if (!one_thread)
+          one_thread = again;
+      }
+      if (!repair_first)
+        full = one_thread;
     }
   }
   return 0;

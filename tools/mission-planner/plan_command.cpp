@@ -52,6 +52,7 @@ struct PlanArgs {
   std::optional<double> time_limit_s;   // NLP wall-clock limit; none by default (deterministic)
   std::optional<Limit> max_risk_per_h;  // --max-risk: limit on fatalities per flight hour
   std::string from_state;               // --from-state NAME@SECONDS: re-plan along a route
+  bool repair_first = false;            // --repair-first: PlanRequest::repair_first
   CommonOptions common;
 };
 
@@ -159,6 +160,9 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
            // "lattice", or "warm_start": the NLP's answer from the rest of the route being
            // flown (--from-state) beat the one from the new lattice route.
            {"started_from", r.from_warm_start ? "warm_start" : "lattice"},
+           // false when --repair-first kept the refined old route without refining the new
+           // lattice route
+           {"lattice_route_refined", r.lattice_route_refined},
            {"seconds", r.refinement->summary.seconds},
            {"improvement", nlp_improvement(r)},
            {"field_fatalities_per_mission",
@@ -172,6 +176,7 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
     const api::ReplanState s = parse_from_state(args.from_state);
     from_state = {{"trajectory", s.trajectory},
                   {"time_s", s.time_s},
+                  {"repair_first", args.repair_first},
                   {"north_m", mission.start.position_ned_m.x()},
                   {"east_m", mission.start.position_ned_m.y()},
                   {"altitude_m", -mission.start.position_ned_m.z()},
@@ -419,6 +424,20 @@ int run_plan(PlanArgs& args) {
     request.warm_start = mission.trajectories.front().trajectory;  // replan_mission put it first
   if (args.budget_per_h || args.budget_per_mission)
     request.budget = RiskBudget{args.budget_per_mission, args.budget_per_h};
+  request.repair_first = args.repair_first;
+  if (args.repair_first) {
+    // Nothing a user asks for is dropped silently: without a solver nothing is refined, and the
+    // budget search plans from the new lattice routes only.
+    if (args.solver == "none")
+      throw InputError("--repair-first needs an NLP solver (--solver nlopt or ipopt)");
+    const bool mission_budget = !args.lambda_per_s && (mission.planning.risk_budget_per_h ||
+                                                       mission.planning.risk_budget_per_mission);
+    if (request.budget || mission_budget)
+      throw InputError("--repair-first does not apply to a risk budget search (" +
+                       mission.file.string() +
+                       (request.budget ? ", --risk-budget" : ", planning risk budget") +
+                       "): it refines the new lattice routes only");
+  }
   const PlanResult result = api::plan(pipeline, mission, request);
   if (result.status == PlanStatus::over_budget) {
     // Exit 3, but show the lowest exact risk found and its route (issue 11 part 2).
@@ -508,10 +527,17 @@ void register_plan_command(CLI::App& app, int& exit_code) {
   add_limit_option(*cmd, "--max-risk", args->max_risk_per_h,
                    "Exit code 1 when the planned route is above this [fatalities per flight hour]")
       ->check(in_range(ranges::risk_per_h));
-  cmd->add_option("--from-state", args->from_state,
-                  "Re-plan from TRAJECTORY@SECONDS: the state that many seconds along a "
-                  "trajectory of the mission (e.g. planned@90 in the plan_mission.yaml of --out); "
-                  "the rest of that trajectory becomes a baseline");
+  auto* from_state =
+      cmd->add_option("--from-state", args->from_state,
+                      "Re-plan from TRAJECTORY@SECONDS: the state that many seconds along a "
+                      "trajectory of the mission (e.g. planned@90 in the plan_mission.yaml of "
+                      "--out); the rest of that trajectory becomes a baseline, and the NLP refines "
+                      "it beside the new lattice route and keeps the better");
+  cmd->add_flag("--repair-first", args->repair_first,
+                "With --from-state: keep the refined rest of the route when it beats the new "
+                "lattice route unrefined, without refining that route (faster; the default "
+                "refines both)")
+      ->needs(from_state);
   add_common_options(*cmd, args->common);
   cmd->footer(
       "Examples:\n"

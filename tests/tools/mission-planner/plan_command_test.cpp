@@ -325,6 +325,35 @@ TEST(PlanCommand, FromStateReplansAlongTheSavedRouteAndComparesWithFlyingOn) {
   EXPECT_NE(bad.stderr_text.find("--from-state"), std::string::npos) << bad.stderr_text;
 }
 
+// --repair-first: with --from-state and a solver the JSON says it was asked for and whether the
+// new lattice route was refined (here the straight line's rest runs through the blob, so its
+// repair loses to the lattice route, which is refined too); without --from-state, with --solver
+// none or under a risk budget it exits 2 naming what stands in the way.
+TEST(PlanCommand, RepairFirstNeedsFromStateAndASolverAndNoBudget) {
+  TempDir dir;
+  const std::string mission = shell_quote(write_mission(dir, kGoal));
+  const auto r = run_planner("plan " + mission +
+                             " --json --solver nlopt --nlp-iterations 20 --from-state straight@5 "
+                             "--repair-first");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto j = nlohmann::json::parse(r.stdout_text);
+  EXPECT_EQ(j.at("from_state").at("repair_first"), true);
+  const auto& nlp = j.at("nlp");
+  EXPECT_EQ(nlp.at("lattice_route_refined"), nlp.at("started_from") == "lattice");
+  const auto no_state = run_planner("plan " + mission + " --repair-first");
+  EXPECT_EQ(no_state.exit_code, 2);
+  EXPECT_NE(no_state.stderr_text.find("--from-state"), std::string::npos) << no_state.stderr_text;
+  const auto no_solver =
+      run_planner("plan " + mission + " --solver none --from-state straight@5 --repair-first");
+  EXPECT_EQ(no_solver.exit_code, 2);
+  EXPECT_NE(no_solver.stderr_text.find("--repair-first needs an NLP solver"), std::string::npos)
+      << no_solver.stderr_text;
+  const auto budget =
+      run_planner("plan " + mission + " --from-state straight@5 --repair-first --risk-budget 1");
+  EXPECT_EQ(budget.exit_code, 2);
+  EXPECT_NE(budget.stderr_text.find("--risk-budget"), std::string::npos) << budget.stderr_text;
+}
+
 TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {
   TempDir dir;
   const auto r = run_planner("plan " + shell_quote(write_mission(dir, "")) + " --solver none");

@@ -30,6 +30,10 @@ struct PlanRequest {
   /// A route from the mission's start to its goal that the NLP also refines (PlanOptions::
   /// warm_start); api::replan sets it to the rest of the route being flown.
   std::optional<Trajectory> warm_start;
+  /// PlanOptions::repair_first: keep the refined warm start without refining the new lattice
+  /// route when it beats that route unrefined (a faster re-plan; false: refine both). Needs a
+  /// warm start and a solver, and no risk budget (plan() throws InputError otherwise).
+  bool repair_first = false;
   /// PlanOptions::checkpoint: called often while planning; may throw (e.g. api::Cancelled) to
   /// stop it.
   std::function<void()> checkpoint;
@@ -57,7 +61,7 @@ std::optional<Grid<double>> planner_map(const RiskEvaluator& evaluator);
 PlanResult plan(const Mission& mission, const PlanRequest& request = {});
 
 /// The planner's options for a request on a mission: the request's solver, limits, warm start,
-/// checkpoint and threads, and its lambda_per_s or else the mission's.
+/// repair_first, checkpoint and threads, and its lambda_per_s or else the mission's.
 PlanOptions plan_options(const Mission& mission, const PlanRequest& request);
 
 /// plan() on a pipeline the caller built (and keeps, e.g. for a Pareto sweep on it) from the

@@ -38,10 +38,12 @@ Mission replan_mission(const Mission& mission, const ReplanState& from);
 /// Plans from a state along the current route: plan(replan_mission(mission, from), request),
 /// with the rest of the old route as the NLP's warm start (PlanRequest::warm_start, unless the
 /// request sets one): with a solver, the answer is the better of the refined new lattice route
-/// and the refined old route. The mission may carry layers changed since the route was planned
-/// (a no-fly zone that appeared). The lattice, its stencils and heuristic are built again for
-/// the new start (tools/bench/replan_bench prints what that costs). Throws as replan_mission and
-/// plan.
+/// and the refined old route (with PlanRequest::repair_first: the refined old route alone when
+/// it beats the new lattice route unrefined, which on the city crossing more than halves the
+/// time, tools/bench/replan_bench). The mission may carry layers changed since the route was
+/// planned (a no-fly zone that appeared). The lattice, its stencils and heuristic are built again
+/// for the new start (tools/bench/replan_bench prints what that costs). Throws as replan_mission
+/// and plan.
 PlanResult replan(const Mission& mission, const ReplanState& from, const PlanRequest& request = {});
 
 }  // namespace riskplan::api

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -48,7 +49,8 @@ struct PlanOptions {
   std::size_t max_expansions = 20'000'000;  ///< lattice states expanded before giving up
   /// Threads (core/parallel.hpp; 0: one per core) for the Pareto sweep's points, and for NLP
   /// solves whose results do not depend on each other: the lattice route's and the warm start's
-  /// refinement in plan(), and the constrained and unconstrained minimum-risk refinements of
+  /// refinement in plan() (with repair_first: the lattice search and the warm start's
+  /// refinement), and the constrained and unconstrained minimum-risk refinements of
   /// plan_within_budget() (the second is solved alongside the first only when threads allow, and
   /// used under the same condition as when solved after it). The result is the same for any count.
   unsigned threads = 1;
@@ -57,6 +59,12 @@ struct PlanOptions {
   /// replaces the lattice route's when it passes the exact checks and has the lower exact
   /// risk + lambda T. Unused with solver "none" (an unrefined route is not checked here).
   std::optional<Trajectory> warm_start;
+  /// With a warm start and a solver: refine the warm start while the lattice searches, and
+  /// return it when it passes the exact checks and its exact risk + lambda T is below that of the
+  /// unrefined lattice route; only otherwise refine the lattice route as well and keep the
+  /// better (as when false). A faster re-plan, but the answer can be worse than the refined
+  /// lattice route's, which false (refine both, keep the better) never gives.
+  bool repair_first = false;
   /// Called often while planning (every LatticePlannerOptions::kCheckpointExpansions lattice
   /// expansions, before each NLP round); it may throw to stop planning, and the exception
   /// leaves the pipeline's calls as it is (empty: never called).
@@ -95,6 +103,9 @@ struct PlanResult {
   bool feasible = false;                          ///< every primitive feasible (when planned)
   /// The route is the refined PlanOptions::warm_start, not the refined lattice route.
   bool from_warm_start = false;
+  /// The NLP refined the lattice route (false without a solver, for a lattice route that was not
+  /// planned, and when PlanOptions::repair_first kept the warm start without it).
+  bool lattice_route_refined = false;
 };
 
 /// Risk budget: exactly one of the two is set.
@@ -180,11 +191,14 @@ class PlanPipeline {
   const RiskField& field() const { return *field_; }
   const PlanningProblem& problem() const { return problem_; }
   /// Wall time of building the relaxed lattice heuristic, shared by every lattice search of
-  /// the pipeline [s] (0 when the cost model has none).
-  double heuristic_setup_seconds() const { return heuristic_setup_s_; }
+  /// the pipeline [s] (0 when the cost model has none); builds it if no search has yet.
+  double heuristic_setup_seconds() const;
 
  private:
   PlanResult lattice_route(double lambda_per_s, const PlanOptions& options) const;
+  /// plan() with options.warm_start and a solver: the refined lattice route or the refined warm
+  /// start, whichever has the lower exact risk + lambda T (PlanOptions::repair_first).
+  PlanResult plan_from_warm_start(const PlanOptions& options) const;
   /// Solves at most `max_rounds` rounds of the sequential correction (refine_rounds).
   void refine(PlanResult& result, const PlanOptions& options,
               const std::optional<RiskBudget>& budget = std::nullopt,
@@ -237,8 +251,12 @@ class PlanPipeline {
   std::unique_ptr<TrackConstraints> constraints_;
   std::unique_ptr<EdgeCostModel> cost_;
   std::unique_ptr<RiskField> field_;
-  std::shared_ptr<const LatticeHeuristic> heuristic_;  // lambda-independent, for every search
-  double heuristic_setup_s_ = 0.0;
+  /// The relaxed heuristic of every lattice search, built on the first call (thread-safe);
+  /// null when the cost model has no linear form or the table would be too large.
+  std::shared_ptr<const LatticeHeuristic> heuristic() const;
+  mutable std::once_flag heuristic_once_;
+  mutable std::shared_ptr<const LatticeHeuristic> heuristic_;  // lambda-independent
+  mutable double heuristic_setup_s_ = 0.0;
 };
 
 }  // namespace riskplan
