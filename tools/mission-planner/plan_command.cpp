@@ -531,8 +531,9 @@ void register_plan_command(CLI::App& app, int& exit_code) {
       cmd->add_option("--from-state", args->from_state,
                       "Re-plan from TRAJECTORY@SECONDS: the state that many seconds along a "
                       "trajectory of the mission (e.g. planned@90 in the plan_mission.yaml of "
-                      "--out); the rest of that trajectory becomes a baseline, and the NLP refines "
-                      "it beside the new lattice route and keeps the better");
+                      "--out); the rest of that trajectory becomes a baseline, and (without a risk "
+                      "budget) the NLP refines it beside the new lattice route and keeps the "
+                      "better");
   cmd->add_flag("--repair-first", args->repair_first,
                 "With --from-state: keep the refined rest of the route when it beats the new "
                 "lattice route unrefined, without refining that route (faster; the default "
