@@ -260,7 +260,12 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
               << n.summary.iterations << " iterations, " << n.summary.evaluations
               << " evaluations, " << format_number(n.summary.seconds) << " s, improvement "
               << format_number(100.0 * n.improvement()) << "%"
-              << (n.improved ? "" : " (lattice route kept: " + n.reason + ")") << "\n";
+              << (n.improved ? "" : " (lattice route kept: " + n.reason + ")")
+              << (r.from_warm_start ? ", from the rest of the old route" : "")
+              << (r.from_warm_start && !r.lattice_route_refined
+                      ? " (--repair-first: the new lattice route was not refined)"
+                      : "")
+              << "\n";
   }
 }
 
