@@ -487,10 +487,10 @@ PlanResult PlanPipeline::plan_from_warm_start(const PlanOptions& options) const 
     return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
   };
   // Only a refined warm start passed the exact checks (no-fly, clearance, goal, limits).
-  const auto warm_wins = [&] {
-    return warm.refinement && warm.refinement->improved && warm.feasible &&
-           objective(warm) < objective(result);
+  const auto warm_legal = [&] {
+    return warm.refinement && warm.refinement->improved && warm.feasible;
   };
+  const auto warm_wins = [&] { return warm_legal() && objective(warm) < objective(result); };
   if (options.repair_first) {
     parallel_for(2, options.threads, [&](std::size_t i) {
       if (i == 1) {
@@ -500,18 +500,19 @@ PlanResult PlanPipeline::plan_from_warm_start(const PlanOptions& options) const 
       result = lattice_route(options.lambda_per_s, options);
       finish(result);
     });
-    if (result.status != PlanStatus::planned)
-      return result;
-    if (!warm_wins())
+    if (result.status == PlanStatus::planned && !warm_wins())
       refine_lattice_route();
   } else {
     result = lattice_route(options.lambda_per_s, options);
-    if (result.status != PlanStatus::planned)
-      return result;
-    parallel_for(2, options.threads,
-                 [&](std::size_t i) { i == 0 ? refine_lattice_route() : repair(); });
+    if (result.status == PlanStatus::planned)
+      parallel_for(2, options.threads,
+                   [&](std::size_t i) { i == 0 ? refine_lattice_route() : repair(); });
+    else
+      repair();
   }
-  if (warm_wins()) {
+  // The lattice can miss where the old route, bent by the NLP, still gets through (its way
+  // closed by a new no-fly zone, or its expansion limit): a legal repair is then the route.
+  if (result.status == PlanStatus::planned ? warm_wins() : warm_legal()) {
     warm.lattice = std::move(result.lattice);
     warm.lattice_route_refined = result.lattice_route_refined;
     result = std::move(warm);

@@ -128,6 +128,7 @@ void bind_plan(py::module_& m) {
       .def_property_readonly("lattice",
                              [](const PlanAnswer& a) {
                                py::dict d;
+                               d["status"] = std::string(to_string(a.result.lattice.status));
                                d["expanded"] = a.result.lattice.expanded;
                                d["seconds"] = a.result.lattice.seconds;
                                d["risk_per_mission"] = a.result.lattice.risk_per_mission;

@@ -236,6 +236,36 @@ TEST_F(PlanPipelineTest, RepairFirstRefinesTheLatticeRouteOnlyWhenTheRepairLoses
   }
 }
 
+// When the lattice finds no route (here its expansion limit; in a re-plan, a new no-fly zone
+// that closes its way) a warm start whose refinement passes the exact checks is the route, in
+// both warm-start modes and for 1 and 2 threads; without a warm start the status stays no_path.
+TEST_F(PlanPipelineTest, ALegalRepairIsTheRouteWhenTheLatticeFindsNone) {
+  PlanOptions o;
+  o.solver = "nlopt";
+  o.nlp.max_iterations = 30;  // short: only which route is returned matters
+  const Trajectory refined = pipeline.plan(o).trajectory;
+  o.max_expansions = 1;
+  EXPECT_EQ(pipeline.plan(o).status, PlanStatus::no_path);
+  o.warm_start = refined;
+  for (const bool repair_first : {false, true}) {
+    o.repair_first = repair_first;
+    o.threads = 1;
+    const PlanResult r = pipeline.plan(o);
+    ASSERT_EQ(r.status, PlanStatus::planned) << r.message;
+    EXPECT_TRUE(r.from_warm_start);
+    EXPECT_FALSE(r.lattice_route_refined);
+    EXPECT_EQ(r.lattice.status, LatticeStatus::no_path);
+    EXPECT_TRUE(r.feasible);
+    for (const State& s : r.trajectory.sample_by_distance(2.0))
+      ASSERT_FALSE(blob.layers().is_no_fly(s.position_ne()));
+    o.threads = 2;
+    expect_same_route(r, pipeline.plan(o));
+  }
+  // A warm start that the NLP cannot make legal leaves the lattice's answer.
+  o.warm_start = Trajectory(refined.start(), {Primitive{18.0, 0.0, 0.0, 5.0}});
+  EXPECT_EQ(pipeline.plan(o).status, PlanStatus::no_path);
+}
+
 // The stopping rules of the sequential correction on the blob scene's refinements: minimum risk,
 // with a time weight, under a budget, and from a warm start that crosses the blob. (These stop on
 // their own before the rules bite; tests/api/plan_test.cpp has routes where they do.)

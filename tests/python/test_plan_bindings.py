@@ -100,5 +100,6 @@ def test_replan_equals_the_cli_from_state(cli, tmp_path):
     assert quick.fatalities_per_mission == expected["planned"]["fatalities_per_mission"]
     assert quick.nlp["started_from"] == expected["nlp"]["started_from"]
     assert quick.nlp["lattice_route_refined"] == expected["nlp"]["lattice_route_refined"]
+    assert quick.lattice["status"] == expected["lattice"]["status"] == "found"
     with pytest.raises(riskplan.InputError, match="repair_first"):
         riskplan.replan(first.mission, "planned", 60.0, solver="none", repair_first=True)

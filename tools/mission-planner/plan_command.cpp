@@ -208,7 +208,8 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
           {"baselines", baselines},
           {"other_routes", other_routes},
           {"lattice",
-           {{"expanded", r.lattice.expanded},
+           {{"status", std::string(to_string(r.lattice.status))},
+            {"expanded", r.lattice.expanded},
             {"seconds", r.lattice.seconds},
             // The A* heuristic, its bound on the optimal lattice cost at the start, and the time of
             // its set-up (shared by the pipeline's searches) plus its table for this search.
@@ -251,6 +252,9 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
               << format_number(p.duration_s) << "  " << margins_text(r.feasibility[k]) << "\n";
   }
   print_baselines(base, r.risk.fatalities_per_mission);
+  if (r.from_warm_start && r.lattice.status != LatticeStatus::found)
+    std::cout << "lattice: no route (" << to_string(r.lattice.status) << ": " << r.lattice.message
+              << "); the route is the refined rest of the old one\n";
   std::cout << "lattice: " << r.lattice.expanded << " states expanded in "
             << format_number(r.lattice.seconds) << " s, risk "
             << format_number(r.lattice.risk_per_mission) << " per mission\n";

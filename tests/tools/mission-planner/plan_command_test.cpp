@@ -88,6 +88,7 @@ TEST(PlanCommand, JsonHasTheIssueKeysAndTheRouteBeatsTheStraightLine) {
   for (const char* key : {"airspeed_mps", "climb_rate_mps", "turn_rate_radps", "duration_s"})
     EXPECT_TRUE(planned.at("primitives")[0].contains(key)) << key;
   EXPECT_GT(j.at("lattice").at("expanded").get<int>(), 0);
+  EXPECT_EQ(j.at("lattice").at("status"), "found");
   for (const char* key : {"status", "iterations", "seconds", "improvement"})
     EXPECT_TRUE(j.at("nlp").contains(key)) << key;
   EXPECT_GE(j.at("nlp").at("improvement").get<double>(), 0.0);  // never worse than the lattice

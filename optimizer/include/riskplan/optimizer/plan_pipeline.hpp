@@ -57,7 +57,9 @@ struct PlanOptions {
   /// A route from the problem's start to its goal to refine as well (plan() only; e.g. the rest
   /// of the route being flown, when re-planning): the NLP also solves from it, and its answer
   /// replaces the lattice route's when it passes the exact checks and has the lower exact
-  /// risk + lambda T. Unused with solver "none" (an unrefined route is not checked here).
+  /// risk + lambda T, or when it passes them and the lattice found no route (PlanResult::lattice
+  /// then holds the lattice's status). Unused with solver "none" (an unrefined route is not
+  /// checked here).
   std::optional<Trajectory> warm_start;
   /// With a warm start and a solver: refine the warm start while the lattice searches, and
   /// return it when it passes the exact checks and its exact risk + lambda T is below that of the
@@ -91,7 +93,9 @@ struct PlanResult {
   PlanStatus status = PlanStatus::no_path;
   std::string message;  ///< for anything but planned: which constraint blocks
   double lambda_per_s = 0.0;
-  LatticePlan lattice;                         ///< the lattice search
+  /// The lattice search (its status can differ from `status` when the route is the refined
+  /// warm start: PlanOptions::warm_start).
+  LatticePlan lattice;
   std::optional<RefinementResult> refinement;  ///< present when a solver was asked for
   Trajectory trajectory;                       ///< the route flown: refined, or the lattice path
   RiskResult risk;  ///< the exact evaluator's risk of `trajectory` (when planned)
