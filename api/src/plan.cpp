@@ -91,13 +91,16 @@ PlanOptions plan_options(const Mission& mission, const PlanRequest& request) {
   return options;
 }
 
+std::optional<RiskBudget> plan_budget(const Mission& mission, const PlanRequest& request) {
+  if (request.budget || request.lambda_per_s ||
+      !(mission.planning.risk_budget_per_h || mission.planning.risk_budget_per_mission))
+    return request.budget;
+  return RiskBudget{mission.planning.risk_budget_per_mission, mission.planning.risk_budget_per_h};
+}
+
 PlanResult plan(const PlanPipeline& pipeline, const Mission& mission, const PlanRequest& request) {
   const PlanOptions options = plan_options(mission, request);
-  std::optional<RiskBudget> budget = request.budget;
-  if (!budget && !request.lambda_per_s &&
-      (mission.planning.risk_budget_per_h || mission.planning.risk_budget_per_mission))
-    budget =
-        RiskBudget{mission.planning.risk_budget_per_mission, mission.planning.risk_budget_per_h};
+  const std::optional<RiskBudget> budget = plan_budget(mission, request);
   if (request.repair_first && (!request.warm_start || request.solver == "none" || budget)) {
     throw InputError(
         "plan request repair_first needs a warm start (a re-plan) and an NLP solver, and does not "

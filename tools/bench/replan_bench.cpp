@@ -90,8 +90,8 @@ static int run(int argc, char** argv) {
         std::printf(
             "replan_bench: %s solver %-5s%s threads %u first plan %.3f s | re-plan from %.1f s "
             "after a new no-fly square: %.3f s wall, status %s, exact risk %.4g over %.1f s "
-            "(flying "
-            "on through the square: %.4g), from the %s (%zu NLP iterations%s)%s%s | goal < 0.5 s\n",
+            "(flying on through the square: %.4g), from the %s (%zu NLP iterations%s)%s%s | "
+            "goal < 0.5 s\n",
             file.c_str(), solver, repair_first ? " repair-first" : "", threads, first_s, half,
             replan_s,
             (std::string(to_string(again.status)) +

@@ -405,24 +405,9 @@ int exit_for(PlanStatus s) {
   return kNoSolution;
 }
 
-int run_plan(PlanArgs& args) {
-  args.common.stage("loading the mission");
-  Mission mission = load_mission(args.mission_file);
-  if (!args.from_state.empty())
-    mission = api::replan_mission(mission, parse_from_state(args.from_state));
-  if (!args.out_dir.empty()) {
-    const OutputSet outputs(inputs_of(mission, args.common));
-    for (const fs::path& f : output_names(args.out_dir))
-      outputs.require_not_input(f);
-  }
-  const RiskScene scene = scene_for(mission, args.common);
-  args.common.stage("building the " + args.evaluator.method + " evaluator");
-
-  args.evaluator.keep_cells = true;  // the lattice's stencils are the evaluator's cells
-  const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
-  args.common.stage("planning the route");
-  const PlanningProblem problem = api::planning_problem(mission);
-  const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
+// The request of the flags, on the loaded (and, with --from-state, re-posed) mission. Throws
+// InputError for --repair-first where it would be dropped silently.
+api::PlanRequest plan_request(const PlanArgs& args, const Mission& mission) {
   api::PlanRequest request;
   request.solver = args.solver;
   request.lambda_per_s = args.lambda_per_s;
@@ -436,17 +421,38 @@ int run_plan(PlanArgs& args) {
   request.repair_first = args.repair_first;
   if (args.repair_first) {
     // Nothing a user asks for is dropped silently: without a solver nothing is refined, and the
-    // budget search plans from the new lattice routes only.
+    // budget search plans from the new lattice routes only. Refused here, naming the flags,
+    // before the evaluator and lattice are built (api::plan refuses it too).
     if (args.solver == "none")
       throw InputError("--repair-first needs an NLP solver (--solver nlopt or ipopt)");
-    const bool mission_budget = !args.lambda_per_s && (mission.planning.risk_budget_per_h ||
-                                                       mission.planning.risk_budget_per_mission);
-    if (request.budget || mission_budget)
+    if (api::plan_budget(mission, request))
       throw InputError("--repair-first does not apply to a risk budget search (" +
                        mission.file.string() +
                        (request.budget ? ", --risk-budget" : ", planning risk budget") +
                        "): it refines the new lattice routes only");
   }
+  return request;
+}
+
+int run_plan(PlanArgs& args) {
+  args.common.stage("loading the mission");
+  Mission mission = load_mission(args.mission_file);
+  if (!args.from_state.empty())
+    mission = api::replan_mission(mission, parse_from_state(args.from_state));
+  if (!args.out_dir.empty()) {
+    const OutputSet outputs(inputs_of(mission, args.common));
+    for (const fs::path& f : output_names(args.out_dir))
+      outputs.require_not_input(f);
+  }
+  const api::PlanRequest request = plan_request(args, mission);
+  const RiskScene scene = scene_for(mission, args.common);
+  args.common.stage("building the " + args.evaluator.method + " evaluator");
+
+  args.evaluator.keep_cells = true;  // the lattice's stencils are the evaluator's cells
+  const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
+  args.common.stage("planning the route");
+  const PlanningProblem problem = api::planning_problem(mission);
+  const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
   const PlanResult result = api::plan(pipeline, mission, request);
   if (result.status == PlanStatus::over_budget) {
     // Exit 3, but show the lowest exact risk found and its route (issue 11 part 2).

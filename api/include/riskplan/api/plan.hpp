@@ -64,6 +64,10 @@ PlanResult plan(const Mission& mission, const PlanRequest& request = {});
 /// repair_first, checkpoint and threads, and its lambda_per_s or else the mission's.
 PlanOptions plan_options(const Mission& mission, const PlanRequest& request);
 
+/// The risk budget plan() searches under: the request's, else the mission's `planning:` budget
+/// unless the request gives lambda_per_s; empty: plan() minimises risk + lambda T.
+std::optional<RiskBudget> plan_budget(const Mission& mission, const PlanRequest& request);
+
 /// plan() on a pipeline the caller built (and keeps, e.g. for a Pareto sweep on it) from the
 /// mission's planning problem and an evaluator of its own; `request.evaluation` is not used. The
 /// one place that turns a request and the mission's `planning:` defaults into the planner's
