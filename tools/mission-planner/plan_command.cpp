@@ -266,7 +266,8 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
               << format_number(100.0 * n.improvement()) << "%"
               << (n.improved ? "" : " (lattice route kept: " + n.reason + ")")
               << (r.from_warm_start ? ", from the rest of the old route" : "")
-              << (r.from_warm_start && !r.lattice_route_refined
+              << (r.from_warm_start && r.lattice.status == LatticeStatus::found &&
+                          !r.lattice_route_refined
                       ? " (--repair-first: the new lattice route was not refined)"
                       : "")
               << "\n";

@@ -355,6 +355,30 @@ TEST(PlanCommand, RepairFirstNeedsFromStateAndASolverAndNoBudget) {
   EXPECT_NE(budget.stderr_text.find("--risk-budget"), std::string::npos) << budget.stderr_text;
 }
 
+// A re-plan 20 s into the coastal town's route: the new lattice's start connector leaves the map
+// (start_blocked), and the refined rest of the old route is the route. The text says so, and
+// does not name --repair-first, which was not given.
+TEST(PlanCommand, AReplanWhoseLatticeFindsNoRouteReturnsTheRepairedOldRoute) {
+  TempDir dir;
+  const auto first = run_planner("plan missions/examples/coastal_town.yaml --quiet --out " +
+                                 shell_quote((dir / "p").string()));
+  ASSERT_EQ(first.exit_code, 0) << first.stderr_text;
+  const std::string saved = shell_quote((dir / "p" / "plan_mission.yaml").string());
+  const auto r = run_planner("plan " + saved + " --from-state planned@20");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  EXPECT_NE(r.stdout_text.find("lattice: no route (start_blocked"), std::string::npos)
+      << r.stdout_text;
+  EXPECT_NE(r.stdout_text.find("from the rest of the old route"), std::string::npos);
+  EXPECT_EQ(r.stdout_text.find("--repair-first"), std::string::npos) << r.stdout_text;
+  const auto j = run_planner("plan " + saved + " --from-state planned@20 --json");
+  ASSERT_EQ(j.exit_code, 0) << j.stderr_text;
+  const auto json = nlohmann::json::parse(j.stdout_text);
+  EXPECT_EQ(json.at("status"), "planned");
+  EXPECT_EQ(json.at("lattice").at("status"), "start_blocked");
+  EXPECT_EQ(json.at("nlp").at("started_from"), "warm_start");
+  EXPECT_TRUE(json.at("planned").at("feasible").get<bool>());
+}
+
 TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {
   TempDir dir;
   const auto r = run_planner("plan " + shell_quote(write_mission(dir, "")) + " --solver none");
