@@ -46,13 +46,19 @@ Mission replan_mission(const Mission& mission, const ReplanState& from) {
   Mission out = mission;
   out.start = rest.start();
   // The lattice starts on an altitude layer; a refined route flies between them, so the state's
-  // altitude joins the mission's layers (empty layers already default to the start altitude).
+  // altitude joins the layers the route was planned on. Without a list those were the start's
+  // altitude alone, and they stay: the lattice and the NLP's field (calibrated on the lowest
+  // layer, which sets how close to the map border a route may come) are then the plan's, so the
+  // rest of the old route is judged by the rules it was planned under (coastal town at 20 s: a
+  // field calibrated at the state's 68 m reaches 100 m, and the old route, legal at 50 m, was
+  // refused and the re-plan came out 21% riskier than flying on).
   std::vector<double>& layers = out.planning.altitude_layers_m;
+  if (layers.empty())
+    layers.push_back(-mission.start.position_ned_m.z());
   const double altitude = -out.start.position_ned_m.z();
   constexpr double kSameLayer_m = 1e-6;
-  if (!layers.empty() && std::none_of(layers.begin(), layers.end(), [&](double l) {
-        return std::abs(l - altitude) < kSameLayer_m;
-      })) {
+  if (std::none_of(layers.begin(), layers.end(),
+                   [&](double l) { return std::abs(l - altitude) < kSameLayer_m; })) {
     layers.push_back(altitude);
     std::sort(layers.begin(), layers.end());
   }

@@ -76,6 +76,25 @@ TEST(ReplanMission, AddsTheStateAltitudeBetweenTheLayersAndStartsThere) {
   EXPECT_EQ(posed.trajectories.size(), m.trajectories.size() + 1);
 }
 
+// Without a list of layers the route was planned on the start's altitude: that layer stays
+// (the NLP's field is calibrated on the lowest layer), and the state's altitude joins it.
+TEST(ReplanMission, KeepsTheStartAltitudeLayerOfAMissionWithoutLayers) {
+  Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
+  ASSERT_TRUE(m.planning.altitude_layers_m.empty());
+  const double start_altitude = -m.start.position_ned_m.z();
+  const Trajectory climb(m.start, {Primitive{18.0, 1.0, 0.0, 30.0}});
+  m.trajectories.insert(m.trajectories.begin(),
+                        NamedTrajectory{"flown", climb, "primitives", {}, {}});
+  const Mission posed = api::replan_mission(m, {"flown", 10.0});
+  EXPECT_EQ(posed.planning.altitude_layers_m,
+            (std::vector<double>{start_altitude, start_altitude + 10.0}));
+  // At the start's altitude the layer is not doubled.
+  const Trajectory level(m.start, {Primitive{18.0, 0.0, 0.0, 30.0}});
+  m.trajectories.front().trajectory = level;
+  EXPECT_EQ(api::replan_mission(m, {"flown", 10.0}).planning.altitude_layers_m,
+            (std::vector<double>{start_altitude}));
+}
+
 // Re-plan from the midpoint of the planned city crossing after a no-fly square appears on the
 // route ahead: the new route starts at the state along the old one, never enters the new
 // square, and the old route's remainder (which crosses it) is the mission's first trajectory.

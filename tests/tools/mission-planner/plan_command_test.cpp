@@ -358,7 +358,7 @@ TEST(PlanCommand, RepairFirstNeedsFromStateAndASolverAndNoBudget) {
 // A re-plan 20 s into the coastal town's route: the new lattice's start connector leaves the map
 // (start_blocked), and the refined rest of the old route is the route. The text says so, and
 // does not name --repair-first, which was not given.
-TEST(PlanCommand, AReplanWhoseLatticeFindsNoRouteReturnsTheRepairedOldRoute) {
+TEST(PlanCommand, AReplanWhoseLatticeFindsNoRouteReturnsTheRepairedOldRouteNoWorseThanFlyingOn) {
   TempDir dir;
   const auto first = run_planner("plan missions/examples/coastal_town.yaml --quiet --out " +
                                  shell_quote((dir / "p").string()));
@@ -377,6 +377,15 @@ TEST(PlanCommand, AReplanWhoseLatticeFindsNoRouteReturnsTheRepairedOldRoute) {
   EXPECT_EQ(json.at("lattice").at("status"), "start_blocked");
   EXPECT_EQ(json.at("nlp").at("started_from"), "warm_start");
   EXPECT_TRUE(json.at("planned").at("feasible").get<bool>());
+  // Never worse than flying on: the rest of the old route is a legal baseline, and the re-plan
+  // is judged by the rules it was planned under (the mission start's altitude layer; a layer at
+  // the state's 68 m alone made the old route illegal, and the re-plan came out 21% riskier).
+  // lambda is 0, so the objective is the exact risk; both figures come from the same evaluator.
+  const auto& fly_on = json.at("baselines").at(0);
+  ASSERT_EQ(fly_on.at("name"), "planned from 20 s");
+  ASSERT_TRUE(fly_on.at("legal").get<bool>());
+  EXPECT_LE(json.at("planned").at("fatalities_per_mission").get<double>(),
+            fly_on.at("fatalities_per_mission").get<double>());
 }
 
 TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {

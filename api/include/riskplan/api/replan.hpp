@@ -28,9 +28,10 @@ Trajectory remainder_after(const Trajectory& trajectory, double time_s);
 /// The mission re-posed at `from`: its planning start is the state of the trajectory at
 /// from.time_s (position, altitude, heading), the goal and everything else unchanged, and the
 /// remainder of that trajectory (remainder_after) is added first as trajectory
-/// "<name> from <time> s", so that `plan` compares the new route with flying on. When the
-/// mission lists altitude layers and the state lies between them (a refined route climbs
-/// freely), its altitude is added as a layer, since the lattice starts on one. Throws
+/// "<name> from <time> s", so that `plan` compares the new route with flying on. The altitude
+/// layers are the ones the route was planned on (the mission's list; without one, the mission
+/// start's altitude), plus the state's altitude when it lies between them (a refined route
+/// climbs freely), since the lattice starts on a layer. Throws
 /// InputError naming the trajectory when the mission has none of that name, for a time outside
 /// it, and when the mission has no goal.
 Mission replan_mission(const Mission& mission, const ReplanState& from);
