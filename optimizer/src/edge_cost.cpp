@@ -344,17 +344,17 @@ std::vector<StencilCell> probe_trajectory(const Trajectory& traj, const SubCell&
 
 }  // namespace
 
-namespace {
-
-// The scene the stencils are probed with: the POF evaluator's flyaway reaches beyond any probe
-// map (004 eqs 3-5: R_max of kilometres), so its rate is taken out and costed per second of
-// flight instead (StencilCostModel::flyaway_risk_per_s).
-FailureRates probe_rates(const RiskEvaluator& evaluator, const FailureRates& rates) {
+// The POF evaluator's flyaway reaches beyond any probe map (004 eqs 3-5: R_max of kilometres),
+// so its rate is taken out and costed per second of flight instead
+// (StencilCostModel::flyaway_risk_per_s).
+FailureRates off_map_tolerance_rates(const RiskEvaluator& evaluator, const FailureRates& rates) {
   FailureRates out = rates;
   if (evaluator.name() == "pof")
     out.flyaway_per_h = 0.0;
   return out;
 }
+
+namespace {
 
 // Sum of the stencil over the grid, and the share of its weight that falls off the grid.
 std::pair<double, double> dot_and_off_share(const std::vector<StencilCell>& stencil,
@@ -387,7 +387,7 @@ StencilCostModel::StencilCostModel(const Lattice& lattice, const RiskEvaluator& 
       probe_scene_{
           &scene.vehicle,
           scene.wind,
-          probe_rates(evaluator, scene.failure_rates),
+          off_map_tolerance_rates(evaluator, scene.failure_rates),
           scene.reference_alt_msl_m,
           scene.seed,
           evaluator.sheltering_model() == ShelteringModel::linear && scene.layers.sheltering},

@@ -322,7 +322,11 @@ void correct_field(const std::vector<double>& field_risks, const RiskResult& exa
 // and the exact risk meets the budget (a breach tightens the NLP's budget by the overshoot and
 // tries again). An answer that breaks an exact check (the NLP samples its clearance more
 // sparsely than the check looks, so it can clip a no-fly corner) is retried with the clearance
-// doubled, at most kMaxWidenings times; one that the exact risk finds worse (the surrogate,
+// doubled, at most kMaxWidenings times, and one whose footprint the exact evaluator finds off
+// the map beyond the lattice's tolerance (the field's reach is calibrated at the slowest
+// airspeed: city centre, a turn 54 m from the border at 29 m/s lost 11.5% of a primitive's
+// exposure, risk the evaluator does not count) with the border distance doubled instead; one
+// that the exact risk finds worse (the surrogate,
 // corrected at the round's start, misled the solver far from it) is retried with the trust
 // region halved, down to kMinTrust. Stops when the corrected surrogate is within 1% of the
 // exact risk at a round's answer, when a round is rejected otherwise, or after max_rounds; and
@@ -342,6 +346,7 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
   // what the corrected surrogate can tell apart.
   constexpr double kWorthAnotherRound = 0.02;
   std::size_t widenings = 0;
+  const std::optional<double> off_map_limit = off_map_share_allowed(start);
   const auto solver = make_nlp_solver(options.solver);
   po.one_row_per_band = solver->wants_one_row_per_band();
   RefinementResult out;
@@ -363,6 +368,13 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
     RefinementResult r = refine_trajectory(problem, *solver, evaluator_, options.nlp);
     // A time limit or the caller's stop: no retry, no further round.
     const bool ended_early = r.summary.status == "time_limit" || r.summary.status == "stopped";
+    if (r.improved && off_map_limit && off_map_share(r.trajectory) > *off_map_limit) {
+      r.improved = false;
+      r.broke_constraints = true;
+      r.reason = "the exact evaluator finds more than " + format_exact(*off_map_limit) +
+                 " of a refined primitive's impact mass off the map";
+      po.min_border_distance_m = 2.0 * problem.border_distance_kept_m();
+    }
     const bool within_budget =
         !budget || budget->met_by(r.final_fatalities_per_mission, r.trajectory.duration_s());
     RefinementRound logged;
@@ -405,9 +417,15 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
     }
     if (!r.improved && r.broke_constraints && widenings < kMaxWidenings && !ended_early) {
       ++widenings;
-      po.clearance_m *= 2.0;
-      if (!out.improved)
-        out.reason = r.reason + " (retried with " + format_exact(po.clearance_m) + " m clearance)";
+      const bool off_map = po.min_border_distance_m > problem.options().min_border_distance_m;
+      if (!off_map)
+        po.clearance_m *= 2.0;
+      if (!out.improved) {
+        out.reason = r.reason + " (retried " +
+                     (off_map ? format_exact(po.min_border_distance_m) + " m from the map border"
+                              : "with " + format_exact(po.clearance_m) + " m clearance") +
+                     ")";
+      }
       continue;
     }
     if (!r.improved && !out.improved && !r.broke_constraints && po.trust_fraction > kMinTrust &&
@@ -444,6 +462,28 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
       break;
   }
   return out;
+}
+
+double PlanPipeline::off_map_share(const Trajectory& route) const {
+  const RiskScene judged{scene_.layers,
+                         scene_.vehicle,
+                         scene_.wind,
+                         off_map_tolerance_rates(evaluator_, scene_.failure_rates),
+                         scene_.reference_alt_msl_m,
+                         scene_.seed};
+  double worst = 0.0;
+  for (const PrimitiveRisk& p : evaluator_.evaluate(route, judged).primitives)
+    worst = std::max(worst, p.lost_mass);
+  return worst;
+}
+
+// Rounding leaves ~1e-16 of lost mass where nothing is lost (as the stencils' kLostMassRounding).
+std::optional<double> PlanPipeline::off_map_share_allowed(const Trajectory& start) const {
+  constexpr double kRounding = 1e-12;
+  const double limit = problem_.limits.max_lost_mass_fraction + kRounding;
+  if (off_map_share(start) > limit)
+    return std::nullopt;
+  return limit;
 }
 
 void PlanPipeline::finish(PlanResult& result) const {

@@ -1083,6 +1083,7 @@ void TrajectoryProblemOptions::validate() const {
                      ") must exceed min_altitude_m (" + format_exact(min_altitude_m) + ")");
   }
   require_non_negative(clearance_m, "trajectory problem clearance_m");
+  require_non_negative(min_border_distance_m, "trajectory problem min_border_distance_m");
   require_non_negative(terrain_clearance_m, "trajectory problem terrain_clearance_m");
   limits.validate();
   require_positive(max_turn_rate_radps, "trajectory problem max_turn_rate_radps");
@@ -1212,9 +1213,10 @@ TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& sc
   floor_m_ = dilated_floor(scene_.layers);
   // The start pose and the goal are given: where either lies closer to the border than the
   // footprint's reach, the route may come as close as the closer of them (no nearer).
-  footprint_reach_m_ = std::min({field_.scaling().footprint_reach_m,
-                                 field_.border_distance_m(start_.start().position_ned_m.head<2>()),
-                                 field_.border_distance_m(goal_.position_ned_m.head<2>())});
+  footprint_reach_m_ =
+      std::min({std::max(field_.scaling().footprint_reach_m, options_.min_border_distance_m),
+                field_.border_distance_m(start_.start().position_ned_m.head<2>()),
+                field_.border_distance_m(goal_.position_ned_m.head<2>())});
   footprint_reach_m_ = std::max(footprint_reach_m_, 0.0);
   add_constraint_names();
   const double start_value =

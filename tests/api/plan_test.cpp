@@ -23,6 +23,25 @@ TEST(ApiPlan, CoastalRouteReachesTheGoalAndCarriesItsExactRisk) {
   EXPECT_EQ(r.risk.primitives.size(), r.trajectory.size());
 }
 
+// The NLP keeps the track its field's footprint reach from the map border, a reach calibrated
+// at the slowest airspeed (city centre, DLA: 45 m); the exact evaluator then holds every refined
+// primitive to the lattice's off-map tolerance. Before, the refined city-centre route turned
+// 54 m from the east border at 29 m/s, where 11.5% of a primitive's exposure fell off the map:
+// risk the evaluator does not count.
+TEST(ApiPlan, NoRefinedPrimitiveLosesMoreOfItsFootprintOffTheMapThanTheLatticeAllows) {
+  const Mission m = api::load(source_dir() / "missions/examples/city_center.yaml");
+  api::PlanRequest request;
+  request.solver = "nlopt";
+  request.nlp_iterations = 100;  // the CLI's default
+  const PlanResult r = api::plan(m, request);
+  ASSERT_EQ(r.status, PlanStatus::planned) << r.message;
+  ASSERT_TRUE(r.refinement && r.refinement->improved);
+  ASSERT_EQ(r.risk.primitives.size(), r.trajectory.size());
+  // 1e-12: rounding of the evaluator's 1 - inside / total where nothing is lost.
+  for (const PrimitiveRisk& p : r.risk.primitives)
+    EXPECT_LE(p.lost_mass, m.planning.max_lost_mass_fraction + 1e-12) << "primitive " << p.index;
+}
+
 // On the coastal town the rounds after the first gain under 2% (DLA: 0.3%, then 1%) or are
 // rejected (risk map: three trust-region halvings of 84 iterations each, none accepted): the
 // refinement stops after the second round.

@@ -116,6 +116,36 @@ TEST_F(TrajectoryProblemTest, ViolationsNameTheGoalMissAndTheNoFlyCell) {
   EXPECT_LT(*std::min_element(values.constraints.begin(), values.constraints.end()), 0.0);
 }
 
+// The detour bent 900 m north comes closer to the north border than the start and the goal
+// (200 m from the west and east borders) lie to theirs, and farther than the footprint's
+// reach: legal by the reach, not within 20 m more than its closest approach; a distance beyond
+// the start's and the goal's own is capped at theirs.
+TEST_F(TrajectoryProblemTest, AMinimumBorderDistanceAboveTheReachIsKeptUpToTheStartsAndGoals) {
+  const Trajectory near_north = test::BlobScene::detour(900.0);
+  double closest_m = std::numeric_limits<double>::infinity();
+  for (const State& s : near_north.sample_by_distance(5.0))
+    closest_m = std::min(closest_m, field.border_distance_m(s.position_ne()));
+  const TrajectoryProblem plain(field, blob.scene(), near_north, test::BlobScene::goal(),
+                                test::BlobScene::options(0.0));
+  ASSERT_LT(closest_m, 180.0);
+  ASSERT_LT(plain.border_distance_kept_m(), closest_m);
+  EXPECT_TRUE(plain.violations(near_north).empty());
+  TrajectoryProblemOptions o = test::BlobScene::options(0.0);
+  o.min_border_distance_m = closest_m + 20.0;
+  const TrajectoryProblem kept(field, blob.scene(), near_north, test::BlobScene::goal(), o);
+  EXPECT_EQ(kept.border_distance_kept_m(), closest_m + 20.0);
+  const auto v = kept.violations(near_north);
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_NE(v[0].find("from the map border"), std::string::npos) << v[0];
+  o.min_border_distance_m = 1000.0;
+  EXPECT_NEAR(TrajectoryProblem(field, blob.scene(), near_north, test::BlobScene::goal(), o)
+                  .border_distance_kept_m(),
+              200.0, 1e-9);  // the start's distance from the west border, to rounding
+  o.min_border_distance_m = -1.0;
+  EXPECT_THROW(TrajectoryProblem(field, blob.scene(), near_north, test::BlobScene::goal(), o),
+               InputError);
+}
+
 TEST_F(TrajectoryProblemTest, FiniteDifferenceDerivativesAgreeWithARichardsonReference) {
   const TrajectoryProblem p(field, blob.scene(), test::BlobScene::detour(300.0, 2),
                             test::BlobScene::goal(), test::BlobScene::options(1e-9));

@@ -146,6 +146,11 @@ class EdgeCostModel {
   virtual std::optional<LinearStencilForm> linear_form() const { return std::nullopt; }
 };
 
+/// The failure rates under which a footprint is held to max_lost_mass_fraction (the stencils are
+/// probed with them): `rates` without the path POF's flyaway, whose impacts spread beyond any
+/// map and are charged per second of flight instead; `rates` unchanged for other evaluators.
+FailureRates off_map_tolerance_rates(const RiskEvaluator& evaluator, const FailureRates& rates);
+
 /// What the stencil probes need of a scene besides its layers (the vehicle is not owned).
 struct ProbeScene {
   const Vehicle* vehicle = nullptr;

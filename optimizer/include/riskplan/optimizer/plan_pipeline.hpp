@@ -213,6 +213,14 @@ class PlanPipeline {
                                  const PlanOptions& options,
                                  const std::optional<RiskBudget>& budget,
                                  std::size_t max_rounds) const;
+  /// The largest share of a primitive's impact mass that the exact evaluator finds off the map
+  /// (under off_map_tolerance_rates, as the lattice's edges are judged).
+  double off_map_share(const Trajectory& route) const;
+  /// What a refinement of `start` may lose off the map per primitive: the lattice's
+  /// max_lost_mass_fraction; empty (no exact check, the NLP's border distance alone) when the
+  /// start already loses more: a footprint wider than the map, which the lattice costs on the
+  /// map part (the POF glide on the coastal town's 1 km map loses 59%).
+  std::optional<double> off_map_share_allowed(const Trajectory& start) const;
   static constexpr std::size_t kMaxRefineRounds = 6;
   static constexpr std::size_t kBesideBracketRounds = 2;
   void finish(PlanResult& result) const;

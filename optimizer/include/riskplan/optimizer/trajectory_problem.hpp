@@ -81,6 +81,11 @@ struct TrajectoryProblemOptions {
   /// >= 0; 0 takes one cell. Samples are spaced at most 2 x clearance along a primitive of up to
   /// twice its start length, so the track between them cannot enter a blocked cell.
   double clearance_m = 0.0;
+  /// Smallest distance from every track sample to the map border [m], >= 0, when above the
+  /// footprint's reach (RiskField::scaling); either is relaxed to the start's or the goal's own
+  /// distance from the border where that is closer. The sequential correction raises it when
+  /// the exact evaluator finds a refined route's footprint off the map (plan_pipeline.cpp).
+  double min_border_distance_m = 0.0;
   /// Smallest height above terrain plus obstacles of every track sample [m], >= 0: an NLP
   /// constraint at the clearance samples against the terrain + obstacle heights dilated by one
   /// cell and interpolated C1 (when the scene has either layer), and an exact check of the
@@ -171,6 +176,9 @@ class TrajectoryProblem {
   const Trajectory& start() const { return start_; }
   const TrajectoryGoal& goal() const { return goal_; }
   const TrajectoryProblemOptions& options() const { return options_; }
+  /// Distance every track sample keeps from the map border [m] (see
+  /// TrajectoryProblemOptions::min_border_distance_m).
+  double border_distance_kept_m() const { return footprint_reach_m_; }
   const RiskScene& scene() const { return scene_; }
 
   /// Scaled variables of the start trajectory, clamped into the bounds (a start primitive
