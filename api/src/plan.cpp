@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/types.hpp"
 
 namespace riskplan::api {
 namespace {
@@ -13,6 +14,14 @@ double terrain_extreme(const Layers& layers, bool highest) {
     return 0.0;
   const auto& v = layers.terrain_height_m->values();
   return highest ? *std::max_element(v.begin(), v.end()) : *std::min_element(v.begin(), v.end());
+}
+
+// Whether `t` starts at `pose`: its position to 1e-6 m and heading to 1e-6 rad, far below any
+// tolerance a mission sets and far above the rounding of a saved route's start.
+bool starts_at(const Trajectory& t, const Pose& pose) {
+  constexpr double kSame = 1e-6;
+  return !t.empty() && (t.start().position_ned_m - pose.position_ned_m).norm() < kSame &&
+         std::abs(wrap_pi(t.start().heading_rad - pose.heading_rad)) < kSame;
 }
 
 double lattice_spacing_m(const Mission& m) {
@@ -88,6 +97,12 @@ PlanOptions plan_options(const Mission& mission, const PlanRequest& request) {
   options.repair_first = request.repair_first;
   options.checkpoint = request.checkpoint;
   options.threads = request.threads;
+  if (request.compare_with_mission_routes) {
+    for (const NamedTrajectory& t : mission.trajectories) {
+      if (starts_at(t.trajectory, mission.start))
+        options.reference_routes.push_back({t.name, t.trajectory});
+    }
+  }
   return options;
 }
 

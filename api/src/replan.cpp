@@ -63,7 +63,8 @@ Mission replan_mission(const Mission& mission, const ReplanState& from) {
     std::sort(layers.begin(), layers.end());
   }
   NamedTrajectory remainder;
-  remainder.name = from.trajectory + " from " + format_exact(from.time_s) + " s";
+  remainder.name =
+      out.unused_trajectory_name(from.trajectory + " from " + format_exact(from.time_s) + " s");
   remainder.trajectory = std::move(rest);
   out.trajectories.insert(out.trajectories.begin(), std::move(remainder));
   return out;

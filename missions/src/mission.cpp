@@ -22,6 +22,13 @@ const NamedTrajectory* Mission::find_trajectory(const std::string& name) const {
   return it == trajectories.end() ? nullptr : &*it;
 }
 
+std::string Mission::unused_trajectory_name(const std::string& name) const {
+  std::string out = name;
+  for (std::size_t n = 2; find_trajectory(out) != nullptr; ++n)
+    out = name + " (" + std::to_string(n) + ")";
+  return out;
+}
+
 std::vector<std::filesystem::path> Mission::input_files() const {
   std::vector<std::filesystem::path> out;
   if (!file.empty())

@@ -242,6 +242,25 @@ bool PlanPipeline::exact_risk_meets(const RiskBudget& budget, const PlanResult& 
                        route.trajectory.duration_s());
 }
 
+TrajectoryProblemOptions PlanPipeline::problem_options(double lambda_per_s,
+                                                       const PlanOptions& options) const {
+  TrajectoryProblemOptions po;
+  po.limits = problem_.limits;
+  // One airspeed band for the lattice and the NLP: the library resolved the band's open ends
+  // ("from the vehicle", 0) with the bank and power reserve in mind; the NLP keeps that band.
+  po.limits.min_airspeed_mps = library_->min_airspeed_mps();
+  po.limits.max_airspeed_mps = library_->max_airspeed_mps();
+  po.lambda_per_s = lambda_per_s;
+  po.smooth_min_clearance = options.smooth_min_clearance;
+  po.min_altitude_m = problem_.min_altitude_m;
+  po.max_altitude_m = problem_.max_altitude_m;
+  po.terrain_clearance_m = problem_.terrain_clearance_m;
+  po.gravity_mps2 = problem_.library.gravity_mps2;
+  // A lattice track may pass a cell from a no-fly cell: ask for half a cell of clearance.
+  po.clearance_m = 0.5 * scene_.layers.geometry().cell_m;
+  return po;
+}
+
 void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
                           const std::optional<RiskBudget>& budget, std::size_t max_rounds) const {
   result.surrogate_fatalities_per_mission = result.lattice.risk_per_mission;
@@ -250,24 +269,11 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
     return;
   RefinementResult r;
   r.trajectory = result.trajectory;
-  TrajectoryProblemOptions po;
-  po.limits = problem_.limits;
-  // One airspeed band for the lattice and the NLP: the library resolved the band's open ends
-  // ("from the vehicle", 0) with the bank and power reserve in mind; the NLP keeps that band.
-  po.limits.min_airspeed_mps = library_->min_airspeed_mps();
-  po.limits.max_airspeed_mps = library_->max_airspeed_mps();
+  TrajectoryProblemOptions po = problem_options(result.lambda_per_s, options);
   if (budget) {
     po.risk_budget_per_mission = budget->per_mission;
     po.risk_budget_per_h = budget->per_h;
   }
-  po.lambda_per_s = result.lambda_per_s;
-  po.smooth_min_clearance = options.smooth_min_clearance;
-  po.min_altitude_m = problem_.min_altitude_m;
-  po.max_altitude_m = problem_.max_altitude_m;
-  po.terrain_clearance_m = problem_.terrain_clearance_m;
-  po.gravity_mps2 = problem_.library.gravity_mps2;
-  // A lattice track may pass a cell from a no-fly cell: ask for half a cell of clearance.
-  po.clearance_m = 0.5 * scene_.layers.geometry().cell_m;
   try {
     // The blended start when the exact evaluator can score it (the blend shifts the track by
     // a few metres, which can cross the border of a map the route hugs), else the merged lattice
@@ -290,7 +296,8 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
     result.surrogate_fatalities_per_mission = r.surrogate_fatalities_per_mission;
   }
   result.refinement = std::move(r);
-  result.lattice_route_refined = result.lattice_route_refined || !result.from_warm_start;
+  result.lattice_route_refined =
+      result.lattice_route_refined || (!result.from_warm_start && result.reference_route.empty());
 }
 
 namespace {
@@ -477,10 +484,8 @@ double PlanPipeline::off_map_share(const Trajectory& route) const {
   return worst;
 }
 
-// Rounding leaves ~1e-16 of lost mass where nothing is lost (as the stencils' kLostMassRounding).
 std::optional<double> PlanPipeline::off_map_share_allowed(const Trajectory& start) const {
-  constexpr double kRounding = 1e-12;
-  const double limit = problem_.limits.max_lost_mass_fraction + kRounding;
+  const double limit = problem_.limits.max_lost_mass_fraction + kOffMapRounding;
   if (off_map_share(start) > limit)
     return std::nullopt;
   return limit;
@@ -496,14 +501,75 @@ void PlanPipeline::finish(PlanResult& result) const {
   result.risk = evaluator_.evaluate(result.trajectory, scene_);
 }
 
+std::string_view started_from(const PlanResult& result) {
+  if (!result.reference_route.empty())
+    return "reference_route";
+  return result.from_warm_start ? "warm_start" : "lattice";
+}
+
 PlanResult PlanPipeline::plan(const PlanOptions& options) const {
   options.validate();
-  if (options.warm_start && options.solver != "none")
-    return plan_from_warm_start(options);
-  PlanResult result = lattice_route(options.lambda_per_s, options);
-  refine(result, options);
-  finish(result);
+  PlanResult result;
+  if (options.warm_start && options.solver != "none") {
+    result = plan_from_warm_start(options);
+  } else {
+    result = lattice_route(options.lambda_per_s, options);
+    refine(result, options);
+    finish(result);
+  }
+  keep_reference_route_if_better(result, options);
   return result;
+}
+
+bool PlanPipeline::passes_exact_checks(const PlanResult& route, const PlanOptions& options) const {
+  if (!route.feasible)
+    return false;
+  try {
+    const TrajectoryProblem problem(*field_, scene_, route.trajectory, problem_.goal,
+                                    problem_options(route.lambda_per_s, options));
+    if (!problem.violations(route.trajectory).empty())
+      return false;
+  } catch (const InputError&) {
+    return false;  // outside the NLP's bounds: a primitive shorter or faster than the limits
+  }
+  return off_map_share(route.trajectory) <=
+         problem_.limits.max_lost_mass_fraction + kOffMapRounding;
+}
+
+// A reference route costs one exact evaluation (and the checks when it would win); the NLP runs
+// only for the one that wins, from a start that passes every check, so its answer is no worse.
+void PlanPipeline::keep_reference_route_if_better(PlanResult& result,
+                                                  const PlanOptions& options) const {
+  const auto objective = [&](const PlanResult& r) {
+    return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
+  };
+  std::optional<PlanResult> best;
+  for (const ReferenceRoute& route : options.reference_routes) {
+    PlanResult candidate;
+    candidate.status = PlanStatus::planned;
+    candidate.lambda_per_s = options.lambda_per_s;
+    candidate.trajectory = route.trajectory;
+    candidate.reference_route = route.name;
+    try {
+      finish(candidate);
+    } catch (const InputError&) {
+      continue;  // the evaluator cannot score it (off the map)
+    }
+    const bool beats =
+        best ? objective(candidate) < objective(*best)
+             : result.status != PlanStatus::planned || objective(candidate) < objective(result);
+    if (beats && passes_exact_checks(candidate, options))
+      best = std::move(candidate);
+  }
+  if (!best)
+    return;
+  refine(*best, options);
+  finish(*best);
+  if (!best->refinement || !best->refinement->improved)  // no surrogate was minimised
+    best->surrogate_fatalities_per_mission = best->risk.fatalities_per_mission;
+  best->lattice = std::move(result.lattice);
+  best->lattice_route_refined = result.lattice_route_refined;
+  result = std::move(*best);
 }
 
 // Each solve writes only its own result, so the side-by-side runs give the answer of one thread;

@@ -146,8 +146,8 @@ void bind_plan(py::module_& m) {
                                d["improvement"] = r ? r->improvement() : 0.0;
                                d["seconds"] = r ? r->summary.seconds : 0.0;
                                d["rounds"] = r ? r->rounds : 0;
-                               d["started_from"] =
-                                   a.result.from_warm_start ? "warm_start" : "lattice";
+                               d["started_from"] = std::string(started_from(a.result));
+                               d["reference_route"] = a.result.reference_route;
                                d["lattice_route_refined"] = a.result.lattice_route_refined;
                                py::list log;
                                if (r) {

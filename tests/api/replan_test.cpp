@@ -74,6 +74,9 @@ TEST(ReplanMission, AddsTheStateAltitudeBetweenTheLayersAndStartsThere) {
   EXPECT_EQ(posed.start.position_ned_m, level.state_at(10.0).position_ned_m);
   EXPECT_EQ(posed.trajectories.front().name, "flown from 10 s");
   EXPECT_EQ(posed.trajectories.size(), m.trajectories.size() + 1);
+  // Re-planned again at the same time along the same route: the remainder's name is numbered.
+  EXPECT_EQ(api::replan_mission(posed, {"flown", 10.0}).trajectories.front().name,
+            "flown from 10 s (2)");
 }
 
 // Without a list of layers the route was planned on the start's altitude: that layer stays

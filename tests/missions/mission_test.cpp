@@ -54,6 +54,17 @@ TEST(CoastalTownExample, HasTheMapOf000) {
   EXPECT_NO_THROW(m.layers.validate());
 }
 
+// A mission file refuses duplicate names: a name to add a trajectory under is numbered when
+// taken (the re-plan's "planned from 10 s" of a mission re-planned at 10 s before).
+TEST(Mission, UnusedTrajectoryNameNumbersANameThatIsTaken) {
+  Mission m = example();
+  EXPECT_EQ(m.unused_trajectory_name("D"), "D");
+  EXPECT_EQ(m.unused_trajectory_name("A"), "A (2)");
+  m.trajectories.push_back(NamedTrajectory{"A (2)", m.trajectories.front().trajectory,
+                                           "primitives", {}, {}});
+  EXPECT_EQ(m.unused_trajectory_name("A"), "A (3)");
+}
+
 // A, B and C are 000's routes; around_hospital is the hand-made start-to-goal baseline of `plan`.
 TEST(CoastalTownExample, HasTrajectoriesABCAndTheBaselineFlownByATalonAt20mpsAnd50m) {
   const Mission m = example();

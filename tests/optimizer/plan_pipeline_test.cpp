@@ -266,6 +266,50 @@ TEST_F(PlanPipelineTest, ALegalRepairIsTheRouteWhenTheLatticeFindsNone) {
   EXPECT_EQ(pipeline.plan(o).status, PlanStatus::no_path);
 }
 
+// A reference route that passes the exact checks and beats the planner's own route is the
+// answer: as it is without a solver, refined (and no worse) with one. One that stops short of
+// the goal is never the answer, though it carries less risk than the lattice route.
+TEST_F(PlanPipelineTest, ALegalReferenceRouteThatBeatsThePlannedRouteIsTheAnswer) {
+  PlanOptions o;
+  o.solver = "nlopt";
+  o.nlp.max_iterations = 30;  // short: only which route is returned matters
+  const PlanResult refined = pipeline.plan(o);
+  PlanOptions lattice_only;
+  const PlanResult own = pipeline.plan(lattice_only);
+  ASSERT_EQ(own.status, PlanStatus::planned) << own.message;
+  ASSERT_LT(refined.risk.fatalities_per_mission, own.risk.fatalities_per_mission);
+  std::vector<Primitive> cut = refined.trajectory.primitives();
+  cut.pop_back();
+  const Trajectory short_of_goal(refined.trajectory.start(), cut);
+  ASSERT_GT(
+      (short_of_goal.end().position_ne() - blob_problem().goal.position_ned_m.head<2>()).norm(),
+      blob_problem().goal.position_tolerance_m);
+  ASSERT_LT(dla.evaluate(short_of_goal, blob.scene()).fatalities_per_mission,
+            own.risk.fatalities_per_mission);
+  lattice_only.reference_routes = {{"short of the goal", short_of_goal},
+                                   {"refined", refined.trajectory}};
+  const PlanResult r = pipeline.plan(lattice_only);
+  EXPECT_EQ(r.reference_route, "refined");
+  EXPECT_EQ(started_from(r), "reference_route");
+  EXPECT_EQ(r.risk.fatalities_per_mission, refined.risk.fatalities_per_mission);
+  EXPECT_EQ(r.lattice.status, LatticeStatus::found);
+  EXPECT_FALSE(r.refinement.has_value());
+  // Without the legal one the planner's own route stands.
+  lattice_only.reference_routes.pop_back();
+  EXPECT_TRUE(pipeline.plan(lattice_only).reference_route.empty());
+  // With a solver the winning reference route is refined from: no worse than it.
+  o.reference_routes = {{"refined", refined.trajectory}};
+  o.nlp.max_iterations = 10;  // the reference (30 iterations) beats the route refined in 10
+  const PlanResult again = pipeline.plan(o);
+  ASSERT_EQ(again.status, PlanStatus::planned);
+  EXPECT_EQ(again.reference_route, "refined");
+  ASSERT_TRUE(again.refinement.has_value());
+  EXPECT_LE(again.risk.fatalities_per_mission, refined.risk.fatalities_per_mission);
+  EXPECT_TRUE(again.feasible);
+  for (const State& s : again.trajectory.sample_by_distance(2.0))
+    ASSERT_FALSE(blob.layers().is_no_fly(s.position_ne()));
+}
+
 // The stopping rules of the sequential correction on the blob scene's refinements: minimum risk,
 // with a time weight, under a budget, and from a warm start that crosses the blob. (These stop on
 // their own before the rules bite; tests/api/plan_test.cpp has routes where they do.)

@@ -99,6 +99,7 @@ def test_replan_equals_the_cli_from_state(cli, tmp_path):
                    "--threads", "1", "--from-state", "planned@60", "--repair-first")
     assert quick.fatalities_per_mission == expected["planned"]["fatalities_per_mission"]
     assert quick.nlp["started_from"] == expected["nlp"]["started_from"]
+    assert quick.nlp["reference_route"] == (expected["reference_route"] or "")
     assert quick.nlp["lattice_route_refined"] == expected["nlp"]["lattice_route_refined"]
     assert quick.lattice["status"] == expected["lattice"]["status"] == "found"
     with pytest.raises(riskplan.InputError, match="repair_first"):

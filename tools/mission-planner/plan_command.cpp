@@ -38,6 +38,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The name `plan --out` saves the route under in plan_mission.yaml (what --from-state and
+// ground stations read).
+constexpr const char* kPlannedName = "planned";
+
 struct PlanArgs {
   std::string mission_file;
   EvaluatorArgs evaluator;
@@ -157,9 +161,10 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
            {"rounds", r.refinement->rounds},
            {"round_log", round_log},
            {"improved", r.refinement->improved},
-           // "lattice", or "warm_start": the NLP's answer from the rest of the route being
-           // flown (--from-state) beat the one from the new lattice route.
-           {"started_from", r.from_warm_start ? "warm_start" : "lattice"},
+           // "lattice"; "warm_start": the NLP's answer from the rest of the route being
+           // flown (--from-state) beat the one from the new lattice route; "reference_route":
+           // a mission route from the start (reference_route) beat both.
+           {"started_from", started_from(r)},
            // false when --repair-first kept the refined old route without refining the new
            // lattice route
            {"lattice_route_refined", r.lattice_route_refined},
@@ -187,6 +192,10 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
           {"from_state", from_state},
           {"status", to_string(r.status)},
           {"lambda_per_s", r.lambda_per_s},
+          // The mission route (from the planning start) the route is, or is refined from, when
+          // it beat the planner's own; null otherwise.
+          {"reference_route",
+           r.reference_route.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.reference_route)},
           {"planned",
            {{"fatalities_per_mission", number_or_null(exact)},
             {"fatalities_per_flight_hour", number_or_null(r.risk.fatalities_per_flight_hour)},
@@ -252,9 +261,14 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
               << format_number(p.duration_s) << "  " << margins_text(r.feasibility[k]) << "\n";
   }
   print_baselines(base, r.risk.fatalities_per_mission);
-  if (r.from_warm_start && r.lattice.status != LatticeStatus::found)
+  if (!r.reference_route.empty()) {
+    std::cout << "the route is the mission's '" << r.reference_route << "'"
+              << (r.refinement && r.refinement->improved ? ", refined" : "")
+              << ": it beats the planner's own route\n";
+  } else if (r.from_warm_start && r.lattice.status != LatticeStatus::found) {
     std::cout << "lattice: no route (" << to_string(r.lattice.status) << ": " << r.lattice.message
               << "); the route is the refined rest of the old one\n";
+  }
   std::cout << "lattice: " << r.lattice.expanded << " states expanded in "
             << format_number(r.lattice.seconds) << " s, risk "
             << format_number(r.lattice.risk_per_mission) << " per mission\n";
@@ -264,7 +278,10 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
               << n.summary.iterations << " iterations, " << n.summary.evaluations
               << " evaluations, " << format_number(n.summary.seconds) << " s, improvement "
               << format_number(100.0 * n.improvement()) << "%"
-              << (n.improved ? "" : " (lattice route kept: " + n.reason + ")")
+              << (n.improved ? ""
+                             : std::string(r.reference_route.empty() ? " (lattice route kept: "
+                                                                     : " (route kept: ") +
+                                   n.reason + ")")
               << (r.from_warm_start ? ", from the rest of the old route" : "")
               << (r.from_warm_start && r.lattice.status == LatticeStatus::found &&
                           !r.lattice_route_refined
@@ -314,7 +331,7 @@ plot::Image plan_map(const PlanArgs& args, const Mission& mission, const PlanRes
     }
   }
   fig.add_track(r.trajectory.ground_track(mission.layers.geometry().cell_m), plot::series_colour(0),
-                4, "planned");
+                4, kPlannedName);
   add_mission_context(fig, mission);
   return fig.render();
 }
@@ -376,7 +393,7 @@ void write_outputs(const PlanArgs& args, const Mission& mission, const PlanResul
   outputs.stage_text(dir / "plan_primitives.csv", primitives_csv(r));
   Mission planned = mission;
   planned.trajectories.insert(planned.trajectories.begin(),
-                              NamedTrajectory{"planned", r.trajectory, "primitives", {}, {}});
+                              NamedTrajectory{kPlannedName, r.trajectory, "primitives", {}, {}});
   outputs.stage_text(dir / "plan_mission.yaml",
                      mission_to_yaml(planned, fs::absolute(dir).lexically_normal()));
   const plot::Image map = plan_map(args, mission, r, base);
@@ -435,11 +452,25 @@ api::PlanRequest plan_request(const PlanArgs& args, const Mission& mission) {
   return request;
 }
 
+// A mission saved by an earlier `plan --out` holds a route named "planned": it is renamed
+// "planned (earlier)" (or the first free "planned (earlier) (N)"), so that the file this run
+// saves loads again (a mission refuses duplicate names, and re-plans chain) and the map's
+// legend and the other routes tell the two apart.
+void rename_earlier_planned(Mission& m) {
+  for (NamedTrajectory& t : m.trajectories) {
+    if (t.name == kPlannedName) {
+      t.name = m.unused_trajectory_name(std::string(kPlannedName) + " (earlier)");
+      return;
+    }
+  }
+}
+
 int run_plan(PlanArgs& args) {
   args.common.stage("loading the mission");
   Mission mission = load_mission(args.mission_file);
   if (!args.from_state.empty())
     mission = api::replan_mission(mission, parse_from_state(args.from_state));
+  rename_earlier_planned(mission);
   if (!args.out_dir.empty()) {
     const OutputSet outputs(inputs_of(mission, args.common));
     for (const fs::path& f : output_names(args.out_dir))

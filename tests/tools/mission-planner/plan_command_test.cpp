@@ -388,6 +388,44 @@ TEST(PlanCommand, AReplanWhoseLatticeFindsNoRouteReturnsTheRepairedOldRouteNoWor
             fly_on.at("fatalities_per_mission").get<double>());
 }
 
+// A ground station re-plans and then plans the saved mission again: each saved mission loads
+// (the earlier route is renamed "planned (earlier)", so no name is doubled), and the plan of a
+// mission that starts at the re-plan's state is no worse than the route saved from there (the
+// lattice alone found one 3.3 times riskier: 1.857e-6 against 5.663e-7).
+TEST(PlanCommand, ReplansChainAndAPlanIsNoWorseThanTheMissionsLegalRoutes) {
+  TempDir dir;
+  const auto saved = [&](const char* run) {
+    return shell_quote((dir / run / "plan_mission.yaml").string());
+  };
+  const auto out = [&](const char* run) {
+    return " --quiet --out " + shell_quote((dir / run).string());
+  };
+  ASSERT_EQ(run_planner("plan missions/examples/coastal_town.yaml" + out("p1")).exit_code, 0);
+  const auto second = run_planner("plan " + saved("p1") + " --from-state planned@10" + out("p2"));
+  ASSERT_EQ(second.exit_code, 0) << second.stderr_text;
+  const auto third = run_planner("plan " + saved("p2") + " --from-state planned@5" + out("p3"));
+  ASSERT_EQ(third.exit_code, 0) << third.stderr_text;
+  const auto j = run_planner("plan " + saved("p3") + " --json");
+  ASSERT_EQ(j.exit_code, 0) << j.stderr_text;
+  const auto json = nlohmann::json::parse(j.stdout_text);
+  const double planned = json.at("planned").at("fatalities_per_mission").get<double>();
+  std::size_t legal = 0;
+  for (const auto& b : json.at("baselines")) {
+    if (!b.at("legal").get<bool>())
+      continue;
+    ++legal;
+    EXPECT_LE(planned, b.at("fatalities_per_mission").get<double>()) << b.at("name");
+  }
+  EXPECT_EQ(legal, 2u);  // the route saved by the last re-plan, and the rest of the one before
+  EXPECT_EQ(json.at("reference_route"), "planned (earlier) (3)");
+  EXPECT_EQ(json.at("nlp").at("started_from"), "reference_route");
+  std::vector<std::string> others;
+  for (const auto& b : json.at("other_routes"))
+    others.push_back(b.at("name"));
+  for (const char* name : {"planned (earlier)", "planned (earlier) (2)", "planned from 10 s"})
+    EXPECT_NE(std::find(others.begin(), others.end(), name), others.end()) << name;
+}
+
 TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {
   TempDir dir;
   const auto r = run_planner("plan " + shell_quote(write_mission(dir, "")) + " --solver none");

@@ -34,6 +34,11 @@ struct PlanRequest {
   /// route when it beats that route unrefined (a faster re-plan; false: refine both). Needs a
   /// warm start and a solver, and no risk budget (plan() throws InputError otherwise).
   bool repair_first = false;
+  /// The mission's trajectories that start at its planning start (its pose, to 1e-6 m and
+  /// rad) become PlanOptions::reference_routes: the planned route is never worse than one of
+  /// them that passes the planner's exact checks (PlanResult::reference_route names it when it
+  /// is the route). false: the planner's own route alone (for benchmarks of the planner).
+  bool compare_with_mission_routes = true;
   /// PlanOptions::checkpoint: called often while planning; may throw (e.g. api::Cancelled) to
   /// stop it.
   std::function<void()> checkpoint;
@@ -61,7 +66,8 @@ std::optional<Grid<double>> planner_map(const RiskEvaluator& evaluator);
 PlanResult plan(const Mission& mission, const PlanRequest& request = {});
 
 /// The planner's options for a request on a mission: the request's solver, limits, warm start,
-/// repair_first, checkpoint and threads, and its lambda_per_s or else the mission's.
+/// repair_first, checkpoint and threads, its lambda_per_s or else the mission's, and the
+/// mission's routes from its start as reference routes (PlanRequest::compare_with_mission_routes).
 PlanOptions plan_options(const Mission& mission, const PlanRequest& request);
 
 /// The risk budget plan() searches under: the request's, else the mission's `planning:` budget

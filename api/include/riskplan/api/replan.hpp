@@ -28,7 +28,8 @@ Trajectory remainder_after(const Trajectory& trajectory, double time_s);
 /// The mission re-posed at `from`: its planning start is the state of the trajectory at
 /// from.time_s (position, altitude, heading), the goal and everything else unchanged, and the
 /// remainder of that trajectory (remainder_after) is added first as trajectory
-/// "<name> from <time> s", so that `plan` compares the new route with flying on. The altitude
+/// "<name> from <time> s" (Mission::unused_trajectory_name: a mission re-planned before may
+/// hold that name), so that `plan` compares the new route with flying on. The altitude
 /// layers are the ones the route was planned on (the mission's list; without one, the mission
 /// start's altitude), plus the state's altitude when it lies between them (a refined route
 /// climbs freely), since the lattice starts on a layer. Throws

@@ -150,6 +150,9 @@ struct Mission {
   bool has_unread_layers() const;
   /// Trajectory by name; nullptr when absent (non-owning view into this mission).
   const NamedTrajectory* find_trajectory(const std::string& name) const;
+  /// `name` when no trajectory has it, else the first of "name (2)", "name (3)", ... that none
+  /// has: a name to add a trajectory under, since a mission file refuses duplicates.
+  std::string unused_trajectory_name(const std::string& name) const;
   /// Every file loading it read: `file` (when set) and each layer file, with a shapefile's
   /// companions (.shx, .dbf, .prj, .cpg) that exist. Outputs are checked against these
   /// (core/file_io.hpp OutputSet) so a run never overwrites its own input.

@@ -37,6 +37,13 @@ struct PlanningProblem {
   FlightLimits limits;               ///< flyability and off-map limits (issue 11 part 5)
 };
 
+/// A route from the problem's start to its goal that the planned route must not be worse than
+/// (PlanOptions::reference_routes), e.g. one of the mission's hand-made routes.
+struct ReferenceRoute {
+  std::string name;
+  Trajectory trajectory;
+};
+
 /// How to plan one route.
 struct PlanOptions {
   double lambda_per_s = 0.0;  ///< weight of flight time [fatalities per second], >= 0
@@ -67,6 +74,14 @@ struct PlanOptions {
   /// better (as when false). A faster re-plan, but the answer can be worse than the refined
   /// lattice route's, which false (refine both, keep the better) never gives.
   bool repair_first = false;
+  /// plan() only: when one of these passes the exact checks unrefined (the NLP's no-fly,
+  /// clearance, border, goal and limit checks, feasibility and the off-map tolerance) and has a
+  /// lower exact risk + lambda T than the planned route (or the lattice found none), the one
+  /// lowest so is refined from (without a solver: taken as it is) and returned, with
+  /// PlanResult::reference_route naming it. The answer is then never worse than a legal
+  /// reference route (a mission saved by a re-plan starts at the re-plan state, where the
+  /// lattice alone found a route three times riskier than the saved one).
+  std::vector<ReferenceRoute> reference_routes;
   /// Called often while planning (every LatticePlannerOptions::kCheckpointExpansions lattice
   /// expansions, before each NLP round); it may throw to stop planning, and the exception
   /// leaves the pipeline's calls as it is (empty: never called).
@@ -110,7 +125,14 @@ struct PlanResult {
   /// The NLP refined the lattice route (false without a solver, for a lattice route that was not
   /// planned, and when PlanOptions::repair_first kept the warm start without it).
   bool lattice_route_refined = false;
+  /// The name of the PlanOptions::reference_routes entry the route is (refined from); empty
+  /// when it is not one.
+  std::string reference_route;
 };
+
+/// Where the route came from: "reference_route" (PlanResult::reference_route), "warm_start"
+/// (PlanResult::from_warm_start) or "lattice".
+std::string_view started_from(const PlanResult& result);
 
 /// Risk budget: exactly one of the two is set.
 struct RiskBudget {
@@ -200,6 +222,12 @@ class PlanPipeline {
 
  private:
   PlanResult lattice_route(double lambda_per_s, const PlanOptions& options) const;
+  /// The NLP's settings for the problem at this weight of time (no budget).
+  TrajectoryProblemOptions problem_options(double lambda_per_s, const PlanOptions& options) const;
+  /// Whether a finished route passes the checks a refined route must pass (refine_rounds).
+  bool passes_exact_checks(const PlanResult& route, const PlanOptions& options) const;
+  /// Replaces `result` by the best reference route that beats it (PlanOptions::reference_routes).
+  void keep_reference_route_if_better(PlanResult& result, const PlanOptions& options) const;
   /// plan() with options.warm_start and a solver: the refined lattice route or the refined warm
   /// start, whichever has the lower exact risk + lambda T (PlanOptions::repair_first).
   PlanResult plan_from_warm_start(const PlanOptions& options) const;
@@ -221,6 +249,8 @@ class PlanPipeline {
   /// start already loses more: a footprint wider than the map, which the lattice costs on the
   /// map part (the POF glide on the coastal town's 1 km map loses 59%).
   std::optional<double> off_map_share_allowed(const Trajectory& start) const;
+  /// Lost mass the evaluators leave by rounding where nothing is lost (1 - inside / total).
+  static constexpr double kOffMapRounding = 1e-12;
   static constexpr std::size_t kMaxRefineRounds = 6;
   static constexpr std::size_t kBesideBracketRounds = 2;
   void finish(PlanResult& result) const;
