@@ -108,6 +108,9 @@ TEST_P(PlanMethods, PlansAFlyableRouteNoWorseThanEveryLegalStartToGoalBaseline) 
     }
   }
   EXPECT_GE(compared, 1u) << "no legal start-to-goal baseline: " << j.at("baselines").dump();
+  // The planner's own route beats them: none was returned as a reference route
+  // (PlanOptions::reference_routes), which would make the comparison above hold by construction.
+  EXPECT_TRUE(j.at("reference_route").is_null()) << j.at("reference_route");
 }
 
 // The coastal town plans with the NLP (each run takes under 10 s); the cities' lattice routes
