@@ -585,16 +585,22 @@ PlanResult PlanPipeline::plan_from_warm_start(const PlanOptions& options) const 
     refine(result, options);
     finish(result);
   };
+  bool unrefined_legal = false;
   const auto repair = [&] {
     refine(warm, options);
     finish(warm);
+    // A refinement that found nothing better leaves the warm start itself (flying on), still
+    // the answer when it passes the checks a refined route must; refining it again as a
+    // reference route would repeat the same solve.
+    unrefined_legal =
+        !(warm.refinement && warm.refinement->improved) && passes_exact_checks(warm, options);
   };
   const auto objective = [&](const PlanResult& r) {
     return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
   };
   // Only a refined warm start passed the exact checks (no-fly, clearance, goal, limits).
   const auto warm_legal = [&] {
-    return warm.refinement && warm.refinement->improved && warm.feasible;
+    return (warm.refinement && warm.refinement->improved && warm.feasible) || unrefined_legal;
   };
   const auto warm_wins = [&] { return warm_legal() && objective(warm) < objective(result); };
   if (options.repair_first) {

@@ -243,6 +243,13 @@ std::string margins_text(const PrimitiveFeasibility& f) {
   return out;
 }
 
+// What an NLP that found nothing better left as the route.
+const char* kept_unrefined(const PlanResult& r) {
+  if (!r.reference_route.empty())
+    return "route";
+  return r.from_warm_start ? "the rest of the old route" : "lattice route";
+}
+
 void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& base) {
   std::cout << "planned route (" << args.evaluator.method << ", solver " << args.solver
             << ", lambda " << format_number(r.lambda_per_s) << " per s): " << r.trajectory.size()
@@ -265,9 +272,17 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
     std::cout << "the route is the mission's '" << r.reference_route << "'"
               << (r.refinement && r.refinement->improved ? ", refined" : "")
               << ": it beats the planner's own route\n";
-  } else if (r.from_warm_start && r.lattice.status != LatticeStatus::found) {
-    std::cout << "lattice: no route (" << to_string(r.lattice.status) << ": " << r.lattice.message
-              << "); the route is the refined rest of the old one\n";
+  } else if (r.from_warm_start) {
+    const bool refined = r.refinement && r.refinement->improved;
+    if (r.lattice.status != LatticeStatus::found) {
+      std::cout << "lattice: no route (" << to_string(r.lattice.status) << ": " << r.lattice.message
+                << "); ";
+    }
+    if (!refined)
+      std::cout << "the route is the rest of the old one as it is: no re-planned route beats "
+                   "flying on\n";
+    else if (r.lattice.status != LatticeStatus::found)
+      std::cout << "the route is the refined rest of the old one\n";
   }
   std::cout << "lattice: " << r.lattice.expanded << " states expanded in "
             << format_number(r.lattice.seconds) << " s, risk "
@@ -279,9 +294,7 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
               << " evaluations, " << format_number(n.summary.seconds) << " s, improvement "
               << format_number(100.0 * n.improvement()) << "%"
               << (n.improved ? ""
-                             : std::string(r.reference_route.empty() ? " (lattice route kept: "
-                                                                     : " (route kept: ") +
-                                   n.reason + ")")
+                             : " (" + std::string(kept_unrefined(r)) + " kept: " + n.reason + ")")
               << (r.from_warm_start ? ", from the rest of the old route" : "")
               << (r.from_warm_start && r.lattice.status == LatticeStatus::found &&
                           !r.lattice_route_refined

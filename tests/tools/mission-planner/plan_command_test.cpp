@@ -426,6 +426,40 @@ TEST(PlanCommand, ReplansChainAndAPlanIsNoWorseThanTheMissionsLegalRoutes) {
     EXPECT_NE(std::find(others.begin(), others.end(), name), others.end()) << name;
 }
 
+// Flying on can beat every re-plan: the city centre re-planned at 60 s and its saved route
+// re-planned at 30 s. There the NLP found nothing better than the rest of the old route
+// (1.509e-5 against 1.496e-5, 2026-12-24) and the refined lattice route is worse, so the route
+// is the rest of the old one as it is (before this session: the refined lattice route, riskier
+// than flying on).
+TEST(PlanCommand, AReplanThatNothingBeatsFliesOn) {
+  TempDir dir;
+  const auto out = [&](const char* run) {
+    return " --quiet --out " + shell_quote((dir / run).string());
+  };
+  const auto saved = [&](const char* run) {
+    return shell_quote((dir / run / "plan_mission.yaml").string());
+  };
+  ASSERT_EQ(run_planner("plan missions/examples/city_center.yaml" + out("p1")).exit_code, 0);
+  ASSERT_EQ(run_planner("plan " + saved("p1") + " --from-state planned@60" + out("p2")).exit_code,
+            0);
+  const auto r = run_planner("plan " + saved("p2") + " --from-state planned@30 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto json = nlohmann::json::parse(r.stdout_text);
+  const auto& fly_on = json.at("baselines").at(0);
+  ASSERT_EQ(fly_on.at("name"), "planned from 30 s");
+  ASSERT_TRUE(fly_on.at("legal").get<bool>());
+  const double planned = json.at("planned").at("fatalities_per_mission").get<double>();
+  EXPECT_LE(planned, fly_on.at("fatalities_per_mission").get<double>());
+  // The case this covers: the NLP did not improve the rest of the old route.
+  ASSERT_FALSE(json.at("nlp").at("improved").get<bool>()) << json.at("nlp").dump();
+  EXPECT_EQ(json.at("nlp").at("started_from"), "warm_start");
+  EXPECT_EQ(planned, fly_on.at("fatalities_per_mission").get<double>());
+  EXPECT_TRUE(json.at("reference_route").is_null());  // no second solve from the same route
+  const auto text = run_planner("plan " + saved("p2") + " --from-state planned@30");
+  EXPECT_NE(text.stdout_text.find("no re-planned route beats flying on"), std::string::npos)
+      << text.stdout_text;
+}
+
 TEST(PlanCommand, AMissionWithoutAGoalIsRefused) {
   TempDir dir;
   const auto r = run_planner("plan " + shell_quote(write_mission(dir, "")) + " --solver none");

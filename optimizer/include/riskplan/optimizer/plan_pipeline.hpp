@@ -63,10 +63,11 @@ struct PlanOptions {
   unsigned threads = 1;
   /// A route from the problem's start to its goal to refine as well (plan() only; e.g. the rest
   /// of the route being flown, when re-planning): the NLP also solves from it, and its answer
-  /// replaces the lattice route's when it passes the exact checks and has the lower exact
-  /// risk + lambda T, or when it passes them and the lattice found no route (PlanResult::lattice
-  /// then holds the lattice's status). Unused with solver "none" (an unrefined route is not
-  /// checked here).
+  /// (the warm start itself when the NLP finds nothing better: flying on) replaces the lattice
+  /// route's when it passes the exact checks and has the lower exact risk + lambda T, or when
+  /// it passes them and the lattice found no route (PlanResult::lattice then holds the
+  /// lattice's status). Unused with solver "none" (see reference_routes for routes judged
+  /// without refining them).
   std::optional<Trajectory> warm_start;
   /// With a warm start and a solver: refine the warm start while the lattice searches, and
   /// return it when it passes the exact checks and its exact risk + lambda T is below that of the
