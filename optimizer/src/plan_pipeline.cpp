@@ -302,6 +302,11 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
 
 namespace {
 
+// What plan() compares routes by: the exact risk + lambda T of a finished route.
+double exact_objective(const PlanResult& r, const PlanOptions& options) {
+  return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
+}
+
 // The corrections that make the field equal the exact risk of each primitive at the current
 // route: a factor exact / field where the two are within kMaxRatio of each other (the field's
 // error is mostly one of scale, so the factor keeps the surrogate right in proportion as the
@@ -532,17 +537,14 @@ bool PlanPipeline::passes_exact_checks(const PlanResult& route, const PlanOption
   } catch (const InputError&) {
     return false;  // outside the NLP's bounds: a primitive shorter or faster than the limits
   }
-  return off_map_share(route.trajectory) <=
-         problem_.limits.max_lost_mass_fraction + kOffMapRounding;
+  return off_map_share_allowed(route.trajectory).has_value();
 }
 
 // A reference route costs one exact evaluation (and the checks when it would win); the NLP runs
 // only for the one that wins, from a start that passes every check, so its answer is no worse.
 void PlanPipeline::keep_reference_route_if_better(PlanResult& result,
                                                   const PlanOptions& options) const {
-  const auto objective = [&](const PlanResult& r) {
-    return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
-  };
+  const auto objective = [&](const PlanResult& r) { return exact_objective(r, options); };
   std::optional<PlanResult> best;
   for (const ReferenceRoute& route : options.reference_routes) {
     PlanResult candidate;
@@ -595,9 +597,7 @@ PlanResult PlanPipeline::plan_from_warm_start(const PlanOptions& options) const 
     unrefined_legal =
         !(warm.refinement && warm.refinement->improved) && passes_exact_checks(warm, options);
   };
-  const auto objective = [&](const PlanResult& r) {
-    return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
-  };
+  const auto objective = [&](const PlanResult& r) { return exact_objective(r, options); };
   // Only a refined warm start passed the exact checks (no-fly, clearance, goal, limits).
   const auto warm_legal = [&] {
     return (warm.refinement && warm.refinement->improved && warm.feasible) || unrefined_legal;
