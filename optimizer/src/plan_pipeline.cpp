@@ -476,17 +476,26 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
   return out;
 }
 
-double PlanPipeline::off_map_share(const Trajectory& route) const {
+PlanPipeline::OffMapShare PlanPipeline::worst_off_map_share(const Trajectory& route) const {
   const RiskScene judged{scene_.layers,
                          scene_.vehicle,
                          scene_.wind,
                          off_map_tolerance_rates(evaluator_, scene_.failure_rates),
                          scene_.reference_alt_msl_m,
                          scene_.seed};
-  double worst = 0.0;
-  for (const PrimitiveRisk& p : evaluator_.evaluate(route, judged).primitives)
-    worst = std::max(worst, p.lost_mass);
+  OffMapShare worst;
+  const RiskResult r = evaluator_.evaluate(route, judged);
+  for (std::size_t k = 0; k < r.primitives.size(); ++k) {
+    if (r.primitives[k].lost_mass > worst.share) {
+      worst.share = r.primitives[k].lost_mass;
+      worst.primitive = k;
+    }
+  }
   return worst;
+}
+
+double PlanPipeline::off_map_share(const Trajectory& route) const {
+  return worst_off_map_share(route).share;
 }
 
 std::optional<double> PlanPipeline::off_map_share_allowed(const Trajectory& start) const {
@@ -526,18 +535,37 @@ PlanResult PlanPipeline::plan(const PlanOptions& options) const {
   return result;
 }
 
-bool PlanPipeline::passes_exact_checks(const PlanResult& route, const PlanOptions& options) const {
-  if (!route.feasible)
-    return false;
+std::vector<std::string> PlanPipeline::exact_check_failures(const Trajectory& route,
+                                                            const PlanOptions& options) const {
+  if (route.empty())
+    return {"the route has no primitive"};
+  std::vector<std::string> out;
   try {
-    const TrajectoryProblem problem(*field_, scene_, route.trajectory, problem_.goal,
-                                    problem_options(route.lambda_per_s, options));
-    if (!problem.violations(route.trajectory).empty())
-      return false;
-  } catch (const InputError&) {
-    return false;  // outside the NLP's bounds: a primitive shorter or faster than the limits
+    const TrajectoryProblem problem(*field_, scene_, route, problem_.goal,
+                                    problem_options(options.lambda_per_s, options));
+    out = problem.violations(route);
+  } catch (const InputError& e) {
+    // Outside the NLP's bounds: a primitive shorter or faster than the limits.
+    out.push_back(std::string("outside the planner's variable bounds: ") + e.what());
   }
-  return off_map_share_allowed(route.trajectory).has_value();
+  const double limit = problem_.limits.max_lost_mass_fraction + kOffMapRounding;
+  try {
+    const OffMapShare lost = worst_off_map_share(route);
+    if (lost.share > limit) {
+      out.push_back("primitive " + std::to_string(lost.primitive) + " loses " +
+                    format_exact(100.0 * lost.share) +
+                    "% of its impact probability off the map, above max_lost_mass_fraction " +
+                    format_exact(problem_.limits.max_lost_mass_fraction) +
+                    " (risk off the map is not counted)");
+    }
+  } catch (const InputError& e) {
+    out.push_back(std::string("the exact evaluator cannot score it: ") + e.what());
+  }
+  return out;
+}
+
+bool PlanPipeline::passes_exact_checks(const PlanResult& route, const PlanOptions& options) const {
+  return route.feasible && exact_check_failures(route.trajectory, options).empty();
 }
 
 // A reference route costs one exact evaluation (and the checks when it would win); the NLP runs

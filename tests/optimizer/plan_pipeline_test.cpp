@@ -310,6 +310,30 @@ TEST_F(PlanPipelineTest, ALegalReferenceRouteThatBeatsThePlannedRouteIsTheAnswer
     ASSERT_FALSE(blob.layers().is_no_fly(s.position_ne()));
 }
 
+// The planner's rules, as messages: none for a route it returned; the goal miss for one that
+// stops short; the blocked cell for a detour through the no-fly box (550 m north of the blob).
+TEST_F(PlanPipelineTest, ExactCheckFailuresNameTheRulesARouteBreaks) {
+  const PlanOptions o;
+  const PlanResult own = pipeline.plan(o);
+  ASSERT_EQ(own.status, PlanStatus::planned) << own.message;
+  EXPECT_TRUE(pipeline.exact_check_failures(own.trajectory, o).empty());
+  std::vector<Primitive> cut = own.trajectory.primitives();
+  cut.pop_back();
+  const auto short_of_goal =
+      pipeline.exact_check_failures(Trajectory(own.trajectory.start(), cut), o);
+  ASSERT_EQ(short_of_goal.size(), 1u);
+  EXPECT_NE(short_of_goal.front().find("from the goal (tolerance"), std::string::npos)
+      << short_of_goal.front();
+  const auto through = pipeline.exact_check_failures(test::BlobScene::detour(550.0), o);
+  ASSERT_FALSE(through.empty());
+  bool no_fly = false;
+  for (const std::string& m : through)
+    no_fly = no_fly || m.find("is in a no-fly cell") != std::string::npos;
+  EXPECT_TRUE(no_fly) << through.front();
+  EXPECT_EQ(pipeline.exact_check_failures(Trajectory(own.trajectory.start(), {}), o),
+            std::vector<std::string>{"the route has no primitive"});
+}
+
 // The stopping rules of the sequential correction on the blob scene's refinements: minimum risk,
 // with a time weight, under a budget, and from a warm start that crosses the blob. (These stop on
 // their own before the rules bite; tests/api/plan_test.cpp has routes where they do.)

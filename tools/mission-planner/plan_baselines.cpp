@@ -78,7 +78,8 @@ Trajectory straight_line(const Mission& m, double airspeed_mps) {
 }
 
 BaselineSet make_baselines(const Mission& m, const Trajectory& planned,
-                           const RiskEvaluator& evaluator, const RiskScene& scene) {
+                           const RiskEvaluator& evaluator, const RiskScene& scene,
+                           const PlanPipeline& pipeline, const PlanOptions& options) {
   BaselineSet out;
   for (const NamedTrajectory& t : m.trajectories) {
     Baseline b = checked(m, t.name, "mission", t.trajectory, evaluator, scene);
@@ -86,6 +87,10 @@ BaselineSet make_baselines(const Mission& m, const Trajectory& planned,
   }
   out.baselines.push_back(checked(m, "straight line", "straight_line",
                                   straight_line(m, mean_airspeed_mps(planned)), evaluator, scene));
+  for (Baseline& b : out.baselines) {
+    if (b.legal())
+      b.planner_refusals = pipeline.exact_check_failures(b.trajectory, options);
+  }
   return out;
 }
 
@@ -98,6 +103,7 @@ nlohmann::json baseline_json(const Baseline& b) {
           {"start_to_goal", b.start_to_goal},
           {"legal", b.legal()},
           {"violations", violations_json(b.violations)},
+          {"planner_refusals", b.planner_refusals},
           {"fatalities_per_mission", risk(&RiskResult::fatalities_per_mission)},
           {"fatalities_per_flight_hour", risk(&RiskResult::fatalities_per_flight_hour)},
           {"duration_s", b.trajectory.duration_s()},
@@ -117,6 +123,12 @@ void print_baselines(const BaselineSet& set, double planned_fatalities_per_missi
     if (risk > 0.0)
       std::cout << "; planned / baseline = "
                 << format_number(planned_fatalities_per_mission / risk);
+    if (!b.planner_refusals.empty()) {
+      const std::size_t more = b.planner_refusals.size() - 1;
+      std::cout << "; breaks the planner's rules, so it cannot be the plan: "
+                << b.planner_refusals.front()
+                << (more == 0 ? "" : " (and " + std::to_string(more) + " more)");
+    }
     std::cout << "\n";
   }
   if (legal == 0)

@@ -2,8 +2,12 @@
 // The routes `plan` compares its result with (issue 11 item 6): the mission's trajectories that
 // fly from the planning start to the goal (within its tolerances) and a straight line from the
 // start to the goal at the planned route's mean airspeed. Each is checked by the route checker
-// (missions/route_check.hpp); only legal start-to-goal baselines enter the comparison. The
-// mission's other trajectories are "other routes": scored, listed, never compared.
+// (missions/route_check.hpp); only legal start-to-goal baselines enter the comparison. A legal
+// baseline is also judged by the planner's own rules (PlanPipeline::exact_check_failures: the
+// flight limits, the footprint's reach from the border, the off-map tolerance), which are
+// stricter: one that breaks them is still compared, with the rule named, since the planner
+// cannot have returned it. The mission's other trajectories are "other routes": scored, listed,
+// never compared.
 
 #include <optional>
 #include <string>
@@ -13,6 +17,7 @@
 
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/missions/route_check.hpp"
+#include "riskplan/optimizer/plan_pipeline.hpp"
 #include "riskplan/risk/evaluators/evaluator.hpp"
 
 namespace riskplan::cli {
@@ -25,6 +30,9 @@ struct Baseline {
   bool start_to_goal = false;              ///< starts at the planning start and ends at the goal
   std::vector<RouteViolation> violations;  ///< no-fly, obstacle, terrain, off-map, feasibility
   std::optional<RiskResult> risk;          ///< absent when the evaluator refused it (see note)
+  /// For a legal baseline: the planner's rules it breaks (PlanPipeline::exact_check_failures),
+  /// so that the planner would not return it even where it is less risky than the plan.
+  std::vector<std::string> planner_refusals;
   std::string note;
   /// Enters the comparison: start to goal, no violation, scored.
   bool legal() const { return start_to_goal && violations.empty() && risk.has_value(); }
@@ -45,12 +53,15 @@ double mean_airspeed_mps(const Trajectory& trajectory);
 /// a climb steeper than the airspeed.
 Trajectory straight_line(const Mission& mission, double airspeed_mps);
 
-/// Builds, checks and scores the baselines of `planned` (see the file comment).
+/// Builds, checks and scores the baselines of `planned` (see the file comment); the legal ones
+/// are judged by `pipeline`'s rules under `options` (the plan's).
 BaselineSet make_baselines(const Mission& mission, const Trajectory& planned,
-                           const RiskEvaluator& evaluator, const RiskScene& scene);
+                           const RiskEvaluator& evaluator, const RiskScene& scene,
+                           const PlanPipeline& pipeline, const PlanOptions& options);
 
 /// {"baselines": [...], "other_routes": [...]} entries: name, kind, start_to_goal, legal,
-/// violations, fatalities_per_mission, fatalities_per_flight_hour, duration_s, length_m, note.
+/// violations, planner_refusals (the planner's rules a legal baseline breaks, else []),
+/// fatalities_per_mission, fatalities_per_flight_hour, duration_s, length_m, note.
 nlohmann::json baseline_json(const Baseline& baseline);
 
 /// The text block: legal baselines against the planned risk, baselines left out and why, and

@@ -503,7 +503,8 @@ int run_plan(PlanArgs& args) {
     // Exit 3, but show the lowest exact risk found and its route (issue 11 part 2).
     std::cerr << mission.file.string() << ": no route within the risk budget: " << result.message
               << "\n";
-    const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene);
+    const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene, pipeline,
+                                            api::plan_options(mission, request));
     if (args.common.json)
       print_json(plan_json(args, result, base, pipeline, mission));
     else if (!args.common.quiet)
@@ -523,7 +524,8 @@ int run_plan(PlanArgs& args) {
   require_finite_result(result.risk.fatalities_per_mission,
                         "the planned route's fatalities per mission", "planning the route");
   args.common.stage("scoring the baselines");
-  const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene);
+  const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene, pipeline,
+                                          api::plan_options(mission, request));
   std::vector<ParetoPoint> pareto;
   if (!args.pareto.empty()) {
     args.common.stage("sweeping the Pareto front (--pareto)");

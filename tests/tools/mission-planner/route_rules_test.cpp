@@ -34,6 +34,14 @@ bool in_square(double n, double e) {
   return std::abs(n + 500.0) < 60.0 && std::abs(e - 500.0) < 60.0;
 }
 
+// The legal detour around the south of the square, start to goal.
+constexpr const char* kAroundWaypoints = R"(    waypoints:
+      - {north_m: -500, east_m: 100, altitude_m: 100}
+      - {north_m: -800, east_m: 300, altitude_m: 100}
+      - {north_m: -800, east_m: 700, altitude_m: 100}
+      - {north_m: -500, east_m: 900, altitude_m: 100}
+)";
+
 std::string write_mission(const TempDir& dir) {
   write_text(dir / "population.asc", asc([](double, double) { return 1e-3; }));
   write_text(dir / "no_fly.asc",
@@ -62,12 +70,7 @@ trajectories:
     airspeed_mps: 18
   # Start to goal around the south of the square.
   - name: around
-    waypoints:
-      - {north_m: -500, east_m: 100, altitude_m: 100}
-      - {north_m: -800, east_m: 300, altitude_m: 100}
-      - {north_m: -800, east_m: 700, altitude_m: 100}
-      - {north_m: -500, east_m: 900, altitude_m: 100}
-    airspeed_mps: 18
+)" + std::string(kAroundWaypoints) + R"(    airspeed_mps: 18
     turn_rate_deg_s: 10
   # From the start, but it stops 600 m short of the goal.
   - name: short
@@ -237,6 +240,43 @@ TEST(PlanBaselines, TextComparesLegalBaselinesAndSaysWhyTheOthersAreNot) {
                      "  short: "),
             std::string::npos)
       << out;
+}
+
+// A legal route (no no-fly cell, feasible, start to goal) can still break the mission's planning
+// limits, which the planner holds every route it returns to: `plan` compares it and names the
+// rule, so that a baseline less risky than the plan does not look like a route the planner missed.
+TEST(PlanBaselines, ALegalBaselineThatBreaksThePlannersRulesIsComparedWithTheRuleNamed) {
+  TempDir dir;
+  const std::string file = write_mission(dir);
+  // "around" again with 30 deg/s fly-by turns: at 18 m/s that banks 43.9 deg (max_bank_deg 30)
+  // and each turn lasts 1.88 s (min_primitive_s 2), both within what the Talon can fly.
+  write_text(file, read_text(file) + "  - name: sharp\n" + kAroundWaypoints +
+                       "    airspeed_mps: 18\n    turn_rate_deg_s: 30\n");
+  const auto r = run_planner("plan " + shell_quote(file) + " --solver none --json");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto j = parse(r);
+  const auto& sharp = by_name(j.at("baselines"), "sharp");
+  EXPECT_TRUE(sharp.at("legal").get<bool>()) << sharp.dump();
+  const auto& refusals = sharp.at("planner_refusals");
+  ASSERT_FALSE(refusals.empty()) << sharp.dump();
+  bool bank = false;
+  bool duration = false;
+  for (const auto& m : refusals) {
+    bank = bank || m.get<std::string>().find("beyond max_bank_deg 30") != std::string::npos;
+    duration = duration || m.get<std::string>().find("below min_primitive_s") != std::string::npos;
+  }
+  EXPECT_TRUE(bank) << refusals.dump();
+  EXPECT_TRUE(duration) << refusals.dump();
+  // The 10 deg/s detour keeps every limit; a route the route checker refuses is not judged.
+  EXPECT_TRUE(by_name(j.at("baselines"), "around").at("planner_refusals").empty());
+  EXPECT_TRUE(by_name(j.at("baselines"), "straight line").at("planner_refusals").empty());
+
+  const auto text = run_planner("plan " + shell_quote(file) + " --solver none");
+  ASSERT_EQ(text.exit_code, 0) << text.stderr_text;
+  EXPECT_NE(text.stdout_text.find("  sharp: "), std::string::npos) << text.stdout_text;
+  EXPECT_NE(text.stdout_text.find("; breaks the planner's rules, so it cannot be the plan: "),
+            std::string::npos)
+      << text.stdout_text;
 }
 
 // ---- evaluate lost mass ---------------------------------------------------------------------

@@ -213,6 +213,18 @@ class PlanPipeline {
   std::vector<ParetoPoint> pareto(const std::vector<double>& lambdas_per_s,
                                   const PlanOptions& options) const;
 
+  /// The rules a route must pass for plan() to return it, each broken one as a message (empty:
+  /// it passes): what refine_rounds asks of a refined route and of a reference route, beyond the
+  /// route checker's (missions/route_check.hpp): feasibility, the flight limits and power
+  /// reserve, the altitude band, the goal, no-fly cells, the terrain clearance, the footprint's
+  /// reach from the map border (the NLP's proxy for the map's edge), the NLP's variable bounds
+  /// (e.g. a primitive shorter than min_primitive_s) and at most max_lost_mass_fraction of any
+  /// primitive's impact mass off the map by the exact evaluator. Does not throw for a route it
+  /// cannot judge (one off the map says so). For `plan`'s baselines: a route the route checker
+  /// calls legal can still break these, and the planner will not fly it.
+  std::vector<std::string> exact_check_failures(const Trajectory& route,
+                                                const PlanOptions& options) const;
+
   const PrimitiveLibrary& library() const { return *library_; }
   const Lattice& lattice() const { return *lattice_; }
   const RiskField& field() const { return *field_; }
@@ -245,6 +257,12 @@ class PlanPipeline {
   /// The largest share of a primitive's impact mass that the exact evaluator finds off the map
   /// (under off_map_tolerance_rates, as the lattice's edges are judged).
   double off_map_share(const Trajectory& route) const;
+  /// The largest share and the primitive that loses it (0 and primitive 0 when none is lost).
+  struct OffMapShare {
+    double share = 0.0;
+    std::size_t primitive = 0;
+  };
+  OffMapShare worst_off_map_share(const Trajectory& route) const;
   /// What a refinement of `start` may lose off the map per primitive: the lattice's
   /// max_lost_mass_fraction; empty (no exact check, the NLP's border distance alone) when the
   /// start already loses more: a footprint wider than the map, which the lattice costs on the
