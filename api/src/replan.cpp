@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
 
@@ -27,16 +28,84 @@ Trajectory remainder_after(const Trajectory& trajectory, double time_s) {
   return Trajectory(Pose{at.position_ned_m, at.heading_rad}, std::move(rest));
 }
 
-Mission replan_mission(const Mission& mission, const ReplanState& from) {
+Trajectory flown_before(const Trajectory& trajectory, double time_s) {
+  const double total = trajectory.duration_s();
+  if (!std::isfinite(time_s) || time_s < 0.0 || time_s > total) {
+    throw InputError("flown time " + format_exact(time_s) + " s is outside the trajectory (0 to " +
+                     format_exact(total) + " s)");
+  }
+  std::vector<Primitive> flown;
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    const double begin = trajectory.primitive_start_time_s(k);
+    if (begin >= time_s)
+      break;
+    Primitive p = trajectory.primitives()[k];
+    p.duration_s = std::min(p.duration_s, time_s - begin);
+    flown.push_back(p);
+  }
+  return Trajectory(trajectory.start(), std::move(flown));
+}
+
+std::optional<RiskBudget> remaining_budget(const std::optional<RiskBudget>& budget,
+                                           double flown_fatalities_per_mission) {
+  if (!budget || !budget->per_mission)
+    return budget;
+  const double left = *budget->per_mission - flown_fatalities_per_mission;
+  if (!(left > 0.0)) {
+    throw InputError("the part of the route already flown carries " +
+                     format_exact(flown_fatalities_per_mission) +
+                     " fatalities per mission, the whole risk budget of " +
+                     format_exact(*budget->per_mission) +
+                     " per mission: no re-planned route keeps the flight within it");
+  }
+  RiskBudget out = *budget;
+  out.per_mission = left;
+  return out;
+}
+
+namespace {
+
+const Trajectory& route_named(const Mission& mission, const std::string& name) {
+  const NamedTrajectory* route = mission.find_trajectory(name);
+  if (route == nullptr) {
+    throw InputError(mission.file.string() + ": no trajectory named '" + name +
+                     "' to re-plan from");
+  }
+  return route->trajectory;
+}
+
+}  // namespace
+
+ReplanState committed_state(const Mission& mission, const ReplanState& requested) {
+  const Trajectory& route = route_named(mission, requested.trajectory);
+  const double total = route.duration_s();
+  if (!std::isfinite(requested.time_s) || requested.time_s < 0.0 || requested.time_s >= total) {
+    throw InputError(mission.file.string() + ": trajectory '" + requested.trajectory +
+                     "': re-plan time " + format_exact(requested.time_s) +
+                     " s is outside the trajectory (0 to " + format_exact(total) + " s)");
+  }
+  const std::size_t k = route.state_at(requested.time_s).primitive_index;
+  const double end = route.primitive_start_time_s(k) + route.primitives()[k].duration_s;
+  constexpr double kRelative = 1e-9;  // flight_limit_violations' slack on min_primitive_s
+  const double min_s = mission.planning.min_primitive_s * (1.0 - kRelative);
+  if (end - requested.time_s >= min_s)
+    return requested;
+  if (k + 1 >= route.size()) {
+    throw InputError(mission.file.string() + ": trajectory '" + requested.trajectory + "' ends " +
+                     format_exact(end - requested.time_s) + " s after " +
+                     format_exact(requested.time_s) +
+                     " s, within planning.min_primitive_s: nothing left to re-plan");
+  }
+  return ReplanState{requested.trajectory, end};
+}
+
+Mission replan_mission(const Mission& mission, const ReplanState& requested) {
   if (!mission.goal) {
     throw InputError(mission.file.string() +
                      ": the mission has no goal to re-plan to (add a `goal:` pose)");
   }
+  const ReplanState from = committed_state(mission, requested);
   const NamedTrajectory* route = mission.find_trajectory(from.trajectory);
-  if (route == nullptr) {
-    throw InputError(mission.file.string() + ": no trajectory named '" + from.trajectory +
-                     "' to re-plan from");
-  }
   Trajectory rest;
   try {
     rest = remainder_after(route->trajectory, from.time_s);
@@ -75,7 +144,17 @@ PlanResult replan(const Mission& mission, const ReplanState& from, const PlanReq
   PlanRequest warm = request;
   if (!warm.warm_start)
     warm.warm_start = posed.trajectories.front().trajectory;  // the rest of the old route
-  return plan(posed, warm);
+  const auto evaluator = make_evaluator(posed, request.evaluation);
+  const RiskScene scene = scene_of(posed, request.evaluation.seed);
+  const std::optional<RiskBudget> budget = plan_budget(posed, warm);
+  if (budget && budget->per_mission) {
+    const ReplanState at = committed_state(mission, from);
+    const Trajectory flown = flown_before(route_named(mission, at.trajectory), at.time_s);
+    warm.budget = remaining_budget(
+        budget, flown.empty() ? 0.0 : evaluator->evaluate(flown, scene).fatalities_per_mission);
+  }
+  const PlanPipeline pipeline(*evaluator, scene, planning_problem(posed), planner_map(*evaluator));
+  return plan(pipeline, posed, warm);
 }
 
 }  // namespace riskplan::api

@@ -77,10 +77,15 @@ Trajectory blend_short_primitives(const Trajectory& t, double min_s) {
   };
   std::vector<Primitive> out;
   std::vector<Blend> blends;  // the blend behind each primitive of `out`
+  // A primitive the NLP left on its bound can come out 2e-16 s short of it: it keeps the limit
+  // (flight_limit_violations allows 1e-9 relative), and blending it would move a legal route
+  // (city centre re-planned twice: the blended rest of the old route broke a rule and was
+  // refined into a route riskier than flying on).
+  constexpr double kRelative = 1e-9;
   Blend acc;
   for (const Primitive& p : t.primitives()) {
     acc.add(p);
-    if (acc.duration_s >= min_s) {
+    if (acc.duration_s >= min_s * (1.0 - kRelative)) {
       out.push_back(acc.primitive());
       blends.push_back(acc);
       acc = Blend{};
@@ -653,6 +658,8 @@ PlanResult PlanPipeline::plan_from_warm_start(const PlanOptions& options) const 
   // The lattice can miss where the old route, bent by the NLP, still gets through (its way
   // closed by a new no-fly zone, or its expansion limit): a legal repair is then the route.
   if (result.status == PlanStatus::planned ? warm_wins() : warm_legal()) {
+    if (!(warm.refinement && warm.refinement->improved))  // no surrogate was minimised
+      warm.surrogate_fatalities_per_mission = warm.risk.fatalities_per_mission;
     warm.lattice = std::move(result.lattice);
     warm.lattice_route_refined = result.lattice_route_refined;
     result = std::move(warm);
@@ -840,6 +847,48 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
   budget.validate();
   options.validate();
   search.validate();
+  BudgetResult out = search_within_budget(budget, options, search);
+  if (options.warm_start)
+    keep_warm_start_within_budget(budget, options, out);
+  return out;
+}
+
+// A re-plan under a budget is never worse than flying on: the budget search plans from new
+// lattice routes only, and on the coastal town re-planned at 5, 15 and 25 s it found none
+// (start_blocked, no_path) or none within the budget, though the rest of the old route met it.
+// That route, when it passes the exact checks and meets the budget, trades its slack for time
+// (spend_slack_on_time) and is the answer when the search found no route within the budget or
+// a slower one (the budget asks for the fastest route under it).
+void PlanPipeline::keep_warm_start_within_budget(const RiskBudget& budget,
+                                                 const PlanOptions& options,
+                                                 BudgetResult& out) const {
+  PlanResult warm;
+  warm.status = PlanStatus::planned;
+  warm.lambda_per_s = options.lambda_per_s;
+  warm.trajectory = *options.warm_start;
+  warm.from_warm_start = true;
+  try {
+    finish(warm);
+  } catch (const InputError&) {
+    return;  // the evaluator cannot score it (off the map)
+  }
+  if (!meets_budget(budget, warm) || !passes_exact_checks(warm, options))
+    return;
+  if (options.solver != "none")
+    spend_slack_on_time(budget, warm, options);
+  const bool found = out.plan.status == PlanStatus::planned && meets_budget(budget, out.plan);
+  if (found && warm.trajectory.duration_s() >= out.plan.trajectory.duration_s())
+    return;
+  if (!(warm.refinement && warm.refinement->improved))  // no surrogate was minimised
+    warm.surrogate_fatalities_per_mission = warm.risk.fatalities_per_mission;
+  warm.lattice = std::move(out.plan.lattice);
+  warm.lattice_route_refined = out.plan.lattice_route_refined;
+  out.plan = std::move(warm);
+}
+
+BudgetResult PlanPipeline::search_within_budget(const RiskBudget& budget,
+                                                const PlanOptions& options,
+                                                const BudgetSearchOptions& search) const {
   BudgetResult out;
   PlanResult best = lattice_route(0.0, options);
   ++out.lattice_runs;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "riskplan/core/error.hpp"
@@ -61,6 +63,44 @@ TEST(RemainderAfter, RefusesATimeOutsideTheRoute) {
     EXPECT_THROW(api::remainder_after(t, bad), InputError) << bad;
 }
 
+// The flown part and the remainder split the route at the state: together they are the route.
+TEST(FlownBefore, EndsAtTheStateWhereTheRemainderStarts) {
+  const Trajectory t = three_primitives();
+  const Trajectory flown = api::flown_before(t, 13.0);
+  ASSERT_EQ(flown.size(), 2u);
+  EXPECT_DOUBLE_EQ(flown.primitives()[1].duration_s, 3.0);  // 3 s of the 8 s turn
+  EXPECT_DOUBLE_EQ(flown.duration_s(), 13.0);
+  // Closed-form primitives from the same start: the end is the state to rounding.
+  EXPECT_LT((flown.end().position_ned_m - t.state_at(13.0).position_ned_m).norm(), 1e-9);
+  EXPECT_DOUBLE_EQ(flown.duration_s() + api::remainder_after(t, 13.0).duration_s(), t.duration_s());
+  EXPECT_TRUE(api::flown_before(t, 0.0).empty());
+  EXPECT_EQ(api::flown_before(t, 10.0).size(), 1u);  // a boundary: the first primitive, whole
+  EXPECT_EQ(api::flown_before(t, t.duration_s()).size(), 3u);
+  for (double bad : {-1.0, 24.5, std::nan("")})
+    EXPECT_THROW(api::flown_before(t, bad), InputError) << bad;
+}
+
+// A per-mission budget covers the whole flight, so the remainder gets what the flown part left;
+// a per-hour budget is a rate and stays.
+TEST(RemainingBudget, APerMissionBudgetLosesTheFlownRiskAndAPerHourOneStays) {
+  const auto left = api::remaining_budget(RiskBudget{3e-5, std::nullopt}, 1e-5);
+  ASSERT_TRUE(left && left->per_mission);
+  EXPECT_DOUBLE_EQ(*left->per_mission, 2e-5);
+  EXPECT_FALSE(left->per_h);
+  const auto rate = api::remaining_budget(RiskBudget{std::nullopt, 6e-4}, 1e-5);
+  ASSERT_TRUE(rate && rate->per_h);
+  EXPECT_DOUBLE_EQ(*rate->per_h, 6e-4);
+  EXPECT_FALSE(api::remaining_budget(std::nullopt, 1e-5).has_value());
+  try {
+    (void)api::remaining_budget(RiskBudget{3e-5, std::nullopt}, 3e-5);
+    ADD_FAILURE() << "a budget the flown part has spent was accepted";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("already flown carries 3e-05"), std::string::npos) << m;
+    EXPECT_NE(m.find("risk budget of 3e-05 per mission"), std::string::npos) << m;
+  }
+}
+
 // The lattice starts on an altitude layer: a state between the mission's layers joins them.
 TEST(ReplanMission, AddsTheStateAltitudeBetweenTheLayersAndStartsThere) {
   Mission m = api::load(source_dir() / "missions/examples/city_crossing.yaml");
@@ -98,6 +138,27 @@ TEST(ReplanMission, KeepsTheStartAltitudeLayerOfAMissionWithoutLayers) {
             (std::vector<double>{start_altitude}));
 }
 
+// The planner flies no primitive shorter than planning.min_primitive_s (2 s): a state with less
+// than that left of its primitive re-plans from the primitive's end, where flying on is legal.
+TEST(CommittedState, MovesAStateWithLessThanTheShortestPrimitiveLeftToThatPrimitivesEnd) {
+  Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
+  ASSERT_DOUBLE_EQ(m.planning.min_primitive_s, 2.0);
+  m.trajectories.insert(m.trajectories.begin(),
+                        NamedTrajectory{"flown", three_primitives(), "primitives", {}, {}});
+  EXPECT_DOUBLE_EQ(api::committed_state(m, {"flown", 7.0}).time_s, 7.0);   // 3 s left
+  EXPECT_DOUBLE_EQ(api::committed_state(m, {"flown", 8.0}).time_s, 8.0);   // 2 s left
+  EXPECT_DOUBLE_EQ(api::committed_state(m, {"flown", 8.5}).time_s, 10.0);  // 1.5 s left
+  EXPECT_DOUBLE_EQ(api::committed_state(m, {"flown", 17.9}).time_s, 18.0);
+  EXPECT_EQ(api::committed_state(m, {"flown", 8.5}).trajectory, "flown");
+  EXPECT_EQ(api::replan_mission(m, {"flown", 8.5}).trajectories.front().name, "flown from 10 s");
+  EXPECT_EQ(api::replan_mission(m, {"flown", 8.5}).start.position_ned_m,
+            three_primitives().state_at(10.0).position_ned_m);
+  // The last primitive's last 2 s leave nothing to re-plan.
+  EXPECT_THROW(api::committed_state(m, {"flown", 22.5}), InputError);
+  EXPECT_THROW(api::committed_state(m, {"no such route", 1.0}), InputError);
+  EXPECT_THROW(api::committed_state(m, {"flown", 24.0}), InputError);
+}
+
 // Re-plan from the midpoint of the planned city crossing after a no-fly square appears on the
 // route ahead: the new route starts at the state along the old one, never enters the new
 // square, and the old route's remainder (which crosses it) is the mission's first trajectory.
@@ -112,7 +173,9 @@ TEST(ApiReplan, AvoidsANoFlySquareThatAppearsAheadOnTheRoute) {
   ASSERT_GT(mark_no_fly_square_ahead(m, first.trajectory, half), 300u);  // 20 x 20 cells of 10 m
   const PlanResult again = api::replan(m, {"planned", half}, request);
   ASSERT_EQ(again.status, PlanStatus::planned) << again.message;
-  const State from = first.trajectory.state_at(half);
+  // The state along the old route where the re-plan starts (the end of the primitive under way
+  // when less than min_primitive_s of it is left at `half`).
+  const State from = first.trajectory.state_at(api::committed_state(m, {"planned", half}).time_s);
   EXPECT_EQ(again.trajectory.start().position_ned_m, from.position_ned_m);
   EXPECT_EQ(again.trajectory.start().heading_rad, from.heading_rad);
   for (const State& s : again.trajectory.sample_by_distance(2.0))

@@ -66,6 +66,9 @@ static int run(int argc, char** argv) {
     m.trajectories.insert(m.trajectories.begin(),
                           NamedTrajectory{"planned", first.trajectory, "primitives", {}, {}});
     const Mission posed = api::replan_mission(m, {"planned", half});
+    // Where the re-plan starts: the midpoint, or the end of the primitive under way there when
+    // less than min_primitive_s of it is left (api::committed_state).
+    const double from_s = api::committed_state(m, {"planned", half}).time_s;
     const double flying_on =
         api::evaluate(posed, posed.trajectories.front().trajectory).fatalities_per_mission;
     // With a solver, the lattice route's and the old route's refinements are independent: once
@@ -89,11 +92,12 @@ static int run(int argc, char** argv) {
             !one_thread || (one_thread->trajectory.primitives() == again.trajectory.primitives());
         std::printf(
             "replan_bench: %s solver %-5s%s threads %u first plan %.3f s | re-plan from %.1f s "
-            "after a new no-fly square: %.3f s wall, status %s, exact risk %.4g over %.1f s "
+            "(midpoint %.1f s) after a new no-fly square: %.3f s wall, status %s, exact risk %.4g "
+            "over %.1f s "
             "(flying on through the square: %.4g), from the %s (%zu NLP iterations%s)%s%s | "
             "goal < 0.5 s\n",
-            file.c_str(), solver, repair_first ? " repair-first" : "", threads, first_s, half,
-            replan_s,
+            file.c_str(), solver, repair_first ? " repair-first" : "", threads, first_s, from_s,
+            half, replan_s,
             (std::string(to_string(again.status)) +
              (again.message.empty() ? "" : " (" + again.message + ")"))
                 .c_str(),

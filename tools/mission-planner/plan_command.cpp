@@ -133,8 +133,65 @@ double nlp_improvement(const PlanResult& r) {
   return r.refinement ? r.refinement->improvement() : 0.0;
 }
 
+// A re-plan's (--from-state) part of the route flown before its state: the whole flight is that
+// part and the planned route, and a per-mission budget covers the whole flight.
+struct Flown {
+  double requested_time_s = 0.0;  // --from-state's time
+  double time_s = 0.0;            // where the re-plan starts (api::committed_state)
+  Trajectory trajectory;
+  double fatalities_per_mission = 0.0;       // exact, by the plan's evaluator
+  std::optional<double> budget_per_mission;  // the whole flight's budget, when per mission
+  std::optional<double> budget_left;         // what the flown part left of it for the route
+};
+
+// The whole flight's figures (JSON `whole_flight`): null for a plan from the mission's start.
+nlohmann::json whole_flight_json(const std::optional<Flown>& flown, const PlanResult& r) {
+  if (!flown)
+    return nullptr;
+  const double risk = flown->fatalities_per_mission + r.risk.fatalities_per_mission;
+  const double duration = flown->time_s + r.trajectory.duration_s();
+  return {{"flown_s", flown->time_s},
+          {"requested_flown_s", flown->requested_time_s},
+          {"flown_fatalities_per_mission", number_or_null(flown->fatalities_per_mission)},
+          {"fatalities_per_mission", number_or_null(risk)},
+          {"duration_s", duration},
+          {"fatalities_per_flight_hour",
+           duration > 0.0 ? number_or_null(risk * 3600.0 / duration) : nlohmann::json(nullptr)},
+          {"risk_budget_per_mission", flown->budget_per_mission
+                                          ? nlohmann::json(*flown->budget_per_mission)
+                                          : nlohmann::json(nullptr)},
+          {"risk_budget_per_mission_left",
+           flown->budget_left ? nlohmann::json(*flown->budget_left) : nlohmann::json(nullptr)}};
+}
+
+void print_whole_flight(const std::optional<Flown>& flown, const PlanResult& r) {
+  if (!flown)
+    return;
+  const double risk = flown->fatalities_per_mission + r.risk.fatalities_per_mission;
+  const double duration = flown->time_s + r.trajectory.duration_s();
+  std::cout << "  whole flight: " << format_number(risk) << " fatalities per mission over "
+            << format_number(duration) << " s";
+  if (duration > 0.0)
+    std::cout << ", " << format_number(risk * 3600.0 / duration) << " per flight hour";
+  std::cout << " (the " << format_number(flown->time_s)
+            << " s flown: " << format_number(flown->fatalities_per_mission) << ", and this route)";
+  if (flown->time_s != flown->requested_time_s) {
+    std::cout << "; re-planned from " << format_number(flown->time_s)
+              << " s, the end of the primitive under way at "
+              << format_number(flown->requested_time_s)
+              << " s, whose rest is shorter than planning.min_primitive_s";
+  }
+  if (flown->budget_left) {
+    std::cout << "; the route's budget is what the flown part left of the whole flight's "
+              << format_number(*flown->budget_per_mission) << ": "
+              << format_number(*flown->budget_left) << " per mission";
+  }
+  std::cout << "\n";
+}
+
 nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const BaselineSet& base,
-                         const PlanPipeline& pipeline, const Mission& mission) {
+                         const PlanPipeline& pipeline, const Mission& mission,
+                         const std::optional<Flown>& flown) {
   nlohmann::json baselines = nlohmann::json::array();
   for (const Baseline& b : base.baselines)
     baselines.push_back(baseline_json(b));
@@ -179,8 +236,11 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
   nlohmann::json from_state = nullptr;
   if (!args.from_state.empty()) {
     const api::ReplanState s = parse_from_state(args.from_state);
+    // time_s: where the route starts (the end of the primitive under way when less than
+    // planning.min_primitive_s of it was left at the requested time).
     from_state = {{"trajectory", s.trajectory},
-                  {"time_s", s.time_s},
+                  {"time_s", flown ? flown->time_s : s.time_s},
+                  {"requested_time_s", s.time_s},
                   {"repair_first", args.repair_first},
                   {"north_m", mission.start.position_ned_m.x()},
                   {"east_m", mission.start.position_ned_m.y()},
@@ -196,6 +256,8 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
           // it beat the planner's own; null otherwise.
           {"reference_route",
            r.reference_route.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.reference_route)},
+          // A re-plan's whole flight: the part flown before the state and the planned route.
+          {"whole_flight", whole_flight_json(flown, r)},
           {"planned",
            {{"fatalities_per_mission", number_or_null(exact)},
             {"fatalities_per_flight_hour", number_or_null(r.risk.fatalities_per_flight_hour)},
@@ -250,7 +312,8 @@ const char* kept_unrefined(const PlanResult& r) {
   return r.from_warm_start ? "the rest of the old route" : "lattice route";
 }
 
-void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& base) {
+void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& base,
+                const std::optional<Flown>& flown) {
   std::cout << "planned route (" << args.evaluator.method << ", solver " << args.solver
             << ", lambda " << format_number(r.lambda_per_s) << " per s): " << r.trajectory.size()
             << " primitives, " << format_number(r.trajectory.duration_s()) << " s, "
@@ -260,6 +323,7 @@ void print_text(const PlanArgs& args, const PlanResult& r, const BaselineSet& ba
             << " fatalities per mission, " << format_number(r.risk.fatalities_per_flight_hour)
             << " per flight hour (exact " << args.evaluator.method << "; the optimiser's surrogate "
             << format_number(r.surrogate_fatalities_per_mission) << ")\n";
+  print_whole_flight(flown, r);
   std::cout << "  #  airspeed_mps  climb_rate_mps  turn_rate_radps  duration_s  margins\n";
   for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
     const Primitive& p = r.trajectory.primitives()[k];
@@ -465,6 +529,22 @@ api::PlanRequest plan_request(const PlanArgs& args, const Mission& mission) {
   return request;
 }
 
+// A re-plan's per-mission budget (the flag's or the mission's) covers the whole flight: the route
+// gets what the part flown before the state left of it (api::remaining_budget, which refuses a
+// budget the flown part has spent). A per-hour budget is a rate the route keeps on its own.
+void reduce_budget_by_flown(const Mission& mission, api::PlanRequest& request,
+                            const RiskEvaluator& evaluator, const RiskScene& scene, Flown& flown) {
+  if (!flown.trajectory.empty())
+    flown.fatalities_per_mission =
+        evaluator.evaluate(flown.trajectory, scene).fatalities_per_mission;
+  const std::optional<RiskBudget> budget = api::plan_budget(mission, request);
+  if (!budget || !budget->per_mission)
+    return;
+  request.budget = api::remaining_budget(budget, flown.fatalities_per_mission);
+  flown.budget_per_mission = budget->per_mission;
+  flown.budget_left = request.budget->per_mission;
+}
+
 // A mission saved by an earlier `plan --out` holds a route named "planned": it is renamed
 // "planned (earlier)" (or the first free "planned (earlier) (N)"), so that the file this run
 // saves loads again (a mission refuses duplicate names, and re-plans chain) and the map's
@@ -481,20 +561,32 @@ void rename_earlier_planned(Mission& m) {
 int run_plan(PlanArgs& args) {
   args.common.stage("loading the mission");
   Mission mission = load_mission(args.mission_file);
-  if (!args.from_state.empty())
-    mission = api::replan_mission(mission, parse_from_state(args.from_state));
+  std::optional<Flown> flown;
+  if (!args.from_state.empty()) {
+    const api::ReplanState requested = parse_from_state(args.from_state);
+    const api::ReplanState state = api::committed_state(mission, requested);
+    Mission posed = api::replan_mission(mission, state);
+    flown.emplace();
+    flown->requested_time_s = requested.time_s;
+    flown->time_s = state.time_s;
+    flown->trajectory =
+        api::flown_before(mission.find_trajectory(state.trajectory)->trajectory, state.time_s);
+    mission = std::move(posed);
+  }
   rename_earlier_planned(mission);
   if (!args.out_dir.empty()) {
     const OutputSet outputs(inputs_of(mission, args.common));
     for (const fs::path& f : output_names(args.out_dir))
       outputs.require_not_input(f);
   }
-  const api::PlanRequest request = plan_request(args, mission);
+  api::PlanRequest request = plan_request(args, mission);
   const RiskScene scene = scene_for(mission, args.common);
   args.common.stage("building the " + args.evaluator.method + " evaluator");
 
   args.evaluator.keep_cells = true;  // the lattice's stencils are the evaluator's cells
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
+  if (flown)
+    reduce_budget_by_flown(mission, request, *evaluator, scene, *flown);
   args.common.stage("planning the route");
   const PlanningProblem problem = api::planning_problem(mission);
   const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
@@ -506,9 +598,9 @@ int run_plan(PlanArgs& args) {
     const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene, pipeline,
                                             api::plan_options(mission, request));
     if (args.common.json)
-      print_json(plan_json(args, result, base, pipeline, mission));
+      print_json(plan_json(args, result, base, pipeline, mission, flown));
     else if (!args.common.quiet)
-      print_text(args, result, base);
+      print_text(args, result, base, flown);
     return exit_for(result.status);
   }
   if (result.status != PlanStatus::planned) {
@@ -534,9 +626,9 @@ int run_plan(PlanArgs& args) {
   if (!args.out_dir.empty())
     write_outputs(args, mission, result, base, pareto);
   if (args.common.json)
-    print_json(plan_json(args, result, base, pipeline, mission));
+    print_json(plan_json(args, result, base, pipeline, mission, flown));
   else if (!args.common.quiet)
-    print_text(args, result, base);
+    print_text(args, result, base, flown);
   const bool within_max_risk =
       !args.max_risk_per_h ||
       within_limit(result.risk.fatalities_per_flight_hour, *args.max_risk_per_h, "--max-risk",

@@ -388,6 +388,72 @@ TEST(PlanCommand, AReplanWhoseLatticeFindsNoRouteReturnsTheRepairedOldRouteNoWor
             fly_on.at("fatalities_per_mission").get<double>());
 }
 
+// A per-mission budget is the whole flight's: a re-plan's route gets what the part flown before
+// the state left of it, so flown part + route stay within the budget (before, the route got the
+// whole budget again). One the flown part has spent is refused, naming both figures. The lattice
+// finds no route from most of these states (start_blocked near the map border): flying on, when
+// it meets the budget, is the answer (before, the re-plan failed).
+TEST(PlanCommand, AReplanUnderAPerMissionBudgetKeepsTheWholeFlightWithinIt) {
+  TempDir dir;
+  const double budget = 9e-7;  // the coastal town's plan carries 8.6e-7
+  const auto first = run_planner(
+      "plan missions/examples/coastal_town.yaml --quiet --risk-budget-per-mission 9e-7 --out " +
+      shell_quote((dir / "p").string()));
+  ASSERT_EQ(first.exit_code, 0) << first.stderr_text;
+  const std::string saved = shell_quote((dir / "p" / "plan_mission.yaml").string());
+  const auto r = run_planner("plan " + saved +
+                             " --from-state planned@20 --risk-budget-per-mission 9e-7 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto json = nlohmann::json::parse(r.stdout_text);
+  const auto& whole = json.at("whole_flight");
+  const double flown = whole.at("flown_fatalities_per_mission").get<double>();
+  const double planned = json.at("planned").at("fatalities_per_mission").get<double>();
+  EXPECT_DOUBLE_EQ(whole.at("flown_s").get<double>(), 20.0);
+  EXPECT_GT(flown, 0.0);
+  EXPECT_DOUBLE_EQ(whole.at("risk_budget_per_mission").get<double>(), budget);
+  EXPECT_DOUBLE_EQ(whole.at("risk_budget_per_mission_left").get<double>(), budget - flown);
+  EXPECT_LE(planned, budget - flown);
+  EXPECT_DOUBLE_EQ(whole.at("fatalities_per_mission").get<double>(), flown + planned);
+  EXPECT_LE(whole.at("fatalities_per_mission").get<double>(), budget);
+  EXPECT_NEAR(whole.at("duration_s").get<double>(),
+              20.0 + json.at("planned").at("duration_s").get<double>(), 1e-9);
+  // The flown part and the rest of the old route are the old route: their risks add up to the
+  // first plan's. The corridor integrates each primitive on its own samples, and the state
+  // splits the primitive under way, which moves them: 2.0e-5 relative measured, 1e-4 allowed.
+  const auto plan_json = run_planner("evaluate " + saved + " --trajectory planned --json");
+  ASSERT_EQ(plan_json.exit_code, 0) << plan_json.stderr_text;
+  const double old_route = nlohmann::json::parse(plan_json.stdout_text)
+                               .at("trajectories")
+                               .at(0)
+                               .at("fatalities_per_mission")
+                               .get<double>();
+  const auto& fly_on = json.at("baselines").at(0);
+  ASSERT_EQ(fly_on.at("name"), "planned from 20 s");
+  EXPECT_NEAR(flown + fly_on.at("fatalities_per_mission").get<double>(), old_route,
+              1e-4 * old_route);
+
+  // At 15 s the primitive under way has 1.9 s left, below min_primitive_s: the re-plan starts
+  // at its end (before, flying on was refused and no route was found, with or without a budget).
+  const auto late = run_planner("plan " + saved +
+                                " --from-state planned@15 --risk-budget-per-mission 9e-7 --json");
+  ASSERT_EQ(late.exit_code, 0) << late.stderr_text;
+  const auto late_json = nlohmann::json::parse(late.stdout_text);
+  EXPECT_GT(late_json.at("from_state").at("time_s").get<double>(), 15.0);
+  EXPECT_DOUBLE_EQ(late_json.at("from_state").at("requested_time_s").get<double>(), 15.0);
+  EXPECT_LE(late_json.at("whole_flight").at("fatalities_per_mission").get<double>(), budget);
+
+  const auto spent =
+      run_planner("plan " + saved + " --from-state planned@20 --risk-budget-per-mission 1e-7");
+  EXPECT_EQ(spent.exit_code, 2) << spent.stdout_text;
+  EXPECT_NE(spent.stderr_text.find("no re-planned route keeps the flight within it"),
+            std::string::npos)
+      << spent.stderr_text;
+  // A plan from the mission's start has no flown part.
+  const auto plain = run_planner("plan missions/examples/coastal_town.yaml --solver none --json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.stderr_text;
+  EXPECT_TRUE(nlohmann::json::parse(plain.stdout_text).at("whole_flight").is_null());
+}
+
 // A ground station re-plans and then plans the saved mission again: each saved mission loads
 // (the earlier route is renamed "planned (earlier)", so no name is doubled), and the plan of a
 // mission that starts at the re-plan's state is no worse than the route saved from there (the
@@ -422,15 +488,22 @@ TEST(PlanCommand, ReplansChainAndAPlanIsNoWorseThanTheMissionsLegalRoutes) {
   std::vector<std::string> others;
   for (const auto& b : json.at("other_routes"))
     others.push_back(b.at("name"));
-  for (const char* name : {"planned (earlier)", "planned (earlier) (2)", "planned from 10 s"})
+  for (const char* name : {"planned (earlier)", "planned (earlier) (2)"})
     EXPECT_NE(std::find(others.begin(), others.end(), name), others.end()) << name;
+  // The re-plan at 10 s starts at 10 s or, when less than min_primitive_s of the primitive
+  // under way is left there, at its end (api::committed_state).
+  EXPECT_TRUE(std::any_of(others.begin(), others.end(), [](const std::string& n) {
+    return n.rfind("planned from ", 0) == 0;
+  })) << nlohmann::json(others).dump();
 }
 
 // Flying on can beat every re-plan: the city centre re-planned at 60 s and its saved route
 // re-planned at 30 s. There the NLP found nothing better than the rest of the old route
 // (1.509e-5 against 1.496e-5, 2026-12-24) and the refined lattice route is worse, so the route
 // is the rest of the old one as it is (before this session: the refined lattice route, riskier
-// than flying on).
+// than flying on). With the re-plan at 60 s starting at the end of the primitive under way, the
+// saved route holds a primitive 2e-16 s short of min_primitive_s, which the NLP's start blended
+// away: the blend broke a rule and its refinement, 2.4% riskier than flying on, was returned.
 TEST(PlanCommand, AReplanThatNothingBeatsFliesOn) {
   TempDir dir;
   const auto out = [&](const char* run) {

@@ -66,8 +66,8 @@ struct PlanOptions {
   /// (the warm start itself when the NLP finds nothing better: flying on) replaces the lattice
   /// route's when it passes the exact checks and has the lower exact risk + lambda T, or when
   /// it passes them and the lattice found no route (PlanResult::lattice then holds the
-  /// lattice's status). Unused with solver "none" (see reference_routes for routes judged
-  /// without refining them).
+  /// lattice's status). Unused by plan() with solver "none" (see reference_routes for routes
+  /// judged without refining them); plan_within_budget takes it as flying on (see there).
   std::optional<Trajectory> warm_start;
   /// With a warm start and a solver: refine the warm start while the lattice searches, and
   /// return it when it passes the exact checks and its exact risk + lambda T is below that of the
@@ -206,7 +206,11 @@ class PlanPipeline {
   /// keeping the fastest that meets it; the refinement of that route carries the budget as an NLP
   /// constraint and is kept only when the exact evaluator confirms the budget and the objective
   /// improves. With a solver, the quick route above is solved beside the bracket (in parallel
-  /// when threads allow) and returned instead when it meets the budget and flies faster.
+  /// when threads allow) and returned instead when it meets the budget and flies faster. With
+  /// options.warm_start (a re-plan: the rest of the route being flown) that route, when it
+  /// passes the exact checks and meets the budget, trades its slack for time and is returned
+  /// when the search found no route within the budget or a slower one (never worse than flying
+  /// on; PlanResult::from_warm_start says so).
   BudgetResult plan_within_budget(const RiskBudget& budget, const PlanOptions& options,
                                   const BudgetSearchOptions& search = {}) const;
   /// Lattice routes (no refinement) for each lambda, in the order given.
@@ -241,6 +245,12 @@ class PlanPipeline {
   bool passes_exact_checks(const PlanResult& route, const PlanOptions& options) const;
   /// Replaces `result` by the best reference route that beats it (PlanOptions::reference_routes).
   void keep_reference_route_if_better(PlanResult& result, const PlanOptions& options) const;
+  /// plan_within_budget without the warm start.
+  BudgetResult search_within_budget(const RiskBudget& budget, const PlanOptions& options,
+                                    const BudgetSearchOptions& search) const;
+  /// plan_within_budget's warm start: replaces out.plan (see there).
+  void keep_warm_start_within_budget(const RiskBudget& budget, const PlanOptions& options,
+                                     BudgetResult& out) const;
   /// plan() with options.warm_start and a solver: the refined lattice route or the refined warm
   /// start, whichever has the lower exact risk + lambda T (PlanOptions::repair_first).
   PlanResult plan_from_warm_start(const PlanOptions& options) const;
