@@ -84,19 +84,21 @@ ReplanState committed_state(const Mission& mission, const ReplanState& requested
                      "': re-plan time " + format_exact(requested.time_s) +
                      " s is outside the trajectory (0 to " + format_exact(total) + " s)");
   }
-  const std::size_t k = route.state_at(requested.time_s).primitive_index;
-  const double end = route.primitive_start_time_s(k) + route.primitives()[k].duration_s;
   constexpr double kRelative = 1e-9;  // flight_limit_violations' slack on min_primitive_s
   const double min_s = mission.planning.min_primitive_s * (1.0 - kRelative);
-  if (end - requested.time_s >= min_s)
-    return requested;
-  if (k + 1 >= route.size()) {
-    throw InputError(mission.file.string() + ": trajectory '" + requested.trajectory + "' ends " +
-                     format_exact(end - requested.time_s) + " s after " +
-                     format_exact(requested.time_s) +
-                     " s, within planning.min_primitive_s: nothing left to re-plan");
+  // Past every primitive too short to start from (a hand-made route may hold several in a
+  // row), so that the state it returns is its own committed state.
+  double time_s = requested.time_s;
+  for (std::size_t k = route.state_at(time_s).primitive_index; k < route.size(); ++k) {
+    const double end = route.primitive_start_time_s(k) + route.primitives()[k].duration_s;
+    if (end - time_s >= min_s)
+      return ReplanState{requested.trajectory, time_s};
+    time_s = end;
   }
-  return ReplanState{requested.trajectory, end};
+  throw InputError(mission.file.string() + ": trajectory '" + requested.trajectory + "' ends " +
+                   format_exact(total - requested.time_s) + " s after " +
+                   format_exact(requested.time_s) +
+                   " s, within planning.min_primitive_s: nothing left to re-plan");
 }
 
 Mission replan_mission(const Mission& mission, const ReplanState& requested) {

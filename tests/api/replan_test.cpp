@@ -153,6 +153,14 @@ TEST(CommittedState, MovesAStateWithLessThanTheShortestPrimitiveLeftToThatPrimit
   EXPECT_EQ(api::replan_mission(m, {"flown", 8.5}).trajectories.front().name, "flown from 10 s");
   EXPECT_EQ(api::replan_mission(m, {"flown", 8.5}).start.position_ned_m,
             three_primitives().state_at(10.0).position_ned_m);
+  // Past several short primitives in a row, and the state it gives is its own.
+  const Trajectory shorts(Pose{Vec3(10.0, -20.0, -60.0), 0.3},
+                          {Primitive{18.0, 0.0, 0.0, 10.0}, Primitive{18.0, 0.0, 0.15, 1.0},
+                           Primitive{18.0, 0.0, -0.15, 1.5}, Primitive{18.0, 0.0, 0.0, 6.0}});
+  m.trajectories.insert(m.trajectories.begin(),
+                        NamedTrajectory{"shorts", shorts, "primitives", {}, {}});
+  EXPECT_DOUBLE_EQ(api::committed_state(m, {"shorts", 9.0}).time_s, 12.5);
+  EXPECT_DOUBLE_EQ(api::committed_state(m, {"shorts", 12.5}).time_s, 12.5);
   // The last primitive's last 2 s leave nothing to re-plan.
   EXPECT_THROW(api::committed_state(m, {"flown", 22.5}), InputError);
   EXPECT_THROW(api::committed_state(m, {"no such route", 1.0}), InputError);

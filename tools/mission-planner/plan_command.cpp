@@ -623,8 +623,15 @@ int run_plan(PlanArgs& args) {
     args.common.stage("sweeping the Pareto front (--pareto)");
     pareto = pipeline.pareto(parse_lambdas(args.pareto), api::plan_options(mission, request));
   }
-  if (!args.out_dir.empty())
+  if (!args.out_dir.empty()) {
+    // The saved mission starts at the re-plan's state: its per-mission budget is what the part
+    // flown left, so that planning or re-planning it keeps the whole flight within the budget.
+    if (flown && flown->budget_left) {
+      mission.planning.risk_budget_per_mission = flown->budget_left;
+      mission.planning.risk_budget_per_h.reset();
+    }
     write_outputs(args, mission, result, base, pareto);
+  }
   if (args.common.json)
     print_json(plan_json(args, result, base, pipeline, mission, flown));
   else if (!args.common.quiet)

@@ -12,7 +12,9 @@
 #include <sstream>
 #include <string>
 #include <thread>
+
 #include <vector>
+#include "riskplan/missions/mission.hpp"
 
 #include "cli_test_support.hpp"
 
@@ -431,6 +433,23 @@ TEST(PlanCommand, AReplanUnderAPerMissionBudgetKeepsTheWholeFlightWithinIt) {
   ASSERT_EQ(fly_on.at("name"), "planned from 20 s");
   EXPECT_NEAR(flown + fly_on.at("fatalities_per_mission").get<double>(), old_route,
               1e-4 * old_route);
+
+  // Saved, the re-planned mission carries what is left of the budget: a re-plan of it (the
+  // flight 20 + 10 s along) keeps the whole flight within the original budget.
+  const auto saved_again = run_planner("plan " + saved +
+                                       " --from-state planned@20 --risk-budget-per-mission 9e-7 "
+                                       "--quiet --out " +
+                                       shell_quote((dir / "p2").string()));
+  ASSERT_EQ(saved_again.exit_code, 0) << saved_again.stderr_text;
+  const Mission second = load_mission(dir / "p2" / "plan_mission.yaml");
+  ASSERT_TRUE(second.planning.risk_budget_per_mission.has_value());
+  EXPECT_NEAR(*second.planning.risk_budget_per_mission, budget - flown, 1e-12 * budget);
+  const auto chained =
+      run_planner("plan " + shell_quote((dir / "p2" / "plan_mission.yaml").string()) +
+                  " --from-state planned@10 --json");
+  ASSERT_EQ(chained.exit_code, 0) << chained.stderr_text;
+  const auto chain = nlohmann::json::parse(chained.stdout_text);
+  EXPECT_LE(flown + chain.at("whole_flight").at("fatalities_per_mission").get<double>(), budget);
 
   // At 15 s the primitive under way has 1.9 s left, below min_primitive_s: the re-plan starts
   // at its end (before, flying on was refused and no route was found, with or without a budget).

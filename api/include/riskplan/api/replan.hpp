@@ -42,7 +42,9 @@ std::optional<RiskBudget> remaining_budget(const std::optional<RiskBudget>& budg
                                            double flown_fatalities_per_mission);
 
 /// Where a re-plan starts: `from`, or, when less than the mission's planning.min_primitive_s is
-/// left of the primitive under way, that primitive's end. The planner flies no primitive shorter
+/// left of the primitive under way, that primitive's end (or the end of the first later one
+/// that leaves at least that much; the result is its own committed state). The planner flies no
+/// primitive shorter
 /// than that limit, so a remainder that began with the last 1.9 s of a primitive broke it: flying
 /// on was refused and the coastal town's re-plan at 15 s found no route. The vehicle finishes the
 /// primitive it flies. Throws InputError naming the mission for a trajectory it does not hold, a
