@@ -142,7 +142,8 @@ Mission replan_mission(const Mission& mission, const ReplanState& requested) {
 }
 
 PlanResult replan(const Mission& mission, const ReplanState& from, const PlanRequest& request) {
-  const Mission posed = replan_mission(mission, from);
+  const ReplanState at = committed_state(mission, from);
+  const Mission posed = replan_mission(mission, at);
   PlanRequest warm = request;
   if (!warm.warm_start)
     warm.warm_start = posed.trajectories.front().trajectory;  // the rest of the old route
@@ -150,7 +151,6 @@ PlanResult replan(const Mission& mission, const ReplanState& from, const PlanReq
   const RiskScene scene = scene_of(posed, request.evaluation.seed);
   const std::optional<RiskBudget> budget = plan_budget(posed, warm);
   if (budget && budget->per_mission) {
-    const ReplanState at = committed_state(mission, from);
     const Trajectory flown = flown_before(route_named(mission, at.trajectory), at.time_s);
     warm.budget = remaining_budget(
         budget, flown.empty() ? 0.0 : evaluator->evaluate(flown, scene).fatalities_per_mission);

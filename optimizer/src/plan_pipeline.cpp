@@ -312,6 +312,16 @@ double exact_objective(const PlanResult& r, const PlanOptions& options) {
   return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
 }
 
+// `winner` (a warm start or reference route) becomes the answer in place of `searched`, keeping
+// the lattice search's figures; left unrefined, its surrogate is its exact risk.
+void take_place_of(PlanResult& searched, PlanResult&& winner) {
+  if (!(winner.refinement && winner.refinement->improved))  // no surrogate was minimised
+    winner.surrogate_fatalities_per_mission = winner.risk.fatalities_per_mission;
+  winner.lattice = std::move(searched.lattice);
+  winner.lattice_route_refined = searched.lattice_route_refined;
+  searched = std::move(winner);
+}
+
 // The corrections that make the field equal the exact risk of each primitive at the current
 // route: a factor exact / field where the two are within kMaxRatio of each other (the field's
 // error is mostly one of scale, so the factor keeps the surrogate right in proportion as the
@@ -363,7 +373,7 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
   // what the corrected surrogate can tell apart.
   constexpr double kWorthAnotherRound = 0.02;
   std::size_t widenings = 0;
-  const std::optional<double> off_map_limit = off_map_share_allowed(start);
+  const std::optional<double> off_map_allowed = off_map_share_allowed(start);
   const auto solver = make_nlp_solver(options.solver);
   po.one_row_per_band = solver->wants_one_row_per_band();
   RefinementResult out;
@@ -385,10 +395,10 @@ RefinementResult PlanPipeline::refine_rounds(const Trajectory& start, Trajectory
     RefinementResult r = refine_trajectory(problem, *solver, evaluator_, options.nlp);
     // A time limit or the caller's stop: no retry, no further round.
     const bool ended_early = r.summary.status == "time_limit" || r.summary.status == "stopped";
-    if (r.improved && off_map_limit && off_map_share(r.trajectory) > *off_map_limit) {
+    if (r.improved && off_map_allowed && off_map_share(r.trajectory) > *off_map_allowed) {
       r.improved = false;
       r.broke_constraints = true;
-      r.reason = "the exact evaluator finds more than " + format_exact(*off_map_limit) +
+      r.reason = "the exact evaluator finds more than " + format_exact(*off_map_allowed) +
                  " of a refined primitive's impact mass off the map";
       po.min_border_distance_m = 2.0 * problem.border_distance_kept_m();
     }
@@ -503,8 +513,12 @@ double PlanPipeline::off_map_share(const Trajectory& route) const {
   return worst_off_map_share(route).share;
 }
 
+double PlanPipeline::off_map_limit() const {
+  return problem_.limits.max_lost_mass_fraction + kOffMapRounding;
+}
+
 std::optional<double> PlanPipeline::off_map_share_allowed(const Trajectory& start) const {
-  const double limit = problem_.limits.max_lost_mass_fraction + kOffMapRounding;
+  const double limit = off_map_limit();
   if (off_map_share(start) > limit)
     return std::nullopt;
   return limit;
@@ -553,10 +567,9 @@ std::vector<std::string> PlanPipeline::exact_check_failures(const Trajectory& ro
     // Outside the NLP's bounds: a primitive shorter or faster than the limits.
     out.push_back(std::string("outside the planner's variable bounds: ") + e.what());
   }
-  const double limit = problem_.limits.max_lost_mass_fraction + kOffMapRounding;
   try {
     const OffMapShare lost = worst_off_map_share(route);
-    if (lost.share > limit) {
+    if (lost.share > off_map_limit()) {
       out.push_back("primitive " + std::to_string(lost.primitive) + " loses " +
                     format_exact(100.0 * lost.share) +
                     "% of its impact probability off the map, above max_lost_mass_fraction " +
@@ -600,11 +613,7 @@ void PlanPipeline::keep_reference_route_if_better(PlanResult& result,
     return;
   refine(*best, options);
   finish(*best);
-  if (!best->refinement || !best->refinement->improved)  // no surrogate was minimised
-    best->surrogate_fatalities_per_mission = best->risk.fatalities_per_mission;
-  best->lattice = std::move(result.lattice);
-  best->lattice_route_refined = result.lattice_route_refined;
-  result = std::move(*best);
+  take_place_of(result, std::move(*best));
 }
 
 // Each solve writes only its own result, so the side-by-side runs give the answer of one thread;
@@ -657,13 +666,8 @@ PlanResult PlanPipeline::plan_from_warm_start(const PlanOptions& options) const 
   }
   // The lattice can miss where the old route, bent by the NLP, still gets through (its way
   // closed by a new no-fly zone, or its expansion limit): a legal repair is then the route.
-  if (result.status == PlanStatus::planned ? warm_wins() : warm_legal()) {
-    if (!(warm.refinement && warm.refinement->improved))  // no surrogate was minimised
-      warm.surrogate_fatalities_per_mission = warm.risk.fatalities_per_mission;
-    warm.lattice = std::move(result.lattice);
-    warm.lattice_route_refined = result.lattice_route_refined;
-    result = std::move(warm);
-  }
+  if (result.status == PlanStatus::planned ? warm_wins() : warm_legal())
+    take_place_of(result, std::move(warm));
   return result;
 }
 
@@ -879,11 +883,7 @@ void PlanPipeline::keep_warm_start_within_budget(const RiskBudget& budget,
   const bool found = out.plan.status == PlanStatus::planned && meets_budget(budget, out.plan);
   if (found && warm.trajectory.duration_s() >= out.plan.trajectory.duration_s())
     return;
-  if (!(warm.refinement && warm.refinement->improved))  // no surrogate was minimised
-    warm.surrogate_fatalities_per_mission = warm.risk.fatalities_per_mission;
-  warm.lattice = std::move(out.plan.lattice);
-  warm.lattice_route_refined = out.plan.lattice_route_refined;
-  out.plan = std::move(warm);
+  take_place_of(out.plan, std::move(warm));
 }
 
 BudgetResult PlanPipeline::search_within_budget(const RiskBudget& budget,

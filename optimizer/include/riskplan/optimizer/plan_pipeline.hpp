@@ -273,6 +273,9 @@ class PlanPipeline {
     std::size_t primitive = 0;
   };
   OffMapShare worst_off_map_share(const Trajectory& route) const;
+  /// The largest share of a primitive's impact mass a route may lose off the map:
+  /// max_lost_mass_fraction plus kOffMapRounding.
+  double off_map_limit() const;
   /// What a refinement of `start` may lose off the map per primitive: the lattice's
   /// max_lost_mass_fraction; empty (no exact check, the NLP's border distance alone) when the
   /// start already loses more: a footprint wider than the map, which the lattice costs on the
