@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "riskplan/api/replan.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/types.hpp"
 
@@ -14,14 +15,6 @@ double terrain_extreme(const Layers& layers, bool highest) {
     return 0.0;
   const auto& v = layers.terrain_height_m->values();
   return highest ? *std::max_element(v.begin(), v.end()) : *std::min_element(v.begin(), v.end());
-}
-
-// Whether `t` starts at `pose`: its position to 1e-6 m and heading to 1e-6 rad, far below any
-// tolerance a mission sets and far above the rounding of a saved route's start.
-bool starts_at(const Trajectory& t, const Pose& pose) {
-  constexpr double kSame = 1e-6;
-  return !t.empty() && (t.start().position_ned_m - pose.position_ned_m).norm() < kSame &&
-         std::abs(wrap_pi(t.start().heading_rad - pose.heading_rad)) < kSame;
 }
 
 double lattice_spacing_m(const Mission& m) {
@@ -87,6 +80,12 @@ PlanResult plan(const Mission& mission, const PlanRequest& request) {
   return plan(pipeline, mission, request);
 }
 
+bool starts_at(const Trajectory& t, const Pose& pose) {
+  constexpr double kSame = 1e-6;
+  return !t.empty() && (t.start().position_ned_m - pose.position_ned_m).norm() < kSame &&
+         std::abs(wrap_pi(t.start().heading_rad - pose.heading_rad)) < kSame;
+}
+
 PlanOptions plan_options(const Mission& mission, const PlanRequest& request) {
   PlanOptions options;
   options.solver = request.solver;
@@ -115,7 +114,13 @@ std::optional<RiskBudget> plan_budget(const Mission& mission, const PlanRequest&
 
 PlanResult plan(const PlanPipeline& pipeline, const Mission& mission, const PlanRequest& request) {
   const PlanOptions options = plan_options(mission, request);
-  const std::optional<RiskBudget> budget = plan_budget(mission, request);
+  std::optional<RiskBudget> budget = plan_budget(mission, request);
+  if (budget && budget->per_mission && mission.flown_before) {
+    // The budget is the whole flight's: the route gets what the part flown before it left.
+    budget = remaining_budget(budget, pipeline.evaluator()
+                                          .evaluate(*mission.flown_before, pipeline.scene())
+                                          .fatalities_per_mission);
+  }
   if (request.repair_first && (!request.warm_start || request.solver == "none" || budget)) {
     throw InputError(
         "plan request repair_first needs a warm start (a re-plan) and an NLP solver, and does not "

@@ -7,6 +7,7 @@
 #include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
+#include "riskplan/optimizer/flight_limits.hpp"
 
 namespace riskplan::api {
 
@@ -74,6 +75,23 @@ const Trajectory& route_named(const Mission& mission, const std::string& name) {
   return route->trajectory;
 }
 
+// The whole flight before the re-plan's state: the mission's flown_before (which ends at its
+// start) and the route's first from.time_s, which must then start there to continue it.
+std::optional<Trajectory> flight_flown_before(const Mission& mission, const ReplanState& from) {
+  const Trajectory& route = route_named(mission, from.trajectory);
+  const Trajectory now = flown_before(route, from.time_s);
+  if (!mission.flown_before || now.empty())
+    return now.empty() ? mission.flown_before : std::optional<Trajectory>(now);
+  if (!starts_at(route, mission.start)) {
+    throw InputError(mission.file.string() + ": trajectory '" + from.trajectory +
+                     "' does not start at the mission's start, where flown_before ends: a "
+                     "re-plan along it cannot continue the flight flown so far");
+  }
+  std::vector<Primitive> all = mission.flown_before->primitives();
+  all.insert(all.end(), now.primitives().begin(), now.primitives().end());
+  return Trajectory(mission.flown_before->start(), std::move(all));
+}
+
 }  // namespace
 
 ReplanState committed_state(const Mission& mission, const ReplanState& requested) {
@@ -84,8 +102,7 @@ ReplanState committed_state(const Mission& mission, const ReplanState& requested
                      "': re-plan time " + format_exact(requested.time_s) +
                      " s is outside the trajectory (0 to " + format_exact(total) + " s)");
   }
-  constexpr double kRelative = 1e-9;  // flight_limit_violations' slack on min_primitive_s
-  const double min_s = mission.planning.min_primitive_s * (1.0 - kRelative);
+  const double min_s = mission.planning.min_primitive_s * (1.0 - kLimitRoundingRelative);
   // Past every primitive too short to start from (a hand-made route may hold several in a
   // row), so that the state it returns is its own committed state.
   double time_s = requested.time_s;
@@ -116,6 +133,7 @@ Mission replan_mission(const Mission& mission, const ReplanState& requested) {
   }
   Mission out = mission;
   out.start = rest.start();
+  out.flown_before = flight_flown_before(mission, from);
   // The lattice starts on an altitude layer; a refined route flies between them, so the state's
   // altitude joins the layers the route was planned on. Without a list those were the start's
   // altitude alone, and they stay: the lattice and the NLP's field (calibrated on the lowest
@@ -134,8 +152,8 @@ Mission replan_mission(const Mission& mission, const ReplanState& requested) {
     std::sort(layers.begin(), layers.end());
   }
   NamedTrajectory remainder;
-  remainder.name =
-      out.unused_trajectory_name(from.trajectory + " from " + format_exact(from.time_s) + " s");
+  remainder.name = out.unused_trajectory_name(from.trajectory + " from " +
+                                              format_rounded(from.time_s, 1) + " s");
   remainder.trajectory = std::move(rest);
   out.trajectories.insert(out.trajectories.begin(), std::move(remainder));
   return out;
@@ -149,12 +167,8 @@ PlanResult replan(const Mission& mission, const ReplanState& from, const PlanReq
     warm.warm_start = posed.trajectories.front().trajectory;  // the rest of the old route
   const auto evaluator = make_evaluator(posed, request.evaluation);
   const RiskScene scene = scene_of(posed, request.evaluation.seed);
-  const std::optional<RiskBudget> budget = plan_budget(posed, warm);
-  if (budget && budget->per_mission) {
-    const Trajectory flown = flown_before(route_named(mission, at.trajectory), at.time_s);
-    warm.budget = remaining_budget(
-        budget, flown.empty() ? 0.0 : evaluator->evaluate(flown, scene).fatalities_per_mission);
-  }
+  // plan() gives the route what posed.flown_before (the flight up to the state) left of a
+  // per-mission budget.
   const PlanPipeline pipeline(*evaluator, scene, planning_problem(posed), planner_map(*evaluator));
   return plan(pipeline, posed, warm);
 }

@@ -723,6 +723,30 @@ void read_trajectories(const YamlValue& v, Mission& m, const MissionLoadOptions&
   }
 }
 
+// The flight before the start: a primitive route of its own start that ends at the mission's
+// start. The save writes exact numbers, but the end is integrated from the primitives while the
+// start was the state at the re-plan's time: they differ by rounding (1e-9 m), far under 1 mm.
+Trajectory read_flown_before(const YamlValue& v, const Mission& m) {
+  v.expect_map({"start", "primitives"});
+  (void)v.at("start");  // the flown part began elsewhere: its start is required
+  NamedTrajectory t;
+  t.name = "flown_before";
+  std::vector<YamlValue> nodes;
+  read_primitive_route(v, m, t, nodes);
+  check_trajectory(v, nodes, m, t, false);  // it was flown: only its place on the map matters
+  const State end = t.trajectory.end();
+  constexpr double kSamePlace_m = 1e-3;
+  constexpr double kSameHeading_rad = 1e-6;
+  const double gap_m = (end.position_ned_m - m.start.position_ned_m).norm();
+  const double turn_rad = std::abs(wrap_pi(end.heading_rad - m.start.heading_rad));
+  if (!(gap_m <= kSamePlace_m && turn_rad <= kSameHeading_rad)) {
+    v.fail("must end where the mission starts: it ends " + num(gap_m) +
+           " m from the start, heading " + num(rad_to_deg(end.heading_rad)) +
+           " deg against the start's " + num(rad_to_deg(m.start.heading_rad)) + " deg");
+  }
+  return std::move(t.trajectory);
+}
+
 // ---- the document ----------------------------------------------------------------------------
 
 void read_document(const YamlValue& doc, const fs::path& base_dir,
@@ -730,7 +754,7 @@ void read_document(const YamlValue& doc, const fs::path& base_dir,
   check_format(doc);
   doc.expect_map({"format", "name", "reference", "vehicle", "layers", "wind", "failure_rates_per_h",
                   "start", "goal", "altitude_limits", "seed", "trajectories", "risk_map",
-                  "planning", "memory"});
+                  "planning", "memory", "flown_before"});
   m.name = doc.text("name");
   m.reference = read_reference(doc.at("reference"));
   m.frame = GeoFrame(m.reference);
@@ -759,6 +783,8 @@ void read_document(const YamlValue& doc, const fs::path& base_dir,
   }
   if (auto trajectories = doc.find("trajectories"))
     read_trajectories(*trajectories, m, options);
+  if (auto flown = doc.find("flown_before"))
+    m.flown_before = read_flown_before(*flown, m);
 }
 
 }  // namespace

@@ -255,6 +255,11 @@ std::string mission_to_yaml(const Mission& m, const fs::path& base_dir) {
   missions_detail::write_risk_map(out, m.risk_map);
   missions_detail::write_planning(out, m.planning);
   write_trajectories(out, m);
+  if (m.flown_before) {
+    out << YAML::Key << "flown_before" << YAML::Value << YAML::BeginMap;
+    write_primitives(out, *m.flown_before);
+    out << YAML::EndMap;
+  }
   out << YAML::EndMap;
   if (!out.good())
     throw InputError("cannot write mission '" + m.name + "': " + out.GetLastError());

@@ -34,6 +34,10 @@ void FlightLimits::validate() const {
   require_in(max_lost_mass_fraction, 0.0, 1.0, false, "max_lost_mass_fraction");
 }
 
+double climb_rate_bound_mps(double max_climb_rate_mps, double cruise_speed_mps) {
+  return max_climb_rate_mps > 0.0 ? max_climb_rate_mps : 0.25 * cruise_speed_mps;
+}
+
 double roll_transition_s(double duration_a_s, double duration_b_s) {
   return std::min({duration_a_s, duration_b_s, 1.0});
 }

@@ -63,7 +63,8 @@ FlightMargins flight_margins(const Trajectory& t, const Vehicle& vehicle,
                                       std::abs(p.airspeed_mps - ps[i - 1].airspeed_mps));
     }
   }
-  // Relative margins name the tightest limit; rounding of 1e-9 of the limit counts as within.
+  // Relative margins name the tightest limit; rounding (kLimitRoundingRelative of the limit)
+  // counts as within.
   struct Entry {
     const char* name;
     std::optional<double> margin;
@@ -84,7 +85,7 @@ FlightMargins flight_margins(const Trajectory& t, const Vehicle& vehicle,
     if (!e.margin)
       continue;
     const double rel = *e.margin / e.scale;
-    if (rel < -1e-9)
+    if (rel < -kLimitRoundingRelative)
       m.within = false;
     if (rel < tightest) {
       tightest = rel;

@@ -78,14 +78,13 @@ Trajectory blend_short_primitives(const Trajectory& t, double min_s) {
   std::vector<Primitive> out;
   std::vector<Blend> blends;  // the blend behind each primitive of `out`
   // A primitive the NLP left on its bound can come out 2e-16 s short of it: it keeps the limit
-  // (flight_limit_violations allows 1e-9 relative), and blending it would move a legal route
-  // (city centre re-planned twice: the blended rest of the old route broke a rule and was
-  // refined into a route riskier than flying on).
-  constexpr double kRelative = 1e-9;
+  // (kLimitRoundingRelative), and blending it would move a legal route (city centre re-planned
+  // twice: the blended rest of the old route broke a rule and was refined into a route riskier
+  // than flying on).
   Blend acc;
   for (const Primitive& p : t.primitives()) {
     acc.add(p);
-    if (acc.duration_s >= min_s * (1.0 - kRelative)) {
+    if (acc.duration_s >= min_s * (1.0 - kLimitRoundingRelative)) {
       out.push_back(acc.primitive());
       blends.push_back(acc);
       acc = Blend{};
@@ -255,6 +254,7 @@ TrajectoryProblemOptions PlanPipeline::problem_options(double lambda_per_s,
   // ("from the vehicle", 0) with the bank and power reserve in mind; the NLP keeps that band.
   po.limits.min_airspeed_mps = library_->min_airspeed_mps();
   po.limits.max_airspeed_mps = library_->max_airspeed_mps();
+  po.max_climb_rate_mps = problem_.library.max_climb_rate_mps;  // the lattice's bound
   po.lambda_per_s = lambda_per_s;
   po.smooth_min_clearance = options.smooth_min_clearance;
   po.min_altitude_m = problem_.min_altitude_m;
@@ -657,12 +657,17 @@ PlanResult PlanPipeline::plan_from_warm_start(const PlanOptions& options) const 
     if (result.status == PlanStatus::planned && !warm_wins())
       refine_lattice_route();
   } else {
-    result = lattice_route(options.lambda_per_s, options);
-    if (result.status == PlanStatus::planned)
-      parallel_for(2, options.threads,
-                   [&](std::size_t i) { i == 0 ? refine_lattice_route() : repair(); });
-    else
-      repair();
+    // The repair needs no lattice: it starts beside the search, not after it (city crossing
+    // re-plan: the search is 0.2 s of the 0.74 s wall on 2 threads).
+    parallel_for(2, options.threads, [&](std::size_t i) {
+      if (i == 1) {
+        repair();
+        return;
+      }
+      result = lattice_route(options.lambda_per_s, options);
+      if (result.status == PlanStatus::planned)
+        refine_lattice_route();
+    });
   }
   // The lattice can miss where the old route, bent by the NLP, still gets through (its way
   // closed by a new no-fly zone, or its expansion limit): a legal repair is then the route.
@@ -852,38 +857,50 @@ BudgetResult PlanPipeline::plan_within_budget(const RiskBudget& budget, const Pl
   options.validate();
   search.validate();
   BudgetResult out = search_within_budget(budget, options, search);
-  if (options.warm_start)
-    keep_warm_start_within_budget(budget, options, out);
+  keep_known_routes_within_budget(budget, options, out);
   return out;
 }
 
 // A re-plan under a budget is never worse than flying on: the budget search plans from new
 // lattice routes only, and on the coastal town re-planned at 5, 15 and 25 s it found none
 // (start_blocked, no_path) or none within the budget, though the rest of the old route met it.
-// That route, when it passes the exact checks and meets the budget, trades its slack for time
-// (spend_slack_on_time) and is the answer when the search found no route within the budget or
-// a slower one (the budget asks for the fastest route under it).
-void PlanPipeline::keep_warm_start_within_budget(const RiskBudget& budget,
-                                                 const PlanOptions& options,
-                                                 BudgetResult& out) const {
-  PlanResult warm;
-  warm.status = PlanStatus::planned;
-  warm.lambda_per_s = options.lambda_per_s;
-  warm.trajectory = *options.warm_start;
-  warm.from_warm_start = true;
-  try {
-    finish(warm);
-  } catch (const InputError&) {
-    return;  // the evaluator cannot score it (off the map)
+// The same holds for the mission's routes from its start (a mission saved by a re-plan starts at
+// its state, where the lattice found no route; `plan` of it under the budget failed). Each such
+// route that passes the exact checks and meets the budget trades its slack for time
+// (spend_slack_on_time); the fastest is the answer when the search found no route within the
+// budget or a slower one (the budget asks for the fastest route under it).
+void PlanPipeline::keep_known_routes_within_budget(const RiskBudget& budget,
+                                                   const PlanOptions& options,
+                                                   BudgetResult& out) const {
+  std::vector<PlanResult> known;
+  const auto add = [&](const Trajectory& route, bool warm, const std::string& name) {
+    PlanResult r;
+    r.status = PlanStatus::planned;
+    r.lambda_per_s = options.lambda_per_s;
+    r.trajectory = route;
+    r.from_warm_start = warm;
+    r.reference_route = name;
+    known.push_back(std::move(r));
+  };
+  if (options.warm_start)
+    add(*options.warm_start, true, "");
+  for (const ReferenceRoute& route : options.reference_routes)
+    add(route.trajectory, false, route.name);
+  for (PlanResult& route : known) {
+    try {
+      finish(route);
+    } catch (const InputError&) {
+      continue;  // the evaluator cannot score it (off the map)
+    }
+    if (!meets_budget(budget, route) || !passes_exact_checks(route, options))
+      continue;
+    if (options.solver != "none")
+      spend_slack_on_time(budget, route, options);
+    const bool found = out.plan.status == PlanStatus::planned && meets_budget(budget, out.plan);
+    if (found && route.trajectory.duration_s() >= out.plan.trajectory.duration_s())
+      continue;
+    take_place_of(out.plan, std::move(route));
   }
-  if (!meets_budget(budget, warm) || !passes_exact_checks(warm, options))
-    return;
-  if (options.solver != "none")
-    spend_slack_on_time(budget, warm, options);
-  const bool found = out.plan.status == PlanStatus::planned && meets_budget(budget, out.plan);
-  if (found && warm.trajectory.duration_s() >= out.plan.trajectory.duration_s())
-    return;
-  take_place_of(out.plan, std::move(warm));
 }
 
 BudgetResult PlanPipeline::search_within_budget(const RiskBudget& budget,

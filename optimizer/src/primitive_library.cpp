@@ -236,6 +236,7 @@ void PrimitiveLibraryOptions::validate() const {
   }
   if (max_climb_steps < 1)
     throw InputError(w + "max_climb_steps must be >= 1, got 0");
+  require_non_negative(max_climb_rate_mps, w + "max_climb_rate_mps");
   require_positive(hover_turn_rate_radps, w + "hover_turn_rate_radps");
   require_finite(reference_alt_msl_m, w + "reference_alt_msl_m");
   require_positive(gravity_mps2, w + "gravity_mps2");
@@ -287,9 +288,12 @@ std::optional<std::string> PrimitiveLibrary::primitive_violation(const Primitive
            fmt(vehicle_.max_power_w - reserve_w) + " W (power_reserve_fraction " +
            fmt(lim.power_reserve_fraction) + ")";
   }
-  if (p.duration_s < lim.min_primitive_s * (1.0 - 1e-9))
+  if (p.duration_s < lim.min_primitive_s * (1.0 - kLimitRoundingRelative))
     return "duration " + fmt(p.duration_s) + " s is below min_primitive_s " +
            fmt(lim.min_primitive_s) + " s";
+  const double climb = climb_rate_bound_mps(options_.max_climb_rate_mps, vehicle_.cruise_speed_mps);
+  if (std::abs(p.climb_rate_mps) > climb * (1.0 + kLimitRoundingRelative))
+    return "climb rate " + fmt(p.climb_rate_mps) + " m/s exceeds the bound " + fmt(climb) + " m/s";
   const double bank = std::abs(bank_angle_rad(p, g));
   if (bank > entry_bank_rad_ * (1.0 + 1e-9) + 1e-12) {
     return "bank " + fmt(bank * kDeg) + " deg exceeds " + fmt(entry_bank_rad_ * kDeg) +

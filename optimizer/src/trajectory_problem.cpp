@@ -991,7 +991,7 @@ std::vector<std::string> flight_limit_violations(const Trajectory& trajectory,
                                                  const FlightLimits& limits, bool fixed_wing,
                                                  double vmin_mps, double vmax_mps,
                                                  double gravity_mps2) {
-  constexpr double kRel = 1e-9;  // rounding of the solver's variables
+  constexpr double kRel = kLimitRoundingRelative;
   constexpr double kDeg = 180.0 / kPi;
   std::vector<std::string> out;
   const auto& ps = trajectory.primitives();
@@ -1175,8 +1175,7 @@ TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& sc
                        " rad/s exceeds max_turn_rate_radps " +
                        format_exact(options_.max_turn_rate_radps));
     }
-    const double climb =
-        options_.max_climb_rate_mps > 0.0 ? options_.max_climb_rate_mps : 0.25 * v.cruise_speed_mps;
+    const double climb = climb_rate_bound_mps(options_.max_climb_rate_mps, v.cruise_speed_mps);
     if (std::abs(p.climb_rate_mps) > climb) {
       throw InputError(where + "climb rate " + format_exact(p.climb_rate_mps) +
                        " m/s exceeds the bound " + format_exact(climb) + " m/s");

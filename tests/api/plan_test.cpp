@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <optional>
+#include <string>
 
+#include "riskplan/core/error.hpp"
 #include "riskplan_test/refinement_rounds.hpp"
 #include "riskplan_test/support.hpp"
 
@@ -140,6 +142,34 @@ TEST(ApiPlan, ABudgetThatPlansOwnRouteMeetsIsNeverReportedOverBudget) {
   const PlanResult r = api::plan(m, within);
   ASSERT_EQ(r.status, PlanStatus::planned) << r.message;
   EXPECT_LE(r.risk.fatalities_per_mission, budget);
+}
+
+// A mission saved by a re-plan holds the flight before its start (flown_before): a per-mission
+// budget is the whole flight's, so the route gets what that part left, and a budget it has spent
+// is refused. Lattice routes only (solver none), to keep the test short.
+TEST(ApiPlan, APerMissionBudgetCoversTheFlightFlownBefore) {
+  Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
+  ASSERT_EQ(m.start.heading_rad, 0.0);  // north: 60 m flown north end at the start
+  m.flown_before = Trajectory(Pose{m.start.position_ned_m - Vec3(60.0, 0.0, 0.0), 0.0},
+                              {Primitive{15.0, 0.0, 0.0, 4.0}});
+  const double flown = api::evaluate(m, *m.flown_before).fatalities_per_mission;
+  ASSERT_GT(flown, 0.0);
+  api::PlanRequest request;
+  request.solver = "none";
+  request.budget = RiskBudget{flown + 1.2e-6, std::nullopt};  // the minimum-risk route: 1.02e-6
+  const PlanResult r = api::plan(m, request);
+  ASSERT_EQ(r.status, PlanStatus::planned) << r.message;
+  EXPECT_LE(r.risk.fatalities_per_mission, 1.2e-6 * (1.0 + 1e-12));  // 1e-12: the subtraction
+  request.budget = RiskBudget{0.5 * flown, std::nullopt};
+  try {
+    (void)api::plan(m, request);
+    ADD_FAILURE() << "a budget the flown part has spent was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("already flown"), std::string::npos) << e.what();
+  }
+  // Without the flown part the same budget is searched (and reported over budget).
+  m.flown_before.reset();
+  EXPECT_EQ(api::plan(m, request).status, PlanStatus::over_budget);
 }
 
 TEST(ApiPlan, MissionWithoutAGoalIsRefused) {

@@ -115,8 +115,57 @@ TEST(ReplanMission, AddsTheStateAltitudeBetweenTheLayersAndStartsThere) {
   EXPECT_EQ(posed.trajectories.front().name, "flown from 10 s");
   EXPECT_EQ(posed.trajectories.size(), m.trajectories.size() + 1);
   // Re-planned again at the same time along the same route: the remainder's name is numbered.
-  EXPECT_EQ(api::replan_mission(posed, {"flown", 10.0}).trajectories.front().name,
+  // (The posed mission's flight so far is dropped: "flown" does not continue it.)
+  const auto without_flight = [](Mission mission) {
+    mission.flown_before.reset();
+    return mission;
+  };
+  EXPECT_EQ(api::replan_mission(without_flight(posed), {"flown", 10.0}).trajectories.front().name,
             "flown from 10 s (2)");
+  // A state at a primitive's end lies at a sum of durations: the name reads to 0.1 s (it was
+  // "planned from 61.801056564607656 s"), and one that rounds to a taken name is numbered.
+  EXPECT_EQ(api::replan_mission(m, {"flown", 12.345678901234}).trajectories.front().name,
+            "flown from 12.3 s");
+  EXPECT_EQ(api::replan_mission(without_flight(api::replan_mission(m, {"flown", 12.31})),
+                                {"flown", 12.29})
+                .trajectories.front()
+                .name,
+            "flown from 12.3 s (2)");
+}
+
+// The re-posed mission holds the flight up to its state, through a chain of re-plans, so that a
+// per-mission budget covers the whole flight.
+TEST(ReplanMission, HoldsTheFlightUpToTheStateAsFlownBefore) {
+  Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
+  ASSERT_FALSE(m.flown_before.has_value());
+  const Trajectory level(m.start, {Primitive{18.0, 0.0, 0.0, 30.0}});
+  m.trajectories.insert(m.trajectories.begin(),
+                        NamedTrajectory{"flown", level, "primitives", {}, {}});
+  const Mission posed = api::replan_mission(m, {"flown", 10.0});
+  ASSERT_TRUE(posed.flown_before.has_value());
+  EXPECT_DOUBLE_EQ(posed.flown_before->duration_s(), 10.0);
+  EXPECT_EQ(posed.flown_before->start(), m.start);
+  // 1e-9 m: closed-form primitives from the same start, rounding of 180 m sums.
+  EXPECT_LT((posed.flown_before->end().position_ned_m - posed.start.position_ned_m).norm(), 1e-9);
+  // Re-planned again 5 s along the rest: the flight so far is 15 s from the first start.
+  const Mission again = api::replan_mission(posed, {"flown from 10 s", 5.0});
+  ASSERT_TRUE(again.flown_before.has_value());
+  EXPECT_DOUBLE_EQ(again.flown_before->duration_s(), 15.0);
+  EXPECT_EQ(again.flown_before->start(), m.start);
+  EXPECT_LT((again.flown_before->end().position_ned_m - again.start.position_ned_m).norm(), 1e-9);
+  // At the start of the rest nothing more is flown.
+  EXPECT_DOUBLE_EQ(api::replan_mission(posed, {"flown from 10 s", 0.0}).flown_before->duration_s(),
+                   10.0);
+  // The whole old route starts where the flight began, not at the posed start: re-planning
+  // along it cannot continue the flight flown so far.
+  try {
+    (void)api::replan_mission(posed, {"flown", 20.0});
+    ADD_FAILURE() << "a route that does not continue the flight was re-planned along";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not start at the mission's start"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Without a list of layers the route was planned on the start's altitude: that layer stays

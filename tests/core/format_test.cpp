@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 namespace riskplan {
@@ -48,6 +49,29 @@ TEST(ParseFiniteNumber, TakesWholeFiniteNumbersOnly) {
   EXPECT_EQ(parse_finite_number("-0.5"), -0.5);
   for (const char* bad : {"", "1e-6x", "5 m", "nan", "inf", "-inf", "1e999", "x", "0x"})
     EXPECT_FALSE(parse_finite_number(bad).has_value()) << bad;
+}
+
+}  // namespace
+}  // namespace riskplan
+
+namespace riskplan {
+namespace {
+
+TEST(FormatRounded, RoundsToTheGivenPlacesWithoutTrailingZeros) {
+  EXPECT_EQ(format_rounded(61.801056564607656, 1), "61.8");
+  EXPECT_EQ(format_rounded(89.46, 1), "89.5");
+  EXPECT_EQ(format_rounded(90.0, 1), "90");     // not "90.0"
+  EXPECT_EQ(format_rounded(100.04, 1), "100");  // the zeros of the whole part stay
+  EXPECT_EQ(format_rounded(0.25, 2), "0.25");
+  EXPECT_EQ(format_rounded(-2.46, 1), "-2.5");
+  EXPECT_EQ(format_rounded(-0.04, 1), "0");  // never "-0"
+}
+
+TEST(FormatRounded, NonFiniteValuesAndBadPlacesAreNamed) {
+  EXPECT_EQ(format_rounded(std::numeric_limits<double>::infinity(), 1), "inf");
+  EXPECT_EQ(format_rounded(std::nan(""), 1), "nan");
+  EXPECT_THROW(format_rounded(1.0, -1), std::invalid_argument);
+  EXPECT_THROW(format_rounded(1.0, 16), std::invalid_argument);
 }
 
 }  // namespace

@@ -96,6 +96,11 @@ void expect_same_mission(const Mission& a, const Mission& b) {
   EXPECT_EQ(a.risk_map, b.risk_map);
   EXPECT_EQ(a.planning, b.planning);
   EXPECT_EQ(a.seed, b.seed);
+  ASSERT_EQ(a.flown_before.has_value(), b.flown_before.has_value());
+  if (a.flown_before) {
+    EXPECT_EQ(a.flown_before->start(), b.flown_before->start());
+    EXPECT_EQ(a.flown_before->primitives(), b.flown_before->primitives());
+  }
   ASSERT_EQ(a.trajectories.size(), b.trajectories.size());
   for (std::size_t i = 0; i < a.trajectories.size(); ++i) {
     expect_same_trajectory(a.trajectories[i], b.trajectories[i]);
@@ -111,6 +116,17 @@ std::string replaced(const std::string& text, const std::string& from, const std
   std::string out = text;
   out.replace(at, from.size(), to);
   return out;
+}
+
+std::string mission_flown_before_yaml(double duration_s) {
+  std::ostringstream out;
+  out << base_mission_yaml()
+      << "flown_before:\n"
+         "  start: {north_m: 100, east_m: 20, altitude_m: 50, heading_deg: 90}\n"
+         "  primitives:\n"
+         "    - {airspeed_mps: 20, turn_rate_deg_s: 0, duration_s: "
+      << duration_s << "}\n";
+  return out.str();
 }
 
 }  // namespace riskplan::test

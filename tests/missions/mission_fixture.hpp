@@ -36,11 +36,16 @@ class MissionFolder {
 };
 
 /// Checks, field by field with exact equality, that two missions are the same (the file they
-/// came from excepted). Trajectories compare by name, source, start, primitives and waypoints.
+/// came from excepted). Trajectories (and flown_before) compare by name, source, start,
+/// primitives and waypoints.
 void expect_same_mission(const Mission& a, const Mission& b);
 
 /// `text` with the first occurrence of `from` replaced by `to`; fails the test when `from` is
 /// not in `text`.
 std::string replaced(const std::string& text, const std::string& from, const std::string& to);
+
+/// The fixture's mission with a `flown_before` of one 20 m/s primitive of `duration_s` from
+/// east 20 m, heading east: 4 s ends at the fixture's start (north 100, east 100 m).
+std::string mission_flown_before_yaml(double duration_s);
 
 }  // namespace riskplan::test

@@ -362,6 +362,37 @@ TEST(MissionLoad, InfeasibleOrTooLowTrajectoriesLoadByDefault) {
   EXPECT_NO_THROW(folder.load(low));
 }
 
+// The flight before the start (a re-plan's saved mission) must lead to the start; it was flown,
+// so only its place on the map is checked.
+TEST(MissionLoad, FlownBeforeMustEndAtTheStartAndStayOnTheMap) {
+  const MissionFolder folder;
+  const Mission m = folder.load(test::mission_flown_before_yaml(4.0));
+  ASSERT_TRUE(m.flown_before.has_value());
+  EXPECT_DOUBLE_EQ(m.flown_before->duration_s(), 4.0);
+  EXPECT_NEAR((m.flown_before->end().position_ned_m - m.start.position_ned_m).norm(), 0.0, 1e-9);
+  EXPECT_FALSE(folder.load(base_mission_yaml()).flown_before.has_value());
+
+  const std::string short_of = folder.error_of(test::mission_flown_before_yaml(3.0));
+  EXPECT_THAT(short_of, StartsWith(at_line(folder, 17))) << short_of;  // its mapping
+  EXPECT_THAT(short_of, HasSubstr("flown_before: must end where the mission starts: it ends 20 m "
+                                  "from the start"))
+      << short_of;
+  const std::string no_start = folder.error_of(
+      replaced(test::mission_flown_before_yaml(4.0),
+               "  start: {north_m: 100, east_m: 20, altitude_m: 50, heading_deg: 90}\n", ""));
+  EXPECT_THAT(no_start, HasSubstr("start")) << no_start;
+  const std::string off_map = folder.error_of(
+      replaced(replaced(test::mission_flown_before_yaml(4.0), "east_m: 20,", "east_m: -20,"),
+               "duration_s: 4}", "duration_s: 6}"));
+  EXPECT_THAT(off_map, HasSubstr("trajectory 'flown_before' starts outside the map")) << off_map;
+  // It was flown: a primitive below the Talon's stall speed is not refused, even when
+  // feasibility is required of the trajectories.
+  EXPECT_NO_THROW(folder.load(replaced(test::mission_flown_before_yaml(4.0),
+                                       "airspeed_mps: 20, turn_rate_deg_s: 0, duration_s: 4}",
+                                       "airspeed_mps: 8, turn_rate_deg_s: 0, duration_s: 10}"),
+                              {.require_feasible = true}));
+}
+
 TEST(MissionLoad, TrajectoryBelowTheLimitNamesTimeAndPoint) {
   const MissionFolder folder;
   const std::string yaml = replaced(

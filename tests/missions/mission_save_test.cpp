@@ -99,6 +99,15 @@ TEST(MissionSave, OverridesGoalsAndWaypointsRoundTrip) {
   EXPECT_THAT(test::read_text(folder / "sub" / "out.yaml"), HasSubstr("file: ../pop.asc"));
 }
 
+TEST(MissionSave, FlownBeforeRoundTrips) {
+  const MissionFolder folder;
+  const Mission m = folder.load(test::mission_flown_before_yaml(4.0));
+  save_mission(m, folder / "out.yaml");
+  const Mission reloaded = load_mission(folder / "out.yaml");
+  ASSERT_TRUE(reloaded.flown_before.has_value());
+  expect_same_mission(m, reloaded);
+}
+
 TEST(MissionSave, MissionWithoutLayerSourcesIsRefused) {
   const MissionFolder folder;
   Mission m = folder.load(base_mission_yaml());

@@ -156,6 +156,31 @@ TEST(PrimitiveLibrary, YamlAndTableListTheMoves) {
     EXPECT_NE(table.find(kind), std::string::npos) << kind;
 }
 
+// A lattice route must lie inside the NLP's bounds, or the NLP refuses to start from it: every
+// climb stays within climb_rate_bound_mps. Before, a re-plan's layer 58 m above the start's gave
+// a 5.6 m/s descent at 29 m/s (the bound: a quarter of cruise, 4.5 m/s) and a route the planner
+// could neither refine nor pass as its own.
+TEST(PrimitiveLibrary, ClimbsAndDescentsStayWithinTheNlpsClimbRateBound) {
+  const Vehicle v = test::talon();
+  auto o = three_layers({16.0, 22.0, 26.0});
+  o.altitude_layers_m = {50.0, 108.5};
+  for (const double set_mps : {0.0, 2.5}) {
+    o.max_climb_rate_mps = set_mps;
+    const double bound = climb_rate_bound_mps(set_mps, v.cruise_speed_mps);
+    const PrimitiveLibrary lib(v, o);
+    std::size_t climbs = 0;
+    for (const LatticeMove& m : lib.moves()) {
+      for (const Primitive& p : m.primitives)
+        EXPECT_LE(std::abs(p.climb_rate_mps), bound * (1.0 + 1e-12)) << to_string(m.kind);
+      climbs += m.kind == MoveKind::climb || m.kind == MoveKind::descent;
+    }
+    EXPECT_GT(climbs, 0u) << set_mps;  // the layers are still joined, by longer moves
+  }
+  EXPECT_DOUBLE_EQ(climb_rate_bound_mps(0.0, 18.0), 4.5);
+  o.max_climb_rate_mps = -1.0;
+  EXPECT_THROW(PrimitiveLibrary(v, o), InputError);
+}
+
 TEST(PrimitiveLibrary, NamesTheMovesItLeavesOut) {
   // 40 m/s needs about 940 W of parasite power alone (q S C_D0 V), above the Talon's 500 W.
   const PrimitiveLibrary lib(test::talon(), three_layers({18.0, 40.0}));

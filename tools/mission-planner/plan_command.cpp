@@ -133,12 +133,14 @@ double nlp_improvement(const PlanResult& r) {
   return r.refinement ? r.refinement->improvement() : 0.0;
 }
 
-// A re-plan's (--from-state) part of the route flown before its state: the whole flight is that
-// part and the planned route, and a per-mission budget covers the whole flight.
+// The flight flown before the route (a re-plan's, --from-state, or a mission saved by one, which
+// holds it as flown_before): the whole flight is that part and the planned route, and a
+// per-mission budget covers the whole flight.
 struct Flown {
-  double requested_time_s = 0.0;  // --from-state's time
-  double time_s = 0.0;            // where the re-plan starts (api::committed_state)
-  Trajectory trajectory;
+  double earlier_s = 0.0;                    // the mission file's flown_before, before its start
+  double requested_time_s = 0.0;             // --from-state's time along its trajectory
+  double time_s = 0.0;                       // where the re-plan starts (api::committed_state)
+  Trajectory trajectory;                     // earlier_s + time_s of flight
   double fatalities_per_mission = 0.0;       // exact, by the plan's evaluator
   std::optional<double> budget_per_mission;  // the whole flight's budget, when per mission
   std::optional<double> budget_left;         // what the flown part left of it for the route
@@ -149,9 +151,9 @@ nlohmann::json whole_flight_json(const std::optional<Flown>& flown, const PlanRe
   if (!flown)
     return nullptr;
   const double risk = flown->fatalities_per_mission + r.risk.fatalities_per_mission;
-  const double duration = flown->time_s + r.trajectory.duration_s();
-  return {{"flown_s", flown->time_s},
-          {"requested_flown_s", flown->requested_time_s},
+  const double duration = flown->trajectory.duration_s() + r.trajectory.duration_s();
+  return {{"flown_s", flown->trajectory.duration_s()},
+          {"requested_flown_s", flown->earlier_s + flown->requested_time_s},
           {"flown_fatalities_per_mission", number_or_null(flown->fatalities_per_mission)},
           {"fatalities_per_mission", number_or_null(risk)},
           {"duration_s", duration},
@@ -168,12 +170,12 @@ void print_whole_flight(const std::optional<Flown>& flown, const PlanResult& r) 
   if (!flown)
     return;
   const double risk = flown->fatalities_per_mission + r.risk.fatalities_per_mission;
-  const double duration = flown->time_s + r.trajectory.duration_s();
+  const double duration = flown->trajectory.duration_s() + r.trajectory.duration_s();
   std::cout << "  whole flight: " << format_number(risk) << " fatalities per mission over "
             << format_number(duration) << " s";
   if (duration > 0.0)
     std::cout << ", " << format_number(risk * 3600.0 / duration) << " per flight hour";
-  std::cout << " (the " << format_number(flown->time_s)
+  std::cout << " (the " << format_number(flown->trajectory.duration_s())
             << " s flown: " << format_number(flown->fatalities_per_mission) << ", and this route)";
   if (flown->time_s != flown->requested_time_s) {
     std::cout << "; re-planned from " << format_number(flown->time_s)
@@ -529,20 +531,38 @@ api::PlanRequest plan_request(const PlanArgs& args, const Mission& mission) {
   return request;
 }
 
-// A re-plan's per-mission budget (the flag's or the mission's) covers the whole flight: the route
-// gets what the part flown before the state left of it (api::remaining_budget, which refuses a
-// budget the flown part has spent). A per-hour budget is a rate the route keeps on its own.
-void reduce_budget_by_flown(const Mission& mission, api::PlanRequest& request,
-                            const RiskEvaluator& evaluator, const RiskScene& scene, Flown& flown) {
+// The flown part's exact risk, and a per-mission budget (the flag's or the mission's) with what
+// the flown part left of it for the route: api::plan gives the route that, and refuses a budget
+// the flown part has spent (here before anything is planned). A per-hour budget is a rate the
+// route keeps on its own.
+void score_flown(const Mission& mission, const api::PlanRequest& request,
+                 const RiskEvaluator& evaluator, const RiskScene& scene, Flown& flown) {
   if (!flown.trajectory.empty())
     flown.fatalities_per_mission =
         evaluator.evaluate(flown.trajectory, scene).fatalities_per_mission;
   const std::optional<RiskBudget> budget = api::plan_budget(mission, request);
   if (!budget || !budget->per_mission)
     return;
-  request.budget = api::remaining_budget(budget, flown.fatalities_per_mission);
   flown.budget_per_mission = budget->per_mission;
-  flown.budget_left = request.budget->per_mission;
+  flown.budget_left = api::remaining_budget(budget, flown.fatalities_per_mission)->per_mission;
+}
+
+// The flight before the route: a re-plan's and the mission's flown_before (replan_mission joined
+// them into the posed mission's); none for a plan from the start of a flight.
+std::optional<Flown> flown_part(const Mission& posed, double earlier_s,
+                                const std::optional<api::ReplanState>& requested,
+                                const std::optional<api::ReplanState>& state) {
+  if (!posed.flown_before && !requested)
+    return std::nullopt;
+  Flown flown;
+  flown.earlier_s = earlier_s;
+  if (requested) {
+    flown.requested_time_s = requested->time_s;
+    flown.time_s = state->time_s;
+  }
+  if (posed.flown_before)
+    flown.trajectory = *posed.flown_before;
+  return flown;
 }
 
 // A mission saved by an earlier `plan --out` holds a route named "planned": it is renamed
@@ -561,18 +581,15 @@ void rename_earlier_planned(Mission& m) {
 int run_plan(PlanArgs& args) {
   args.common.stage("loading the mission");
   Mission mission = load_mission(args.mission_file);
-  std::optional<Flown> flown;
+  const double earlier_s = mission.flown_before ? mission.flown_before->duration_s() : 0.0;
+  std::optional<api::ReplanState> requested;
+  std::optional<api::ReplanState> state;
   if (!args.from_state.empty()) {
-    const api::ReplanState requested = parse_from_state(args.from_state);
-    const api::ReplanState state = api::committed_state(mission, requested);
-    Mission posed = api::replan_mission(mission, state);
-    flown.emplace();
-    flown->requested_time_s = requested.time_s;
-    flown->time_s = state.time_s;
-    flown->trajectory =
-        api::flown_before(mission.find_trajectory(state.trajectory)->trajectory, state.time_s);
-    mission = std::move(posed);
+    requested = parse_from_state(args.from_state);
+    state = api::committed_state(mission, *requested);
+    mission = api::replan_mission(mission, *state);
   }
+  std::optional<Flown> flown = flown_part(mission, earlier_s, requested, state);
   rename_earlier_planned(mission);
   if (!args.out_dir.empty()) {
     const OutputSet outputs(inputs_of(mission, args.common));
@@ -586,7 +603,7 @@ int run_plan(PlanArgs& args) {
   args.evaluator.keep_cells = true;  // the lattice's stencils are the evaluator's cells
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
   if (flown)
-    reduce_budget_by_flown(mission, request, *evaluator, scene, *flown);
+    score_flown(mission, request, *evaluator, scene, *flown);
   args.common.stage("planning the route");
   const PlanningProblem problem = api::planning_problem(mission);
   const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));
@@ -624,10 +641,11 @@ int run_plan(PlanArgs& args) {
     pareto = pipeline.pareto(parse_lambdas(args.pareto), api::plan_options(mission, request));
   }
   if (!args.out_dir.empty()) {
-    // The saved mission starts at the re-plan's state: its per-mission budget is what the part
-    // flown left, so that planning or re-planning it keeps the whole flight within the budget.
-    if (flown && flown->budget_left) {
-      mission.planning.risk_budget_per_mission = flown->budget_left;
+    // The saved mission starts at the route's start and holds the flight before it as
+    // flown_before; it keeps the whole flight's per-mission budget, so that planning or
+    // re-planning it keeps the whole flight within the budget.
+    if (flown && flown->budget_per_mission) {
+      mission.planning.risk_budget_per_mission = flown->budget_per_mission;
       mission.planning.risk_budget_per_h.reset();
     }
     write_outputs(args, mission, result, base, pareto);

@@ -410,7 +410,7 @@ TEST(PlanCommand, AReplanUnderAPerMissionBudgetKeepsTheWholeFlightWithinIt) {
   const auto& whole = json.at("whole_flight");
   const double flown = whole.at("flown_fatalities_per_mission").get<double>();
   const double planned = json.at("planned").at("fatalities_per_mission").get<double>();
-  EXPECT_DOUBLE_EQ(whole.at("flown_s").get<double>(), 20.0);
+  EXPECT_NEAR(whole.at("flown_s").get<double>(), 20.0, 1e-9);  // a sum of primitive durations
   EXPECT_GT(flown, 0.0);
   EXPECT_DOUBLE_EQ(whole.at("risk_budget_per_mission").get<double>(), budget);
   EXPECT_DOUBLE_EQ(whole.at("risk_budget_per_mission_left").get<double>(), budget - flown);
@@ -434,8 +434,10 @@ TEST(PlanCommand, AReplanUnderAPerMissionBudgetKeepsTheWholeFlightWithinIt) {
   EXPECT_NEAR(flown + fly_on.at("fatalities_per_mission").get<double>(), old_route,
               1e-4 * old_route);
 
-  // Saved, the re-planned mission carries what is left of the budget: a re-plan of it (the
-  // flight 20 + 10 s along) keeps the whole flight within the original budget.
+  // Saved, the re-planned mission holds the 20 s flown as flown_before and keeps the whole
+  // flight's budget: a re-plan of it 10 s along counts all the flight since take-off, with the
+  // budget from the file or given again (before, the file carried what was left, and giving the
+  // original budget again handed the rest of the flight all of it).
   const auto saved_again = run_planner("plan " + saved +
                                        " --from-state planned@20 --risk-budget-per-mission 9e-7 "
                                        "--quiet --out " +
@@ -443,13 +445,31 @@ TEST(PlanCommand, AReplanUnderAPerMissionBudgetKeepsTheWholeFlightWithinIt) {
   ASSERT_EQ(saved_again.exit_code, 0) << saved_again.stderr_text;
   const Mission second = load_mission(dir / "p2" / "plan_mission.yaml");
   ASSERT_TRUE(second.planning.risk_budget_per_mission.has_value());
-  EXPECT_NEAR(*second.planning.risk_budget_per_mission, budget - flown, 1e-12 * budget);
-  const auto chained =
-      run_planner("plan " + shell_quote((dir / "p2" / "plan_mission.yaml").string()) +
-                  " --from-state planned@10 --json");
-  ASSERT_EQ(chained.exit_code, 0) << chained.stderr_text;
-  const auto chain = nlohmann::json::parse(chained.stdout_text);
-  EXPECT_LE(flown + chain.at("whole_flight").at("fatalities_per_mission").get<double>(), budget);
+  EXPECT_DOUBLE_EQ(*second.planning.risk_budget_per_mission, budget);
+  ASSERT_TRUE(second.flown_before.has_value());
+  EXPECT_NEAR(second.flown_before->duration_s(), 20.0, 1e-9);
+  for (const std::string flag : {"", " --risk-budget-per-mission 9e-7"}) {
+    const auto chained =
+        run_planner("plan " + shell_quote((dir / "p2" / "plan_mission.yaml").string()) +
+                    " --from-state planned@10 --json" + flag);
+    ASSERT_EQ(chained.exit_code, 0) << flag << ": " << chained.stderr_text;
+    const auto chain = nlohmann::json::parse(chained.stdout_text);
+    const auto& all = chain.at("whole_flight");
+    const double replanned_at = chain.at("from_state").at("time_s").get<double>();
+    EXPECT_GE(replanned_at, 10.0) << flag;
+    EXPECT_NEAR(all.at("flown_s").get<double>(), 20.0 + replanned_at, 1e-9) << flag;
+    EXPECT_NEAR(all.at("requested_flown_s").get<double>(), 30.0, 1e-9) << flag;
+    EXPECT_GT(all.at("flown_fatalities_per_mission").get<double>(), flown) << flag;
+    EXPECT_DOUBLE_EQ(all.at("risk_budget_per_mission").get<double>(), budget) << flag;
+    EXPECT_LE(all.at("fatalities_per_mission").get<double>(), budget) << flag;
+  }
+  // A plan of the saved mission from its start counts the flight before it too.
+  const auto from_start = run_planner(
+      "plan " + shell_quote((dir / "p2" / "plan_mission.yaml").string()) + " --solver none --json");
+  ASSERT_EQ(from_start.exit_code, 0) << from_start.stderr_text;
+  const auto start_json = nlohmann::json::parse(from_start.stdout_text);
+  EXPECT_NEAR(start_json.at("whole_flight").at("flown_s").get<double>(), 20.0, 1e-9);
+  EXPECT_TRUE(start_json.at("from_state").is_null());
 
   // At 15 s the primitive under way has 1.9 s left, below min_primitive_s: the re-plan starts
   // at its end (before, flying on was refused and no route was found, with or without a budget).

@@ -70,8 +70,9 @@ PlanResult plan(const Mission& mission, const PlanRequest& request = {});
 /// mission's routes from its start as reference routes (PlanRequest::compare_with_mission_routes).
 PlanOptions plan_options(const Mission& mission, const PlanRequest& request);
 
-/// The risk budget plan() searches under: the request's, else the mission's `planning:` budget
-/// unless the request gives lambda_per_s; empty: plan() minimises risk + lambda T.
+/// The risk budget of the whole flight: the request's, else the mission's `planning:` budget
+/// unless the request gives lambda_per_s; empty: plan() minimises risk + lambda T. plan() gives
+/// the route what the mission's flown_before left of a per-mission budget (remaining_budget).
 std::optional<RiskBudget> plan_budget(const Mission& mission, const PlanRequest& request);
 
 /// plan() on a pipeline the caller built (and keeps, e.g. for a Pareto sweep on it) from the
@@ -80,5 +81,9 @@ std::optional<RiskBudget> plan_budget(const Mission& mission, const PlanRequest&
 /// options: lambda_per_s, else the mission's budget (unless lambda_per_s is given), else the
 /// mission's lambda_per_s. Throws InputError for invalid options (naming them).
 PlanResult plan(const PlanPipeline& pipeline, const Mission& mission, const PlanRequest& request);
+
+/// Whether `trajectory` starts at `pose`: its position to 1e-6 m and heading to 1e-6 rad, far
+/// below any tolerance a mission sets and far above the rounding of a saved route's start.
+bool starts_at(const Trajectory& trajectory, const Pose& pose);
 
 }  // namespace riskplan::api

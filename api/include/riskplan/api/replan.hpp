@@ -55,20 +55,25 @@ ReplanState committed_state(const Mission& mission, const ReplanState& from);
 /// under way): its planning start is the state of the trajectory at
 /// from.time_s (position, altitude, heading), the goal and everything else unchanged, and the
 /// remainder of that trajectory (remainder_after) is added first as trajectory
-/// "<name> from <time> s" (Mission::unused_trajectory_name: a mission re-planned before may
-/// hold that name), so that `plan` compares the new route with flying on. The altitude
+/// "<name> from <time> s", the time to 0.1 s (Mission::unused_trajectory_name: a mission
+/// re-planned before may hold that name), so that `plan` compares the new route with flying on.
+/// Its flown_before is the flight up to the state: the mission's own flown_before followed by
+/// the trajectory's part before from.time_s (flown_before), so that a per-mission budget of a
+/// chain of re-plans covers the whole flight. The altitude
 /// layers are the ones the route was planned on (the mission's list; without one, the mission
 /// start's altitude), plus the state's altitude when it lies between them (a refined route
 /// climbs freely), since the lattice starts on a layer. Throws
 /// InputError naming the trajectory when the mission has none of that name, for a time outside
-/// it, and when the mission has no goal.
+/// it, when the mission has no goal, and for a mission with flown_before when the trajectory
+/// does not start at the mission's start (it would not continue the flight).
 Mission replan_mission(const Mission& mission, const ReplanState& from);
 
 /// Plans from a state along the current route (committed_state): plan(replan_mission(mission,
 /// from), request),
 /// with the rest of the old route as the NLP's warm start (PlanRequest::warm_start, unless the
 /// request sets one) and a per-mission risk budget (the request's or the mission's) reduced by
-/// the exact risk of the part flown (remaining_budget), so that the whole flight meets it: with a
+/// the exact risk of the flight up to the state (the re-posed mission's flown_before, by plan()),
+/// so that the whole flight meets it: with a
 /// solver, the answer is the better of the refined new lattice route and the refined old route
 /// (with PlanRequest::repair_first: the refined old route alone when it beats the new lattice route
 /// unrefined, which on the city crossing more than halves the time, tools/bench/replan_bench). The

@@ -11,6 +11,12 @@ namespace riskplan {
 /// that the value a user sees is exactly the value that was refused.
 std::string format_exact(double value);
 
+/// `value` rounded to `decimals` places (0 to 15) without trailing zeros ("61.8", not
+/// "61.801056564607656" or "61.80"; "90", not "90.0"; never "-0"), for names and labels a user
+/// reads; format_exact where the value must read back. Non-finite values as in format_exact;
+/// throws std::invalid_argument for decimals outside 0 to 15 (a programming error).
+std::string format_rounded(double value, int decimals);
+
 /// `text` with &, <, > and " replaced by their entities, for XML and HTML text and attribute
 /// values (KML export, the HTML report).
 std::string escape_markup(const std::string& text);

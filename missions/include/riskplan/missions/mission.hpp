@@ -136,6 +136,11 @@ struct Mission {
   Pose start;
   std::optional<GoalSpec> goal;
   std::vector<NamedTrajectory> trajectories;
+  /// The part of the flight flown before `start` (`flown_before:`, which `plan --from-state ...
+  /// --out` writes; absent: the flight begins at `start`). It ends at `start`. A per-mission risk
+  /// budget covers it and the planned route together (api::plan gives the route what it left),
+  /// and `plan` reports the whole flight; it is no route to compare.
+  std::optional<Trajectory> flown_before;
   AltitudeLimits altitude_limits;
   RiskMapSpec risk_map;
   PlanningSpec planning;

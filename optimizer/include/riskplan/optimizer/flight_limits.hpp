@@ -36,9 +36,22 @@ struct FlightLimits {
   void validate() const;
 };
 
+/// Relative slack within which a route keeps a limit [-]: the solver's variables and sums of
+/// durations round, so a primitive the NLP left on min_primitive_s can come out 2e-16 s short of
+/// it. Every judge of the limits uses this one figure (flight_limit_violations, the flight
+/// margins, the NLP's start blending, a re-plan's committed state), so that a route one calls
+/// legal no other moves or refuses.
+inline constexpr double kLimitRoundingRelative = 1e-9;
+
 /// Bank angle of a coordinated turn [rad]: atan(V chidot / g) (000 eq 5, corrected; signed like
 /// the turn rate). Zero for V = 0.
 double bank_angle_rad(const Primitive& primitive, double gravity_mps2);
+
+/// The planner's bound on |climb rate| [m/s]: `max_climb_rate_mps` when > 0, else a quarter of
+/// `cruise_speed_mps`. The lattice's moves (PrimitiveLibraryOptions) and the NLP's variables
+/// (TrajectoryProblemOptions) share it, so that a lattice route lies inside the NLP's bounds
+/// (before, a re-plan's 58 m layer gap gave a 5.6 m/s descent the NLP refused to start from).
+double climb_rate_bound_mps(double max_climb_rate_mps, double cruise_speed_mps);
 
 /// Roll transition time [s] between two consecutive primitives of these durations (see
 /// FlightLimits::max_roll_rate_deg_s): min(a, b, 1 s).

@@ -75,7 +75,8 @@ struct PlanOptions {
   /// better (as when false). A faster re-plan, but the answer can be worse than the refined
   /// lattice route's, which false (refine both, keep the better) never gives.
   bool repair_first = false;
-  /// plan() only: when one of these passes the exact checks unrefined (the NLP's no-fly,
+  /// plan(), and plan_within_budget as known routes (see there): when one of these passes the
+  /// exact checks unrefined (the NLP's no-fly,
   /// clearance, border, goal and limit checks, feasibility and the off-map tolerance) and has a
   /// lower exact risk + lambda T than the planned route (or the lattice found none), the one
   /// lowest so is refined from (without a solver: taken as it is) and returned, with
@@ -210,7 +211,10 @@ class PlanPipeline {
   /// options.warm_start (a re-plan: the rest of the route being flown) that route, when it
   /// passes the exact checks and meets the budget, trades its slack for time and is returned
   /// when the search found no route within the budget or a slower one (never worse than flying
-  /// on; PlanResult::from_warm_start says so).
+  /// on; PlanResult::from_warm_start says so). options.reference_routes are judged the same way
+  /// (PlanResult::reference_route names the one returned): a budget search is never slower than
+  /// a legal mission route within the budget (a mission saved by a re-plan starts at its state,
+  /// where the lattice may find no route at all).
   BudgetResult plan_within_budget(const RiskBudget& budget, const PlanOptions& options,
                                   const BudgetSearchOptions& search = {}) const;
   /// Lattice routes (no refinement) for each lambda, in the order given.
@@ -233,6 +237,9 @@ class PlanPipeline {
   const Lattice& lattice() const { return *lattice_; }
   const RiskField& field() const { return *field_; }
   const PlanningProblem& problem() const { return problem_; }
+  /// The exact evaluator and scene every route is scored with (e.g. a re-plan's flown part).
+  const RiskEvaluator& evaluator() const { return evaluator_; }
+  const RiskScene& scene() const { return scene_; }
   /// Wall time of building the relaxed lattice heuristic, shared by every lattice search of
   /// the pipeline [s] (0 when the cost model has none); builds it if no search has yet.
   double heuristic_setup_seconds() const;
@@ -248,9 +255,9 @@ class PlanPipeline {
   /// plan_within_budget without the warm start.
   BudgetResult search_within_budget(const RiskBudget& budget, const PlanOptions& options,
                                     const BudgetSearchOptions& search) const;
-  /// plan_within_budget's warm start: replaces out.plan (see there).
-  void keep_warm_start_within_budget(const RiskBudget& budget, const PlanOptions& options,
-                                     BudgetResult& out) const;
+  /// plan_within_budget's warm start and reference routes: replace out.plan (see there).
+  void keep_known_routes_within_budget(const RiskBudget& budget, const PlanOptions& options,
+                                       BudgetResult& out) const;
   /// plan() with options.warm_start and a solver: the refined lattice route or the refined warm
   /// start, whichever has the lower exact risk + lambda T (PlanOptions::repair_first).
   PlanResult plan_from_warm_start(const PlanOptions& options) const;

@@ -78,10 +78,12 @@ struct PrimitiveLibraryOptions {
   double max_turn_rate_radps = 0.6;        ///< cap on the turn rate used [rad/s], > 0
   double max_flight_path_angle_rad = 0.2;  ///< steepest climb/descent, in (0, pi/2)
   unsigned max_climb_steps = 64;           ///< longest climb/descent in offset steps, >= 1
-  bool hover_turns = true;                 ///< rotorcraft: also turn on the spot (V = 0)
-  double hover_turn_rate_radps = 0.5;      ///< turn rate of hover turns [rad/s], > 0
-  double reference_alt_msl_m = 0.0;        ///< altitude of the reference point above sea level [m]
-  double gravity_mps2 = 9.80665;           ///< > 0
+  /// Bound on |climb rate| [m/s], >= 0; 0: a quarter of cruise (climb_rate_bound_mps, the NLP's).
+  double max_climb_rate_mps = 0.0;
+  bool hover_turns = true;             ///< rotorcraft: also turn on the spot (V = 0)
+  double hover_turn_rate_radps = 0.5;  ///< turn rate of hover turns [rad/s], > 0
+  double reference_alt_msl_m = 0.0;    ///< altitude of the reference point above sea level [m]
+  double gravity_mps2 = 9.80665;       ///< > 0
 
   /// Throws InputError naming the field and value.
   void validate() const;
