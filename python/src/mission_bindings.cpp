@@ -222,6 +222,20 @@ void bind_missions(py::module_& m) {
           },
           "events per flight hour")
       .def_property_readonly(
+          "flown_before",
+          [](const Mission& s) -> py::object {
+            if (!s.flown_before)
+              return py::none();
+            py::dict d;
+            d["start"] = pose_tuple(s.flown_before->start());
+            d["primitives"] = primitives_array(*s.flown_before);
+            d["duration_s"] = s.flown_before->duration_s();
+            return d;
+          },
+          "the flight flown before the start (a re-plan's mission: replan(...).mission), as a "
+          "dict like trajectory(): start, primitives, duration_s; None when the flight begins at "
+          "the start. A per-mission risk budget covers it and the planned route together.")
+      .def_property_readonly(
           "trajectory_names",
           [](const Mission& s) {
             std::vector<std::string> out;

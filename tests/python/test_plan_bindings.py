@@ -89,6 +89,21 @@ def test_replan_equals_the_cli_from_state(cli, tmp_path):
     assert again.duration_s == expected["planned"]["duration_s"]
     assert again.start[0] == expected["from_state"]["north_m"]
     assert "planned from 60 s" in again.mission.trajectory_names
+    # The re-planned mission holds the 60 s flown, and a per-mission budget covers the whole
+    # flight, as in the CLI: the route gets what the flown part left of it.
+    assert first.mission.flown_before is None
+    assert again.mission.flown_before["duration_s"] == pytest.approx(60.0, abs=1e-9)
+    assert again.mission.flown_before["start"] == first.mission.start
+    flown = expected["whole_flight"]["flown_fatalities_per_mission"]
+    budget = flown + 2.0 * first.fatalities_per_mission  # room for the rest of the flight
+    within = riskplan.replan(riskplan.load_mission(str(saved)), "planned", 60.0, solver="none",
+                             threads=1, risk_budget_per_mission=budget)
+    expected_within = cli("plan", str(saved), "--solver", "none", "--threads", "1",
+                          "--from-state", "planned@60", "--risk-budget-per-mission", str(budget))
+    assert within.fatalities_per_mission == expected_within["planned"]["fatalities_per_mission"]
+    left = expected_within["whole_flight"]["risk_budget_per_mission_left"]
+    assert left == pytest.approx(budget - flown, rel=1e-12)
+    assert within.fatalities_per_mission <= left
     with pytest.raises(riskplan.InputError, match="no trajectory named"):
         riskplan.replan(first.mission, "nope", 1.0, solver="none")
     # repair_first=True is --repair-first: the same route, and the NLP block says which start won
