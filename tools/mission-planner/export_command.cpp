@@ -88,7 +88,10 @@ std::string altitude_note(exchange::ExportFormat f, exchange::AltitudeFrame fram
   switch (frame) {
     case exchange::AltitudeFrame::relative:
       return "heights relative to home (MAV_FRAME_GLOBAL_RELATIVE_ALT 3), home " +
-             format_number(exchange::home_amsl_m(track), 6) + " m AMSL on the ground at the start";
+             format_number(exchange::home_amsl_m(track), 6) + " m AMSL on the ground " +
+             (track.take_off_ned_m ? "where the flight took off (the mission's flown_before; the "
+                                     "route starts in the air, with a waypoint, not a takeoff)"
+                                   : "at the start");
     case exchange::AltitudeFrame::amsl:
       return "heights above mean sea level, EGM96 (MAV_FRAME_GLOBAL 0)";
     case exchange::AltitudeFrame::terrain:

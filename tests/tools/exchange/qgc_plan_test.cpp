@@ -174,6 +174,34 @@ TEST(QgcPlan, HomeIsTheGroundUnderTheStart) {
               12.0 + 7.5 - t.geoid->undulation_m(home.lat_deg, home.lon_deg), 1e-9);
 }
 
+// A re-planned route starts in the air: home is where the flight took off, on the ground there
+// (the terrain below the take-off point, not below the route's start), and the mission starts
+// with a waypoint. Terrain 7.5 m at the take-off point and 2.5 m under the route's start.
+TEST(QgcPlan, ARouteThatContinuesAFlightHasItsHomeWhereTheFlightTookOff) {
+  auto t = plan_export();
+  Grid<double> terrain(make_geometry(40, 40, 50.0, 1500.0, -500.0), 2.5);
+  const Vec3 take_off(-200.0, 120.0, -7.5);
+  const auto cell = terrain.geometry().cell_of(take_off.head<2>());
+  ASSERT_TRUE(cell.has_value());
+  terrain[*cell] = 7.5;
+  t.terrain_height_m = terrain;
+  const json before = json::parse(exchange::to_qgc_plan(t));
+  EXPECT_EQ(before["mission"]["items"][0]["command"], 22);  // NAV_TAKEOFF
+  EXPECT_NEAR(before["mission"]["items"][0]["params"][6].get<double>(), 47.5, 1e-9);
+  t.take_off_ned_m = take_off;
+  const json doc = json::parse(exchange::to_qgc_plan(t));
+  EXPECT_EQ(doc["mission"]["items"][0]["command"], 16);  // NAV_WAYPOINT
+  // The start is 50 m above the reference and the take-off ground 7.5 m: 42.5 m above home.
+  EXPECT_NEAR(doc["mission"]["items"][0]["params"][6].get<double>(), 42.5, 1e-9);
+  const GeoPoint home = exchange::home_position(t);
+  const GeoPoint expected = t.frame.to_geo(take_off);
+  EXPECT_NEAR(home.lat_deg, expected.lat_deg, 1e-12);
+  EXPECT_NEAR(home.lon_deg, expected.lon_deg, 1e-12);
+  EXPECT_NEAR(doc["mission"]["plannedHomePosition"][0].get<double>(), expected.lat_deg, 1e-12);
+  EXPECT_NEAR(doc["mission"]["plannedHomePosition"][2].get<double>(),
+              12.0 + 7.5 - t.geoid->undulation_m(home.lat_deg, home.lon_deg), 1e-9);
+}
+
 TEST(QgcPlan, WithoutAGeoidTheExportIsRefused) {
   auto t = plan_export();
   t.geoid = nullptr;

@@ -88,5 +88,21 @@ TEST(TrackExport, ForAMissionTakesItsFrameVehicleAndNoFlyLayer) {
   EXPECT_EQ(t.no_fly->geometry(), m.layers.geometry());
 }
 
+// A re-plan's saved mission holds the flight before its start: a trajectory from that start
+// continues the flight (its home is where it took off), one from elsewhere does not.
+TEST(TrackExport, ARouteFromTheStartOfAFlownMissionTakesItsTakeOffPoint) {
+  Mission m = load_mission(source_dir() / "missions/examples/coastal_town.yaml");
+  const NamedTrajectory from_start{
+      "from start", Trajectory(m.start, {{18.0, 0.0, 0.0, 20.0}}), "primitives", {}, {}};
+  EXPECT_FALSE(exchange::track_export_for(m, from_start).take_off_ned_m.has_value());
+  const Vec3 take_off = m.start.position_ned_m - Vec3(60.0, 0.0, 0.0);
+  m.flown_before = Trajectory(Pose{take_off, 0.0}, {{15.0, 0.0, 0.0, 4.0}});
+  const auto t = exchange::track_export_for(m, from_start);
+  ASSERT_TRUE(t.take_off_ned_m.has_value());
+  EXPECT_EQ(*t.take_off_ned_m, take_off);
+  ASSERT_NE(m.trajectories.at(0).trajectory.start(), m.start);
+  EXPECT_FALSE(exchange::track_export_for(m, m.trajectories[0]).take_off_ned_m.has_value());
+}
+
 }  // namespace
 }  // namespace riskplan::test

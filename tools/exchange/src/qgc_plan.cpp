@@ -61,7 +61,9 @@ std::vector<QgcItem> qgc_items(const TrackExport& track, const QgcOptions& optio
                          item_altitude(track, p, options.altitude_frame, home_alt), hold_s);
   };
   const auto& prims = track.trajectory.primitives();
-  std::vector<QgcItem> items{item(options.takeoff ? kCmdTakeoff : kCmdWaypoint, points[0], 0.0)};
+  // A route that continues a flight starts in the air: no takeoff there.
+  const bool takeoff = options.takeoff && !track.take_off_ned_m;
+  std::vector<QgcItem> items{item(takeoff ? kCmdTakeoff : kCmdWaypoint, points[0], 0.0)};
   for (std::size_t i = 1; i < points.size(); ++i) {
     const std::size_t k = points[i].primitive;
     const double v = prims[k].airspeed_mps;
@@ -78,7 +80,7 @@ std::vector<QgcItem> qgc_items(const TrackExport& track, const QgcOptions& optio
 }  // namespace detail
 
 GeoPoint home_position(const TrackExport& track) {
-  const Vec3 start = track.trajectory.start().position_ned_m;
+  const Vec3 start = track.take_off_ned_m.value_or(track.trajectory.start().position_ned_m);
   GeoPoint home = track.frame.to_geo(start);
   home.alt_m = track.frame.reference().alt_m + terrain_at(track, start.head<2>());
   return home;

@@ -59,6 +59,12 @@ struct TrackExport {
   std::optional<Grid<double>> no_fly;
   GeofenceMode geofence = GeofenceMode::merged;
   double sample_step_m = 10.0;  ///< spacing of the sampled track (GeoJSON/KML/sample CSV) [m]
+  /// Where the flight took off [m, NED] when the trajectory starts in the air, continuing it (a
+  /// re-planned route: Mission::flown_before's start): home is on the ground there, so that
+  /// heights relative to home are those above the vehicle's home, and the QGroundControl
+  /// missions start with a waypoint, not a takeoff. Absent: the trajectory's start is the
+  /// take-off.
+  std::optional<Vec3> take_off_ned_m;
   /// Terrain height above the reference [m] on the map grid: the home altitude and the
   /// terrain-relative frame. Absent: flat ground at the reference height.
   std::optional<Grid<double>> terrain_height_m;
@@ -74,7 +80,9 @@ struct TrackExport {
 };
 
 /// The export of a mission's trajectory: name, frame, vehicle, no-fly and terrain layers (when
-/// the mission has them) and the optional risk; no geoid (the caller loads it).
+/// the mission has them) and the optional risk; no geoid (the caller loads it). A trajectory
+/// that starts at the start of a mission with flown_before continues that flight: its
+/// take_off_ned_m is flown_before's start.
 TrackExport track_export_for(const Mission& mission, const NamedTrajectory& trajectory,
                              std::optional<RiskResult> risk = std::nullopt);
 
@@ -127,9 +135,9 @@ AltitudeFrame parse_altitude_frame(std::string_view text);
 /// The MAV_FRAME number of a frame (3, 0, 10).
 int mav_frame(AltitudeFrame frame);
 
-/// Home of the QGroundControl exports: the trajectory's start on the ground (the terrain
-/// layer's height there, else the reference height), alt_m above the ellipsoid. Throws
-/// InputError when the start is off the terrain layer.
+/// Home of the QGroundControl exports: the take-off point on the ground (take_off_ned_m, else the
+/// trajectory's start; the terrain layer's height there, else the reference height), alt_m above
+/// the ellipsoid. Throws InputError when that point is off the terrain layer.
 GeoPoint home_position(const TrackExport& track);
 /// Home's altitude above mean sea level [m] (EGM96). Throws InputError without a geoid.
 double home_amsl_m(const TrackExport& track);
