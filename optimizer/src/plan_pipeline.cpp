@@ -884,8 +884,16 @@ void PlanPipeline::keep_known_routes_within_budget(const RiskBudget& budget,
   };
   if (options.warm_start)
     add(*options.warm_start, true, "");
-  for (const ReferenceRoute& route : options.reference_routes)
-    add(route.trajectory, false, route.name);
+  // A re-plan's mission holds the rest of the old route, the warm start, as a route from its
+  // start too: one slack-trading solve of it is enough.
+  const auto is_warm_start = [&](const Trajectory& t) {
+    return options.warm_start && t.start() == options.warm_start->start() &&
+           t.primitives() == options.warm_start->primitives();
+  };
+  for (const ReferenceRoute& route : options.reference_routes) {
+    if (!is_warm_start(route.trajectory))
+      add(route.trajectory, false, route.name);
+  }
   for (PlanResult& route : known) {
     try {
       finish(route);
