@@ -65,6 +65,13 @@ struct TrajectoryReport {
   std::string sora_error;
 };
 
+// A re-planned mission's flight before its start (Mission::flown_before), scored by each method:
+// an authority reading the report of such a mission sees what the flight carried before it.
+struct FlownReport {
+  double duration_s = 0.0;
+  std::vector<std::pair<std::string, double>> fatalities_per_mission;  // method, risk
+};
+
 // The literature behind each method (the project's source documents, by authors, title, year).
 struct MethodInfo {
   const char* name;
@@ -373,8 +380,34 @@ std::string table_number(double v) {
   return std::isfinite(v) ? format_number(v) : "–";
 }
 
+// JSON `flown_before`: null for a mission whose flight begins at its start.
+nlohmann::json flown_json(const std::optional<FlownReport>& flown) {
+  if (!flown)
+    return nullptr;
+  nlohmann::json methods = nlohmann::json::array();
+  for (const auto& [method, risk] : flown->fatalities_per_mission)
+    methods.push_back({{"method", method}, {"fatalities_per_mission", risk}});
+  return {{"duration_s", flown->duration_s}, {"methods", methods}};
+}
+
+std::string flown_html(const std::optional<FlownReport>& flown) {
+  if (!flown)
+    return "";
+  std::ostringstream h;
+  h << "<p><b>This mission continues a flight</b> (a re-plan): " << format_number(flown->duration_s)
+    << " s were flown before its start (<code>flown_before</code>), carrying ";
+  for (std::size_t i = 0; i < flown->fatalities_per_mission.size(); ++i) {
+    const auto& [method, risk] = flown->fatalities_per_mission[i];
+    h << (i ? ", " : "") << table_number(risk) << " fatalities per mission by " << method;
+  }
+  h << ". The figures below are those of each trajectory alone: the whole flight of a route "
+       "from the start adds this part to it.</p>\n";
+  return h.str();
+}
+
 std::string report_html(const Mission& m, const ReportArgs& args,
-                        const std::vector<TrajectoryReport>& all, const RiskMap& map) {
+                        const std::vector<TrajectoryReport>& all, const RiskMap& map,
+                        const std::optional<FlownReport>& flown) {
   // The overlay: the final map's colours per cell, blocked cells (-1) in slate blue.
   plot::ColourScale scale = plot::scale_for(map.final_per_h.values(), "fatalities per flight hour");
   const plot::ResolvedScale resolved(scale, map.final_per_h.values());
@@ -405,7 +438,8 @@ std::string report_html(const Mission& m, const ReportArgs& args,
     h << (i ? ", " : "") << args.methods[i];
   h << ". Target level of safety (TLS): " << plot::format_tick(args.tls_per_h)
     << " fatalities per flight hour. Trajectories coloured by the per-primitive risk of "
-    << args.methods.front() << " (click a primitive for its values).</p>\n";
+    << args.methods.front() << " (click a primitive for its values).</p>\n"
+    << flown_html(flown);
   h << "<div class=\"maprow\"><div><div id=\"map\"></div></div><div>"
     << colour_bar_svg(resolved, "risk map (001), per flight hour", args.tls_per_h, "rpbar-map")
     << colour_bar_svg(track_scale(all), "tracks (" + args.methods.front() + "), per flight hour",
@@ -551,7 +585,10 @@ document.body.dataset.rpReady = 'yes';
 }
 
 std::vector<TrajectoryReport> evaluate_all(const Mission& m, const ReportArgs& args,
-                                           const RiskScene& scene) {
+                                           const RiskScene& scene,
+                                           std::optional<FlownReport>& flown) {
+  if (m.flown_before)
+    flown = FlownReport{m.flown_before->duration_s(), {}};
   std::vector<TrajectoryReport> out;
   for (const NamedTrajectory& t : m.trajectories) {
     TrajectoryReport r;
@@ -584,6 +621,11 @@ std::vector<TrajectoryReport> evaluate_all(const Mission& m, const ReportArgs& a
                             "the " + method + " risk of trajectory " + r.trajectory->name);
       r.methods.push_back(std::move(mr));
     }
+    if (flown) {
+      const double risk = evaluator->evaluate(*m.flown_before, scene).fatalities_per_mission;
+      require_finite_result(risk, "the " + method + " risk of the flight before the start");
+      flown->fatalities_per_mission.emplace_back(method, risk);
+    }
   }
   return out;
 }
@@ -607,17 +649,19 @@ int run_report(const ReportArgs& args) {
   if (!args.out_file.empty())
     check.require_not_input(args.out_file);
   const RiskScene scene = scene_for(m, args.common);
-  const std::vector<TrajectoryReport> all = evaluate_all(m, args, scene);
+  std::optional<FlownReport> flown;
+  const std::vector<TrajectoryReport> all = evaluate_all(m, args, scene, flown);
   args.common.stage("computing the risk map");
   RiskMapOptions options = risk_map_options(m, args.common, std::nullopt);
   options.threshold_per_h = args.tls_per_h;
   const RiskMap map = compute_risk_map(m.layers, m.vehicle, m.wind, m.failure_rates, options);
-  const nlohmann::json numbers = report_json(m, args, all, map);
+  nlohmann::json numbers = report_json(m, args, all, map);
+  numbers["flown_before"] = flown_json(flown);
   require_finite_json(numbers, "the report");
   if (!args.out_file.empty()) {
     args.common.stage("writing the report");
     OutputSet outputs(inputs_of(m, args.common));
-    outputs.stage_text(args.out_file, report_html(m, args, all, map));
+    outputs.stage_text(args.out_file, report_html(m, args, all, map, flown));
     outputs.commit();
   }
   if (args.common.json) {

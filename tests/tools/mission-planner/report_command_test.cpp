@@ -47,6 +47,41 @@ TEST(ReportCommand, JsonHasEveryTrajectoryAndMethodAgainstTheTls) {
   EXPECT_EQ(ej.at("trajectories")[0].at("sora"), t[0].at("sora"));
 }
 
+// The report of a re-plan's saved mission says what the flight carried before its start, with
+// each method: the same figure as the re-plan's whole_flight. Lattice routes only, to be short.
+TEST(ReportCommand, AReplannedMissionReportsTheFlightBeforeItsStart) {
+  TempDir dir;
+  const std::string p1 = shell_quote((dir / "p1").string());
+  const std::string p2 = shell_quote((dir / "p2").string());
+  ASSERT_EQ(
+      run_planner("plan missions/examples/coastal_town.yaml --solver none --quiet --out " + p1)
+          .exit_code,
+      0);
+  const auto replan =
+      run_planner("plan " + shell_quote((dir / "p1" / "plan_mission.yaml").string()) +
+                  " --solver none --from-state planned@10 --json --out " + p2);
+  ASSERT_EQ(replan.exit_code, 0) << replan.stderr_text;
+  const auto whole = nlohmann::json::parse(replan.stdout_text).at("whole_flight");
+  const std::string saved = shell_quote((dir / "p2" / "plan_mission.yaml").string());
+  const std::string html = (dir / "report.html").string();
+  const auto r = run_planner("report " + saved + " --method dla,sif --json --quiet --out " +
+                             shell_quote(html));
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const auto flown = nlohmann::json::parse(r.stdout_text).at("flown_before");
+  EXPECT_NEAR(flown.at("duration_s").get<double>(), whole.at("flown_s").get<double>(), 1e-9);
+  ASSERT_EQ(flown.at("methods").size(), 2u);
+  EXPECT_EQ(flown.at("methods")[0].at("method"), "dla");
+  // The same evaluator on the same primitives: equal to rounding of the sums.
+  const double dla = whole.at("flown_fatalities_per_mission").get<double>();
+  EXPECT_NEAR(flown.at("methods")[0].at("fatalities_per_mission").get<double>(), dla, 1e-12 * dla);
+  EXPECT_GT(flown.at("methods")[1].at("fatalities_per_mission").get<double>(), 0.0);
+  EXPECT_NE(read_text(html).find("This mission continues a flight"), std::string::npos);
+  // A mission whose flight begins at its start has none.
+  const auto plain = run_planner("report missions/examples/coastal_town.yaml --json --quiet");
+  ASSERT_EQ(plain.exit_code, 0) << plain.stderr_text;
+  EXPECT_TRUE(nlohmann::json::parse(plain.stdout_text).at("flown_before").is_null());
+}
+
 TEST(ReportCommand, NeedsAnOutputAndKnownMethods) {
   const auto none = run_planner("report missions/examples/coastal_town.yaml");
   EXPECT_EQ(none.exit_code, 2);
