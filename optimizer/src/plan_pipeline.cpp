@@ -312,6 +312,19 @@ double exact_objective(const PlanResult& r, const PlanOptions& options) {
   return r.risk.fatalities_per_mission + options.lambda_per_s * r.trajectory.duration_s();
 }
 
+// A route given to the planner (the warm start, or a reference route named `reference_route`)
+// as an unrefined, planned result at the options' weight of time, to be finished and judged.
+PlanResult given_route(const Trajectory& route, const PlanOptions& options, bool warm_start,
+                       const std::string& reference_route) {
+  PlanResult r;
+  r.status = PlanStatus::planned;
+  r.lambda_per_s = options.lambda_per_s;
+  r.trajectory = route;
+  r.from_warm_start = warm_start;
+  r.reference_route = reference_route;
+  return r;
+}
+
 // `winner` (a warm start or reference route) becomes the answer in place of `searched`, keeping
 // the lattice search's figures; left unrefined, its surrogate is its exact risk.
 void take_place_of(PlanResult& searched, PlanResult&& winner) {
@@ -593,11 +606,7 @@ void PlanPipeline::keep_reference_route_if_better(PlanResult& result,
   const auto objective = [&](const PlanResult& r) { return exact_objective(r, options); };
   std::optional<PlanResult> best;
   for (const ReferenceRoute& route : options.reference_routes) {
-    PlanResult candidate;
-    candidate.status = PlanStatus::planned;
-    candidate.lambda_per_s = options.lambda_per_s;
-    candidate.trajectory = route.trajectory;
-    candidate.reference_route = route.name;
+    PlanResult candidate = given_route(route.trajectory, options, false, route.name);
     try {
       finish(candidate);
     } catch (const InputError&) {
@@ -620,11 +629,7 @@ void PlanPipeline::keep_reference_route_if_better(PlanResult& result,
 // which answer is kept depends only on their exact objectives.
 PlanResult PlanPipeline::plan_from_warm_start(const PlanOptions& options) const {
   PlanResult result;  // the lattice route
-  PlanResult warm;
-  warm.status = PlanStatus::planned;
-  warm.lambda_per_s = options.lambda_per_s;
-  warm.trajectory = *options.warm_start;
-  warm.from_warm_start = true;
+  PlanResult warm = given_route(*options.warm_start, options, true, "");
   const auto refine_lattice_route = [&] {
     refine(result, options);
     finish(result);
@@ -873,17 +878,8 @@ void PlanPipeline::keep_known_routes_within_budget(const RiskBudget& budget,
                                                    const PlanOptions& options,
                                                    BudgetResult& out) const {
   std::vector<PlanResult> known;
-  const auto add = [&](const Trajectory& route, bool warm, const std::string& name) {
-    PlanResult r;
-    r.status = PlanStatus::planned;
-    r.lambda_per_s = options.lambda_per_s;
-    r.trajectory = route;
-    r.from_warm_start = warm;
-    r.reference_route = name;
-    known.push_back(std::move(r));
-  };
   if (options.warm_start)
-    add(*options.warm_start, true, "");
+    known.push_back(given_route(*options.warm_start, options, true, ""));
   // A re-plan's mission holds the rest of the old route, the warm start, as a route from its
   // start too: one slack-trading solve of it is enough.
   const auto is_warm_start = [&](const Trajectory& t) {
@@ -892,7 +888,7 @@ void PlanPipeline::keep_known_routes_within_budget(const RiskBudget& budget,
   };
   for (const ReferenceRoute& route : options.reference_routes) {
     if (!is_warm_start(route.trajectory))
-      add(route.trajectory, false, route.name);
+      known.push_back(given_route(route.trajectory, options, false, route.name));
   }
   for (PlanResult& route : known) {
     try {

@@ -137,11 +137,10 @@ double nlp_improvement(const PlanResult& r) {
 // holds it as flown_before): the whole flight is that part and the planned route, and a
 // per-mission budget covers the whole flight.
 struct Flown {
-  double earlier_s = 0.0;                    // the mission file's flown_before, before its start
-  double requested_time_s = 0.0;             // --from-state's time along its trajectory
-  double time_s = 0.0;                       // where the re-plan starts (api::committed_state)
-  Trajectory trajectory;                     // earlier_s + time_s of flight
-  double fatalities_per_mission = 0.0;       // exact, by the plan's evaluator
+  double requested_time_s = 0.0;        // --from-state's time along its trajectory
+  double time_s = 0.0;                  // where the re-plan starts (api::committed_state)
+  Trajectory trajectory;                // the mission file's flown_before, then time_s of its route
+  double fatalities_per_mission = 0.0;  // exact, by the plan's evaluator
   std::optional<double> budget_per_mission;  // the whole flight's budget, when per mission
   std::optional<double> budget_left;         // what the flown part left of it for the route
 };
@@ -153,7 +152,8 @@ nlohmann::json whole_flight_json(const std::optional<Flown>& flown, const PlanRe
   const double risk = flown->fatalities_per_mission + r.risk.fatalities_per_mission;
   const double duration = flown->trajectory.duration_s() + r.trajectory.duration_s();
   return {{"flown_s", flown->trajectory.duration_s()},
-          {"requested_flown_s", flown->earlier_s + flown->requested_time_s},
+          {"requested_flown_s",
+           flown->trajectory.duration_s() - flown->time_s + flown->requested_time_s},
           {"flown_fatalities_per_mission", number_or_null(flown->fatalities_per_mission)},
           {"fatalities_per_mission", number_or_null(risk)},
           {"duration_s", duration},
@@ -549,13 +549,12 @@ void score_flown(const Mission& mission, const api::PlanRequest& request,
 
 // The flight before the route: a re-plan's and the mission's flown_before (replan_mission joined
 // them into the posed mission's); none for a plan from the start of a flight.
-std::optional<Flown> flown_part(const Mission& posed, double earlier_s,
+std::optional<Flown> flown_part(const Mission& posed,
                                 const std::optional<api::ReplanState>& requested,
                                 const std::optional<api::ReplanState>& state) {
   if (!posed.flown_before && !requested)
     return std::nullopt;
   Flown flown;
-  flown.earlier_s = earlier_s;
   if (requested) {
     flown.requested_time_s = requested->time_s;
     flown.time_s = state->time_s;
@@ -581,7 +580,6 @@ void rename_earlier_planned(Mission& m) {
 int run_plan(PlanArgs& args) {
   args.common.stage("loading the mission");
   Mission mission = load_mission(args.mission_file);
-  const double earlier_s = mission.flown_before ? mission.flown_before->duration_s() : 0.0;
   std::optional<api::ReplanState> requested;
   std::optional<api::ReplanState> state;
   if (!args.from_state.empty()) {
@@ -589,7 +587,7 @@ int run_plan(PlanArgs& args) {
     state = api::committed_state(mission, *requested);
     mission = api::replan_mission(mission, *state);
   }
-  std::optional<Flown> flown = flown_part(mission, earlier_s, requested, state);
+  std::optional<Flown> flown = flown_part(mission, requested, state);
   rename_earlier_planned(mission);
   if (!args.out_dir.empty()) {
     const OutputSet outputs(inputs_of(mission, args.common));
