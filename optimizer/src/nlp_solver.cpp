@@ -99,8 +99,11 @@ std::unique_ptr<NlpSolver> make_nlp_solver(const std::string& name) {
     return std::make_unique<IpoptSolver>();
   if (name == "ipopt-dense")
     return std::make_unique<IpoptSolver>(IpoptForm::dense);
+  if (name == "ipopt-exact")
+    return std::make_unique<IpoptSolver>(IpoptForm::sparse, IpoptHessian::exact);
   throw InputError("unknown NLP solver '" + name +
-                   "' (expected nlopt, nlopt-slsqp, nlopt-cobyla, ipopt or ipopt-dense)");
+                   "' (expected nlopt, nlopt-slsqp, nlopt-cobyla, ipopt, ipopt-exact or "
+                   "ipopt-dense)");
 }
 
 }  // namespace riskplan

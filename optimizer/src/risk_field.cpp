@@ -262,6 +262,22 @@ double sample_bicubic(const Grid<double>& grid, const Vec2& point_ne, Vec2* grad
     const bool c_free = raw_c > 0.0 && raw_c < col_max;
     *gradient_ne = Vec2(r_free ? -d_tr / g.cell_m : 0.0, c_free ? d_tc / g.cell_m : 0.0);
   }
+  if (hessian_ne) {
+    // The same change of variables twice: d/dnorth = -d/dtr / cell_m, d/deast = d/dtc / cell_m.
+    const double d_rr =
+        catmull_rom_curvature(col_values[0], col_values[1], col_values[2], col_values[3], tr);
+    const double d_rc =
+        catmull_rom_slope(col_slopes[0], col_slopes[1], col_slopes[2], col_slopes[3], tr);
+    const double d_cc =
+        catmull_rom(col_curvatures[0], col_curvatures[1], col_curvatures[2], col_curvatures[3], tr);
+    const bool r_free = raw_r > 0.0 && raw_r < row_max;
+    const bool c_free = raw_c > 0.0 && raw_c < col_max;
+    const double cell2 = g.cell_m * g.cell_m;
+    const double nn = r_free ? d_rr / cell2 : 0.0;
+    const double ne = r_free && c_free ? -d_rc / cell2 : 0.0;
+    const double ee = c_free ? d_cc / cell2 : 0.0;
+    *hessian_ne << nn, ne, ne, ee;
+  }
   return value;
 }
 

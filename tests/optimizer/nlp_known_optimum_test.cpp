@@ -86,7 +86,7 @@ TEST_P(KnownOptimumTest, ReachesTheHandDerivedOptimum) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, KnownOptimumTest,
-                         ::testing::Values("nlopt-slsqp", "nlopt-cobyla", "ipopt"));
+                         ::testing::Values("nlopt-slsqp", "nlopt-cobyla", "ipopt", "ipopt-exact"));
 
 TEST(FlightLimitViolations, NameEachBrokenLimit) {
   const FlightLimits lim;

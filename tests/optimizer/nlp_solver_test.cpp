@@ -21,7 +21,7 @@ TEST_F(NlpSolverTest, OneIterationNeverReturnsAWorseOrInfeasibleTrajectory) {
                             test::BlobScene::goal(), test::BlobScene::options(3e-8));
   NlpOptions o;
   o.max_iterations = 1;
-  for (const char* name : {"nlopt", "nlopt-cobyla", "ipopt"}) {
+  for (const char* name : {"nlopt", "nlopt-cobyla", "ipopt", "ipopt-exact"}) {
     const RefinementResult r = refine_trajectory(p, *make_nlp_solver(name), dla, o);
     EXPECT_LE(r.final_objective, r.start_objective) << name;
     EXPECT_TRUE(p.violations(r.trajectory).empty()) << name;
@@ -52,6 +52,8 @@ TEST(NlpSolverFactory, KnowsTheBackendsByNameAndRefusesOthers) {
   EXPECT_EQ(make_nlp_solver("nlopt")->name(), "nlopt-slsqp");
   EXPECT_EQ(make_nlp_solver("cobyla")->name(), "nlopt-cobyla");
   EXPECT_EQ(make_nlp_solver("ipopt")->name(), "ipopt");
+  EXPECT_EQ(make_nlp_solver("ipopt-exact")->name(), "ipopt-exact");
+  EXPECT_EQ(make_nlp_solver("ipopt-dense")->name(), "ipopt-dense");
   try {
     make_nlp_solver("snopt");
     FAIL() << "no exception";

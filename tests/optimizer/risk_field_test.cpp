@@ -105,6 +105,42 @@ TEST(SampleBicubic, GradientMatchesCentralDifferencesInsideCells) {
   EXPECT_EQ(grad.x(), 0.0);
 }
 
+TEST(SampleBicubic, HessianMatchesCentralDifferencesOfTheGradientInsideCells) {
+  const GridGeometry geo = make_geometry(8, 8, 2.0, 10.0, -4.0);
+  Grid<double> g(geo, 0.0);
+  Rng rng(13);
+  for (double& v : g.values())
+    v = rng.uniform(0.0, 1.0);
+  const double h = 1e-5;  // [m], as in the gradient test: the points stay off cell lines
+  for (const Vec2& p : {Vec2(4.3, 0.7), Vec2(0.1, 5.2), Vec2(-2.9, 2.6)}) {
+    Vec2 grad;
+    Eigen::Matrix2d hess = Eigen::Matrix2d::Constant(std::nan(""));  // every entry is written
+    const double value = sample_bicubic(g, p, &grad, &hess);
+    EXPECT_EQ(value, sample_bicubic(g, p));
+    auto gradient_at = [&](const Vec2& q) {
+      Vec2 out;
+      (void)sample_bicubic(g, q, &out);
+      return out;
+    };
+    const Vec2 dn = (gradient_at(p + Vec2(h, 0.0)) - gradient_at(p - Vec2(h, 0.0))) / (2 * h);
+    const Vec2 de = (gradient_at(p + Vec2(0.0, h)) - gradient_at(p - Vec2(0.0, h))) / (2 * h);
+    // Within a cell the gradient is a polynomial: truncation h^2 (third derivative of the
+    // gradient) / 6 ~ 1e-11 and rounding eps |grad| / h ~ 1e-11, where a missing or mis-scaled
+    // term is of order 0.1 (order-one values over 2 m cells).
+    EXPECT_NEAR(hess(0, 0), dn.x(), 1e-7) << p.transpose();
+    EXPECT_NEAR(hess(1, 0), dn.y(), 1e-7) << p.transpose();
+    EXPECT_NEAR(hess(0, 1), de.x(), 1e-7) << p.transpose();
+    EXPECT_NEAR(hess(1, 1), de.y(), 1e-7) << p.transpose();
+    EXPECT_GT(hess.norm(), 1e-3) << "random data curves";
+  }
+  // Clamped onto the outermost centres (north of the first row): no curvature along north.
+  Vec2 grad;
+  Eigen::Matrix2d hess;
+  (void)sample_bicubic(g, Vec2(12.0, 1.0), &grad, &hess);
+  EXPECT_EQ(hess(0, 0), 0.0);
+  EXPECT_EQ(hess(0, 1), 0.0);
+}
+
 TEST(RiskField, ClearanceAndBorderGradientsPointAwayFromTheNearestObstacle) {
   test::BlobScene blob;
   const RiskField field(Grid<double>(blob.layers().geometry(), 1e-6), blob.layers().no_fly);

@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -267,15 +268,20 @@ std::vector<std::vector<double>> richardson(const TrajectoryProblem& p,
 // A map whose risk field, clearance and terrain are smooth everywhere the track goes: a linear
 // rate (Catmull-Rom reproduces it exactly, so the interpolant has no cell-line jumps), no
 // smoothing, no blocked cells, a linear terrain, the track far from the border's corners.
+// A linear rate field (curved = false) or a quadratic one, which the Catmull-Rom field
+// reproduces in the interior, so its curvature is continuous across cell lines.
 struct SmoothScene {
-  explicit SmoothScene(const Vehicle& v) : vehicle(v) {
+  explicit SmoothScene(const Vehicle& v, bool curved = false) : vehicle(v) {
     const GridGeometry g = test::make_geometry(100, 100, 20.0);  // north 0 .. -2000, east 0 .. 2000
     Grid<double> rate(g, 0.0);
     Grid<double> terrain(g, 0.0);
     for (std::size_t r = 0; r < g.rows; ++r) {
       for (std::size_t c = 0; c < g.cols; ++c) {
         const Vec2 at = g.cell_center({r, c});
-        rate(r, c) = 1e-4 * (1.0 + 0.4 * (at.x() + 2000.0) / 2000.0 + 0.7 * at.y() / 2000.0);
+        const double u = (at.x() + 2000.0) / 2000.0;
+        const double w = at.y() / 2000.0;
+        const double quadratic = curved ? 2.0 * u * u - 1.5 * u * w + 1.8 * w * w : 0.0;
+        rate(r, c) = 1e-4 * (1.0 + 0.4 * u + 0.7 * w + quadratic);
         terrain(r, c) = 5.0 + 0.01 * at.y() - 0.004 * at.x();
       }
     }
@@ -568,10 +574,12 @@ TEST(SparseTrajectoryProblem, SparseDerivativesAgreeWithCentralDifferencesAndCov
 }
 
 TEST(SparseTrajectoryProblem, LagrangianHessianAgreesWithDifferencesOfTheExactGradient) {
-  const std::vector<std::pair<Vehicle, bool>> cases = {{test::talon(), true},
-                                                       {test::phantom(), false}};
-  for (const auto& [vehicle, smooth_min] : cases) {
-    SmoothScene smooth(vehicle);
+  // Vehicle, smooth-minimum clearance rows, curved field (whose second derivatives the Hessian
+  // must carry; the linear one has none).
+  const std::vector<std::tuple<Vehicle, bool, bool>> cases = {
+      {test::talon(), true, false}, {test::phantom(), false, false}, {test::talon(), true, true}};
+  for (const auto& [vehicle, smooth_min, curved] : cases) {
+    SmoothScene smooth(vehicle, curved);
     const Trajectory start = climbing_detour();
     TrajectoryProblemOptions options = every_row_options();
     options.smooth_min_clearance = smooth_min;

@@ -674,8 +674,10 @@ void register_plan_command(CLI::App& app, int& exit_code) {
   cmd->add_option("mission", args->mission_file, "Mission file (riskplan-mission/1 YAML)")
       ->required();
   add_evaluator_options(*cmd, args->evaluator);
-  cmd->add_option("--solver", args->solver, "NLP refinement: nlopt | nlopt-cobyla | ipopt | none")
-      ->check(CLI::IsMember({"nlopt", "nlopt-cobyla", "ipopt", "none"}));
+  cmd->add_option("--solver", args->solver,
+                  "NLP refinement: nlopt | nlopt-cobyla | ipopt | ipopt-exact (Ipopt with the "
+                  "exact Hessian) | none")
+      ->check(CLI::IsMember({"nlopt", "nlopt-cobyla", "ipopt", "ipopt-exact", "none"}));
   auto* lambda = add_number_option(*cmd, "--lambda", args->lambda_per_s,
                                    "Weight of flight time [fatalities per second]; 0: minimum risk",
                                    Domain::non_negative);

@@ -22,9 +22,13 @@ enum class IpoptHessian {
   /// Ipopt's L-BFGS approximation (8 pairs), the default: it reaches a lower risk. On the city
   /// crossing: exact risk 2.74e-5 against the lattice's 3.88e-5.
   limited_memory,
-  /// SparseTrajectoryProblem::hessian (exact second derivatives). Its Newton steps wander where
-  /// the C1 field's second derivatives jump on cell lines: on the city crossing 100 iterations
-  /// found no feasible improvement; kept for a smoother field.
+  /// SparseTrajectoryProblem::hessian (exact second derivatives; make_nlp_solver "ipopt-exact").
+  /// Measured with plan_bench (dla, 100 iterations per round, 2026-12-25): the coastal town
+  /// converges (Solve_Succeeded) in 0.09 s against L-BFGS's 0.17 s to the same risk, but on the
+  /// city crossing and city centre the risk landscape is far from convex, the Newton steps are
+  /// regularised at nearly every iteration, and it ends higher (2.755e-5 against 2.719e-5, and
+  /// 2.947e-5 against 2.747e-5) in more time. Before 2026-12-25 the field's curvature was
+  /// missing from this Hessian (sample_bicubic did not return it).
   exact,
 };
 
@@ -34,7 +38,11 @@ class IpoptSolver final : public NlpSolver {
   explicit IpoptSolver(IpoptForm form = IpoptForm::sparse,
                        IpoptHessian hessian = IpoptHessian::limited_memory)
       : form_(form), hessian_(hessian) {}
-  std::string name() const override { return form_ == IpoptForm::sparse ? "ipopt" : "ipopt-dense"; }
+  std::string name() const override {
+    if (form_ == IpoptForm::dense)
+      return "ipopt-dense";
+    return hessian_ == IpoptHessian::exact ? "ipopt-exact" : "ipopt";
+  }
   /// See NlpSolver. Status is Ipopt's ApplicationReturnStatus name, e.g. "Solve_Succeeded",
   /// "Maximum_Iterations_Exceeded"; iterations are Ipopt's. x is the last iterate Ipopt reports
   /// (which may be infeasible when it did not converge; refine_trajectory checks it).

@@ -49,7 +49,7 @@ struct NlpOptions {
 
 /// What a solve did.
 struct NlpSummary {
-  std::string solver;  ///< "nlopt-slsqp", "nlopt-cobyla", "ipopt"
+  std::string solver;  ///< "nlopt-slsqp", "nlopt-cobyla", "ipopt", "ipopt-exact", "ipopt-dense"
   /// The backend's status name, e.g. "FTOL_REACHED", "Solve_Succeeded"; "time_limit" when the
   /// wall-clock limit stopped it, "stopped" when NlpOptions::stop_requested did.
   std::string status;
@@ -139,7 +139,8 @@ RefinementResult refine_trajectory(const TrajectoryProblem& problem, const NlpSo
                                    const RiskEvaluator& evaluator, const NlpOptions& options = {});
 
 /// Backend by name: "nlopt", "nlopt-slsqp" or "slsqp" (SLSQP), "nlopt-cobyla" or "cobyla", "ipopt"
-/// (the sparse form), "ipopt-dense" (IpoptForm::dense).
+/// (the sparse form), "ipopt-exact" (the sparse form with IpoptHessian::exact), "ipopt-dense"
+/// (IpoptForm::dense).
 /// Throws InputError naming the value otherwise.
 std::unique_ptr<NlpSolver> make_nlp_solver(const std::string& name);
 
