@@ -19,5 +19,6 @@ riskplan_add_module(core
     src/vector_io.cpp
     src/layers.cpp
     src/vehicle.cpp
+    src/geoid.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS riskplan_geographiclib GDAL::GDAL Threads::Threads)

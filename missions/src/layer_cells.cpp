@@ -71,6 +71,42 @@ bool readable_by_window(const std::filesystem::path& file) {
   return ext == ".tif" || ext == ".tiff";
 }
 
+std::optional<Geoid> terrain_geoid(const LayerSource& source) {
+  if (source.vertical_datum != "egm96")
+    return std::nullopt;
+  const std::filesystem::path file = source.geoid_file.value_or(kDefaultGeoidFile);
+  try {
+    return Geoid::load(file);
+  } catch (const Error& e) {
+    throw FileError("layers." + source.layer + ".geoid_file: " + e.what());
+  }
+}
+
+void terrain_above_reference(Grid<double>& terrain, const LayerSource& source,
+                             const GeoFrame& frame, const Geoid* geoid, const GridGeometry& map,
+                             std::size_t row0, std::size_t col0) {
+  if (source.vertical_datum == "reference")
+    return;
+  const bool egm96 = source.vertical_datum == "egm96";
+  if (!egm96 && source.vertical_datum != "ellipsoid")
+    throw InputError("unknown terrain vertical_datum '" + source.vertical_datum + "'");
+  if (egm96 && geoid == nullptr)
+    throw InputError("terrain heights above the EGM96 geoid need the geoid grid");
+  const double reference_alt_m = frame.reference().alt_m;
+  const GridGeometry& g = terrain.geometry();
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      double height_m = terrain(r, c) - reference_alt_m;
+      if (egm96) {
+        const Vec2 ne = map.cell_center({row0 + r, col0 + c});
+        const GeoPoint at = frame.to_geo(Vec3(ne.x(), ne.y(), 0.0));
+        height_m += geoid->undulation_m(at.lat_deg, at.lon_deg);
+      }
+      terrain(r, c) = height_m;
+    }
+  }
+}
+
 Grid<double> read_layer_window(const LayerSource& source, const RasterWindow& window,
                                const MemoryBudget& budget) {
   const std::string where = "layer file " + source.file.string() + " (layers." + source.layer + ")";

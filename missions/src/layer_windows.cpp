@@ -12,6 +12,8 @@ namespace riskplan {
 LayerWindowReader::LayerWindowReader(const Mission& mission, const MemoryBudget& budget)
     : mission_(mission), budget_(budget) {
   for (const LayerSource& s : mission.layer_sources) {
+    if (s.by_window && s.layer == "terrain")
+      terrain_geoid_ = missions_detail::terrain_geoid(s);
     if (!s.by_window || !missions_detail::is_vector_file(s.file))
       continue;
     try {
@@ -26,8 +28,15 @@ LayerWindowReader::LayerWindowReader(const Mission& mission, const MemoryBudget&
 
 Grid<double> LayerWindowReader::layer_window(const LayerSource& source,
                                              const RasterWindow& window) const {
-  if (!missions_detail::is_vector_file(source.file))
-    return missions_detail::read_layer_window(source, window, budget_);
+  if (!missions_detail::is_vector_file(source.file)) {
+    Grid<double> grid = missions_detail::read_layer_window(source, window, budget_);
+    if (source.layer == "terrain") {
+      missions_detail::terrain_above_reference(grid, source, mission_.frame,
+                                               terrain_geoid_ ? &*terrain_geoid_ : nullptr,
+                                               geometry(), window.row, window.col);
+    }
+    return grid;
+  }
   const auto it = std::find_if(vectors_.begin(), vectors_.end(),
                                [&](const UnreadVector& v) { return v.layer == source.layer; });
   return source.layer == "obstacles" ? rasterize_max_value(it->polygons, geometry(), window)

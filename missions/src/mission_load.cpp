@@ -271,6 +271,40 @@ void warn_about_coverage(const std::string& layer, const std::string& file,
   }
 }
 
+// layers.terrain's vertical_datum and geoid_file (LayerSource::vertical_datum).
+void read_vertical_datum(const YamlValue& v, const fs::path& base_dir, LayerSource& source) {
+  if (auto datum = v.find("vertical_datum")) {
+    source.vertical_datum = datum->text();
+    const auto& known = missions_detail::kVerticalDatums;
+    if (std::find(known.begin(), known.end(), source.vertical_datum) == known.end()) {
+      datum->fail("unknown vertical_datum '" + source.vertical_datum +
+                  "'; allowed: reference (heights above the reference point), ellipsoid "
+                  "(above WGS84), egm96 (above mean sea level, as most DEMs)");
+    }
+  }
+  if (auto geoid = v.find("geoid_file")) {
+    if (source.vertical_datum != "egm96")
+      geoid->fail("applies only with vertical_datum: egm96");
+    source.geoid_file = resolve(base_dir, geoid->text());
+  }
+}
+
+// A terrain raster read whole: its heights as heights above the reference point.
+void terrain_from_datum(const YamlValue& v, const GeoFrame& frame, LayerRead& layer) {
+  if (layer.source.layer != "terrain" || layer.source.vertical_datum == "reference")
+    return;
+  std::optional<Geoid> geoid;
+  try {
+    geoid = missions_detail::terrain_geoid(layer.source);
+  } catch (const Error& e) {
+    (layer.source.geoid_file ? v.at("geoid_file") : v.at("vertical_datum")).fail_file(e.what());
+  }
+  wrapped(v.at("vertical_datum"), "", [&] {
+    missions_detail::terrain_above_reference(layer.grid, layer.source, frame,
+                                             geoid ? &*geoid : nullptr, layer.grid.geometry());
+  });
+}
+
 // One layer entry: {file, units?, value_field?, nodata_fill?}. Rasters are read as they are or
 // reprojected; vectors (obstacles, no_fly only) are rasterised onto the population grid.
 LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerContext& ctx) {
@@ -280,6 +314,8 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     v.expect_map({"file", "units", "nodata_fill"});
   } else if (obstacles) {
     v.expect_map({"file", "value_field", "nodata_fill"});
+  } else if (layer == "terrain") {
+    v.expect_map({"file", "nodata_fill", "vertical_datum", "geoid_file"});
   } else {
     v.expect_map({"file", "nodata_fill"});
   }
@@ -291,6 +327,8 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     out.source.nodata_fill = fill->number();
   if (auto field = v.find("value_field"))
     out.source.value_field = field->text();
+  if (layer == "terrain")
+    read_vertical_datum(v, ctx.base_dir, out.source);
   if (population) {
     const YamlValue units = v.at("units");
     out.source.units = units.text();
@@ -335,6 +373,7 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
   if (!raster_is_local(file_value, path, ctx)) {
     read_reprojected(file_value, layer, ctx, out);
     check_layer_values(file_value, out);
+    terrain_from_datum(v, ctx.frame, out);
     return out;
   }
   if (ctx.by_window && missions_detail::readable_by_window(path)) {
@@ -347,6 +386,7 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     out.grid = missions_detail::to_density(out.grid, out.source.units);
   out.geometry = out.grid.geometry();
   check_layer_values(file_value, out);
+  terrain_from_datum(v, ctx.frame, out);
   return out;
 }
 
@@ -526,7 +566,12 @@ class TerrainLookup {
       const RasterWindow w{key.first * kBlockCells, key.second * kBlockCells,
                            std::min(kBlockCells, g.rows - key.first * kBlockCells),
                            std::min(kBlockCells, g.cols - key.second * kBlockCells)};
-      it = blocks_.emplace(key, missions_detail::read_layer_window(*unread_, w)).first;
+      Grid<double> block = missions_detail::read_layer_window(*unread_, w);
+      if (unread_->vertical_datum == "egm96" && !geoid_)
+        geoid_ = missions_detail::terrain_geoid(*unread_);
+      missions_detail::terrain_above_reference(block, *unread_, m_.frame,
+                                               geoid_ ? &*geoid_ : nullptr, g, w.row, w.col);
+      it = blocks_.emplace(key, std::move(block)).first;
     }
     return it->second(cell->row % kBlockCells, cell->col % kBlockCells);
   }
@@ -535,6 +580,7 @@ class TerrainLookup {
   static constexpr std::size_t kBlockCells = 256;
   const Mission& m_;
   const LayerSource* unread_ = nullptr;
+  std::optional<Geoid> geoid_;  // read with the first block of terrain above the geoid
   std::map<std::pair<std::size_t, std::size_t>, Grid<double>> blocks_;
 };
 

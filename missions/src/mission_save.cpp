@@ -128,6 +128,10 @@ void write_layers(YAML::Emitter& out, const Mission& m, const fs::path& base) {
       out << YAML::Key << "value_field" << YAML::Value << *s->value_field;
     if (s->nodata_fill)
       emit_number(out, "nodata_fill", *s->nodata_fill);
+    if (name == "terrain" && s->vertical_datum != "reference")
+      out << YAML::Key << "vertical_datum" << YAML::Value << s->vertical_datum;
+    if (s->geoid_file)
+      out << YAML::Key << "geoid_file" << YAML::Value << path_for_file(*s->geoid_file, base);
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

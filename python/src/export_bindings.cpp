@@ -83,7 +83,7 @@ void bind_exports(py::module_& m) {
         track.sample_step_m = sample_step_m;
         track.tolerance_m = tolerance_m;
         if (uses_geoid(format))
-          track.geoid = std::make_shared<const exchange::Geoid>(exchange::Geoid::load(geoid_file));
+          track.geoid = std::make_shared<const Geoid>(Geoid::load(geoid_file));
         exchange::QgcOptions qgc;
         qgc.firmware_type = firmware == "ardupilot" ? 3 : 12;
         qgc.altitude_frame = exchange::parse_altitude_frame(altitude_frame);
@@ -125,7 +125,7 @@ void bind_exports(py::module_& m) {
       py::arg("method") = py::none(), py::arg("geofence") = "merged", py::arg("firmware") = "px4",
       py::arg("sample_step_m") = 10.0, py::arg("altitude_frame") = "relative",
       py::arg("tolerance_m") = 1.0, py::arg("allow_violations") = false,
-      py::arg("geoid_file") = fs::path(exchange::kDefaultGeoidFile), py::arg("seed") = py::none(),
+      py::arg("geoid_file") = fs::path(kDefaultGeoidFile), py::arg("seed") = py::none(),
       py::arg("threads") = 0,
       "Writes a trajectory of the mission as mission-planner export does: format geojson | kml | "
       "csv | plan | waypoints; with method (dla, sif, pof, map) its per-primitive risk (and the "

@@ -18,5 +18,6 @@ riskplan_add_test(core_tests
     vector_io_test.cpp
     layers_test.cpp
     vehicle_test.cpp
+    geoid_test.cpp
   # GDAL directly: raster_io_test and vector_io_test write files riskplan would refuse to write.
   DEPS riskplan::core GDAL::GDAL)

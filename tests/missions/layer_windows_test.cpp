@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "mission_fixture.hpp"
 #include "riskplan/core/error.hpp"
@@ -85,6 +87,36 @@ TEST(LayerWindows, EveryWindowEqualsTheSameCellsOfTheMissionLoadedWhole) {
   EXPECT_GT(no_fly_cells, 0u);
 }
 
+TEST(LayerWindows, UnreadTerrainAboveSeaLevelIsConvertedAsTerrainReadWhole) {
+  TempDir dir;
+  const auto file = write_geotiff_example("coastal_town.yaml", dir.path());
+  // EGM96's N is about 37.4 m at Otranto: a reference 40 m above the ellipsoid keeps the
+  // example's 50 m routes above its minimum height over ground.
+  std::string text = replaced(read_text(file), "alt_m: 0}", "alt_m: 40}");
+  text = replaced(text, "terrain: {file: terrain.tif}",
+                  "terrain: {file: terrain.tif, vertical_datum: egm96}");
+  write_text(file, text);
+  const Mission whole = load_mission(file);
+  const Mission lazy = load_mission(file, by_window());
+  const Grid<double> raw = read_raster(dir / "terrain.tif");
+  const LayerWindowReader reader(lazy);
+  const GridGeometry& g = reader.geometry();
+  for (std::size_t row = 0; row < g.rows; row += 4) {
+    for (std::size_t col = 0; col < g.cols; col += 3) {
+      const RasterWindow w{row, col, std::min<std::size_t>(4, g.rows - row),
+                           std::min<std::size_t>(3, g.cols - col)};
+      const Layers l = reader.read(w);
+      EXPECT_EQ(l.terrain_height_m->values(), cells_of(*whole.layers.terrain_height_m, w));
+    }
+  }
+  // Converted, not the file's heights: H + N - 40 m with N within 37-38 m here.
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const double shift = whole.layers.terrain_height_m->values()[i] - raw.values()[i];
+    EXPECT_GT(shift, 37.0 - 40.0);
+    EXPECT_LT(shift, 38.0 - 40.0);
+  }
+}
+
 TEST(LayerWindows, AMissionLoadedWholeIsSlicedTheSameWay) {
   const Mission whole = load_mission(source_dir() / "missions/examples/coastal_town.yaml");
   const LayerWindowReader reader(whole);
@@ -139,17 +171,33 @@ TEST(LayerWindows, TheStartIsCheckedAgainstUnreadTerrainAsAgainstTerrainReadWhol
   Grid<double> terrain = read_raster(dir / "terrain.tif");
   std::fill(terrain.values().begin(), terrain.values().end(), 40.0);
   write_raster(dir / "terrain.tif", terrain);
-  std::string whole_error, lazy_error;
-  try {
-    load_mission(file);
-  } catch (const InputError& e) {
-    whole_error = e.what();
-  }
-  try {
-    load_mission(file, by_window());
-  } catch (const InputError& e) {
-    lazy_error = e.what();
-  }
+  // The refusal of loading the mission whole, and by window.
+  auto refusals = [&] {
+    std::pair<std::string, std::string> out;
+    try {
+      load_mission(file);
+    } catch (const InputError& e) {
+      out.first = e.what();
+    }
+    try {
+      load_mission(file, by_window());
+    } catch (const InputError& e) {
+      out.second = e.what();
+    }
+    return out;
+  };
+  auto [whole_error, lazy_error] = refusals();
+  EXPECT_THAT(whole_error, HasSubstr("outside altitude_limits"));
+  EXPECT_EQ(lazy_error, whole_error);
+  // The same with the example's terrain above mean sea level and the reference 20 m above the
+  // ellipsoid: N is about 37.4 m, so the terrain rises by 17.4 m and the start at 50 m is under
+  // 30 m above ground, which only the converted heights show.
+  write_raster(dir / "terrain.tif",
+               read_raster(source_dir() / "missions/examples/data/terrain.asc"));
+  std::string text = replaced(read_text(file), "alt_m: 0}", "alt_m: 20}");
+  write_text(file, replaced(text, "terrain: {file: terrain.tif}",
+                            "terrain: {file: terrain.tif, vertical_datum: egm96}"));
+  std::tie(whole_error, lazy_error) = refusals();
   EXPECT_THAT(whole_error, HasSubstr("outside altitude_limits"));
   EXPECT_EQ(lazy_error, whole_error);
 }

@@ -28,6 +28,13 @@ std::string base_mission_yaml() {
          "      - {airspeed_mps: 20, turn_rate_deg_s: 0, duration_s: 10}\n";      // 15
 }
 
+std::string mission_with_dem_yaml(const MissionFolder& folder, const std::string& terrain_keys) {
+  write_text(folder / "dem.asc", uniform_asc(10, 10, 100.0, 10.0));
+  const std::string yaml = replaced(base_mission_yaml(), "alt_m: 0}", "alt_m: 45}");
+  return replaced(yaml, "layers: {crs: local,\n",
+                  "layers: {crs: local,\n  terrain: {file: dem.asc" + terrain_keys + "},\n");
+}
+
 std::string uniform_asc(std::size_t rows, std::size_t cols, double cell_m, double value) {
   std::ostringstream out;
   out << "ncols " << cols << "\nnrows " << rows << "\nxllcorner 0\nyllcorner 0\ncellsize " << cell_m

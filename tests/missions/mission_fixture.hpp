@@ -44,6 +44,11 @@ void expect_same_mission(const Mission& a, const Mission& b);
 /// not in `text`.
 std::string replaced(const std::string& text, const std::string& from, const std::string& to);
 
+/// The fixture's mission with its reference at 45 m above the ellipsoid (EGM96's N there is
+/// 44.68-44.73 m) and a terrain layer `dem.asc` of 10 m everywhere (written into `folder`),
+/// whose entry ends with `terrain_keys` (e.g. ", vertical_datum: egm96").
+std::string mission_with_dem_yaml(const MissionFolder& folder, const std::string& terrain_keys);
+
 /// The fixture's mission with a `flown_before` of one 20 m/s primitive of `duration_s` from
 /// east 20 m, heading east: 4 s ends at the fixture's start (north 100, east 100 m).
 std::string mission_flown_before_yaml(double duration_s);

@@ -340,6 +340,55 @@ TEST(MissionLoad, TerrainCountsInTheAltitudeAboveGround) {
   EXPECT_THAT(message, HasSubstr("start is 25 m above ground"));
 }
 
+TEST(MissionLoad, TerrainAboveSeaLevelOrTheEllipsoidIsReadAsHeightAboveTheReference) {
+  const MissionFolder folder;
+  // dem.asc holds 10 m in every cell; the reference is 45 m above the ellipsoid.
+  const Mission plain = folder.load(test::mission_with_dem_yaml(folder, ""));
+  EXPECT_EQ((*plain.layers.terrain_height_m)(9, 0), 10.0);  // "reference": as written
+  const Mission ellipsoid =
+      folder.load(test::mission_with_dem_yaml(folder, ", vertical_datum: ellipsoid"));
+  EXPECT_EQ((*ellipsoid.layers.terrain_height_m)(4, 4), 10.0 - 45.0);
+  const Mission egm96 = folder.load(test::mission_with_dem_yaml(folder, ", vertical_datum: egm96"));
+  EXPECT_EQ(egm96.layer_sources[1].vertical_datum, "egm96");
+  // H + N - 45 m, with N computed outside riskplan: each cell centre's latitude and longitude
+  // with PROJ (`invproj +proj=aeqd +lat_0=44.4 +lon_0=8.93 +datum=WGS84` of east, north) and N
+  // there with `cct +proj=vgridshift +grids=/usr/share/proj/egm96_15.gtx +multiplier=1`:
+  //   north 50, east 50 m (row 9, col 0):    44.4004499620, 8.9306276300 -> N 44.723513
+  //   north 950, east 950 m (row 0, col 9):  44.4085486829, 8.9419266159 -> N 44.679907
+  //   north 150, east 50 m (row 8, col 0):   44.4013498895, 8.9306276397 -> N 44.719892
+  // 1e-5 m covers cct's six decimals (the geoid test holds riskplan's N to PROJ's at 1e-5).
+  const Grid<double>& t = *egm96.layers.terrain_height_m;
+  EXPECT_NEAR(t(9, 0), 10.0 + 44.723513 - 45.0, 1e-5);
+  EXPECT_NEAR(t(0, 9), 10.0 + 44.679907 - 45.0, 1e-5);
+  EXPECT_NEAR(t(8, 0), 10.0 + 44.719892 - 45.0, 1e-5);
+}
+
+TEST(MissionLoad, AVerticalDatumIsCheckedByName) {
+  const MissionFolder folder;
+  std::string message =
+      folder.error_of(test::mission_with_dem_yaml(folder, ", vertical_datum: navd88"));
+  EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
+  EXPECT_THAT(message, HasSubstr("layers.terrain.vertical_datum: unknown vertical_datum 'navd88'"));
+  EXPECT_THAT(message, HasSubstr("allowed: reference"));
+  message = folder.error_of(test::mission_with_dem_yaml(folder, ", geoid_file: g.gtx"));
+  EXPECT_THAT(message,
+              HasSubstr("layers.terrain.geoid_file: applies only with vertical_datum: egm96"));
+  // A geoid grid that cannot be read is a file error naming it.
+  const std::string missing =
+      test::mission_with_dem_yaml(folder, ", vertical_datum: egm96, geoid_file: missing.gtx");
+  try {
+    folder.load(missing);
+    ADD_FAILURE() << "loaded";
+  } catch (const FileError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("layers.terrain.geoid_file"));
+    EXPECT_THAT(e.what(), HasSubstr("missing.gtx"));
+  }
+  // Only the terrain has a vertical datum.
+  message = folder.error_of(replaced(base_mission_yaml(), "units: people_per_hectare}",
+                                     "units: people_per_hectare, vertical_datum: egm96}"));
+  EXPECT_THAT(message, HasSubstr("vertical_datum"));
+}
+
 TEST(MissionLoad, InfeasiblePrimitiveIsRefusedWhenFeasibilityIsRequired) {
   const MissionFolder folder;
   // 8 m/s is below the Talon's stall speed: the lift coefficient exceeds C_Lmax.

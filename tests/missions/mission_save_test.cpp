@@ -1,8 +1,11 @@
+#include <filesystem>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "mission_fixture.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/geoid.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/missions/vehicle_catalogue.hpp"
 
@@ -29,6 +32,21 @@ TEST(MissionSave, ExampleRoundTripsToAnEqualMission) {
   // Saving the reloaded mission writes the same text again: nothing drifts from save to save.
   save_mission(reloaded, out / "again.yaml");
   EXPECT_EQ(test::read_text(out / "saved.yaml"), test::read_text(out / "again.yaml"));
+}
+
+TEST(MissionSave, ATerrainsVerticalDatumAndGeoidRoundTrip) {
+  const MissionFolder folder;
+  std::filesystem::copy_file(kDefaultGeoidFile, folder / "geoid.gtx");
+  const Mission original = folder.load(
+      test::mission_with_dem_yaml(folder, ", vertical_datum: egm96, geoid_file: geoid.gtx"));
+  const test::TempDir out;
+  save_mission(original, out / "saved.yaml");
+  const std::string text = test::read_text(out / "saved.yaml");
+  EXPECT_THAT(text, HasSubstr("vertical_datum: egm96"));
+  EXPECT_THAT(text, HasSubstr("geoid.gtx"));
+  const Mission reloaded = load_mission(out / "saved.yaml");
+  expect_same_mission(original, reloaded);  // layer sources and terrain heights alike
+  EXPECT_EQ(reloaded.layer_sources[1].geoid_file, folder / "geoid.gtx");
 }
 
 TEST(MissionSave, AReprojectedPopulationRoundTripsWithItsGrid) {

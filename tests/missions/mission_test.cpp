@@ -60,8 +60,8 @@ TEST(Mission, UnusedTrajectoryNameNumbersANameThatIsTaken) {
   Mission m = example();
   EXPECT_EQ(m.unused_trajectory_name("D"), "D");
   EXPECT_EQ(m.unused_trajectory_name("A"), "A (2)");
-  m.trajectories.push_back(NamedTrajectory{"A (2)", m.trajectories.front().trajectory,
-                                           "primitives", {}, {}});
+  m.trajectories.push_back(
+      NamedTrajectory{"A (2)", m.trajectories.front().trajectory, "primitives", {}, {}});
   EXPECT_EQ(m.unused_trajectory_name("A"), "A (3)");
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 #include "nlp_test_scene.hpp"
@@ -79,12 +80,17 @@ TEST(SampleBicubic, HasAContinuousSlopeAcrossCellLines) {
   EXPECT_NEAR(left, right, 1e-4);
 }
 
-TEST(SampleBicubic, GradientMatchesCentralDifferencesInsideCells) {
-  const GridGeometry geo = make_geometry(8, 8, 2.0, 10.0, -4.0);
-  Grid<double> g(geo, 0.0);
-  Rng rng(11);
+// 8 x 8 cells of 2 m (north 10..-6 m, east -4..12 m) of uniform random values in [0, 1).
+Grid<double> random_grid(std::uint64_t seed) {
+  Grid<double> g(make_geometry(8, 8, 2.0, 10.0, -4.0), 0.0);
+  Rng rng(seed);
   for (double& v : g.values())
     v = rng.uniform(0.0, 1.0);
+  return g;
+}
+
+TEST(SampleBicubic, GradientMatchesCentralDifferencesInsideCells) {
+  const Grid<double> g = random_grid(11);
   const double h = 1e-5;  // [m], cells of 2 m: the points below stay > 1e-3 m off cell lines
   for (const Vec2& p : {Vec2(4.3, 0.7), Vec2(0.1, 5.2), Vec2(-2.9, 2.6)}) {
     Vec2 grad;
@@ -106,11 +112,7 @@ TEST(SampleBicubic, GradientMatchesCentralDifferencesInsideCells) {
 }
 
 TEST(SampleBicubic, HessianMatchesCentralDifferencesOfTheGradientInsideCells) {
-  const GridGeometry geo = make_geometry(8, 8, 2.0, 10.0, -4.0);
-  Grid<double> g(geo, 0.0);
-  Rng rng(13);
-  for (double& v : g.values())
-    v = rng.uniform(0.0, 1.0);
+  const Grid<double> g = random_grid(13);
   const double h = 1e-5;  // [m], as in the gradient test: the points stay off cell lines
   for (const Vec2& p : {Vec2(4.3, 0.7), Vec2(0.1, 5.2), Vec2(-2.9, 2.6)}) {
     Vec2 grad;

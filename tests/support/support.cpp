@@ -63,6 +63,10 @@ std::string read_text(const std::filesystem::path& file) {
   return text.str();
 }
 
+std::shared_ptr<const Geoid> egm96() {
+  return std::make_shared<const Geoid>(Geoid::load());
+}
+
 void expect_file_error(const std::function<void()>& read,
                        const std::vector<std::string>& fragments) {
   try {

@@ -12,6 +12,5 @@ riskplan_add_module(exchange
     src/qgc_wpl.cpp
     src/route_import.cpp
     src/route_geometry.cpp
-    src/geoid.cpp
   PUBLIC_DEPS riskplan::missions riskplan::risk riskplan::primitives riskplan::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json riskplan_geographiclib GDAL::GDAL)

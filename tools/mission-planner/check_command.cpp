@@ -79,6 +79,33 @@ nlohmann::json population_source_json(const Mission& m) {
            s.people_outside_map ? nlohmann::json(*s.people_outside_map) : nullptr}};
 }
 
+const LayerSource* terrain_source(const Mission& m) {
+  for (const LayerSource& s : m.layer_sources) {
+    if (s.layer == "terrain")
+      return &s;
+  }
+  return nullptr;
+}
+
+/// The terrain file and what its heights were measured from (null without a terrain layer).
+nlohmann::json terrain_source_json(const Mission& m) {
+  const LayerSource* s = terrain_source(m);
+  if (s == nullptr)
+    return nullptr;
+  return {{"file", s->file.string()}, {"vertical_datum", s->vertical_datum}};
+}
+
+std::string terrain_line(const Mission& m) {
+  const LayerSource* s = terrain_source(m);
+  if (s == nullptr)
+    return "";
+  const std::string from = s->vertical_datum == "egm96"       ? "mean sea level (EGM96)"
+                           : s->vertical_datum == "ellipsoid" ? "the WGS84 ellipsoid"
+                                                              : "the reference point";
+  return "  terrain    " + s->file.filename().string() + ": heights above " + from +
+         (s->vertical_datum == "reference" ? "" : ", held above the reference point") + "\n";
+}
+
 nlohmann::json mission_json(const Mission& m) {
   const auto& g = m.layers.geometry();
   return {{"name", m.name},
@@ -99,6 +126,7 @@ nlohmann::json mission_json(const Mission& m) {
             {"west_m", g.west_m}}},
           {"people", integrate(m.layers.population_ppm2)},
           {"population_source", population_source_json(m)},
+          {"terrain_source", terrain_source_json(m)},
           {"seed", m.seed}};
 }
 
@@ -120,7 +148,7 @@ void print_human(const Mission& m, const std::vector<Verdict>& verdicts) {
             << m.vehicle.mass_kg << " kg)\n"
             << "  map        " << g.describe() << ", "
             << format_number(integrate(m.layers.population_ppm2), 6) << " people\n"
-            << population_line(m) << "  wind       from "
+            << population_line(m) << terrain_line(m) << "  wind       from "
             << format_number(rad_to_deg(m.wind.from_rad)) << " deg at "
             << format_number(m.wind.speed_mps) << " m/s\n";
   for (std::size_t t = 0; t < verdicts.size(); ++t) {

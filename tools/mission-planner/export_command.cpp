@@ -31,7 +31,7 @@ struct ExportArgs {
   std::string altitude_frame = "relative";
   double tolerance_m = 1.0;
   bool allow_violations = false;
-  std::string geoid_file = exchange::kDefaultGeoidFile;
+  std::string geoid_file = kDefaultGeoidFile;
   bool with_risk = false;  // --method was given
   EvaluatorArgs evaluator;
   CommonOptions common;
@@ -127,7 +127,7 @@ int run_export(ExportArgs& args) {
   track.sample_step_m = args.sample_step_m;
   track.tolerance_m = args.tolerance_m;
   if (uses_geoid(format))
-    track.geoid = std::make_shared<const exchange::Geoid>(exchange::Geoid::load(args.geoid_file));
+    track.geoid = std::make_shared<const Geoid>(Geoid::load(args.geoid_file));
   exchange::QgcOptions qgc;
   qgc.firmware_type = args.firmware == "ardupilot" ? 3 : 12;
   qgc.altitude_frame = exchange::parse_altitude_frame(args.altitude_frame);

@@ -23,7 +23,7 @@ struct ImportArgs {
   std::string name;
   std::string out;
   std::optional<double> airspeed_mps;
-  std::string geoid_file = exchange::kDefaultGeoidFile;
+  std::string geoid_file = kDefaultGeoidFile;
   double turn_rate_deg_s = 11.459155902616464;  // 0.2 rad/s, the mission format's default
   CommonOptions common;
 };
@@ -44,7 +44,7 @@ int run_import(ImportArgs& args) {
   options.turn_rate_radps = args.turn_rate_deg_s * std::numbers::pi / 180.0;
   exchange::RouteDatum datum{mission.frame, nullptr, mission.layers.terrain_height_m};
   if (exchange::needs_geoid(route))
-    datum.geoid = std::make_shared<const exchange::Geoid>(exchange::Geoid::load(args.geoid_file));
+    datum.geoid = std::make_shared<const Geoid>(Geoid::load(args.geoid_file));
   mission.trajectories.push_back(exchange::route_to_trajectory(route, datum, args.name, options));
   // Check the new mission as load_mission would (map, altitude limits) before writing it.
   const std::filesystem::path out = std::filesystem::absolute(args.out);

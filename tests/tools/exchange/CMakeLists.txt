@@ -11,5 +11,4 @@ riskplan_add_test(exchange_tests
     qgc_wpl_test.cpp
     route_import_test.cpp
     route_geometry_test.cpp
-    geoid_test.cpp
   DEPS riskplan::exchange nlohmann_json::nlohmann_json GDAL::GDAL riskplan_geographiclib)

@@ -13,11 +13,6 @@
 
 namespace riskplan::test {
 
-/// The EGM96 geoid of Debian's proj-data (tools/setup.sh installs it).
-inline std::shared_ptr<const exchange::Geoid> egm96() {
-  return std::make_shared<const exchange::Geoid>(exchange::Geoid::load());
-}
-
 /// Straight at 20 m/s, a climbing right turn, then a slower descent: one airspeed change and
 /// heights that vary, near the coastal-town reference with a non-zero reference altitude.
 inline exchange::TrackExport sample_track_export() {

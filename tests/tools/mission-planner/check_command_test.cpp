@@ -34,6 +34,33 @@ TEST(CheckCommand, CoastalExampleIsValidAndFeasibleWithTrajectoriesABCAndTheBase
   }
 }
 
+TEST(CheckCommand, SaysWhatTheTerrainsHeightsAreMeasuredFrom) {
+  const auto plain = run_planner("check missions/examples/coastal_town.yaml --json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.stderr_text;
+  const auto terrain = nlohmann::json::parse(plain.stdout_text).at("mission").at("terrain_source");
+  EXPECT_EQ(terrain.at("vertical_datum"), "reference");
+  EXPECT_NE(terrain.at("file").get<std::string>().find("terrain.asc"), std::string::npos);
+  TempDir dir;
+  const auto dem = copy_coastal_town_on_a_dem(dir.path());
+  const auto json = run_planner("check " + shell_quote(dem.string()) + " --json");
+  ASSERT_EQ(json.exit_code, 0) << json.stderr_text;
+  EXPECT_EQ(nlohmann::json::parse(json.stdout_text)
+                .at("mission")
+                .at("terrain_source")
+                .at("vertical_datum"),
+            "egm96");
+  const auto human = run_planner("check " + shell_quote(dem.string()));
+  ASSERT_EQ(human.exit_code, 0) << human.stderr_text;
+  EXPECT_NE(human.stdout_text.find("terrain    terrain.asc: heights above mean sea level (EGM96), "
+                                   "held above the reference point"),
+            std::string::npos)
+      << human.stdout_text;
+  // Without a terrain layer: null (the city centre's straight line breaks a rule: exit 1).
+  const auto flat = run_planner("check missions/examples/city_center.yaml --json");
+  ASSERT_EQ(flat.exit_code, 1) << flat.stderr_text;
+  EXPECT_TRUE(nlohmann::json::parse(flat.stdout_text).at("mission").at("terrain_source").is_null());
+}
+
 TEST(CheckCommand, HumanOutputNamesEveryTrajectory) {
   const auto r = run_planner("check missions/examples/coastal_town.yaml");
   ASSERT_EQ(r.exit_code, 0) << r.stderr_text;

@@ -30,6 +30,20 @@ inline std::filesystem::path copy_coastal_town(const std::filesystem::path& dir,
   return dir / mission_name;
 }
 
+/// copy_coastal_town with the example's terrain read as a DEM above mean sea level
+/// (`vertical_datum: egm96`) and the reference 40 m above the ellipsoid (EGM96's N is about
+/// 37.4 m there, so the example's routes keep their height above ground within 3 m).
+inline std::filesystem::path copy_coastal_town_on_a_dem(const std::filesystem::path& dir) {
+  const auto mission = copy_coastal_town(dir);
+  std::string text = read_text(mission);
+  text.replace(text.find("alt_m: 0}"), 9, "alt_m: 40}");
+  const std::string terrain = "terrain: {file: data/terrain.asc}";
+  text.replace(text.find(terrain), terrain.size(),
+               "terrain: {file: data/terrain.asc, vertical_datum: egm96}");
+  write_text(mission, text);
+  return mission;
+}
+
 /// True when a command ended by itself (exit code < 128), not by a signal: the shell reports a
 /// child killed by signal N as 128 + N, run_command a signal of the shell itself as -1.
 inline bool exited_normally(const CommandResult& r) {

@@ -67,8 +67,9 @@ TEST(DescentCommand, WindFromTheNorthMovesAParachuteImpactSouth) {
 }
 
 TEST(DescentCommand, BadDistributionIsBadInputNamingTheOption) {
-  const auto r = run_planner("descent ballistic --mass-kg 3 --frontal-area-m2 0.1 "
-                             "--drag-coef 0.9,x --altitude-m 50");
+  const auto r = run_planner(
+      "descent ballistic --mass-kg 3 --frontal-area-m2 0.1 "
+      "--drag-coef 0.9,x --altitude-m 50");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.stderr_text.find("--drag-coef"), std::string::npos) << r.stderr_text;
 }

@@ -149,6 +149,30 @@ TEST(ExportCommand, KoldingAalborgPlanAltitudesAreTheHeightsAboveTheGroundAtTheS
     }
 }
 
+TEST(ExportCommand, ADemAboveSeaLevelPutsHomeOnItAndTheRouteAtItsScoredHeight) {
+  TempDir dir;
+  const auto mission = copy_coastal_town_on_a_dem(dir.path());
+  auto exported = [&](const std::string& frame) {
+    const auto file = dir / (frame + ".plan");
+    const auto r =
+        run_planner("export " + shell_quote(mission.string()) + " --trajectory A --to plan " +
+                    shell_quote(file.string()) + " --altitude-frame " + frame + " --json");
+    EXPECT_EQ(r.exit_code, 0) << r.stderr_text;
+    return json::parse(read_text(file));
+  };
+  // By hand: A starts at north 850, east 50 m (the centre of the DEM's cell in row 1, column 0,
+  // which holds 11.2 m), 50 m above the reference. PROJ gives that point as 40.1476550770 N,
+  // 18.4785867880 E (invproj +proj=aeqd +lat_0=40.14 +lon_0=18.478 +datum=WGS84) and EGM96's N
+  // there as 37.699362 m (cct +proj=vgridshift +grids=/usr/share/proj/egm96_15.gtx), so the
+  // start is 40 + 50 - 37.699362 = 52.300638 m above sea level, 41.100638 m above the ground.
+  // 1e-4 m covers the printed decimals.
+  const json amsl = exported("amsl");
+  EXPECT_NEAR(amsl.at("mission").at("plannedHomePosition")[2].get<double>(), 11.2, 1e-4);
+  EXPECT_NEAR(plan_altitudes(amsl).front(), 52.300638, 1e-4);
+  const json relative = exported("relative");
+  EXPECT_NEAR(plan_altitudes(relative).front(), 41.100638, 1e-4);
+}
+
 TEST(ExportCommand, AmslFrameAndTighterToleranceAreReported) {
   TempDir dir;
   const auto file = dir / "a.waypoints";

@@ -3,9 +3,11 @@
 // computed in tiles: risk/evaluators/risk_map.hpp compute_risk_map_tiled) never holds a whole
 // layer.
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "riskplan/core/geoid.hpp"
 #include "riskplan/core/layers.hpp"
 #include "riskplan/core/memory_budget.hpp"
 #include "riskplan/core/raster_io.hpp"
@@ -21,8 +23,9 @@ namespace riskplan {
 /// bit. The mission must outlive the reader. read() is const and may be called from threads.
 class LayerWindowReader {
  public:
-  /// Reads the polygons of the unread vector layers (once). Throws FileError naming the file as
-  /// load_mission does for a file that can no longer be read.
+  /// Reads the polygons of the unread vector layers (once), and the geoid an unread terrain
+  /// layer above mean sea level needs (LayerSource::vertical_datum). Throws FileError naming the
+  /// file as load_mission does for a file that can no longer be read.
   explicit LayerWindowReader(const Mission& mission,
                              const MemoryBudget& budget = MemoryBudget::machine_default());
 
@@ -46,6 +49,7 @@ class LayerWindowReader {
   const Mission& mission_;
   MemoryBudget budget_;
   std::vector<UnreadVector> vectors_;
+  std::optional<Geoid> terrain_geoid_;  ///< for an unread terrain layer with vertical_datum egm96
 };
 
 }  // namespace riskplan

@@ -26,6 +26,14 @@ struct LayerSource {
   std::string units;  ///< population: "people_per_m2" | "people_per_hectare" | "people_per_cell"
   std::optional<std::string> value_field;  ///< vector obstacles: attribute with the height [m]
   std::optional<double> nodata_fill;
+  /// terrain: what the file's heights are measured from: "reference" (above the reference
+  /// point, as Layers keeps them), "ellipsoid" (above the WGS84 ellipsoid) or "egm96" (above
+  /// mean sea level, the EGM96 geoid: most DEMs). The loader converts the last two to heights
+  /// above the reference point, cell by cell (h - reference.alt_m, H + N - reference.alt_m).
+  std::string vertical_datum = "reference";
+  /// terrain with vertical_datum "egm96": the geoid grid (absolute path); absent: Debian's
+  /// proj-data grid (kDefaultGeoidFile).
+  std::optional<std::filesystem::path> geoid_file;
   /// True when the file declared a CRS other than the mission frame's and was reprojected onto
   /// the mission grid with GDAL.
   bool reprojected = false;

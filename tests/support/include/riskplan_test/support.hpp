@@ -3,9 +3,11 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "riskplan/core/geoid.hpp"
 #include "riskplan/core/grid.hpp"
 
 namespace riskplan::test {
@@ -38,6 +40,9 @@ std::string read_text(const std::filesystem::path& file);
 /// (adds a test failure otherwise).
 void expect_file_error(const std::function<void()>& read,
                        const std::vector<std::string>& fragments);
+
+/// The EGM96 geoid of Debian's proj-data (tools/setup.sh installs it).
+std::shared_ptr<const Geoid> egm96();
 
 /// What a finished child process left behind.
 struct CommandResult {

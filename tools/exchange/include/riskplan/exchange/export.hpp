@@ -31,7 +31,7 @@
 #include "riskplan/core/grid.hpp"
 #include "riskplan/core/vehicle.hpp"
 #include "riskplan/exchange/geofence.hpp"
-#include "riskplan/exchange/geoid.hpp"
+#include "riskplan/core/geoid.hpp"
 #include "riskplan/exchange/route_geometry.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/primitives/trajectory.hpp"

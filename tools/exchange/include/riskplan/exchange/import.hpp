@@ -11,7 +11,7 @@
 
 #include "riskplan/core/geo_frame.hpp"
 #include "riskplan/core/grid.hpp"
-#include "riskplan/exchange/geoid.hpp"
+#include "riskplan/core/geoid.hpp"
 #include "riskplan/missions/mission.hpp"
 
 namespace riskplan::exchange {

@@ -1,6 +1,13 @@
 // The EGM96 geoid read with GDAL against values PROJ computes on the command line.
 
-#include "exchange_fixture.hpp"
+#include "riskplan/core/geoid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "riskplan/core/error.hpp"
+#include "riskplan_test/support.hpp"
 
 namespace riskplan::test {
 namespace {
@@ -31,8 +38,8 @@ TEST(Geoid, RefusesBadInputAndFiles) {
   EXPECT_NO_THROW(geoid->undulation_m(-90.0, 0.0));
   TempDir dir;
   write_text(dir / "n.gtx", "not a grid");
-  expect_file_error([&] { exchange::Geoid::load(dir / "n.gtx"); }, {"n.gtx", "proj-data"});
-  expect_file_error([&] { exchange::Geoid::load(dir / "missing.gtx"); }, {"missing.gtx"});
+  expect_file_error([&] { Geoid::load(dir / "n.gtx"); }, {"n.gtx", "proj-data"});
+  expect_file_error([&] { Geoid::load(dir / "missing.gtx"); }, {"missing.gtx"});
 }
 
 }  // namespace

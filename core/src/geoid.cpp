@@ -1,4 +1,4 @@
-#include "riskplan/exchange/geoid.hpp"
+#include "riskplan/core/geoid.hpp"
 
 #include <gdal_priv.h>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/format.hpp"
 
-namespace riskplan::exchange {
+namespace riskplan {
 namespace {
 
 struct DatasetCloser {
@@ -79,4 +79,4 @@ double Geoid::undulation_m(double lat_deg, double lon_deg) const {
   return north * (1.0 - fy) + south * fy;
 }
 
-}  // namespace riskplan::exchange
+}  // namespace riskplan

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <vector>
 
-namespace riskplan::exchange {
+namespace riskplan {
 
 /// Where Debian's proj-data package installs the EGM96 grid.
 inline constexpr const char* kDefaultGeoidFile = "/usr/share/proj/egm96_15.gtx";
@@ -48,4 +48,4 @@ class Geoid {
   std::vector<float> values_;  ///< row-major, row 0 northernmost
 };
 
-}  // namespace riskplan::exchange
+}  // namespace riskplan
