@@ -81,9 +81,7 @@ PlanResult plan(const Mission& mission, const PlanRequest& request) {
 }
 
 bool starts_at(const Trajectory& t, const Pose& pose) {
-  constexpr double kSame = 1e-6;
-  return !t.empty() && (t.start().position_ned_m - pose.position_ned_m).norm() < kSame &&
-         std::abs(wrap_pi(t.start().heading_rad - pose.heading_rad)) < kSame;
+  return t.starts_at(pose);
 }
 
 PlanOptions plan_options(const Mission& mission, const PlanRequest& request) {

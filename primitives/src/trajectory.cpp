@@ -91,6 +91,11 @@ Trajectory::Trajectory(const Pose& start, std::vector<Primitive> primitives)
   }
 }
 
+bool Trajectory::starts_at(const Pose& pose, double tolerance) const {
+  return !empty() && (start_.position_ned_m - pose.position_ned_m).norm() < tolerance &&
+         std::abs(wrap_pi(start_.heading_rad - pose.heading_rad)) < tolerance;
+}
+
 double Trajectory::duration_s() const {
   return starts_.back().time_s;
 }

@@ -123,6 +123,18 @@ TEST(Trajectory, ClosedFormEqualsCorrectedTurnFormulaOfDesign) {
   }
 }
 
+TEST(Trajectory, StartsAtItsStartPoseToTheToleranceWithHeadingsWrapped) {
+  const Pose start{Vec3(10.0, -5.0, -50.0), 3.14159};
+  const Trajectory t(start, {{20.0, 0.0, 0.0, 5.0}});
+  EXPECT_TRUE(t.starts_at(start));
+  // The same heading a turn away (wrapped), and a position 0.5e-6 m off.
+  EXPECT_TRUE(t.starts_at(Pose{Vec3(10.0, -5.0 + 0.5e-6, -50.0), 3.14159 - 2.0 * kPi}));
+  EXPECT_FALSE(t.starts_at(Pose{Vec3(10.0, -5.0 + 2e-6, -50.0), 3.14159}));
+  EXPECT_FALSE(t.starts_at(Pose{Vec3(10.0, -5.0, -50.0), 3.14159 + 2e-6}));
+  EXPECT_TRUE(t.starts_at(Pose{Vec3(10.0, -4.0, -50.0), 3.14159}, 1.5));  // a looser tolerance
+  EXPECT_FALSE(Trajectory(start, {}).starts_at(start));                   // no primitives
+}
+
 TEST(Trajectory, LeftTurnFromNorthEndsToTheWest) {
   // A quarter turn to the left (chidot < 0) from heading north, radius 100 m. The printed 000
   // eq 4 with sign(chidot) gives dy = R sign(chidot)(1 - cos) = +100 m (east): wrong.

@@ -66,12 +66,7 @@ TrackExport track_export_for(const Mission& mission, const NamedTrajectory& traj
   t.risk = std::move(risk);
   t.no_fly = mission.layers.no_fly;
   t.terrain_height_m = mission.layers.terrain_height_m;
-  // Positions to 1e-6 m and headings to 1e-6 rad: a saved route's start reads back exactly.
-  constexpr double kSame = 1e-6;
-  const Pose& start = trajectory.trajectory.start();
-  if (mission.flown_before && !trajectory.trajectory.empty() &&
-      (start.position_ned_m - mission.start.position_ned_m).norm() < kSame &&
-      std::abs(wrap_pi(start.heading_rad - mission.start.heading_rad)) < kSame)
+  if (mission.flown_before && trajectory.trajectory.starts_at(mission.start))
     t.take_off_ned_m = mission.flown_before->start().position_ned_m;
   return t;
 }

@@ -82,8 +82,9 @@ std::optional<RiskBudget> plan_budget(const Mission& mission, const PlanRequest&
 /// mission's lambda_per_s. Throws InputError for invalid options (naming them).
 PlanResult plan(const PlanPipeline& pipeline, const Mission& mission, const PlanRequest& request);
 
-/// Whether `trajectory` starts at `pose`: its position to 1e-6 m and heading to 1e-6 rad, far
-/// below any tolerance a mission sets and far above the rounding of a saved route's start.
+/// Whether `trajectory` starts at `pose` (Trajectory::starts_at): its position to 1e-6 m and
+/// heading to 1e-6 rad, far below any tolerance a mission sets and far above the rounding of a
+/// saved route's start.
 bool starts_at(const Trajectory& trajectory, const Pose& pose);
 
 }  // namespace riskplan::api

@@ -57,6 +57,10 @@ class Trajectory {
   const std::vector<Primitive>& primitives() const { return primitives_; }
   std::size_t size() const { return primitives_.size(); }
   bool empty() const { return primitives_.empty(); }
+  /// True when the trajectory has primitives and starts at `pose`: positions within
+  /// `tolerance` [m] and headings within `tolerance` [rad] (wrapped), by default 1e-6, to
+  /// which a saved route's start reads back.
+  bool starts_at(const Pose& pose, double tolerance = 1e-6) const;
 
   double duration_s() const;
   /// Length of the ground track [m].
