@@ -974,6 +974,15 @@ std::optional<std::string> raster_crs_wkt(const std::filesystem::path& path) {
   return wkt_of(*srs);
 }
 
+std::optional<std::string> vertical_crs_name(const std::string& crs) {
+  CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
+  const SrsPtr srs = srs_from(crs);
+  if (!srs->IsCompound() && !srs->IsVertical())
+    return std::nullopt;
+  const char* name = srs->GetAttrValue("VERT_CS");
+  return std::string(name ? name : "unnamed vertical CRS");
+}
+
 bool same_crs(const std::string& a, const std::string& b) {
   CPLErrorHandlerPusher quiet(CPLQuietErrorHandler);
   const SrsPtr first = srs_from(a);

@@ -1,6 +1,7 @@
 // Reading and validating `riskplan-mission/1` files (missions/README.md lists every key).
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -289,6 +290,35 @@ void read_vertical_datum(const YamlValue& v, const fs::path& base_dir, LayerSour
   }
 }
 
+// A terrain raster whose CRS names its heights' vertical CRS must agree with vertical_datum: a
+// DEM declaring EGM96 heights read as heights above the reference point would sit tens of metres
+// off. Other geoids (EGM2008, national datums) are read as EGM96 only when the entry says so.
+void check_declared_height_datum(const YamlValue& v, const fs::path& path,
+                                 const LayerSource& source) {
+  const YamlValue file_value = v.at("file");
+  const auto declared = on_file(file_value, [&] { return raster_crs_wkt(path); });
+  if (!declared)
+    return;
+  const auto vertical = on_file(file_value, [&] { return vertical_crs_name(*declared); });
+  if (!vertical || source.vertical_datum == "egm96")
+    return;
+  std::string lower = *vertical;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  const std::string where =
+      v.has("vertical_datum") ? "vertical_datum " : "the default vertical_datum ";
+  if (lower.find("egm96") != std::string::npos) {
+    file_value.fail("'" + file_value.text() + "' declares heights above the EGM96 geoid ('" +
+                    *vertical + "'), but " + where + "'" + source.vertical_datum +
+                    "' reads them as another datum; set vertical_datum: egm96");
+  }
+  file_value.fail("'" + file_value.text() + "' declares heights in the vertical CRS '" + *vertical +
+                  "', but " + where + "'" + source.vertical_datum +
+                  "' reads them as another datum; riskplan converts heights above the EGM96 geoid "
+                  "(vertical_datum: egm96; EGM2008 and most national datums differ from it by up "
+                  "to a few metres) or the WGS84 ellipsoid");
+}
+
 // A terrain raster read whole: its heights as heights above the reference point.
 void terrain_from_datum(const YamlValue& v, const GeoFrame& frame, LayerRead& layer) {
   if (layer.source.layer != "terrain" || layer.source.vertical_datum == "reference")
@@ -370,6 +400,8 @@ LayerRead read_layer(const YamlValue& v, const std::string& layer, const LayerCo
     file_value.fail_file("layer file '" + file_value.text() + "' not found (looked for " +
                          path.string() + ")");
   }
+  if (layer == "terrain")
+    check_declared_height_datum(v, path, out.source);
   if (!raster_is_local(file_value, path, ctx)) {
     read_reprojected(file_value, layer, ctx, out);
     check_layer_values(file_value, out);

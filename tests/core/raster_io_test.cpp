@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "riskplan/core/random.hpp"
+#include "riskplan_test/gdal_files.hpp"
 #include "riskplan_test/support.hpp"
 
 namespace riskplan {
@@ -27,6 +28,7 @@ using test::expect_file_error;
 using test::make_geometry;
 using test::TempDir;
 using test::write_text;
+using test::write_tiff_with_gdal;
 
 // Values with full 17-digit mantissas, tiny and huge magnitudes, negative zero and integers.
 Grid<double> awkward_grid(const GridGeometry& g, std::uint64_t seed) {
@@ -49,35 +51,18 @@ void expect_bitwise_equal(const Grid<double>& actual, const Grid<double>& expect
   }
 }
 
-// A GeoTIFF written directly with GDAL, for files riskplan itself would never write.
-void write_tiff_with_gdal(const std::filesystem::path& path, const std::array<double, 6>& gt,
-                          std::vector<double> values, int cols, int rows,
-                          std::optional<double> nodata = std::nullopt,
-                          const std::string& crs = "") {
-  GDALAllRegister();
-  GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
-  ASSERT_NE(driver, nullptr);
-  GDALDataset* dataset = driver->Create(path.c_str(), cols, rows, 1, GDT_Float64, nullptr);
-  ASSERT_NE(dataset, nullptr);
-  std::array<double, 6> transform = gt;
-  dataset->SetGeoTransform(transform.data());
-  if (!crs.empty()) {
-    OGRSpatialReference srs;
-    ASSERT_EQ(srs.SetFromUserInput(crs.c_str()), OGRERR_NONE);
-    dataset->SetSpatialRef(&srs);
-  }
-  GDALRasterBand* band = dataset->GetRasterBand(1);
-  if (nodata)
-    band->SetNoDataValue(*nodata);
-  ASSERT_EQ(band->RasterIO(GF_Write, 0, 0, cols, rows, values.data(), cols, rows, GDT_Float64, 0, 0,
-                           nullptr),
-            CE_None);
-  GDALClose(GDALDataset::ToHandle(dataset));
-}
-
 // Geometries whose corner and cell size are exact in binary, and ones that are not.
 const GridGeometry kDyadic = make_geometry(7, 5, 12.5, 1500.0, -2000.0);
 const GridGeometry kInexact = make_geometry(6, 4, 0.3, 0.1, -0.7);
+
+TEST(RasterIo, TheVerticalCrsOfACompoundCrsIsNamed) {
+  EXPECT_EQ(vertical_crs_name("EPSG:4326+5773"), "EGM96 height");
+  EXPECT_EQ(vertical_crs_name("EPSG:4326+3855"), "EGM2008 height");
+  EXPECT_EQ(vertical_crs_name("EPSG:5773"), "EGM96 height");
+  EXPECT_EQ(vertical_crs_name("EPSG:4326"), std::nullopt);
+  EXPECT_EQ(vertical_crs_name("+proj=aeqd +lat_0=44 +lon_0=9 +datum=WGS84 +units=m"), std::nullopt);
+  EXPECT_THROW(vertical_crs_name("not a crs"), InputError);
+}
 
 TEST(RasterIo, GeoTiffRoundTripIsBitwise) {
   TempDir dir;

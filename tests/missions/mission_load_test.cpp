@@ -1,14 +1,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
+#include <vector>
 
 #include "mission_fixture.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/geo_frame.hpp"
 #include "riskplan/missions/mission.hpp"
 #include "riskplan/missions/vehicle_catalogue.hpp"
+#include "riskplan_test/gdal_files.hpp"
 #include "yaml_support.hpp"
 
 namespace riskplan {
@@ -387,6 +390,49 @@ TEST(MissionLoad, AVerticalDatumIsCheckedByName) {
   message = folder.error_of(replaced(base_mission_yaml(), "units: people_per_hectare}",
                                      "units: people_per_hectare, vertical_datum: egm96}"));
   EXPECT_THAT(message, HasSubstr("vertical_datum"));
+}
+
+// A population (EPSG:4326) and a DEM of 10 m whose GeoTIFF declares `dem_crs`, both on 0.001 deg
+// cells around the fixture's reference (lat 44.39..44.42, lon 8.92..8.96), and the fixture's
+// mission on them (the reference 45 m above the ellipsoid), its terrain entry ending with
+// `terrain_keys`.
+std::string mission_on_a_declared_dem(const MissionFolder& folder, const std::string& dem_crs,
+                                      const std::string& terrain_keys) {
+  const std::array<double, 6> gt = {8.92, 0.001, 0.0, 44.42, 0.0, -0.001};
+  test::write_tiff_with_gdal(folder / "pop.tif", gt, std::vector<double>(30 * 40, 10.0), 40, 30,
+                             std::nullopt, "EPSG:4326");
+  test::write_tiff_with_gdal(folder / "dem.tif", gt, std::vector<double>(30 * 40, 10.0), 40, 30,
+                             std::nullopt, dem_crs);
+  const std::string yaml = replaced(base_mission_yaml(), "alt_m: 0}", "alt_m: 45}");
+  return replaced(yaml,
+                  "layers: {crs: local,\n  population: {file: pop.asc, units: people_per_hectare}}",
+                  "layers: {grid: {cell_m: 100},\n  population: {file: pop.tif, units: "
+                  "people_per_hectare}, terrain: {file: dem.tif" +
+                      terrain_keys + "}}");
+}
+
+TEST(MissionLoad, ADemThatDeclaresItsVerticalCrsMustAgreeWithVerticalDatum) {
+  const MissionFolder folder;
+  // EGM96 heights (EPSG:5773) read as heights above the reference point: refused.
+  std::string message = folder.error_of(mission_on_a_declared_dem(folder, "EPSG:4326+5773", ""));
+  EXPECT_THAT(message, StartsWith(at_line(folder, 6)));
+  EXPECT_THAT(message,
+              HasSubstr("'dem.tif' declares heights above the EGM96 geoid ('EGM96 height')"));
+  EXPECT_THAT(message, HasSubstr("set vertical_datum: egm96"));
+  message = folder.error_of(
+      mission_on_a_declared_dem(folder, "EPSG:4326+5773", ", vertical_datum: ellipsoid"));
+  EXPECT_THAT(message, HasSubstr("but vertical_datum 'ellipsoid'"));
+  // With egm96: 10 m + N (44.68-44.73 m over the map) - 45 m.
+  const Mission m =
+      folder.load(mission_on_a_declared_dem(folder, "EPSG:4326+5773", ", vertical_datum: egm96"));
+  const auto terrain = m.layers.terrain_at(m.start.position_ned_m.head<2>());
+  ASSERT_TRUE(terrain);
+  EXPECT_NEAR(*terrain, 10.0 + 44.72 - 45.0, 0.05);
+  // Another geoid (EGM2008, EPSG:3855) is read as EGM96 only when the entry says so.
+  message = folder.error_of(mission_on_a_declared_dem(folder, "EPSG:4326+3855", ""));
+  EXPECT_THAT(message, HasSubstr("declares heights in the vertical CRS 'EGM2008 height'"));
+  EXPECT_NO_THROW(
+      folder.load(mission_on_a_declared_dem(folder, "EPSG:4326+3855", ", vertical_datum: egm96")));
 }
 
 TEST(MissionLoad, InfeasiblePrimitiveIsRefusedWhenFeasibilityIsRequired) {

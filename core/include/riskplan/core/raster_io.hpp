@@ -47,6 +47,11 @@ Grid<double> read_raster(const std::filesystem::path& path, const RasterReadOpti
 /// cannot be opened or its CRS cannot be interpreted.
 std::optional<std::string> raster_crs_wkt(const std::filesystem::path& path);
 
+/// The name of the vertical CRS a CRS definition (WKT or PROJ string) holds, e.g. "EGM96
+/// height" of a compound EPSG:4326+5773; std::nullopt for a horizontal CRS. Throws InputError
+/// naming a definition GDAL cannot read.
+std::optional<std::string> vertical_crs_name(const std::string& crs);
+
 /// True when the two CRS definitions (WKT or PROJ strings) describe the same CRS (GDAL's
 /// OGRSpatialReference::IsSame). Throws InputError naming a definition GDAL cannot read.
 bool same_crs(const std::string& a, const std::string& b);
