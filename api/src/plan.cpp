@@ -67,6 +67,7 @@ PlanningProblem planning_problem(const Mission& m) {
   p.library.lattice_spacing_m = lattice_spacing_m(m);
   p.library.reference_alt_msl_m = m.reference.alt_m;
   p.terrain_clearance_m = m.planning.terrain_clearance_m;
+  p.agl = {m.altitude_limits.min_agl_m, m.altitude_limits.max_agl_m};
   p.min_altitude_m = m.altitude_limits.min_agl_m + terrain_extreme(m.layers, true);
   p.max_altitude_m = m.altitude_limits.max_agl_m + terrain_extreme(m.layers, false);
   return p;

@@ -62,30 +62,34 @@ Trajectory move_trajectory(const PrimitiveLibrary& lib, std::size_t move) {
 // lowest altitude there.
 std::vector<TrackCell> track_cells_of(const Trajectory& t, const SubCell& sc) {
   const auto samples = t.sample_by_distance(sc.cell_m / kSamplesPerCell);
-  std::map<std::pair<int, int>, double> cells;
-  auto put = [&](std::pair<int, int> c, double alt) {
-    auto [it, fresh] = cells.emplace(c, alt);
-    if (!fresh)
-      it->second = std::min(it->second, alt);
+  // Lowest and highest altitude of the track in each cell it crosses.
+  std::map<std::pair<int, int>, std::pair<double, double>> cells;
+  auto put = [&](std::pair<int, int> c, double low, double high) {
+    auto [it, fresh] = cells.emplace(c, std::pair{low, high});
+    if (!fresh) {
+      it->second.first = std::min(it->second.first, low);
+      it->second.second = std::max(it->second.second, high);
+    }
   };
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const auto a = sc.offset(samples[i].position_ne());
     if (i == 0) {
-      put(a, samples[i].altitude_m());
+      put(a, samples[i].altitude_m(), samples[i].altitude_m());
       continue;
     }
     const auto b = sc.offset(samples[i - 1].position_ne());
-    const double alt = std::min(samples[i].altitude_m(), samples[i - 1].altitude_m());
-    put(a, alt);
-    put(b, alt);
+    const double low = std::min(samples[i].altitude_m(), samples[i - 1].altitude_m());
+    const double high = std::max(samples[i].altitude_m(), samples[i - 1].altitude_m());
+    put(a, low, high);
+    put(b, low, high);
     if (a.first != b.first && a.second != b.second) {
-      put({a.first, b.second}, alt);
-      put({b.first, a.second}, alt);
+      put({a.first, b.second}, low, high);
+      put({b.first, a.second}, low, high);
     }
   }
   std::vector<TrackCell> out;
-  for (const auto& [c, alt] : cells)
-    out.push_back({c.first, c.second, alt});
+  for (const auto& [c, band] : cells)
+    out.push_back({c.first, c.second, band.first, band.second});
   return out;
 }
 
@@ -185,19 +189,29 @@ std::optional<double> stencil_dot(const std::vector<StencilCell>& stencil, const
 // ---------------------------------------------------------------------------------------------
 // TrackConstraints
 
+void AglLimits::validate() const {
+  require_non_negative(min_agl_m, "min_agl_m");
+  if (!(max_agl_m > min_agl_m)) {
+    throw InputError("max_agl_m (" + format_exact(max_agl_m) + ") must exceed min_agl_m (" +
+                     format_exact(min_agl_m) + ")");
+  }
+}
+
 TrackConstraints::TrackConstraints(const Lattice& lattice, const Layers& layers,
-                                   double terrain_clearance_m)
-    : lattice_(&lattice), layers_(&layers), clearance_m_(terrain_clearance_m) {
+                                   double terrain_clearance_m, const AglLimits& agl)
+    : lattice_(&lattice), layers_(&layers), clearance_m_(terrain_clearance_m), agl_(agl) {
   layers.validate();
   require_same_map(lattice, layers.geometry(), "layers");
   require_non_negative(terrain_clearance_m, "terrain_clearance_m");
+  agl.validate();
   const GridGeometry& g = layers.geometry();
   floor_m_.assign(g.size(), terrain_clearance_m);
+  ceiling_m_.assign(g.size(), agl.max_agl_m);
   for (std::size_t i = 0; i < g.size(); ++i) {
-    if (layers.terrain_height_m)
-      floor_m_[i] += layers.terrain_height_m->values()[i];
-    if (layers.obstacle_height_m)
-      floor_m_[i] += layers.obstacle_height_m->values()[i];
+    const double terrain = layers.terrain_height_m ? layers.terrain_height_m->values()[i] : 0.0;
+    const double obstacle = layers.obstacle_height_m ? layers.obstacle_height_m->values()[i] : 0.0;
+    floor_m_[i] = std::max(terrain + obstacle + terrain_clearance_m, terrain + agl.min_agl_m);
+    ceiling_m_[i] = terrain + agl.max_agl_m;
     if (layers.no_fly && layers.no_fly->values()[i] != 0.0)
       floor_m_[i] = std::numeric_limits<double>::infinity();
   }
@@ -217,20 +231,22 @@ bool TrackConstraints::allowed(const LatticeState& state, std::size_t move) cons
     const long col = c0 + c.d_col;
     if (r < 0 || r >= rows || col < 0 || col >= cols)
       return false;
-    if (c.min_altitude_m < floor_m_[static_cast<std::size_t>(r * cols + col)])
+    const auto i = static_cast<std::size_t>(r * cols + col);
+    if (c.min_altitude_m < floor_m_[i] || c.max_altitude_m > ceiling_m_[i])
       return false;
   }
   return true;
 }
 
 std::optional<std::string> TrackConstraints::cell_blocked(long row, long col,
-                                                          double altitude_m) const {
+                                                          const TrackCell& track) const {
   const GridGeometry& g = lattice_->map();
   if (row < 0 || col < 0 || row >= static_cast<long>(g.rows) || col >= static_cast<long>(g.cols))
     return "leaves the map (" + g.describe() + ")";
   const CellIndex cell{static_cast<std::size_t>(row), static_cast<std::size_t>(col)};
   const std::size_t i = static_cast<std::size_t>(row) * g.cols + static_cast<std::size_t>(col);
-  if (!(altitude_m < floor_m_[i]))
+  const double altitude_m = track.min_altitude_m;
+  if (!(altitude_m < floor_m_[i]) && !(track.max_altitude_m > ceiling_m_[i]))
     return std::nullopt;
   const Vec2 p = g.cell_center(cell);
   const std::string where = " in cell (row " + std::to_string(row) + ", col " +
@@ -240,6 +256,16 @@ std::optional<std::string> TrackConstraints::cell_blocked(long row, long col,
     return "no-fly zone" + where;
   const double terrain = layers_->terrain_height_m ? (*layers_->terrain_height_m)[cell] : 0.0;
   const double obstacle = layers_->obstacle_height_m ? (*layers_->obstacle_height_m)[cell] : 0.0;
+  if (track.max_altitude_m > ceiling_m_[i]) {
+    return "altitude " + fmt(track.max_altitude_m) + " m is " +
+           fmt(track.max_altitude_m - terrain) + " m above terrain " + fmt(terrain) +
+           " m, above altitude_limits.max_agl_m " + fmt(agl_.max_agl_m) + " m" + where;
+  }
+  if (altitude_m < terrain + agl_.min_agl_m && terrain + agl_.min_agl_m >= floor_m_[i]) {
+    return "altitude " + fmt(altitude_m) + " m is " + fmt(altitude_m - terrain) +
+           " m above terrain " + fmt(terrain) + " m, below altitude_limits.min_agl_m " +
+           fmt(agl_.min_agl_m) + " m" + where;
+  }
   return "altitude " + fmt(altitude_m) + " m is below terrain " + fmt(terrain) + " m + obstacle " +
          fmt(obstacle) + " m + clearance " + fmt(clearance_m_) + " m" + where;
 }
@@ -248,7 +274,7 @@ std::optional<std::string> TrackConstraints::blocked_reason(const LatticeState& 
                                                             std::size_t move) const {
   const auto [r0, c0] = lattice_->cell_of(state);
   for (const TrackCell& c : track_cells(move)) {
-    if (auto why = cell_blocked(r0 + c.d_row, c0 + c.d_col, c.min_altitude_m))
+    if (auto why = cell_blocked(r0 + c.d_row, c0 + c.d_col, c))
       return why;
   }
   return std::nullopt;
@@ -258,7 +284,7 @@ std::optional<std::string> TrackConstraints::path_blocked(const LatticeState& fr
                                                           const Trajectory& relative) const {
   const auto [r0, c0] = lattice_->cell_of(from);
   for (const TrackCell& c : track_cells_of(relative, sub_cell(*lattice_))) {
-    if (auto why = cell_blocked(r0 + c.d_row, c0 + c.d_col, c.min_altitude_m))
+    if (auto why = cell_blocked(r0 + c.d_row, c0 + c.d_col, c))
       return why;
   }
   return std::nullopt;
@@ -266,7 +292,8 @@ std::optional<std::string> TrackConstraints::path_blocked(const LatticeState& fr
 
 std::optional<std::string> TrackConstraints::point_blocked(const LatticeState& state) const {
   const auto [r0, c0] = lattice_->cell_of(state);
-  return cell_blocked(r0, c0, lattice_->library().layer_altitude_m(state.layer));
+  const double altitude_m = lattice_->library().layer_altitude_m(state.layer);
+  return cell_blocked(r0, c0, TrackCell{0, 0, altitude_m, altitude_m});
 }
 
 const std::vector<TrackCell>& TrackConstraints::track_cells(std::size_t move) const {

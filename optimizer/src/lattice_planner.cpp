@@ -408,12 +408,14 @@ struct LatticePlanner::Kernel {
   std::vector<Move> moves;
   std::vector<std::ptrdiff_t> track_offset;
   std::vector<int> track_row, track_col;  // the same cells as (row, column) offsets
-  std::vector<double> track_altitude_m;
+  std::vector<double> track_altitude_m;   // TrackCell::min_altitude_m
+  std::vector<double> track_top_m;        // TrackCell::max_altitude_m
   std::vector<std::ptrdiff_t> stencil_offset;
   std::vector<int> stencil_row, stencil_col;
   std::vector<double> stencil_weight;
   const double* grid = nullptr;
   const double* floor = nullptr;
+  const double* ceiling = nullptr;
   bool negative_forbids = false;
   long rows = 0;
   long cols = 0;
@@ -436,10 +438,12 @@ LatticePlanner::LatticePlanner(const Lattice& lattice, const TrackConstraints& c
   }
   const auto form = cost.linear_form();
   if (form && form->grid != nullptr && form->grid->geometry().same_as(lattice.map()) &&
-      constraints.floor_m().size() == lattice.map().size()) {
+      constraints.floor_m().size() == lattice.map().size() &&
+      constraints.ceiling_m().size() == lattice.map().size()) {
     auto k = std::make_shared<Kernel>();
     k->grid = form->grid->values().data();
     k->floor = constraints.floor_m().data();
+    k->ceiling = constraints.ceiling_m().data();
     k->negative_forbids = form->negative_forbids;
     k->rows = static_cast<long>(lattice.map().rows);
     k->cols = static_cast<long>(lattice.map().cols);
@@ -462,6 +466,7 @@ LatticePlanner::LatticePlanner(const Lattice& lattice, const TrackConstraints& c
         k->track_row.push_back(c.d_row);
         k->track_col.push_back(c.d_col);
         k->track_altitude_m.push_back(c.min_altitude_m);
+        k->track_top_m.push_back(c.max_altitude_m);
       }
       km.track_end = static_cast<std::uint32_t>(k->track_offset.size());
       km.stencil_begin = static_cast<std::uint32_t>(k->stencil_offset.size());
@@ -527,9 +532,11 @@ void LatticePlanner::expand(const LatticeState& state, std::uint64_t id, const S
       // Every cell of the move lies on the map: TrackConstraints::allowed and the model's dot
       // product without bounds checks.
       const double* floor = k->floor + (r0 * k->cols + c0);
+      const double* ceiling = k->ceiling + (r0 * k->cols + c0);
       bool allowed = true;
       for (std::uint32_t i = km->track_begin; i < km->track_end; ++i) {
-        if (k->track_altitude_m[i] < floor[k->track_offset[i]]) {
+        if (k->track_altitude_m[i] < floor[k->track_offset[i]] ||
+            k->track_top_m[i] > ceiling[k->track_offset[i]]) {
           allowed = false;
           break;
         }
@@ -558,7 +565,8 @@ void LatticePlanner::expand(const LatticeState& state, std::uint64_t id, const S
         const long r = r0 + k->track_row[i];
         const long c = c0 + k->track_col[i];
         allowed = r >= 0 && r < k->rows && c >= 0 && c < k->cols &&
-                  !(k->track_altitude_m[i] < k->floor[r * k->cols + c]);
+                  !(k->track_altitude_m[i] < k->floor[r * k->cols + c]) &&
+                  !(k->track_top_m[i] > k->ceiling[r * k->cols + c]);
       }
       if (!allowed)
         continue;

@@ -178,8 +178,8 @@ PlanPipeline::PlanPipeline(const RiskEvaluator& evaluator, const RiskScene& scen
   library_ = std::make_unique<PrimitiveLibrary>(scene_.vehicle, library_options);
   lattice_ = std::make_unique<Lattice>(*library_, scene_.layers.geometry(),
                                        problem_.start.position_ned_m.head<2>());
-  constraints_ =
-      std::make_unique<TrackConstraints>(*lattice_, scene_.layers, problem_.terrain_clearance_m);
+  constraints_ = std::make_unique<TrackConstraints>(*lattice_, scene_.layers,
+                                                    problem_.terrain_clearance_m, problem_.agl);
   if (risk_map_per_h) {
     cost_ = std::make_unique<MapCostModel>(*lattice_, *risk_map_per_h);
     field_ = std::make_unique<RiskField>(*risk_map_per_h, scene_.layers.no_fly);
@@ -280,6 +280,16 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
     po.risk_budget_per_h = budget->per_h;
   }
   try {
+    if (!(po.max_altitude_m > po.min_altitude_m)) {
+      // The NLP holds one altitude band over the whole map; the lattice keeps the limits cell
+      // by cell (TrackConstraints), so its route stands.
+      throw InputError(
+          "it keeps one altitude band over the whole map, the altitude limits above its highest "
+          "and its lowest terrain ([" +
+          format_rounded(po.min_altitude_m, 1) + ", " + format_rounded(po.max_altitude_m, 1) +
+          "] m above the reference point), which the terrain's relief leaves empty; the lattice "
+          "route keeps the limits above each cell's terrain");
+    }
     // The blended start when the exact evaluator can score it (the blend shifts the track by
     // a few metres, which can cross the border of a map the route hugs), else the merged lattice
     // path, whose short primitives start on the bound and must be made flyable by the NLP.

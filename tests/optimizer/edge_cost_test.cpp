@@ -282,10 +282,47 @@ TEST(TrackConstraints, TrackCellsCoverEverySampleOfEveryMove) {
       for (const TrackCell& c : constraints.track_cells(m)) {
         if (c.d_row == rel.first && c.d_col == rel.second) {
           EXPECT_LE(c.min_altitude_m, st.altitude_m() + 1e-9);
+          EXPECT_GE(c.max_altitude_m, st.altitude_m() - 1e-9);
         }
       }
     }
   }
+}
+
+TEST(TrackConstraints, KeepTheAltitudeLimitsAboveEachCellsTerrain) {
+  Fixture f;
+  const LatticeState s{0, 0, 4, 0};  // heading east at 40 m
+  const std::size_t straight = f.library.moves_from(4, 0).front();
+  const CellIndex cell =
+      f.layers.geometry().cell_of(f.lattice.position_ne(s) + Vec2(0.0, 10.0)).value();
+  Layers layers = f.layers;
+  layers.terrain_height_m = Grid<double>(layers.geometry(), 0.0);
+  const AglLimits limits{30.0, 120.0};
+  EXPECT_TRUE(TrackConstraints(f.lattice, layers, 0.0, limits).allowed(s, straight));
+  // One cell of the track 15 m high: the flight at 40 m is 25 m above it.
+  (*layers.terrain_height_m)[cell] = 15.0;
+  const TrackConstraints low(f.lattice, layers, 0.0, limits);
+  EXPECT_FALSE(low.allowed(s, straight));
+  EXPECT_NE(low.blocked_reason(s, straight)
+                .value()
+                .find("altitude 40 m is 25 m above terrain 15 m, below altitude_limits.min_agl_m"),
+            std::string::npos)
+      << *low.blocked_reason(s, straight);
+  EXPECT_TRUE(TrackConstraints(f.lattice, layers).allowed(s, straight));  // without the limits
+  (*layers.terrain_height_m)[cell] = 5.0;
+  EXPECT_TRUE(TrackConstraints(f.lattice, layers, 0.0, limits).allowed(s, straight));
+  // A ceiling of 30 m above ground: 40 m over the flat cells is too high, 40 m over 15 m is not.
+  const AglLimits ceiling{0.0, 30.0};
+  const TrackConstraints high(f.lattice, layers, 0.0, ceiling);
+  EXPECT_FALSE(high.allowed(s, straight));
+  EXPECT_NE(high.blocked_reason(s, straight).value().find("above altitude_limits.max_agl_m 30 m"),
+            std::string::npos)
+      << *high.blocked_reason(s, straight);
+  EXPECT_NE(high.point_blocked(s), std::nullopt);
+  layers.terrain_height_m = Grid<double>(layers.geometry(), 15.0);
+  EXPECT_TRUE(TrackConstraints(f.lattice, layers, 0.0, ceiling).allowed(s, straight));
+  EXPECT_THROW(TrackConstraints(f.lattice, layers, 0.0, AglLimits{50.0, 40.0}), InputError);
+  EXPECT_THROW(TrackConstraints(f.lattice, layers, 0.0, AglLimits{-1.0, 40.0}), InputError);
 }
 
 TEST(TrackConstraints, BlocksNoFlyObstaclesTerrainClearanceAndTheBorder) {

@@ -139,6 +139,71 @@ TEST(PlanCommand, WritesThePrimitivesTheMissionTheMapAndThePareto) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 lambdas
 }
 
+// The coastal town on a hill ten times as high as the example's terrain (0-113 m, falling to the
+// sea in the east): the routes fly at 150 m, the goal is at (900 m, `goal_east_m`) and 100 m,
+// the lattice has `layers`. Returns the mission file.
+std::filesystem::path hilly_coastal_town(const TempDir& dir, double goal_east_m,
+                                         const std::string& layers) {
+  const auto mission = copy_coastal_town(dir.path());
+  std::istringstream in(read_text(dir / "data" / "terrain.asc"));
+  std::ostringstream out;
+  std::string line;
+  for (int i = 0; std::getline(in, line); ++i) {
+    if (i < 5) {  // the header
+      out << line << "\n";
+      continue;
+    }
+    std::istringstream cells(line);
+    double h = 0.0;
+    for (bool first = true; cells >> h; first = false)
+      out << (first ? "" : " ") << 10.0 * h;
+    out << "\n";
+  }
+  write_text(dir / "data" / "terrain.asc", out.str());
+  std::string text = read_text(mission);
+  for (std::size_t at = text.find("altitude_m: 50"); at != std::string::npos;
+       at = text.find("altitude_m: 50", at))
+    text.replace(at, 14, "altitude_m: 150");
+  const std::string goal = "goal: {north_m: 900, east_m: 600, altitude_m: 150";
+  text.replace(text.find(goal), goal.size(),
+               "goal: {north_m: 900, east_m: " + std::to_string(goal_east_m) + ", altitude_m: 100");
+  write_text(mission, text + "planning: {altitude_layers_m: " + layers + "}\n");
+  return mission;
+}
+
+TEST(PlanCommand, OnHillyTerrainTheRouteKeepsTheAltitudeLimitsAboveTheGround) {
+  // Before the lattice kept altitude_limits cell by cell, the first mission's route descended
+  // over the hill to 2 m above ground (min_agl_m 30) and was returned as planned (exit 0).
+  for (const auto& [goal_east_m, layers] : std::vector<std::pair<double, std::string>>{
+           {600.0, "[100, 150]"}, {700.0, "[100, 125, 150]"}}) {
+    TempDir dir;
+    const auto mission = hilly_coastal_town(dir, goal_east_m, layers);
+    const auto r = run_planner("plan " + shell_quote(mission.string()) + " --json --out " +
+                               shell_quote((dir / "out").string()));
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 3) << r.stderr_text;
+    if (goal_east_m == 700.0) {
+      ASSERT_EQ(r.exit_code, 0) << "a route within the limits exists: " << r.stderr_text;
+    }
+    if (r.exit_code == 3)
+      continue;  // no route: the honest answer when none keeps the limits on the lattice
+    const auto check = run_planner(
+        "check " + shell_quote((dir / "out" / "plan_mission.yaml").string()) + " --json");
+    const auto checked = nlohmann::json::parse(check.stdout_text);
+    bool found = false;
+    for (const auto& t : checked.at("trajectories")) {
+      if (t.at("name").get<std::string>() != "planned")
+        continue;
+      found = true;
+      EXPECT_TRUE(t.at("feasible").get<bool>()) << t.at("reasons").dump();
+      // 1e-6 m: the check's own rounding slack; the limits are 30-120 m (the example's).
+      EXPECT_GE(t.at("min_agl_m").get<double>(), 30.0 - 1e-6);
+      EXPECT_LE(t.at("max_agl_m").get<double>(), 120.0 + 1e-6);
+      EXPECT_TRUE(t.at("violations").empty()) << t.at("violations").dump();
+    }
+    EXPECT_TRUE(found) << check.stdout_text;
+  }
+}
+
 TEST(PlanCommand, AGoalInANoFlyZoneExitsWithCodeTwoNamingTheBlock) {
   TempDir dir;
   const auto r =

@@ -31,6 +31,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -55,20 +56,34 @@ struct StencilCell {
 struct TrackCell {
   int d_row = 0;
   int d_col = 0;
-  double min_altitude_m = 0.0;
+  double min_altitude_m = 0.0;  ///< lowest altitude of the track in the cell [m]
+  double max_altitude_m = 0.0;  ///< highest altitude of the track in the cell [m]
+};
+
+/// The mission's altitude limits above ground (missions' altitude_limits), which every track
+/// cell must keep above that cell's terrain. The defaults hold no limit.
+struct AglLimits {
+  double min_agl_m = 0.0;                                      ///< [m], >= 0
+  double max_agl_m = std::numeric_limits<double>::infinity();  ///< [m], > min_agl_m
+
+  /// Throws InputError naming the field.
+  void validate() const;
 };
 
 /// The hard constraints of a lattice over map layers. Holds references to the lattice and the
 /// layers, which must outlive it. Immutable; const methods are thread-safe.
 class TrackConstraints {
  public:
-  /// Precomputes each move's track cells and the lowest allowed altitude per map cell (terrain
-  /// + obstacle + clearance; +infinity in no-fly cells). Throws InputError for invalid layers,
-  /// a geometry different from the lattice's map, or a negative/non-finite clearance.
-  TrackConstraints(const Lattice& lattice, const Layers& layers, double terrain_clearance_m = 0.0);
+  /// Precomputes each move's track cells, the lowest allowed altitude per map cell (the higher
+  /// of terrain + obstacle + clearance and terrain + agl.min_agl_m; +infinity in no-fly cells)
+  /// and the highest (terrain + agl.max_agl_m). Throws InputError for invalid layers, a geometry
+  /// different from the lattice's map, a negative/non-finite clearance or invalid limits.
+  TrackConstraints(const Lattice& lattice, const Layers& layers, double terrain_clearance_m = 0.0,
+                   const AglLimits& agl = {});
 
-  /// True when the move from `state` keeps its whole track inside the map, out of no-fly cells
-  /// and at least the clearance above terrain + obstacles. The state must be in the lattice.
+  /// True when the move from `state` keeps its whole track inside the map, out of no-fly cells,
+  /// at least the clearance above terrain + obstacles and within the AGL limits of every cell it
+  /// crosses. The state must be in the lattice.
   bool allowed(const LatticeState& state, std::size_t move) const;
   /// Why the move is not allowed (the first blocking cell and constraint), std::nullopt when it
   /// is allowed.
@@ -87,13 +102,19 @@ class TrackConstraints {
   /// obstacle + clearance, +infinity in no-fly cells. A move is allowed when every track cell
   /// lies on the map and its min_altitude_m is not below this (what allowed() checks).
   const std::vector<double>& floor_m() const { return floor_m_; }
+  /// Highest allowed altitude above the reference point per map cell, row-major [m]: terrain +
+  /// max_agl_m (+infinity without a limit). A move is allowed only when no track cell's
+  /// max_altitude_m is above it.
+  const std::vector<double>& ceiling_m() const { return ceiling_m_; }
 
  private:
-  std::optional<std::string> cell_blocked(long row, long col, double altitude_m) const;
+  std::optional<std::string> cell_blocked(long row, long col, const TrackCell& track) const;
   const Lattice* lattice_;
   const Layers* layers_;
   double clearance_m_ = 0.0;
-  std::vector<double> floor_m_;  // lowest allowed altitude per map cell, row-major
+  AglLimits agl_;
+  std::vector<double> floor_m_;    // lowest allowed altitude per map cell, row-major
+  std::vector<double> ceiling_m_;  // highest allowed altitude per map cell, row-major
   std::vector<std::vector<TrackCell>> tracks_;
 };
 
