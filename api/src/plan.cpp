@@ -68,8 +68,17 @@ PlanningProblem planning_problem(const Mission& m) {
   p.library.reference_alt_msl_m = m.reference.alt_m;
   p.terrain_clearance_m = m.planning.terrain_clearance_m;
   p.agl = {m.altitude_limits.min_agl_m, m.altitude_limits.max_agl_m};
+  // The NLP keeps the limits above the terrain under every track sample (p.agl). Its altitude
+  // band is the one that keeps them over the whole map (the limits above the highest and the
+  // lowest terrain), which a solver meets more easily than rows that follow the terrain; where
+  // the terrain's relief leaves that band empty, the loosest band over the map, which holds
+  // every altitude some cell allows, and the rows alone keep the limits.
   p.min_altitude_m = m.altitude_limits.min_agl_m + terrain_extreme(m.layers, true);
   p.max_altitude_m = m.altitude_limits.max_agl_m + terrain_extreme(m.layers, false);
+  if (!(p.max_altitude_m > p.min_altitude_m)) {
+    p.min_altitude_m = m.altitude_limits.min_agl_m + terrain_extreme(m.layers, false);
+    p.max_altitude_m = m.altitude_limits.max_agl_m + terrain_extreme(m.layers, true);
+  }
   return p;
 }
 

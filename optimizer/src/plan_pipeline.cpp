@@ -260,6 +260,8 @@ TrajectoryProblemOptions PlanPipeline::problem_options(double lambda_per_s,
   po.min_altitude_m = problem_.min_altitude_m;
   po.max_altitude_m = problem_.max_altitude_m;
   po.terrain_clearance_m = problem_.terrain_clearance_m;
+  po.min_agl_m = problem_.agl.min_agl_m;
+  po.max_agl_m = problem_.agl.max_agl_m;
   po.gravity_mps2 = problem_.library.gravity_mps2;
   // A lattice track may pass a cell from a no-fly cell: ask for half a cell of clearance.
   po.clearance_m = 0.5 * scene_.layers.geometry().cell_m;
@@ -280,16 +282,6 @@ void PlanPipeline::refine(PlanResult& result, const PlanOptions& options,
     po.risk_budget_per_h = budget->per_h;
   }
   try {
-    if (!(po.max_altitude_m > po.min_altitude_m)) {
-      // The NLP holds one altitude band over the whole map; the lattice keeps the limits cell
-      // by cell (TrackConstraints), so its route stands.
-      throw InputError(
-          "it keeps one altitude band over the whole map, the altitude limits above its highest "
-          "and its lowest terrain ([" +
-          format_rounded(po.min_altitude_m, 1) + ", " + format_rounded(po.max_altitude_m, 1) +
-          "] m above the reference point), which the terrain's relief leaves empty; the lattice "
-          "route keeps the limits above each cell's terrain");
-    }
     // The blended start when the exact evaluator can score it (the blend shifts the track by
     // a few metres, which can cross the border of a map the route hugs), else the merged lattice
     // path, whose short primitives start on the bound and must be made flyable by the NLP.

@@ -36,29 +36,48 @@ double heading_error_rad(double a, double b) {
   return std::abs(wrap_pi(a - b));
 }
 
-// Terrain + obstacle height of every cell, each cell raised to the highest of its 3 x 3
-// neighbourhood, so that the C1 interpolation between centres stays at or above the true height
-// of the cell a point is in (the exact check of violations() backs it up); none without layers.
-std::optional<Grid<double>> dilated_floor(const Layers& layers) {
-  if (!layers.terrain_height_m && !layers.obstacle_height_m)
-    return std::nullopt;
-  const GridGeometry& g = layers.geometry();
-  Grid<double> top(g, 0.0);
-  for (std::size_t i = 0; i < top.size(); ++i) {
-    top.values()[i] = (layers.terrain_height_m ? layers.terrain_height_m->values()[i] : 0.0) +
-                      (layers.obstacle_height_m ? layers.obstacle_height_m->values()[i] : 0.0);
-  }
-  Grid<double> out = top;
+// Each cell set to the highest (raise) or lowest of its 3 x 3 neighbourhood.
+Grid<double> neighbourhood_extreme(const Grid<double>& in, bool raise) {
+  const GridGeometry& g = in.geometry();
+  Grid<double> out = in;
   for (std::size_t r = 0; r < g.rows; ++r) {
     for (std::size_t c = 0; c < g.cols; ++c) {
-      double m = top(r, c);
+      double m = in(r, c);
       for (std::size_t rr = r > 0 ? r - 1 : 0; rr <= std::min(r + 1, g.rows - 1); ++rr)
         for (std::size_t cc = c > 0 ? c - 1 : 0; cc <= std::min(c + 1, g.cols - 1); ++cc)
-          m = std::max(m, top(rr, cc));
+          m = raise ? std::max(m, in(rr, cc)) : std::min(m, in(rr, cc));
       out(r, c) = m;
     }
   }
   return out;
+}
+
+// The floor the terrain rows keep terrain_clearance_m above: per cell the higher of terrain +
+// obstacle and terrain + min_agl_m - terrain_clearance_m (so that the row asks for both), raised
+// to the highest of its 3 x 3 neighbourhood, so that the C1 interpolation between centres stays
+// at or above the true floor of the cell a point is in (the exact check of violations() backs
+// it up); none without terrain or obstacles.
+std::optional<Grid<double>> dilated_floor(const Layers& layers, double min_agl_above_clearance_m) {
+  if (!layers.terrain_height_m && !layers.obstacle_height_m)
+    return std::nullopt;
+  Grid<double> top(layers.geometry(), 0.0);
+  for (std::size_t i = 0; i < top.size(); ++i) {
+    const double terrain = layers.terrain_height_m ? layers.terrain_height_m->values()[i] : 0.0;
+    const double obstacle = layers.obstacle_height_m ? layers.obstacle_height_m->values()[i] : 0.0;
+    top.values()[i] = std::max(terrain + obstacle, terrain + min_agl_above_clearance_m);
+  }
+  return neighbourhood_extreme(top, true);
+}
+
+// Terrain + max_agl_m per cell, lowered to the lowest of its 3 x 3 neighbourhood (the ceiling's
+// counterpart of dilated_floor); none without a terrain layer or a finite max_agl_m.
+std::optional<Grid<double>> eroded_ceiling(const Layers& layers, double max_agl_m) {
+  if (!layers.terrain_height_m || !std::isfinite(max_agl_m))
+    return std::nullopt;
+  Grid<double> top = *layers.terrain_height_m;
+  for (double& v : top.values())
+    v += max_agl_m;
+  return neighbourhood_extreme(top, false);
 }
 
 }  // namespace
@@ -356,7 +375,7 @@ struct Pass {
   std::vector<S> risk;         // uncorrected surrogate risk per primitive [per mission]
   std::vector<S> duration;     // per primitive [s]
   std::vector<LocalState<S>> end;         // end state per primitive
-  std::array<std::vector<S>, 3> scratch;  // one primitive's clearance samples per kind
+  std::array<std::vector<S>, 4> scratch;  // one primitive's clearance samples per kind
 };
 
 struct ProblemKernel {
@@ -524,6 +543,7 @@ struct ProblemKernel {
     std::vector<S>& blocked = out.scratch[0];
     std::vector<S>& border = out.scratch[1];
     std::vector<S>& terrain = out.scratch[2];
+    std::vector<S>& ceiling = out.scratch[3];
     for (std::vector<S>& v : out.scratch)
       v.clear();
     for (std::size_t i = 1; i <= samples; ++i) {
@@ -537,12 +557,16 @@ struct ProblemKernel {
         const S above = st.down * -1.0 - grid_bicubic(*problem.floor_m_, st.north, st.east);
         terrain.push_back((above - o.terrain_clearance_m) / hscale - kLimitInset);
       }
+      if (problem.ceiling_m_) {
+        const S below = grid_bicubic(*problem.ceiling_m_, st.north, st.east) - st.down * -1.0;
+        ceiling.push_back(below / hscale - kLimitInset);
+      }
       if (!smooth) {  // one row per sample and kind
-        for (std::vector<S>* v : {&blocked, &border, &terrain}) {
+        for (std::vector<S>* v : {&blocked, &border, &terrain, &ceiling}) {
           if (!v->empty()) {
             out.clearance.push_back(v->back());
             out.clearance_primitive.push_back(k);
-            out.clearance_mask.push_back(v == &terrain ? kLocal : kTrack);
+            out.clearance_mask.push_back(v == &terrain || v == &ceiling ? kLocal : kTrack);
             v->clear();
           }
         }
@@ -551,13 +575,14 @@ struct ProblemKernel {
     if (smooth) {
       // One row per kind: a smooth minimum of the samples, never above the smallest, over a
       // length of kSmoothMinCells cells (in each kind's scaled units).
-      const double lengths[3] = {kSmoothMinCells, kSmoothMinCells, kSmoothMinCells * cell / hscale};
-      for (std::size_t kind = 0; kind < 3; ++kind) {
+      const double height = kSmoothMinCells * cell / hscale;
+      const double lengths[4] = {kSmoothMinCells, kSmoothMinCells, height, height};
+      for (std::size_t kind = 0; kind < 4; ++kind) {
         if (out.scratch[kind].empty())
           continue;
         out.clearance.push_back(smooth_min(out.scratch[kind], lengths[kind]));
         out.clearance_primitive.push_back(k);
-        out.clearance_mask.push_back(kind == 2 ? kLocal : kTrack);
+        out.clearance_mask.push_back(kind >= 2 ? kLocal : kTrack);
       }
     }
     out.end.push_back(s1);
@@ -1085,6 +1110,11 @@ void TrajectoryProblemOptions::validate() const {
   require_non_negative(clearance_m, "trajectory problem clearance_m");
   require_non_negative(min_border_distance_m, "trajectory problem min_border_distance_m");
   require_non_negative(terrain_clearance_m, "trajectory problem terrain_clearance_m");
+  require_non_negative(min_agl_m, "trajectory problem min_agl_m");
+  if (!(max_agl_m > min_agl_m)) {
+    throw InputError("trajectory problem max_agl_m (" + format_exact(max_agl_m) +
+                     ") must exceed min_agl_m (" + format_exact(min_agl_m) + ")");
+  }
   limits.validate();
   require_positive(max_turn_rate_radps, "trajectory problem max_turn_rate_radps");
   require_non_negative(max_climb_rate_mps, "trajectory problem max_climb_rate_mps");
@@ -1209,7 +1239,20 @@ TrajectoryProblem::TrajectoryProblem(const RiskField& field, const RiskScene& sc
     nodes_.push_back(nodes);
     weights_.push_back(weights);
   }
-  floor_m_ = dilated_floor(scene_.layers);
+  // Rows for the limits above the terrain only where the altitude band does not already keep
+  // them over the whole map (then the problem is the one without them, row for row).
+  const auto& terrain = scene_.layers.terrain_height_m;
+  const double highest =
+      terrain ? *std::max_element(terrain->values().begin(), terrain->values().end()) : 0.0;
+  const double lowest =
+      terrain ? *std::min_element(terrain->values().begin(), terrain->values().end()) : 0.0;
+  const bool band_keeps_min = highest + options_.min_agl_m <= options_.min_altitude_m;
+  const bool band_keeps_max = lowest + options_.max_agl_m >= options_.max_altitude_m;
+  floor_m_ = dilated_floor(scene_.layers, band_keeps_min
+                                              ? -std::numeric_limits<double>::infinity()
+                                              : options_.min_agl_m - options_.terrain_clearance_m);
+  if (!band_keeps_max)
+    ceiling_m_ = eroded_ceiling(scene_.layers, options_.max_agl_m);
   // The start pose and the goal are given: where either lies closer to the border than the
   // footprint's reach, the route may come as close as the closer of them (no nearer).
   footprint_reach_m_ =
@@ -1271,6 +1314,8 @@ void TrajectoryProblem::add_constraint_names() {
       constraint_names_.push_back(p + "footprint inside the map" + of);
       if (floor_m_)
         constraint_names_.push_back(p + "terrain clearance" + of);
+      if (ceiling_m_)
+        constraint_names_.push_back(p + "below max_agl_m" + of);
       continue;
     }
     for (std::size_t i = 1; i <= clearance_samples_[k]; ++i) {
@@ -1279,6 +1324,8 @@ void TrajectoryProblem::add_constraint_names() {
       constraint_names_.push_back(p + "footprint inside the map" + at);
       if (floor_m_)
         constraint_names_.push_back(p + "terrain clearance" + at);
+      if (ceiling_m_)
+        constraint_names_.push_back(p + "below max_agl_m" + at);
     }
   }
   if (options_.risk_budget_per_mission || options_.risk_budget_per_h)
@@ -1572,6 +1619,13 @@ std::vector<std::string> TrajectoryProblem::violations(const Trajectory& traject
       out.push_back(at + " is " + format_exact(s.altitude_m() - ground) +
                     " m above terrain and obstacles (clearance " +
                     format_exact(options_.terrain_clearance_m) + " m)");
+      break;
+    }
+    const double agl = s.altitude_m() - layers.terrain_at(p).value_or(0.0);
+    if (agl < options_.min_agl_m - kSlack_m || agl > options_.max_agl_m + kSlack_m) {
+      out.push_back(at + " is " + format_exact(agl) + " m above the terrain, outside [" +
+                    format_exact(options_.min_agl_m) + ", " + format_exact(options_.max_agl_m) +
+                    "] m (altitude_limits)");
       break;
     }
   }

@@ -314,6 +314,10 @@ Trajectory climbing_detour() {
 TrajectoryProblemOptions every_row_options() {
   TrajectoryProblemOptions o = test::BlobScene::options(3e-8);
   o.terrain_clearance_m = 10.0;
+  // Limits above the smooth scene's terrain (5-33 m) the band [60, 120] m does not keep over
+  // the whole map: floor rows of the higher of 40 m and the clearance, and ceiling rows.
+  o.min_agl_m = 40.0;
+  o.max_agl_m = 100.0;
   o.risk_budget_per_h = 1e-3;
   return o;
 }
@@ -324,6 +328,52 @@ TrajectoryGoal heading_goal(const Trajectory& t) {
   g.heading_rad = t.end().heading_rad + 0.1;
   g.heading_tolerance_rad = 0.5;
   return g;
+}
+
+TEST(TrajectoryProblem, KeepsTheAltitudeLimitsAboveTheTerrainUnderEverySample) {
+  SmoothScene smooth(test::talon());  // terrain 5 + 0.01 east - 0.004 north [m]: 5-33 m
+  const Trajectory start = climbing_detour();
+  TrajectoryProblemOptions options = every_row_options();
+  // Without the limits the start's samples are fine; with a ceiling 50 m above the terrain
+  // (under the detour's altitudes) and with a floor above them, the exact check names them.
+  options.min_agl_m = 0.0;
+  options.max_agl_m = 1000.0;
+  const TrajectoryProblem free(*smooth.field, smooth.scene, start, heading_goal(start), options);
+  for (const std::string& v : free.violations(start))
+    EXPECT_EQ(v.find("altitude_limits"), std::string::npos) << v;
+  double lowest = 1e9, highest = -1e9;
+  for (const State& s : start.sample_by_distance(5.0)) {
+    const double agl = s.altitude_m() - smooth.layers.terrain_at(s.position_ne()).value();
+    lowest = std::min(lowest, agl);
+    highest = std::max(highest, agl);
+  }
+  options.max_agl_m = highest - 1.0;
+  const TrajectoryProblem low_ceiling(*smooth.field, smooth.scene, start, heading_goal(start),
+                                      options);
+  bool named = false;
+  for (const std::string& v : low_ceiling.violations(start))
+    named = named || v.find("altitude_limits") != std::string::npos;
+  EXPECT_TRUE(named);
+  // The NLP's rows see it too: the smallest ceiling row is negative at the start.
+  const ProblemValues values = low_ceiling.evaluate(low_ceiling.start_point());
+  double worst = 1e9;
+  for (std::size_t i = 0; i < values.constraints.size(); ++i) {
+    if (low_ceiling.constraint_name(i).find("below max_agl_m") != std::string::npos)
+      worst = std::min(worst, values.constraints[i]);
+  }
+  EXPECT_LT(worst, 0.0);
+  options.max_agl_m = 1000.0;
+  options.min_agl_m = lowest + 1.0;
+  const TrajectoryProblem high_floor(*smooth.field, smooth.scene, start, heading_goal(start),
+                                     options);
+  named = false;
+  for (const std::string& v : high_floor.violations(start))
+    named = named || v.find("altitude_limits") != std::string::npos;
+  EXPECT_TRUE(named);
+  options.min_agl_m = 50.0;
+  options.max_agl_m = 40.0;
+  EXPECT_THROW(TrajectoryProblem(*smooth.field, smooth.scene, start, heading_goal(start), options),
+               InputError);
 }
 
 TEST(TrajectoryProblemExactDerivatives, AgreeWithCentralDifferencesOnASmoothScene) {
@@ -342,6 +392,11 @@ TEST(TrajectoryProblemExactDerivatives, AgreeWithCentralDifferencesOnASmoothScen
     EXPECT_EQ(d.evaluations, 1u);
     const std::size_t n = p.variable_count();
     const std::size_t m = p.constraint_count();
+    // Every kind of row is there, the limits above the terrain included.
+    std::size_t ceiling_rows = 0;
+    for (std::size_t i = 0; i < m; ++i)
+      ceiling_rows += p.constraint_name(i).find("below max_agl_m") != std::string::npos;
+    EXPECT_GE(ceiling_rows, start.size()) << vehicle.name;
     ASSERT_EQ(d.objective_gradient.size(), n);
     ASSERT_EQ(d.constraint_jacobian.size(), m * n);
     // h = 1e-3 scaled: the Richardson reference's truncation error is O(h^4) ~ 1e-12 times the

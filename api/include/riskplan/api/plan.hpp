@@ -49,9 +49,9 @@ struct PlanRequest {
 
 /// The planning problem of a mission: start, goal with its tolerances, the lattice of its
 /// `planning:` settings and flight limits (altitude layers default to the start altitude; the
-/// lattice step to the whole number of map cells closest to 25 m), and its altitude limits turned
-/// into altitudes above the reference point that hold over the whole map's terrain. Throws
-/// InputError when the mission has no goal.
+/// lattice step to the whole number of map cells closest to 25 m), and its altitude limits above
+/// the terrain (PlanningProblem::agl; the NLP's altitude band is the loosest over the map's
+/// terrain). Throws InputError when the mission has no goal.
 PlanningProblem planning_problem(const Mission& mission);
 
 /// The risk map the lattice plans on for the "map" method: the evaluator's unmasked map with the

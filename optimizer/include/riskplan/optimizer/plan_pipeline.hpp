@@ -32,8 +32,8 @@ struct PlanningProblem {
   TrajectoryGoal goal;
   PrimitiveLibraryOptions library;   ///< lattice_spacing_m must be a whole number of map cells
   double terrain_clearance_m = 0.0;  ///< above terrain + obstacles [m], >= 0
-  /// Heights above the terrain the lattice keeps in every cell a track crosses (the mission's
-  /// altitude_limits; default: none).
+  /// Heights above the terrain the lattice keeps in every cell a track crosses and the NLP at
+  /// every track sample (the mission's altitude_limits; default: none).
   AglLimits agl;
   double min_altitude_m = 0.0;    ///< above the reference point [m], for the NLP
   double max_altitude_m = 120.0;  ///< above the reference point [m], for the NLP

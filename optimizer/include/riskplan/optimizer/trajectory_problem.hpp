@@ -35,6 +35,7 @@
 // where their error is O(h) instead; the exact derivatives have no such error).
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -91,6 +92,16 @@ struct TrajectoryProblemOptions {
   /// cell and interpolated C1 (when the scene has either layer), and an exact check of the
   /// result (violations()).
   double terrain_clearance_m = 0.0;
+  /// Heights above the terrain every track sample keeps (the mission's altitude_limits) [m],
+  /// 0 <= min_agl_m < max_agl_m: NLP rows at the clearance samples against the terrain +
+  /// min_agl_m (raised to the highest of each cell's 3 x 3 neighbourhood, with the obstacles'
+  /// floor) and the terrain + max_agl_m (lowered to the lowest of the neighbourhood),
+  /// interpolated C1, when the scene has a terrain layer and the altitude band above does not
+  /// already keep the limit over the whole map; and an exact check of every track sample
+  /// (violations(); heights above the reference point without terrain). The defaults hold no
+  /// limit.
+  double min_agl_m = 0.0;
+  double max_agl_m = std::numeric_limits<double>::infinity();
   /// Clearance constraints (blocked cells, the footprint inside the map, terrain) as one row per
   /// primitive and kind, a smooth minimum of its samples that never exceeds the smallest (so
   /// every sample still keeps its clearance; it asks for up to 0.21 cell more than the closest
@@ -232,8 +243,9 @@ class TrajectoryProblem {
   double primitive_risk(const Trajectory& trajectory, std::size_t k) const;
   double vmin_ = 0.0;
   double vmax_ = 0.0;
-  std::optional<Grid<double>> floor_m_;  // terrain + obstacles, dilated by one cell
-  double footprint_reach_m_ = 0.0;       // distance the track keeps from the map border
+  std::optional<Grid<double>> floor_m_;    // terrain + obstacles, dilated by one cell
+  std::optional<Grid<double>> ceiling_m_;  // terrain + max_agl_m, eroded by one cell
+  double footprint_reach_m_ = 0.0;         // distance the track keeps from the map border
 
   const RiskField& field_;
   const RiskScene& scene_;
