@@ -1,7 +1,9 @@
 #include <algorithm>
+#include <cmath>
 
 #include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 
 namespace riskplan::api {
 namespace {
@@ -96,10 +98,50 @@ std::vector<TrajectoryRisk> evaluate_all(const Mission& mission, const Evaluatio
     throw InputError("mission '" + mission.name + "': no named trajectories to evaluate");
   const auto evaluator = make_evaluator(mission, options);
   const RiskScene scene = scene_of(mission, options.seed);
+  const std::optional<double> flown = flown_before_risk(mission, *evaluator, scene);
   std::vector<TrajectoryRisk> out;
-  for (const NamedTrajectory& t : mission.trajectories)
-    out.push_back({t.name, evaluator->evaluate(t.trajectory, scene)});
+  for (const NamedTrajectory& t : mission.trajectories) {
+    RiskResult r = evaluator->evaluate(t.trajectory, scene);
+    std::optional<WholeFlight> whole;
+    if (flown)
+      whole = whole_flight(mission, t.trajectory, r, *flown);
+    out.push_back({t.name, std::move(r), whole});
+  }
   return out;
+}
+
+double WholeFlight::fatalities_per_flight_hour() const {
+  return duration_s > 0.0 ? fatalities_per_mission * 3600.0 / duration_s : 0.0;
+}
+
+std::optional<WholeFlight> whole_flight(const Mission& mission, const Trajectory& trajectory,
+                                        const RiskResult& result,
+                                        double flown_fatalities_per_mission) {
+  if (!(std::isfinite(flown_fatalities_per_mission) && flown_fatalities_per_mission >= 0.0))
+    throw InputError("whole flight: the risk of the flight before the start, " +
+                     format_exact(flown_fatalities_per_mission) +
+                     ", is not a finite, non-negative number of fatalities");
+  if (!mission.flown_before || !trajectory.starts_at(mission.start))
+    return std::nullopt;
+  WholeFlight w;
+  w.flown_s = mission.flown_before->duration_s();
+  w.flown_fatalities_per_mission = flown_fatalities_per_mission;
+  w.fatalities_per_mission = flown_fatalities_per_mission + result.fatalities_per_mission;
+  w.duration_s = w.flown_s + result.duration_s;
+  return w;
+}
+
+std::optional<double> flown_before_risk(const Mission& mission, const RiskEvaluator& evaluator,
+                                        const RiskScene& scene) {
+  if (!mission.flown_before)
+    return std::nullopt;
+  const double risk = evaluator.evaluate(*mission.flown_before, scene).fatalities_per_mission;
+  if (!std::isfinite(risk))
+    throw InputError("mission '" + mission.name + "': the " + evaluator.name() +
+                     " risk of the flight before its start (flown_before) is " +
+                     format_exact(risk) +
+                     ", not a finite number (an input is outside the range the models handle)");
+  return risk;
 }
 
 }  // namespace riskplan::api

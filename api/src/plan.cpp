@@ -90,6 +90,15 @@ PlanResult plan(const Mission& mission, const PlanRequest& request) {
   return plan(pipeline, mission, request);
 }
 
+void rename_earlier_planned(Mission& m) {
+  for (NamedTrajectory& t : m.trajectories) {
+    if (t.name == kPlannedRouteName) {
+      t.name = m.unused_trajectory_name(std::string(kPlannedRouteName) + " (earlier)");
+      return;
+    }
+  }
+}
+
 bool starts_at(const Trajectory& t, const Pose& pose) {
   return t.starts_at(pose);
 }

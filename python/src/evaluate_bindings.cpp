@@ -102,6 +102,26 @@ void bind_evaluate(py::module_& m) {
           "fatalities per flight hour per descent event (pof, map; empty for the corridors)")
       .def_property_readonly("report", [](const api::TrajectoryRisk& t) { return t.result.report; })
       .def_property_readonly(
+          "whole_flight",
+          [](const api::TrajectoryRisk& t) -> py::object {
+            if (!t.whole_flight)
+              return py::none();
+            const api::WholeFlight& w = *t.whole_flight;
+            py::dict d;
+            d["flown_s"] = w.flown_s;
+            d["flown_fatalities_per_mission"] = w.flown_fatalities_per_mission;
+            d["fatalities_per_mission"] = w.fatalities_per_mission;
+            d["duration_s"] = w.duration_s;
+            d["fatalities_per_flight_hour"] =
+                w.duration_s > 0.0 ? py::object(py::float_(w.fatalities_per_flight_hour()))
+                                   : py::none();
+            return d;
+          },
+          "for a trajectory from the start of a mission with flown_before (a saved re-plan): "
+          "a dict of the whole flight, flown part and trajectory (flown_s, "
+          "flown_fatalities_per_mission, fatalities_per_mission, duration_s, "
+          "fatalities_per_flight_hour), as evaluate --json; else None")
+      .def_property_readonly(
           "primitive_fatalities_per_mission",
           [](const api::TrajectoryRisk& t) {
             return per_primitive(t.result,
@@ -189,6 +209,8 @@ void bind_evaluate(py::module_& m) {
               s.tracker = &tracker;
               const RiskScene scene = scene_for(mission, s);
               const auto evaluator = make_evaluator(s, mission, scene);
+              const std::optional<double> flown =
+                  api::flown_before_risk(mission, *evaluator, scene);
               std::vector<api::TrajectoryRisk> out;
               for (std::size_t k = 0; k < chosen.size(); ++k) {
                 const NamedTrajectory& t = *chosen[k];
@@ -197,12 +219,15 @@ void bind_evaluate(py::module_& m) {
                   const PofProgress report = [&](std::size_t done, std::size_t total) {
                     tracker.advance(done, total);
                   };
-                  out.push_back(
-                      {t.name, pof->evaluate_detailed(t.trajectory, scene, report).result});
+                  out.push_back({t.name, pof->evaluate_detailed(t.trajectory, scene, report).result,
+                                 std::nullopt});
                 } else {
-                  out.push_back({t.name, evaluator->evaluate(t.trajectory, scene)});
+                  out.push_back({t.name, evaluator->evaluate(t.trajectory, scene), std::nullopt});
                   tracker.advance(k + 1, chosen.size());
                 }
+                if (flown)
+                  out.back().whole_flight =
+                      api::whole_flight(mission, t.trajectory, out.back().result, *flown);
               }
               return out;
             },

@@ -39,7 +39,7 @@ struct PlanKwargs {
 // Plans `mission` as mission-planner plan does (with `warm_start` as PlanOptions::warm_start),
 // on a worker thread so that Ctrl-C stops it: the planner calls the checkpoint every few thousand
 // lattice expansions and before each NLP round. Must be called with the GIL held.
-PlanAnswer run_plan(const Mission& mission, const PlanKwargs& a, const py::kwargs& kwargs,
+PlanAnswer run_plan(const Mission& given, const PlanKwargs& a, const py::kwargs& kwargs,
                     const std::optional<Trajectory>& warm_start) {
   EvaluatorSettings s;
   s.method = a.method;
@@ -51,6 +51,14 @@ PlanAnswer run_plan(const Mission& mission, const PlanKwargs& a, const py::kwarg
     throw InputError("plan: lambda_per_s excludes risk_budget_per_h and risk_budget_per_mission");
   if (a.budget_per_h && a.budget_per_mission)
     throw InputError("plan: give risk_budget_per_h or risk_budget_per_mission, not both");
+  // As the CLI: an earlier plan's "planned" route is renamed, so that the answer's mission
+  // (with this route as "planned") saves to a file that loads again.
+  std::optional<Mission> renamed;
+  if (given.find_trajectory(api::kPlannedRouteName)) {
+    renamed = given;
+    api::rename_earlier_planned(*renamed);
+  }
+  const Mission& mission = renamed ? *renamed : given;
   return run_interruptible(
       [&](Tracker& tracker) {
         const RiskScene scene = scene_for(mission, s);
@@ -122,7 +130,7 @@ void bind_plan(py::module_& m) {
       .def_property_readonly(
           "risk",
           [](const PlanAnswer& a) {
-            return api::TrajectoryRisk{"planned", a.result.risk};
+            return api::TrajectoryRisk{"planned", a.result.risk, std::nullopt};
           },
           "the route's RiskResult (per primitive)")
       .def_property_readonly("lattice",
@@ -169,7 +177,8 @@ void bind_plan(py::module_& m) {
                              })
       .def_readonly("mission", &PlanAnswer::planned_mission,
                     "the mission with the route inserted first as trajectory \"planned\" (what "
-                    "plan --out writes to plan_mission.yaml)")
+                    "plan --out writes to plan_mission.yaml); an earlier plan's \"planned\" is "
+                    "renamed \"planned (earlier)\", so that it saves to a file that loads again")
       .def("__repr__", [](const PlanAnswer& a) {
         const PlanResult& r = a.result;
         return "<riskplan.PlanResult " + std::string(to_string(r.status)) + " (" + a.method +

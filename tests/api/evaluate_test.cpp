@@ -1,3 +1,4 @@
+#include <cmath>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -106,6 +107,38 @@ TEST(ApiEvaluate, RefusalsNameTheMethodOrTrajectory) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("A, B, C"), std::string::npos) << e.what();
   }
+}
+
+// A trajectory from the start of a mission with flown_before (a saved re-plan) continues that
+// flight: its whole flight is the flown part and it, by the same evaluator; others have none.
+TEST(ApiEvaluate, ATrajectoryFromTheStartOfAReplannedMissionCarriesTheWholeFlight) {
+  Mission m = coastal();
+  for (const api::TrajectoryRisk& t : api::evaluate_all(m))
+    EXPECT_FALSE(t.whole_flight.has_value()) << t.trajectory;
+  ASSERT_EQ(m.start.heading_rad, 0.0);  // north: 60 m flown north end at the start
+  m.flown_before = Trajectory(Pose{m.start.position_ned_m - Vec3(60.0, 0.0, 0.0), 0.0},
+                              {Primitive{15.0, 0.0, 0.0, 4.0}});
+  const double flown = api::evaluate(m, *m.flown_before).fatalities_per_mission;
+  ASSERT_GT(flown, 0.0);
+  std::size_t continuing = 0;
+  for (const api::TrajectoryRisk& t : api::evaluate_all(m)) {
+    const bool from_start = m.find_trajectory(t.trajectory)->trajectory.starts_at(m.start);
+    ASSERT_EQ(t.whole_flight.has_value(), from_start) << t.trajectory;
+    if (!from_start)
+      continue;
+    ++continuing;
+    const api::WholeFlight& w = *t.whole_flight;
+    EXPECT_EQ(w.flown_s, 4.0);
+    EXPECT_EQ(w.flown_fatalities_per_mission, flown);
+    EXPECT_EQ(w.fatalities_per_mission, flown + t.result.fatalities_per_mission);
+    EXPECT_EQ(w.duration_s, 4.0 + t.result.duration_s);
+    EXPECT_DOUBLE_EQ(w.fatalities_per_flight_hour(),
+                     (flown + t.result.fatalities_per_mission) * 3600.0 / w.duration_s);
+  }
+  EXPECT_EQ(continuing, 1u);  // around_hospital, from the planning start
+  const RiskResult any = api::evaluate(m, "A");
+  EXPECT_THROW(api::whole_flight(m, m.trajectories[0].trajectory, any, -1.0), InputError);
+  EXPECT_THROW(api::whole_flight(m, m.trajectories[0].trajectory, any, NAN), InputError);
 }
 
 }  // namespace

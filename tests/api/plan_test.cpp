@@ -178,5 +178,26 @@ TEST(ApiPlan, MissionWithoutAGoalIsRefused) {
   EXPECT_THROW(api::planning_problem(m), InputError);
 }
 
+// A mission saved by a plan holds "planned"; before the new route takes the name, the earlier
+// one becomes "planned (earlier)", then "planned (earlier) (2)" along a chain of plans.
+TEST(ApiPlan, AnEarlierPlannedRouteIsRenamedToTheFirstFreeEarlierName) {
+  Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
+  const Mission unchanged = m;
+  api::rename_earlier_planned(m);
+  ASSERT_EQ(m.trajectories.size(), unchanged.trajectories.size());
+  for (std::size_t i = 0; i < m.trajectories.size(); ++i)
+    EXPECT_EQ(m.trajectories[i].name, unchanged.trajectories[i].name);
+  NamedTrajectory planned = m.trajectories[0];
+  planned.name = api::kPlannedRouteName;
+  m.trajectories.insert(m.trajectories.begin(), planned);
+  api::rename_earlier_planned(m);
+  EXPECT_EQ(m.trajectories[0].name, "planned (earlier)");
+  m.trajectories.insert(m.trajectories.begin(), planned);
+  api::rename_earlier_planned(m);
+  EXPECT_EQ(m.trajectories[0].name, "planned (earlier) (2)");
+  EXPECT_EQ(m.trajectories[1].name, "planned (earlier)");
+  EXPECT_EQ(m.find_trajectory(api::kPlannedRouteName), nullptr);
+}
+
 }  // namespace
 }  // namespace riskplan::test

@@ -116,3 +116,25 @@ def test_cells_add_up_to_each_primitive(coastal_town):
                                 minlength=len(r.primitive_fatalities_per_mission))
     # The cells split each primitive's risk (summation order only).
     np.testing.assert_allclose(per_primitive, r.primitive_fatalities_per_mission, rtol=1e-9)
+
+
+def test_whole_flight_of_a_saved_replan_equals_the_cli(coastal_town, cli, tmp_path):
+    # A re-planned mission holds the flight before its start (flown_before); the trajectory that
+    # continues it (the planned route) gets the whole flight, as evaluate --json gives it.
+    first = riskplan.plan(coastal_town, solver="none", threads=1)
+    again = riskplan.replan(first.mission, "planned", 10.0, solver="none", threads=1)
+    saved = tmp_path / "replanned.yaml"
+    riskplan.save_mission(again.mission, str(saved))
+    expected = {t["name"]: t["whole_flight"]
+                for t in cli("evaluate", str(saved), "--threads", "1")["trajectories"]}
+    results = riskplan.evaluate(riskplan.load_mission(str(saved)), threads=1)
+    continuing = [r for r in results if r.whole_flight is not None]
+    assert [r.name for r in continuing] == [n for n, w in expected.items() if w is not None]
+    # The new route and the rest of the old one, which the re-plan keeps as a baseline.
+    assert len(continuing) == 2
+    for r in continuing:
+        assert r.whole_flight == expected[r.name]
+        assert r.whole_flight["flown_s"] == pytest.approx(10.0, abs=1e-9)
+        assert r.whole_flight["fatalities_per_mission"] == pytest.approx(
+            r.whole_flight["flown_fatalities_per_mission"] + r.fatalities_per_mission, rel=1e-12)
+    assert all(r.whole_flight is None for r in riskplan.evaluate(coastal_town, threads=1))

@@ -119,3 +119,19 @@ def test_replan_equals_the_cli_from_state(cli, tmp_path):
     assert quick.lattice["status"] == expected["lattice"]["status"] == "found"
     with pytest.raises(riskplan.InputError, match="repair_first"):
         riskplan.replan(first.mission, "planned", 60.0, solver="none", repair_first=True)
+
+
+def test_a_plan_of_a_planned_mission_renames_the_earlier_route_as_the_cli(coastal_town, tmp_path):
+    # The answer's mission holds the new route as "planned"; the earlier one is renamed, as the
+    # CLI renames it, so that the mission saves to a file that loads again (re-plans chain).
+    first = riskplan.plan(coastal_town, solver="none", threads=1)
+    again = riskplan.replan(first.mission, "planned", 10.0, solver="none", threads=1)
+    names = again.mission.trajectory_names
+    assert names.count("planned") == 1
+    assert "planned (earlier)" in names
+    saved = tmp_path / "chained.yaml"
+    riskplan.save_mission(again.mission, str(saved))
+    assert riskplan.load_mission(str(saved)).trajectory_names == names
+    third = riskplan.plan(again.mission, solver="none", threads=1)
+    assert third.mission.trajectory_names.count("planned") == 1
+    assert "planned (earlier) (2)" in third.mission.trajectory_names

@@ -18,6 +18,7 @@
 #include "evaluator_setup.hpp"
 #include "figures.hpp"
 #include "progress.hpp"
+#include "riskplan/api/api.hpp"
 #include "riskplan/core/csv_writer.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
@@ -26,6 +27,7 @@
 #include "riskplan/risk/evaluators/dla_corridor.hpp"
 #include "riskplan/risk/evaluators/path_pof.hpp"
 #include "riskplan/risk/evaluators/sif_corridor.hpp"
+#include "route_json.hpp"
 #include "sora_section.hpp"
 
 namespace riskplan::cli {
@@ -51,6 +53,9 @@ struct Evaluated {
   const NamedTrajectory* trajectory = nullptr;
   CorridorEvaluation evaluation;      // pieces only for the corridor methods
   std::vector<PofSeries> pof_series;  // POF against time per event (pof only)
+  // A trajectory from the start of a re-planned mission continues its flown_before: the flight
+  // an authority judges is both (api::whole_flight).
+  std::optional<api::WholeFlight> whole_flight;
 };
 
 std::vector<const NamedTrajectory*> selected(const Mission& m, const EvaluateArgs& args) {
@@ -139,7 +144,9 @@ nlohmann::json result_json(const Evaluated& e) {
       {"lost_mass_by_event", lost_by_event},
       {"lost_mass_worst", number_or_null(worst_lost_mass(r))},
       {"report", r.report},
-      {"primitives", primitives}};
+      {"primitives", primitives},
+      {"whole_flight",
+       e.whole_flight ? whole_flight_json(*e.whole_flight) : nlohmann::json(nullptr)}};
   // Evaluators that split by descent event (pof, map): fatalities per flight hour per event.
   if (!r.events_per_flight_hour.empty()) {
     nlohmann::json events = nlohmann::json::object();
@@ -178,6 +185,8 @@ void print_human(const Mission& m, const std::string& method, const std::vector<
                 << format_number(p.fatalities_per_flight_hour) << "\n";
     }
     std::cout << "  " << r.report << "\n";
+    if (e.whole_flight)
+      std::cout << "  " << whole_flight_text(*e.whole_flight) << "\n";
   }
 }
 
@@ -193,6 +202,10 @@ std::string csv_text(const std::string& method, const std::vector<Evaluated>& al
     }
     csv.text(e.trajectory->name).text(method).text("total").number(r.duration_s);
     csv.number(r.fatalities_per_mission).number(r.fatalities_per_flight_hour).end_row();
+    if (const auto& w = e.whole_flight) {
+      csv.text(e.trajectory->name).text(method).text("whole_flight").number(w->duration_s);
+      csv.number(w->fatalities_per_mission).number(w->fatalities_per_flight_hour()).end_row();
+    }
   }
   return csv.str();
 }
@@ -264,13 +277,15 @@ Evaluated evaluate_one(const RiskEvaluator& evaluator, const NamedTrajectory& na
   const Trajectory& trajectory = named.trajectory;
   if (const auto* pof = dynamic_cast<const PathPofEvaluator*>(&evaluator)) {
     PathPofResult r = evaluate_pof(*pof, named, scene, common);
-    return Evaluated{&named, CorridorEvaluation{std::move(r.result), {}}, std::move(r.series)};
+    return Evaluated{&named, CorridorEvaluation{std::move(r.result), {}}, std::move(r.series),
+                     std::nullopt};
   }
   if (const auto* dla = dynamic_cast<const DlaCorridorEvaluator*>(&evaluator))
-    return Evaluated{&named, dla->evaluate_with_corridors(trajectory, scene), {}};
+    return Evaluated{&named, dla->evaluate_with_corridors(trajectory, scene), {}, std::nullopt};
   if (const auto* sif = dynamic_cast<const SifCorridorEvaluator*>(&evaluator))
-    return Evaluated{&named, sif->evaluate_with_corridors(trajectory, scene), {}};
-  return Evaluated{&named, CorridorEvaluation{evaluator.evaluate(trajectory, scene), {}}, {}};
+    return Evaluated{&named, sif->evaluate_with_corridors(trajectory, scene), {}, std::nullopt};
+  return Evaluated{
+      &named, CorridorEvaluation{evaluator.evaluate(trajectory, scene), {}}, {}, std::nullopt};
 }
 
 // Both files or neither: staged, and committed only when both are written; never onto an input.
@@ -318,6 +333,12 @@ int run_evaluate(EvaluateArgs& args) {
   const auto chosen = selected(mission, args);
   args.common.stage("building the " + args.evaluator.method + " evaluator");
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
+  std::optional<double> flown;
+  if (mission.flown_before) {
+    args.common.stage("evaluating the flight before the mission's start (flown_before, " +
+                      args.evaluator.method + ")");
+    flown = api::flown_before_risk(mission, *evaluator, scene);
+  }
   std::vector<Evaluated> all;
   for (const NamedTrajectory* t : chosen) {
     const std::string stage =
@@ -327,6 +348,8 @@ int run_evaluate(EvaluateArgs& args) {
     const RiskResult& r = all.back().evaluation.result;
     require_finite_result(r.fatalities_per_flight_hour, "fatalities per flight hour", stage);
     require_finite_result(r.fatalities_per_mission, "fatalities per mission", stage);
+    if (flown)
+      all.back().whole_flight = api::whole_flight(mission, t->trajectory, r, *flown);
   }
   write_outputs(args, mission, all);
   // With --max-risk, a trajectory above the limit is a result outside limits (exit code 1); a
@@ -367,6 +390,10 @@ int run_evaluate(EvaluateArgs& args) {
     nlohmann::json out = {{"method", args.evaluator.method},
                           {"mission", mission.name},
                           {"trajectories", trajectories}};
+    // A re-planned mission's flight before its start, by the same method; null otherwise.
+    out["flown_before"] = flown ? nlohmann::json{{"duration_s", mission.flown_before->duration_s()},
+                                                 {"fatalities_per_mission", number_or_null(*flown)}}
+                                : nlohmann::json(nullptr);
     if (args.max_risk_per_h) {
       out["max_risk_per_flight_hour"] = args.max_risk_per_h->value;
       out["within_max_risk"] = within;

@@ -32,6 +32,7 @@
 #include "riskplan/plot/figure.hpp"
 #include "riskplan/plot/png_writer.hpp"
 #include "riskplan/risk/evaluators/map_evaluator.hpp"
+#include "route_json.hpp"
 
 namespace riskplan::cli {
 namespace {
@@ -40,7 +41,7 @@ namespace fs = std::filesystem;
 
 // The name `plan --out` saves the route under in plan_mission.yaml (what --from-state and
 // ground stations read).
-constexpr const char* kPlannedName = "planned";
+constexpr const char* kPlannedName = api::kPlannedRouteName;
 
 struct PlanArgs {
   std::string mission_file;
@@ -145,38 +146,35 @@ struct Flown {
   std::optional<double> budget_left;         // what the flown part left of it for the route
 };
 
+// The whole flight: the part flown before the route and the route.
+api::WholeFlight whole_flight_of(const Flown& flown, const PlanResult& r) {
+  api::WholeFlight w;
+  w.flown_s = flown.trajectory.duration_s();
+  w.flown_fatalities_per_mission = flown.fatalities_per_mission;
+  w.fatalities_per_mission = flown.fatalities_per_mission + r.risk.fatalities_per_mission;
+  w.duration_s = w.flown_s + r.trajectory.duration_s();
+  return w;
+}
+
 // The whole flight's figures (JSON `whole_flight`): null for a plan from the mission's start.
-nlohmann::json whole_flight_json(const std::optional<Flown>& flown, const PlanResult& r) {
+nlohmann::json whole_flight_figures(const std::optional<Flown>& flown, const PlanResult& r) {
   if (!flown)
     return nullptr;
-  const double risk = flown->fatalities_per_mission + r.risk.fatalities_per_mission;
-  const double duration = flown->trajectory.duration_s() + r.trajectory.duration_s();
-  return {{"flown_s", flown->trajectory.duration_s()},
-          {"requested_flown_s",
-           flown->trajectory.duration_s() - flown->time_s + flown->requested_time_s},
-          {"flown_fatalities_per_mission", number_or_null(flown->fatalities_per_mission)},
-          {"fatalities_per_mission", number_or_null(risk)},
-          {"duration_s", duration},
-          {"fatalities_per_flight_hour",
-           duration > 0.0 ? number_or_null(risk * 3600.0 / duration) : nlohmann::json(nullptr)},
-          {"risk_budget_per_mission", flown->budget_per_mission
-                                          ? nlohmann::json(*flown->budget_per_mission)
-                                          : nlohmann::json(nullptr)},
-          {"risk_budget_per_mission_left",
-           flown->budget_left ? nlohmann::json(*flown->budget_left) : nlohmann::json(nullptr)}};
+  nlohmann::json out = whole_flight_json(whole_flight_of(*flown, r));
+  out["requested_flown_s"] =
+      flown->trajectory.duration_s() - flown->time_s + flown->requested_time_s;
+  out["risk_budget_per_mission"] = flown->budget_per_mission
+                                       ? nlohmann::json(*flown->budget_per_mission)
+                                       : nlohmann::json(nullptr);
+  out["risk_budget_per_mission_left"] =
+      flown->budget_left ? nlohmann::json(*flown->budget_left) : nlohmann::json(nullptr);
+  return out;
 }
 
 void print_whole_flight(const std::optional<Flown>& flown, const PlanResult& r) {
   if (!flown)
     return;
-  const double risk = flown->fatalities_per_mission + r.risk.fatalities_per_mission;
-  const double duration = flown->trajectory.duration_s() + r.trajectory.duration_s();
-  std::cout << "  whole flight: " << format_number(risk) << " fatalities per mission over "
-            << format_number(duration) << " s";
-  if (duration > 0.0)
-    std::cout << ", " << format_number(risk * 3600.0 / duration) << " per flight hour";
-  std::cout << " (the " << format_number(flown->trajectory.duration_s())
-            << " s flown: " << format_number(flown->fatalities_per_mission) << ", and this route)";
+  std::cout << "  " << whole_flight_text(whole_flight_of(*flown, r));
   if (flown->time_s != flown->requested_time_s) {
     std::cout << "; re-planned from " << format_number(flown->time_s)
               << " s, the end of the primitive under way at "
@@ -259,7 +257,7 @@ nlohmann::json plan_json(const PlanArgs& args, const PlanResult& r, const Baseli
           {"reference_route",
            r.reference_route.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.reference_route)},
           // A re-plan's whole flight: the part flown before the state and the planned route.
-          {"whole_flight", whole_flight_json(flown, r)},
+          {"whole_flight", whole_flight_figures(flown, r)},
           {"planned",
            {{"fatalities_per_mission", number_or_null(exact)},
             {"fatalities_per_flight_hour", number_or_null(r.risk.fatalities_per_flight_hour)},
@@ -564,19 +562,6 @@ std::optional<Flown> flown_part(const Mission& posed,
   return flown;
 }
 
-// A mission saved by an earlier `plan --out` holds a route named "planned": it is renamed
-// "planned (earlier)" (or the first free "planned (earlier) (N)"), so that the file this run
-// saves loads again (a mission refuses duplicate names, and re-plans chain) and the map's
-// legend and the other routes tell the two apart.
-void rename_earlier_planned(Mission& m) {
-  for (NamedTrajectory& t : m.trajectories) {
-    if (t.name == kPlannedName) {
-      t.name = m.unused_trajectory_name(std::string(kPlannedName) + " (earlier)");
-      return;
-    }
-  }
-}
-
 int run_plan(PlanArgs& args) {
   args.common.stage("loading the mission");
   Mission mission = load_mission(args.mission_file);
@@ -588,7 +573,7 @@ int run_plan(PlanArgs& args) {
     mission = api::replan_mission(mission, *state);
   }
   std::optional<Flown> flown = flown_part(mission, requested, state);
-  rename_earlier_planned(mission);
+  api::rename_earlier_planned(mission);
   if (!args.out_dir.empty()) {
     const OutputSet outputs(inputs_of(mission, args.common));
     for (const fs::path& f : output_names(args.out_dir))

@@ -21,6 +21,7 @@
 #include "commands.hpp"
 #include "evaluator_setup.hpp"
 #include "figures.hpp"
+#include "riskplan/api/api.hpp"
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/file_io.hpp"
 #include "riskplan/core/format.hpp"
@@ -621,11 +622,9 @@ std::vector<TrajectoryReport> evaluate_all(const Mission& m, const ReportArgs& a
                             "the " + method + " risk of trajectory " + r.trajectory->name);
       r.methods.push_back(std::move(mr));
     }
-    if (flown) {
-      const double risk = evaluator->evaluate(*m.flown_before, scene).fatalities_per_mission;
-      require_finite_result(risk, "the " + method + " risk of the flight before the start");
-      flown->fatalities_per_mission.emplace_back(method, risk);
-    }
+    if (flown)
+      flown->fatalities_per_mission.emplace_back(method,
+                                                 *api::flown_before_risk(m, *evaluator, scene));
   }
   return out;
 }

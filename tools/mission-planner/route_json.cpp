@@ -25,4 +25,23 @@ nlohmann::json violations_json(const std::vector<RouteViolation>& violations) {
   return out;
 }
 
+nlohmann::json whole_flight_json(const api::WholeFlight& whole) {
+  return {{"flown_s", whole.flown_s},
+          {"flown_fatalities_per_mission", number_or_null(whole.flown_fatalities_per_mission)},
+          {"fatalities_per_mission", number_or_null(whole.fatalities_per_mission)},
+          {"duration_s", whole.duration_s},
+          {"fatalities_per_flight_hour", whole.duration_s > 0.0
+                                             ? number_or_null(whole.fatalities_per_flight_hour())
+                                             : nlohmann::json(nullptr)}};
+}
+
+std::string whole_flight_text(const api::WholeFlight& whole) {
+  std::string out = "whole flight: " + format_number(whole.fatalities_per_mission) +
+                    " fatalities per mission over " + format_number(whole.duration_s) + " s";
+  if (whole.duration_s > 0.0)
+    out += ", " + format_number(whole.fatalities_per_flight_hour()) + " per flight hour";
+  return out + " (the " + format_number(whole.flown_s) +
+         " s flown: " + format_number(whole.flown_fatalities_per_mission) + ", and this route)";
+}
+
 }  // namespace riskplan::cli

@@ -44,6 +44,21 @@ inline std::filesystem::path copy_coastal_town_on_a_dem(const std::filesystem::p
   return mission;
 }
 
+/// The coastal town planned on the lattice alone into `dir`/p1, then re-planned 10 s along that
+/// route into `dir`/p2 (`--from-state planned@10 --json --out`): the re-plan's run (its stdout
+/// is the JSON, with whole_flight). `dir`/p2/plan_mission.yaml is the saved mission, which holds
+/// the 10 s flown as flown_before. An exit code other than 0 means a step failed (its stderr).
+inline CommandResult replan_coastal_town_at_10_s(const std::filesystem::path& dir) {
+  const CommandResult first =
+      run_planner("plan missions/examples/coastal_town.yaml --solver none --quiet --out " +
+                  shell_quote((dir / "p1").string()));
+  if (first.exit_code != 0)
+    return first;
+  return run_planner("plan " + shell_quote((dir / "p1" / "plan_mission.yaml").string()) +
+                     " --solver none --from-state planned@10 --json --out " +
+                     shell_quote((dir / "p2").string()));
+}
+
 /// True when a command ended by itself (exit code < 128), not by a signal: the shell reports a
 /// child killed by signal N as 128 + N, run_command a signal of the shell itself as -1.
 inline bool exited_normally(const CommandResult& r) {

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "cli_test_support.hpp"
 #include "riskplan/risk/evaluators/sora.hpp"
@@ -276,6 +278,62 @@ TEST(EvaluateCommand, MapMethodIntegratesTheRiskMapWithItsEvents) {
   const double joint = t.at("fatalities_per_flight_hour").get<double>();
   EXPECT_GT(joint, 0.0);
   EXPECT_NEAR(joint, sum, 1e-9 * joint);  // the map is the sum of the event maps (001 eq 13)
+}
+
+// A mission saved by a re-plan holds the flight before its start (flown_before): evaluate gives
+// that part's risk and, for the trajectory that continues it (the planned route, from the
+// mission's start), the whole flight, the figure a per-mission budget of the flight covers: the
+// same as the re-plan's own whole_flight. Lattice routes only, to be short.
+TEST(EvaluateCommand, ATrajectoryThatContinuesTheFlightFlownBeforeGetsTheWholeFlight) {
+  TempDir dir;
+  const CommandResult replan = replan_coastal_town_at_10_s(dir.path());
+  ASSERT_EQ(replan.exit_code, 0) << replan.stderr_text;
+  const nlohmann::json whole = nlohmann::json::parse(replan.stdout_text).at("whole_flight");
+  const std::string saved = shell_quote((dir / "p2" / "plan_mission.yaml").string());
+  const std::string csv = (dir / "risk.csv").string();
+  const auto r = run_planner("evaluate " + saved + " --json --csv " + shell_quote(csv));
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const nlohmann::json out = nlohmann::json::parse(r.stdout_text);
+  // The same evaluator on the same primitives (saved exactly): equal to rounding of the sums.
+  const double flown = whole.at("flown_fatalities_per_mission").get<double>();
+  ASSERT_GT(flown, 0.0);
+  EXPECT_NEAR(out.at("flown_before").at("fatalities_per_mission").get<double>(), flown,
+              1e-12 * flown);
+  EXPECT_NEAR(out.at("flown_before").at("duration_s").get<double>(),
+              whole.at("flown_s").get<double>(), 1e-9);
+  std::vector<std::string> continuing;
+  for (const nlohmann::json& t : out.at("trajectories")) {
+    const nlohmann::json& w = t.at("whole_flight");
+    const std::string name = t.at("name").get<std::string>();
+    // The new route and the rest of the old one start at the mission's start; A, B, C and the
+    // first plan's route (kept as "planned (earlier)") elsewhere.
+    if (name != "planned" && name != "planned from 10 s") {
+      EXPECT_TRUE(w.is_null()) << name;
+      continue;
+    }
+    ASSERT_FALSE(w.is_null()) << name;  // from the mission's start
+    continuing.push_back(name);
+    const double risk = w.at("fatalities_per_mission").get<double>();
+    EXPECT_NEAR(risk, flown + t.at("fatalities_per_mission").get<double>(), 1e-12 * risk);
+    if (name != "planned")
+      continue;
+    EXPECT_NEAR(risk, whole.at("fatalities_per_mission").get<double>(), 1e-12 * risk);
+    EXPECT_NEAR(w.at("duration_s").get<double>(), whole.at("duration_s").get<double>(), 1e-9);
+    EXPECT_NEAR(w.at("fatalities_per_flight_hour").get<double>(),
+                whole.at("fatalities_per_flight_hour").get<double>(), 1e-12 * risk * 3600.0);
+  }
+  EXPECT_EQ(continuing, (std::vector<std::string>{"planned", "planned from 10 s"}));
+  EXPECT_NE(read_text(csv).find("planned,dla,whole_flight,"), std::string::npos);
+  const auto human = run_planner("evaluate " + saved + " --trajectory planned");
+  ASSERT_EQ(human.exit_code, 0) << human.stderr_text;
+  EXPECT_NE(human.stdout_text.find("whole flight: "), std::string::npos) << human.stdout_text;
+  // A mission whose flight begins at its start has neither.
+  const auto plain = run_planner("evaluate missions/examples/coastal_town.yaml --json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.stderr_text;
+  const nlohmann::json p = nlohmann::json::parse(plain.stdout_text);
+  EXPECT_TRUE(p.at("flown_before").is_null());
+  for (const nlohmann::json& t : p.at("trajectories"))
+    EXPECT_TRUE(t.at("whole_flight").is_null()) << t.at("name");
 }
 
 }  // namespace

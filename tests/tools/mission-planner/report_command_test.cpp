@@ -51,15 +51,7 @@ TEST(ReportCommand, JsonHasEveryTrajectoryAndMethodAgainstTheTls) {
 // each method: the same figure as the re-plan's whole_flight. Lattice routes only, to be short.
 TEST(ReportCommand, AReplannedMissionReportsTheFlightBeforeItsStart) {
   TempDir dir;
-  const std::string p1 = shell_quote((dir / "p1").string());
-  const std::string p2 = shell_quote((dir / "p2").string());
-  ASSERT_EQ(
-      run_planner("plan missions/examples/coastal_town.yaml --solver none --quiet --out " + p1)
-          .exit_code,
-      0);
-  const auto replan =
-      run_planner("plan " + shell_quote((dir / "p1" / "plan_mission.yaml").string()) +
-                  " --solver none --from-state planned@10 --json --out " + p2);
+  const CommandResult replan = replan_coastal_town_at_10_s(dir.path());
   ASSERT_EQ(replan.exit_code, 0) << replan.stderr_text;
   const auto whole = nlohmann::json::parse(replan.stdout_text).at("whole_flight");
   const std::string saved = shell_quote((dir / "p2" / "plan_mission.yaml").string());

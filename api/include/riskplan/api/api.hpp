@@ -119,14 +119,44 @@ RiskResult evaluate(const Mission& mission, const Trajectory& trajectory,
 RiskResult evaluate(const Mission& mission, const std::string& name,
                     const EvaluationOptions& options = {});
 
+/// The whole flight of a trajectory that continues the mission's flight: Mission::flown_before
+/// (the flight before the mission's start, which a re-plan saves) and then the trajectory, each
+/// scored by the same evaluator. A per-mission budget of a re-planned flight covers this sum.
+struct WholeFlight {
+  double flown_s = 0.0;                       ///< flown_before's duration [s]
+  double flown_fatalities_per_mission = 0.0;  ///< flown_before's risk [fatalities]
+  double fatalities_per_mission = 0.0;        ///< flown part + trajectory [fatalities]
+  double duration_s = 0.0;                    ///< flown part + trajectory [s]
+  /// The whole flight's average rate [fatalities per flight hour]; 0 for a flight of no duration.
+  double fatalities_per_flight_hour() const;
+};
+
+/// The whole flight of a trajectory whose risk is `result`, when it continues the mission's
+/// flight: the mission has flown_before and the trajectory starts at the mission's start
+/// (Trajectory::starts_at); else nullopt. `flown_fatalities_per_mission` is flown_before's risk by
+/// the evaluator that gave `result` (flown_before_risk). Throws InputError for a non-finite or
+/// negative flown risk.
+std::optional<WholeFlight> whole_flight(const Mission& mission, const Trajectory& trajectory,
+                                        const RiskResult& result,
+                                        double flown_fatalities_per_mission);
+
+/// The risk of the mission's flown_before by `evaluator` [fatalities per mission], nullopt for a
+/// mission without one. Throws InputError as the evaluator (a footprint off the map) and for a
+/// non-finite result.
+std::optional<double> flown_before_risk(const Mission& mission, const RiskEvaluator& evaluator,
+                                        const RiskScene& scene);
+
 /// One trajectory's result.
 struct TrajectoryRisk {
   std::string trajectory;
   RiskResult result;
+  /// The flight it continues and it, for a trajectory from the start of a mission with
+  /// flown_before (whole_flight()); nullopt otherwise.
+  std::optional<WholeFlight> whole_flight{};
 };
 
-/// Every named trajectory of the mission, in order, with one evaluator. Throws InputError when
-/// the mission has none.
+/// Every named trajectory of the mission, in order, with one evaluator, and the whole flight of
+/// those that continue the mission's flown_before. Throws InputError when the mission has none.
 std::vector<TrajectoryRisk> evaluate_all(const Mission& mission,
                                          const EvaluationOptions& options = {});
 

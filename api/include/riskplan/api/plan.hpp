@@ -82,6 +82,17 @@ std::optional<RiskBudget> plan_budget(const Mission& mission, const PlanRequest&
 /// mission's lambda_per_s. Throws InputError for invalid options (naming them).
 PlanResult plan(const PlanPipeline& pipeline, const Mission& mission, const PlanRequest& request);
 
+/// The name a planned route is saved under in a mission (`plan --out`'s plan_mission.yaml,
+/// Python's PlanResult.mission).
+inline constexpr const char* kPlannedRouteName = "planned";
+
+/// Renames the mission's trajectory named kPlannedRouteName (a mission saved by an earlier plan
+/// holds one) to "planned (earlier)", or the first free "planned (earlier) (N)", so that the new
+/// route can be added under that name: a mission refuses duplicate names, and re-plans chain.
+/// Call it before planning, so that the renamed route is the reference route the plan names.
+/// A mission without one is unchanged.
+void rename_earlier_planned(Mission& mission);
+
 /// Whether `trajectory` starts at `pose` (Trajectory::starts_at): its position to 1e-6 m and
 /// heading to 1e-6 rad, far below any tolerance a mission sets and far above the rounding of a
 /// saved route's start.
