@@ -356,9 +356,19 @@ Calibration calibrate(const RiskEvaluator& evaluator, const RiskScene& scene,
                      format_exact(flight.altitude_m) + " m, half the map's height of " +
                      g.describe() + ") could not be scored: " + e.what());
   }
-  if (!(out.result.fatalities_per_flight_hour > 0.0))
+  if (!(out.result.fatalities_per_flight_hour > 0.0)) {
+    // A zero failure rate is the usual cause: then every route scores zero by this method.
+    const FailureRates& f = scene.failure_rates;
     throw InputError("risk field: the " + evaluator.name() +
-                     " calibration flight scores no risk over a uniform population");
+                     " calibration flight scores no risk over a uniform population of " +
+                     format_exact(density_ppm2) +
+                     " people per m^2, so there is no risk to plan against (the usual cause: "
+                     "the failure rates this method counts are zero; the mission's "
+                     "failure_rates_per_h are ballistic " +
+                     format_exact(f.ballistic_per_h) + ", glide " + format_exact(f.glide_per_h) +
+                     ", parachute " + format_exact(f.parachute_per_h) + ", flyaway " +
+                     format_exact(f.flyaway_per_h) + ")");
+  }
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 
 #include "nlp_test_scene.hpp"
 #include "riskplan/core/error.hpp"
@@ -245,6 +246,27 @@ TEST(RiskField, LinearCalibrationReproducesTheDlaRiskOverUniformDensity) {
   // Straight level DLA risk is p_F A_l rho t in both (000): equal to rounding.
   EXPECT_NEAR(surrogate, exact, 1e-9 * exact);
   EXPECT_GT(exact, 0.0);
+}
+
+// With no failure rate the method counts, every route scores zero and there is no field to plan
+// on: refused, naming the mission's failure rates (a plan of such a mission said only "scores no
+// risk").
+TEST(RiskField, ZeroFailureRatesAreRefusedNamingThem) {
+  test::BlobScene blob(false);
+  Layers flat;
+  flat.population_ppm2 = Grid<double>(blob.layers().geometry(), 4e-4);
+  FailureRates none;
+  none.flyaway_per_h = 0.004;  // a rate the DLA corridor does not count
+  const RiskScene scene{flat, blob.scene().vehicle, Wind{}, none, 0.0, 1};
+  try {
+    (void)RiskField::for_linear_evaluator(DlaCorridorEvaluator(), scene, {100.0, 18.0});
+    ADD_FAILURE() << "a field over zero risk was built";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("failure_rates_per_h are ballistic 0, glide 0, parachute 0, flyaway 0.004"),
+              std::string::npos)
+        << what;
+  }
 }
 
 // The field applies the sheltering factor the evaluator applies (RiskEvaluator::

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 
 namespace riskplan {
 
@@ -11,21 +12,23 @@ void FlyawayParams::validate() const {
   require_positive(max_range_m, "flyaway max_range_m");
   require_positive(cruise_speed_mps, "flyaway cruise_speed_mps");
   if (!(beta >= 0.0 && beta <= 1.0)) {
-    throw InputError("flyaway beta must be in [0, 1], got " + std::to_string(beta));
+    throw InputError("flyaway beta must be in [0, 1], got " + format_exact(beta));
   }
   require_positive(sigma_va_m, "flyaway sigma_va_m");
   require_finite(wind_ne.x(), "flyaway wind north");
   require_finite(wind_ne.y(), "flyaway wind east");
   if (!(wind_ne.norm() < cruise_speed_mps)) {
-    throw InputError("flyaway wind speed " + std::to_string(wind_ne.norm()) +
-                     " m/s must be below the cruise speed " + std::to_string(cruise_speed_mps) +
-                     " m/s (the reachable area would be unbounded)");
+    throw InputError("flyaway: the mean wind speed " + format_exact(wind_ne.norm()) +
+                     " m/s (a mission's wind.speed_mps) must be below the cruise speed " +
+                     format_exact(cruise_speed_mps) +
+                     " m/s (the vehicle's cruise_speed_mps): a vehicle flying away slower than "
+                     "the wind has no bounded reachable area (004 eqs 3-5)");
   }
   require_positive(mass_kg, "flyaway mass_kg");
   require_non_negative(impact_speed_mps, "flyaway impact_speed_mps");
   if (!(impact_angle_rad >= 0.0 && impact_angle_rad <= 0.5 * kPi)) {
     throw InputError("flyaway impact_angle_rad must be in [0, pi/2], got " +
-                     std::to_string(impact_angle_rad));
+                     format_exact(impact_angle_rad));
   }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "riskplan/core/error.hpp"
 #include "riskplan/core/wind.hpp"
@@ -94,7 +95,16 @@ TEST(FlyawayTest, SamplesFollowTheDensity) {
 
 TEST(FlyawayTest, InvalidParametersAreRefused) {
   FlyawayParams p = params(wind_velocity_ne(0.0, 21.0));  // wind as fast as the aircraft
-  EXPECT_THROW(FlyawayDensity{p}, InputError);
+  try {
+    (void)FlyawayDensity{p};
+    ADD_FAILURE() << "a wind faster than the flyaway was accepted";
+  } catch (const InputError& e) {
+    // Both speeds as numbers a user reads (not "21.000000"), and the keys they come from.
+    const std::string what = e.what();
+    EXPECT_NE(what.find("mean wind speed 21 m/s (a mission's wind.speed_mps)"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("cruise_speed_mps"), std::string::npos) << what;
+  }
   p = params(Vec2::Zero());
   p.beta = 1.5;
   EXPECT_THROW(FlyawayDensity{p}, InputError);
