@@ -270,14 +270,19 @@ std::vector<fs::path> write_charts(const fs::path& dir, const Mission& mission, 
   return files;
 }
 
+// A row not evaluated (its error says why) has no figures: null, as its CSV fields are empty. An
+// evaluated row's figures stay numbers, so a NaN there is refused by print_json.
 nlohmann::json row_json(const Plan& plan, const Row& r) {
+  const auto figure = [&](double v) {
+    return r.error.empty() ? number_or_null(v) : nlohmann::json(nullptr);
+  };
   nlohmann::json j = {{"vehicle", r.vehicle},
                       {"trajectory", r.trajectory},
                       {"method", r.method},
                       {"event", r.event},
-                      {"fatalities_per_flight_hour", number_or_null(r.fatalities_per_flight_hour)},
-                      {"fatalities_per_mission", number_or_null(r.fatalities_per_mission)},
-                      {"duration_s", number_or_null(r.duration_s)},
+                      {"fatalities_per_flight_hour", figure(r.fatalities_per_flight_hour)},
+                      {"fatalities_per_mission", figure(r.fatalities_per_mission)},
+                      {"duration_s", figure(r.duration_s)},
                       {"feasible", r.feasible},
                       {"infeasible_reason", r.infeasible_reason},
                       {"error", r.error}};
@@ -294,14 +299,18 @@ void print_human(const Mission& mission, const Plan& plan, const std::vector<Row
   std::cout << std::left << std::setw(16) << "vehicle";
   for (const Axis& a : plan.axes)
     std::cout << std::setw(16) << a.name;
-  std::cout << std::setw(12) << "trajectory" << std::setw(8) << "method" << std::setw(12) << "event"
-            << std::setw(14) << "per hour" << std::setw(14) << "per mission"
+  // Names longer than the column would run into the method's.
+  int name_width = 12;
+  for (const Row& r : rows)
+    name_width = std::max(name_width, static_cast<int>(r.trajectory.size()) + 2);
+  std::cout << std::setw(name_width) << "trajectory" << std::setw(8) << "method" << std::setw(12)
+            << "event" << std::setw(14) << "per hour" << std::setw(14) << "per mission"
             << "feasible\n";
   for (const Row& r : rows) {
     std::cout << std::setw(16) << r.vehicle;
     for (double p : r.parameters)
       std::cout << std::setw(16) << format_number(p);
-    std::cout << std::setw(12) << r.trajectory << std::setw(8) << r.method << std::setw(12)
+    std::cout << std::setw(name_width) << r.trajectory << std::setw(8) << r.method << std::setw(12)
               << r.event;
     if (r.error.empty())
       std::cout << std::setw(14) << format_number(r.fatalities_per_flight_hour) << std::setw(14)

@@ -239,5 +239,28 @@ TEST(StudyCommand, JsonBadInputIsOneObjectWithTheError) {
   EXPECT_NE(out.at("error").get<std::string>().find("x"), std::string::npos);
 }
 
+// A combination the model cannot evaluate (a flyaway in wind faster than the Talon's 18 m/s
+// cruise) is a row not evaluated: exit 1, and in JSON its figures are null beside its error.
+// Before, their NaN made the whole JSON output a refusal (exit 2).
+TEST(StudyCommand, JsonRowsNotEvaluatedHaveNullFiguresAndTheirError) {
+  const nlohmann::json out =
+      run_json(kCoastal + " --vary wind_speed_mps=0,25 --method pof --trajectory A", 1);
+  EXPECT_EQ(out.at("rows_not_evaluated"), 1);
+  std::size_t evaluated = 0;
+  for (const nlohmann::json& row : out.at("rows")) {
+    if (row.at("wind_speed_mps").get<double>() == 0.0) {
+      ++evaluated;
+      EXPECT_EQ(row.at("error"), "");
+      EXPECT_TRUE(row.at("fatalities_per_mission").is_number());
+      EXPECT_TRUE(row.at("duration_s").is_number());
+      continue;
+    }
+    EXPECT_NE(row.at("error").get<std::string>().find("wind"), std::string::npos) << row;
+    for (const char* key : {"fatalities_per_flight_hour", "fatalities_per_mission", "duration_s"})
+      EXPECT_TRUE(row.at(key).is_null()) << key;
+  }
+  EXPECT_EQ(evaluated, 5u);  // the total and the four events
+}
+
 }  // namespace
 }  // namespace riskplan::test
