@@ -1,6 +1,8 @@
 // mission-planner: plans and scores drone missions by ground risk. See README.md.
 
+#include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <new>
@@ -72,7 +74,16 @@ int run(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
-    return code == 0 ? riskplan::cli::kOk : riskplan::cli::kBadInput;
+    if (code == 0)
+      return riskplan::cli::kOk;  // --help, --version
+    // A caller that asked for --json reads stdout: it gets the refusal as the one object there,
+    // as for bad input found later.
+    if (std::any_of(argv + 1, argv + argc,
+                    [](const char* a) { return std::strcmp(a, "--json") == 0; }))
+      riskplan::cli::print_json({{"valid", false},
+                                 {"error", std::string(e.what())},
+                                 {"exit_code", riskplan::cli::kBadInput}});
+    return riskplan::cli::kBadInput;
   }
   // Under mpirun, a rank that failed would leave the others waiting for its tiles.
   // (kOutsideLimits is a finished run: every rank has done its part.)
