@@ -49,7 +49,13 @@ int run_import(ImportArgs& args) {
   // Check the new mission as load_mission would (map, altitude limits) before writing it.
   const std::filesystem::path out = std::filesystem::absolute(args.out);
   const std::string yaml = mission_to_yaml(mission, out.parent_path());
-  parse_mission(yaml, out.parent_path(), out.string());
+  try {
+    parse_mission(yaml, out.parent_path(), out.string());
+  } catch (const InputError& e) {
+    // The place named is in the file this run would have written: say so, and name the route.
+    throw InputError(args.route_file + ": the route cannot join the mission as trajectory '" +
+                     args.name + "', so " + out.string() + " was not written: " + e.what());
+  }
   args.common.stage("writing " + out.string());
   OutputSet outputs(inputs_of(mission, args.common));
   outputs.stage_text(out, yaml);

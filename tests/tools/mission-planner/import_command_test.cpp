@@ -5,6 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
+#include <string>
+
 #include "cli_test_support.hpp"
 
 namespace riskplan::test {
@@ -64,6 +67,27 @@ TEST(ImportCommand, RefusesATakenNameAndABadFile) {
                                shell_quote(out.string()));
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.stderr_text.find("bad.waypoints:2"), std::string::npos) << bad.stderr_text;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// A route that cannot join the mission (it leaves the map) is refused naming the route file and
+// saying the mission was not written: before, the message began with a line of that unwritten
+// file, as if it existed.
+TEST(ImportCommand, ARouteOffTheMapIsRefusedNamingTheRouteAndNoWrittenFile) {
+  TempDir dir;
+  const auto route = dir / "away.geojson";
+  // From inside the coastal town's 1 km map to 10 km east of it, 50 m up.
+  write_text(route,
+             R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString",)"
+             R"( "coordinates": [[18.48, 40.141, 50], [18.49, 40.145, 50], [18.6, 40.145, 50]]}})");
+  const auto out = dir / "out.yaml";
+  const auto r =
+      run_planner("import missions/examples/coastal_town.yaml " + shell_quote(route.string()) +
+                  " --name away --out " + shell_quote(out.string()));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.stderr_text.find("mission-planner: " + route.string() + ": "), 0u) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("was not written"), std::string::npos) << r.stderr_text;
+  EXPECT_NE(r.stderr_text.find("leaves the map"), std::string::npos) << r.stderr_text;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
