@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -147,11 +148,31 @@ std::string script_safe(std::string text) {
   return text;
 }
 
+// The root <svg> tag's size in CSS pixels, fitted to the page: Cairo writes it in points
+// (width="1100pt"), which a browser draws 4/3 as wide as the chart's pixels, wider than a laptop
+// window, so the chart's right side (its legend) was cut off behind a scroll bar.
+void fit_svg_to_page(std::string& svg) {
+  const std::size_t end = svg.find('>');
+  if (end == std::string::npos)
+    return;
+  std::string root = svg.substr(0, end);
+  for (const char* attribute : {"width=\"", "height=\""}) {
+    const std::size_t at = root.find(attribute);
+    if (at == std::string::npos)
+      continue;
+    const std::size_t close = root.find('"', at + std::strlen(attribute));
+    if (close != std::string::npos && close >= 2 && root.compare(close - 2, 2, "pt") == 0)
+      root.erase(close - 2, 2);
+  }
+  svg.replace(0, end, root + " style=\"max-width:100%;height:auto\"");
+}
+
 // An inline SVG whose ids (Cairo's glyph and clip ids) are prefixed, so several charts in one
-// page do not share ids.
+// page do not share ids, sized to fit the page (fit_svg_to_page).
 std::string inline_svg(std::string svg, const std::string& prefix) {
   if (const auto start = svg.find("<svg"); start != std::string::npos)
     svg.erase(0, start);  // the XML declaration
+  fit_svg_to_page(svg);
   const auto replace_all = [&](const std::string& from, const std::string& to) {
     for (std::size_t p = 0; (p = svg.find(from, p)) != std::string::npos; p += to.size())
       svg.replace(p, from.size(), to);

@@ -74,6 +74,28 @@ TEST(ReportCommand, AReplannedMissionReportsTheFlightBeforeItsStart) {
   EXPECT_TRUE(nlohmann::json::parse(plain.stdout_text).at("flown_before").is_null());
 }
 
+// The route charts are inline SVG: their size is in CSS pixels and fits the page. Cairo writes
+// points (width="1100pt", 1467 px), which cut each chart's legend off behind a scroll bar.
+TEST(ReportCommand, RouteChartsAreSizedInPixelsToFitThePage) {
+  TempDir dir;
+  const auto html = dir / "report.html";
+  const auto r = run_planner("report missions/examples/coastal_town.yaml --method dla --out " +
+                             shell_quote(html.string()) + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const std::string page = read_text(html);
+  const std::string chart = "<div class=\"rp-chart\"><svg";
+  std::size_t charts = 0;
+  for (std::size_t at = page.find(chart); at != std::string::npos; at = page.find(chart, at + 1)) {
+    ++charts;
+    const std::string root = page.substr(at, page.find('>', at + chart.size()) - at);
+    EXPECT_NE(root.find("width=\"1100\""), std::string::npos) << root;
+    EXPECT_NE(root.find("height=\"440\""), std::string::npos) << root;
+    EXPECT_NE(root.find("max-width:100%"), std::string::npos) << root;
+    EXPECT_EQ(root.find("pt\""), std::string::npos) << root;
+  }
+  EXPECT_EQ(charts, 4u);  // A, B, C and around_hospital
+}
+
 TEST(ReportCommand, NeedsAnOutputAndKnownMethods) {
   const auto none = run_planner("report missions/examples/coastal_town.yaml");
   EXPECT_EQ(none.exit_code, 2);
