@@ -390,6 +390,42 @@ std::string pareto_csv(const std::vector<ParetoPoint>& pareto) {
   return csv.str();
 }
 
+// JSON `pareto`: one object per --pareto lambda, as pareto.csv's rows (the lattice route of each
+// weight, its edge-model and exact risk); null without --pareto.
+nlohmann::json pareto_json(const std::vector<ParetoPoint>& pareto, bool asked) {
+  if (!asked)
+    return nullptr;
+  nlohmann::json out = nlohmann::json::array();
+  for (const ParetoPoint& p : pareto) {
+    const bool planned = p.status == PlanStatus::planned;
+    const auto figure = [&](double v) {
+      return planned ? number_or_null(v) : nlohmann::json(nullptr);
+    };
+    out.push_back({{"lambda_per_s", p.lambda_per_s},
+                   {"status", std::string(to_string(p.status))},
+                   {"fatalities_per_mission", figure(p.fatalities_per_mission)},
+                   {"exact_fatalities_per_mission", figure(p.exact_fatalities_per_mission)},
+                   {"duration_s", figure(p.duration_s)},
+                   {"length_m", figure(p.length_m)}});
+  }
+  return out;
+}
+
+void print_pareto(const std::vector<ParetoPoint>& pareto) {
+  if (pareto.empty())
+    return;
+  std::cout << "Pareto front (--pareto; the lattice route of each lambda, exact "
+               "fatalities per mission):\n  lambda_per_s  exact risk  duration_s  length_m\n";
+  for (const ParetoPoint& p : pareto) {
+    std::cout << "  " << format_number(p.lambda_per_s) << "  ";
+    if (p.status != PlanStatus::planned)
+      std::cout << to_string(p.status) << "\n";
+    else
+      std::cout << format_number(p.exact_fatalities_per_mission) << "  "
+                << format_number(p.duration_s) << "  " << format_number(p.length_m) << "\n";
+  }
+}
+
 plot::Image plan_map(const PlanArgs& args, const Mission& mission, const PlanResult& r,
                      const BaselineSet& base) {
   plot::MapFigure fig(mission.layers.geometry());
@@ -597,10 +633,13 @@ int run_plan(PlanArgs& args) {
               << "\n";
     const BaselineSet base = make_baselines(mission, result.trajectory, *evaluator, scene, pipeline,
                                             api::plan_options(mission, request));
-    if (args.common.json)
-      print_json(plan_json(args, result, base, pipeline, mission, flown));
-    else if (!args.common.quiet)
+    if (args.common.json) {
+      nlohmann::json out = plan_json(args, result, base, pipeline, mission, flown);
+      out["pareto"] = nullptr;  // not swept when no route is within the budget
+      print_json(out);
+    } else if (!args.common.quiet) {
       print_text(args, result, base, flown);
+    }
     return exit_for(result.status);
   }
   if (result.status != PlanStatus::planned) {
@@ -633,10 +672,14 @@ int run_plan(PlanArgs& args) {
     }
     write_outputs(args, mission, result, base, pareto);
   }
-  if (args.common.json)
-    print_json(plan_json(args, result, base, pipeline, mission, flown));
-  else if (!args.common.quiet)
+  if (args.common.json) {
+    nlohmann::json out = plan_json(args, result, base, pipeline, mission, flown);
+    out["pareto"] = pareto_json(pareto, !args.pareto.empty());
+    print_json(out);
+  } else if (!args.common.quiet) {
     print_text(args, result, base, flown);
+    print_pareto(pareto);
+  }
   const bool within_max_risk =
       !args.max_risk_per_h ||
       within_limit(result.risk.fatalities_per_flight_hour, *args.max_risk_per_h, "--max-risk",

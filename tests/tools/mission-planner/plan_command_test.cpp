@@ -139,6 +139,38 @@ TEST(PlanCommand, WritesThePrimitivesTheMissionTheMapAndThePareto) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);  // header + 3 lambdas
 }
 
+// The front reaches a caller without --out too: JSON `pareto` has one entry per lambda, as
+// pareto.csv's rows, and the text prints it (before, --pareto without --out was computed and
+// dropped, and --json never carried it); null without --pareto.
+TEST(PlanCommand, TheParetoFrontIsInTheJsonAndTheText) {
+  TempDir dir;
+  const std::string mission = shell_quote(write_mission(dir, kGoal));
+  const auto r = run_planner("plan " + mission + " --solver none --pareto 0,1e-6 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.stderr_text;
+  const nlohmann::json out = nlohmann::json::parse(r.stdout_text);
+  const nlohmann::json& front = out.at("pareto");
+  ASSERT_EQ(front.size(), 2u);
+  EXPECT_EQ(front[0].at("lambda_per_s").get<double>(), 0.0);
+  EXPECT_EQ(front[1].at("lambda_per_s").get<double>(), 1e-6);
+  for (const nlohmann::json& p : front) {
+    EXPECT_EQ(p.at("status"), "planned");
+    EXPECT_GT(p.at("exact_fatalities_per_mission").get<double>(), 0.0);
+    EXPECT_GT(p.at("duration_s").get<double>(), 0.0);
+  }
+  // Each point is the lattice's optimum at its weight: the lattice risk cannot fall as lambda
+  // grows, nor the flight time rise (1e-12: rounding of the edge sums).
+  const double r0 = front[0].at("fatalities_per_mission").get<double>();
+  EXPECT_LE(r0, front[1].at("fatalities_per_mission").get<double>() * (1.0 + 1e-12));
+  const double t0 = front[0].at("duration_s").get<double>();
+  EXPECT_LE(front[1].at("duration_s").get<double>(), t0 * (1.0 + 1e-12));
+  const auto text = run_planner("plan " + mission + " --solver none --pareto 0,1e-6");
+  ASSERT_EQ(text.exit_code, 0) << text.stderr_text;
+  EXPECT_NE(text.stdout_text.find("Pareto front"), std::string::npos) << text.stdout_text;
+  const auto none = run_planner("plan " + mission + " --solver none --json");
+  ASSERT_EQ(none.exit_code, 0) << none.stderr_text;
+  EXPECT_TRUE(nlohmann::json::parse(none.stdout_text).at("pareto").is_null());
+}
+
 // The coastal town on a hill ten times as high as the example's terrain (0-113 m, falling to the
 // sea in the east): the routes fly at 150 m, the goal is at (900 m, `goal_east_m`) and 100 m,
 // the lattice has `layers`. Returns the mission file.
