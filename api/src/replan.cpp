@@ -97,7 +97,12 @@ std::optional<Trajectory> flight_flown_before(const Mission& mission, const Repl
 ReplanState committed_state(const Mission& mission, const ReplanState& requested) {
   const Trajectory& route = route_named(mission, requested.trajectory);
   const double total = route.duration_s();
-  if (!std::isfinite(requested.time_s) || requested.time_s < 0.0 || requested.time_s >= total) {
+  if (requested.time_s == total) {
+    throw InputError(mission.file.string() + ": trajectory '" + requested.trajectory +
+                     "' ends at the re-plan time " + format_exact(total) +
+                     " s: nothing left to re-plan");
+  }
+  if (!std::isfinite(requested.time_s) || requested.time_s < 0.0 || requested.time_s > total) {
     throw InputError(mission.file.string() + ": trajectory '" + requested.trajectory +
                      "': re-plan time " + format_exact(requested.time_s) +
                      " s is outside the trajectory (0 to " + format_exact(total) + " s)");

@@ -214,6 +214,14 @@ TEST(CommittedState, MovesAStateWithLessThanTheShortestPrimitiveLeftToThatPrimit
   EXPECT_THROW(api::committed_state(m, {"flown", 22.5}), InputError);
   EXPECT_THROW(api::committed_state(m, {"no such route", 1.0}), InputError);
   EXPECT_THROW(api::committed_state(m, {"flown", 24.0}), InputError);
+  // At its very end the route has nothing left; that is not a time outside it.
+  const double end = m.find_trajectory("flown")->trajectory.duration_s();
+  try {
+    (void)api::committed_state(m, {"flown", end});
+    ADD_FAILURE() << "a re-plan at the route's end was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing left to re-plan"), std::string::npos) << e.what();
+  }
 }
 
 // Re-plan from the midpoint of the planned city crossing after a no-fly square appears on the
