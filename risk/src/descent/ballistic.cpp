@@ -7,6 +7,7 @@
 #include "fast_math.hpp"
 #include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 
 namespace riskplan {
 
@@ -40,7 +41,7 @@ void BallisticTableOptions::validate() const {
   require_positive(max_height, "ballistic table max_height");
   if (!(max_height > min_height)) {
     throw InputError("ballistic table max_height must exceed min_height, got " +
-                     std::to_string(max_height) + " <= " + std::to_string(min_height));
+                     format_exact(max_height) + " <= " + format_exact(min_height));
   }
   require_positive(max_froude, "ballistic table max_froude");
   if (vx_nodes < 2 || vy_nodes < 2 || height_nodes < 2) {

@@ -6,6 +6,7 @@
 
 #include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/risk/descent/flyaway.hpp"
 
 namespace riskplan {
@@ -51,7 +52,7 @@ void DescentRequest::validate() const {
       require_positive(sigma_va_m, "--sigma-va-m");
       require_positive(glide_speed_mps, "--glide-speed-mps");
       if (!(flyaway_beta >= 0.0 && flyaway_beta <= 1.0)) {
-        throw InputError("--flyaway-beta must be in [0, 1], got " + std::to_string(flyaway_beta));
+        throw InputError("--flyaway-beta must be in [0, 1], got " + format_exact(flyaway_beta));
       }
       break;
   }

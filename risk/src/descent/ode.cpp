@@ -3,20 +3,20 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include "riskplan/core/format.hpp"
 
 namespace riskplan {
 
 void OdeOptions::validate() const {
   if (!(rel_tol > 0.0 && rel_tol < 0.1)) {
-    throw InputError("ODE rel_tol must be in (0, 0.1), got " + std::to_string(rel_tol));
+    throw InputError("ODE rel_tol must be in (0, 0.1), got " + format_exact(rel_tol));
   }
   require_positive(abs_tol, "ODE abs_tol");
   if (!(initial_step >= 0.0) || std::isinf(initial_step)) {
-    throw InputError("ODE initial_step must be finite and >= 0, got " +
-                     std::to_string(initial_step));
+    throw InputError("ODE initial_step must be finite and >= 0, got " + format_exact(initial_step));
   }
   if (!(max_step > 0.0)) {
-    throw InputError("ODE max_step must be > 0, got " + std::to_string(max_step));
+    throw InputError("ODE max_step must be > 0, got " + format_exact(max_step));
   }
   if (max_steps < 1)
     throw InputError("ODE max_steps must be >= 1");

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/core/types.hpp"
 
 namespace riskplan {
@@ -14,7 +15,7 @@ double normal_cdf(double x) {
 
 double normal_quantile(double p) {
   if (!(p > 0.0 && p < 1.0)) {
-    throw InputError("normal quantile needs p in (0, 1), got " + std::to_string(p));
+    throw InputError("normal quantile needs p in (0, 1), got " + format_exact(p));
   }
   // Acklam's coefficients.
   static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,

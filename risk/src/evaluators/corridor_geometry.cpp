@@ -6,6 +6,7 @@
 
 #include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/risk/harm/fatality.hpp"
 
 namespace riskplan {
@@ -65,7 +66,7 @@ void clip_half(const SmallPolygon& in, SmallPolygon& out, bool on_u, double boun
 }
 
 std::string point_text(const Vec2& p) {
-  return "(" + std::to_string(p.x()) + ", " + std::to_string(p.y()) + ")";
+  return "(" + format_exact(p.x()) + ", " + format_exact(p.y()) + ")";
 }
 
 double cross(const Vec2& a, const Vec2& b) {
@@ -106,8 +107,8 @@ void require_ordered(double lo, double hi, const char* what) {
   require_finite(lo, std::string(what) + " lower bound");
   require_finite(hi, std::string(what) + " upper bound");
   if (lo > hi) {
-    throw InputError(std::string(what) + " lower bound " + std::to_string(lo) +
-                     " is above the upper bound " + std::to_string(hi));
+    throw InputError(std::string(what) + " lower bound " + format_exact(lo) +
+                     " is above the upper bound " + format_exact(hi));
   }
 }
 
@@ -239,8 +240,8 @@ std::vector<Quad> annulus_sector_quads(const Vec2& center, double r_in_m, double
   require_non_negative(r_in_m, "annulus inner radius");
   require_finite(r_out_m, "annulus outer radius");
   if (r_out_m < r_in_m) {
-    throw InputError("annulus outer radius " + std::to_string(r_out_m) +
-                     " is below the inner radius " + std::to_string(r_in_m));
+    throw InputError("annulus outer radius " + format_exact(r_out_m) +
+                     " is below the inner radius " + format_exact(r_in_m));
   }
   require_finite(phi0_rad, "annulus start angle");
   require_finite(dphi_rad, "annulus sweep angle");
@@ -255,9 +256,8 @@ std::vector<Quad> annulus_sector_quads(const Vec2& center, double r_in_m, double
   const double count = std::max({by_chord, by_angle, 1.0});
   if (count > 100000.0) {
     throw InputError("annulus sector needs " + std::to_string(count) +
-                     " pieces (more than 100000): radius " + std::to_string(r_out_m) +
-                     " m, sweep " + std::to_string(dphi_rad) + " rad, chord " +
-                     std::to_string(max_chord_m) + " m");
+                     " pieces (more than 100000): radius " + format_exact(r_out_m) + " m, sweep " +
+                     format_exact(dphi_rad) + " rad, chord " + format_exact(max_chord_m) + " m");
   }
   const auto n = static_cast<std::size_t>(count);
   std::vector<Quad> quads;
@@ -347,7 +347,7 @@ double CorridorAccumulator::cell_factor(const CellIndex& cell, double impact_ene
   if (!(rho >= 0.0) || !std::isfinite(rho)) {
     throw InputError("population density at row " + std::to_string(cell.row) + ", column " +
                      std::to_string(cell.col) + " must be finite and >= 0, got " +
-                     std::to_string(rho));
+                     format_exact(rho));
   }
   if (sheltering_ == ShelteringModel::none || !layers_.sheltering)
     return rho;

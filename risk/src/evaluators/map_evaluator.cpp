@@ -6,6 +6,7 @@
 #include <string>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 
 namespace riskplan {
 
@@ -42,7 +43,7 @@ RiskMapEvaluator::RiskMapEvaluator(Grid<double> total_per_h, std::optional<Grid<
     if (!std::isfinite(v) || v < 0.0) {
       throw InputError("risk map for the map evaluator: cell (" +
                        std::to_string(i / total_.cols()) + ", " +
-                       std::to_string(i % total_.cols()) + ") holds " + std::to_string(v) +
+                       std::to_string(i % total_.cols()) + ") holds " + format_exact(v) +
                        "; it needs the unmasked map (finite, >= 0), not the -1 marks of eq 12");
     }
   }
@@ -91,7 +92,7 @@ RiskResult RiskMapEvaluator::evaluate(const Trajectory& trajectory) const {
       const State s = trajectory.state_in_primitive(k, (static_cast<double>(i) + 0.5) * dt);
       const auto cell = g.cell_of(s.position_ne());
       if (!cell) {
-        throw InputError("trajectory leaves the risk map at t = " + std::to_string(s.time_s) +
+        throw InputError("trajectory leaves the risk map at t = " + format_exact(s.time_s) +
                          " s (north " + std::to_string(s.position_ne().x()) + " m, east " +
                          std::to_string(s.position_ne().y()) + " m); map " + g.describe());
       }

@@ -44,15 +44,14 @@ void RiskMapOptions::validate() const {
   fatality.validate();
   if (!(sheltering_without_layer >= 0.0 && sheltering_without_layer <= 10.0)) {
     throw InputError("risk map sheltering_without_layer must be in [0, 10], got " +
-                     std::to_string(sheltering_without_layer));
+                     format_exact(sheltering_without_layer));
   }
   if (flyaway_max_range_m)
     require_positive(*flyaway_max_range_m, "risk map flyaway_max_range_m");
   if (flyaway_sigma_va_m)
     require_positive(*flyaway_sigma_va_m, "risk map flyaway_sigma_va_m");
   if (!(flyaway_beta >= 0.0 && flyaway_beta <= 1.0))
-    throw InputError("risk map flyaway_beta must be in [0, 1], got " +
-                     std::to_string(flyaway_beta));
+    throw InputError("risk map flyaway_beta must be in [0, 1], got " + format_exact(flyaway_beta));
   require_positive(air_density_kgpm3, "risk map air_density_kgpm3");
   require_positive(gravity_mps2, "risk map gravity_mps2");
   if (nodes_per_dimension < 1)

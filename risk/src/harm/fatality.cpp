@@ -5,6 +5,7 @@
 #include <string>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/core/types.hpp"
 
 namespace riskplan {
@@ -13,8 +14,8 @@ void ShelteredEnergyParams::validate() const {
   require_positive(beta_j, "fatality beta_j");
   require_positive(alpha_j, "fatality alpha_j");
   if (!(alpha_j > beta_j)) {
-    throw InputError("fatality alpha_j (" + std::to_string(alpha_j) + " J) must exceed beta_j (" +
-                     std::to_string(beta_j) + " J)");
+    throw InputError("fatality alpha_j (" + format_exact(alpha_j) + " J) must exceed beta_j (" +
+                     format_exact(beta_j) + " J)");
   }
 }
 
@@ -26,7 +27,7 @@ void check_energy(double energy_j) {
 
 void check_sheltering(double s) {
   if (!(s >= 0.0 && s <= 10.0)) {
-    throw InputError("sheltering must be in [0, 10], got " + std::to_string(s));
+    throw InputError("sheltering must be in [0, 10], got " + format_exact(s));
   }
 }
 
@@ -47,7 +48,7 @@ double fatality_001(double energy_j, double sheltering, const ShelteredEnergyPar
 double fatality_002(double energy_j, double p_s, const ShelteredEnergyParams& p) {
   check_energy(energy_j);
   if (!(p_s >= 0.0 && p_s <= 1.0)) {
-    throw InputError("002 sheltering parameter p_s must be in [0, 1], got " + std::to_string(p_s));
+    throw InputError("002 sheltering parameter p_s must be in [0, 1], got " + format_exact(p_s));
   }
   p.validate();
   if (energy_j == 0.0)
@@ -86,8 +87,7 @@ void BluntCriterionParams::validate() const {
     const double m = mortality_by_ais[i];
     if (!(m >= 0.0 && m <= 1.0) || (i > 0 && m < mortality_by_ais[i - 1])) {
       throw InputError("blunt criterion mortality at AIS " + std::to_string(i) +
-                       " must be in [0, 1] and not below the level before, got " +
-                       std::to_string(m));
+                       " must be in [0, 1] and not below the level before, got " + format_exact(m));
     }
   }
 }

@@ -9,6 +9,7 @@
 #include <fftw3.h>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 
 namespace riskplan {
 
@@ -67,7 +68,7 @@ KernelOffsets kernel_offsets(const GridGeometry& kernel, double cell_m) {
   kernel.validate();
   if (!(std::abs(kernel.cell_m - cell_m) <= 1e-9 * cell_m)) {
     throw InputError("kernel grid " + kernel.describe() + " and layer cell of " +
-                     std::to_string(cell_m) + " m differ: resample the kernel to the layer cell");
+                     format_exact(cell_m) + " m differ: resample the kernel to the layer cell");
   }
   // Kernel row a is centred (north_m / cell - a - 1/2) cells north of the event point, i.e.
   // a + 1/2 - north_m / cell layer rows south of it; columns likewise eastwards.

@@ -9,6 +9,7 @@
 
 #include "riskplan/core/enum_names.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/risk/descent/quadrature.hpp"
 
 namespace riskplan {
@@ -125,7 +126,7 @@ void require_grid(const Grid<double>& grid, const GridGeometry& geometry, const 
   for (double v : grid.values()) {
     if (!std::isfinite(v) || (non_negative && v < 0.0)) {
       throw InputError(std::string("impact kernel ") + what + " has the invalid value " +
-                       std::to_string(v));
+                       format_exact(v));
     }
   }
 }
@@ -150,12 +151,11 @@ ImpactKernel::ImpactKernel(Grid<double> probability, Grid<double> mean_energy_j,
   require_grid(horizontal_, g, "horizontal speed", true);
   require_grid(vertical_, g, "vertical speed", false);
   if (!(lost_mass_ >= 0.0 && lost_mass_ <= 1.0)) {
-    throw InputError("impact kernel lost mass must be in [0, 1], got " +
-                     std::to_string(lost_mass_));
+    throw InputError("impact kernel lost mass must be in [0, 1], got " + format_exact(lost_mass_));
   }
   if (!(rejected_fraction_ >= 0.0 && rejected_fraction_ <= 1.0)) {
     throw InputError("impact kernel rejected fraction must be in [0, 1], got " +
-                     std::to_string(rejected_fraction_));
+                     format_exact(rejected_fraction_));
   }
 }
 
@@ -293,7 +293,7 @@ Box extent_box(double half_extent_m, double cell) {
 void check_size(const Box& box, const KernelOptions& options) {
   if (box.cells() > static_cast<double>(options.max_cells)) {
     throw InputError("impact kernel of " + std::to_string(box.width()) + " x " +
-                     std::to_string(box.height()) + " cells of " + std::to_string(options.cell_m) +
+                     std::to_string(box.height()) + " cells of " + format_exact(options.cell_m) +
                      " m exceeds max_cells " + std::to_string(options.max_cells) +
                      "; use a larger cell or an explicit half_extent_m");
   }

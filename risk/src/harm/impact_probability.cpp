@@ -4,6 +4,7 @@
 #include <string>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 
 namespace riskplan {
 
@@ -23,7 +24,7 @@ PersonImpact004 person_impact_probability_004(const ImpactKernel& kernel, const 
   require_finite(event_ne.y(), "event east_m");
   if (!(exposure_factor >= 0.0 && exposure_factor <= 1.0)) {
     throw InputError("004 exposure (shelter) factor must be in [0, 1], got " +
-                     std::to_string(exposure_factor));
+                     format_exact(exposure_factor));
   }
   require_positive(person_area_m2, "004 person_area_m2");
   const GridGeometry placed = kernel.placed_at(event_ne);
@@ -50,7 +51,7 @@ CasualtyExpectation001 casualty_expectation_001(const ImpactKernel& kernel, cons
   require_finite(event_ne.y(), "event east_m");
   if (!(sheltering_without_layer >= 0.0 && sheltering_without_layer <= 10.0)) {
     throw InputError("sheltering_without_layer must be in [0, 10], got " +
-                     std::to_string(sheltering_without_layer));
+                     format_exact(sheltering_without_layer));
   }
   const GridGeometry placed = kernel.placed_at(event_ne);
   const Grid<double> density = resample_density(layers.population_ppm2, placed);

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/core/types.hpp"
 
 namespace riskplan {
@@ -21,7 +22,7 @@ double glide_path_length_m(double person_height_m, double impact_angle_rad) {
   require_positive(person_height_m, "person height_m");
   if (!(impact_angle_rad > 0.0 && impact_angle_rad <= 0.5 * kPi)) {
     throw InputError("impact angle must be in (0, pi/2] rad, got " +
-                     std::to_string(impact_angle_rad));
+                     format_exact(impact_angle_rad));
   }
   // h / tan(angle) written with cos/sin so that pi/2 gives 0 rather than h / 1.6e16.
   return person_height_m * std::cos(impact_angle_rad) / std::sin(impact_angle_rad);

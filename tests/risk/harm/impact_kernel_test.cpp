@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <string>
 #include <utility>
 
 #include "riskplan/core/error.hpp"
@@ -249,9 +250,17 @@ TEST(ImpactKernelTest, Table4CellSizesAndNames) {
 
 TEST(ImpactKernelTest, BadInputIsRefused) {
   KernelOptions o;
-  o.cell_m = 0.01;
+  o.cell_m = 1e-3;
   o.max_cells = 1000;
-  EXPECT_THROW(build_kernel(talon(), talon_inputs(), table3_wind(), o), InputError);
+  try {
+    (void)build_kernel(talon(), talon_inputs(), table3_wind(), o);
+    ADD_FAILURE() << "a kernel over max_cells was built";
+  } catch (const InputError& e) {
+    // The cell as the user gave it: std::to_string printed "0.001000" (and 1e-6 as "0.000001").
+    EXPECT_NE(std::string(e.what()).find("cells of 0.001 m exceeds max_cells 1000"),
+              std::string::npos)
+        << e.what();
+  }
   o = {};
   o.node_spacing_cells = 0.0;
   EXPECT_THROW(o.validate(), InputError);
