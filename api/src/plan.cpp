@@ -5,6 +5,7 @@
 
 #include "riskplan/api/replan.hpp"
 #include "riskplan/core/error.hpp"
+#include "riskplan/core/format.hpp"
 #include "riskplan/core/types.hpp"
 
 namespace riskplan::api {
@@ -132,11 +133,19 @@ std::optional<RiskBudget> plan_budget(const Mission& mission, const PlanRequest&
 PlanResult plan(const PlanPipeline& pipeline, const Mission& mission, const PlanRequest& request) {
   const PlanOptions options = plan_options(mission, request);
   std::optional<RiskBudget> budget = plan_budget(mission, request);
+  if (const std::optional<double> given = request.flown_fatalities_per_mission;
+      given && !(std::isfinite(*given) && *given >= 0.0)) {
+    throw InputError("plan request flown_fatalities_per_mission must be finite and >= 0, got " +
+                     format_exact(*given));
+  }
   if (budget && budget->per_mission && mission.flown_before) {
     // The budget is the whole flight's: the route gets what the part flown before it left.
-    budget = remaining_budget(budget, pipeline.evaluator()
-                                          .evaluate(*mission.flown_before, pipeline.scene())
-                                          .fatalities_per_mission);
+    const double flown = request.flown_fatalities_per_mission
+                             ? *request.flown_fatalities_per_mission
+                             : pipeline.evaluator()
+                                   .evaluate(*mission.flown_before, pipeline.scene())
+                                   .fatalities_per_mission;
+    budget = remaining_budget(budget, flown);
   }
   if (request.repair_first && (!request.warm_start || request.solver == "none" || budget)) {
     throw InputError(

@@ -172,6 +172,32 @@ TEST(ApiPlan, APerMissionBudgetCoversTheFlightFlownBefore) {
   EXPECT_EQ(api::plan(m, request).status, PlanStatus::over_budget);
 }
 
+// A caller that scored the flown part already (plan --from-state does, for whole_flight) passes
+// its risk, and plan() uses that figure instead of scoring the flight again: the same route
+// when it is the evaluator's figure, a refusal when it claims the budget spent. A figure that
+// is not a risk is refused.
+TEST(ApiPlan, AGivenFlownRiskStandsForScoringTheFlightFlownBefore) {
+  Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
+  m.flown_before = Trajectory(Pose{m.start.position_ned_m - Vec3(60.0, 0.0, 0.0), 0.0},
+                              {Primitive{15.0, 0.0, 0.0, 4.0}});
+  const double flown = api::evaluate(m, *m.flown_before).fatalities_per_mission;
+  api::PlanRequest request;
+  request.solver = "none";
+  request.budget = RiskBudget{flown + 1.2e-6, std::nullopt};
+  const PlanResult scored = api::plan(m, request);
+  request.flown_fatalities_per_mission = flown;
+  const PlanResult given = api::plan(m, request);
+  ASSERT_EQ(given.status, PlanStatus::planned) << given.message;
+  EXPECT_EQ(given.trajectory.primitives(), scored.trajectory.primitives());
+  EXPECT_EQ(given.risk.fatalities_per_mission, scored.risk.fatalities_per_mission);
+  request.flown_fatalities_per_mission = 2.0 * (flown + 1.2e-6);  // more than the budget
+  EXPECT_THROW((void)api::plan(m, request), InputError);
+  for (const double bad : {-1e-9, std::nan("")}) {
+    request.flown_fatalities_per_mission = bad;
+    EXPECT_THROW((void)api::plan(m, request), InputError) << bad;
+  }
+}
+
 TEST(ApiPlan, MissionWithoutAGoalIsRefused) {
   Mission m = api::load(source_dir() / "missions/examples/coastal_town.yaml");
   m.goal.reset();

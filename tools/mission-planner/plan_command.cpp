@@ -623,6 +623,8 @@ int run_plan(PlanArgs& args) {
   const auto evaluator = make_evaluator(args.evaluator, mission, scene, args.common);
   if (flown)
     score_flown(mission, request, *evaluator, scene, *flown);
+  if (flown && mission.flown_before)  // scored above by the plan's evaluator: once is enough
+    request.flown_fatalities_per_mission = flown->fatalities_per_mission;
   args.common.stage("planning the route");
   const PlanningProblem problem = api::planning_problem(mission);
   const PlanPipeline pipeline(*evaluator, scene, problem, api::planner_map(*evaluator));

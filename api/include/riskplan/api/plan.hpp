@@ -45,6 +45,11 @@ struct PlanRequest {
   /// PlanOptions::threads (0: one per core): independent NLP solves side by side; the route is
   /// the same for any count.
   unsigned threads = 1;
+  /// The risk of the mission's flown_before by the evaluator plan() plans with [fatalities per
+  /// mission], when the caller has scored it already (`plan --from-state` reports it); plan()
+  /// then does not score that flight again for a per-mission budget. Absent: plan() scores it
+  /// when it needs it. Finite and >= 0, else plan() throws InputError.
+  std::optional<double> flown_fatalities_per_mission;
 };
 
 /// The planning problem of a mission: start, goal with its tolerances, the lattice of its
