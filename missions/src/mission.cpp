@@ -22,6 +22,14 @@ const NamedTrajectory* Mission::find_trajectory(const std::string& name) const {
   return it == trajectories.end() ? nullptr : &*it;
 }
 
+const LayerSource* Mission::layer_source(std::string_view name) const {
+  for (const LayerSource& s : layer_sources) {
+    if (s.layer == name)
+      return &s;
+  }
+  return nullptr;
+}
+
 std::string Mission::unused_trajectory_name(const std::string& name) const {
   std::string out = name;
   for (std::size_t n = 2; find_trajectory(out) != nullptr; ++n)

@@ -72,18 +72,10 @@ bool layer_present(const Mission& m, std::string_view name) {
   return layers.no_fly.has_value();
 }
 
-const LayerSource* source_of(const Mission& m, std::string_view name) {
-  for (const LayerSource& s : m.layer_sources) {
-    if (s.layer == name)
-      return &s;
-  }
-  return nullptr;
-}
-
 void check_sources(const Mission& m) {
   for (const std::string_view name : missions_detail::kLayerNames) {
     const bool present = layer_present(m, name);
-    const bool sourced = source_of(m, name) != nullptr;
+    const bool sourced = m.layer_source(name) != nullptr;
     if (present != sourced) {
       throw InputError("cannot write mission '" + m.name + "': layer '" + std::string(name) +
                        (present ? "' has no entry in layer_sources (the file it is read from)"
@@ -104,7 +96,7 @@ void write_layers(YAML::Emitter& out, const Mission& m, const fs::path& base) {
   out << YAML::Key << "layers" << YAML::Value << YAML::BeginMap;
   if (m.layers_crs_local)
     out << YAML::Key << "crs" << YAML::Value << "local";
-  if (const LayerSource* population = source_of(m, "population");
+  if (const LayerSource* population = m.layer_source("population");
       population && population->reprojected) {
     // The grid the population was reprojected onto, so that loading again gives the same map.
     const GridGeometry& g = m.map_geometry();
@@ -117,7 +109,7 @@ void write_layers(YAML::Emitter& out, const Mission& m, const fs::path& base) {
     out << YAML::EndMap;
   }
   for (const std::string_view name : missions_detail::kLayerNames) {
-    const LayerSource* s = source_of(m, name);
+    const LayerSource* s = m.layer_source(name);
     if (s == nullptr)
       continue;
     out << YAML::Key << std::string(name) << YAML::Value << YAML::Flow << YAML::BeginMap;

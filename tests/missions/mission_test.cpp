@@ -66,6 +66,15 @@ TEST(Mission, UnusedTrajectoryNameNumbersANameThatIsTaken) {
 }
 
 // A, B and C are 000's routes; around_hospital is the hand-made start-to-goal baseline of `plan`.
+TEST(Mission, LayerSourceFindsTheEntryOfALayerByName) {
+  const Mission m = example();
+  const LayerSource* terrain = m.layer_source("terrain");
+  ASSERT_NE(terrain, nullptr);
+  EXPECT_EQ(terrain->layer, "terrain");
+  EXPECT_EQ(terrain->file.filename(), "terrain.asc");
+  EXPECT_EQ(m.layer_source("obstacles"), nullptr);  // the example has none
+}
+
 TEST(CoastalTownExample, HasTrajectoriesABCAndTheBaselineFlownByATalonAt20mpsAnd50m) {
   const Mission m = example();
   EXPECT_EQ(m.vehicle, catalogue_vehicle("Talon"));

@@ -79,24 +79,16 @@ nlohmann::json population_source_json(const Mission& m) {
            s.people_outside_map ? nlohmann::json(*s.people_outside_map) : nullptr}};
 }
 
-const LayerSource* terrain_source(const Mission& m) {
-  for (const LayerSource& s : m.layer_sources) {
-    if (s.layer == "terrain")
-      return &s;
-  }
-  return nullptr;
-}
-
 /// The terrain file and what its heights were measured from (null without a terrain layer).
 nlohmann::json terrain_source_json(const Mission& m) {
-  const LayerSource* s = terrain_source(m);
+  const LayerSource* s = m.layer_source("terrain");
   if (s == nullptr)
     return nullptr;
   return {{"file", s->file.string()}, {"vertical_datum", s->vertical_datum}};
 }
 
 std::string terrain_line(const Mission& m) {
-  const LayerSource* s = terrain_source(m);
+  const LayerSource* s = m.layer_source("terrain");
   if (s == nullptr)
     return "";
   const std::string from = s->vertical_datum == "egm96"       ? "mean sea level (EGM96)"

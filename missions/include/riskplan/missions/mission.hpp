@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "riskplan/core/failure_rates.hpp"
@@ -163,6 +164,9 @@ struct Mission {
   bool has_unread_layers() const;
   /// Trajectory by name; nullptr when absent (non-owning view into this mission).
   const NamedTrajectory* find_trajectory(const std::string& name) const;
+  /// The entry of layer_sources for layer `name` ("population", "terrain", ...), nullptr when
+  /// the mission has no such layer.
+  const LayerSource* layer_source(std::string_view name) const;
   /// `name` when no trajectory has it, else the first of "name (2)", "name (3)", ... that none
   /// has: a name to add a trajectory under, since a mission file refuses duplicates.
   std::string unused_trajectory_name(const std::string& name) const;
