@@ -98,6 +98,28 @@ std::string terrain_line(const Mission& m) {
          (s->vertical_datum == "reference" ? "" : ", held above the reference point") + "\n";
 }
 
+// A re-planned mission continues a flight (Mission::flown_before): how long it was flown and from
+// where (its take-off), so that a reader of `check` knows the figures are the rest of a flight.
+nlohmann::json flown_before_json(const Mission& m) {
+  if (!m.flown_before)
+    return nullptr;
+  const Vec3& from = m.flown_before->start().position_ned_m;
+  return {{"duration_s", m.flown_before->duration_s()},
+          {"primitives", m.flown_before->size()},
+          {"length_m", m.flown_before->length_m()},
+          {"start", {{"north_m", from.x()}, {"east_m", from.y()}, {"altitude_m", -from.z()}}}};
+}
+
+std::string flown_before_line(const Mission& m) {
+  if (!m.flown_before)
+    return "";
+  const Vec3& from = m.flown_before->start().position_ned_m;
+  return "  flown      " + format_number(m.flown_before->duration_s()) + " s (" +
+         format_number(m.flown_before->length_m()) + " m) before the start, from north " +
+         format_number(from.x()) + " m, east " + format_number(from.y()) +
+         " m (flown_before: the mission continues that flight)\n";
+}
+
 nlohmann::json mission_json(const Mission& m) {
   const auto& g = m.layers.geometry();
   return {{"name", m.name},
@@ -119,6 +141,7 @@ nlohmann::json mission_json(const Mission& m) {
           {"people", integrate(m.layers.population_ppm2)},
           {"population_source", population_source_json(m)},
           {"terrain_source", terrain_source_json(m)},
+          {"flown_before", flown_before_json(m)},
           {"seed", m.seed}};
 }
 
@@ -142,7 +165,8 @@ void print_human(const Mission& m, const std::vector<Verdict>& verdicts) {
             << format_number(integrate(m.layers.population_ppm2), 6) << " people\n"
             << population_line(m) << terrain_line(m) << "  wind       from "
             << format_number(rad_to_deg(m.wind.from_rad)) << " deg at "
-            << format_number(m.wind.speed_mps) << " m/s\n";
+            << format_number(m.wind.speed_mps) << " m/s\n"
+            << flown_before_line(m);
   for (std::size_t t = 0; t < verdicts.size(); ++t) {
     const auto& c = verdicts[t].check;
     std::cout << "\nTrajectory " << c.name << ": " << (c.feasible ? "feasible" : "INFEASIBLE")

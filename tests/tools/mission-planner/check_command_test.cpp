@@ -109,5 +109,28 @@ TEST(CheckCommand, InfeasibleTrajectoryExitsWithOneAndNamesTheLimit) {
   EXPECT_TRUE(json.at("trajectories").at(2).at("feasible").get<bool>());  // C is untouched
 }
 
+// A mission saved by a re-plan continues a flight: check says so, with the time flown before the
+// start and where that flight took off (JSON mission.flown_before); null for a mission whose
+// flight begins at its start.
+TEST(CheckCommand, SaysWhenTheMissionContinuesAFlightFlownBefore) {
+  TempDir dir;
+  const CommandResult replan = replan_coastal_town_at_10_s(dir.path());
+  ASSERT_EQ(replan.exit_code, 0) << replan.stderr_text;
+  const std::string saved = shell_quote((dir / "p2" / "plan_mission.yaml").string());
+  const auto json = run_planner("check " + saved + " --json");
+  ASSERT_NE(json.exit_code, 2) << json.stderr_text;
+  const nlohmann::json flown =
+      nlohmann::json::parse(json.stdout_text).at("mission").at("flown_before");
+  EXPECT_NEAR(flown.at("duration_s").get<double>(), 10.0, 1e-9);
+  // The coastal town's planning start, where the first plan's route took off.
+  EXPECT_EQ(flown.at("start").at("north_m").get<double>(), 100.0);
+  EXPECT_EQ(flown.at("start").at("east_m").get<double>(), 120.0);
+  EXPECT_EQ(flown.at("start").at("altitude_m").get<double>(), 50.0);
+  const auto text = run_planner("check " + saved);
+  EXPECT_NE(text.stdout_text.find("  flown      10 s ("), std::string::npos) << text.stdout_text;
+  const auto plain = run_planner("check missions/examples/coastal_town.yaml --json");
+  EXPECT_TRUE(nlohmann::json::parse(plain.stdout_text).at("mission").at("flown_before").is_null());
+}
+
 }  // namespace
 }  // namespace riskplan::test
