@@ -31,6 +31,7 @@
 #include "riskplan/primitives/feasibility.hpp"
 #include "riskplan/risk/evaluators/path_pof.hpp"
 #include "riskplan/risk/evaluators/risk_map.hpp"
+#include "route_json.hpp"
 #include "sora_section.hpp"
 
 #ifndef RISKPLAN_LEAFLET_DIR
@@ -285,13 +286,30 @@ nlohmann::json method_json(const MethodResult& r, double tls) {
           {"within_tls", r.result.fatalities_per_flight_hour <= tls}};
 }
 
+// The whole flight of a trajectory that continues the mission's flown_before, by one method (the
+// flown part scored by that method, FlownReport); null otherwise.
+nlohmann::json whole_flight_by(const Mission& m, const TrajectoryReport& t, const MethodResult& r,
+                               const std::optional<FlownReport>& flown) {
+  if (!flown)
+    return nullptr;
+  const auto it = std::ranges::find(flown->fatalities_per_mission, r.method,
+                                    &std::pair<std::string, double>::first);
+  if (it == flown->fatalities_per_mission.end())
+    return nullptr;
+  const auto whole = api::whole_flight(m, t.trajectory->trajectory, r.result, it->second);
+  return whole ? whole_flight_json(*whole) : nlohmann::json(nullptr);
+}
+
 nlohmann::json report_json(const Mission& m, const ReportArgs& args,
-                           const std::vector<TrajectoryReport>& all, const RiskMap& map) {
+                           const std::vector<TrajectoryReport>& all, const RiskMap& map,
+                           const std::optional<FlownReport>& flown) {
   nlohmann::json trajectories = nlohmann::json::array();
   for (const TrajectoryReport& t : all) {
     nlohmann::json methods = nlohmann::json::array();
-    for (const MethodResult& r : t.methods)
+    for (const MethodResult& r : t.methods) {
       methods.push_back(method_json(r, args.tls_per_h));
+      methods.back()["whole_flight"] = whole_flight_by(m, t, r, flown);
+    }
     nlohmann::json j = {{"name", t.trajectory->name},
                         {"duration_s", t.trajectory->trajectory.duration_s()},
                         {"length_m", t.trajectory->trajectory.length_m()},
@@ -675,7 +693,7 @@ int run_report(const ReportArgs& args) {
   RiskMapOptions options = risk_map_options(m, args.common, std::nullopt);
   options.threshold_per_h = args.tls_per_h;
   const RiskMap map = compute_risk_map(m.layers, m.vehicle, m.wind, m.failure_rates, options);
-  nlohmann::json numbers = report_json(m, args, all, map);
+  nlohmann::json numbers = report_json(m, args, all, map, flown);
   numbers["flown_before"] = flown_json(flown);
   require_finite_json(numbers, "the report");
   if (!args.out_file.empty()) {

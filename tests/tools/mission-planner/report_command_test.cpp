@@ -68,6 +68,27 @@ TEST(ReportCommand, AReplannedMissionReportsTheFlightBeforeItsStart) {
   EXPECT_NEAR(flown.at("methods")[0].at("fatalities_per_mission").get<double>(), dla, 1e-12 * dla);
   EXPECT_GT(flown.at("methods")[1].at("fatalities_per_mission").get<double>(), 0.0);
   EXPECT_NE(read_text(html).find("This mission continues a flight"), std::string::npos);
+  // The route that continues the flight gets the whole flight by each method; the others none.
+  std::size_t continuing = 0;
+  const nlohmann::json numbers = nlohmann::json::parse(r.stdout_text);
+  for (const nlohmann::json& t : numbers.at("trajectories")) {
+    for (const nlohmann::json& m : t.at("methods")) {
+      const nlohmann::json& w = m.at("whole_flight");
+      if (t.at("name") != "planned" && t.at("name") != "planned from 10 s") {
+        EXPECT_TRUE(w.is_null()) << t.at("name");
+        continue;
+      }
+      ++continuing;
+      const double own = m.at("fatalities_per_mission").get<double>();
+      const double sum = w.at("fatalities_per_mission").get<double>();
+      const double part = w.at("flown_fatalities_per_mission").get<double>();
+      EXPECT_NEAR(sum, part + own, 1e-12 * sum);
+      if (t.at("name") == "planned" && m.at("method") == "dla") {  // as the re-plan reported it
+        EXPECT_NEAR(sum, whole.at("fatalities_per_mission").get<double>(), 1e-12 * sum);
+      }
+    }
+  }
+  EXPECT_EQ(continuing, 4u);  // the new route and the old one's rest, by dla and sif
   // A mission whose flight begins at its start has none.
   const auto plain = run_planner("report missions/examples/coastal_town.yaml --json --quiet");
   ASSERT_EQ(plain.exit_code, 0) << plain.stderr_text;
