@@ -296,6 +296,15 @@ std::optional<std::string> TrackConstraints::point_blocked(const LatticeState& s
   return cell_blocked(r0, c0, TrackCell{0, 0, altitude_m, altitude_m});
 }
 
+std::optional<std::string> TrackConstraints::point_blocked(const Vec2& point_ne,
+                                                           double altitude_m) const {
+  const auto cell = layers_->geometry().cell_of(point_ne);
+  if (!cell)
+    return "off the map (" + layers_->geometry().describe() + ")";
+  return cell_blocked(static_cast<long>(cell->row), static_cast<long>(cell->col),
+                      TrackCell{0, 0, altitude_m, altitude_m});
+}
+
 const std::vector<TrackCell>& TrackConstraints::track_cells(std::size_t move) const {
   if (move >= tracks_.size())
     throw InputError("move index " + std::to_string(move) + " out of range");

@@ -876,6 +876,11 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
                                                      " is outside the map (" +
                                                      lattice_->map().describe() + ")");
     }
+    // A connector ends at the exact goal point: in a blocked cell none can (the search would
+    // expand every reachable state and then report no_path, not the zone).
+    if (const auto why = constraints_->point_blocked(goal.pose.position_ned_m.head<2>(),
+                                                     -goal.pose.position_ned_m.z()))
+      return finish(LatticeStatus::goal_blocked, "goal " + pose_text(goal.pose) + ": " + *why);
   } else if (goal_why) {
     return finish(LatticeStatus::goal_blocked, *goal_why);
   }

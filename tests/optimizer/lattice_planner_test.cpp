@@ -278,6 +278,15 @@ TEST(LatticePlanner, SaysWhichConstraintBlocksTheStartOrGoal) {
   EXPECT_NE(goal_blocked.message.find("no-fly zone"), std::string::npos) << goal_blocked.message;
   EXPECT_TRUE(goal_blocked.trajectory.empty());
 
+  // A goal between the lattice points, with no lattice state within its tolerance, is reached
+  // by a connector to the exact goal point: in the zone, that is goal_blocked too (it was
+  // no_path after expanding every reachable state).
+  LatticeGoal between = goal_at(w, 5, 6, 1.0);
+  between.pose.position_ned_m.y() += 0.5 * w.lattice.library().spacing_m();
+  const LatticePlan off_lattice = planner.plan(w.pose(0, 0), between);
+  EXPECT_EQ(off_lattice.status, LatticeStatus::goal_blocked) << off_lattice.message;
+  EXPECT_NE(off_lattice.message.find("no-fly zone"), std::string::npos) << off_lattice.message;
+
   const LatticePlan start_blocked = planner.plan(w.pose(-5, -6), goal_at(w, 0, 0));
   EXPECT_EQ(start_blocked.status, LatticeStatus::start_blocked);
   EXPECT_NE(start_blocked.message.find("start: no-fly zone"), std::string::npos)

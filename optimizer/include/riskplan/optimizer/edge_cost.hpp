@@ -95,6 +95,9 @@ class TrackConstraints {
   /// Why a state's own point cannot be flown through (off map, no-fly, below the clearance),
   /// std::nullopt when it can.
   std::optional<std::string> point_blocked(const LatticeState& state) const;
+  /// Why a point [m north, east of the map's frame] at `altitude_m` (above the reference) cannot
+  /// be flown through, as the state overload; "off the map" for a point outside it.
+  std::optional<std::string> point_blocked(const Vec2& point_ne, double altitude_m) const;
   /// The track cells of a move (relative to its start cell).
   const std::vector<TrackCell>& track_cells(std::size_t move) const;
   double terrain_clearance_m() const { return clearance_m_; }
