@@ -114,21 +114,32 @@ double WholeFlight::fatalities_per_flight_hour() const {
   return duration_s > 0.0 ? fatalities_per_mission * 3600.0 / duration_s : 0.0;
 }
 
-std::optional<WholeFlight> whole_flight(const Mission& mission, const Trajectory& trajectory,
-                                        const RiskResult& result,
-                                        double flown_fatalities_per_mission) {
+WholeFlight join_flights(double flown_s, double flown_fatalities_per_mission,
+                         const RiskResult& route) {
   if (!(std::isfinite(flown_fatalities_per_mission) && flown_fatalities_per_mission >= 0.0))
     throw InputError("whole flight: the risk of the flight before the start, " +
                      format_exact(flown_fatalities_per_mission) +
                      ", is not a finite, non-negative number of fatalities");
+  if (!(std::isfinite(flown_s) && flown_s >= 0.0))
+    throw InputError("whole flight: the duration of the flight before the start, " +
+                     format_exact(flown_s) + " s, is not a finite, non-negative time");
+  WholeFlight w;
+  w.flown_s = flown_s;
+  w.flown_fatalities_per_mission = flown_fatalities_per_mission;
+  w.fatalities_per_mission = flown_fatalities_per_mission + route.fatalities_per_mission;
+  w.duration_s = flown_s + route.duration_s;
+  return w;
+}
+
+std::optional<WholeFlight> whole_flight(const Mission& mission, const Trajectory& trajectory,
+                                        const RiskResult& result,
+                                        double flown_fatalities_per_mission) {
+  const WholeFlight joined =
+      join_flights(mission.flown_before ? mission.flown_before->duration_s() : 0.0,
+                   flown_fatalities_per_mission, result);  // refuses a bad flown risk either way
   if (!mission.flown_before || !trajectory.starts_at(mission.start))
     return std::nullopt;
-  WholeFlight w;
-  w.flown_s = mission.flown_before->duration_s();
-  w.flown_fatalities_per_mission = flown_fatalities_per_mission;
-  w.fatalities_per_mission = flown_fatalities_per_mission + result.fatalities_per_mission;
-  w.duration_s = w.flown_s + result.duration_s;
-  return w;
+  return joined;
 }
 
 std::optional<double> flown_before_risk(const Mission& mission, const RiskEvaluator& evaluator,

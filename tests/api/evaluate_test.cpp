@@ -141,5 +141,23 @@ TEST(ApiEvaluate, ATrajectoryFromTheStartOfAReplannedMissionCarriesTheWholeFligh
   EXPECT_THROW(api::whole_flight(m, m.trajectories[0].trajectory, any, NAN), InputError);
 }
 
+// join_flights is the sum plan and evaluate report for a re-plan: the flown part then the route.
+TEST(ApiEvaluate, JoinFlightsAddsTheFlownPartToTheRouteAndRefusesBadFlownFigures) {
+  RiskResult route;
+  route.duration_s = 90.0;
+  route.fatalities_per_mission = 3e-6;
+  const api::WholeFlight w = api::join_flights(30.0, 1e-6, route);
+  EXPECT_EQ(w.flown_s, 30.0);
+  EXPECT_EQ(w.flown_fatalities_per_mission, 1e-6);
+  EXPECT_EQ(w.fatalities_per_mission, 1e-6 + 3e-6);
+  EXPECT_EQ(w.duration_s, 120.0);
+  EXPECT_DOUBLE_EQ(w.fatalities_per_flight_hour(), 4e-6 * 3600.0 / 120.0);
+  EXPECT_EQ(api::join_flights(0.0, 0.0, route).fatalities_per_mission, 3e-6);  // time-0 re-plan
+  for (const double bad_s : {-1.0, double(NAN), double(INFINITY)})
+    EXPECT_THROW(api::join_flights(bad_s, 1e-6, route), InputError) << bad_s;
+  for (const double bad_risk : {-1e-9, double(NAN), double(INFINITY)})
+    EXPECT_THROW(api::join_flights(30.0, bad_risk, route), InputError) << bad_risk;
+}
+
 }  // namespace
 }  // namespace riskplan::test

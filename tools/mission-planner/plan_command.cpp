@@ -148,12 +148,7 @@ struct Flown {
 
 // The whole flight: the part flown before the route and the route.
 api::WholeFlight whole_flight_of(const Flown& flown, const PlanResult& r) {
-  api::WholeFlight w;
-  w.flown_s = flown.trajectory.duration_s();
-  w.flown_fatalities_per_mission = flown.fatalities_per_mission;
-  w.fatalities_per_mission = flown.fatalities_per_mission + r.risk.fatalities_per_mission;
-  w.duration_s = w.flown_s + r.trajectory.duration_s();
-  return w;
+  return api::join_flights(flown.trajectory.duration_s(), flown.fatalities_per_mission, r.risk);
 }
 
 // The whole flight's figures (JSON `whole_flight`): null for a plan from the mission's start.

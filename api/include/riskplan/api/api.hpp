@@ -131,6 +131,12 @@ struct WholeFlight {
   double fatalities_per_flight_hour() const;
 };
 
+/// The whole flight of a part flown before a route (flown_s [s], its risk
+/// flown_fatalities_per_mission [fatalities]) and the route whose risk is `route`, by the same
+/// evaluator. Throws InputError for a non-finite or negative flown duration or risk.
+WholeFlight join_flights(double flown_s, double flown_fatalities_per_mission,
+                         const RiskResult& route);
+
 /// The whole flight of a trajectory whose risk is `result`, when it continues the mission's
 /// flight: the mission has flown_before and the trajectory starts at the mission's start
 /// (Trajectory::starts_at); else nullopt. `flown_fatalities_per_mission` is flown_before's risk by
