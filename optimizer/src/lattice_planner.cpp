@@ -748,6 +748,52 @@ std::optional<std::string> goal_region_blocked(const LatticePlanner& planner,
   return first;
 }
 
+// How far a move's risk footprint reaches from its own track [m]: the largest distance, over
+// every move and every stencil cell of weight > 0, to the nearest cell the track crosses
+// (Chebyshev, in whole cells of the stencil's grid); std::nullopt for a model without stencils
+// on a grid (no linear form).
+std::optional<double> footprint_reach_m(const PrimitiveLibrary& lib, const EdgeCostModel& cost,
+                                        const TrackConstraints& constraints) {
+  const std::optional<LinearStencilForm> form = cost.linear_form();
+  if (!form || form->grid == nullptr)
+    return std::nullopt;
+  int reach_cells = 0;
+  for (std::size_t m = 0; m < lib.moves().size(); ++m) {
+    const std::vector<TrackCell>& track = constraints.track_cells(m);
+    for (const StencilCell& c : cost.stencil(m)) {
+      if (!(c.weight > 0.0))
+        continue;
+      int nearest = std::numeric_limits<int>::max();
+      for (const TrackCell& t : track)
+        nearest =
+            std::min(nearest, std::max(std::abs(c.d_row - t.d_row), std::abs(c.d_col - t.d_col)));
+      if (!track.empty())
+        reach_cells = std::max(reach_cells, nearest);
+    }
+  }
+  return reach_cells * form->grid->geometry().cell_m;
+}
+
+// When the goal point lies closer to the map's border than a footprint reaches: why a search
+// that expanded every reachable state found no route into the goal region ("" otherwise).
+std::string goal_near_border_hint(const Vec2& goal_ne, const GridGeometry& map,
+                                  std::optional<double> reach_m) {
+  if (!reach_m || !map.contains(goal_ne))
+    return "";
+  const std::pair<double, const char*> sides[] = {{map.north_m - goal_ne.x(), "north"},
+                                                  {goal_ne.x() - map.south_m(), "south"},
+                                                  {map.east_m() - goal_ne.y(), "east"},
+                                                  {goal_ne.y() - map.west_m, "west"}};
+  const auto nearest = *std::min_element(std::begin(sides), std::end(sides));
+  if (!(nearest.first < *reach_m))
+    return "";
+  return "; the goal lies " + format_rounded(nearest.first, 1) + " m from the map's " +
+         nearest.second + " border, closer than the " + format_rounded(*reach_m, 1) +
+         " m a move's risk footprint reaches from its track (in whole cells), and a route keeps "
+         "its footprint on the map (all but planning.max_lost_mass_fraction of its impact "
+         "mass): a goal further inside the map, or a larger map, may be reachable";
+}
+
 }  // namespace
 
 std::vector<double> LatticePlanner::heuristic_table(const LatticeGoal& goal) const {
@@ -989,13 +1035,18 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     return Outcome::found;
   };
 
-  const std::string unreachable =
-      std::string(
-          "the goal region cannot be reached from the start on the lattice within the "
-          "hard constraints (every reachable state was expanded)") +
-      (connectors.enabled ? "; no lattice state lies within the goal tolerances, and no flyable "
-                            "connector to the exact goal pose was found"
-                          : "");
+  // Built only when the search exhausts (the footprint's reach scans every move's stencil).
+  const auto unreachable = [&] {
+    return std::string(
+               "the goal region cannot be reached from the start on the lattice within the "
+               "hard constraints (every reachable state was expanded)") +
+           (connectors.enabled
+                ? "; no lattice state lies within the goal tolerances, and no flyable "
+                  "connector to the exact goal pose was found"
+                : "") +
+           goal_near_border_hint(goal.pose.position_ned_m.head<2>(), lattice_->map(),
+                                 footprint_reach_m(lib, *cost_, *constraints_));
+  };
   const std::string stopped =
       "search stopped after max_expansions = " + std::to_string(options_.max_expansions) +
       " states without reaching the goal";
@@ -1004,7 +1055,7 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
     if (o == Outcome::limit)
       return finish(LatticeStatus::no_path, stopped);
     if (o == Outcome::exhausted)
-      return finish(LatticeStatus::no_path, unreachable);
+      return finish(LatticeStatus::no_path, unreachable());
     // cost <= weight * optimum, and optimum >= lower_bound.
     if (out.lower_bound > 0.0)
       out.suboptimality_bound = std::min(out.suboptimality_bound, out.cost / out.lower_bound);
@@ -1049,7 +1100,7 @@ LatticePlan LatticePlanner::plan(const Pose& start, const LatticeGoal& goal) con
   if (!best) {
     out.expanded = used;
     out.generated = generated;
-    return finish(LatticeStatus::no_path, limited ? stopped : unreachable);
+    return finish(LatticeStatus::no_path, limited ? stopped : unreachable());
   }
   std::vector<AnytimeStep> steps = std::move(out.anytime);
   out = std::move(*best);

@@ -342,6 +342,38 @@ TEST(LatticePlanner, UnreachableGoalInsideANoFlyRingIsNoPath) {
   EXPECT_GT(plan.expanded, 100u);
 }
 
+// A goal closer to the map's border than a move's risk footprint reaches cannot be entered with
+// the footprint on the map: the no_path message says so (it named no cause), and only then.
+TEST(LatticePlanner, AGoalTooCloseToTheBorderForTheFootprintIsNoPathNamingTheBorder) {
+  World w(40);
+  const DlaCorridorEvaluator dla;
+  const StencilCostModel stencil(w.lattice, dla, test::lattice_scene(w.layers, w.vehicle));
+  const TrackConstraints constraints(w.lattice, w.layers);
+  const LatticePlanner planner(w.lattice, constraints, stencil);
+  const LatticePlan edge = planner.plan(w.pose(0, 0), goal_at(w, w.lattice.north_max(), 0));
+  ASSERT_EQ(edge.status, LatticeStatus::no_path) << edge.message;
+  EXPECT_NE(edge.message.find("from the map's north border, closer than the"), std::string::npos)
+      << edge.message;
+  EXPECT_NE(edge.message.find("footprint"), std::string::npos) << edge.message;
+
+  // Unreachable inside a no-fly ring in the middle of the map: no word of the border.
+  const GridGeometry& g = w.layers.geometry();
+  w.layers.no_fly = Grid<double>(g, 0.0);
+  const Vec2 goal_point = w.lattice.position_ne({5, 6, 0, 0});
+  for (std::size_t r = 0; r < g.rows; ++r) {
+    for (std::size_t c = 0; c < g.cols; ++c) {
+      const double d = (g.cell_center({r, c}) - goal_point).norm();
+      if (d > 40.0 && d < 60.0)
+        (*w.layers.no_fly)(r, c) = 1.0;
+    }
+  }
+  const TrackConstraints ring(w.lattice, w.layers);
+  const LatticePlan inside =
+      LatticePlanner(w.lattice, ring, stencil).plan(w.pose(0, 0), goal_at(w, 5, 6));
+  ASSERT_EQ(inside.status, LatticeStatus::no_path) << inside.message;
+  EXPECT_EQ(inside.message.find("border"), std::string::npos) << inside.message;
+}
+
 TEST(LatticePlanner, SamePlanEveryRun) {
   const BlobWorld w;
   const MapCostModel map(w.lattice, w.layers.population_ppm2);
