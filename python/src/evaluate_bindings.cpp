@@ -189,7 +189,8 @@ void bind_evaluate(py::module_& m) {
                               "path POF of 004 or the risk map of 001 (the same numbers as "
                               "mission-planner evaluate). Raises InputError as the CLI does. "
                               "The GIL is released while it computes; progress(done, total) is "
-                              "called as work items finish (pof: kernels and path samples; "
+                              "called as work items finish (pof: kernels and path samples, "
+                              "counted from 0 again for each trajectory; "
                               "map: event maps; corridors: trajectories), and Ctrl-C "
                               "(KeyboardInterrupt) stops it at the next item.\n\n") +
                           kEvaluatorKwargsDoc;

@@ -85,21 +85,24 @@ def test_progress_reaches_the_total_and_results_are_unchanged(coastal_town):
 
 def test_ctrl_c_stops_a_long_evaluation(coastal_town):
     import _thread
-    import threading
 
-    # 004's 180 km flight: about 0.5 s of POF on one thread, far longer than the timer.
+    # 004's 180 km flight, one trajectory (the POF's progress restarts with each trajectory):
+    # about 0.5 s of POF on one thread, several of the binding's 0.1 s polls. Ctrl-C arrives at
+    # the first progress report, a point that does not depend on timing (a timer did, and a
+    # loaded machine could deliver it after the first trajectory had ended).
     long_flight = riskplan.load_mission("missions/examples/kolding_aalborg.yaml")
     seen = []
-    timer = threading.Timer(0.1, _thread.interrupt_main)  # what Ctrl-C does
-    timer.start()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            riskplan.evaluate(long_flight, method="pof", threads=1,
-                              progress=lambda d, t: seen.append((d, t)))
-    finally:
-        timer.cancel()
-    # Stopped inside the call: had it run to the end, its last report would be (total, total).
-    assert not seen or seen[-1][0] < seen[-1][1]
+
+    def report(done, total):
+        seen.append((done, total))
+        if len(seen) == 1:
+            _thread.interrupt_main()  # what Ctrl-C does
+
+    with pytest.raises(KeyboardInterrupt):
+        riskplan.evaluate(long_flight, method="pof", trajectory="original", threads=1,
+                          progress=report)
+    # Stopped inside the call: no progress after the interrupt, and that report was not the end.
+    assert len(seen) == 1 and seen[0][0] < seen[0][1]
     # Usable again afterwards, with the same numbers.
     (r,) = riskplan.evaluate(coastal_town, method="dla", trajectory="A")
     assert r.fatalities_per_mission > 0
