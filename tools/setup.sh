@@ -28,6 +28,7 @@ packages=(
   pybind11-dev python3-dev # python: the module riskplan (for Debian's /usr/bin/python3)
   python3-numpy python3-pytest  # python: arrays in and out; tests/python
   python3-matplotlib       # examples/python: figures
+  python3-yaml             # tools/run-mutations.py: mutated mission files
 )
 
 missing=()

@@ -62,3 +62,21 @@ if(RISKPLAN_MPI)
     MISSION_PLANNER_EXE="$<TARGET_FILE:mission-planner>")
   add_dependencies(mission_planner_mpi_tests mission-planner)
 endif()
+
+# tools/run-mutations.py (CI's edge-value stage): what fails a run, which keys it mutates, and a
+# fake planner that crashes on one value (pytest and python3-yaml).
+if(Python3_EXECUTABLE)
+  execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import pytest, yaml"
+    RESULT_VARIABLE riskplan_mutations_test_missing OUTPUT_QUIET ERROR_QUIET)
+  if(riskplan_mutations_test_missing)
+    message(STATUS "riskplan: ${Python3_EXECUTABLE} lacks pytest or yaml (python3-pytest, "
+                   "python3-yaml): tools/run-mutations.py is not tested")
+  else()
+    add_test(NAME tools_run_mutations
+      COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider
+        "${CMAKE_CURRENT_SOURCE_DIR}/test_run_mutations.py"
+      WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+    set_tests_properties(tools_run_mutations PROPERTIES
+      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1" LABELS python)
+  endif()
+endif()
