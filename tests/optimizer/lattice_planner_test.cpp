@@ -321,18 +321,23 @@ TEST(LatticePlanner, SaysWhichConstraintBlocksTheStartOrGoal) {
   EXPECT_THROW(LatticePlanner(w.lattice, constraints, stencil, neg), InputError);
 }
 
-TEST(LatticePlanner, UnreachableGoalInsideANoFlyRingIsNoPath) {
-  World w(40);
+// Marks no-fly every cell 40-60 m from the lattice point (north, east): a ring no move crosses.
+void add_no_fly_ring_around(World& w, int north, int east) {
   const GridGeometry& g = w.layers.geometry();
   w.layers.no_fly = Grid<double>(g, 0.0);
-  const Vec2 goal_point = w.lattice.position_ne({5, 6, 0, 0});
+  const Vec2 centre = w.lattice.position_ne({north, east, 0, 0});
   for (std::size_t r = 0; r < g.rows; ++r) {
     for (std::size_t c = 0; c < g.cols; ++c) {
-      const double d = (g.cell_center({r, c}) - goal_point).norm();
+      const double d = (g.cell_center({r, c}) - centre).norm();
       if (d > 40.0 && d < 60.0)
         (*w.layers.no_fly)(r, c) = 1.0;
     }
   }
+}
+
+TEST(LatticePlanner, UnreachableGoalInsideANoFlyRingIsNoPath) {
+  World w(40);
+  add_no_fly_ring_around(w, 5, 6);
   const MapCostModel map(w.lattice, w.layers.population_ppm2);
   const TrackConstraints constraints(w.lattice, w.layers);
   const LatticePlan plan =
@@ -357,16 +362,7 @@ TEST(LatticePlanner, AGoalTooCloseToTheBorderForTheFootprintIsNoPathNamingTheBor
   EXPECT_NE(edge.message.find("footprint"), std::string::npos) << edge.message;
 
   // Unreachable inside a no-fly ring in the middle of the map: no word of the border.
-  const GridGeometry& g = w.layers.geometry();
-  w.layers.no_fly = Grid<double>(g, 0.0);
-  const Vec2 goal_point = w.lattice.position_ne({5, 6, 0, 0});
-  for (std::size_t r = 0; r < g.rows; ++r) {
-    for (std::size_t c = 0; c < g.cols; ++c) {
-      const double d = (g.cell_center({r, c}) - goal_point).norm();
-      if (d > 40.0 && d < 60.0)
-        (*w.layers.no_fly)(r, c) = 1.0;
-    }
-  }
+  add_no_fly_ring_around(w, 5, 6);
   const TrackConstraints ring(w.lattice, w.layers);
   const LatticePlan inside =
       LatticePlanner(w.lattice, ring, stencil).plan(w.pose(0, 0), goal_at(w, 5, 6));
