@@ -539,10 +539,8 @@ GoalSpec read_goal(const YamlValue& v, const GeoFrame& frame) {
   }
   if (v.has("heading_deg")) {
     goal.pose.heading_rad = deg_to_rad(v.at("heading_deg").number_in(-360.0, 360.0));
-    const double tolerance = v.at("heading_tolerance_deg").number_in(0.0, 180.0);
-    if (tolerance == 0.0)
-      v.at("heading_tolerance_deg").fail("must be > 0, got 0");
-    goal.heading_tolerance_rad = deg_to_rad(tolerance);
+    goal.heading_tolerance_rad =
+        deg_to_rad(v.at("heading_tolerance_deg").in(ranges::heading_tolerance_deg));
   }
   goal.position_tolerance_m =
       v.in_or("position_tolerance_m", ranges::tolerance_m, goal.position_tolerance_m);

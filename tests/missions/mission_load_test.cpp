@@ -581,6 +581,15 @@ TEST(MissionLoad, GoalHeadingComesWithItsTolerance) {
       base_mission_yaml() + "goal: {north_m: 800, east_m: 800, altitude_m: 50, heading_deg: 1}\n");
   EXPECT_THAT(message, StartsWith(at_line(folder, 16)));
   EXPECT_THAT(message, HasSubstr("heading_tolerance_deg"));
+  // 0 and negative tolerances are refused with one range, the one the README gives.
+  for (const char* bad : {"0", "-1", "180.5"}) {
+    EXPECT_THAT(folder.error_of(base_mission_yaml() +
+                                "goal: {north_m: 800, east_m: 800, altitude_m: 50, heading_deg: "
+                                "1, heading_tolerance_deg: " +
+                                bad + "}\n"),
+                HasSubstr(std::string("heading_tolerance_deg: must be in (0, 180] deg, got '") +
+                          bad + "'"));
+  }
 }
 
 TEST(MissionLoad, CatalogueVehicleWithOverride) {

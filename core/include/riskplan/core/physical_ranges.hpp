@@ -59,6 +59,7 @@ inline constexpr PhysicalRange reference_alt_m{-1e3, 1e4, "m"};  ///< above the 
 inline constexpr PhysicalRange agl_m{0.0, 2e4, "m"};
 inline constexpr PhysicalRange position_m{-1e7, 1e7, "m"};  ///< north/east of the reference
 inline constexpr PhysicalRange tolerance_m{0.0, 1e5, "m", true};
+inline constexpr PhysicalRange heading_tolerance_deg{0.0, 180.0, "deg", true};  ///< goal headings
 inline constexpr PhysicalRange cell_m{0.0, 1e5, "m", true};
 inline constexpr PhysicalRange clearance_m{0.0, 1e4, "m"};
 inline constexpr PhysicalRange population_ppm2{0.0, 100.0, "people/m^2"};  ///< crowds: ~4
